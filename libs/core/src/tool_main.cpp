@@ -1,0 +1,78 @@
+#include "surfgrid/core/tool_main.h"
+
+#include "surfgrid/core/error.h"
+
+#include <cstdio>
+#include <iostream>
+#include <regex>
+
+#ifndef SG_VERSION
+#define SG_VERSION "0.0.0"
+#endif
+
+namespace sg {
+
+const char* version_string() {
+  return SG_VERSION;
+}
+
+int run_tool(const ToolInfo& info, int argc, char** argv,
+             const std::function<void(ToolOptions&)>& declare,
+             const std::function<int(const po::variables_map&)>& body) {
+  try {
+    ToolOptions tool;
+    tool.options.add_options()("help,h", "print this help and exit")("version",
+                                                                     "print the version and exit");
+    declare(tool);
+    po::variables_map vm;
+    try {
+      po::store(po::command_line_parser(argc, argv)
+                    .options(tool.options)
+                    .positional(tool.positional)
+                    .run(),
+                vm);
+      if (vm.count("help")) {
+        std::cout << "Usage: " << info.usage << "\n\n"
+                  << info.description << "\n\n"
+                  << tool.options << "\n";
+        if (!info.epilog.empty()) std::cout << info.epilog << "\n";
+        std::cout << "Exit codes: 0 success, 1 usage error, 2 bad or unsupported input, 3 quality "
+                     "gate failed,\n4 numerical failure, 5 could not write output.\n";
+        return 0;
+      }
+      if (vm.count("version")) {
+        std::cout << info.name << " (surfgrid) " << version_string() << "\n";
+        return 0;
+      }
+      po::notify(vm);
+    } catch (const po::error& e) {
+      throw Error(ErrorKind::Usage, "", "",
+                  std::string(e.what()) + " (see " + info.name + " --help)");
+    }
+    return body(vm);
+  } catch (const Error& e) {
+    std::cerr << info.name << ": " << e.what() << "\n";
+    return exit_code(e.kind());
+  } catch (const std::bad_alloc&) {
+    std::cerr << info.name << ": out of memory\n";
+    return exit_code(ErrorKind::Numerical);
+  } catch (const std::exception& e) {
+    std::cerr << info.name << ": internal error: " << e.what() << "\n";
+    return exit_code(ErrorKind::Numerical);
+  }
+}
+
+std::pair<int, int> parse_size(const std::string& text, const std::string& option_name,
+                               int min_value) {
+  static const std::regex pattern(R"(^\s*(\d{1,9})\s*[xX]\s*(\d{1,9})\s*$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, pattern))
+    throw_usage("--" + option_name + " '" + text + "': expected NIxNJ, e.g. 101x61");
+  int a = std::stoi(m[1]), b = std::stoi(m[2]);
+  if (a < min_value || b < min_value)
+    throw_usage("--" + option_name + " '" + text + "': each count must be at least " +
+                std::to_string(min_value));
+  return {a, b};
+}
+
+} // namespace sg

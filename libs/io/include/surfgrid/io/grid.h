@@ -1,0 +1,69 @@
+// Grid: one structured surface grid block, as a .sgrid file holds it (docs/formats.md "Grid file").
+//
+// Storage: ni x nj nodes, i fastest: node (i,j) is at index i + ni * j, for each of the fields
+// u, v (parameters on the patch) and x, y, z (model units). i runs along xi, j along eta.
+// Sides are numbered imin (i = 0), imax (i = ni-1), jmin (j = 0), jmax (j = nj-1).
+// A grid periodic in i has its first and last columns at the same points (the seam); likewise j.
+#pragma once
+
+#include "surfgrid/core/vec3.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sg::io {
+
+enum class Side { imin = 0, imax = 1, jmin = 2, jmax = 3 };
+
+/// How a side of the grid lies on the patch, so that the smoother can slide nodes along it.
+enum class SideKind {
+  polyline,   // unknown: only the side's own nodes describe it
+  line,       // a straight segment in (u,v) between its end nodes (e.g. an isoparametric line)
+  curves,     // a chain of edge uses of the patch's outer loop (segments below)
+  degenerate, // all nodes at one point (pole, apex); fixed
+  periodic,   // the seam of a periodic grid: not a boundary
+};
+
+struct SideSegment {
+  int loop = 0;                // index into Patch::loops
+  int use = 0;                 // index into Loop::edges
+  double t_from = 0, t_to = 0; // the pcurve parameter range the side covers, in side order
+};
+
+struct GridSide {
+  SideKind kind = SideKind::polyline;
+  std::vector<SideSegment> segments; // for kind == curves
+};
+
+struct Grid {
+  int ni = 0, nj = 0;
+  std::vector<double> u, v, x, y, z; // ni * nj each, i fastest
+  int patch_id = 0;                  // the patch it lies on (0: none)
+  std::string patch_hash;            // patch_hash() of that patch, empty if none
+  bool periodic_i = false, periodic_j = false;
+  std::string units = "mm";
+  std::array<GridSide, 4> sides{}; // indexed by Side
+
+  int index(int i, int j) const { return i + ni * j; }
+  size_t node_count() const { return size_t(ni) * size_t(nj); }
+  Vec3 point(int i, int j) const {
+    const int k = index(i, j);
+    return {x[k], y[k], z[k]};
+  }
+  void resize(int ni_, int nj_);
+};
+
+enum class GridEncoding { binary, text };
+
+/// Read a grid file; throws sg::Error(BadInput) with the file, the place (header field, byte
+/// offset, line) and the reason: truncated data, wrong format name, unknown version, sizes that
+/// disagree with the header, NaN or Inf.
+Grid read_grid(const std::string& path);
+
+/// Write atomically. Binary little-endian doubles by default; text on request (%.17g, which
+/// reads back bit-identically).
+void write_grid(const Grid& grid, const std::string& path,
+                GridEncoding encoding = GridEncoding::binary);
+
+} // namespace sg::io

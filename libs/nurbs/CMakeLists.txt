@@ -1,0 +1,3 @@
+sg_library(nurbs
+  SOURCES src/bspline.cpp src/basis.cpp src/evaluate.cpp
+  DEPS sg::core)

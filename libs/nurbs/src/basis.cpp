@@ -1,0 +1,90 @@
+#include "surfgrid/nurbs/basis.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg::nurbs {
+
+int find_span(int degree, const std::vector<double>& knots, int pole_count, double t) noexcept {
+  const int n = pole_count - 1;
+  if (t >= knots[n + 1]) {
+    // The last non-empty span, so that t = last parameter evaluates the end of the curve.
+    int s = n;
+    while (s > degree && knots[s] >= knots[n + 1]) --s;
+    return s;
+  }
+  if (t <= knots[degree]) {
+    int s = degree;
+    while (s < n && knots[s + 1] <= knots[degree]) ++s;
+    return s;
+  }
+  // Binary search for knots[s] <= t < knots[s+1].
+  auto it = std::upper_bound(knots.begin() + degree, knots.begin() + n + 1, t);
+  return int(it - knots.begin()) - 1;
+}
+
+void basis_derivatives(int p, const std::vector<double>& U, int span, double t, int order,
+                       double* ders) noexcept {
+  // Piegl & Tiller A2.3: ndu holds the basis functions (upper triangle) and knot differences.
+  double ndu[kMaxDegree + 1][kMaxDegree + 1];
+  double left[kMaxDegree + 1], right[kMaxDegree + 1];
+  double a[2][kMaxDegree + 1];
+  ndu[0][0] = 1.0;
+  for (int j = 1; j <= p; ++j) {
+    left[j] = t - U[span + 1 - j];
+    right[j] = U[span + j] - t;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      ndu[j][r] = right[r + 1] + left[j - r];
+      double temp = ndu[r][j - 1] / ndu[j][r];
+      ndu[r][j] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    ndu[j][j] = saved;
+  }
+  for (int r = 0; r <= p; ++r) ders[r] = ndu[r][p];
+  for (int k = 1; k <= order; ++k)
+    for (int r = 0; r <= p; ++r) ders[k * (p + 1) + r] = 0.0;
+  const int top = std::min(order, p);
+  for (int r = 0; r <= p; ++r) {
+    int s1 = 0, s2 = 1;
+    a[0][0] = 1.0;
+    for (int k = 1; k <= top; ++k) {
+      double d = 0.0;
+      int rk = r - k, pk = p - k;
+      if (r >= k) {
+        a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
+        d = a[s2][0] * ndu[rk][pk];
+      }
+      int j1 = rk >= -1 ? 1 : -rk;
+      int j2 = (r - 1 <= pk) ? k - 1 : p - r;
+      for (int j = j1; j <= j2; ++j) {
+        a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][rk + j];
+        d += a[s2][j] * ndu[rk + j][pk];
+      }
+      if (r <= pk) {
+        a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
+        d += a[s2][k] * ndu[r][pk];
+      }
+      ders[k * (p + 1) + r] = d;
+      std::swap(s1, s2);
+    }
+  }
+  double factor = p;
+  for (int k = 1; k <= top; ++k) {
+    for (int r = 0; r <= p; ++r) ders[k * (p + 1) + r] *= factor;
+    factor *= (p - k);
+  }
+}
+
+double wrap_parameter(double t, double first, double last, bool periodic) noexcept {
+  if (!periodic) return std::clamp(t, first, last);
+  const double period = last - first;
+  if (t >= first && t < last) return t;
+  double w = first + std::fmod(t - first, period);
+  if (w < first) w += period;
+  if (w >= last) w = first;
+  return w;
+}
+
+} // namespace sg::nurbs

@@ -1,0 +1,21 @@
+#include "surfgrid/core/error.h"
+#include "surfgrid/core/tool_main.h"
+
+#include <catch2/catch.hpp>
+
+TEST_CASE("Error what() is file: place: reason", "[core]") {
+  sg::Error e(sg::ErrorKind::BadInput, "a.json", "/patches/0/knots_u", "knots decrease");
+  CHECK(std::string(e.what()) == "a.json: /patches/0/knots_u: knots decrease");
+  CHECK(sg::exit_code(e.kind()) == 2);
+  sg::Error no_place(sg::ErrorKind::Output, "b.sgrid", "", "cannot create");
+  CHECK(std::string(no_place.what()) == "b.sgrid: cannot create");
+  CHECK(sg::exit_code(no_place.kind()) == 5);
+}
+
+TEST_CASE("parse_size accepts NIxNJ and rejects the rest", "[core]") {
+  CHECK(sg::parse_size("101x61", "size") == std::pair<int, int>(101, 61));
+  CHECK(sg::parse_size("3X4", "size") == std::pair<int, int>(3, 4));
+  CHECK_THROWS_AS(sg::parse_size("1x5", "size"), sg::Error);
+  CHECK_THROWS_AS(sg::parse_size("10", "size"), sg::Error);
+  CHECK_THROWS_AS(sg::parse_size("-3x4", "size"), sg::Error);
+}

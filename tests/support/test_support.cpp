@@ -1,0 +1,54 @@
+#include "test_support.h"
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace sg::test {
+
+std::string shared_path(const std::string& relative) {
+  return std::string(SG_SHARED_DIR) + "/" + relative;
+}
+
+std::string tool_path(const std::string& tool) {
+  return std::string(SG_TOOL_DIR) + "/" + tool;
+}
+
+ToolRun run_command(const std::string& command) {
+  TempDir dir;
+  const std::string out = dir.file("out"), err = dir.file("err");
+  const std::string full = command + " >" + out + " 2>" + err;
+  int status = std::system(full.c_str());
+  ToolRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  run.out = slurp(out);
+  run.err = slurp(err);
+  return run;
+}
+
+TempDir::TempDir() {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "sgtest-XXXXXX").string();
+  char* made = mkdtemp(tmpl.data());
+  path_ = made ? made : tmpl;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+bool file_exists(const std::string& path) {
+  return std::filesystem::exists(path);
+}
+
+} // namespace sg::test
