@@ -1,0 +1,3 @@
+sg_library(sample
+  SOURCES src/construct.cpp src/sample_geometry.cpp
+  DEPS sg::io sg::nurbs)

@@ -1,0 +1,5 @@
+sg_tool(sg-sample SOURCES main.cpp DEPS sg::sample sg::io)
+if(TARGET sg_cad)
+  target_link_libraries(sg-sample PRIVATE sg::cad)
+  target_compile_definitions(sg-sample PRIVATE SG_HAVE_CAD=1)
+endif()
