@@ -1,0 +1,3 @@
+# Exporters (libs/io export_*, plot3d) and sg-export, checked by our reader and by readers no one
+# here wrote (VTK, cgnscheck): see the Python scripts beside this file.
+sg_test(export_test SOURCES plot3d_test.cpp DEPS sg::io LABELS export TIMEOUT 60)
