@@ -1,0 +1,177 @@
+// cell_metrics: the per-cell and per-node metrics of whole grids against exact answers, and
+// folded / degenerate cells located.
+#include "surfgrid/quality/cell_metric_fields.h"
+#include "surfgrid/quality/cell_metrics.h"
+#include "surfgrid/quality/verdict_quad.h"
+
+#include "grid_fixtures.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+using namespace sg;
+using namespace sg::quality;
+
+TEST_CASE("cell_metrics uniform rectangle grid: exact values everywhere", "[quality]") {
+  // 5 x 4 nodes over 8 x 3: cells 2 x 1, s_xi = (2,0), s_eta = (0,1).
+  auto g = test::make_grid(5, 4, [](double s, double t) { return Vec3{8 * s, 3 * t, 0}; });
+  const auto m = cell_metrics(g);
+  REQUIRE(m.cells_i == 4);
+  REQUIRE(m.cells_j == 3);
+  for (size_t c = 0; c < m.cell_count(); ++c) {
+    CHECK(m.jacobian[c] == Approx(2));
+    CHECK(m.scaled_jacobian[c] == Approx(1));
+    CHECK(m.area[c] == Approx(2));
+    CHECK(m.aspect_ratio[c] == Approx(0.5 * 2 * 6 / 4)); // Verdict's: 1.5 for a 2:1 rectangle
+    CHECK(m.orthogonality[c] == Approx(0).margin(1e-12));
+    CHECK(m.equiangle_skew[c] == Approx(0).margin(1e-12));
+    CHECK(m.area_ratio_i[c] == Approx(1));
+    CHECK(m.area_ratio_j[c] == Approx(1));
+    CHECK(m.length_ratio[c] == Approx(2));
+    CHECK(m.conformality_angle[c] == Approx(0).margin(1e-15));
+    CHECK(m.conformality_length[c] == Approx(0).margin(1e-15)); // F = 1/2 exactly
+    CHECK(m.param_jacobian[c] == Approx(1.0 / 4 / 3));
+  }
+  CHECK(m.mean_aspect_ratio == Approx(0.5));
+  for (double d : m.node_orthogonality) CHECK(d == Approx(0).margin(1e-12));
+  CHECK(m.folded_cells.empty());
+  CHECK(m.degenerate_cells.empty());
+  CHECK(m.surface_distance_centre.empty());
+}
+
+TEST_CASE("cell_metrics sheared grid: orthogonality, conformality and boundary angles",
+          "[quality]") {
+  // x = s + t tan(30deg), y = t: every corner 60 or 120 degrees; the eta lines lean 30 degrees
+  // from the normal of the jmin/jmax boundaries, and the xi lines lean 30 degrees from the normal
+  // of the imin/imax boundaries.
+  const double k = std::tan(M_PI / 6);
+  auto g = test::make_grid(4, 4, [k](double s, double t) { return Vec3{s + k * t, t, 0}; });
+  const auto m = cell_metrics(g);
+  const double cos60 = 0.5;
+  for (size_t c = 0; c < m.cell_count(); ++c) {
+    CHECK(m.orthogonality[c] == Approx(30));
+    CHECK(m.equiangle_skew[c] == Approx(30.0 / 90));
+    CHECK(m.conformality_angle[c] == Approx(k / std::sqrt(1 + k * k))); // cos 60 deg
+    CHECK(m.conformality_angle[c] == Approx(cos60));
+    CHECK(m.scaled_jacobian[c] == Approx(std::sin(M_PI / 3)));
+  }
+  for (double d : m.node_orthogonality) CHECK(d == Approx(30));
+}
+
+TEST_CASE("cell_metrics area ratios on a geometric stretching", "[quality]") {
+  // Column widths 1, 2, 4, 8: each cell's area ratio to an i neighbour is 2; none in j.
+  std::vector<double> xs = {0, 1, 3, 7, 15};
+  auto g = test::make_grid(5, 3, [&](double s, double t) {
+    return Vec3{xs[size_t(std::lround(s * 4))], 2 * t, 0};
+  });
+  const auto m = cell_metrics(g);
+  for (int j = 0; j < m.cells_j; ++j)
+    for (int i = 0; i < m.cells_i; ++i) {
+      const int c = m.cell_index(i, j);
+      CHECK(m.area_ratio_i[c] == Approx(2));
+      CHECK(m.area_ratio_j[c] == Approx(1));
+      CHECK(m.length_ratio[c] == Approx((xs[i + 1] - xs[i]) / 1.0));
+    }
+  // F = mean |s_eta|/|s_xi| = (1 + 1/2 + 1/4 + 1/8)/4; deviation of cell 0: |F*1 - 1|/1.
+  const double f = (1 + 0.5 + 0.25 + 0.125) / 4;
+  CHECK(m.mean_aspect_ratio == Approx(f));
+  CHECK(m.conformality_length[m.cell_index(0, 0)] == Approx(std::fabs(f - 1)));
+  CHECK(m.conformality_length[m.cell_index(3, 1)] == Approx(std::fabs(8 * f - 1)));
+}
+
+TEST_CASE("cell_metrics periodic grid wraps area ratios across the seam", "[quality]") {
+  // A cylinder with unequal angular steps: the seam cells (0 and last) are neighbours.
+  const int ni = 9;
+  auto g = test::make_grid(ni, 3, [](double s, double t) {
+    const double a = 2 * M_PI * (s + 0.05 * std::sin(2 * M_PI * s));
+    return Vec3{std::cos(a), std::sin(a), t};
+  });
+  g.periodic_i = true;
+  const auto m = cell_metrics(g);
+  const double a0 = std::fabs(m.area[m.cell_index(0, 0)]);
+  const double a_last = std::fabs(m.area[m.cell_index(ni - 2, 0)]);
+  const double a1 = std::fabs(m.area[m.cell_index(1, 0)]);
+  const double expected = std::max({a0 / a_last, a_last / a0, a0 / a1, a1 / a0});
+  CHECK(m.area_ratio_i[m.cell_index(0, 0)] == Approx(expected));
+  g.periodic_i = false;
+  const auto open = cell_metrics(g);
+  CHECK(open.area_ratio_i[open.cell_index(0, 0)] == Approx(std::max(a0 / a1, a1 / a0)));
+}
+
+TEST_CASE("cell_metrics folded grid: flipped and non-convex cells are located", "[quality]") {
+  // 4 x 4 nodes on the unit square; node (1,1) is dragged past node (2,2). The oracle is the
+  // 2D geometry: a cell is folded if one of its corner cross products (z) is negative.
+  auto g = test::make_grid(4, 4, [](double s, double t) { return Vec3{3 * s, 3 * t, 0}; });
+  test::set_point(g, 1, 1, {2.4, 2.5, 0});
+  const auto m = cell_metrics(g);
+  std::set<std::pair<int, int>> expected, found;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const QuadCorners p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                             g.point(i, j + 1)};
+      for (int k = 0; k < 4; ++k)
+        if (cross(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]).z < 0) expected.insert({i, j});
+    }
+  for (const auto& c : m.folded_cells) found.insert({c.i, c.j});
+  REQUIRE(!expected.empty());
+  CHECK(found == expected);
+  // The cell (1,1) with the dragged corner flipped over entirely (all four corners clockwise):
+  // Verdict's Jacobian alone does not see that (it is relative to the cell's own normal), the
+  // neighbour and (u,v) checks do.
+  CHECK(found.count({1, 1}) == 1);
+  CHECK(m.param_jacobian[m.cell_index(0, 0)] > 0);
+}
+
+TEST_CASE("cell_metrics degenerate side: a cone apex", "[quality]") {
+  auto g = test::make_grid(7, 4, [](double s, double t) {
+    const double a = M_PI * s, r = 1 - t;
+    return Vec3{r * std::cos(a), r * std::sin(a), t};
+  });
+  const auto m = cell_metrics(g);
+  REQUIRE(m.degenerate_cells.size() == 6);
+  for (const auto& c : m.degenerate_cells) CHECK(c.j == 2);
+  CHECK(m.folded_cells.empty());
+  // Verdict treats these (p3 == p2) as triangles: finite values.
+  for (int i = 0; i < 6; ++i) CHECK(std::isfinite(m.scaled_jacobian[m.cell_index(i, 2)]));
+}
+
+TEST_CASE("cell_metrics rejects malformed grids", "[quality]") {
+  auto g = test::make_grid(3, 3, [](double s, double t) { return Vec3{s, t, 0}; });
+  g.x[4] = std::nan("");
+  CHECK_THROWS_WITH(cell_metrics(g), Catch::Contains("node (1,1)"));
+  g.x.pop_back();
+  CHECK_THROWS(cell_metrics(g));
+  io::Grid line = test::make_grid(2, 2, [](double s, double t) { return Vec3{s, t, 0}; });
+  line.nj = 1;
+  CHECK_THROWS(cell_metrics(line));
+}
+
+TEST_CASE("cell_metric_fields names every metric and flags folds", "[quality]") {
+  auto g = test::curved_grid(6, 5);
+  const Vec3 a = g.point(2, 2), b = g.point(3, 2);
+  test::set_point(g, 2, 2, b); // swapping two nodes along i flips the cells between them
+  test::set_point(g, 3, 2, a);
+  const auto fields = cell_metric_fields(g);
+  const auto m = cell_metrics(g);
+  std::set<std::string> names;
+  for (const auto& [name, values] : fields) {
+    names.insert(name);
+    CHECK(values.size() == 5u * 4u);
+  }
+  for (const char* name :
+       {"jacobian", "scaled_jacobian", "skew", "aspect_ratio", "taper", "warpage", "stretch",
+        "condition", "area", "equiangle_skew", "orthogonality", "area_ratio_i", "area_ratio_j",
+        "length_ratio", "conformality_angle", "conformality_length", "param_jacobian", "folded",
+        "degenerate"})
+    CHECK(names.count(name) == 1);
+  const auto& folded = std::find_if(fields.begin(), fields.end(), [](const auto& f) {
+                         return f.first == "folded";
+                       })->second;
+  double flagged = 0;
+  for (double f : folded) flagged += f;
+  CHECK(flagged == double(m.folded_cells.size()));
+  CHECK(flagged > 0);
+}
