@@ -1,0 +1,67 @@
+// face_region: the four sides of the region of a patch that one structured grid covers (the
+// parametric rectangle of paper §4, Eqs. (4.2)-(4.3), or a CAD face's outer loop cut into four).
+//
+// Cases (docs/tools/sg-tfi.md "Regions"):
+// - no loops (untrimmed or fitted patch): the rectangle [u_min,u_max] x [v_min,v_max], i along u.
+//   A direction in which the surface is closed (periodic flag, or S equal on opposite sides to
+//   1e-9 of the model size) becomes periodic: sides of kind `periodic`; if only v is closed, i runs
+//   along v (j along -u) so that the grid is periodic in i. A side whose 3D points coincide is
+//   `degenerate` (pole, apex).
+// - a CAD face whose outer loop has a seam (an edge used twice): the two seam uses are the sides
+//   imin and imax (kind `periodic`, the grid is periodic in i: branch cut, paper Fig. 5), the edges
+//   between them are jmin and jmax (a degenerate edge there, e.g. a cone apex, gives a
+//   `degenerate` side; no edge at all gives a degenerate side at the vertex). Two seam edges (a
+//   full torus): periodic in i and j.
+// - other CAD faces: corners are the four edge junctions when the loop has exactly four edge uses,
+//   else the junctions where the boundary turns by more than `corner_angle` degrees in 3D, plus
+//   both ends of a degenerate edge (which is then one side of its own). Four corners give four
+//   sides (a side may hold several edges); three give a three-sided face whose sharpest corner
+//   becomes a collapsed side (`degenerate`, all its nodes at the corner). Sides are of kind
+//   `curves` (segments: the pcurves in side order). By default a degenerate side is put at jmax,
+//   otherwise jmin is the side that runs most nearly along +u; `corners` overrides: the vertices
+//   (loop-use indices: corner K = where outer-loop use K starts) of nodes (0,0), (ni-1,0),
+//   (ni-1,nj-1) and, if four are named, (0,nj-1); three name a three-sided face collapsed at the
+//   third.
+// Orientation: the loop is taken counter-clockwise in (u,v) (reversed if its signed area is
+// negative), so the grid has param_jacobian > 0 when i runs along jmin and j along imin.
+// In:  the patch, options. Out: FaceRegion: per side (imin, imax, jmin, jmax, each running in
+//      increasing index) the io::GridSide to record and the SidePath to place nodes on.
+// Errors: sg::Error(BadInput) (exit 2) naming the patch: a face with holes (inner loops), a loop
+//      that is not closed in (u,v), fewer than 3 or more than 4 corners (with the count and the
+//      hint to name them with --corners), corner indices out of range or not in loop order.
+// Cost: a few hundred surface evaluations per edge (arc-length tables).
+// See also: side_path.h, tfi_grid.h.
+#pragma once
+
+#include "surfgrid/grid/side_path.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sg::grid {
+
+struct FaceRegionOptions {
+  double corner_angle = 30.0; // degrees: a junction turning by more is a corner (--corner-angle)
+  std::vector<int> corners;   // empty, or 3 or 4 outer-loop use indices (--corners)
+};
+
+struct RegionSide {
+  io::GridSide side; // what the grid file records (kind, segments)
+  SidePath path;     // where its nodes go (also for periodic and degenerate sides)
+};
+
+struct FaceRegion {
+  std::array<RegionSide, 4> sides; // indexed by io::Side: imin, imax, jmin, jmax
+  bool periodic_i = false, periodic_j = false;
+  std::string description; // e.g. "rectangle", "4 sides from 7 edges", "periodic face (seam)"
+};
+
+/// `file`, if given, supplies the edge table (degenerate flags); without it an edge is degenerate
+/// when its pcurve has no 3D extent on the surface.
+FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options = {},
+                       const io::PatchFile* file = nullptr);
+
+} // namespace sg::grid

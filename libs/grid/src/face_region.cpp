@@ -1,0 +1,436 @@
+#include "surfgrid/grid/face_region.h"
+
+#include "surfgrid/core/error.h"
+#include "surfgrid/nurbs/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+namespace sg::grid {
+
+namespace {
+
+const double kPi = std::acos(-1.0);
+
+std::string place_of(const io::Patch& patch) {
+  return "patch " + std::to_string(patch.id);
+}
+
+double model_size(const io::Patch& patch) {
+  return std::max(nurbs::bounding_box_diagonal(patch.surface.poles), 1e-300);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The whole parametric rectangle.
+
+bool closed_between(const io::Patch& patch, UV a0, UV a1, UV b0, UV b1, double tol) {
+  // S along the segment a0-a1 equals S along b0-b1, point for point.
+  for (int k = 0; k <= 8; ++k) {
+    const double r = k / 8.0;
+    const Vec3 pa =
+        nurbs::surface_point(patch.surface, a0.u + r * (a1.u - a0.u), a0.v + r * (a1.v - a0.v));
+    const Vec3 pb =
+        nurbs::surface_point(patch.surface, b0.u + r * (b1.u - b0.u), b0.v + r * (b1.v - b0.v));
+    if (distance(pa, pb) > tol) return false;
+  }
+  return true;
+}
+
+bool collapsed_segment(const io::Patch& patch, UV a, UV b, double tol) {
+  const Vec3 p0 = nurbs::surface_point(patch.surface, a.u, a.v);
+  for (int k = 1; k <= 8; ++k) {
+    const double r = k / 8.0;
+    const Vec3 p =
+        nurbs::surface_point(patch.surface, a.u + r * (b.u - a.u), a.v + r * (b.v - a.v));
+    if (distance(p, p0) > tol) return false;
+  }
+  return true;
+}
+
+FaceRegion rectangle_region(const io::Patch& patch) {
+  const double tol = 1e-9 * model_size(patch);
+  const UV c00{patch.u_min, patch.v_min}, c10{patch.u_max, patch.v_min};
+  const UV c11{patch.u_max, patch.v_max}, c01{patch.u_min, patch.v_max};
+  const bool whole_u = patch.u_min <= patch.surface.u_first() + 1e-12 &&
+                       patch.u_max >= patch.surface.u_last() - 1e-12;
+  const bool whole_v = patch.v_min <= patch.surface.v_first() + 1e-12 &&
+                       patch.v_max >= patch.surface.v_last() - 1e-12;
+  const bool closed_u =
+      (patch.surface.periodic_u && whole_u) || closed_between(patch, c00, c01, c10, c11, tol);
+  const bool closed_v =
+      (patch.surface.periodic_v && whole_v) || closed_between(patch, c00, c10, c01, c11, tol);
+  // Corners P0..P3 counter-clockwise; jmin = P0->P1, imax = P1->P2, jmax = P3->P2, imin = P0->P3.
+  std::array<UV, 4> P = {c00, c10, c11, c01};
+  bool periodic_i = closed_u, periodic_j = closed_v;
+  if (closed_v && !closed_u) { // i along v, j along -u: periodic in i
+    P = {c10, c11, c01, c00};
+    periodic_i = true, periodic_j = false;
+  }
+  FaceRegion region;
+  region.periodic_i = periodic_i;
+  region.periodic_j = periodic_j;
+  const std::array<std::pair<UV, UV>, 4> ends = {std::pair{P[0], P[3]}, std::pair{P[1], P[2]},
+                                                 std::pair{P[0], P[1]}, std::pair{P[3], P[2]}};
+  for (int k = 0; k < 4; ++k) {
+    RegionSide& side = region.sides[k];
+    side.path = SidePath::line(patch.surface, ends[k].first, ends[k].second);
+    side.side.kind = io::SideKind::line;
+    const bool i_side = k == int(io::Side::imin) || k == int(io::Side::imax);
+    if ((i_side && periodic_i) || (!i_side && periodic_j))
+      side.side.kind = io::SideKind::periodic;
+    else if (collapsed_segment(patch, ends[k].first, ends[k].second, tol))
+      side.side.kind = io::SideKind::degenerate;
+  }
+  region.description = periodic_i && periodic_j ? "parametric rectangle, periodic in i and j"
+                       : periodic_i             ? (closed_u ? "parametric rectangle, periodic in u"
+                                                            : "parametric rectangle, periodic in v (i along v)")
+                                                : "parametric rectangle";
+  return region;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A CAD face's outer loop.
+
+struct DirectedUse {
+  int use = 0; // index into the outer loop's edges
+  double t_from = 0, t_to = 0;
+  UV start, end;
+  Vec3 tangent_start, tangent_end; // 3D, in the direction of travel
+  bool degenerate = false, seam = false;
+};
+
+UV pcurve_uv(const nurbs::BSplineCurve& c, double t) {
+  const Vec3 p = nurbs::curve_point(c, t);
+  return {p.x, p.y};
+}
+
+Vec3 tangent_3d(const io::Patch& patch, const nurbs::BSplineCurve& c, double t, double direction) {
+  const nurbs::CurveDerivatives d = nurbs::evaluate_curve(c, t);
+  const nurbs::SurfaceDerivatives s = nurbs::evaluate_surface(patch.surface, d.c.x, d.c.y);
+  return direction * (d.c_t.x * s.s_u + d.c_t.y * s.s_v);
+}
+
+// A side as a chain of directed uses (or, empty, a point: the collapsed side of a 3-sided face).
+struct Chain {
+  std::vector<DirectedUse> uses;
+  UV point; // for an empty chain
+};
+
+Chain reversed_chain(const Chain& c) {
+  Chain r;
+  r.point = c.point;
+  for (auto it = c.uses.rbegin(); it != c.uses.rend(); ++it) {
+    DirectedUse d = *it;
+    std::swap(d.t_from, d.t_to);
+    std::swap(d.start, d.end);
+    std::swap(d.tangent_start, d.tangent_end);
+    d.tangent_start = -d.tangent_start, d.tangent_end = -d.tangent_end;
+    r.uses.push_back(d);
+  }
+  return r;
+}
+
+bool chain_degenerate(const Chain& c) {
+  return std::all_of(c.uses.begin(), c.uses.end(),
+                     [](const DirectedUse& d) { return d.degenerate; });
+}
+
+bool chain_seam(const Chain& c) {
+  return !c.uses.empty() &&
+         std::all_of(c.uses.begin(), c.uses.end(), [](const DirectedUse& d) { return d.seam; });
+}
+
+UV chain_start(const Chain& c) {
+  return c.uses.empty() ? c.point : c.uses.front().start;
+}
+UV chain_end(const Chain& c) {
+  return c.uses.empty() ? c.point : c.uses.back().end;
+}
+
+RegionSide make_side(const io::Patch& patch, int loop, const Chain& c) {
+  RegionSide side;
+  if (c.uses.empty()) {
+    side.side.kind = io::SideKind::degenerate;
+    side.path = SidePath::line(patch.surface, c.point, c.point);
+    return side;
+  }
+  for (const DirectedUse& d : c.uses) side.side.segments.push_back({loop, d.use, d.t_from, d.t_to});
+  side.path = SidePath::curves(patch, side.side.segments);
+  side.side.kind = chain_seam(c)         ? io::SideKind::periodic
+                   : chain_degenerate(c) ? io::SideKind::degenerate
+                                         : io::SideKind::curves;
+  return side;
+}
+
+// Counter-clockwise sides S0..S3 (S_k from corner k to corner k+1) into grid sides, starting at
+// S_r: jmin = S_r, imax = S_r+1, jmax = reverse(S_r+2), imin = reverse(S_r+3).
+void assign_sides(FaceRegion& region, const io::Patch& patch, int loop,
+                  const std::array<Chain, 4>& S, int r) {
+  region.sides[int(io::Side::jmin)] = make_side(patch, loop, S[r % 4]);
+  region.sides[int(io::Side::imax)] = make_side(patch, loop, S[(r + 1) % 4]);
+  region.sides[int(io::Side::jmax)] = make_side(patch, loop, reversed_chain(S[(r + 2) % 4]));
+  region.sides[int(io::Side::imin)] = make_side(patch, loop, reversed_chain(S[(r + 3) % 4]));
+}
+
+double turn_degrees(Vec3 in, Vec3 out) {
+  const double a = norm(in), b = norm(out);
+  if (a <= 0 || b <= 0) return 180.0;
+  const double c = std::clamp(dot(in, out) / (a * b), -1.0, 1.0);
+  return std::acos(c) * 180.0 / kPi;
+}
+
+FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
+                       const io::PatchFile* file) {
+  const std::string place = place_of(patch);
+  int outer = -1, holes = 0;
+  for (int k = 0; k < int(patch.loops.size()); ++k) {
+    if (patch.loops[k].outer && outer < 0)
+      outer = k;
+    else
+      ++holes;
+  }
+  if (outer < 0) throw_bad_input("", place, "the face has no outer loop");
+  if (holes > 0)
+    throw_bad_input("", place,
+                    "the face has " + std::to_string(holes) + (holes == 1 ? " hole" : " holes") +
+                        " (inner loops): a face with holes is not one structured block");
+  const io::Loop& loop = patch.loops[outer];
+  const int m = int(loop.edges.size());
+  if (m == 0) throw_bad_input("", place, "the outer loop has no edges");
+  const double size = model_size(patch);
+  const double tol3 = 1e-7 * size;
+
+  // Directed uses in file order, and seam edges (an edge used twice in the loop).
+  std::map<int, int> use_count;
+  for (const io::EdgeUse& e : loop.edges) ++use_count[e.edge_id];
+  std::vector<DirectedUse> uses(m);
+  for (int k = 0; k < m; ++k) {
+    const io::EdgeUse& e = loop.edges[k];
+    DirectedUse& d = uses[k];
+    d.use = k;
+    d.t_from = e.reversed ? e.t_last : e.t_first;
+    d.t_to = e.reversed ? e.t_first : e.t_last;
+    d.start = pcurve_uv(e.pcurve, d.t_from);
+    d.end = pcurve_uv(e.pcurve, d.t_to);
+    const double dir = d.t_to >= d.t_from ? 1.0 : -1.0;
+    d.tangent_start = tangent_3d(patch, e.pcurve, d.t_from, dir);
+    d.tangent_end = tangent_3d(patch, e.pcurve, d.t_to, dir);
+    d.seam = e.seam || use_count[e.edge_id] >= 2;
+    const io::Edge* edge = file ? file->find_edge(e.edge_id) : nullptr;
+    bool collapsed = edge && (edge->degenerate || !edge->curve);
+    if (!collapsed) { // no 3D extent on the surface either
+      collapsed = true;
+      const Vec3 p0 = nurbs::surface_point(patch.surface, d.start.u, d.start.v);
+      for (int q = 1; q <= 8 && collapsed; ++q) {
+        const UV p = pcurve_uv(e.pcurve, d.t_from + (d.t_to - d.t_from) * q / 8.0);
+        collapsed = distance(nurbs::surface_point(patch.surface, p.u, p.v), p0) <= tol3;
+      }
+    }
+    d.degenerate = collapsed && !d.seam;
+  }
+  // Closed in (u,v)?
+  const double du = std::max(patch.u_max - patch.u_min, 1e-300),
+               dv = std::max(patch.v_max - patch.v_min, 1e-300);
+  for (int k = 0; k < m; ++k) {
+    const UV a = uses[k].end, b = uses[(k + 1) % m].start;
+    if (std::abs(a.u - b.u) > 1e-6 * du || std::abs(a.v - b.v) > 1e-6 * dv) {
+      std::ostringstream why;
+      why << "the outer loop is not closed in (u,v): edge use " << k << " ends at (" << a.u << ", "
+          << a.v << "), use " << (k + 1) % m << " starts at (" << b.u << ", " << b.v << ")";
+      throw_bad_input("", place, why.str());
+    }
+  }
+  // Orientation: signed area of the loop in (u,v), from 16 samples per use.
+  double area = 0;
+  {
+    std::vector<UV> poly;
+    for (int k = 0; k < m; ++k)
+      for (int q = 0; q < 16; ++q)
+        poly.push_back(pcurve_uv(loop.edges[k].pcurve,
+                                 uses[k].t_from + (uses[k].t_to - uses[k].t_from) * q / 16.0));
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const UV a = poly[k], b = poly[(k + 1) % poly.size()];
+      area += a.u * b.v - b.u * a.v;
+    }
+  }
+  const bool ccw = area >= 0;
+  // D: the uses in counter-clockwise order; vertex p of D = where D[p] starts.
+  std::vector<DirectedUse> D;
+  if (ccw)
+    D = uses;
+  else {
+    Chain all;
+    all.uses = uses;
+    D = reversed_chain(all).uses;
+  }
+  auto position_of_vertex = [&](int file_vertex) {
+    return ccw ? file_vertex : (m - file_vertex) % m;
+  };
+  auto chain_of = [&](int from, int to) { // D[from .. to-1] cyclically
+    Chain c;
+    for (int p = from; p != to; p = (p + 1) % m) c.uses.push_back(D[p]);
+    c.point = D[from % m].start;
+    return c;
+  };
+
+  FaceRegion region;
+  std::ostringstream description;
+
+  // ---- periodic faces: the seam uses are imin and imax.
+  std::vector<int> seam_positions;
+  for (int p = 0; p < m; ++p)
+    if (D[p].seam) seam_positions.push_back(p);
+  if (!seam_positions.empty()) {
+    if (!options.corners.empty())
+      throw_bad_input("", place,
+                      "--corners does not apply to a periodic face (its seam is the cut)");
+    if (seam_positions.size() == 2) {
+      const int p = seam_positions[0], q = seam_positions[1];
+      std::array<Chain, 4> S;
+      S[0].uses = {D[p]};
+      S[1] = chain_of((p + 1) % m, q);
+      S[1].point = D[p].end;
+      S[2].uses = {D[q]};
+      S[3] = chain_of((q + 1) % m, p);
+      S[3].point = D[q].end;
+      // jmin = S1 (imax = seam S2) or jmin = S3 (imax = seam S0): a collapsed side goes to jmax.
+      const bool s1_collapsed = S[1].uses.empty() || chain_degenerate(S[1]);
+      const int r = s1_collapsed ? 3 : 1;
+      assign_sides(region, patch, outer, S, r);
+      region.periodic_i = true;
+      description << "periodic face (seam), " << m << " edge uses";
+    } else if (seam_positions.size() == 4 && m == 4 && D[0].seam && D[1].seam &&
+               loop.edges[D[0].use].edge_id == loop.edges[D[2].use].edge_id &&
+               loop.edges[D[1].use].edge_id == loop.edges[D[3].use].edge_id) {
+      std::array<Chain, 4> S;
+      for (int k = 0; k < 4; ++k) S[k].uses = {D[k]};
+      assign_sides(region, patch, outer, S, 0);
+      region.periodic_i = region.periodic_j = true;
+      description << "doubly periodic face (two seams)";
+    } else {
+      throw_bad_input("", place,
+                      "the outer loop has " + std::to_string(seam_positions.size()) +
+                          " seam edge uses mixed with other edges: not one periodic block");
+    }
+    region.description = description.str();
+    return region;
+  }
+
+  // ---- corners.
+  std::vector<double> turn(m);
+  for (int p = 0; p < m; ++p) {
+    const DirectedUse& in = D[(p + m - 1) % m];
+    const DirectedUse& out = D[p];
+    turn[p] =
+        (in.degenerate || out.degenerate) ? 180.0 : turn_degrees(in.tangent_end, out.tangent_start);
+  }
+  std::vector<int> corners; // positions in D
+  int collapse_at = -1;     // a corner that becomes a collapsed side (three-sided face)
+  int origin = -1;          // the corner of node (0,0), when named
+  if (!options.corners.empty()) {
+    const auto& named = options.corners;
+    if (named.size() != 3 && named.size() != 4)
+      throw_usage("--corners: name 3 or 4 corners (outer-loop use indices), got " +
+                  std::to_string(named.size()));
+    for (int c : named) {
+      if (c < 0 || c >= m)
+        throw_bad_input("", place,
+                        "--corners: " + std::to_string(c) +
+                            " is not an edge use of the outer loop (0.." + std::to_string(m - 1) +
+                            ")");
+      corners.push_back(position_of_vertex(c));
+    }
+    origin = corners[0];
+    if (named.size() == 3) collapse_at = corners[2];
+    std::sort(corners.begin(), corners.end());
+    if (std::adjacent_find(corners.begin(), corners.end()) != corners.end())
+      throw_bad_input("", place, "--corners names the same corner twice");
+    description << "corners named";
+  } else if (m == 4) {
+    corners = {0, 1, 2, 3};
+    description << "4 edges";
+  } else {
+    std::vector<int> order(m);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return turn[a] > turn[b]; });
+    int count = 0;
+    while (count < m && turn[order[count]] > options.corner_angle) ++count;
+    if (count > 4 && turn[order[3]] - turn[order[4]] >= 15.0) count = 4; // 4 clearly sharpest
+    if (count < 3 || count > 4) {
+      std::ostringstream why;
+      why.precision(3);
+      why << "the outer loop (" << m << " edge uses) has " << count
+          << " corners turning by more than " << options.corner_angle
+          << " degrees; a structured block needs 3 or 4: name them with --corners";
+      throw_bad_input("", place, why.str());
+    }
+    corners.assign(order.begin(), order.begin() + count);
+    std::sort(corners.begin(), corners.end());
+    description << count << " corners from " << m << " edges";
+    if (count == 3) // the sharpest corner collapses
+      collapse_at = order[0];
+  }
+  // Sides between consecutive corners; a three-sided face gets a point side at collapse_at.
+  std::vector<Chain> sides;
+  std::vector<int> side_start; // the corner each side starts at
+  const int nc = int(corners.size());
+  for (int k = 0; k < nc; ++k) {
+    const int from = corners[k], to = corners[(k + 1) % nc];
+    if (from == collapse_at) {
+      Chain point;
+      point.point = D[from].start;
+      sides.push_back(point);
+      side_start.push_back(from);
+    }
+    sides.push_back(chain_of(from, to));
+    side_start.push_back(from);
+  }
+  if (sides.size() != 4) throw_bad_input("", place, "could not cut the outer loop into 4 sides");
+  std::array<Chain, 4> S = {sides[0], sides[1], sides[2], sides[3]};
+  int r = 0;
+  if (origin >= 0) {
+    for (int k = 0; k < 4; ++k)
+      if (side_start[k] == origin && !S[k].uses.empty()) {
+        r = k;
+        break;
+      }
+  } else {
+    int collapsed = -1;
+    for (int k = 0; k < 4; ++k)
+      if (S[k].uses.empty() || chain_degenerate(S[k])) collapsed = k;
+    if (collapsed >= 0)
+      r = (collapsed + 2) % 4; // the collapsed side at jmax
+    else {
+      double best = -1e300;
+      for (int k = 0; k < 4; ++k) {
+        const UV a = chain_start(S[k]), b = chain_end(S[k]);
+        const double eu = (b.u - a.u) / du, ev = (b.v - a.v) / dv;
+        const double len = std::hypot(eu, ev);
+        const double along_u = len > 0 ? eu / len : -1.0;
+        if (along_u > best + 1e-9) best = along_u, r = k;
+      }
+    }
+  }
+  assign_sides(region, patch, outer, S, r);
+  if (collapse_at >= 0) description << ", three-sided (collapsed corner)";
+  region.description = description.str();
+  return region;
+}
+
+} // namespace
+
+FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options,
+                       const io::PatchFile* file) {
+  if (patch.loops.empty()) {
+    if (!options.corners.empty())
+      throw_usage("--corners applies to CAD faces with boundary loops; patch " +
+                  std::to_string(patch.id) + " is a parametric rectangle");
+    return rectangle_region(patch);
+  }
+  return loop_region(patch, options, file);
+}
+
+} // namespace sg::grid

@@ -1,0 +1,129 @@
+#include "surfgrid/grid/tfi_grid.h"
+
+#include "surfgrid/core/error.h"
+#include "surfgrid/grid/distribution_grid.h"
+#include "surfgrid/grid/tfi.h"
+#include "surfgrid/nurbs/evaluate.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+namespace sg::grid {
+
+namespace {
+
+// Normalized 3D arc length of the nodes at path parameters `s` (4.4)-(4.5); the parameters
+// themselves on a side of no length.
+std::vector<double> arc_fractions(const SidePath& path, const std::vector<double>& s) {
+  const double length = path.length();
+  const double size = nurbs::bounding_box_diagonal(path.surface().poles);
+  if (!(length > 1e-12 * size)) return s;
+  std::vector<double> f(s.size());
+  for (size_t k = 0; k < s.size(); ++k) f[k] = path.length_at(s[k]) / length;
+  f.front() = 0, f.back() = 1;
+  return f;
+}
+
+std::vector<UV> nodes_at(const SidePath& path, const std::vector<double>& s) {
+  std::vector<UV> uv(s.size());
+  for (size_t k = 0; k < s.size(); ++k) {
+    const SidePath::Point p = path.at(s[k]);
+    uv[k] = {p.u, p.v};
+  }
+  return uv;
+}
+
+io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options) {
+  if (options.ni < 2 || options.nj < 2)
+    throw_usage("--size: each count must be at least 2 (got " + std::to_string(options.ni) + "x" +
+                std::to_string(options.nj) + ")");
+  const FaceRegion region = face_region(patch, options.region, &file);
+  const int ni = options.ni, nj = options.nj;
+  auto params = [&](io::Side side, int n) {
+    return boundary_distribution(region.sides[int(side)].path, n, options.dist[int(side)]);
+  };
+  const SidePath& p_imin = region.sides[int(io::Side::imin)].path;
+  const SidePath& p_imax = region.sides[int(io::Side::imax)].path;
+  const SidePath& p_jmin = region.sides[int(io::Side::jmin)].path;
+  const SidePath& p_jmax = region.sides[int(io::Side::jmax)].path;
+  const std::vector<double> s_jmin = params(io::Side::jmin, ni);
+  // A seam pair shares one distribution: both uses are the same 3D curve with the same parameter.
+  const std::vector<double> s_jmax = region.periodic_j ? s_jmin : params(io::Side::jmax, ni);
+  const std::vector<double> t_imin = params(io::Side::imin, nj);
+  const std::vector<double> t_imax = region.periodic_i ? t_imin : params(io::Side::imax, nj);
+
+  const std::vector<UV> bottom = nodes_at(p_jmin, s_jmin), top = nodes_at(p_jmax, s_jmax);
+  const std::vector<UV> left = nodes_at(p_imin, t_imin), right = nodes_at(p_imax, t_imax);
+  const DistributionGrid st =
+      distribution_grid(arc_fractions(p_jmin, s_jmin), arc_fractions(p_jmax, s_jmax),
+                        arc_fractions(p_imin, t_imin), arc_fractions(p_imax, t_imax));
+  const ParamGrid uv = tfi(bottom, top, left, right, st);
+
+  io::Grid grid;
+  grid.resize(ni, nj);
+  grid.u = uv.u;
+  grid.v = uv.v;
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const int k = grid.index(i, j);
+      const Vec3 p = nurbs::surface_point(patch.surface, grid.u[k], grid.v[k]); // (4.6)
+      if (!is_finite(p))
+        throw_numerical("",
+                        "patch " + std::to_string(patch.id) + ": node (" + std::to_string(i) + "," +
+                            std::to_string(j) + ")",
+                        "the surface evaluates to a non-finite point");
+      grid.x[k] = p.x, grid.y[k] = p.y, grid.z[k] = p.z;
+    }
+  grid.patch_id = patch.id;
+  grid.patch_hash = io::patch_hash(patch);
+  grid.periodic_i = region.periodic_i;
+  grid.periodic_j = region.periodic_j;
+  grid.units = file.units;
+  for (int k = 0; k < 4; ++k) grid.sides[k] = region.sides[k].side;
+  return grid;
+}
+
+} // namespace
+
+io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
+                  const std::string& path_for_messages) {
+  try {
+    return build(file, patch, options);
+  } catch (const Error& e) {
+    if (!e.file().empty() || path_for_messages.empty()) throw;
+    throw Error(e.kind(), path_for_messages, e.place(), e.reason());
+  }
+}
+
+std::vector<TfiBatchResult> tfi_grid_all(const io::PatchFile& file, const TfiOptions& options,
+                                         int threads, const std::string& path_for_messages) {
+  const int count = int(file.patches.size());
+  std::vector<TfiBatchResult> results(count);
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, count));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k = next++; k < count; k = next++) {
+      TfiBatchResult& r = results[k];
+      const io::Patch& patch = file.patches[k];
+      r.patch_id = patch.id;
+      try {
+        r.grid = tfi_grid(file, patch, options, path_for_messages);
+        r.region = face_region(patch, options.region, &file).description;
+        r.gridded = true;
+      } catch (const Error& e) { // a batch skips the patch and says why
+        r.reason = e.reason();
+        r.exit_code = exit_code(e.kind());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return results;
+}
+
+} // namespace sg::grid
