@@ -98,7 +98,7 @@ TEST_CASE("verdict_quad non-convex (folded) quad has a negative Jacobian", "[qua
   CHECK(quad_jacobian(q) == Approx(-0.4));
   CHECK(quad_scaled_jacobian(q) == Approx(-0.4 / 0.58));
   CHECK(quad_area(q) == Approx(0.3));       // the shoelace area
-  CHECK(quad_condition(q) == Approx(1e30)); // a negative corner area
+  CHECK(quad_condition(q) == Approx(5e29)); // a negative corner area (VTK 9.1's value)
   const auto [lo, hi] = quad_min_max_angle(q);
   CHECK(hi > 180); // the reflex corner at p2
   CHECK(quad_equiangle_skew(q) > 1);

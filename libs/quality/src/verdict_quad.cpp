@@ -131,7 +131,7 @@ double quad_condition(const QuadCorners& p) noexcept {
         a[k] < kVerdictTiny ? kVerdictHuge : (dot(along, along) + dot(back, back)) / a[k];
     largest = std::max(largest, condition);
   }
-  if (largest >= kVerdictHuge) return kVerdictHuge;
+  // VTK 9.1 halves the "infinite" value too: a cell with a non-positive corner gives 5e29.
   return largest / 2.0;
 }
 

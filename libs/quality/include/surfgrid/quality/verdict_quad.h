@@ -25,11 +25,11 @@
 //                        not in vtkMeshQuality 9.1). A zero-length edge gives 1 here.
 //   (quad_min_max_angle with a zero-length edge returns {360, 0}, as Verdict does.)
 // Degenerate input follows Verdict: a length or area below 1e-30 gives the documented limit value
-// (aspect ratio, taper, condition 1e30; scaled Jacobian 0; skew 0; warpage 1e-30), and a
-// "collapsed" quad (p3 == p2 exactly, a triangle) gives the triangle's values for jacobian (2 x
-// area), scaled Jacobian and condition, as vtkMeshQuality does. Preconditions: finite coordinates.
-// noexcept. Cost: ~100 flops per metric, no allocation. See also: cell_metrics.h (all metrics of a
-// grid), docs/quality-report.md (definitions table).
+// (aspect ratio, taper 1e30; condition 5e29 when a corner area is below 1e-30; scaled Jacobian 0;
+// skew 0; warpage 1e-30), and a "collapsed" quad (p3 == p2 exactly, a triangle) gives the
+// triangle's values for jacobian (2 x area), scaled Jacobian and condition, as vtkMeshQuality does.
+// Preconditions: finite coordinates. noexcept. Cost: ~100 flops per metric, no allocation. See
+// also: cell_metrics.h (all metrics of a grid), docs/quality-report.md (definitions table).
 #pragma once
 
 #include "surfgrid/core/vec3.h"

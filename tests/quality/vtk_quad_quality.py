@@ -1,0 +1,39 @@
+#!/usr/bin/python3
+"""Print vtkMeshQuality's quad metrics for every cell of a structured grid (cross-check of
+libs/quality/verdict_quad.h, run by verdict_vtk_test.cpp).
+
+Input (argv[1]): a text dump, first line "ni nj", then ni*nj lines "x y z", i fastest.
+Output (stdout): one line per cell (VTK cell order: i fastest), the values of
+jacobian scaled_jacobian skew aspect_ratio taper warpage stretch condition area, %.17g each.
+"""
+import sys
+
+import vtk
+
+METRICS = ["QuadJacobian", "QuadScaledJacobian", "QuadSkew", "QuadAspectRatio", "QuadTaper",
+           "QuadWarpage", "QuadStretch", "QuadCondition", "QuadArea"]
+
+
+def main():
+    with open(sys.argv[1]) as f:
+        ni, nj = (int(w) for w in f.readline().split())
+        points = vtk.vtkPoints()
+        points.SetDataTypeToDouble()
+        for _ in range(ni * nj):
+            x, y, z = (float(w) for w in f.readline().split())
+            points.InsertNextPoint(x, y, z)
+    grid = vtk.vtkStructuredGrid()
+    grid.SetDimensions(ni, nj, 1)
+    grid.SetPoints(points)
+    functions = [getattr(vtk.vtkMeshQuality, name) for name in METRICS]
+    out = []
+    for c in range(grid.GetNumberOfCells()):
+        cell = grid.GetCell(c)
+        if cell.GetCellType() != vtk.VTK_QUAD:
+            sys.exit("cell %d is not a quad" % c)
+        out.append(" ".join("%.17g" % fn(cell) for fn in functions))
+    sys.stdout.write("\n".join(out) + "\n")
+
+
+if __name__ == "__main__":
+    main()
