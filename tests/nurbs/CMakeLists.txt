@@ -1,4 +1,10 @@
 # libs/nurbs tests. nurbs_test is pure (no OpenCASCADE); nurbs_occt_test cross-checks against
 # OpenCASCADE, which only the tests link (libs/nurbs never does).
-sg_test(nurbs_test SOURCES project_test.cpp DEPS sg::nurbs LABELS nurbs TIMEOUT 120)
+sg_test(nurbs_test SOURCES bspline_test.cpp project_test.cpp DEPS sg::nurbs LABELS nurbs
+        TIMEOUT 120)
 target_include_directories(nurbs_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+sg_test(nurbs_occt_test SOURCES evaluate_occt_test.cpp DEPS sg::nurbs ${SG_OCCT_LIBS}
+        LABELS nurbs TIMEOUT 120)
+target_include_directories(nurbs_occt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(nurbs_occt_test SYSTEM PRIVATE ${SG_OCCT_INCLUDE_DIR})

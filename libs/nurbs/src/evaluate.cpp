@@ -3,11 +3,23 @@
 #include "surfgrid/nurbs/basis.h"
 
 namespace sg::nurbs {
+namespace {
+
+// Parameters inside [first, last] are used as they are, so t = last takes the last span in a
+// periodic direction too (the left-hand limit, as for open shapes and as OpenCASCADE does; the
+// second derivative jumps there when the seam knot has multiplicity above degree - 2). Outside,
+// periodic parameters wrap into [first, last) and open ones clamp.
+double domain_parameter(double t, double first, double last, bool periodic) noexcept {
+  if (t >= first && t <= last) return t;
+  return wrap_parameter(t, first, last, periodic);
+}
+
+} // namespace
 
 SurfaceDerivatives evaluate_surface(const BSplineSurface& s, double u, double v) noexcept {
   const int p = s.degree_u, q = s.degree_v;
-  u = wrap_parameter(u, s.u_first(), s.u_last(), s.periodic_u);
-  v = wrap_parameter(v, s.v_first(), s.v_last(), s.periodic_v);
+  u = domain_parameter(u, s.u_first(), s.u_last(), s.periodic_u);
+  v = domain_parameter(v, s.v_first(), s.v_last(), s.periodic_v);
   const int su = find_span(p, s.knots_u, s.poles_u, u);
   const int sv = find_span(q, s.knots_v, s.poles_v, v);
   double nu[3 * (kMaxDegree + 1)], nv[3 * (kMaxDegree + 1)];
@@ -64,7 +76,7 @@ Vec3 surface_point(const BSplineSurface& s, double u, double v) noexcept {
 
 CurveDerivatives evaluate_curve(const BSplineCurve& c, double t) noexcept {
   const int p = c.degree;
-  t = wrap_parameter(t, c.first_parameter(), c.last_parameter(), c.periodic);
+  t = domain_parameter(t, c.first_parameter(), c.last_parameter(), c.periodic);
   const int span = find_span(p, c.knots, c.pole_count(), t);
   double n[3 * (kMaxDegree + 1)];
   basis_derivatives(p, c.knots, span, t, 2, n);
