@@ -51,6 +51,8 @@ struct Grid {
     const int k = index(i, j);
     return {x[k], y[k], z[k]};
   }
+  /// Set the size and make every field ni * nj NaN ("not computed": write_grid refuses a NaN
+  /// node, naming it). Keeps the patch, periodicity, units and sides.
   void resize(int ni_, int nj_);
 };
 
@@ -60,6 +62,8 @@ enum class GridEncoding { binary, text };
 /// offset, line) and the reason: truncated data, wrong format name, unknown version, sizes that
 /// disagree with the header, NaN or Inf.
 Grid read_grid(const std::string& path);
+/// The same from the file's bytes in memory; path_for_messages names it in errors.
+Grid parse_grid(const std::string& bytes, const std::string& path_for_messages);
 
 /// Write atomically. Binary little-endian doubles by default; text on request (%.17g, which
 /// reads back bit-identically).

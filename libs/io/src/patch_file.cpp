@@ -1,0 +1,605 @@
+// The patch file (.nurbs.json): docs/formats.md "Patch file".
+//
+// Writing builds an nlohmann::ordered_json value (member order as documented), checks it with the
+// same code the reader uses (so that we never write a file we would refuse to read), and prints
+// it with arrays of numbers on one line. nlohmann prints doubles as the shortest decimal that
+// reads back to the same bits (Grisu2 + strtod), which is what makes the round trip exact.
+#include "surfgrid/io/patch.h"
+
+#include "read_bytes.h"
+#include "surfgrid/core/atomic_file.h"
+#include "surfgrid/core/error.h"
+#include "surfgrid/core/sha256.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <set>
+
+namespace sg::io {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kFormatName = "surfgrid-nurbs";
+constexpr int kVersion = 1;
+
+// ---------------------------------------------------------------------------------------------
+// Reading: every accessor takes the JSON pointer of the value so that errors name the place.
+
+class Reader {
+public:
+  explicit Reader(const std::string& file) : file_(file) {}
+
+  [[noreturn]] void fail(const std::string& place, const std::string& reason) const {
+    throw_bad_input(file_, place.empty() ? "/" : place, reason);
+  }
+
+  static std::string type_name(const Json& j) {
+    if (j.is_number_integer()) return "an integer";
+    if (j.is_number_float()) return "a number";
+    if (j.is_null()) return "null";
+    if (j.is_boolean()) return "a boolean";
+    if (j.is_string()) return "a string";
+    if (j.is_array()) return "an array";
+    return "an object";
+  }
+
+  void expect_object(const Json& j, const std::string& place) const {
+    if (!j.is_object()) fail(place, "expected an object, found " + type_name(j));
+  }
+
+  const Json& member(const Json& obj, const char* key, const std::string& place) const {
+    expect_object(obj, place);
+    auto it = obj.find(key);
+    if (it == obj.end()) fail(place, std::string("missing member \"") + key + "\"");
+    return *it;
+  }
+  const Json* optional_member(const Json& obj, const char* key, const std::string& place) const {
+    expect_object(obj, place);
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+
+  double number(const Json& j, const std::string& place) const {
+    if (j.is_null())
+      fail(place, "null where a number is expected (NaN and Inf are not allowed; a JSON writer "
+                  "prints them as null)");
+    if (!j.is_number()) fail(place, "expected a number, found " + type_name(j));
+    const double d = j.get<double>();
+    if (!std::isfinite(d)) fail(place, "number is not finite");
+    return d;
+  }
+  int integer(const Json& j, const std::string& place) const {
+    if (!j.is_number_integer()) fail(place, "expected an integer, found " + type_name(j));
+    if (j.is_number_unsigned()) {
+      const auto v = j.get<std::uint64_t>();
+      if (v > std::uint64_t(std::numeric_limits<int>::max())) fail(place, "integer too large");
+      return int(v);
+    }
+    const auto v = j.get<std::int64_t>();
+    if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+      fail(place, "integer out of range");
+    return int(v);
+  }
+  bool boolean(const Json& j, const std::string& place) const {
+    if (!j.is_boolean()) fail(place, "expected true or false, found " + type_name(j));
+    return j.get<bool>();
+  }
+  std::string string(const Json& j, const std::string& place) const {
+    if (!j.is_string()) fail(place, "expected a string, found " + type_name(j));
+    return j.get<std::string>();
+  }
+  const Json& array(const Json& j, const std::string& place) const {
+    if (!j.is_array()) fail(place, "expected an array, found " + type_name(j));
+    return j;
+  }
+
+  double number_at(const Json& obj, const char* key, const std::string& place) const {
+    return number(member(obj, key, place), place + "/" + key);
+  }
+  int integer_at(const Json& obj, const char* key, const std::string& place) const {
+    return integer(member(obj, key, place), place + "/" + key);
+  }
+  bool boolean_at(const Json& obj, const char* key, const std::string& place,
+                  std::optional<bool> fallback = std::nullopt) const {
+    const Json* j = optional_member(obj, key, place);
+    if (!j) {
+      if (fallback) return *fallback;
+      fail(place, std::string("missing member \"") + key + "\"");
+    }
+    return boolean(*j, place + "/" + key);
+  }
+  std::string string_at(const Json& obj, const char* key, const std::string& place,
+                        std::optional<std::string> fallback = std::nullopt) const {
+    const Json* j = optional_member(obj, key, place);
+    if (!j) {
+      if (fallback) return *fallback;
+      fail(place, std::string("missing member \"") + key + "\"");
+    }
+    return string(*j, place + "/" + key);
+  }
+
+  /// An array of numbers; expected_count < 0 accepts any length.
+  std::vector<double> numbers(const Json& j, const std::string& place, long long expected_count,
+                              const std::string& count_rule) const {
+    array(j, place);
+    if (expected_count >= 0 && (long long)j.size() != expected_count)
+      fail(place, std::to_string(j.size()) + " numbers, expected " +
+                      std::to_string(expected_count) + " (" + count_rule + ")");
+    std::vector<double> out(j.size());
+    for (size_t k = 0; k < j.size(); ++k) out[k] = number(j[k], place + "/" + std::to_string(k));
+    return out;
+  }
+
+  std::vector<Vec3> points(const Json& j, const std::string& place, long long count, int dims,
+                           const std::string& count_rule) const {
+    const std::vector<double> flat = numbers(j, place, count * dims, count_rule);
+    std::vector<Vec3> out(static_cast<size_t>(count));
+    for (long long k = 0; k < count; ++k) {
+      out[k].x = flat[k * dims];
+      out[k].y = flat[k * dims + 1];
+      out[k].z = dims == 3 ? flat[k * dims + 2] : 0.0;
+    }
+    return out;
+  }
+
+  // nurbs::validate names the place but not the file: add it.
+  template <class Shape> void validate_shape(const Shape& shape, const std::string& place) const {
+    try {
+      nurbs::validate(shape, place);
+    } catch (const Error& e) {
+      fail(e.place(), e.reason());
+    }
+  }
+
+  nurbs::BSplineCurve curve(const Json& j, const std::string& place, int dims) const {
+    nurbs::BSplineCurve c;
+    c.degree = integer_at(j, "degree", place);
+    if (c.degree < 1) fail(place + "/degree", "degree " + std::to_string(c.degree) + " < 1");
+    c.periodic = boolean_at(j, "periodic", place);
+    const Json& poles = array(member(j, "poles", place), place + "/poles");
+    if (poles.size() % dims != 0)
+      fail(place + "/poles", std::to_string(poles.size()) + " numbers, not a multiple of " +
+                                 std::to_string(dims) + " (" + std::to_string(dims) + " per pole)");
+    const long long n = (long long)(poles.size() / dims);
+    c.poles = points(poles, place + "/poles", n, dims, "");
+    c.knots = numbers(member(j, "knots", place), place + "/knots", n + c.degree + 1,
+                      "poles + degree + 1");
+    if (const Json* w = optional_member(j, "weights", place))
+      c.weights = numbers(*w, place + "/weights", n, "one per pole");
+    validate_shape(c, place);
+    return c;
+  }
+
+  nurbs::BSplineSurface surface(const Json& j, const std::string& place) const {
+    nurbs::BSplineSurface s;
+    s.degree_u = integer_at(j, "degree_u", place);
+    s.degree_v = integer_at(j, "degree_v", place);
+    s.poles_u = integer_at(j, "poles_u", place);
+    s.poles_v = integer_at(j, "poles_v", place);
+    if (s.degree_u < 1) fail(place + "/degree_u", "degree " + std::to_string(s.degree_u) + " < 1");
+    if (s.degree_v < 1) fail(place + "/degree_v", "degree " + std::to_string(s.degree_v) + " < 1");
+    if (s.poles_u < 1) fail(place + "/poles_u", "pole count " + std::to_string(s.poles_u) + " < 1");
+    if (s.poles_v < 1) fail(place + "/poles_v", "pole count " + std::to_string(s.poles_v) + " < 1");
+    s.periodic_u = boolean_at(j, "periodic_u", place);
+    s.periodic_v = boolean_at(j, "periodic_v", place);
+    s.knots_u = numbers(member(j, "knots_u", place), place + "/knots_u",
+                        (long long)s.poles_u + s.degree_u + 1, "poles_u + degree_u + 1");
+    s.knots_v = numbers(member(j, "knots_v", place), place + "/knots_v",
+                        (long long)s.poles_v + s.degree_v + 1, "poles_v + degree_v + 1");
+    const long long n = (long long)s.poles_u * s.poles_v;
+    s.poles = points(member(j, "poles", place), place + "/poles", n, 3,
+                     "3 per pole, poles_u * poles_v poles");
+    if (const Json* w = optional_member(j, "weights", place))
+      s.weights = numbers(*w, place + "/weights", n, "one per pole, poles_u * poles_v");
+    validate_shape(s, place);
+    return s;
+  }
+
+  Edge edge(const Json& j, const std::string& place) const {
+    Edge e;
+    e.id = integer_at(j, "id", place);
+    if (e.id < 1) fail(place + "/id", "edge id " + std::to_string(e.id) + " < 1");
+    e.degenerate = boolean_at(j, "degenerate", place);
+    e.tolerance = number_at(j, "tolerance", place);
+    if (e.tolerance < 0) fail(place + "/tolerance", "negative tolerance");
+    e.t_first = number_at(j, "t_first", place);
+    e.t_last = number_at(j, "t_last", place);
+    if (const Json* c = optional_member(j, "curve", place))
+      e.curve = curve(*c, place + "/curve", 3);
+    else if (!e.degenerate)
+      fail(place, "missing member \"curve\" (only a degenerate edge may have no 3D curve)");
+    return e;
+  }
+
+  EdgeUse edge_use(const Json& j, const std::string& place, const std::set<int>& edge_ids) const {
+    EdgeUse use;
+    use.edge_id = integer_at(j, "edge", place);
+    if (!edge_ids.count(use.edge_id))
+      fail(place + "/edge",
+           "dangling edge id " + std::to_string(use.edge_id) + ": no such edge in /edges");
+    use.t_first = number_at(j, "t_first", place);
+    use.t_last = number_at(j, "t_last", place);
+    use.reversed = boolean_at(j, "reversed", place);
+    use.seam = boolean_at(j, "seam", place);
+    use.pcurve = curve(member(j, "pcurve", place), place + "/pcurve", 2);
+    return use;
+  }
+
+  Patch patch(const Json& j, const std::string& place, const std::set<int>& edge_ids) const {
+    Patch p;
+    p.id = integer_at(j, "id", place);
+    if (p.id < 1) fail(place + "/id", "patch id " + std::to_string(p.id) + " < 1");
+    p.name = string_at(j, "name", place, std::string());
+    p.source_type = string_at(j, "source_type", place, std::string());
+    p.reversed = boolean_at(j, "reversed", place, false);
+    p.surface = surface(member(j, "surface", place), place + "/surface");
+    const std::string dp = place + "/domain";
+    const Json& d = member(j, "domain", place);
+    p.u_min = number_at(d, "u_min", dp);
+    p.u_max = number_at(d, "u_max", dp);
+    p.v_min = number_at(d, "v_min", dp);
+    p.v_max = number_at(d, "v_max", dp);
+    if (!(p.u_min < p.u_max)) fail(dp, "empty domain: u_min >= u_max");
+    if (!(p.v_min < p.v_max)) fail(dp, "empty domain: v_min >= v_max");
+    if (const Json* loops = optional_member(j, "loops", place)) {
+      const std::string lp = place + "/loops";
+      array(*loops, lp);
+      for (size_t k = 0; k < loops->size(); ++k) {
+        const std::string here = lp + "/" + std::to_string(k);
+        const Json& lj = (*loops)[k];
+        Loop loop;
+        loop.outer = boolean_at(lj, "outer", here);
+        const Json& uses = array(member(lj, "edges", here), here + "/edges");
+        if (uses.empty()) fail(here + "/edges", "a loop needs at least one edge use");
+        for (size_t e = 0; e < uses.size(); ++e)
+          loop.edges.push_back(edge_use(uses[e], here + "/edges/" + std::to_string(e), edge_ids));
+        p.loops.push_back(std::move(loop));
+      }
+    }
+    return p;
+  }
+
+  PatchFile file(const Json& root) const {
+    expect_object(root, "");
+    const std::string format = string(member(root, "format", ""), "/format");
+    if (format != kFormatName)
+      fail("/format", "format \"" + format + "\" is not \"" + kFormatName + "\"");
+    const int version = integer(member(root, "version", ""), "/version");
+    if (version != kVersion)
+      fail("/version", "unsupported version " + std::to_string(version) + " (this reader reads " +
+                           std::to_string(kVersion) + ")");
+    PatchFile f;
+    f.units = string_at(root, "units", "");
+    if (f.units.empty()) fail("/units", "empty units");
+    if (const Json* src = optional_member(root, "source", "")) {
+      f.source_file = string_at(*src, "file", "/source", std::string());
+      f.source_sha256 = string_at(*src, "sha256", "/source", std::string());
+    }
+    f.generator = string_at(root, "generator", "", std::string());
+    std::set<int> edge_ids;
+    if (const Json* edges = optional_member(root, "edges", "")) {
+      array(*edges, "/edges");
+      for (size_t k = 0; k < edges->size(); ++k) {
+        const std::string here = "/edges/" + std::to_string(k);
+        f.edges.push_back(edge((*edges)[k], here));
+        if (!edge_ids.insert(f.edges.back().id).second)
+          fail(here + "/id", "duplicate edge id " + std::to_string(f.edges.back().id));
+      }
+    }
+    const Json& patches = array(member(root, "patches", ""), "/patches");
+    std::set<int> patch_ids;
+    for (size_t k = 0; k < patches.size(); ++k) {
+      const std::string here = "/patches/" + std::to_string(k);
+      f.patches.push_back(patch(patches[k], here, edge_ids));
+      if (!patch_ids.insert(f.patches.back().id).second)
+        fail(here + "/id", "duplicate patch id " + std::to_string(f.patches.back().id));
+    }
+    return f;
+  }
+
+private:
+  const std::string& file_;
+};
+
+// "line L, column C" of a byte offset, for JSON syntax errors.
+std::string line_column(const std::string& text, size_t byte) {
+  size_t line = 1, column = 1;
+  for (size_t k = 0; k < byte && k < text.size(); ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// nlohmann's message without its "[json.exception.parse_error.101] parse error at ...: " prefix.
+std::string short_json_message(const std::string& what) {
+  const size_t column = what.find("column ");
+  if (column != std::string::npos) {
+    const size_t colon = what.find(": ", column);
+    if (colon != std::string::npos) return what.substr(colon + 2);
+  }
+  const size_t bracket = what.find("] ");
+  return bracket == std::string::npos ? what : what.substr(bracket + 2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing.
+
+Json flat(const std::vector<double>& values) {
+  Json a = Json::array();
+  a.get_ref<Json::array_t&>().reserve(values.size());
+  for (double d : values) a.push_back(d);
+  return a;
+}
+
+Json curve_json(const nurbs::BSplineCurve& c, int dims) {
+  Json poles = Json::array();
+  for (const Vec3& p : c.poles) {
+    poles.push_back(p.x);
+    poles.push_back(p.y);
+    if (dims == 3) {
+      poles.push_back(p.z);
+    } else if (p.z != 0.0) {
+      throw Error(ErrorKind::Output, "", "pcurve",
+                  "refusing to write a 2D pcurve whose poles have z != 0");
+    }
+  }
+  Json j;
+  j["degree"] = c.degree;
+  j["periodic"] = c.periodic;
+  j["knots"] = flat(c.knots);
+  j["poles"] = std::move(poles);
+  if (!c.weights.empty()) j["weights"] = flat(c.weights);
+  return j;
+}
+
+Json surface_json(const nurbs::BSplineSurface& s) {
+  Json j;
+  j["degree_u"] = s.degree_u;
+  j["degree_v"] = s.degree_v;
+  j["poles_u"] = s.poles_u;
+  j["poles_v"] = s.poles_v;
+  j["periodic_u"] = s.periodic_u;
+  j["periodic_v"] = s.periodic_v;
+  j["knots_u"] = flat(s.knots_u);
+  j["knots_v"] = flat(s.knots_v);
+  Json poles = Json::array();
+  poles.get_ref<Json::array_t&>().reserve(3 * s.poles.size());
+  for (const Vec3& p : s.poles) {
+    poles.push_back(p.x);
+    poles.push_back(p.y);
+    poles.push_back(p.z);
+  }
+  j["poles"] = std::move(poles);
+  if (!s.weights.empty()) j["weights"] = flat(s.weights);
+  return j;
+}
+
+Json file_json(const PatchFile& f) {
+  Json root;
+  root["format"] = kFormatName;
+  root["version"] = kVersion;
+  root["units"] = f.units;
+  root["source"] = {{"file", f.source_file}, {"sha256", f.source_sha256}};
+  root["generator"] = f.generator;
+  Json edges = Json::array();
+  for (const Edge& e : f.edges) {
+    Json j;
+    j["id"] = e.id;
+    j["degenerate"] = e.degenerate;
+    j["tolerance"] = e.tolerance;
+    j["t_first"] = e.t_first;
+    j["t_last"] = e.t_last;
+    if (e.curve) j["curve"] = curve_json(*e.curve, 3);
+    edges.push_back(std::move(j));
+  }
+  root["edges"] = std::move(edges);
+  Json patches = Json::array();
+  for (const Patch& p : f.patches) {
+    Json j;
+    j["id"] = p.id;
+    j["name"] = p.name;
+    j["source_type"] = p.source_type;
+    j["reversed"] = p.reversed;
+    j["domain"] = {{"u_min", p.u_min}, {"u_max", p.u_max}, {"v_min", p.v_min}, {"v_max", p.v_max}};
+    j["surface"] = surface_json(p.surface);
+    Json loops = Json::array();
+    for (const Loop& l : p.loops) {
+      Json uses = Json::array();
+      for (const EdgeUse& u : l.edges) {
+        Json uj;
+        uj["edge"] = u.edge_id;
+        uj["t_first"] = u.t_first;
+        uj["t_last"] = u.t_last;
+        uj["reversed"] = u.reversed;
+        uj["seam"] = u.seam;
+        uj["pcurve"] = curve_json(u.pcurve, 2);
+        uses.push_back(std::move(uj));
+      }
+      loops.push_back({{"outer", l.outer}, {"edges", std::move(uses)}});
+    }
+    j["loops"] = std::move(loops);
+    patches.push_back(std::move(j));
+  }
+  root["patches"] = std::move(patches);
+  return root;
+}
+
+std::string dump_one_line(const Json& j) {
+  // Names from CAD files may not be valid UTF-8: replace bad bytes rather than fail.
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+bool is_flat(const Json& j) {
+  for (const Json& e : j)
+    if (e.is_structured()) return false;
+  return true;
+}
+
+// Objects one member per line, arrays of scalars on one line: readable and diff-friendly.
+void print(const Json& j, std::string& out, int indent) {
+  const std::string pad(size_t(indent + 2), ' ');
+  if (j.is_object() && !j.empty()) {
+    out += "{\n";
+    size_t k = 0;
+    for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+      out += pad;
+      out += dump_one_line(Json(it.key()));
+      out += ": ";
+      print(it.value(), out, indent + 2);
+      out += k + 1 < j.size() ? ",\n" : "\n";
+    }
+    out += std::string(size_t(indent), ' ') + "}";
+  } else if (j.is_array() && !j.empty() && !is_flat(j)) {
+    out += "[\n";
+    for (size_t k = 0; k < j.size(); ++k) {
+      out += pad;
+      print(j[k], out, indent + 2);
+      out += k + 1 < j.size() ? ",\n" : "\n";
+    }
+    out += std::string(size_t(indent), ' ') + "]";
+  } else {
+    out += dump_one_line(j);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The canonical byte stream hashed by patch_hash (docs/formats.md "Patch hash").
+
+class HashStream {
+public:
+  void u8(bool b) { bytes_.push_back(char(b ? 1 : 0)); }
+  void i64(long long v) {
+    const auto u = std::uint64_t(v);
+    for (int k = 0; k < 8; ++k) bytes_.push_back(char((u >> (8 * k)) & 0xff));
+  }
+  void f64(double d) {
+    std::uint64_t u;
+    std::memcpy(&u, &d, 8);
+    for (int k = 0; k < 8; ++k) bytes_.push_back(char((u >> (8 * k)) & 0xff));
+  }
+  void doubles(const std::vector<double>& v) {
+    i64((long long)v.size());
+    for (double d : v) f64(d);
+  }
+  void points(const std::vector<Vec3>& v, int dims) {
+    i64((long long)v.size());
+    for (const Vec3& p : v) {
+      f64(p.x);
+      f64(p.y);
+      if (dims == 3) f64(p.z);
+    }
+  }
+  void text(const char* s) { bytes_ += s; }
+  const std::string& bytes() const { return bytes_; }
+
+private:
+  std::string bytes_;
+};
+
+} // namespace
+
+const Patch* PatchFile::find_patch(int id) const {
+  for (const Patch& p : patches)
+    if (p.id == id) return &p;
+  return nullptr;
+}
+
+const Edge* PatchFile::find_edge(int id) const {
+  for (const Edge& e : edges)
+    if (e.id == id) return &e;
+  return nullptr;
+}
+
+PatchFile parse_patch_file(const std::string& text, const std::string& path_for_messages) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    const bool truncated = e.byte >= text.size();
+    throw_bad_input(path_for_messages, line_column(text, e.byte == 0 ? 0 : e.byte - 1),
+                    (truncated ? "truncated (unexpected end of input): " : "not valid JSON: ") +
+                        short_json_message(e.what()));
+  } catch (const Json::exception& e) {
+    // out_of_range 406: a number too large for a double (it would be Inf).
+    throw_bad_input(path_for_messages, "", "not valid JSON: " + short_json_message(e.what()));
+  }
+  return Reader(path_for_messages).file(root);
+}
+
+PatchFile read_patch_file(const std::string& path) {
+  return parse_patch_file(detail::read_bytes(path), path);
+}
+
+std::string format_patch_file(const PatchFile& file) {
+  const Json root = file_json(file);
+  // Never write what we would refuse to read (NaN/Inf, bad knots, dangling edge ids, ...).
+  try {
+    Reader("").file(root);
+  } catch (const Error& e) {
+    throw Error(ErrorKind::Output, "", e.place(), "refusing to write: " + e.reason());
+  }
+  std::string out;
+  print(root, out, 0);
+  out += "\n";
+  return out;
+}
+
+void write_patch_file(const PatchFile& file, const std::string& path) {
+  std::string text;
+  try {
+    text = format_patch_file(file);
+  } catch (const Error& e) {
+    throw Error(e.kind(), path, e.place(), e.reason());
+  }
+  write_file_atomically(path, [&](std::ostream& os) { os << text; });
+}
+
+std::string patch_hash(const Patch& patch) {
+  HashStream h;
+  h.text("surfgrid-patch-hash-1\n");
+  const nurbs::BSplineSurface& s = patch.surface;
+  h.i64(s.degree_u);
+  h.i64(s.degree_v);
+  h.i64(s.poles_u);
+  h.i64(s.poles_v);
+  h.u8(s.periodic_u);
+  h.u8(s.periodic_v);
+  h.doubles(s.knots_u);
+  h.doubles(s.knots_v);
+  h.points(s.poles, 3);
+  h.doubles(s.weights);
+  h.f64(patch.u_min);
+  h.f64(patch.u_max);
+  h.f64(patch.v_min);
+  h.f64(patch.v_max);
+  h.i64((long long)patch.loops.size());
+  for (const Loop& l : patch.loops) {
+    h.u8(l.outer);
+    h.i64((long long)l.edges.size());
+    for (const EdgeUse& u : l.edges) {
+      h.i64(u.edge_id);
+      h.f64(u.t_first);
+      h.f64(u.t_last);
+      h.u8(u.reversed);
+      h.u8(u.seam);
+      h.i64(u.pcurve.degree);
+      h.u8(u.pcurve.periodic);
+      h.doubles(u.pcurve.knots);
+      h.points(u.pcurve.poles, 2);
+      h.doubles(u.pcurve.weights);
+    }
+  }
+  return sha256_hex(h.bytes());
+}
+
+} // namespace sg::io
