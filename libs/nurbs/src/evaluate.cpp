@@ -1,20 +1,10 @@
 #include "surfgrid/nurbs/evaluate.h"
 
+#include "domain_parameter.h"
 #include "surfgrid/nurbs/basis.h"
 
 namespace sg::nurbs {
-namespace {
-
-// Parameters inside [first, last] are used as they are, so t = last takes the last span in a
-// periodic direction too (the left-hand limit, as for open shapes and as OpenCASCADE does; the
-// second derivative jumps there when the seam knot has multiplicity above degree - 2). Outside,
-// periodic parameters wrap into [first, last) and open ones clamp.
-double domain_parameter(double t, double first, double last, bool periodic) noexcept {
-  if (t >= first && t <= last) return t;
-  return wrap_parameter(t, first, last, periodic);
-}
-
-} // namespace
+using detail::domain_parameter;
 
 SurfaceDerivatives evaluate_surface(const BSplineSurface& s, double u, double v) noexcept {
   const int p = s.degree_u, q = s.degree_v;

@@ -1,0 +1,284 @@
+#include "surfgrid/nurbs/evaluate_batch.h"
+
+#include "domain_parameter.h"
+#include "surfgrid/nurbs/basis.h"
+
+#include <algorithm>
+
+namespace sg::nurbs {
+namespace {
+
+using detail::domain_parameter;
+using detail::find_span_hinted;
+
+// Derivative combinations (k, l) = d^k/du^k d^l/dv^l, in this order.
+enum { D00, D10, D01, D20, D11, D02, kCombos };
+
+int requested_order(const SurfaceDerivativeBuffers& o) {
+  if (o.x_uu || o.y_uu || o.z_uu || o.x_uv || o.y_uv || o.z_uv || o.x_vv || o.y_vv || o.z_vv)
+    return 2;
+  if (o.x_u || o.y_u || o.z_u || o.x_v || o.y_v || o.z_v) return 1;
+  return 0;
+}
+
+inline void put(double* p, std::size_t k, double value) {
+  if (p) p[k] = value;
+}
+
+inline void store(const SurfaceDerivativeBuffers& o, std::size_t k, const SurfaceDerivatives& d,
+                  int order) {
+  put(o.x, k, d.s.x), put(o.y, k, d.s.y), put(o.z, k, d.s.z);
+  if (order < 1) return;
+  put(o.x_u, k, d.s_u.x), put(o.y_u, k, d.s_u.y), put(o.z_u, k, d.s_u.z);
+  put(o.x_v, k, d.s_v.x), put(o.y_v, k, d.s_v.y), put(o.z_v, k, d.s_v.z);
+  if (order < 2) return;
+  put(o.x_uu, k, d.s_uu.x), put(o.y_uu, k, d.s_uu.y), put(o.z_uu, k, d.s_uu.z);
+  put(o.x_uv, k, d.s_uv.x), put(o.y_uv, k, d.s_uv.y), put(o.z_uv, k, d.s_uv.z);
+  put(o.x_vv, k, d.s_vv.x), put(o.y_vv, k, d.s_vv.y), put(o.z_vv, k, d.s_vv.z);
+}
+
+// From homogeneous derivatives A[combo][xyzw] to S and its derivatives (P&T A4.4, orders <= 2).
+template <bool Rational>
+inline SurfaceDerivatives finish(const double (&A)[kCombos][4], int order) {
+  SurfaceDerivatives d;
+  auto v3 = [&](int c) { return Vec3{A[c][0], A[c][1], A[c][2]}; };
+  if (!Rational) {
+    d.s = v3(D00);
+    if (order >= 1) d.s_u = v3(D10), d.s_v = v3(D01);
+    if (order >= 2) d.s_uu = v3(D20), d.s_uv = v3(D11), d.s_vv = v3(D02);
+    return d;
+  }
+  const double inv = 1.0 / A[D00][3];
+  d.s = inv * v3(D00);
+  if (order >= 1) {
+    d.s_u = inv * (v3(D10) - A[D10][3] * d.s);
+    d.s_v = inv * (v3(D01) - A[D01][3] * d.s);
+  }
+  if (order >= 2) {
+    d.s_uu = inv * (v3(D20) - 2.0 * A[D10][3] * d.s_u - A[D20][3] * d.s);
+    d.s_vv = inv * (v3(D02) - 2.0 * A[D01][3] * d.s_v - A[D02][3] * d.s);
+    d.s_uv = inv * (v3(D11) - A[D10][3] * d.s_v - A[D01][3] * d.s_u - A[D11][3] * d.s);
+  }
+  return d;
+}
+
+// Grid kernel: T holds, for one v row, the v-contracted homogeneous poles of columns
+// col_lo.. : T[(col * 3 + l) * 4 + c] = sum_b N_v^(l)_b Pw[col, sv - q + b][c].
+template <bool Rational, int Order>
+void grid_row(int p, int m, const int* su, const double* Nu, int col_lo, const double* T,
+              std::size_t row_offset, const SurfaceDerivativeBuffers& out) {
+  constexpr int NC = Rational ? 4 : 3;
+  const int stride = 3 * (p + 1);
+  for (int i = 0; i < m; ++i) {
+    const double* n = Nu + std::size_t(i) * stride;
+    const double* t = T + std::size_t(su[i] - p - col_lo) * 12;
+    double A[kCombos][4] = {};
+    for (int a = 0; a <= p; ++a, t += 12) {
+      const double n0 = n[a];
+      for (int c = 0; c < NC; ++c) A[D00][c] += n0 * t[c];
+      if (Order >= 1) {
+        const double n1 = n[p + 1 + a];
+        for (int c = 0; c < NC; ++c) {
+          A[D10][c] += n1 * t[c];
+          A[D01][c] += n0 * t[4 + c];
+        }
+        if (Order >= 2) {
+          const double n2 = n[2 * (p + 1) + a];
+          for (int c = 0; c < NC; ++c) {
+            A[D20][c] += n2 * t[c];
+            A[D11][c] += n1 * t[4 + c];
+            A[D02][c] += n0 * t[8 + c];
+          }
+        }
+      }
+    }
+    store(out, row_offset + i, finish<Rational>(A, Order), Order);
+  }
+}
+
+} // namespace
+
+// ---- storage -------------------------------------------------------------------------------
+
+SurfaceDerivativeArrays::SurfaceDerivativeArrays(std::size_t count, int order) {
+  for (auto* v : {&x, &y, &z}) v->assign(count, 0.0);
+  if (order >= 1)
+    for (auto* v : {&x_u, &y_u, &z_u, &x_v, &y_v, &z_v}) v->assign(count, 0.0);
+  if (order >= 2)
+    for (auto* v : {&x_uu, &y_uu, &z_uu, &x_uv, &y_uv, &z_uv, &x_vv, &y_vv, &z_vv})
+      v->assign(count, 0.0);
+}
+
+SurfaceDerivativeBuffers SurfaceDerivativeArrays::buffers() {
+  auto ptr = [](std::vector<double>& v) { return v.empty() ? nullptr : v.data(); };
+  SurfaceDerivativeBuffers b;
+  b.x = ptr(x), b.y = ptr(y), b.z = ptr(z);
+  b.x_u = ptr(x_u), b.y_u = ptr(y_u), b.z_u = ptr(z_u);
+  b.x_v = ptr(x_v), b.y_v = ptr(y_v), b.z_v = ptr(z_v);
+  b.x_uu = ptr(x_uu), b.y_uu = ptr(y_uu), b.z_uu = ptr(z_uu);
+  b.x_uv = ptr(x_uv), b.y_uv = ptr(y_uv), b.z_uv = ptr(z_uv);
+  b.x_vv = ptr(x_vv), b.y_vv = ptr(y_vv), b.z_vv = ptr(z_vv);
+  return b;
+}
+
+SurfaceDerivatives SurfaceDerivativeArrays::at(std::size_t k) const {
+  auto get = [k](const std::vector<double>& a, const std::vector<double>& b,
+                 const std::vector<double>& c) {
+    return a.empty() ? Vec3{} : Vec3{a[k], b[k], c[k]};
+  };
+  return {get(x, y, z),          get(x_u, y_u, z_u),    get(x_v, y_v, z_v),
+          get(x_uu, y_uu, z_uu), get(x_uv, y_uv, z_uv), get(x_vv, y_vv, z_vv)};
+}
+
+// ---- evaluator -----------------------------------------------------------------------------
+
+SurfaceGridEvaluator::SurfaceGridEvaluator(const BSplineSurface& s)
+    : p_(s.degree_u), q_(s.degree_v), nu_(s.poles_u), nv_(s.poles_v), periodic_u_(s.periodic_u),
+      periodic_v_(s.periodic_v), rational_(s.rational()), knots_u_(s.knots_u), knots_v_(s.knots_v),
+      pw_(4 * s.poles.size()) {
+  for (std::size_t k = 0; k < s.poles.size(); ++k) {
+    const double w = rational_ ? s.weights[k] : 1.0;
+    pw_[4 * k] = w * s.poles[k].x, pw_[4 * k + 1] = w * s.poles[k].y;
+    pw_[4 * k + 2] = w * s.poles[k].z, pw_[4 * k + 3] = w;
+  }
+}
+
+void SurfaceGridEvaluator::evaluate_grid(const double* u, int m, const double* v, int n,
+                                         const SurfaceDerivativeBuffers& out) const {
+  if (m <= 0 || n <= 0) return;
+  const int order = requested_order(out);
+  const int p = p_, q = q_;
+  const double u0 = knots_u_[p], u1 = knots_u_[nu_], v0 = knots_v_[q], v1 = knots_v_[nv_];
+
+  // ---- spans and basis derivatives, once per u column and once per v row
+  std::vector<int> su(m), sv(n);
+  std::vector<double> Nu(std::size_t(m) * 3 * (p + 1), 0.0), Nv(std::size_t(n) * 3 * (q + 1), 0.0);
+  int hint = -1;
+  for (int i = 0; i < m; ++i) {
+    const double t = domain_parameter(u[i], u0, u1, periodic_u_);
+    hint = su[i] = find_span_hinted(p, knots_u_, nu_, t, hint);
+    basis_derivatives(p, knots_u_, su[i], t, order, &Nu[std::size_t(i) * 3 * (p + 1)]);
+  }
+  hint = -1;
+  for (int j = 0; j < n; ++j) {
+    const double t = domain_parameter(v[j], v0, v1, periodic_v_);
+    hint = sv[j] = find_span_hinted(q, knots_v_, nv_, t, hint);
+    basis_derivatives(q, knots_v_, sv[j], t, order, &Nv[std::size_t(j) * 3 * (q + 1)]);
+  }
+  const auto [lo_it, hi_it] = std::minmax_element(su.begin(), su.end());
+  const int col_lo = *lo_it - p, col_hi = *hi_it;
+  std::vector<double> T(std::size_t(col_hi - col_lo + 1) * 12, 0.0);
+
+  for (int j = 0; j < n; ++j) {
+    // ---- contract the poles of the touched columns with the v basis of row j
+    const double* nv = &Nv[std::size_t(j) * 3 * (q + 1)];
+    for (int col = col_lo; col <= col_hi; ++col) {
+      double* t = &T[std::size_t(col - col_lo) * 12];
+      std::fill(t, t + 12, 0.0);
+      for (int b = 0; b <= q; ++b) {
+        const double* pw = &pw_[4 * (std::size_t(col) + std::size_t(nu_) * (sv[j] - q + b))];
+        for (int l = 0; l <= order; ++l) {
+          const double nb = nv[l * (q + 1) + b];
+          for (int c = 0; c < 4; ++c) t[4 * l + c] += nb * pw[c];
+        }
+      }
+    }
+    // ---- each node of the row: a (p+1)-term sum per derivative combination
+    const std::size_t row = std::size_t(m) * j;
+    const int* s = su.data();
+    const double* nu = Nu.data();
+    if (rational_) {
+      if (order == 2)
+        grid_row<true, 2>(p, m, s, nu, col_lo, T.data(), row, out);
+      else if (order == 1)
+        grid_row<true, 1>(p, m, s, nu, col_lo, T.data(), row, out);
+      else
+        grid_row<true, 0>(p, m, s, nu, col_lo, T.data(), row, out);
+    } else {
+      if (order == 2)
+        grid_row<false, 2>(p, m, s, nu, col_lo, T.data(), row, out);
+      else if (order == 1)
+        grid_row<false, 1>(p, m, s, nu, col_lo, T.data(), row, out);
+      else
+        grid_row<false, 0>(p, m, s, nu, col_lo, T.data(), row, out);
+    }
+  }
+}
+
+namespace {
+
+// One point from its spans and basis derivatives: the full (p+1)(q+1) tensor sum.
+template <bool Rational>
+SurfaceDerivatives tensor_point(const double* pw, int nu_count, int p, int q, int su, int sv,
+                                const double* Nu, const double* Nv) {
+  constexpr int NC = Rational ? 4 : 3;
+  double A[kCombos][4] = {};
+  for (int b = 0; b <= q; ++b) {
+    double row[3][4] = {};
+    const double* P = pw + 4 * (std::size_t(su - p) + std::size_t(nu_count) * (sv - q + b));
+    for (int a = 0; a <= p; ++a, P += 4) {
+      const double n0 = Nu[a], n1 = Nu[p + 1 + a], n2 = Nu[2 * (p + 1) + a];
+      for (int c = 0; c < NC; ++c) {
+        row[0][c] += n0 * P[c];
+        row[1][c] += n1 * P[c];
+        row[2][c] += n2 * P[c];
+      }
+    }
+    const double m0 = Nv[b], m1 = Nv[q + 1 + b], m2 = Nv[2 * (q + 1) + b];
+    for (int c = 0; c < NC; ++c) {
+      A[D00][c] += m0 * row[0][c];
+      A[D10][c] += m0 * row[1][c];
+      A[D20][c] += m0 * row[2][c];
+      A[D01][c] += m1 * row[0][c];
+      A[D11][c] += m1 * row[1][c];
+      A[D02][c] += m2 * row[0][c];
+    }
+  }
+  return finish<Rational>(A, 2);
+}
+
+} // namespace
+
+SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
+                                                  SpanHint& hint) const noexcept {
+  const int p = p_, q = q_;
+  u = domain_parameter(u, knots_u_[p], knots_u_[nu_], periodic_u_);
+  v = domain_parameter(v, knots_v_[q], knots_v_[nv_], periodic_v_);
+  hint.u = find_span_hinted(p, knots_u_, nu_, u, hint.u);
+  hint.v = find_span_hinted(q, knots_v_, nv_, v, hint.v);
+  double Nu[3 * (kMaxDegree + 1)], Nv[3 * (kMaxDegree + 1)];
+  basis_derivatives(p, knots_u_, hint.u, u, 2, Nu);
+  basis_derivatives(q, knots_v_, hint.v, v, 2, Nv);
+  return rational_ ? tensor_point<true>(pw_.data(), nu_, p, q, hint.u, hint.v, Nu, Nv)
+                   : tensor_point<false>(pw_.data(), nu_, p, q, hint.u, hint.v, Nu, Nv);
+}
+
+void SurfaceGridEvaluator::evaluate_points(const double* u, const double* v, std::size_t count,
+                                           const SurfaceDerivativeBuffers& out) const noexcept {
+  const int order = requested_order(out);
+  const int p = p_, q = q_;
+  const double u0 = knots_u_[p], u1 = knots_u_[nu_], v0 = knots_v_[q], v1 = knots_v_[nv_];
+  double Nu[3 * (kMaxDegree + 1)] = {}, Nv[3 * (kMaxDegree + 1)] = {};
+  int su = -1, sv = -1;
+  double last_u = 0, last_v = 0; // the parameters Nu, Nv belong to (valid once su, sv >= 0)
+  for (std::size_t k = 0; k < count; ++k) {
+    const double tu = domain_parameter(u[k], u0, u1, periodic_u_);
+    const double tv = domain_parameter(v[k], v0, v1, periodic_v_);
+    if (su < 0 || tu != last_u) {
+      su = find_span_hinted(p, knots_u_, nu_, tu, su);
+      basis_derivatives(p, knots_u_, su, tu, 2, Nu);
+      last_u = tu;
+    }
+    if (sv < 0 || tv != last_v) {
+      sv = find_span_hinted(q, knots_v_, nv_, tv, sv);
+      basis_derivatives(q, knots_v_, sv, tv, 2, Nv);
+      last_v = tv;
+    }
+    const SurfaceDerivatives d = rational_
+                                     ? tensor_point<true>(pw_.data(), nu_, p, q, su, sv, Nu, Nv)
+                                     : tensor_point<false>(pw_.data(), nu_, p, q, su, sv, Nu, Nv);
+    store(out, k, d, order);
+  }
+}
+
+} // namespace sg::nurbs
