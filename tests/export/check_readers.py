@@ -134,7 +134,7 @@ def main():
                 raise ValueError(f"{len(grids)} blocks read, {len(case['blocks'])} written")
             coordinate_error = field_error = 0.0
             for grid, block in zip(grids, case["blocks"]):
-                c, fe = compare_block(grid, block, case["reader"] != "plot3d")
+                c, fe = compare_block(grid, block, case.get("fields", case["reader"] != "plot3d"))
                 coordinate_error, field_error = max(coordinate_error, c), max(field_error, fe)
             if messages.texts:
                 raise ValueError("VTK reported " + ", ".join(messages.texts))

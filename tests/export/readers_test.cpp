@@ -2,11 +2,9 @@
 // check_readers.py and /usr/bin/python3 with python3-vtk9) must give back the coordinates and
 // fields we wrote, 1e-12 relative in double precision, float precision in single.
 #include "export_test_grids.h"
+#include "surfgrid/io/export_cgns.h"
 #include "surfgrid/io/export_plot3d.h"
 #include "surfgrid/io/export_vtk.h"
-#ifdef SG_TEST_CGNS
-#include "surfgrid/io/export_cgns.h"
-#endif
 #include "test_support.h"
 
 #include <catch2/catch.hpp>
@@ -15,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 using namespace sg;
 using namespace sg::io;
@@ -157,5 +156,72 @@ TEST_CASE("write_plot3d is read by vtkMultiBlockPLOT3DReader", "[export][plot3d]
               cases.push_back(c);
             }
           }
+  check_with_vtk(dir, cases);
+}
+
+// cgnscheck's messages: lines starting "ERROR" or "WARNING".
+struct CgnsCheck {
+  int errors = 0, warnings = 0, name_warnings = 0;
+  std::string output;
+};
+
+CgnsCheck run_cgnscheck(const std::string& options, const std::string& file) {
+  const test::ToolRun run = test::run_command("cgnscheck " + options + " " + file + " 2>&1");
+  CgnsCheck result;
+  result.output = run.out;
+  std::istringstream lines(run.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("ERROR", 0) == 0) ++result.errors;
+    if (line.rfind("WARNING", 0) == 0) {
+      ++result.warnings;
+      if (line == "WARNING:not a CGNS data-name identifier") ++result.name_warnings;
+    }
+  }
+  if (run.exit_code != 0) ++result.errors;
+  return result;
+}
+
+TEST_CASE("write_cgns is read by vtkCGNSReader and passes cgnscheck", "[export][cgns]") {
+  test::TempDir dir;
+  Blocks data;
+  data.grids[1].units = "m"; // a zone with its own DimensionalUnits
+  json cases = json::array();
+  for (CgnsFieldsNode node : {CgnsFieldsNode::flow_solution, CgnsFieldsNode::discrete_data})
+    for (Precision precision : {Precision::double_precision, Precision::single_precision})
+      for (bool fields : {false, true})
+        for (int nblocks : {1, 2}) {
+          std::vector<ExportBlock> blocks = data.blocks;
+          blocks.resize(size_t(nblocks));
+          size_t named_fields = 0;
+          for (ExportBlock& block : blocks) {
+            if (!fields) block.cell_fields.clear();
+            named_fields += 2 + block.cell_fields.size();
+          }
+          const std::string file = dir.file(std::to_string(cases.size()) + ".cgns");
+          const bool flow = node == CgnsFieldsNode::flow_solution;
+          write_cgns(blocks, file, {precision, node});
+          json c = case_json("cgns " + std::string(flow ? "" : "discrete ") +
+                                 precision_name(precision) + (fields ? " cell fields" : "") + " " +
+                                 std::to_string(nblocks) + " zone(s)",
+                             "cgns", file, precision, blocks, true);
+          c["fields"] = flow; // vtkCGNSReader does not load DiscreteData
+          cases.push_back(c);
+
+          const CgnsCheck check = run_cgnscheck("", file);
+          INFO(check.output);
+          CHECK(check.errors == 0);
+          if (flow) {
+            // SIDS has no data-name identifier for u, v or grid metrics: cgnscheck's level-3
+            // (style) warning once per field, and nothing else; at level 2 it is silent.
+            CHECK(check.warnings == int(named_fields));
+            CHECK(check.name_warnings == int(named_fields));
+            const CgnsCheck level2 = run_cgnscheck("-w 2", file);
+            INFO(level2.output);
+            CHECK(level2.errors == 0);
+            CHECK(level2.warnings == 0);
+          } else {
+            CHECK(check.warnings == 0);
+          }
+        }
   check_with_vtk(dir, cases);
 }
