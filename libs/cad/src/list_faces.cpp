@@ -1,0 +1,59 @@
+#include "surfgrid/cad/list_faces.h"
+
+#include "face_topology.h"
+#include "read_cad_model.h"
+#include "surfgrid/core/error.h"
+
+#include <BRepGProp.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <Standard_Failure.hxx>
+#include <TopTools_MapOfShape.hxx>
+#include <TopoDS.hxx>
+
+#include <cmath>
+
+namespace sg::cad {
+
+FaceList list_faces(const std::string& path, const ImportOptions& options) {
+  const double scale = 1.0 / millimetres_per_unit(options.unit);
+  CadModel model = read_cad_model(path, options.heal);
+  FaceList list;
+  list.warnings = model.warnings;
+  list.model_face_count = model.faces.Extent();
+  std::vector<int> ids = options.faces;
+  if (ids.empty())
+    for (int i = 1; i <= model.faces.Extent(); ++i) ids.push_back(i);
+  for (int id : ids) {
+    if (id < 1 || id > model.faces.Extent())
+      throw_bad_input(path, "",
+                      "face " + std::to_string(id) + " does not exist (the model has " +
+                          std::to_string(model.faces.Extent()) + " faces)");
+    const TopoDS_Face face = TopoDS::Face(model.faces(id));
+    FaceSummary s;
+    s.id = id;
+    s.surface_type = surface_type_name(face);
+    s.reversed = face.Orientation() == TopAbs_REVERSED;
+    TopTools_MapOfShape seams;
+    for (const FaceWire& wire : face_wires(face)) {
+      ++s.loops;
+      for (const TopoDS_Edge& edge : wire.edges) {
+        ++s.edges;
+        if (BRep_Tool::Degenerated(edge)) ++s.degenerate_edges;
+        if (BRep_Tool::IsClosed(edge, face)) seams.Add(edge);
+      }
+    }
+    s.seam_edges = seams.Extent();
+    try {
+      GProp_GProps props;
+      BRepGProp::SurfaceProperties(face, props);
+      s.area = std::abs(props.Mass()) * scale * scale;
+    } catch (const Standard_Failure&) {
+      s.area = std::nan("");
+    }
+    list.faces.push_back(s);
+  }
+  return list;
+}
+
+} // namespace sg::cad

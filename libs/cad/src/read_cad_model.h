@@ -1,0 +1,42 @@
+// read_cad_model (internal to libs/cad): a CAD file into an OpenCASCADE shape, with the checks
+// and repairs of import_step_iges.h step 1.
+//
+// In: path, heal (ShapeFix_Shape after the transfer). Out: the transferred shape, its faces in
+// TopExp order (an indexed map: stable, each face once), warnings, the file's sha256.
+// Errors: sg::Error(BadInput) naming the file (see import_step_iges.h). OpenCASCADE exceptions
+// become BadInput errors. OpenCASCADE's own console output is switched off.
+#pragma once
+
+#include "surfgrid/cad/detect_cad_format.h"
+
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS_Shape.hxx>
+
+#include <string>
+#include <vector>
+
+namespace sg::cad {
+
+struct CadModel {
+  TopoDS_Shape shape;
+  TopTools_IndexedMapOfShape faces; // TopExp::MapShapes(shape, TopAbs_FACE)
+  DetectedFormat format = DetectedFormat::unknown;
+  std::vector<std::string> warnings;
+  int entities_failed = 0; // entities the reader reported as failed (garbage in records)
+  std::string sha256;
+};
+
+CadModel read_cad_model(const std::string& path, bool heal);
+
+/// Read and transfer all roots with the plain OpenCASCADE readers and count the faces: no checks,
+/// no repair, no conversion (the reference for tests and benchmarks). Returns -1 when OCCT's
+/// reader reports a read error.
+int bare_occt_face_count(const std::string& path, bool iges);
+
+/// Switch off OpenCASCADE's console printers (once per process).
+void silence_occt();
+
+/// Base name of a path, for messages and the patch file's source_file.
+std::string base_name(const std::string& path);
+
+} // namespace sg::cad
