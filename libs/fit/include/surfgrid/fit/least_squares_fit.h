@@ -1,0 +1,78 @@
+// LeastSquaresFit: the poles of a non-rational B-spline surface minimising
+//   F(P) = sum_k w_k |S(u_k,v_k) - p_k|^2 / sum_k w_k  +  lambda E(P),
+// E the thin-plate energy (thin_plate_energy.h). Dividing the data term by the total weight makes
+// lambda dimensionless (both terms are model length^2) and independent of the point count.
+//
+// Normal equations (one matrix for x, y and z): (N + lambda W K) P = A^T W p, N = A^T W A,
+// W = sum_k w_k, A_ka = N_i(u_k) M_j(v_k) for pole a = i + poles_u*j. N is assembled in band form
+// (each point touches (p+1)^2(q+1)^2 pairs, all within (2p+1)(2q+1) diagonals), the sum runs over
+// fixed blocks of points and the block sums are added in block order, so that the result does not
+// depend on the thread count. The data are shifted by their centroid before assembly (coordinates
+// of 10^6 ft do not lose digits in the residual sums).
+// Solve: Eigen SimplicialLDLT (AMD ordering), one factorization, three right-hand sides.
+// Ill-conditioned: a pivot of the factorization at or below 1e-12 times the largest (a pole with
+// no data in its support and no fairing to hold it) -> sg::Error Numerical (exit 4) with advice.
+// In: the shape (degrees, knots on [0,1], pole counts; its poles are ignored), m points, their
+// PointParameters in [0,1]^2, optional weights (m, >= 0). Out: the surface with fitted poles.
+// Cost: assembly O(m (p+1)^2(q+1)^2), factorization O(n b^2) with b ~ (p+1)*poles_u.
+// See also: choose_fairing.h (lambda by GCV), fit_surface.h.
+#pragma once
+
+#include "surfgrid/core/vec3.h"
+#include "surfgrid/fit/point_parameters.h"
+#include "surfgrid/nurbs/bspline.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+
+#include <memory>
+#include <vector>
+
+namespace sg::fit {
+
+class LeastSquaresFit {
+public:
+  /// Assembles N and A^T W p (the expensive part); `weights` empty = all 1.
+  LeastSquaresFit(const nurbs::BSplineSurface& shape, const std::vector<Vec3>& points,
+                  const PointParameters& parameters, const std::vector<double>& weights = {},
+                  int threads = 0);
+  ~LeastSquaresFit();
+
+  /// Factor N + lambda W K and solve. Throws Numerical when ill-conditioned (see above).
+  nurbs::BSplineSurface solve(double lambda);
+
+  /// tr(H) of the hat matrix H = A (N + lambda W K)^-1 A^T W at the last solve(): the effective
+  /// number of parameters per coordinate (GCV). Exact for n <= 1500 poles, else a Hutchinson
+  /// estimate with 32 fixed-seed Rademacher probes.
+  double hat_trace();
+
+  /// sum_k w_k |S(u_k,v_k) - p_k|^2 of a surface of this shape (parametric residuals).
+  double weighted_residual_sum(const nurbs::BSplineSurface& surface) const;
+
+  double weight_sum() const { return weight_sum_; }
+  int pole_count() const { return n_; }
+  size_t point_count() const { return points_.size(); }
+  /// The smallest pivot of the last factorization over the largest (a conditioning indicator).
+  double pivot_ratio() const { return pivot_ratio_; }
+
+private:
+  nurbs::BSplineSurface shape_;
+  const std::vector<Vec3>& points_;
+  const PointParameters& parameters_;
+  const std::vector<double>& weights_;
+  int threads_;
+  int n_ = 0;
+  Vec3 centroid_;
+  double weight_sum_ = 0;
+  Eigen::SparseMatrix<double> normal_; // N (lower and upper)
+  Eigen::MatrixX3d rhs_;               // A^T W (p - centroid)
+  Eigen::SparseMatrix<double> energy_; // K, built on first use with lambda > 0
+  struct Factor;
+  std::unique_ptr<Factor> factor_;
+  double pivot_ratio_ = 0;
+};
+
+/// Which poles' supports contain no data point (the cause of an ill-conditioned fit).
+int poles_without_data(const nurbs::BSplineSurface& shape, const PointParameters& parameters);
+
+} // namespace sg::fit

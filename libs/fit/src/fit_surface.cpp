@@ -1,0 +1,265 @@
+#include "surfgrid/fit/fit_surface.h"
+
+#include "surfgrid/core/error.h"
+#include "surfgrid/fit/choose_fairing.h"
+#include "surfgrid/fit/fit_knots.h"
+#include "surfgrid/fit/least_squares_fit.h"
+#include "surfgrid/fit/mesh_parameters.h"
+#include "surfgrid/fit/plane_parameters.h"
+#include "surfgrid/fit/structured_parameters.h"
+#include "surfgrid/fit/surface_parameters.h"
+#include "surfgrid/nurbs/basis.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg::fit {
+namespace {
+
+std::vector<double> normalized_knots(const std::vector<double>& k, double first, double last) {
+  std::vector<double> out(k.size());
+  for (size_t i = 0; i < k.size(); ++i) out[i] = (k[i] - first) / (last - first);
+  return out;
+}
+
+// The fit of one shape with the given parameters and weights; lambda chosen by GCV on first use.
+struct Fitter {
+  const std::vector<Vec3>& points;
+  const FitOptions& options;
+  FitResult& result;
+  bool lambda_chosen = false;
+
+  nurbs::BSplineSurface fit(const nurbs::BSplineSurface& shape, const PointParameters& par,
+                            const std::vector<double>& weights) {
+    LeastSquaresFit lsq(shape, points, par, weights, options.threads);
+    nurbs::BSplineSurface s;
+    if (options.fair_auto && !lambda_chosen) {
+      FairingChoice choice = choose_fairing(lsq);
+      result.lambda = choice.lambda;
+      result.gcv = choice.gcv;
+      lambda_chosen = true;
+      s = std::move(choice.surface);
+    } else {
+      s = lsq.solve(result.lambda);
+    }
+    result.pivot_ratio = lsq.pivot_ratio();
+    return s;
+  }
+};
+
+// Insert knots at the middle of the spans (in one direction) with the largest errors above tol.
+int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointParameters& par,
+                     const std::vector<double>& distance, double tol, int max_poles) {
+  const int p = along_u ? shape.degree_u : shape.degree_v;
+  std::vector<double>& knots = along_u ? shape.knots_u : shape.knots_v;
+  int& poles = along_u ? shape.poles_u : shape.poles_v;
+  const int spans = poles - p;
+  std::vector<double> worst(size_t(spans), 0.0);
+  for (size_t k = 0; k < distance.size(); ++k) {
+    const double t = along_u ? par.u[k] : par.v[k];
+    const int s = nurbs::find_span(p, knots, poles, t) - p;
+    worst[size_t(s)] = std::max(worst[size_t(s)], distance[k]);
+  }
+  std::vector<int> order;
+  for (int s = 0; s < spans; ++s)
+    if (worst[size_t(s)] > tol) order.push_back(s);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return worst[a] > worst[b]; });
+  const int room = max_poles - poles;
+  const int count = std::min<int>({int(order.size()), std::max(1, spans / 4), room});
+  std::vector<double> inserted;
+  for (int i = 0; i < count; ++i)
+    inserted.push_back(0.5 * (knots[p + order[i]] + knots[p + order[i] + 1]));
+  for (double t : inserted) insert_knot(knots, t);
+  poles += count;
+  return count;
+}
+
+} // namespace
+
+FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const FitBase* base) {
+  const std::vector<Vec3>& points = cloud.points;
+  const std::string& src = options.source;
+  FitResult result;
+  // ---- checks of user input
+  if (options.degree_u < 1 || options.degree_v < 1 || options.degree_u > nurbs::kMaxDegree ||
+      options.degree_v > nurbs::kMaxDegree)
+    throw_usage("--degree: each degree must be 1.." + std::to_string(nurbs::kMaxDegree));
+  if (options.knots != KnotPlacement::Base &&
+      (options.ctrl_u <= options.degree_u || options.ctrl_v <= options.degree_v))
+    throw_usage("--ctrl: the net needs more poles than the degree in each direction");
+  if ((options.param == Parametrization::Surface || options.knots == KnotPlacement::Base) && !base)
+    throw_usage("--param surface and --knots base need --base PATCHES --patch N");
+  const bool structured_param = options.param == Parametrization::Chord ||
+                                options.param == Parametrization::Centripetal ||
+                                options.param == Parametrization::Uniform;
+  if (structured_param && !cloud.structured())
+    throw_usage("--param chord|centripetal|uniform need structured input (--ordered NIxNJ)");
+  for (size_t k = 0; k < points.size(); ++k)
+    if (!is_finite(points[k]))
+      throw_bad_input(src, "point " + std::to_string(k + 1), "NaN or Inf coordinate");
+  // Rejects coincident and collinear points for every parametrization.
+  PlaneParameters plane = plane_parameters(points, src);
+  result.size = nurbs::bounding_box_diagonal(points);
+
+  // ---- 2. the shape: degrees, knots, pole counts
+  nurbs::BSplineSurface shape;
+  if (options.knots == KnotPlacement::Base) {
+    const nurbs::BSplineSurface& b = base->surface;
+    if (b.rational() && nurbs::rational_weights_differ(b.weights))
+      throw_bad_input(src, "--knots base",
+                      "the base surface is rational; its knots alone do not "
+                      "reproduce it (use --knots uniform|data)");
+    shape.degree_u = b.degree_u, shape.degree_v = b.degree_v;
+    shape.poles_u = b.poles_u, shape.poles_v = b.poles_v;
+    shape.knots_u = normalized_knots(b.knots_u, base->u_min, base->u_max);
+    shape.knots_v = normalized_knots(b.knots_v, base->v_min, base->v_max);
+  } else {
+    shape.degree_u = options.degree_u, shape.degree_v = options.degree_v;
+    shape.poles_u = options.ctrl_u, shape.poles_v = options.ctrl_v;
+  }
+  const size_t poles = size_t(shape.poles_u) * shape.poles_v;
+  if (points.size() < poles)
+    throw_bad_input(src, "",
+                    "fewer points (" + std::to_string(points.size()) + ") than control points (" +
+                        std::to_string(poles) + "): use a smaller --ctrl");
+
+  // ---- 1. parametrization
+  PointParameters par;
+  Parametrization method = options.param;
+  if (method == Parametrization::Auto)
+    method = cloud.structured() ? Parametrization::Chord : Parametrization::Plane;
+  switch (method) {
+  case Parametrization::Plane:
+    par = std::move(plane.parameters);
+    result.parametrization = "plane";
+    break;
+  case Parametrization::Surface: {
+    const bool whole_domain = options.knots == KnotPlacement::Base;
+    par = surface_parameters(points, base->surface, base->u_min, base->u_max, base->v_min,
+                             base->v_max, !whole_domain, options.threads);
+    result.parametrization = "surface";
+    break;
+  }
+  case Parametrization::Mesh:
+    par = mesh_parameters(points, MeshMap::Authalic, src).parameters;
+    result.parametrization = "mesh";
+    break;
+  case Parametrization::Chord:
+  case Parametrization::Centripetal:
+  case Parametrization::Uniform: {
+    const GridSpacing spacing = method == Parametrization::Chord         ? GridSpacing::Chord
+                                : method == Parametrization::Centripetal ? GridSpacing::Centripetal
+                                                                         : GridSpacing::Uniform;
+    par = structured_parameters(points, cloud.ni, cloud.nj, spacing, src);
+    result.parametrization = method == Parametrization::Chord         ? "chord"
+                             : method == Parametrization::Centripetal ? "centripetal"
+                                                                      : "uniform";
+    break;
+  }
+  case Parametrization::Auto:
+    break;
+  }
+  if (options.knots == KnotPlacement::Uniform) {
+    shape.knots_u = uniform_knots(shape.degree_u, shape.poles_u);
+    shape.knots_v = uniform_knots(shape.degree_v, shape.poles_v);
+    result.knot_placement = "uniform";
+  } else if (options.knots == KnotPlacement::Data) {
+    shape.knots_u = data_knots(shape.degree_u, shape.poles_u, par.u);
+    shape.knots_v = data_knots(shape.degree_v, shape.poles_v, par.v);
+    result.knot_placement = "data";
+  } else {
+    result.knot_placement = "base";
+  }
+  shape.poles.assign(poles, Vec3{});
+  nurbs::validate(shape, "fit shape");
+
+  // ---- 3-6. fit, correct, reweight, refine
+  result.lambda = options.fair_auto ? 0.0 : options.fair;
+  result.lambda_auto = options.fair_auto;
+  Fitter fitter{points, options, result};
+  const int max_u = options.max_ctrl_u > 0
+                        ? options.max_ctrl_u
+                        : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
+  const int max_v = options.max_ctrl_v > 0
+                        ? options.max_ctrl_v
+                        : std::min(256, std::max(4 * shape.poles_v, shape.poles_v));
+  const bool robust = options.robust != RobustLoss::None;
+  std::vector<double> weights;
+  bool first_fit = true;
+  for (;;) {
+    nurbs::BSplineSurface surface = fitter.fit(shape, par, weights);
+    ClosestPoints cp =
+        project_points(surface, points, par, options.signed_distances, options.threads);
+    ErrorStats stats = error_stats(cp.distance);
+    if (first_fit) result.before = stats;
+    first_fit = false;
+    result.history.push_back(stats);
+    int corrections_left = options.iterations;
+    int rounds_left = robust ? std::max(options.robust_iterations, options.iterations) : 0;
+    RobustWeights rw;
+    if (robust) {
+      rw = robust_weights(cp.distance, options.robust);
+      result.robust_scale = rw.scale;
+    }
+    for (;;) {
+      const bool correct = corrections_left > 0;
+      if (!correct && !(robust && rounds_left > 0)) break;
+      const PointParameters& trial_par = correct ? cp.parameters : par;
+      const std::vector<double>& trial_w = robust ? rw.weights : weights;
+      nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
+      ClosestPoints trial_cp =
+          project_points(trial, points, trial_par, options.signed_distances, options.threads);
+      ErrorStats trial_stats = error_stats(trial_cp.distance);
+      if (robust) {
+        // IRLS: accept every round; stop when the weights settle.
+        RobustWeights next = robust_weights(trial_cp.distance, options.robust);
+        double change = 0;
+        for (size_t k = 0; k < next.weights.size(); ++k)
+          change = std::max(change, std::abs(next.weights[k] - rw.weights[k]));
+        weights = rw.weights;
+        if (correct) par = trial_par, ++result.corrections, --corrections_left;
+        surface = std::move(trial), cp = std::move(trial_cp), stats = trial_stats;
+        rw = std::move(next);
+        result.robust_scale = rw.scale;
+        result.history.push_back(stats);
+        ++result.robust_rounds;
+        --rounds_left;
+        if (change < 1e-3 && corrections_left == 0) break;
+        if (change < 1e-3 && rounds_left <= 0) break;
+        continue;
+      }
+      // Plain correction: keep the new parameters only if the RMS distance improves.
+      if (!(trial_stats.rms < stats.rms * (1 - 1e-4))) {
+        if (trial_stats.rms < stats.rms) {
+          par = trial_par, surface = std::move(trial), cp = std::move(trial_cp);
+          stats = trial_stats, ++result.corrections, result.history.push_back(stats);
+        }
+        break;
+      }
+      par = trial_par, surface = std::move(trial), cp = std::move(trial_cp), stats = trial_stats;
+      ++result.corrections;
+      --corrections_left;
+      result.history.push_back(stats);
+    }
+    if (robust) weights = rw.weights;
+    result.surface = std::move(surface);
+    result.closest = std::move(cp);
+    result.after = stats;
+    result.parameters = result.closest.parameters;
+    // ---- 6. refinement
+    if (!(options.tolerance > 0) || stats.max <= options.tolerance) break;
+    int added = refine_direction(shape, true, result.parameters, result.closest.distance,
+                                 options.tolerance, max_u);
+    added += refine_direction(shape, false, result.parameters, result.closest.distance,
+                              options.tolerance, max_v);
+    if (added == 0) break;
+    if (points.size() < size_t(shape.poles_u) * shape.poles_v) break;
+    shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
+    par = result.parameters;
+    ++result.refinements;
+  }
+  if (robust) result.weights = weights;
+  return result;
+}
+
+} // namespace sg::fit

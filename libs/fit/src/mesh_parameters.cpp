@@ -1,0 +1,194 @@
+// The only file of libs/fit that includes CGAL (CGAL headers compile slowly): point-set reading
+// (read_points.h) and mesh parameterization (mesh_parameters.h).
+#include "surfgrid/fit/mesh_parameters.h"
+
+#include "surfgrid/core/error.h"
+#include "surfgrid/fit/plane_parameters.h"
+#include "surfgrid/fit/read_points.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Advancing_front_surface_reconstruction.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/read_points.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_parameterization/Discrete_authalic_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/Discrete_conformal_map_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/Square_border_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/parameterize.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace sg::fit {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = Kernel::Point_3;
+using Point2 = Kernel::Point_2;
+using Mesh = CGAL::Surface_mesh<Point3>;
+using VertexIndex = Mesh::Vertex_index;
+using HalfedgeIndex = Mesh::Halfedge_index;
+namespace PMP = CGAL::Polygon_mesh_processing;
+namespace SMP = CGAL::Surface_mesh_parameterization;
+
+} // namespace
+
+std::vector<Vec3> read_points_cgal(const std::string& path) {
+  std::vector<Point3> cgal_points;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_points(path, std::back_inserter(cgal_points));
+  } catch (const std::exception& e) {
+    throw_bad_input(path, "", std::string("CGAL point-set reader: ") + e.what());
+  }
+  if (!ok) throw_bad_input(path, "", "CGAL could not read the points (not a valid PLY/OFF file?)");
+  std::vector<Vec3> points;
+  points.reserve(cgal_points.size());
+  for (const Point3& p : cgal_points) points.push_back({p.x(), p.y(), p.z()});
+  return points;
+}
+
+MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
+                               const std::string& source) {
+  if (points.size() < 4) throw_bad_input(source, "--param mesh", "fewer than 4 points");
+  // ---- reconstruction
+  std::vector<Point3> cgal_points;
+  cgal_points.reserve(points.size());
+  for (const Vec3& p : points) cgal_points.emplace_back(p.x, p.y, p.z);
+  std::vector<std::array<std::size_t, 3>> facets;
+  CGAL::advancing_front_surface_reconstruction(cgal_points.begin(), cgal_points.end(),
+                                               std::back_inserter(facets));
+  if (facets.empty())
+    throw_bad_input(source, "--param mesh", "the surface reconstruction gave no triangle");
+
+  Mesh mesh;
+  auto point_index = mesh.add_property_map<VertexIndex, std::size_t>("v:point").first;
+  std::map<std::size_t, VertexIndex> vertex_of;
+  auto vertex = [&](std::size_t k) {
+    auto it = vertex_of.find(k);
+    if (it != vertex_of.end()) return it->second;
+    VertexIndex v = mesh.add_vertex(cgal_points[k]);
+    point_index[v] = k;
+    vertex_of.emplace(k, v);
+    return v;
+  };
+  for (const auto& f : facets) {
+    VertexIndex a = vertex(f[0]), b = vertex(f[1]), c = vertex(f[2]);
+    // AFSR orients its facets consistently; a facet that would make the mesh non-manifold is
+    // dropped (its points still get parameters from their nearest triangle below).
+    if (mesh.add_face(a, b, c) == Mesh::null_face()) mesh.add_face(a, c, b);
+  }
+  // Isolated vertices (all their facets dropped) and small components go.
+  PMP::keep_largest_connected_components(mesh, 1);
+  for (VertexIndex v : mesh.vertices())
+    if (mesh.is_isolated(v)) mesh.remove_vertex(v);
+  mesh.collect_garbage();
+
+  // ---- one border: keep the longest, close the other holes (their vertices stay interior)
+  HalfedgeIndex border = PMP::longest_border(mesh).first;
+  if (border == Mesh::null_halfedge())
+    throw_bad_input(source, "--param mesh", "the reconstructed mesh is closed (no border)");
+  int borders = 1;
+  {
+    std::vector<HalfedgeIndex> holes;
+    std::set<HalfedgeIndex> seen;
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(border, mesh)) seen.insert(h);
+    for (HalfedgeIndex h : mesh.halfedges()) {
+      if (!mesh.is_border(h) || seen.count(h)) continue;
+      holes.push_back(h);
+      for (HalfedgeIndex g : CGAL::halfedges_around_face(h, mesh)) seen.insert(g);
+    }
+    borders += int(holes.size());
+    std::vector<Mesh::Face_index> new_faces;
+    for (HalfedgeIndex h : holes) PMP::triangulate_hole(mesh, h, std::back_inserter(new_faces));
+  }
+
+  // ---- corners: border vertices nearest the corners of the plane parametrization
+  const PlaneParameters plane = plane_parameters(points, source);
+  const double corner_u[4] = {0, 1, 1, 0}, corner_v[4] = {0, 0, 1, 1};
+  VertexIndex corner[4];
+  HalfedgeIndex corner_h[4];
+  for (int c = 0; c < 4; ++c) {
+    double best = INFINITY;
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(border, mesh)) {
+      const std::size_t k = point_index[mesh.source(h)];
+      const double du = plane.parameters.u[k] - corner_u[c],
+                   dv = plane.parameters.v[k] - corner_v[c];
+      const double d = du * du + dv * dv;
+      bool taken = false;
+      for (int e = 0; e < c; ++e) taken = taken || corner[e] == mesh.source(h);
+      if (!taken && d < best) best = d, corner[c] = mesh.source(h), corner_h[c] = h;
+    }
+  }
+  if (std::distance(CGAL::halfedges_around_face(border, mesh).begin(),
+                    CGAL::halfedges_around_face(border, mesh).end()) < 4)
+    throw_bad_input(source, "--param mesh", "the reconstructed mesh has fewer than 4 border edges");
+
+  // ---- parameterization onto the unit square, starting at corner 0
+  auto uv = mesh.add_property_map<VertexIndex, Point2>("v:uv").first;
+  using Border = SMP::Square_border_arc_length_parameterizer_3<Mesh>;
+  Border border_map(corner[0], corner[1], corner[2], corner[3]);
+  SMP::Error_code status;
+  if (map == MeshMap::Authalic) {
+    SMP::Discrete_authalic_parameterizer_3<Mesh, Border> parameterizer(border_map);
+    status = SMP::parameterize(mesh, parameterizer, corner_h[0], uv);
+  } else {
+    SMP::Discrete_conformal_map_parameterizer_3<Mesh, Border> parameterizer(border_map);
+    status = SMP::parameterize(mesh, parameterizer, corner_h[0], uv);
+  }
+  if (status != SMP::OK)
+    throw_numerical(source, "--param mesh",
+                    std::string("CGAL surface parameterization failed: ") +
+                        SMP::get_error_message(status));
+
+  // ---- each point's (u,v) from the triangle nearest to it
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  Tree tree(faces(mesh).first, faces(mesh).second, mesh);
+  tree.accelerate_distance_queries();
+  MeshParameters result;
+  PointParameters& par = result.parameters;
+  par.u.resize(points.size());
+  par.v.resize(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto hit = tree.closest_point_and_primitive(cgal_points[k]);
+    const Mesh::Face_index f = hit.second;
+    HalfedgeIndex h = mesh.halfedge(f);
+    const VertexIndex a = mesh.source(h), b = mesh.target(h), c = mesh.target(mesh.next(h));
+    // Barycentric coordinates of the closest point in triangle (a, b, c).
+    const Kernel::Vector_3 e0 = mesh.point(b) - mesh.point(a), e1 = mesh.point(c) - mesh.point(a),
+                           ep = hit.first - mesh.point(a);
+    const double d00 = e0 * e0, d01 = e0 * e1, d11 = e1 * e1, dp0 = ep * e0, dp1 = ep * e1;
+    const double det = d00 * d11 - d01 * d01;
+    double lb = det > 0 ? (d11 * dp0 - d01 * dp1) / det : 0;
+    double lc = det > 0 ? (d00 * dp1 - d01 * dp0) / det : 0;
+    lb = std::clamp(lb, 0.0, 1.0), lc = std::clamp(lc, 0.0, 1.0 - lb);
+    const double la = 1 - lb - lc;
+    par.u[k] = la * uv[a].x() + lb * uv[b].x() + lc * uv[c].x();
+    par.v[k] = la * uv[a].y() + lb * uv[b].y() + lc * uv[c].y();
+  }
+  // The border runs either way round: make (u,v) agree in orientation with the plane
+  // parametrization (swap u and v if the map is mirrored), so the normal keeps its side.
+  double suu = 0, suv = 0, svu = 0, svv = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const double du = par.u[k] - 0.5, dv = par.v[k] - 0.5;
+    const double pu = plane.parameters.u[k] - 0.5, pv = plane.parameters.v[k] - 0.5;
+    suu += du * pu, suv += du * pv, svu += dv * pu, svv += dv * pv;
+  }
+  if (suu * svv - suv * svu < 0) std::swap(par.u, par.v);
+  normalize_to_unit_square(par);
+  result.vertices = mesh.number_of_vertices();
+  result.faces = mesh.number_of_faces();
+  result.borders = borders;
+  return result;
+}
+
+} // namespace sg::fit

@@ -1,0 +1,143 @@
+#include "surfgrid/fit/plane_parameters.h"
+
+#include "surfgrid/core/error.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg::fit {
+
+void normalize_to_unit_square(PointParameters& parameters) {
+  auto normalize = [](std::vector<double>& t) {
+    if (t.empty()) return;
+    auto [lo, hi] = std::minmax_element(t.begin(), t.end());
+    const double a = *lo, w = *hi - *lo;
+    for (double& x : t) x = w > 0 ? std::clamp((x - a) / w, 0.0, 1.0) : 0.5;
+  };
+  normalize(parameters.u);
+  normalize(parameters.v);
+}
+
+namespace {
+
+struct P2 {
+  double x, y;
+};
+
+double cross2(P2 o, P2 a, P2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Andrew's monotone chain; counter-clockwise, no repeated end point.
+std::vector<P2> convex_hull(std::vector<P2> p) {
+  std::sort(p.begin(), p.end(), [](P2 a, P2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (p.size() < 3) return p;
+  std::vector<P2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross2(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+} // namespace
+
+PlaneParameters plane_parameters(const std::vector<Vec3>& points, const std::string& source) {
+  const size_t m = points.size();
+  if (m < 3) throw_bad_input(source, "", "fewer than 3 points: no surface to fit");
+  // ---- principal components (two passes: centroid, then covariance, for accuracy far from 0)
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Vec3& p : points) c += Eigen::Vector3d(p.x, p.y, p.z);
+  c /= double(m);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) {
+    Eigen::Vector3d d(p.x - c.x(), p.y - c.y(), p.z - c.z());
+    cov.noalias() += d * d.transpose();
+  }
+  cov /= double(m);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d lambda = eig.eigenvalues(); // ascending
+  if (!(lambda(2) > 0)) throw_bad_input(source, "", "all points coincide: no surface to fit");
+  if (lambda(1) <= 1e-18 * lambda(2)) // second extent below 1e-9 of the first
+    throw_bad_input(source, "", "all points are collinear: no surface to fit");
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  // Normal towards +z (then +y, +x) so that the orientation does not depend on the eigensolver.
+  if (n.z() < -1e-12 ||
+      (std::abs(n.z()) <= 1e-12 && (n.y() < -1e-12 || (std::abs(n.y()) <= 1e-12 && n.x() < 0))))
+    n = -n;
+  Eigen::Vector3d a = eig.eigenvectors().col(2);
+  Eigen::Vector3d b = n.cross(a).normalized();
+  a = b.cross(n).normalized();
+
+  // ---- projected coordinates and the minimum-area enclosing rectangle
+  std::vector<P2> q(m);
+  double thickness2 = 0;
+  for (size_t k = 0; k < m; ++k) {
+    Eigen::Vector3d d(points[k].x - c.x(), points[k].y - c.y(), points[k].z - c.z());
+    q[k] = {a.dot(d), b.dot(d)};
+    const double h = n.dot(d);
+    thickness2 += h * h;
+  }
+  std::vector<P2> hull = convex_hull(q);
+  double best_area = INFINITY, best_angle = 0;
+  // Rotating calipers would be O(h); the hull of scattered data has at most a few hundred
+  // vertices, so the O(h^2) scan over edge directions is simpler and fast enough.
+  for (size_t i = 0; i < hull.size(); ++i) {
+    P2 e{hull[(i + 1) % hull.size()].x - hull[i].x, hull[(i + 1) % hull.size()].y - hull[i].y};
+    const double len = std::hypot(e.x, e.y);
+    if (len == 0) continue;
+    const double cx = e.x / len, cy = e.y / len;
+    double lo_s = INFINITY, hi_s = -INFINITY, lo_t = INFINITY, hi_t = -INFINITY;
+    for (const P2& h : hull) {
+      const double s = cx * h.x + cy * h.y, t = -cy * h.x + cx * h.y;
+      lo_s = std::min(lo_s, s), hi_s = std::max(hi_s, s);
+      lo_t = std::min(lo_t, t), hi_t = std::max(hi_t, t);
+    }
+    const double area = (hi_s - lo_s) * (hi_t - lo_t);
+    if (area < best_area * (1 - 1e-12)) best_area = area, best_angle = std::atan2(cy, cx);
+  }
+  // In-plane axes of the rectangle; of its four side directions take the one closest to +x.
+  Eigen::Vector3d best_u = a, best_v = b;
+  double best_x = -INFINITY;
+  for (int quarter = 0; quarter < 4; ++quarter) {
+    const double angle = best_angle + quarter * M_PI / 2;
+    Eigen::Vector3d du = std::cos(angle) * a + std::sin(angle) * b;
+    if (du.x() > best_x + 1e-12) best_x = du.x(), best_u = du, best_v = n.cross(du);
+  }
+
+  PlaneParameters result;
+  PointParameters& par = result.parameters;
+  par.u.resize(m);
+  par.v.resize(m);
+  double lo_u = INFINITY, hi_u = -INFINITY, lo_v = INFINITY, hi_v = -INFINITY;
+  for (size_t k = 0; k < m; ++k) {
+    Eigen::Vector3d d(points[k].x - c.x(), points[k].y - c.y(), points[k].z - c.z());
+    par.u[k] = best_u.dot(d);
+    par.v[k] = best_v.dot(d);
+    lo_u = std::min(lo_u, par.u[k]), hi_u = std::max(hi_u, par.u[k]);
+    lo_v = std::min(lo_v, par.v[k]), hi_v = std::max(hi_v, par.v[k]);
+  }
+  if (!(hi_v - lo_v > 1e-9 * (hi_u - lo_u)))
+    throw_bad_input(source, "", "all points are collinear: no surface to fit");
+  normalize_to_unit_square(par);
+  PlaneFrame& f = result.frame;
+  Eigen::Vector3d o = c + lo_u * best_u + lo_v * best_v;
+  f.origin = {o.x(), o.y(), o.z()};
+  f.axis_u = {best_u.x(), best_u.y(), best_u.z()};
+  f.axis_v = {best_v.x(), best_v.y(), best_v.z()};
+  f.normal = {n.x(), n.y(), n.z()};
+  f.extent_u = hi_u - lo_u;
+  f.extent_v = hi_v - lo_v;
+  f.thickness = std::sqrt(thickness2 / double(m));
+  return result;
+}
+
+} // namespace sg::fit
