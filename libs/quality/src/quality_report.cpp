@@ -1,0 +1,139 @@
+#include "surfgrid/quality/quality_report.h"
+
+#include "surfgrid/core/atomic_file.h"
+#include "surfgrid/core/error.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/quality/metric_table.h"
+#include "surfgrid/quality/quality_gate.h"
+#include "surfgrid/quality/report_csv.h"
+#include "surfgrid/quality/report_html.h"
+#include "surfgrid/quality/report_json.h"
+#include "surfgrid/quality/report_text.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace sg::quality {
+
+const MetricStatistics* GridQuality::find(const std::string& metric) const {
+  if (metric == "node_orthogonality") return &node_orthogonality;
+  for (const auto& s : metrics)
+    if (s.name == metric) return &s;
+  return nullptr;
+}
+
+GridQuality grid_quality(const io::Grid& grid, const std::string& name,
+                         const nurbs::BSplineSurface* surface, int worst_count) {
+  GridQuality q;
+  q.name = name;
+  q.ni = grid.ni;
+  q.nj = grid.nj;
+  q.periodic_i = grid.periodic_i;
+  q.periodic_j = grid.periodic_j;
+  q.units = grid.units;
+  q.grid = grid;
+  CellMetricsOptions options;
+  options.surface = surface;
+  try {
+    q.cells = cell_metrics(grid, options);
+  } catch (const Error& e) {
+    throw Error(e.kind(), name, e.place(), e.reason());
+  }
+  for (const auto& info : metric_table()) {
+    const auto& values = q.cells.*info.field;
+    if (!values.empty())
+      q.metrics.push_back(metric_statistics(values, info, q.cells.cells_i, worst_count));
+  }
+  static const MetricInfo node_info = {"node_orthogonality",
+                                       "deg",
+                                       Worse::high,
+                                       "cfd",
+                                       "|angle between grid lines - 90| at each node",
+                                       nullptr};
+  q.node_orthogonality =
+      metric_statistics(q.cells.node_orthogonality, node_info, grid.ni, worst_count);
+  return q;
+}
+
+namespace {
+
+const io::Patch& matching_patch(const io::PatchFile& patches, const io::Grid& grid,
+                                const std::string& grid_path, const std::string& patch_path) {
+  const io::Patch* found = nullptr;
+  if (grid.patch_id == 0 && patches.patches.size() == 1) found = &patches.patches[0];
+  for (const auto& p : patches.patches)
+    if (p.id == grid.patch_id) found = &p;
+  if (!found)
+    throw_bad_input(patch_path, "patch " + std::to_string(grid.patch_id),
+                    "no such patch for grid " + grid_path);
+  if (!grid.patch_hash.empty() && io::patch_hash(*found) != grid.patch_hash)
+    throw_bad_input(grid_path, "patch_hash",
+                    "the grid was made on a different patch " + std::to_string(found->id) +
+                        " than the one in " + patch_path + " (hash mismatch)");
+  return *found;
+}
+
+} // namespace
+
+QualityReport run_quality_report(const QualityOptions& options, std::ostream& out) {
+  if (options.grid_paths.empty()) throw_usage("no grid file given");
+  if (options.worst < 0) throw_usage("--worst must be >= 0");
+  if (!find_metric(options.color_by))
+    throw_usage("--color-by '" + options.color_by +
+                "': unknown metric (see docs/quality-report.md)");
+  std::vector<Gate> gates;
+  for (const auto& text : options.require) gates.push_back(parse_gate(text));
+
+  io::PatchFile patches;
+  if (!options.surface_path.empty()) patches = io::read_patch_file(options.surface_path);
+
+  QualityReport report;
+  for (const auto& path : options.grid_paths) {
+    const io::Grid grid = io::read_grid(path);
+    const nurbs::BSplineSurface* surface = nullptr;
+    if (!options.surface_path.empty())
+      surface = &matching_patch(patches, grid, path, options.surface_path).surface;
+    report.grids.push_back(grid_quality(grid, path, surface, options.worst));
+  }
+  for (const auto& grid : report.grids)
+    for (const auto& gate : gates) report.gates.push_back(evaluate_gate(gate, grid));
+
+  if (!options.csv_path.empty())
+    write_file_atomically(
+        options.csv_path, [&](std::ostream& s) { write_csv_report(report, s); }, false);
+  if (!options.html_path.empty())
+    write_file_atomically(
+        options.html_path, [&](std::ostream& s) { write_html_report(report, options.color_by, s); },
+        false);
+  if (!options.json_path.empty() && options.json_path != "-")
+    write_file_atomically(
+        options.json_path, [&](std::ostream& s) { s << json_report(report); }, false);
+  if (options.json_path == "-")
+    out << json_report(report);
+  else
+    write_text_report(report, out);
+  out.flush();
+
+  std::ostringstream failed;
+  int failures = 0;
+  for (const auto& r : report.gates) {
+    if (r.passed) continue;
+    if (failures++) failed << "; ";
+    failed << "'" << r.gate.text << "' on " << r.grid << ": ";
+    if (std::isnan(r.value)) {
+      failed << r.note;
+    } else {
+      failed.precision(6);
+      failed << r.gate.stat << (r.gate.stat == "count" ? "_" : ".") << r.gate.metric << " = "
+             << r.value << ", missed by " << r.margin;
+    }
+  }
+  if (failures)
+    throw Error(ErrorKind::GateFailed, "", "",
+                std::to_string(failures) + " gate" + (failures > 1 ? "s" : "") +
+                    " failed: " + failed.str());
+  return report;
+}
+
+} // namespace sg::quality

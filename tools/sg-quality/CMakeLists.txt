@@ -1,0 +1,1 @@
+sg_tool(sg-quality SOURCES main.cpp DEPS sg::quality)
