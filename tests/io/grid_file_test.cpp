@@ -300,3 +300,38 @@ TEST_CASE("read_grid names a missing file", "[io]") {
   CHECK_THROWS_WITH(sg::io::read_grid("/nonexistent/g.sgrid"),
                     Contains("/nonexistent/g.sgrid") && Contains("cannot open"));
 }
+
+TEST_CASE("read_grid from a file rejects the same damage as parse_grid", "[io]") {
+  // read_grid reads binary data straight from the file: check its own size and header paths.
+  sg::test::TempDir dir;
+  const std::string path = dir.file("d.sgrid");
+  const std::string b = good_bytes(sg::io::GridEncoding::binary);
+  const std::string big_header = "{\"pad\":\"" + std::string(100000, 'p') + "\"," + b.substr(1);
+  struct Case {
+    std::string bytes, place, reason;
+  };
+  const Case cases[] = {
+      {b.substr(0, b.size() - 3), "data", "truncated"},
+      {b + "zz", "byte " + std::to_string(b.size()), "trailing data: 2 bytes"},
+      {"", "header", "empty file"},
+      {header_of(b), "header", "no end of the header line"},
+      {std::string(20000, 'a'), "header", "no end of the header line"},
+      {big_header.substr(0, big_header.size() - 1), "data", "truncated"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.reason);
+    sg::test::write_file(path, c.bytes);
+    try {
+      sg::io::read_grid(path);
+      FAIL("accepted");
+    } catch (const sg::Error& e) {
+      CHECK(e.kind() == sg::ErrorKind::BadInput);
+      CHECK(e.file() == path);
+      CHECK_THAT(e.place(), Contains(c.place));
+      CHECK_THAT(e.reason(), Contains(c.reason));
+    }
+  }
+  // A long header (segments, padding) needs several prefix reads; the data still reads exactly.
+  sg::test::write_file(path, big_header);
+  check_same_grid(sg::io::read_grid(path), sg::test::sample_grid(4, 3));
+}

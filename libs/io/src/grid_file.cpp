@@ -12,6 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
+#include <fcntl.h>    // open
+#include <sys/stat.h> // fstat
+#include <unistd.h>   // pread, close
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -286,9 +291,13 @@ void check_finite(const Grid& g, const std::string& file, const std::string& whe
   }
 }
 
-void read_binary(Grid& g, const std::string& bytes, size_t offset, const std::string& file) {
+// `copy(offset, destination, count)` fills bytes [offset, offset + count) of the file.
+using CopyBytes = std::function<void(size_t, char*, size_t)>;
+
+void read_binary(Grid& g, size_t file_size, size_t offset, const std::string& file,
+                 const CopyBytes& copy) {
   const size_t n = g.node_count();
-  const size_t available = bytes.size() - offset;
+  const size_t available = file_size - offset;
   // Compare by division: 40 * ni * nj can overflow 64 bits for absurd headers.
   if (available / 40 < n)
     throw_bad_input(file, "data",
@@ -303,7 +312,7 @@ void read_binary(Grid& g, const std::string& bytes, size_t offset, const std::st
   auto fields = fields_of(g);
   for (int f = 0; f < 5; ++f) {
     fields[f]->resize(n);
-    std::memcpy(fields[f]->data(), bytes.data() + offset + size_t(f) * n * 8, n * 8);
+    copy(offset + size_t(f) * n * 8, reinterpret_cast<char*>(fields[f]->data()), n * 8);
     if (!kHostIsLittleEndian) byte_swap_doubles(fields[f]->data(), n);
   }
   check_finite(g, file, "byte ", [&](size_t value) { return std::to_string(offset + 8 * value); });
@@ -392,14 +401,57 @@ Grid parse_grid(const std::string& bytes, const std::string& path_for_messages) 
   Header header = parse_header(bytes.substr(0, newline), file);
   Grid grid = std::move(header.grid);
   if (header.encoding == GridEncoding::binary)
-    read_binary(grid, bytes, newline + 1, file);
+    read_binary(grid, bytes.size(), newline + 1, file, [&](size_t at, char* to, size_t count) {
+      std::memcpy(to, bytes.data() + at, count);
+    });
   else
     read_text(grid, bytes, newline + 1, file);
   return grid;
 }
 
 Grid read_grid(const std::string& path) {
-  return parse_grid(detail::read_bytes(path), path);
+  // Binary data is read straight into the field vectors (no whole-file buffer): under load on
+  // this 2-core machine the extra 40 MB copy of a 1M-node file cost as much as the read itself.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw_bad_input(path, "", std::string("cannot open: ") + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) // pipes and the like: read it all
+    return parse_grid(detail::read_bytes(path), path);
+  const size_t file_size = size_t(info.st_size);
+  auto copy = [&](size_t at, char* to, size_t count) {
+    while (count > 0) {
+      const ssize_t got = ::pread(fd, to, count, off_t(at));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0)
+        throw_bad_input(path, "byte " + std::to_string(at),
+                        got < 0 ? std::string("cannot read: ") + std::strerror(errno)
+                                : std::string("truncated while reading"));
+      to += got;
+      at += size_t(got);
+      count -= size_t(got);
+    }
+  };
+  // The header line: read growing prefixes until its newline shows up.
+  std::string prefix;
+  size_t newline = std::string::npos;
+  for (size_t want = 4096; newline == std::string::npos; want *= 4) {
+    const size_t have = prefix.size();
+    const size_t take = std::min(want, file_size) - have;
+    prefix.resize(have + take);
+    copy(have, prefix.data() + have, take);
+    newline = prefix.find('\n', have);
+    if (newline == std::string::npos && prefix.size() == file_size)
+      return parse_grid(prefix, path); // no header line: let the common code say so
+  }
+  Header header = parse_header(prefix.substr(0, newline), path);
+  if (header.encoding == GridEncoding::text) return parse_grid(detail::read_bytes(path), path);
+  Grid grid = std::move(header.grid);
+  read_binary(grid, file_size, newline + 1, path, copy);
+  return grid;
 }
 
 void write_grid(const Grid& grid, const std::string& path, GridEncoding encoding) {
