@@ -34,10 +34,16 @@ class Messages:
 
 
 def relative_error(read, written):
+    """Max relative difference; a written null (a NaN or infinite value, which JSON cannot
+    hold) must be read back as a non-finite value."""
     read = np.asarray(read, dtype=float).ravel()
-    written = np.asarray(written, dtype=float).ravel()
+    written = np.asarray([np.nan if w is None else w for w in written], dtype=float).ravel()
     if read.shape != written.shape:
         raise ValueError(f"{read.size} values read, {written.size} written")
+    finite = np.isfinite(written)
+    if np.any(np.isfinite(read[~finite])):
+        raise ValueError("a non-finite value came back finite")
+    read, written = read[finite], written[finite]
     scale = np.maximum(np.abs(written), np.finfo(float).tiny)
     return float(np.max(np.abs(read - written) / scale)) if read.size else 0.0
 
