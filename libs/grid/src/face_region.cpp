@@ -220,7 +220,7 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     d.tangent_end = tangent_3d(patch, e.pcurve, d.t_to, dir);
     d.seam = e.seam || use_count[e.edge_id] >= 2;
     const io::Edge* edge = file ? file->find_edge(e.edge_id) : nullptr;
-    bool collapsed = edge && (edge->degenerate || !edge->curve);
+    bool collapsed = edge && edge->degenerate;
     if (!collapsed) { // no 3D extent on the surface either
       collapsed = true;
       const Vec3 p0 = nurbs::surface_point(patch.surface, d.start.u, d.start.v);
@@ -297,8 +297,15 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
       S[3] = chain_of((q + 1) % m, p);
       S[3].point = D[q].end;
       // jmin = S1 (imax = seam S2) or jmin = S3 (imax = seam S0): a collapsed side goes to jmax.
-      const bool s1_collapsed = S[1].uses.empty() || chain_degenerate(S[1]);
-      const int r = s1_collapsed ? 3 : 1;
+      // jmin is S1 or S3: not a collapsed chain (that goes to jmax), else the one running most
+      // nearly along +u.
+      auto score = [&](const Chain& c) {
+        if (c.uses.empty() || chain_degenerate(c)) return -2.0;
+        const UV a = chain_start(c), b = chain_end(c);
+        const double eu = (b.u - a.u) / du, ev = (b.v - a.v) / dv, len = std::hypot(eu, ev);
+        return len > 0 ? eu / len : -1.0;
+      };
+      const int r = score(S[3]) > score(S[1]) + 1e-9 ? 3 : 1;
       assign_sides(region, patch, outer, S, r);
       region.periodic_i = true;
       description << "periodic face (seam), " << m << " edge uses";

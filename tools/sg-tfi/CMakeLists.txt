@@ -1,0 +1,1 @@
+sg_tool(sg-tfi SOURCES main.cpp DEPS sg::grid sg::io)
