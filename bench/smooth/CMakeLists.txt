@@ -1,0 +1,6 @@
+# bench_smooth: scaling of the elliptic smoother (SOR baseline and FAS multigrid) on a curved
+# surface, 65^2 .. 1025^2 nodes to relative residual 1e-10. Not run by ctest.
+add_executable(bench_smooth smooth_scaling.cpp ${CMAKE_SOURCE_DIR}/tests/smooth/smooth_test_support.cpp)
+target_include_directories(bench_smooth PRIVATE ${CMAKE_SOURCE_DIR}/tests/smooth)
+target_compile_options(bench_smooth PRIVATE ${SG_WARNINGS})
+target_link_libraries(bench_smooth PRIVATE sg::smooth sg::sample sg::nurbs sg::io)

@@ -1,0 +1,89 @@
+// bench_smooth: iterations, seconds and seconds per node of the elliptic smoother on a curved
+// surface (a sphere zone with a Mobius-distorted meridian, a rational biquadratic NURBS), from a
+// (u,v) TFI grid with boundary nodes uniform in longitude and in Mercator ordinate, P = Q = 0,
+// Dirichlet sides, to relative residual 1e-10.
+// Usage: bench_smooth [--sizes 65,129,...] [--sor-max N] [--threads N] [--history]
+#include "smooth_test_support.h"
+#include "surfgrid/smooth/elliptic_smooth.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace sg;
+using namespace sg::smooth;
+
+namespace {
+const double kPi = 3.14159265358979323846;
+const double kLat0 = 0.15, kLat1 = 1.0, kLon = 1.2;
+double mercator(double lat) {
+  return std::log(std::tan(0.25 * kPi + 0.5 * lat));
+}
+
+io::Grid initial(const io::Patch& patch, int n) {
+  auto exact = [n](int i, int j) {
+    const double lon = kLon * i / (n - 1);
+    const double y = mercator(kLat0) + (mercator(kLat1) - mercator(kLat0)) * j / (n - 1);
+    const double lat = 2.0 * std::atan(std::exp(y)) - 0.5 * kPi;
+    return Vec3{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
+  };
+  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+    if (!side) return test::UV{s, t};
+    return test::invert(patch.surface, exact(i, j), {s, t});
+  });
+  test::tfi_interior(patch, g);
+  return g;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes = {65, 129, 257, 513, 1025};
+  int sor_max_size = 257, threads = 1;
+  bool history = false;
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
+      sizes.clear();
+      std::stringstream ss(argv[++a]);
+      std::string item;
+      while (std::getline(ss, item, ',')) sizes.push_back(std::stoi(item));
+    } else if (!std::strcmp(argv[a], "--sor-max") && a + 1 < argc) {
+      sor_max_size = std::atoi(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
+      threads = std::atoi(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--history")) {
+      history = true;
+    }
+  }
+  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  std::printf("%-10s %8s %6s %10s %12s %10s %s\n", "solver", "nodes", "iters", "seconds", "s/node",
+              "rel.res", "stop");
+  for (SolverKind solver : {SolverKind::multigrid, SolverKind::sor}) {
+    for (int n : sizes) {
+      if (solver == SolverKind::sor && n > sor_max_size) continue;
+      const io::Grid g = initial(patch, n);
+      EllipticOptions o;
+      o.solver = solver;
+      o.threads = threads;
+      if (history)
+        o.on_iteration = [](const IterationRecord& r) {
+          std::printf("  %4d %.3e %.3f\n", r.iteration, r.relative_residual, r.seconds);
+        };
+      const auto t0 = std::chrono::steady_clock::now();
+      const EllipticResult r = elliptic_smooth(patch, g, o);
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %s\n",
+                  solver == SolverKind::sor ? "sor" : "multigrid", n, n, r.iterations, sec,
+                  sec / (double(n) * n), r.relative_residual, stop_reason_name(r.stop));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

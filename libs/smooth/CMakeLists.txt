@@ -1,0 +1,7 @@
+# The elliptic surface grid generator of Khamayseh & Mastin 1996 §3-§4: kernels, control functions,
+# boundary conditions, the SOR baseline and the FAS multigrid solver.
+file(GLOB SG_SMOOTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+sg_library(smooth
+  SOURCES ${SG_SMOOTH_SOURCES}
+  DEPS sg::grid sg::io sg::nurbs sg::core
+  PRIVATE_DEPS Threads::Threads)

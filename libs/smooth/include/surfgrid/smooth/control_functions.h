@@ -1,0 +1,43 @@
+// control_functions: the control functions P, Q of Eq. (3.22) for the modes of --control.
+//
+// In:  the patch (its NURBS surface), the initial grid (ni x nj, i fastest, u,v in the patch
+//      domain; periodic_i / periodic_j honoured), the mode, a weight that blends towards zero
+//      (P, Q are multiplied by it), and the number of smoothing passes for `initial`.
+// Out: control_p, control_q, ni*nj each, per index step (dimension 1/index step); boundary nodes
+//      hold 0 (they never enter the interior equations).
+// Modes (Khamayseh & Mastin 1996 §4):
+// - none: P = Q = 0, the harmonic (conformal for a square) grid.
+// - initial: at every interior node (3.20)-(3.21) are solved for P and Q with the initial grid's
+//   central differences: [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = [J^2 Δ2u - g22 u_xixi
+//   + 2 g12 u_xieta - g11 u_etaeta; the same with v], so the initial grid solves the system; then
+//   P is smoothed along eta lines and Q along xi lines (passes of the 1-2-1 filter), which keeps
+//   the relative spacing of the initial grid on a smoother grid. |P|, |Q| are clamped to 2.
+// - boundary (Thomas & Middlecoff 1980): P from the arc-length distribution of the jmin and jmax
+//   sides (P = -s_xixi / s_xi), interpolated linearly in eta; Q likewise from imin/imax in xi.
+//   For grids whose initial cells have near-zero area (paper Fig. 4). A degenerate side gives no
+//   values; the opposite side's are used.
+// Errors: none for valid grids (ni, nj >= 3). Cost: one surface evaluation per node (initial).
+// Symbols: docs/method.md. See also: elliptic_smooth.h.
+#pragma once
+
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+
+#include <string>
+#include <vector>
+
+namespace sg::smooth {
+
+enum class ControlMode { none, initial, boundary };
+
+/// "none" | "initial" | "boundary"; throws sg::Error(Usage) otherwise.
+ControlMode parse_control_mode(const std::string& text);
+
+struct ControlFunctions {
+  std::vector<double> control_p, control_q; // ni*nj, per index step
+};
+
+ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
+                                   double weight = 1.0, int smoothing_passes = 2);
+
+} // namespace sg::smooth

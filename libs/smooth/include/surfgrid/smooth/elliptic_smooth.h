@@ -1,0 +1,91 @@
+// elliptic_smooth: the elliptic surface grid of Khamayseh & Mastin 1996 from an initial grid.
+//
+// Solves the quasi-linear elliptic system (3.20)-(3.21) for the parameters (u,v) of the interior
+// nodes, so the nodes stay on the surface:
+//   g22 (u_xixi + P u_xi) - 2 g12 u_xieta + g11 (u_etaeta + Q u_eta) = J^2 Δ2u   (and v)
+// with the grid metric g_ij of (3.18) from the analytic surface metric and central differences of
+// (u,v), J = param_jacobian, and the Beltramians Δ2u, Δ2v of (3.14)-(3.15) from the NURBS's
+// analytic second derivatives (surface_metric.h). Second-order central differences at unit index
+// spacing.
+// In:  patch (its NURBS surface and domain; its side curves for orthogonal sides), the initial
+//      grid (ni x nj >= 3 x 3, i fastest, u,v inside the patch domain, x,y,z in model units,
+//      not folded), options (below).
+// Out: EllipticResult: the grid (u,v updated, x,y,z re-evaluated), why the solver stopped, the
+//      residual history, and the fold report of the final grid. "Not converged" and "folded" are
+//      fields, not exceptions: the caller decides (sg-smooth exits 4 on fold or divergence).
+// Solvers: `multigrid` (default): nonlinear multigrid FAS, V(2,1) cycles of four-colour
+// Gauss-Seidel, full weighting, bilinear correction, coarse operators rediscretized at each
+// level's own index spacing; `sor`: lexicographic point SOR (the baseline, single-threaded).
+// Stops when the relative residual ||R|| / ||R_0|| <= tolerance (or ||R|| is at rounding level,
+// within 10x of its rounding level, elliptic_residual.h: converged), on stagnation, divergence
+// or max_iterations.
+// Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
+// sets, sums are taken in a fixed order).
+// Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),
+// sg::Error(Usage) for invalid options. Cost: see docs/method.md and bench/smooth.
+// See also: surface_metric.h, grid_metric.h, elliptic_residual.h, control_functions.h,
+// boundary_conditions.h, grid_folding.h.
+#pragma once
+
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/smooth/boundary_conditions.h"
+#include "surfgrid/smooth/control_functions.h"
+#include "surfgrid/smooth/grid_folding.h"
+
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace sg::smooth {
+
+enum class SolverKind { multigrid, sor };
+/// "multigrid" | "sor"; throws sg::Error(Usage) otherwise.
+SolverKind parse_solver_kind(const std::string& text);
+
+enum class StopReason { converged, stagnated, max_iterations, diverged };
+const char* stop_reason_name(StopReason reason);
+
+struct IterationRecord {
+  int iteration = 0;            // 1-based: multigrid cycles or SOR sweeps
+  double relative_residual = 0; // ||R|| / ||R_0||
+  double seconds = 0;           // wall time since the solver started
+};
+
+struct EllipticOptions {
+  ControlMode control = ControlMode::none;   // --control
+  double control_weight = 1.0;               // --control-weight: P, Q multiplied by it, [0,1]
+  int control_smoothing_passes = 2;          // 1-2-1 passes for --control initial
+  BoundaryConditions boundary{};             // --bc; periodic and degenerate sides are automatic
+  SolverKind solver = SolverKind::multigrid; // --solver
+  double tolerance = 1e-10;                  // --tolerance: relative residual
+  int max_iterations = 0;                    // --max-iterations; 0: 200 cycles / 100000 sweeps
+  double sor_omega = std::numeric_limits<double>::quiet_NaN(); // NaN: 2/(1+sin(pi/(n-1)))
+  int threads = 0;                                             // --threads; 0: all cores
+  // 1: the paper's system. 0 drops the Beltramians (Winslow's equations in (u,v), what Gmsh's
+  // smoother does); -1 flips their sign. Only for comparisons and the tests' negative controls.
+  double beltrami_scale = 1.0;
+  double boundary_decay = 0.5;      // dirichlet-orthogonal: control decays as exp(-decay * index)
+  double boundary_relaxation = 0.3; // dirichlet-orthogonal: relaxation of the boundary controls
+  std::function<void(const IterationRecord&)> on_iteration; // progress, --history
+  void validate() const;                                    // throws sg::Error(Usage)
+};
+
+struct EllipticResult {
+  io::Grid grid;
+  StopReason stop = StopReason::max_iterations;
+  int iterations = 0;
+  double relative_residual = std::numeric_limits<double>::quiet_NaN();
+  double initial_residual = std::numeric_limits<double>::quiet_NaN(); // ||R_0||, weighted L2
+  std::vector<IterationRecord> history;
+  FoldReport fold;                          // of the final grid
+  std::vector<double> control_p, control_q; // as used (ni*nj)
+  int levels = 1;                           // multigrid levels used
+  bool ok() const { return !fold.folded && stop != StopReason::diverged; }
+};
+
+EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
+                               const EllipticOptions& options);
+
+} // namespace sg::smooth

@@ -1,0 +1,32 @@
+// find_folded_cell: the first cell of a grid whose Jacobian in (u,v) or on the surface is <= 0.
+//
+// In:  the patch's surface and a grid (ni x nj, u,v and x,y,z filled). For every cell (i,j)
+//      (0 <= i < ni-1, 0 <= j < nj-1), j outer, i inner, at each of its 4 corners: the
+//      parametric Jacobian (2D cross product of the cell's two edges at the corner, oriented
+//      +xi, +eta) and the surface Jacobian (3D cross product of the same edges, dotted with the
+//      unit normal S_u x S_v / |S_u x S_v| at the cell's centre). Corners with an edge of zero
+//      length (a degenerate side: pole, apex) are skipped.
+// Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
+//      units^2 or model units^2).
+// noexcept apart from allocation. Cost: one surface evaluation per cell.
+#pragma once
+
+#include "surfgrid/io/grid.h"
+#include "surfgrid/nurbs/bspline.h"
+
+#include <string>
+
+namespace sg::smooth {
+
+struct FoldReport {
+  bool folded = false;
+  int i = -1, j = -1;               // the cell
+  int corner_i = -1, corner_j = -1; // the corner node where the Jacobian is <= 0
+  std::string jacobian;             // "param_jacobian" or "surface_jacobian"
+  double value = 0;                 // that Jacobian
+  std::string describe() const;     // "cell (i,j): param_jacobian = -1e-3 <= 0 at node (i,j)"
+};
+
+FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& grid);
+
+} // namespace sg::smooth

@@ -1,0 +1,380 @@
+// The hot loops of the elliptic smoother (see elliptic_level.h). Cost lines are per node and are
+// backed by bench/smooth.
+#include "elliptic_level.h"
+
+#include "surfgrid/nurbs/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace sg::smooth::detail {
+
+// ---------------------------------------------------------------------------------------------
+// Surface sampler
+
+namespace {
+// Shift (u,v) by whole seam offsets (du,dv) so that the dominant coordinate is inside [lo,hi].
+void wrap_by_offset(double& u, double& v, double du, double dv, double u_lo, double u_hi,
+                    double v_lo, double v_hi) {
+  const bool along_u = std::fabs(du) >= std::fabs(dv);
+  const double period = along_u ? du : dv;
+  if (period == 0) return;
+  double& x = along_u ? u : v;
+  const double lo = along_u ? u_lo : v_lo, hi = along_u ? u_hi : v_hi;
+  const double slack = 1e-12 * std::fabs(period);
+  for (int k = 0; k < 3 && x < lo - slack; ++k) {
+    const double s = period > 0 ? 1.0 : -1.0;
+    u += s * du, v += s * dv;
+  }
+  for (int k = 0; k < 3 && x > hi + slack; ++k) {
+    const double s = period > 0 ? 1.0 : -1.0;
+    u -= s * du, v -= s * dv;
+  }
+}
+} // namespace
+
+void SurfaceSampler::to_domain(double& u, double& v) const noexcept {
+  if (wrap_i) wrap_by_offset(u, v, off_i_u, off_i_v, u_min, u_max, v_min, v_max);
+  if (wrap_j) wrap_by_offset(u, v, off_j_u, off_j_v, u_min, u_max, v_min, v_max);
+  u = std::min(std::max(u, u_min), u_max);
+  v = std::min(std::max(v, v_min), v_max);
+}
+
+nurbs::SurfaceDerivatives SurfaceSampler::derivatives(double u, double v,
+                                                      nurbs::SpanHint& hint) const noexcept {
+  to_domain(u, v);
+  return evaluator->evaluate(u, v, hint);
+}
+
+SurfaceMetric SurfaceSampler::metric(double u, double v, nurbs::SpanHint& hint) const noexcept {
+  return surface_metric(derivatives(u, v, hint));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Level
+
+void Level::gather(int i, int j, NodeStencil& s) const noexcept {
+  if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
+    for (int b = 0; b < 3; ++b) {
+      const int k = index(i - 1, j + b - 1);
+      for (int a = 0; a < 3; ++a) {
+        s.u[a + 3 * b] = u[k + a];
+        s.v[a + 3 * b] = v[k + a];
+      }
+    }
+    return;
+  }
+  // A seam node: neighbours across the seam come from the other side, shifted by the offset.
+  for (int b = 0; b < 3; ++b) {
+    for (int a = 0; a < 3; ++a) {
+      int ii = i + a - 1, jj = j + b - 1;
+      double du = 0, dv = 0;
+      if (ii < 0 && periodic_i) ii += ni - 1, du -= off_i_u, dv -= off_i_v;
+      if (ii > ni - 1 && periodic_i) ii -= ni - 1, du += off_i_u, dv += off_i_v;
+      if (jj < 0 && periodic_j) jj += nj - 1, du -= off_j_u, dv -= off_j_v;
+      if (jj > nj - 1 && periodic_j) jj -= nj - 1, du += off_j_u, dv += off_j_v;
+      ii = std::min(std::max(ii, 0), ni - 1);
+      jj = std::min(std::max(jj, 0), nj - 1);
+      const int k = index(ii, jj);
+      s.u[a + 3 * b] = u[k] + du;
+      s.v[a + 3 * b] = v[k] + dv;
+    }
+  }
+}
+
+void Level::set(int i, int j, double u_new, double v_new) noexcept {
+  const int k = index(i, j);
+  u[k] = u_new;
+  v[k] = v_new;
+  const bool seam_i = periodic_i && i == 0, seam_j = periodic_j && j == 0;
+  if (seam_i) {
+    const int m = index(ni - 1, j);
+    u[m] = u_new + off_i_u, v[m] = v_new + off_i_v;
+  }
+  if (seam_j) {
+    const int m = index(i, nj - 1);
+    u[m] = u_new + off_j_u, v[m] = v_new + off_j_v;
+  }
+  if (seam_i && seam_j) {
+    const int m = index(ni - 1, nj - 1);
+    u[m] = u_new + off_i_u + off_j_u, v[m] = v_new + off_i_v + off_j_v;
+  }
+}
+
+void Level::sync_all_mirrors() noexcept {
+  if (periodic_i)
+    for (int j = 0; j < nj; ++j) set(0, j, u[index(0, j)], v[index(0, j)]);
+  if (periodic_j)
+    for (int i = 0; i < ni; ++i) set(i, 0, u[index(i, 0)], v[index(i, 0)]);
+}
+
+Level fine_level(const io::Grid& g) {
+  Level l;
+  l.ni = g.ni, l.nj = g.nj;
+  l.periodic_i = g.periodic_i, l.periodic_j = g.periodic_j;
+  l.u = g.u, l.v = g.v;
+  const int n = g.ni * g.nj;
+  l.f_u.assign(n, 0.0), l.f_v.assign(n, 0.0), l.p.assign(n, 0.0), l.q.assign(n, 0.0);
+  l.role.assign(n, active);
+  if (l.periodic_i) {
+    l.off_i_u = g.u[g.index(g.ni - 1, 0)] - g.u[0];
+    l.off_i_v = g.v[g.index(g.ni - 1, 0)] - g.v[0];
+  }
+  if (l.periodic_j) {
+    l.off_j_u = g.u[g.index(0, g.nj - 1)] - g.u[0];
+    l.off_j_v = g.v[g.index(0, g.nj - 1)] - g.v[0];
+  }
+  for (int j = 0; j < g.nj; ++j)
+    for (int i = 0; i < g.ni; ++i) {
+      const bool side_i = !l.periodic_i && (i == 0 || i == g.ni - 1);
+      const bool side_j = !l.periodic_j && (j == 0 || j == g.nj - 1);
+      if (side_i || side_j)
+        l.role[l.index(i, j)] = fixed;
+      else if ((l.periodic_i && i == g.ni - 1) || (l.periodic_j && j == g.nj - 1))
+        l.role[l.index(i, j)] = mirror;
+    }
+  return l;
+}
+
+SurfaceSampler make_sampler(const io::Patch& patch, const Level& level) {
+  SurfaceSampler s;
+  s.surface = &patch.surface;
+  s.evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
+  const bool has_domain = patch.u_max > patch.u_min && patch.v_max > patch.v_min;
+  s.u_min = has_domain ? patch.u_min : patch.surface.u_first();
+  s.u_max = has_domain ? patch.u_max : patch.surface.u_last();
+  s.v_min = has_domain ? patch.v_min : patch.surface.v_first();
+  s.v_max = has_domain ? patch.v_max : patch.surface.v_last();
+  s.wrap_i = level.periodic_i, s.wrap_j = level.periodic_j;
+  s.off_i_u = level.off_i_u, s.off_i_v = level.off_i_v;
+  s.off_j_u = level.off_j_u, s.off_j_v = level.off_j_v;
+  return s;
+}
+
+void for_chunks(int count, int threads, const std::function<void(int, int)>& f) {
+  threads = std::max(1, std::min(threads, count));
+  if (threads == 1) {
+    f(0, count);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  for (int t = 1; t < threads; ++t) {
+    const int b = int(int64_t(count) * t / threads), e = int(int64_t(count) * (t + 1) / threads);
+    pool.emplace_back([&f, b, e] { f(b, e); });
+  }
+  f(0, int(int64_t(count) / threads));
+  for (auto& th : pool) th.join();
+}
+
+namespace {
+
+// The Newton-on-the-diagonal update of one node (the metric coefficients do not depend on the
+// centre node, the Beltramians are lagged).
+inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, int i,
+                       int j, nurbs::SpanHint& hint, NodeResidual* seen = nullptr) {
+  const int k = level.index(i, j);
+  NodeStencil s;
+  level.gather(i, j, s);
+  const SurfaceMetric m = sampler.metric(level.u[k], level.v[k], hint);
+  const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], st.beltrami_scale);
+  const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
+  if (seen) {
+    *seen = r;
+    seen->operator_u = res_u, seen->operator_v = res_v;
+  }
+  if (!(r.diagonal > 0)) return; // a degenerate node: leave it (the fold check reports it)
+  double u_new = level.u[k] + st.omega * res_u / r.diagonal;
+  double v_new = level.v[k] + st.omega * res_v / r.diagonal;
+  u_new = std::min(std::max(u_new, st.u_min), st.u_max);
+  v_new = std::min(std::max(v_new, st.v_min), st.v_max);
+  level.set(i, j, u_new, v_new);
+}
+
+// Rows that are updated: the mirror row of a grid periodic in j is not.
+int last_row(const Level& level) {
+  return level.periodic_j ? level.nj - 2 : level.nj - 1;
+}
+int last_column(const Level& level) {
+  return level.periodic_i ? level.ni - 2 : level.ni - 1;
+}
+
+} // namespace
+
+void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st) {
+  // With a periodic j of odd period, rows 0 and nj-2 share a colour and are neighbours: keep
+  // them on one thread so the result cannot depend on the thread count.
+  const bool odd_period_j = level.periodic_j && (level.nj - 1) % 2 == 1;
+  const int threads = odd_period_j ? 1 : st.threads;
+  for (int colour = 0; colour < 4; ++colour) {
+    const int ci = colour % 2, cj = colour / 2;
+    const int rows = (last_row(level) - cj) / 2 + 1;
+    for_chunks(rows, threads, [&](int rb, int re) {
+      for (int r = rb; r < re; ++r) {
+        const int j = cj + 2 * r;
+        nurbs::SpanHint hint;
+        for (int i = ci; i <= last_column(level); i += 2)
+          if (level.role[level.index(i, j)] == active) relax_node(level, sampler, st, i, j, hint);
+      }
+    });
+  }
+}
+
+std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
+                                    const SweepSettings& st, double weight_u, double weight_v) {
+  double sum = 0, rounding = 0;
+  nurbs::SpanHint hint;
+  for (int j = 0; j <= last_row(level); ++j)
+    for (int i = 0; i <= last_column(level); ++i) {
+      if (level.role[level.index(i, j)] != active) continue;
+      NodeResidual r;
+      relax_node(level, sampler, st, i, j, hint, &r);
+      const double ru = r.operator_u * weight_u, rv = r.operator_v * weight_v;
+      const double ou = r.rounding_u * weight_u, ov = r.rounding_v * weight_v;
+      sum += ru * ru + rv * rv;
+      rounding += ou * ou + ov * ov;
+    }
+  return {sum, rounding};
+}
+
+ResidualNorms level_residual(const Level& level, const SurfaceSampler& sampler,
+                             double beltrami_scale, int threads, double weight_u, double weight_v,
+                             std::vector<double>* r_u, std::vector<double>* r_v,
+                             std::vector<double>* n_u, std::vector<double>* n_v) {
+  const int nodes = level.ni * level.nj;
+  if (r_u) r_u->assign(nodes, 0.0), r_v->assign(nodes, 0.0);
+  if (n_u) n_u->assign(nodes, 0.0), n_v->assign(nodes, 0.0);
+  std::vector<double> row_res(level.nj, 0.0), row_scale(level.nj, 0.0), row_round(level.nj, 0.0);
+  const int rows = last_row(level) + 1;
+  for_chunks(rows, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j) {
+      double sr = 0, ss = 0, so = 0;
+      nurbs::SpanHint hint;
+      for (int i = 0; i <= last_column(level); ++i) {
+        const int k = level.index(i, j);
+        if (level.role[k] != active) continue;
+        NodeStencil s;
+        level.gather(i, j, s);
+        const SurfaceMetric m = sampler.metric(level.u[k], level.v[k], hint);
+        const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], beltrami_scale);
+        const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
+        if (r_u) (*r_u)[k] = ru, (*r_v)[k] = rv;
+        if (n_u) (*n_u)[k] = r.operator_u, (*n_v)[k] = r.operator_v;
+        sr += (ru * weight_u) * (ru * weight_u) + (rv * weight_v) * (rv * weight_v);
+        ss += (r.scale_u * weight_u) * (r.scale_u * weight_u) +
+              (r.scale_v * weight_v) * (r.scale_v * weight_v);
+        so += (r.rounding_u * weight_u) * (r.rounding_u * weight_u) +
+              (r.rounding_v * weight_v) * (r.rounding_v * weight_v);
+      }
+      row_res[j] = sr, row_scale[j] = ss, row_round[j] = so;
+    }
+  });
+  ResidualNorms norms;
+  for (int j = 0; j < level.nj; ++j)
+    norms.residual += row_res[j], norms.scale += row_scale[j], norms.rounding += row_round[j];
+  norms.residual = std::sqrt(norms.residual);
+  norms.scale = std::sqrt(norms.scale);
+  norms.rounding = std::sqrt(norms.rounding);
+  // Mirrors hold their owner's residual (used by the restriction across a seam).
+  auto copy_mirrors = [&](std::vector<double>* a) {
+    if (!a) return;
+    if (level.periodic_i)
+      for (int j = 0; j < level.nj; ++j)
+        (*a)[level.index(level.ni - 1, j)] = (*a)[level.index(0, j)];
+    if (level.periodic_j)
+      for (int i = 0; i < level.ni; ++i)
+        (*a)[level.index(i, level.nj - 1)] = (*a)[level.index(i, 0)];
+  };
+  copy_mirrors(r_u), copy_mirrors(r_v), copy_mirrors(n_u), copy_mirrors(n_v);
+  return norms;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Multigrid transfers
+
+bool can_coarsen(const Level& fine) {
+  return (fine.ni - 1) % 2 == 0 && (fine.nj - 1) % 2 == 0 && (fine.ni - 1) / 2 + 1 >= 5 &&
+         (fine.nj - 1) / 2 + 1 >= 5;
+}
+
+Level coarsen_structure(const Level& fine) {
+  Level c;
+  c.ni = (fine.ni - 1) / 2 + 1;
+  c.nj = (fine.nj - 1) / 2 + 1;
+  c.periodic_i = fine.periodic_i, c.periodic_j = fine.periodic_j;
+  c.off_i_u = fine.off_i_u, c.off_i_v = fine.off_i_v;
+  c.off_j_u = fine.off_j_u, c.off_j_v = fine.off_j_v;
+  const int n = c.ni * c.nj;
+  c.u.resize(n), c.v.resize(n), c.f_u.assign(n, 0.0), c.f_v.assign(n, 0.0);
+  c.p.resize(n), c.q.resize(n), c.role.resize(n);
+  for (int j = 0; j < c.nj; ++j)
+    for (int i = 0; i < c.ni; ++i) {
+      const int k = c.index(i, j), kf = fine.index(2 * i, 2 * j);
+      c.role[k] = fine.role[kf];
+      // P, Q are per index step: one coarse step is two fine steps.
+      c.p[k] = 2.0 * fine.p[kf];
+      c.q[k] = 2.0 * fine.q[kf];
+    }
+  inject(fine, c);
+  return c;
+}
+
+void inject(const Level& fine, Level& coarse) {
+  for (int j = 0; j < coarse.nj; ++j)
+    for (int i = 0; i < coarse.ni; ++i) {
+      const int k = coarse.index(i, j), kf = fine.index(2 * i, 2 * j);
+      coarse.u[k] = fine.u[kf];
+      coarse.v[k] = fine.v[kf];
+    }
+}
+
+void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
+                             std::vector<double>& out) {
+  out.assign(coarse.ni * coarse.nj, 0.0);
+  auto at = [&](int i, int j) {
+    if (fine.periodic_i) i = (i + fine.ni - 1) % (fine.ni - 1);
+    if (fine.periodic_j) j = (j + fine.nj - 1) % (fine.nj - 1);
+    i = std::min(std::max(i, 0), fine.ni - 1);
+    j = std::min(std::max(j, 0), fine.nj - 1);
+    return r[fine.index(i, j)];
+  };
+  for (int J = 0; J < coarse.nj; ++J)
+    for (int I = 0; I < coarse.ni; ++I) {
+      const int k = coarse.index(I, J);
+      if (coarse.role[k] != active) continue;
+      const int i = 2 * I, j = 2 * J;
+      out[k] = (4.0 * at(i, j) + 2.0 * (at(i - 1, j) + at(i + 1, j) + at(i, j - 1) + at(i, j + 1)) +
+                at(i - 1, j - 1) + at(i + 1, j - 1) + at(i - 1, j + 1) + at(i + 1, j + 1)) /
+               16.0;
+    }
+  if (coarse.periodic_i)
+    for (int J = 0; J < coarse.nj; ++J)
+      out[coarse.index(coarse.ni - 1, J)] = out[coarse.index(0, J)];
+  if (coarse.periodic_j)
+    for (int I = 0; I < coarse.ni; ++I)
+      out[coarse.index(I, coarse.nj - 1)] = out[coarse.index(I, 0)];
+}
+
+void prolong_add(const Level& coarse, const std::vector<double>& e_u,
+                 const std::vector<double>& e_v, Level& fine, const SweepSettings& st) {
+  for (int j = 0; j <= last_row(fine); ++j)
+    for (int i = 0; i <= last_column(fine); ++i) {
+      const int k = fine.index(i, j);
+      if (fine.role[k] != active) continue;
+      const int I = i / 2, J = j / 2, di = i % 2, dj = j % 2;
+      auto e = [&](const std::vector<double>& a) {
+        const double c00 = a[coarse.index(I, J)];
+        const double c10 = di ? a[coarse.index(I + 1, J)] : c00;
+        const double c01 = dj ? a[coarse.index(I, J + 1)] : c00;
+        const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
+        return 0.25 * (c00 + c10 + c01 + c11);
+      };
+      double u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
+      u_new = std::min(std::max(u_new, st.u_min), st.u_max);
+      v_new = std::min(std::max(v_new, st.v_min), st.v_max);
+      fine.set(i, j, u_new, v_new);
+    }
+}
+
+} // namespace sg::smooth::detail

@@ -1,0 +1,114 @@
+// Private to libs/smooth: one level of the elliptic solver (the fine grid or a multigrid coarse
+// level), the surface sampler that wraps seams, and the sweeps over a level. The hot loops of
+// sg-smooth live in elliptic_level.cpp.
+#pragma once
+
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/bspline.h"
+#include "surfgrid/nurbs/evaluate_batch.h"
+#include "surfgrid/smooth/elliptic_residual.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace sg::smooth::detail {
+
+/// Evaluates the surface metric at (u,v), bringing parameters that crossed a seam of a periodic
+/// grid back into the domain by the seam offset, and clamping the rest to the domain.
+struct SurfaceSampler {
+  const nurbs::BSplineSurface* surface = nullptr;
+  std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator; // span-cached, shared by threads
+  double u_min = 0, u_max = 1, v_min = 0, v_max = 1;
+  bool wrap_i = false, wrap_j = false;
+  double off_i_u = 0, off_i_v = 0, off_j_u = 0, off_j_v = 0;
+
+  void to_domain(double& u, double& v) const noexcept;
+  SurfaceMetric metric(double u, double v, nurbs::SpanHint& hint) const noexcept;
+  nurbs::SurfaceDerivatives derivatives(double u, double v, nurbs::SpanHint& hint) const noexcept;
+  nurbs::SurfaceDerivatives derivatives(double u, double v) const noexcept {
+    nurbs::SpanHint hint;
+    return derivatives(u, v, hint);
+  }
+  SurfaceMetric metric(double u, double v) const noexcept {
+    nurbs::SpanHint hint;
+    return metric(u, v, hint);
+  }
+};
+
+enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
+
+struct Level {
+  int ni = 0, nj = 0;
+  bool periodic_i = false, periodic_j = false;
+  double off_i_u = 0, off_i_v = 0, off_j_u = 0, off_j_v = 0; // seam offsets (last - first)
+  std::vector<double> u, v;                                  // the unknowns
+  std::vector<double> f_u, f_v; // FAS right-hand side (0 on the finest level)
+  std::vector<double> p, q;     // control functions, per index step of this level
+  std::vector<std::uint8_t> role;
+
+  int index(int i, int j) const { return i + ni * j; }
+  void gather(int i, int j, NodeStencil& s) const noexcept;
+  /// Set (u,v) of an owner node and copy it (with the seam offsets) to its mirrors.
+  void set(int i, int j, double u_new, double v_new) noexcept;
+  void sync_all_mirrors() noexcept;
+};
+
+/// The finest level of a grid: (u,v) copied, seam offsets from the first row/column, nodes on
+/// non-periodic sides fixed, the last column (row) of a periodic grid a mirror; P = Q = f = 0.
+Level fine_level(const io::Grid& grid);
+/// The sampler of a patch's surface for a level (the patch domain, or the surface's if empty).
+SurfaceSampler make_sampler(const io::Patch& patch, const Level& level);
+
+/// Runs f(row_begin, row_end) over [0, count) split into contiguous chunks on `threads` threads
+/// (std::thread; the caller's thread takes the first chunk).
+void for_chunks(int count, int threads, const std::function<void(int, int)>& f);
+
+struct SweepSettings {
+  double beltrami_scale = 1.0;
+  double omega = 1.0;
+  int threads = 1;
+  // The domain that updated parameters are clamped to (infinite along a seam offset).
+  double u_min = 0, u_max = 1, v_min = 0, v_max = 1;
+};
+
+/// One four-colour Gauss-Seidel sweep (colours (i%2, j%2)): the nodes of a colour depend only on
+/// other colours, so a colour is updated in parallel without changing a bit.
+/// Per active node: one surface evaluation with second derivatives, ~100 flops.
+void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings);
+
+/// One lexicographic SOR sweep (j outer, i inner), single-threaded. Returns the weighted squared
+/// residual seen at the nodes before their update (the on-the-fly residual) and the weighted
+/// squared rounding level.
+std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
+                                    const SweepSettings& settings, double weight_u,
+                                    double weight_v);
+
+struct ResidualNorms {
+  double residual = 0; // sqrt(sum (r_u w_u)^2 + (r_v w_v)^2) over active nodes
+  double scale = 0;    // the same with the sums of |terms|
+  double rounding = 0; // the same with the rounding levels (elliptic_residual.h)
+};
+
+/// r = f - N(x) at active nodes (0 elsewhere; mirrors hold their owner's value), if r_u/r_v are
+/// non-null; N(x) itself into n_u/n_v if those are non-null. Norms in a fixed order.
+ResidualNorms level_residual(const Level& level, const SurfaceSampler& sampler,
+                             double beltrami_scale, int threads, double weight_u, double weight_v,
+                             std::vector<double>* r_u, std::vector<double>* r_v,
+                             std::vector<double>* n_u = nullptr,
+                             std::vector<double>* n_v = nullptr);
+
+/// The next coarser level (every other node), or false if the level cannot be coarsened.
+bool can_coarsen(const Level& fine);
+Level coarsen_structure(const Level& fine); // sizes, roles, offsets, P and Q (x2); u,v injected
+void inject(const Level& fine, Level& coarse);
+/// Full weighting of a fine field onto the coarse level's active nodes (0 elsewhere).
+void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
+                             std::vector<double>& out);
+/// fine += bilinear interpolation of the coarse correction, at active fine nodes.
+void prolong_add(const Level& coarse, const std::vector<double>& e_u,
+                 const std::vector<double>& e_v, Level& fine, const SweepSettings& settings);
+
+} // namespace sg::smooth::detail

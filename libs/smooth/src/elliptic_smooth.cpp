@@ -1,0 +1,515 @@
+// elliptic_smooth: the entry of sg-smooth (see elliptic_smooth.h). Set-up, boundary treatment
+// and the two solver loops; the sweeps themselves are in elliptic_level.cpp.
+#include "surfgrid/smooth/elliptic_smooth.h"
+
+#include "elliptic_level.h"
+#include "surfgrid/core/error.h"
+#include "surfgrid/grid/side_curve.h"
+#include "surfgrid/nurbs/evaluate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <thread>
+
+namespace sg::smooth {
+
+SolverKind parse_solver_kind(const std::string& text) {
+  if (text == "multigrid") return SolverKind::multigrid;
+  if (text == "sor") return SolverKind::sor;
+  throw_usage("--solver: '" + text + "' is not multigrid or sor");
+}
+
+const char* stop_reason_name(StopReason r) {
+  switch (r) {
+  case StopReason::converged:
+    return "converged";
+  case StopReason::stagnated:
+    return "stagnated";
+  case StopReason::max_iterations:
+    return "max-iterations";
+  case StopReason::diverged:
+    return "diverged";
+  }
+  return "?";
+}
+
+void EllipticOptions::validate() const {
+  if (!(tolerance > 0) || !std::isfinite(tolerance)) throw_usage("--tolerance must be > 0");
+  if (max_iterations < 0) throw_usage("--max-iterations must be >= 0");
+  if (!(control_weight >= 0 && control_weight <= 1))
+    throw_usage("--control-weight must be in [0,1]");
+  if (threads < 0) throw_usage("--threads must be >= 0");
+  if (!std::isnan(sor_omega) && !(sor_omega > 0 && sor_omega < 2))
+    throw_usage("--sor-omega must be in (0,2)");
+  for (const SideBoundary& b : boundary)
+    if (b.condition == SideCondition::dirichlet_orthogonal && !(b.spacing > 0))
+      throw_usage("--bc: dirichlet-orthogonal needs a spacing > 0");
+}
+
+namespace {
+
+using detail::Level;
+
+// A residual below this fraction of its rounding level estimate (elliptic_residual.h) cannot
+// fall further: measured plateaus lie at ~0.1 of the estimate (sphere zone 65^2, bench/smooth).
+constexpr double kRoundingFactor = 0.5;
+using detail::SurfaceSampler;
+
+// Node k (0..count-1) of a side, and the node `depth` steps inside the grid from it.
+struct SideWalk {
+  io::Side side;
+  int ni, nj;
+  int count() const { return side == io::Side::imin || side == io::Side::imax ? nj : ni; }
+  std::pair<int, int> node(int k, int depth = 0) const {
+    switch (side) {
+    case io::Side::imin:
+      return {depth, k};
+    case io::Side::imax:
+      return {ni - 1 - depth, k};
+    case io::Side::jmin:
+      return {k, depth};
+    case io::Side::jmax:
+      return {k, nj - 1 - depth};
+    }
+    return {0, 0};
+  }
+  bool along_i() const { return side == io::Side::jmin || side == io::Side::jmax; }
+  double inward_sign() const { // +1 when the index grows into the grid
+    return side == io::Side::imin || side == io::Side::jmin ? 1.0 : -1.0;
+  }
+};
+
+bool side_is_degenerate(const io::Grid& g, io::Side side) {
+  if (g.sides[int(side)].kind == io::SideKind::degenerate) return true;
+  const SideWalk w{side, g.ni, g.nj};
+  double longest = 0, extent = 0;
+  const auto [i0, j0] = w.node(0);
+  for (int k = 0; k < w.count(); ++k) {
+    const auto [i, j] = w.node(k);
+    longest = std::max(longest, distance(g.point(i, j), g.point(i0, j0)));
+  }
+  for (int j = 0; j < g.nj; j += std::max(1, g.nj / 8))
+    for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
+      extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
+  return longest <= 1e-10 * extent;
+}
+
+// --------------------------------------------------------------------------------------------
+// Orthogonal (Neumann) sides: nodes slide along the side curve to the foot of the perpendicular
+// from their interior neighbour (the discrete form of s_xi . s_eta = 0 at the side).
+
+struct SlidingSide {
+  SideWalk walk;
+  grid::SideCurve curve;
+  std::vector<double> s; // curve parameter of each side node
+};
+
+void slide(SlidingSide& side, Level& fine) {
+  const int n = side.walk.count();
+  for (int k = 1; k + 1 < n; ++k) {
+    const auto [ib, jb] = side.walk.node(k, 0);
+    const auto [ii, jj] = side.walk.node(k, 1);
+    const int kb = fine.index(ib, jb), ki = fine.index(ii, jj);
+    double s_new = side.curve.project(fine.u[ki], fine.v[ki], side.s[k]);
+    // Never pass a neighbour: stay within the middle 60% of the gaps to them.
+    const double lo = side.s[k - 1] + 0.2 * (side.s[k] - side.s[k - 1]);
+    const double hi = side.s[k + 1] - 0.2 * (side.s[k + 1] - side.s[k]);
+    s_new = std::min(std::max(s_new, lo), hi);
+    side.s[k] = s_new;
+    const grid::SideCurve::Point p = side.curve.at(s_new);
+    fine.u[kb] = p.u, fine.v[kb] = p.v;
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// Dirichlet-orthogonal sides: boundary control functions. At each side node the system (3.20)-
+// (3.21) is solved for (P,Q) with the derivatives the grid should have there: along the side as
+// it is, across it s_n = spacing x the inward unit normal in the tangent plane, second derivative
+// across from the one-sided formula of Sorenson (GRAPE, 1980), u_nn = (-7u0 + 8u1 - u2)/2 - 3u_n.
+// The values are relaxed and decay into the interior as exp(-decay x index distance).
+
+struct OrthogonalControlSide {
+  SideWalk walk;
+  double spacing = 0;
+  std::vector<double> p, q; // relaxed boundary values per side node
+};
+
+void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
+                               const SurfaceSampler& sampler, const EllipticOptions& opt) {
+  const int n = side.walk.count();
+  const double sg = side.walk.inward_sign();
+  std::vector<double> un(n), vn(n);
+  std::vector<SurfaceMetric> metric(n);
+  std::vector<double> ut(n), vt(n), utt(n), vtt(n);
+  auto uv = [&](int k, int depth) {
+    const auto [i, j] = side.walk.node(k, depth);
+    const int kk = fine.index(i, j);
+    return std::pair<double, double>(fine.u[kk], fine.v[kk]);
+  };
+  for (int k = 0; k < n; ++k) {
+    const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
+    const auto [u0, v0] = uv(k, 0);
+    const auto [um, vm] = uv(km, 0);
+    const auto [up, vp] = uv(kp, 0);
+    const double span = double(kp - km);
+    ut[k] = (up - um) / span, vt[k] = (vp - vm) / span;
+    utt[k] = (k > 0 && k < n - 1) ? up - 2 * u0 + um : 0.0;
+    vtt[k] = (k > 0 && k < n - 1) ? vp - 2 * v0 + vm : 0.0;
+    const nurbs::SurfaceDerivatives d = sampler.derivatives(u0, v0);
+    metric[k] = surface_metric(d);
+    const Vec3 tangent = ut[k] * d.s_u + vt[k] * d.s_v;
+    Vec3 normal = cross(cross(d.s_u, d.s_v), tangent);
+    const double nn = norm(normal);
+    un[k] = vn[k] = 0;
+    if (!(nn > 0)) continue;
+    normal = normal / nn;
+    // Orient towards the interior.
+    const auto [u1, v1] = uv(k, 1);
+    const nurbs::SurfaceDerivatives d1 = sampler.derivatives(u1, v1);
+    if (dot(normal, d1.s - d.s) < 0) normal = -1.0 * normal;
+    const Vec3 target = sg * side.spacing * normal; // d s / d(index across), index growing
+    const double a = metric[k].surface_g11, b = metric[k].surface_g12, c = metric[k].surface_g22;
+    const double ru = dot(d.s_u, target), rv = dot(d.s_v, target), det = a * c - b * b;
+    un[k] = (c * ru - b * rv) / det;
+    vn[k] = (a * rv - b * ru) / det;
+  }
+  for (int k = 1; k + 1 < n; ++k) {
+    const auto [u0, v0] = uv(k, 0);
+    const auto [u1, v1] = uv(k, 1);
+    const auto [u2, v2] = uv(k, 2);
+    // One-sided across, in the index direction that grows (sign sg flips the inward steps).
+    const double unn = 0.5 * (-7 * u0 + 8 * u1 - u2) - 3.0 * sg * un[k];
+    const double vnn = 0.5 * (-7 * v0 + 8 * v1 - v2) - 3.0 * sg * vn[k];
+    const double utn = 0.5 * (un[k + 1] - un[k - 1]), vtn = 0.5 * (vn[k + 1] - vn[k - 1]);
+    // Synthesize the stencil whose central differences are these derivatives.
+    const bool t_is_xi = side.walk.along_i();
+    const double u_xi = t_is_xi ? ut[k] : un[k], u_eta = t_is_xi ? un[k] : ut[k];
+    const double v_xi = t_is_xi ? vt[k] : vn[k], v_eta = t_is_xi ? vn[k] : vt[k];
+    const double u_xixi = t_is_xi ? utt[k] : unn, u_etaeta = t_is_xi ? unn : utt[k];
+    const double v_xixi = t_is_xi ? vtt[k] : vnn, v_etaeta = t_is_xi ? vnn : vtt[k];
+    NodeStencil s;
+    for (int b = 0; b < 3; ++b)
+      for (int a = 0; a < 3; ++a) {
+        const double x = a - 1, y = b - 1;
+        s.u[a + 3 * b] =
+            u0 + x * u_xi + y * u_eta + 0.5 * x * x * u_xixi + 0.5 * y * y * u_etaeta + x * y * utn;
+        s.v[a + 3 * b] =
+            v0 + x * v_xi + y * v_eta + 0.5 * x * x * v_xixi + 0.5 * y * y * v_etaeta + x * y * vtn;
+      }
+    if (!(metric[k].surface_jacobian > 0)) continue;
+    const NodeResidual r = elliptic_residual(s, metric[k], 0.0, 0.0, opt.beltrami_scale);
+    const double jac = r.metric.param_jacobian, g11 = r.metric.grid_g11, g22 = r.metric.grid_g22;
+    double p = (-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac);
+    double q = (-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac);
+    if (!std::isfinite(p) || !std::isfinite(q)) continue;
+    p = std::min(std::max(p, -2.0), 2.0), q = std::min(std::max(q, -2.0), 2.0);
+    side.p[k] += opt.boundary_relaxation * (p - side.p[k]);
+    side.q[k] += opt.boundary_relaxation * (q - side.q[k]);
+  }
+}
+
+void apply_controls(Level& fine, const std::vector<double>& base_p,
+                    const std::vector<double>& base_q,
+                    const std::vector<OrthogonalControlSide>& sides, double decay) {
+  fine.p = base_p, fine.q = base_q;
+  for (const OrthogonalControlSide& side : sides) {
+    const int n = side.walk.count();
+    const int depth_max = side.walk.along_i() ? fine.nj : fine.ni;
+    for (int k = 1; k + 1 < n; ++k)
+      for (int depth = 1; depth < depth_max - 1; ++depth) {
+        const double w = std::exp(-decay * depth);
+        if (w < 1e-6) break;
+        const auto [i, j] = side.walk.node(k, depth);
+        const int kk = fine.index(i, j);
+        fine.p[kk] += w * side.p[k];
+        fine.q[kk] += w * side.q[k];
+      }
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// The solver
+
+class Solver {
+public:
+  Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt)
+      : patch_(patch), grid_(grid), opt_(opt) {}
+  EllipticResult run();
+
+private:
+  void setup();
+  void v_cycle(int l);
+  void boundary_update(int iteration);
+  detail::ResidualNorms fine_residual();
+  bool record(int iteration, double rel, bool at_rounding, EllipticResult& result);
+
+  const io::Patch& patch_;
+  const io::Grid& grid_;
+  EllipticOptions opt_;
+  std::vector<Level> levels_;
+  std::vector<SurfaceSampler> samplers_;
+  detail::SweepSettings sweep_;
+  double weight_u_ = 1, weight_v_ = 1;
+  std::vector<double> base_p_, base_q_;
+  std::vector<SlidingSide> sliding_;
+  std::vector<OrthogonalControlSide> controlled_;
+  std::chrono::steady_clock::time_point start_;
+  double best_ = 0;
+  int best_iteration_ = 0;
+};
+
+void Solver::setup() {
+  Level fine = detail::fine_level(grid_);
+  // Sides: periodic and degenerate are automatic; the rest as asked.
+  std::array<SideCondition, 4> cond{};
+  for (int s = 0; s < 4; ++s) {
+    const io::Side side = io::Side(s);
+    const bool periodic = s < 2 ? grid_.periodic_i : grid_.periodic_j;
+    if (periodic)
+      cond[s] = SideCondition::periodic;
+    else if (side_is_degenerate(grid_, side))
+      cond[s] = SideCondition::degenerate;
+    else
+      cond[s] = opt_.boundary[s].condition;
+  }
+  const ControlFunctions cf = control_functions(patch_, grid_, opt_.control, opt_.control_weight,
+                                                opt_.control_smoothing_passes);
+  base_p_ = cf.control_p, base_q_ = cf.control_q;
+  fine.p = base_p_, fine.q = base_q_;
+  levels_.push_back(std::move(fine));
+  if (opt_.solver == SolverKind::multigrid)
+    while (detail::can_coarsen(levels_.back()))
+      levels_.push_back(detail::coarsen_structure(levels_.back()));
+  for (const Level& l : levels_) samplers_.push_back(detail::make_sampler(patch_, l));
+
+  const SurfaceSampler& s0 = samplers_[0];
+  sweep_.beltrami_scale = opt_.beltrami_scale;
+  sweep_.threads =
+      opt_.threads > 0 ? opt_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  sweep_.u_min = s0.u_min, sweep_.u_max = s0.u_max, sweep_.v_min = s0.v_min,
+  sweep_.v_max = s0.v_max;
+  const Level& l0 = levels_[0];
+  auto unbound = [&](double du, double dv) {
+    if (std::fabs(du) >= std::fabs(dv))
+      sweep_.u_min = -HUGE_VAL, sweep_.u_max = HUGE_VAL;
+    else
+      sweep_.v_min = -HUGE_VAL, sweep_.v_max = HUGE_VAL;
+  };
+  if (l0.periodic_i) unbound(l0.off_i_u, l0.off_i_v);
+  if (l0.periodic_j) unbound(l0.off_j_u, l0.off_j_v);
+  weight_u_ = 1.0 / (s0.u_max - s0.u_min);
+  weight_v_ = 1.0 / (s0.v_max - s0.v_min);
+
+  for (int s = 0; s < 4; ++s) {
+    const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
+    if (cond[s] == SideCondition::orthogonal) {
+      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}};
+      if (!side.curve.slidable()) continue;
+      side.s.resize(walk.count());
+      for (int k = 0; k < walk.count(); ++k) {
+        const auto [i, j] = walk.node(k);
+        const int kk = grid_.index(i, j);
+        side.s[k] = side.curve.project(grid_.u[kk], grid_.v[kk], double(k) / (walk.count() - 1));
+      }
+      side.s.front() = 0.0, side.s.back() = 1.0;
+      sliding_.push_back(std::move(side));
+    } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
+               (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
+      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}};
+      side.p.assign(walk.count(), 0.0), side.q.assign(walk.count(), 0.0);
+      controlled_.push_back(std::move(side));
+    }
+  }
+}
+
+detail::ResidualNorms Solver::fine_residual() {
+  return detail::level_residual(levels_[0], samplers_[0], opt_.beltrami_scale, sweep_.threads,
+                                weight_u_, weight_v_, nullptr, nullptr);
+}
+
+void Solver::v_cycle(int l) {
+  Level& level = levels_[l];
+  const SurfaceSampler& sampler = samplers_[l];
+  if (l + 1 == int(levels_.size())) {
+    const int sweeps = l == 0 ? 2 : std::min(400, 2 * (level.ni + level.nj));
+    for (int s = 0; s < sweeps; ++s) detail::colour_sweep(level, sampler, sweep_);
+    return;
+  }
+  for (int s = 0; s < 2; ++s) detail::colour_sweep(level, sampler, sweep_);
+  std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
+  detail::level_residual(level, sampler, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u, &r_v);
+  Level& coarse = levels_[l + 1];
+  detail::inject(level, coarse);
+  const std::vector<double> u0 = coarse.u, v0 = coarse.v;
+  detail::level_residual(coarse, samplers_[l + 1], opt_.beltrami_scale, sweep_.threads, 1.0, 1.0,
+                         nullptr, nullptr, &n_u, &n_v);
+  detail::restrict_full_weighting(level, r_u, coarse, rc_u);
+  detail::restrict_full_weighting(level, r_v, coarse, rc_v);
+  // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
+  // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
+  for (size_t k = 0; k < coarse.u.size(); ++k) {
+    coarse.f_u[k] = n_u[k] + 16.0 * rc_u[k];
+    coarse.f_v[k] = n_v[k] + 16.0 * rc_v[k];
+  }
+  v_cycle(l + 1);
+  std::vector<double> e_u(coarse.u.size()), e_v(coarse.u.size());
+  for (size_t k = 0; k < coarse.u.size(); ++k)
+    e_u[k] = coarse.u[k] - u0[k], e_v[k] = coarse.v[k] - v0[k];
+  detail::prolong_add(coarse, e_u, e_v, level, sweep_);
+  detail::colour_sweep(level, sampler, sweep_);
+}
+
+void Solver::boundary_update(int iteration) {
+  Level& fine = levels_[0];
+  for (SlidingSide& side : sliding_) slide(side, fine);
+  if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
+    for (OrthogonalControlSide& side : controlled_)
+      update_orthogonal_control(side, fine, samplers_[0], opt_);
+    apply_controls(fine, base_p_, base_q_, controlled_, opt_.boundary_decay);
+    for (size_t l = 1; l < levels_.size(); ++l) {
+      Level& c = levels_[l];
+      const Level& f = levels_[l - 1];
+      for (int j = 0; j < c.nj; ++j)
+        for (int i = 0; i < c.ni; ++i) {
+          c.p[c.index(i, j)] = 2.0 * f.p[f.index(2 * i, 2 * j)];
+          c.q[c.index(i, j)] = 2.0 * f.q[f.index(2 * i, 2 * j)];
+        }
+    }
+  }
+}
+
+// Returns true when the solver should stop.
+bool Solver::record(int iteration, double rel, bool at_rounding, EllipticResult& result) {
+  IterationRecord rec;
+  rec.iteration = iteration;
+  rec.relative_residual = rel;
+  rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  result.history.push_back(rec);
+  result.iterations = iteration;
+  result.relative_residual = rel;
+  if (opt_.on_iteration) opt_.on_iteration(rec);
+  if (!std::isfinite(rel) || rel > 1e6) {
+    result.stop = StopReason::diverged;
+    return true;
+  }
+  if (rel <= opt_.tolerance || at_rounding) {
+    result.stop = StopReason::converged;
+    return true;
+  }
+  // Stagnation: no halving of the best residual in `window` multigrid cycles (a healthy cycle
+  // divides it by ~10), or no 1% gain in 3000 SOR sweeps.
+  const bool multigrid = opt_.solver == SolverKind::multigrid;
+  if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
+    best_ = rel, best_iteration_ = iteration;
+  const int window = multigrid ? 5 : 3000;
+  if (iteration - best_iteration_ >= window) {
+    result.stop = StopReason::stagnated;
+    return true;
+  }
+  return false;
+}
+
+EllipticResult Solver::run() {
+  opt_.validate();
+  setup();
+  EllipticResult result;
+  result.levels = int(levels_.size());
+  start_ = std::chrono::steady_clock::now();
+  const detail::ResidualNorms initial = fine_residual();
+  result.initial_residual = initial.residual;
+  const double r0 = initial.residual;
+  const int max_it = opt_.max_iterations > 0
+                         ? opt_.max_iterations
+                         : (opt_.solver == SolverKind::multigrid ? 200 : 100000);
+  // Already solved to rounding (e.g. --control initial on its own grid with no smoothing).
+  const bool solved = !(r0 > kRoundingFactor * initial.rounding);
+  if (solved) {
+    result.stop = StopReason::converged;
+    result.relative_residual = 0;
+  } else if (opt_.solver == SolverKind::multigrid) {
+    for (int it = 1; it <= max_it; ++it) {
+      v_cycle(0);
+      boundary_update(it);
+      const detail::ResidualNorms norms = fine_residual();
+      double rel = norms.residual / r0;
+      // At the rounding level the residual cannot fall further: converged (the floor is reached
+      // before 1e-10 when the initial grid is already close, e.g. a good TFI grid at 1025^2).
+      const bool at_rounding = norms.residual <= kRoundingFactor * norms.rounding;
+      if (record(it, rel, at_rounding, result)) break;
+    }
+  } else {
+    const int n = std::max(grid_.ni, grid_.nj);
+    const double pi = 3.14159265358979323846;
+    detail::SweepSettings sor = sweep_;
+    sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(pi / (n - 1))))
+                                           : opt_.sor_omega;
+    for (int it = 1; it <= max_it; ++it) {
+      const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
+      boundary_update(it);
+      const bool at_rounding = std::sqrt(seen.first) <= kRoundingFactor * std::sqrt(seen.second);
+      if (record(it, std::sqrt(seen.first) / r0, at_rounding, result)) break;
+    }
+    if (result.stop != StopReason::diverged)
+      result.relative_residual = fine_residual().residual / r0;
+  }
+  if (result.iterations >= max_it && result.stop != StopReason::converged &&
+      result.stop != StopReason::diverged && result.stop != StopReason::stagnated)
+    result.stop = StopReason::max_iterations;
+
+  // The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+  const Level& fine = levels_[0];
+  result.grid = grid_;
+  io::Grid& g = result.grid;
+  for (int j = 0; j < g.nj; ++j)
+    for (int i = 0; i < g.ni; ++i) {
+      const int k = g.index(i, j);
+      if (fine.role[k] == detail::mirror) continue;
+      if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
+      g.u[k] = fine.u[k], g.v[k] = fine.v[k];
+      double u = g.u[k], v = g.v[k];
+      samplers_[0].to_domain(u, v);
+      const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
+      g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
+    }
+  for (int j = 0; j < g.nj; ++j)
+    for (int i = 0; i < g.ni; ++i) {
+      const int k = g.index(i, j);
+      if (fine.role[k] != detail::mirror) continue;
+      const int ii = g.periodic_i && i == g.ni - 1 ? 0 : i;
+      const int jj = g.periodic_j && j == g.nj - 1 ? 0 : j;
+      const int ko = g.index(ii, jj);
+      g.u[k] = fine.u[k], g.v[k] = fine.v[k];
+      g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
+    }
+  result.control_p = fine.p, result.control_q = fine.q;
+  result.fold = find_folded_cell(patch_.surface, g);
+  return result;
+}
+
+} // namespace
+
+EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
+                               const EllipticOptions& options) {
+  const size_t n = initial.node_count();
+  if (initial.ni < 3 || initial.nj < 3)
+    throw_bad_input("", "grid",
+                    "the grid must have at least 3x3 nodes to smooth, has " +
+                        std::to_string(initial.ni) + "x" + std::to_string(initial.nj));
+  if (initial.u.size() != n || initial.v.size() != n || initial.x.size() != n ||
+      initial.y.size() != n || initial.z.size() != n)
+    throw_bad_input("", "grid", "field sizes do not match ni x nj");
+  for (size_t k = 0; k < n; ++k)
+    if (!std::isfinite(initial.u[k]) || !std::isfinite(initial.v[k]))
+      throw_bad_input("",
+                      "node (" + std::to_string(k % initial.ni) + "," +
+                          std::to_string(k / initial.ni) + ")",
+                      "u or v is not finite");
+  Solver solver(patch, initial, options);
+  return solver.run();
+}
+
+} // namespace sg::smooth

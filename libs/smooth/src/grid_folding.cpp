@@ -1,0 +1,75 @@
+#include "surfgrid/smooth/grid_folding.h"
+
+#include "surfgrid/nurbs/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace sg::smooth {
+
+std::string FoldReport::describe() const {
+  if (!folded) return "not folded";
+  std::ostringstream o;
+  o << "cell (" << i << "," << j << "): " << jacobian << " = " << value << " <= 0 at node ("
+    << corner_i << "," << corner_j << ")"
+    << (jacobian == "param_jacobian" ? " (the grid folded in (u,v))"
+                                     : " (the grid folded on the surface)");
+  return o.str();
+}
+
+FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& g) {
+  FoldReport report;
+  // Corners in order (0,0), (1,0), (1,1), (0,1); at each, the edge along +xi and along +eta.
+  static const int ci[4] = {0, 1, 1, 0}, cj[4] = {0, 0, 1, 1};
+  for (int j = 0; j + 1 < g.nj; ++j)
+    for (int i = 0; i + 1 < g.ni; ++i) {
+      int k[4];
+      for (int c = 0; c < 4; ++c) k[c] = g.index(i + ci[c], j + cj[c]);
+      // Edge xi at corners 0,1: k1-k0; at corners 2,3: k2-k3. Edge eta at 0,3: k3-k0; at 1,2:
+      // k2-k1.
+      const int xi_from[4] = {k[0], k[0], k[3], k[3]}, xi_to[4] = {k[1], k[1], k[2], k[2]};
+      const int eta_from[4] = {k[0], k[1], k[1], k[0]}, eta_to[4] = {k[3], k[2], k[2], k[3]};
+      double uc = 0, vc = 0;
+      for (int c = 0; c < 4; ++c) uc += 0.25 * g.u[k[c]], vc += 0.25 * g.v[k[c]];
+      const nurbs::SurfaceDerivatives d = nurbs::evaluate_surface(surface, uc, vc);
+      Vec3 normal = cross(d.s_u, d.s_v);
+      const double nn = norm(normal);
+      if (nn > 0) normal = normal / nn;
+      // Edges shorter than 1e-8 of the cell's longest are degenerate (pole nodes are evaluated at
+      // different parameters and differ by rounding, so an exact zero test would not do).
+      double longest_p = 0, longest_s = 0;
+      for (int c = 0; c < 4; ++c) {
+        const int a = k[c], b = k[(c + 1) % 4];
+        longest_p = std::max(longest_p, std::hypot(g.u[b] - g.u[a], g.v[b] - g.v[a]));
+        longest_s = std::max(longest_s, distance(g.point(i + ci[(c + 1) % 4], j + cj[(c + 1) % 4]),
+                                                 g.point(i + ci[c], j + cj[c])));
+      }
+      for (int c = 0; c < 4; ++c) {
+        const double au = g.u[xi_to[c]] - g.u[xi_from[c]], av = g.v[xi_to[c]] - g.v[xi_from[c]];
+        const double bu = g.u[eta_to[c]] - g.u[eta_from[c]], bv = g.v[eta_to[c]] - g.v[eta_from[c]];
+        const Vec3 ea{g.x[xi_to[c]] - g.x[xi_from[c]], g.y[xi_to[c]] - g.y[xi_from[c]],
+                      g.z[xi_to[c]] - g.z[xi_from[c]]};
+        const Vec3 eb{g.x[eta_to[c]] - g.x[eta_from[c]], g.y[eta_to[c]] - g.y[eta_from[c]],
+                      g.z[eta_to[c]] - g.z[eta_from[c]]};
+        const double tp = 1e-8 * longest_p, ts = 1e-8 * longest_s;
+        const bool param_degenerate = std::hypot(au, av) <= tp || std::hypot(bu, bv) <= tp;
+        const bool surface_degenerate = norm(ea) <= ts || norm(eb) <= ts;
+        const double pj = au * bv - av * bu;
+        if (!param_degenerate && !(pj > 0)) {
+          report = {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};
+          return report;
+        }
+        if (!surface_degenerate && nn > 0) {
+          const double sj = dot(cross(ea, eb), normal);
+          if (!(sj > 0)) {
+            report = {true, i, j, i + ci[c], j + cj[c], "surface_jacobian", sj};
+            return report;
+          }
+        }
+      }
+    }
+  return report;
+}
+
+} // namespace sg::smooth

@@ -1,0 +1,2 @@
+#include "surfgrid/smooth/control_functions.h"
+#include <catch2/catch.hpp>

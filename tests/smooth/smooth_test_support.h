@@ -1,0 +1,47 @@
+// Shared helpers of the smoother's tests: analytic test surfaces as exact NURBS, grids from
+// parameter functions, a (u,v) transfinite interpolation for initial grids, error norms.
+#pragma once
+
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/bspline.h"
+
+#include <functional>
+
+namespace sg::smooth::test {
+
+struct UV {
+  double u = 0, v = 0;
+};
+
+io::Patch make_patch(const nurbs::BSplineSurface& surface);
+
+/// A plane z = 0 over [0,1]^2 given by a bicubic B-spline whose poles are F(Greville) for a
+/// strongly distorted, non-separable F (clustered and sheared); its boundary curves are the
+/// square's sides.
+nurbs::BSplineSurface distorted_plane();
+/// A quarter cylinder of radius 1 and height `height` (u: angle 0..90 degrees through a rational
+/// quadratic whose weights are reweighted by c^k, a Mobius reparametrization that clusters the
+/// angle strongly; v: z linear).
+nurbs::BSplineSurface distorted_cylinder(double height, double c = 3.0);
+/// A full cylinder of radius 1 (closed, not flagged periodic, 9 poles), height `height`.
+nurbs::BSplineSurface full_cylinder(double height);
+/// The sphere of radius 1 between latitudes lat0 < lat1 (radians), longitudes 0..lon (a
+/// revolution; the meridian arc reweighted by c^k).
+nurbs::BSplineSurface sphere_zone(double lat0, double lat1, double lon, double c = 2.0);
+/// A cone: apex at (0,0,1), base circle radius 1 at z = 0, longitudes 0..lon; the apex is v = 0.
+nurbs::BSplineSurface cone(double lon);
+
+/// The grid with (u,v) = f(i,j) and x,y,z on the surface.
+io::Grid grid_from_uv(const io::Patch& patch, int ni, int nj, const std::function<UV(int, int)>& f);
+/// Re-evaluate x,y,z from u,v.
+void evaluate_points(const io::Patch& patch, io::Grid& grid);
+/// Overwrite the interior (u,v) with the transfinite interpolation of the boundary (u,v) (linear
+/// blending; a grid periodic in i blends only between jmin and jmax), then evaluate the points.
+void tfi_interior(const io::Patch& patch, io::Grid& grid);
+/// The (u,v) of the surface point nearest p (Newton from the hint).
+UV invert(const nurbs::BSplineSurface& surface, Vec3 p, UV hint);
+/// max over nodes of |grid point - exact(i,j)|.
+double max_error(const io::Grid& grid, const std::function<Vec3(int, int)>& exact);
+
+} // namespace sg::smooth::test

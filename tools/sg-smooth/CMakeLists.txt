@@ -1,0 +1,1 @@
+sg_tool(sg-smooth SOURCES main.cpp DEPS sg::smooth sg::io)

@@ -1,0 +1,157 @@
+// sg-smooth: the elliptic surface grid (Khamayseh & Mastin 1996 §3-§4) from an initial grid.
+// The work is in smooth/elliptic_smooth.h; this file parses flags, checks that the grid belongs to
+// the patch, and writes the result (docs/tools/sg-smooth.md).
+#include "surfgrid/core/atomic_file.h"
+#include "surfgrid/core/error.h"
+#include "surfgrid/core/progress.h"
+#include "surfgrid/core/tool_main.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/smooth/elliptic_smooth.h"
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+int main(int argc, char** argv) {
+  sg::ToolInfo info;
+  info.name = "sg-smooth";
+  info.usage = "sg-smooth PATCHES.nurbs.json GRID.sgrid -o OUT.sgrid [options]";
+  info.description =
+      "Smooths a structured surface grid with the elliptic system of Khamayseh & Mastin (1996),\n"
+      "Eqs. (3.20)-(3.21), solved for the parameters (u,v) so that the nodes stay on the NURBS\n"
+      "surface. The grid must have been made on the patch (its patch id and hash are checked).";
+  info.epilog =
+      "Examples:\n"
+      "  sg-smooth model.nurbs.json f3.tfi.sgrid -o f3.ell.sgrid\n"
+      "  sg-smooth model.nurbs.json f3.tfi.sgrid -o f3.ell.sgrid --bc all=orthogonal\n"
+      "  sg-smooth m.nurbs.json g.sgrid -o h.sgrid --control initial --bc "
+      "jmin=dirichlet-orthogonal:0.01\n"
+      "Exit code 4 (and no output unless --keep-failed) if the solver diverges or the grid folds.";
+  return sg::run_tool(
+      info, argc, argv,
+      [](sg::ToolOptions& t) {
+        t.options.add_options()("patches", sg::po::value<std::string>()->required(),
+                                "patch file (.nurbs.json)")(
+            "grid", sg::po::value<std::string>()->required(), "initial grid (.sgrid)")(
+            "output,o", sg::po::value<std::string>()->required(),
+            "output grid (.sgrid)")("control", sg::po::value<std::string>()->default_value("none"),
+                                    "control functions: none | initial | boundary")(
+            "control-weight", sg::po::value<double>()->default_value(1.0),
+            "multiply the control functions by this weight in [0,1]")(
+            "bc", sg::po::value<std::string>()->default_value(""),
+            "boundary conditions, e.g. all=orthogonal or imin=dirichlet,jmax=dirichlet-"
+            "orthogonal:0.01 (kinds: dirichlet, orthogonal, dirichlet-orthogonal:SPACING; "
+            "default dirichlet; periodic and degenerate sides are automatic)")(
+            "tolerance", sg::po::value<double>()->default_value(1e-10),
+            "stop at this relative residual")(
+            "max-iterations", sg::po::value<int>()->default_value(0),
+            "at most this many multigrid cycles / SOR sweeps (0: 200 / 100000)")(
+            "solver", sg::po::value<std::string>()->default_value("multigrid"),
+            "multigrid (FAS) | sor")("sor-omega", sg::po::value<double>(),
+                                     "SOR relaxation factor (default 2/(1+sin(pi/(n-1))))")(
+            "threads", sg::po::value<int>()->default_value(0),
+            "threads (0: all cores); the result does not depend on it")(
+            "history", sg::po::value<std::string>(),
+            "write the residual history as CSV (iteration,relative_residual,seconds)")(
+            "keep-failed", "write the output even if the grid folded or the solver diverged")(
+            "verbose,v", "print a summary on stderr");
+        t.positional.add("patches", 1).add("grid", 1);
+      },
+      [](const sg::po::variables_map& vm) {
+        const std::string patch_path = vm["patches"].as<std::string>();
+        const std::string grid_path = vm["grid"].as<std::string>();
+        const std::string out_path = vm["output"].as<std::string>();
+        const bool verbose = vm.count("verbose") > 0;
+
+        sg::smooth::EllipticOptions opt;
+        opt.control = sg::smooth::parse_control_mode(vm["control"].as<std::string>());
+        opt.control_weight = vm["control-weight"].as<double>();
+        opt.boundary = sg::smooth::parse_boundary_conditions(vm["bc"].as<std::string>());
+        opt.tolerance = vm["tolerance"].as<double>();
+        opt.max_iterations = vm["max-iterations"].as<int>();
+        opt.solver = sg::smooth::parse_solver_kind(vm["solver"].as<std::string>());
+        if (vm.count("sor-omega")) opt.sor_omega = vm["sor-omega"].as<double>();
+        opt.threads = vm["threads"].as<int>();
+        opt.validate();
+
+        const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
+        const sg::io::Grid grid = sg::io::read_grid(grid_path);
+        const sg::io::Patch* patch = patches.find_patch(grid.patch_id);
+        if (!patch && grid.patch_id == 0 && patches.patches.size() == 1)
+          patch = &patches.patches[0];
+        if (!patch)
+          sg::throw_bad_input(grid_path, "header",
+                              "the grid was made on patch " + std::to_string(grid.patch_id) +
+                                  ", which " + patch_path + " does not contain");
+        if (!grid.patch_hash.empty() && grid.patch_hash != sg::io::patch_hash(*patch))
+          sg::throw_bad_input(grid_path, "header",
+                              "the grid's patch hash does not match patch " +
+                                  std::to_string(patch->id) + " of " + patch_path +
+                                  " (the grid was made on a different version of the patch)");
+
+        sg::Progress progress("sg-smooth");
+        opt.on_iteration = [&](const sg::smooth::IterationRecord& r) {
+          char line[128];
+          std::snprintf(line, sizeof line, "iteration %d, relative residual %.3e, %.1f s",
+                        r.iteration, r.relative_residual, r.seconds);
+          progress.update(line);
+        };
+        sg::smooth::EllipticResult result;
+        try {
+          result = sg::smooth::elliptic_smooth(*patch, grid, opt);
+        } catch (sg::Error& e) {
+          throw sg::Error(e.kind(), e.file().empty() ? grid_path : e.file(), e.place(), e.reason());
+        }
+        progress.done();
+
+        if (vm.count("history")) {
+          sg::write_file_atomically(
+              vm["history"].as<std::string>(),
+              [&](std::ostream& o) {
+                o << "iteration,relative_residual,seconds\n";
+                char line[96];
+                for (const auto& r : result.history) {
+                  std::snprintf(line, sizeof line, "%d,%.6e,%.6f\n", r.iteration,
+                                r.relative_residual, r.seconds);
+                  o << line;
+                }
+              },
+              false);
+        }
+        if (verbose) {
+          const double seconds = result.history.empty() ? 0.0 : result.history.back().seconds;
+          std::fprintf(stderr,
+                       "sg-smooth: %dx%d nodes, patch %d, %s solver (%d levels): %s after %d "
+                       "iterations, relative residual %.3e, %.3f s; %s\n",
+                       grid.ni, grid.nj, patch->id,
+                       opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid",
+                       result.levels, sg::smooth::stop_reason_name(result.stop), result.iterations,
+                       result.relative_residual, seconds, result.fold.describe().c_str());
+        }
+        const bool failed = !result.ok();
+        if (!failed || vm.count("keep-failed")) {
+          result.grid.patch_id = patch->id;
+          result.grid.patch_hash = sg::io::patch_hash(*patch);
+          sg::io::write_grid(result.grid, out_path);
+        }
+        if (result.fold.folded)
+          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
+                              result.fold.describe() + (vm.count("keep-failed")
+                                                            ? "; written anyway (--keep-failed)"
+                                                            : "; no output written"));
+        if (result.stop == sg::smooth::StopReason::diverged)
+          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
+                              "the solver diverged (relative residual " +
+                                  std::to_string(result.relative_residual) + ")" +
+                                  (vm.count("keep-failed") ? "; written anyway (--keep-failed)"
+                                                           : "; no output written"));
+        if (result.stop != sg::smooth::StopReason::converged)
+          std::fprintf(stderr,
+                       "sg-smooth: warning: %s: not converged (%s after %d iterations, relative "
+                       "residual %.3e > %.1e); the grid is valid and was written\n",
+                       grid_path.c_str(), sg::smooth::stop_reason_name(result.stop),
+                       result.iterations, result.relative_residual, opt.tolerance);
+        return 0;
+      });
+}
