@@ -229,3 +229,41 @@ TEST_CASE("write_plot3d refuses bad blocks and layouts", "[export][plot3d]") {
   CHECK_FALSE(test::file_exists(dir.file("b.xyz")));
   CHECK_THROWS_AS(write_plot3d(export_blocks({a}), dir.file("no/such/dir/e.xyz")), Error);
 }
+
+TEST_CASE("read_plot3d survives every truncation and byte flip", "[export][plot3d]") {
+  test::TempDir dir;
+  const Grid a = test::wavy_grid(3, 2), b = test::wavy_grid(2, 2);
+  int parsed = 0, refused = 0;
+  for (bool markers : {false, true})
+    for (Plot3dEncoding encoding : {Plot3dEncoding::binary, Plot3dEncoding::ascii}) {
+      Plot3dLayout layout;
+      layout.encoding = encoding;
+      layout.record_markers = markers && encoding == Plot3dEncoding::binary;
+      write_plot3d(export_blocks({a, b}), dir.file("good.xyz"), layout);
+      const std::string good = slurp(dir.file("good.xyz"));
+      std::vector<std::string> bad;
+      for (size_t n = 0; n < good.size(); ++n) bad.push_back(good.substr(0, n));
+      for (size_t n = 0; n < good.size(); n += 3) {
+        std::string flipped = good;
+        flipped[n] = char(flipped[n] ^ 0x5a);
+        bad.push_back(flipped);
+      }
+      for (const std::string& data : bad) {
+        spit(dir.file("bad.xyz"), data);
+        try {
+          const Plot3dFile file = read_plot3d(dir.file("bad.xyz"));
+          // Whatever parsed must be self-consistent.
+          for (const Plot3dBlock& block : file.blocks) {
+            REQUIRE(block.x.size() == block.node_count());
+            REQUIRE(block.z.size() == block.node_count());
+          }
+          ++parsed;
+        } catch (const Error& e) {
+          REQUIRE(e.kind() == ErrorKind::BadInput);
+          ++refused;
+        }
+      }
+    }
+  CHECK(refused > 0);
+  CHECK(parsed > 0); // e.g. a flipped coordinate byte is still a valid file
+}
