@@ -94,6 +94,19 @@ TEST_CASE("SurfaceGridEvaluator::evaluate_grid matches evaluate_surface", "[nurb
       INFO("shape " << shape << " order " << order << " max relative error " << e);
       CHECK(e <= 1e-12);
     }
+    // A wide grid (rows longer than the internal staging block of 64 nodes).
+    {
+      std::vector<double> wide;
+      for (int i = 0; i < 150; ++i) wide.push_back(s.u_first() + du * i / 149.0);
+      SurfaceDerivativeArrays w(wide.size() * 3);
+      eval.evaluate_grid(wide, {v[0], v[1], v[2]}, w.buffers());
+      double e = 0;
+      for (int j = 0; j < 3; ++j)
+        for (std::size_t i = 0; i < wide.size(); ++i)
+          e = std::max(
+              e, max_error(w.at(i + wide.size() * j), evaluate_surface(s, wide[i], v[j]), sc, 2));
+      CHECK(e <= 1e-12);
+    }
     // A single column or row, and only some outputs requested (null pointers are skipped).
     std::vector<double> z_only(v.size());
     SurfaceDerivativeBuffers b;

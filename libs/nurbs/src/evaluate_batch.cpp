@@ -4,6 +4,7 @@
 #include "surfgrid/nurbs/basis.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace sg::nurbs {
 namespace {
@@ -21,21 +22,36 @@ int requested_order(const SurfaceDerivativeBuffers& o) {
   return 0;
 }
 
-inline void put(double* p, std::size_t k, double value) {
-  if (p) p[k] = value;
-}
+// Results are staged in a small block and copied out one quantity at a time: writing the 18
+// output streams node by node made the grid sweep 2-3x slower when the caller's arrays were
+// separately mmap-ed (same address modulo 4096, so all streams compete for one L1 cache set).
+constexpr int kChunk = 64;
+struct Staging {
+  double q[18][kChunk];
+  int count = 0;
 
-inline void store(const SurfaceDerivativeBuffers& o, std::size_t k, const SurfaceDerivatives& d,
-                  int order) {
-  put(o.x, k, d.s.x), put(o.y, k, d.s.y), put(o.z, k, d.s.z);
-  if (order < 1) return;
-  put(o.x_u, k, d.s_u.x), put(o.y_u, k, d.s_u.y), put(o.z_u, k, d.s_u.z);
-  put(o.x_v, k, d.s_v.x), put(o.y_v, k, d.s_v.y), put(o.z_v, k, d.s_v.z);
-  if (order < 2) return;
-  put(o.x_uu, k, d.s_uu.x), put(o.y_uu, k, d.s_uu.y), put(o.z_uu, k, d.s_uu.z);
-  put(o.x_uv, k, d.s_uv.x), put(o.y_uv, k, d.s_uv.y), put(o.z_uv, k, d.s_uv.z);
-  put(o.x_vv, k, d.s_vv.x), put(o.y_vv, k, d.s_vv.y), put(o.z_vv, k, d.s_vv.z);
-}
+  void add(const SurfaceDerivatives& d, int order) {
+    const int k = count++;
+    q[0][k] = d.s.x, q[1][k] = d.s.y, q[2][k] = d.s.z;
+    if (order < 1) return;
+    q[3][k] = d.s_u.x, q[4][k] = d.s_u.y, q[5][k] = d.s_u.z;
+    q[6][k] = d.s_v.x, q[7][k] = d.s_v.y, q[8][k] = d.s_v.z;
+    if (order < 2) return;
+    q[9][k] = d.s_uu.x, q[10][k] = d.s_uu.y, q[11][k] = d.s_uu.z;
+    q[12][k] = d.s_uv.x, q[13][k] = d.s_uv.y, q[14][k] = d.s_uv.z;
+    q[15][k] = d.s_vv.x, q[16][k] = d.s_vv.y, q[17][k] = d.s_vv.z;
+  }
+  // Copy the staged nodes to out[offset .. offset + count) and empty the block.
+  void flush(const SurfaceDerivativeBuffers& o, std::size_t offset, int order) {
+    double* const dst[18] = {o.x,    o.y,    o.z,    o.x_u,  o.y_u,  o.z_u,
+                             o.x_v,  o.y_v,  o.z_v,  o.x_uu, o.y_uu, o.z_uu,
+                             o.x_uv, o.y_uv, o.z_uv, o.x_vv, o.y_vv, o.z_vv};
+    const int quantities = order == 0 ? 3 : order == 1 ? 9 : 18;
+    for (int c = 0; c < quantities; ++c)
+      if (dst[c]) std::memcpy(dst[c] + offset, q[c], sizeof(double) * std::size_t(count));
+    count = 0;
+  }
+};
 
 // From homogeneous derivatives A[combo][xyzw] to S and its derivatives (P&T A4.4, orders <= 2).
 template <bool Rational>
@@ -64,11 +80,15 @@ inline SurfaceDerivatives finish(const double (&A)[kCombos][4], int order) {
 
 // Grid kernel: T holds, for one v row, the v-contracted homogeneous poles of columns
 // col_lo.. : T[(col * 3 + l) * 4 + c] = sum_b N_v^(l)_b Pw[col, sv - q + b][c].
-template <bool Rational, int Order>
-void grid_row(int p, int m, const int* su, const double* Nu, int col_lo, const double* T,
+// Degree is a template parameter for 1..3 (P > 0; P = 0: the runtime degree), so the inner
+// loops unroll: measured 1.4x faster for bicubic than the runtime-degree loop.
+template <bool Rational, int Order, int P>
+void grid_row(int runtime_p, int m, const int* su, const double* Nu, int col_lo, const double* T,
               std::size_t row_offset, const SurfaceDerivativeBuffers& out) {
   constexpr int NC = Rational ? 4 : 3;
+  const int p = P > 0 ? P : runtime_p;
   const int stride = 3 * (p + 1);
+  Staging stage;
   for (int i = 0; i < m; ++i) {
     const double* n = Nu + std::size_t(i) * stride;
     const double* t = T + std::size_t(su[i] - p - col_lo) * 12;
@@ -92,7 +112,24 @@ void grid_row(int p, int m, const int* su, const double* Nu, int col_lo, const d
         }
       }
     }
-    store(out, row_offset + i, finish<Rational>(A, Order), Order);
+    stage.add(finish<Rational>(A, Order), Order);
+    if (stage.count == kChunk) stage.flush(out, row_offset + i + 1 - kChunk, Order);
+  }
+  stage.flush(out, row_offset + m - stage.count, Order);
+}
+
+template <bool Rational, int Order>
+void grid_row_any_degree(int p, int m, const int* su, const double* Nu, int col_lo, const double* T,
+                         std::size_t row_offset, const SurfaceDerivativeBuffers& out) {
+  switch (p) {
+  case 1:
+    return grid_row<Rational, Order, 1>(p, m, su, Nu, col_lo, T, row_offset, out);
+  case 2:
+    return grid_row<Rational, Order, 2>(p, m, su, Nu, col_lo, T, row_offset, out);
+  case 3:
+    return grid_row<Rational, Order, 3>(p, m, su, Nu, col_lo, T, row_offset, out);
+  default:
+    return grid_row<Rational, Order, 0>(p, m, su, Nu, col_lo, T, row_offset, out);
   }
 }
 
@@ -189,18 +226,18 @@ void SurfaceGridEvaluator::evaluate_grid(const double* u, int m, const double* v
     const double* nu = Nu.data();
     if (rational_) {
       if (order == 2)
-        grid_row<true, 2>(p, m, s, nu, col_lo, T.data(), row, out);
+        grid_row_any_degree<true, 2>(p, m, s, nu, col_lo, T.data(), row, out);
       else if (order == 1)
-        grid_row<true, 1>(p, m, s, nu, col_lo, T.data(), row, out);
+        grid_row_any_degree<true, 1>(p, m, s, nu, col_lo, T.data(), row, out);
       else
-        grid_row<true, 0>(p, m, s, nu, col_lo, T.data(), row, out);
+        grid_row_any_degree<true, 0>(p, m, s, nu, col_lo, T.data(), row, out);
     } else {
       if (order == 2)
-        grid_row<false, 2>(p, m, s, nu, col_lo, T.data(), row, out);
+        grid_row_any_degree<false, 2>(p, m, s, nu, col_lo, T.data(), row, out);
       else if (order == 1)
-        grid_row<false, 1>(p, m, s, nu, col_lo, T.data(), row, out);
+        grid_row_any_degree<false, 1>(p, m, s, nu, col_lo, T.data(), row, out);
       else
-        grid_row<false, 0>(p, m, s, nu, col_lo, T.data(), row, out);
+        grid_row_any_degree<false, 0>(p, m, s, nu, col_lo, T.data(), row, out);
     }
   }
 }
@@ -259,6 +296,7 @@ void SurfaceGridEvaluator::evaluate_points(const double* u, const double* v, std
   const int p = p_, q = q_;
   const double u0 = knots_u_[p], u1 = knots_u_[nu_], v0 = knots_v_[q], v1 = knots_v_[nv_];
   double Nu[3 * (kMaxDegree + 1)] = {}, Nv[3 * (kMaxDegree + 1)] = {};
+  Staging stage;
   int su = -1, sv = -1;
   double last_u = 0, last_v = 0; // the parameters Nu, Nv belong to (valid once su, sv >= 0)
   for (std::size_t k = 0; k < count; ++k) {
@@ -277,8 +315,10 @@ void SurfaceGridEvaluator::evaluate_points(const double* u, const double* v, std
     const SurfaceDerivatives d = rational_
                                      ? tensor_point<true>(pw_.data(), nu_, p, q, su, sv, Nu, Nv)
                                      : tensor_point<false>(pw_.data(), nu_, p, q, su, sv, Nu, Nv);
-    store(out, k, d, order);
+    stage.add(d, order);
+    if (stage.count == kChunk) stage.flush(out, k + 1 - kChunk, order);
   }
+  stage.flush(out, count - stage.count, order);
 }
 
 } // namespace sg::nurbs
