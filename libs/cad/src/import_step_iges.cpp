@@ -1,5 +1,6 @@
 #include "surfgrid/cad/import_step_iges.h"
 
+#include "extend_surface.h"
 #include "face_topology.h"
 #include "occt_nurbs.h"
 #include "read_cad_model.h"
@@ -11,6 +12,8 @@
 #include <BRepLib.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <BndLib_Add2dCurve.hxx>
+#include <Bnd_Box2d.hxx>
 #include <Geom2dConvert.hxx>
 #include <Geom2d_BSplineCurve.hxx>
 #include <Geom2d_TrimmedCurve.hxx>
@@ -95,12 +98,13 @@ struct Converter {
     io::Edge& e = table[size_t(id)];
     e.id = id;
     e.degenerate = BRep_Tool::Degenerated(edge);
-    e.tolerance = BRep_Tool::Tolerance(edge) * scale;
     if (!e.degenerate) {
       double f = 0, l = 0;
       Handle(Geom_Curve) c = BRep_Tool::Curve(edge, f, l);
       if (c.IsNull()) {
-        BRepLib::BuildCurve3d(edge);
+        // IGES trimming curves given only in (u,v): build the 3D curve from the pcurve, to the
+        // edge's tolerance; BuildCurve3d raises the tolerance to what it reached.
+        BRepLib::BuildCurve3d(edge, std::max(BRep_Tool::Tolerance(edge), Precision::Confusion()));
         c = BRep_Tool::Curve(edge, f, l);
       }
       if (c.IsNull()) {
@@ -119,6 +123,7 @@ struct Converter {
         e.t_last = l;
       }
     }
+    e.tolerance = BRep_Tool::Tolerance(edge) * scale;
     return id;
   }
 
@@ -131,10 +136,6 @@ struct Converter {
     p.reversed = original.Orientation() == TopAbs_REVERSED;
     p.surface = to_nurbs(*face_surface(converted, face_id), scale);
     nurbs::validate(p.surface, place(face_id) + " surface");
-
-    BRepTools::UVBounds(converted, p.u_min, p.u_max, p.v_min, p.v_max);
-    clamp_domain(p.u_min, p.u_max, p.surface.u_first(), p.surface.u_last(), p.surface.periodic_u);
-    clamp_domain(p.v_min, p.v_max, p.surface.v_first(), p.surface.v_last(), p.surface.periodic_v);
 
     for (const FaceWire& wire : face_wires(converted)) {
       io::Loop loop;
@@ -151,6 +152,39 @@ struct Converter {
       }
       if (!loop.edges.empty()) p.loops.push_back(std::move(loop));
     }
+
+    // The domain: the face's (u,v) box. BRepTools::UVBounds clamps it to the surface's
+    // domain, but trimming curves may run a little outside it (up to 1e-3 of the range in
+    // hammer_occt.igs); then the surface is extended exactly (extend_surface.h) and the box
+    // taken from the pcurves themselves.
+    BRepTools::UVBounds(converted, p.u_min, p.u_max, p.v_min, p.v_max);
+    Bnd_Box2d poles_box;
+    for (const io::Loop& loop : p.loops)
+      for (const io::EdgeUse& use : loop.edges)
+        for (const Vec3& q : use.pcurve.poles) poles_box.Add(gp_Pnt2d(q.x, q.y));
+    if (!poles_box.IsVoid()) {
+      double a, b, c, d;
+      poles_box.Get(a, c, b, d);
+      if (a < p.u_min || b > p.u_max || c < p.v_min || d > p.v_max) {
+        Bnd_Box2d exact; // the convex hull of the poles overestimates; measure the curves
+        for (const FaceWire& wire : face_wires(converted))
+          for (const TopoDS_Edge& edge : wire.edges) {
+            double f, l;
+            Handle(Geom2d_Curve) c2 = BRep_Tool::CurveOnSurface(edge, converted, f, l);
+            if (!c2.IsNull()) BndLib_Add2dCurve::AddOptimal(c2, f, l, 0.0, exact);
+          }
+        if (!exact.IsVoid()) {
+          exact.Get(a, c, b, d);
+          p.u_min = std::min(p.u_min, a);
+          p.u_max = std::max(p.u_max, b);
+          p.v_min = std::min(p.v_min, c);
+          p.v_max = std::max(p.v_max, d);
+        }
+      }
+    }
+    extend_surface(p.surface, p.u_min, p.u_max, p.v_min, p.v_max);
+    clamp_domain(p.u_min, p.u_max, p.surface.u_first(), p.surface.u_last(), p.surface.periodic_u);
+    clamp_domain(p.v_min, p.v_max, p.surface.v_first(), p.surface.v_last(), p.surface.periodic_v);
     return p;
   }
 

@@ -9,8 +9,16 @@
 #include <BRepBuilderAPI_NurbsConvert.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
+#include <Geom2d_Curve.hxx>
+#include <Geom_Curve.hxx>
+#include <Geom_Surface.hxx>
 #include <ShapeAnalysis_Surface.hxx>
+#include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
+
+#include <algorithm>
+#include <cmath>
 
 #include <fstream>
 
@@ -63,6 +71,32 @@ OcctReference::distance_to_original_face_surface(int id, const std::vector<Vec3>
     distances.push_back(analysis->Gap());
   }
   return distances;
+}
+
+double OcctReference::own_edge_gap(int id) const {
+  const TopoDS_Face face = TopoDS::Face(impl_->nurbs.ModifiedShape(impl_->model.faces(id)));
+  const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
+  double gap = 0;
+  for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+    const TopoDS_Edge edge = TopoDS::Edge(ex.Current());
+    double f0, l0, f1, l1;
+    const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, f0, l0);
+    const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(edge, face, f1, l1);
+    if (c.IsNull() || pc.IsNull()) continue;
+    for (int k = 0; k <= 8; ++k) {
+      const double t = f0 + (l0 - f0) * k / 8.0;
+      const gp_Pnt2d uv = pc->Value(t);
+      gap = std::max(gap, surface->Value(uv.X(), uv.Y()).Distance(c->Value(t)));
+    }
+  }
+  return gap;
+}
+
+std::array<double, 4> OcctReference::converted_surface_bounds(int id) const {
+  const TopoDS_Face face = TopoDS::Face(impl_->nurbs.ModifiedShape(impl_->model.faces(id)));
+  std::array<double, 4> b{};
+  BRep_Tool::Surface(face)->Bounds(b[0], b[1], b[2], b[3]);
+  return b;
 }
 
 int bare_transfer_face_count(const std::string& path) {

@@ -17,6 +17,7 @@
 
 #include "surfgrid/core/vec3.h"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -37,6 +38,13 @@ public:
                                           const std::vector<std::pair<double, double>>& uv) const;
   std::vector<double> distance_to_original_face_surface(int id,
                                                         const std::vector<Vec3>& points) const;
+
+  /// The largest distance, over the converted face's edges sampled at 9 parameters, between
+  /// surface(pcurve(t)) and curve(t) as OpenCASCADE evaluates them (real files carry edges
+  /// outside their own tolerance; deflector_msbo.igs has a 1e-7 edge 2.6e-4 off), mm.
+  double own_edge_gap(int id) const;
+  /// The parametric bounds of the converted face's surface before any extension.
+  std::array<double, 4> converted_surface_bounds(int id) const;
 
 private:
   struct Impl;
