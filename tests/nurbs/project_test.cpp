@@ -201,3 +201,76 @@ TEST_CASE("project_point: curves", "[nurbs]") {
     }
   }
 }
+
+TEST_CASE("project_point: never worse than dense sampling, for points far off the surface",
+          "[nurbs]") {
+  // Global check of the robust start: random points up to one surface size away, compared with
+  // the nearest of 201 x 201 samples (the projection must be at least as near, to rounding).
+  std::mt19937 rng(13);
+  for (const Case& c : cases()) {
+    SECTION(c.name) {
+      const BSplineSurface s = test::random_surface(rng, c.spec);
+      const double size = bounding_box_diagonal(s.poles);
+      std::vector<Vec3> samples;
+      for (int j = 0; j <= 200; ++j)
+        for (int i = 0; i <= 200; ++i)
+          samples.push_back(surface_point(s, s.u_first() + (s.u_last() - s.u_first()) * i / 200.0,
+                                          s.v_first() + (s.v_last() - s.v_first()) * j / 200.0));
+      Vec3 lo = samples[0], hi = samples[0];
+      for (const Vec3& p : samples) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      }
+      std::uniform_real_distribution<double> unit(-0.5, 1.5);
+      int worse = 0;
+      for (int k = 0; k < 40; ++k) {
+        const Vec3 p{lo.x + unit(rng) * (hi.x - lo.x), lo.y + unit(rng) * (hi.y - lo.y),
+                     lo.z + unit(rng) * (hi.z - lo.z)};
+        double best = 1e300;
+        for (const Vec3& q : samples) best = std::min(best, distance(p, q));
+        const SurfaceProjection r = project_point(s, p);
+        CHECK(r.converged);
+        CHECK(std::abs(distance(r.point, p) - r.distance) <= 1e-14 * size);
+        if (r.distance > best + 1e-12 * size) ++worse;
+      }
+      CHECK(worse == 0);
+    }
+  }
+}
+
+TEST_CASE("project_point: degenerate edge (a collapsed row of poles)", "[nurbs]") {
+  // A quarter of a sphere of radius 2 as a rational biquadratic: the v = 1 edge collapses to the
+  // north pole, where S_u = 0. Points above the sphere project radially.
+  BSplineSurface s;
+  s.degree_u = s.degree_v = 2, s.poles_u = s.poles_v = 3;
+  s.knots_u = s.knots_v = {0, 0, 0, 1, 1, 1};
+  const double h = std::sqrt(0.5), R = 2;
+  const Vec3 ring[3] = {{1, 0, 0}, {1, 1, 0}, {0, 1, 0}}; // quarter circle in xy
+  const double wr[3] = {1, h, 1};
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      // Meridian from the equator (j = 0) to the pole (j = 2), quarter circle in (r, z).
+      const double rr[3] = {1, 1, 0}, zz[3] = {0, 1, 1};
+      const double wm[3] = {1, h, 1};
+      s.poles.push_back(R * Vec3{ring[i].x * rr[j], ring[i].y * rr[j], zz[j]});
+      s.weights.push_back(wr[i] * wm[j]);
+    }
+  validate(s);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.02, 0.98);
+  for (int k = 0; k < 100; ++k) {
+    // A direction inside the octant, nearer and nearer the pole.
+    const double az = 0.5 * 3.14159265358979323846 * unit(rng);
+    const double el = 0.5 * 3.14159265358979323846 * (1 - std::pow(unit(rng), 3));
+    const Vec3 dir{std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+    const double off = 0.5 * unit(rng);
+    const SurfaceProjection r = project_point(s, (R + off) * dir);
+    CHECK(r.converged);
+    CHECK(std::abs(r.distance - off) <= 1e-12 * R);
+    CHECK(norm(r.point - R * dir) <= 1e-8 * R);
+  }
+  // Exactly above the pole: any u is right; v must be 1.
+  const SurfaceProjection top = project_point(s, {0, 0, 3});
+  CHECK(std::abs(top.distance - 1) <= 1e-12);
+  CHECK(std::abs(top.v - 1) <= 1e-8);
+}

@@ -162,6 +162,15 @@ SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, doub
       out.converged = true;
       break;
     }
+    // Where a parameter is ill-conditioned (near a collapsed edge |S_u| -> 0) rounding in the
+    // gradient keeps the parameter step above the tolerance, yet the point no longer moves:
+    // the step measured in model units, against the surface's extent, decides then.
+    const double model_step = norm(taken_u * d.s_u + taken_v * d.s_v);
+    const double extent = norm(d.s_u) * du_dir.width() + norm(d.s_v) * dv_dir.width();
+    if (model_step <= o.parameter_tolerance * extent) {
+      out.converged = true;
+      break;
+    }
   }
   out.u = u, out.v = v, out.point = d.s, out.distance = std::sqrt(f);
   return out;

@@ -19,8 +19,10 @@
 //    Newton from the hint runs (a few evaluations); the robust start is the fallback when it does
 //    not converge. The hinted path finds the local minimum nearest the hint, which is the intended
 //    behaviour for tracking.
-// converged: the last Newton step moved less than parameter_tolerance times the domain width (or
-// the point coincides with the surface point to rounding). Not converging is not an error: the
+// converged: the last Newton step moved less than parameter_tolerance times the domain width, or
+// (near a collapsed edge, where a parameter is ill-conditioned) moved the point by less than
+// parameter_tolerance times the surface extent |S_u| du + |S_v| dv, or no step could lower the
+// distance and the gradient is at rounding level. Not converging is not an error: the
 // result then holds the best point found, with converged = false.
 // Parameters returned lie in [first, last] (clamped) or [first, last) (periodic directions).
 // Preconditions: validate() has passed. noexcept, no allocation on the hinted path.
