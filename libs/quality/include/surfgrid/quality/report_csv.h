@@ -2,9 +2,9 @@
 //
 // In: a QualityReport. Out on `out`: a header "grid,i,j,folded,degenerate,<metric>..." with the
 // union of the grids' metrics in metric_table() order, then one row per cell (grids in order,
-// cells i fastest); a metric a grid lacks is an empty field; values %.17g, non-finite as nan,
-// inf, -inf; the grid name is quoted if it holds a comma or a quote. Cost: O(cells x metrics).
-// See also: quality_report.h, cell_metrics.h.
+// cells i fastest); a metric a grid lacks is an empty field; values in the shortest form that reads
+// back bit-identically, non-finite as nan, inf, -inf; the grid name is quoted if it holds a comma
+// or a quote. Cost: O(cells x metrics). See also: quality_report.h, cell_metrics.h.
 #pragma once
 
 #include "surfgrid/quality/quality_report.h"
