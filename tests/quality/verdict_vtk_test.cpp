@@ -3,6 +3,7 @@
 // every cell agrees with ours to 1e-9 (relative to max(1, |value|)). The grid goes to a text dump
 // that tests/quality/vtk_quad_quality.py (run with /usr/bin/python3, python3-vtk9) reads into a
 // vtkStructuredGrid.
+#include "surfgrid/io/grid.h"
 #include "surfgrid/quality/cell_metrics.h"
 
 #include "grid_fixtures.h"
@@ -28,12 +29,15 @@ void write_dump(const io::Grid& g, const std::string& path) {
     out << g.x[k] << " " << g.y[k] << " " << g.z[k] << "\n";
 }
 
-void compare_with_vtk(const io::Grid& g) {
+// vtk_file: a .vts that VTK reads itself (sg-export's), or empty: a text dump of g is written.
+void compare_with_vtk(const io::Grid& g, std::string vtk_file = "") {
   test::TempDir dir;
-  const std::string dump = dir.file("grid.txt");
-  write_dump(g, dump);
+  if (vtk_file.empty()) {
+    vtk_file = dir.file("grid.txt");
+    write_dump(g, vtk_file);
+  }
   const auto run = test::run_command(
-      "/usr/bin/python3 " SG_SOURCE_DIR "/tests/quality/vtk_quad_quality.py " + dump);
+      "/usr/bin/python3 " SG_SOURCE_DIR "/tests/quality/vtk_quad_quality.py " + vtk_file);
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const CellMetrics m = cell_metrics(g);
@@ -86,4 +90,34 @@ TEST_CASE("verdict_quad agrees with vtkMeshQuality on an apex and a fold", "[qua
   CHECK(m.folded_cells.size() > 0);
   CHECK(m.degenerate_cells.size() == 12);
   compare_with_vtk(g);
+}
+
+TEST_CASE("verdict_quad agrees with vtkMeshQuality on a real smoothed CAD grid (.vts)",
+          "[quality][vtk][pipeline]") {
+  // The real pipeline: a wing face of wing_c172_pygeo_fixed.igs imported, gridded by TFI with
+  // clustering, smoothed by the elliptic system, exported as .vts; VTK reads that file itself.
+  for (const char* t : {"sg-import", "sg-tfi", "sg-smooth", "sg-export"})
+    if (!test::file_exists(test::tool_path(t))) {
+      WARN(t << " not built: the pipeline cross-check is skipped (build all tools)");
+      return;
+    }
+  test::TempDir dir;
+  const std::string patches = dir.file("wing.nurbs.json"), tfi = dir.file("w1.tfi.sgrid"),
+                    ell = dir.file("w1.ell.sgrid"), vts = dir.file("w1.ell.vts");
+  const std::string steps[] = {
+      test::tool_path("sg-import") + " " + test::shared_path("cad/wing_c172_pygeo_fixed.igs") +
+          " -o " + patches,
+      test::tool_path("sg-tfi") + " " + patches +
+          " --patch 1 --size 61x25 --dist j=tanh:first=5 -o " + tfi,
+      test::tool_path("sg-smooth") + " " + patches + " " + tfi + " -o " + ell,
+      test::tool_path("sg-export") + " " + ell + " --format vts -o " + vts};
+  for (const auto& step : steps) {
+    const auto run = test::run_command(step);
+    INFO(step << "\n" << run.err);
+    REQUIRE(run.exit_code == 0);
+  }
+  const io::Grid grid = io::read_grid(ell);
+  CHECK(grid.ni == 61);
+  CHECK(cell_metrics(grid).folded_cells.empty());
+  compare_with_vtk(grid, vts);
 }

@@ -2,7 +2,8 @@
 """Print vtkMeshQuality's quad metrics for every cell of a structured grid (cross-check of
 libs/quality/verdict_quad.h, run by verdict_vtk_test.cpp).
 
-Input (argv[1]): a text dump, first line "ni nj", then ni*nj lines "x y z", i fastest.
+Input (argv[1]): a VTK XML structured grid (.vts, e.g. written by sg-export), or a text dump:
+first line "ni nj", then ni*nj lines "x y z", i fastest.
 Output (stdout): one line per cell (VTK cell order: i fastest), the values of
 jacobian scaled_jacobian skew aspect_ratio taper warpage stretch condition area, %.17g each.
 """
@@ -14,8 +15,18 @@ METRICS = ["QuadJacobian", "QuadScaledJacobian", "QuadSkew", "QuadAspectRatio", 
            "QuadWarpage", "QuadStretch", "QuadCondition", "QuadArea"]
 
 
-def main():
-    with open(sys.argv[1]) as f:
+def read_vts(path):
+    reader = vtk.vtkXMLStructuredGridReader()
+    reader.SetFileName(path)
+    reader.Update()
+    grid = reader.GetOutput()
+    if grid.GetNumberOfPoints() == 0:
+        sys.exit("%s: no points read" % path)
+    return grid
+
+
+def read_dump(path):
+    with open(path) as f:
         ni, nj = (int(w) for w in f.readline().split())
         points = vtk.vtkPoints()
         points.SetDataTypeToDouble()
@@ -25,6 +36,12 @@ def main():
     grid = vtk.vtkStructuredGrid()
     grid.SetDimensions(ni, nj, 1)
     grid.SetPoints(points)
+    return grid
+
+
+def main():
+    path = sys.argv[1]
+    grid = read_vts(path) if path.endswith(".vts") else read_dump(path)
     functions = [getattr(vtk.vtkMeshQuality, name) for name in METRICS]
     out = []
     for c in range(grid.GetNumberOfCells()):
