@@ -1,5 +1,6 @@
 // validate() (bspline.h): each rejection reason, and the shapes it must accept; find_span and
 // wrap_parameter at the edges of the domain (basis.h).
+#include "nurbs_test_shapes.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/nurbs/basis.h"
 #include "surfgrid/nurbs/bspline.h"
@@ -170,4 +171,34 @@ TEST_CASE("wrap_parameter wraps periodic and clamps open directions", "[nurbs]")
     CHECK(w >= 1);
     CHECK(w < 3);
   }
+}
+
+TEST_CASE("basis_derivatives: the order <= 2 path agrees with P&T A2.3", "[nurbs]") {
+  // Orders 0..2 take a dedicated recurrence; order 3 runs the general A2.3. Their common rows
+  // must agree, on clamped knots with multiplicities up to the degree and on unclamped knots.
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0;
+  for (int p = 1; p <= 9; ++p)
+    for (auto kind : {test::KnotKind::Clamped, test::KnotKind::Unclamped}) {
+      const int n = p + 9;
+      const std::vector<double> k = test::random_knots(rng, p, n, kind, 1.0, p);
+      double a[4 * (kMaxDegree + 1)], b[3 * (kMaxDegree + 1)];
+      for (int trial = 0; trial < 200; ++trial) {
+        const double t = trial == 0 ? k[p] : trial == 1 ? k[n] : k[p] + (k[n] - k[p]) * unit(rng);
+        const int span = find_span(p, k, n, t);
+        basis_derivatives(p, k, span, t, 3, a);
+        for (int order = 0; order <= 2; ++order) {
+          basis_derivatives(p, k, span, t, order, b);
+          for (int row = 0; row <= order; ++row) {
+            double scale = 0;
+            for (int r = 0; r <= p; ++r) scale = std::max(scale, std::abs(a[row * (p + 1) + r]));
+            for (int r = 0; r <= p; ++r)
+              worst = std::max(worst, std::abs(a[row * (p + 1) + r] - b[row * (p + 1) + r]) /
+                                          std::max(scale, 1e-300));
+          }
+        }
+      }
+    }
+  CHECK(worst <= 1e-13);
 }

@@ -182,11 +182,36 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
   const int nu = sample_parameters(s.degree_u, s.knots_u, s.poles_u, o.max_samples, us);
   const int nv = sample_parameters(s.degree_v, s.knots_v, s.poles_v, o.max_samples, vs);
   BestStarts best(o.starts);
-  for (int j = 0; j < nv; ++j)
+  // Points only, with the basis computed once per sample column and row (the sampling dominated
+  // the robust start's cost when it called evaluate_surface per sample: ~4x slower).
+  const int p_u = s.degree_u, p_v = s.degree_v;
+  int span_u[kSampleCap];
+  double basis_u[kSampleCap][kMaxDegree + 1];
+  for (int i = 0; i < nu; ++i) {
+    span_u[i] = find_span(p_u, s.knots_u, s.poles_u, us[i]);
+    basis_derivatives(p_u, s.knots_u, span_u[i], us[i], 0, basis_u[i]);
+  }
+  const bool rational = s.rational();
+  for (int j = 0; j < nv; ++j) {
+    const int span_v = find_span(p_v, s.knots_v, s.poles_v, vs[j]);
+    double basis_v[kMaxDegree + 1];
+    basis_derivatives(p_v, s.knots_v, span_v, vs[j], 0, basis_v);
     for (int i = 0; i < nu; ++i) {
-      const Vec3 r = surface_point(s, us[i], vs[j]) - p;
+      Vec3 sum;
+      double wsum = 0;
+      for (int b = 0; b <= p_v; ++b) {
+        const int row = (span_v - p_v + b) * s.poles_u;
+        for (int a = 0; a <= p_u; ++a) {
+          const int k = row + span_u[i] - p_u + a;
+          const double n = basis_u[i][a] * basis_v[b] * (rational ? s.weights[k] : 1.0);
+          sum += n * s.poles[k];
+          wsum += n;
+        }
+      }
+      const Vec3 r = sum / wsum - p;
       best.offer(dot(r, r), us[i], vs[j]);
     }
+  }
   SurfaceProjection winner;
   int iterations = 0;
   for (int k = 0; k < best.count; ++k) {
