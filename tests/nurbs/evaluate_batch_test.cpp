@@ -148,3 +148,35 @@ TEST_CASE("SurfaceGridEvaluator::evaluate_points and evaluate(hint) match evalua
     CHECK(eh <= 1e-12);
   }
 }
+
+TEST_CASE("evaluate_curve_batch matches evaluate_curve", "[nurbs]") {
+  std::mt19937 rng(39);
+  for (auto kind : {KnotKind::Clamped, KnotKind::Unclamped, KnotKind::Periodic})
+    for (bool rational : {false, true})
+      for (int p : {1, 2, 3, 6}) {
+        test::CurveSpec spec;
+        spec.degree = p, spec.poles = p + 7, spec.kind = kind, spec.rational = rational;
+        const BSplineCurve c = test::random_curve(rng, spec);
+        const double w = c.last_parameter() - c.first_parameter();
+        std::uniform_real_distribution<double> T(c.first_parameter() - 0.3 * w,
+                                                 c.last_parameter() + 0.3 * w);
+        std::vector<double> t;
+        for (int k = 0; k < 300; ++k) t.push_back(T(rng));
+        std::sort(t.begin() + 150, t.end()); // a sorted half: the span-hint path
+        t.push_back(c.last_parameter()), t.push_back(c.first_parameter());
+        std::vector<CurveDerivatives> out(t.size());
+        evaluate_curve_batch(c, t.data(), t.size(), out.data());
+        double s1 = 0, s2 = 0;
+        std::vector<CurveDerivatives> ref;
+        for (double x : t) {
+          ref.push_back(evaluate_curve(c, x));
+          s1 = std::max(s1, norm(ref.back().c_t)), s2 = std::max(s2, norm(ref.back().c_tt));
+        }
+        const double size = bounding_box_diagonal(c.poles);
+        double e = 0;
+        for (std::size_t k = 0; k < t.size(); ++k)
+          e = std::max({e, norm(out[k].c - ref[k].c) / size, norm(out[k].c_t - ref[k].c_t) / s1,
+                        norm(out[k].c_tt - ref[k].c_tt) / std::max(s2, 1e-300)});
+        CHECK(e <= 1e-12);
+      }
+}

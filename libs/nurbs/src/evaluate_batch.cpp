@@ -321,4 +321,37 @@ void SurfaceGridEvaluator::evaluate_points(const double* u, const double* v, std
   stage.flush(out, count - stage.count, order);
 }
 
+void evaluate_curve_batch(const BSplineCurve& c, const double* t, std::size_t count,
+                          CurveDerivatives* out) noexcept {
+  const int p = c.degree, n = c.pole_count();
+  const double first = c.first_parameter(), last = c.last_parameter();
+  const bool rational = c.rational();
+  double N[3 * (kMaxDegree + 1)];
+  int span = -1;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double tk = domain_parameter(t[k], first, last, c.periodic);
+    span = find_span_hinted(p, c.knots, n, tk, span);
+    basis_derivatives(p, c.knots, span, tk, 2, N);
+    Vec3 A[3];
+    double W[3] = {0, 0, 0};
+    for (int a = 0; a <= p; ++a) {
+      const int i = span - p + a;
+      const double w = rational ? c.weights[i] : 1.0;
+      const Vec3 pw = w * c.poles[i];
+      for (int d = 0; d <= 2; ++d) {
+        A[d] += N[d * (p + 1) + a] * pw;
+        W[d] += N[d * (p + 1) + a] * w;
+      }
+    }
+    CurveDerivatives& r = out[k];
+    if (!rational) {
+      r.c = A[0], r.c_t = A[1], r.c_tt = A[2];
+      continue;
+    }
+    r.c = A[0] / W[0];
+    r.c_t = (A[1] - W[1] * r.c) / W[0];
+    r.c_tt = (A[2] - 2.0 * W[1] * r.c_t - W[2] * r.c) / W[0];
+  }
+}
+
 } // namespace sg::nurbs

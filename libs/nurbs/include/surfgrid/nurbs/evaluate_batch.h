@@ -18,6 +18,7 @@
 // is tried first and the basis is reused when a parameter repeats the previous one, so sorted
 // parameters (e.g. grid lines) are cheapest. No allocation. noexcept.
 // evaluate(u, v, hint): one point with a caller-held span hint (tracking loops, smoothing sweeps).
+// evaluate_curve_batch: the curve counterpart of evaluate_points.
 //
 // Parameters outside the domain are clamped (open directions) or wrapped (periodic), exactly as in
 // evaluate_surface; results agree with evaluate_surface to rounding (the sums run in a different
@@ -94,5 +95,11 @@ private:
   // non-rational, and the 4th component is then not read).
   std::vector<double> pw_;
 };
+
+/// Curves: C, C', C'' at t[0..count) into out[0..count) (out must hold count entries), with the
+/// span of the previous parameter tried first (sorted parameters skip the span search). Same
+/// clamping/wrapping and results as evaluate_curve. noexcept, no allocation.
+void evaluate_curve_batch(const BSplineCurve& curve, const double* t, std::size_t count,
+                          CurveDerivatives* out) noexcept;
 
 } // namespace sg::nurbs
