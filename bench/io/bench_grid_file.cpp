@@ -3,6 +3,7 @@
 // and the reader's finiteness check). Target (issue 2): < 1 s each for binary.
 // Usage: bench_io [NI NJ [REPEATS [DIR]]]   (default 1000 1000 3 /tmp)
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -77,5 +78,36 @@ int main(int argc, char** argv) {
                 identical ? "" : "  (READ BACK DIFFERS)");
   }
   std::filesystem::remove(path);
+
+  // Patch file: one bicubic patch of 300 x 300 poles, i.e. 270000 pole coordinates as JSON.
+  sg::io::PatchFile patches;
+  sg::io::Patch p;
+  p.id = 1;
+  p.surface.degree_u = p.surface.degree_v = 3;
+  p.surface.poles_u = p.surface.poles_v = 300;
+  for (auto* knots : {&p.surface.knots_u, &p.surface.knots_v})
+    for (int k = 0; k < 304; ++k) knots->push_back(std::clamp(k - 3, 0, 297) / 297.0);
+  for (int j = 0; j < 300; ++j)
+    for (int i = 0; i < 300; ++i)
+      p.surface.poles.push_back({i * 0.37 + std::sin(j * 0.1), j * 0.41, std::cos(i * 0.05) * 7.3});
+  p.u_max = p.v_max = 1;
+  patches.patches.push_back(p);
+  const std::string patch_path = dir + "/bench_io." + std::to_string(::getpid()) + ".nurbs.json";
+  std::vector<double> write_s, read_s;
+  for (int r = 0; r < repeats; ++r) {
+    write_s.push_back(seconds([&] { sg::io::write_patch_file(patches, patch_path); }));
+    read_s.push_back(seconds([&] { sg::io::read_patch_file(patch_path); }));
+  }
+  std::sort(write_s.begin(), write_s.end());
+  std::sort(read_s.begin(), read_s.end());
+  std::printf("\npatch file, one 300 x 300-pole bicubic (270000 numbers), %.1f MB\n",
+              std::filesystem::file_size(patch_path) / 1e6);
+  std::printf("%-10s %12s %12s %12s %12s\n", "", "write best", "write med", "read best",
+              "read med");
+  std::printf("%-10s %11.3fs %11.3fs %11.3fs %11.3fs   (%.2f / %.2f us per number)\n", "json",
+              write_s.front(), write_s[write_s.size() / 2], read_s.front(),
+              read_s[read_s.size() / 2], write_s.front() / 270000 * 1e6,
+              read_s.front() / 270000 * 1e6);
+  std::filesystem::remove(patch_path);
   return 0;
 }

@@ -68,11 +68,17 @@ PatchFile read_patch_file(const std::string& path);
 PatchFile parse_patch_file(const std::string& text, const std::string& path_for_messages);
 
 /// Write atomically (temporary file, then rename). Doubles round-trip bit-identically.
+/// Refuses (sg::Error kind Output, with the JSON pointer of the value) anything the reader would
+/// refuse: NaN/Inf, invalid NURBS, dangling or duplicate ids, a pcurve pole with z != 0.
+/// Unknown members are ignored by the reader (forward compatibility within a version).
+/// Cost (bench/io, 2 loaded cores): ~1.2 us per number written, ~1.7 us per number read.
 void write_patch_file(const PatchFile& file, const std::string& path);
 std::string format_patch_file(const PatchFile& file);
 
 /// Content hash of a patch (SHA-256 of its canonical serialization: surface, domain, loops): what
-/// a grid file records so that a grid is never smoothed on the wrong patch.
+/// a grid file records so that a grid is never smoothed on the wrong patch. The byte stream is
+/// specified in docs/formats.md "Patch hash" (not the id, name, source type or `reversed`).
+/// 64 lowercase hex digits; equal for a patch and the same patch written and read back.
 std::string patch_hash(const Patch& patch);
 
 } // namespace sg::io
