@@ -6,12 +6,15 @@
 // rounds of >= 0.05 s of thread CPU time per method), the speed-up against GeomAdaptor_Surface::D2
 // and the largest difference from Geom_BSplineSurface::D2 (relative to the pole bounding box for S,
 // to the largest magnitude of each derivative for the derivatives). Target (issue 2): batched >= 3x
-// GeomAdaptor, diff <= 1e-12. Usage: bench_nurbs_surface_d2 [grid size, default 256]
+// GeomAdaptor, diff <= 1e-12. Then closest-point projection (project.h) against
+// GeomAPI_ProjectPointOnSurf. Usage: bench_nurbs_surface_d2 [grid size, default 256]
 #include "nurbs_test_shapes.h"
 #include "occt_convert.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
+#include "surfgrid/nurbs/project.h"
 
+#include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <GeomAdaptor_Surface.hxx>
 #include <gp_Pnt.hxx>
 #include <gp_Vec.hxx>
@@ -169,6 +172,70 @@ void run(const char* name, const BSplineSurface& s, int grid) {
   }
 }
 
+// Closest-point projection (project.h) of 32 x 32 points offset from the surface along its normal
+// by 1% of its size, visited row by row: robust start every time, hinted by the previous answer
+// (tracking), and OpenCASCADE's GeomAPI_ProjectPointOnSurf (initialised once per surface).
+void run_projection(const char* name, const BSplineSurface& s) {
+  Handle(Geom_BSplineSurface) occt = test::to_occt(s);
+  const double size = bounding_box_diagonal(s.poles);
+  std::vector<Vec3> points;
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 32; ++i) {
+      const double u = s.u_first() + (s.u_last() - s.u_first()) * (i + 0.5) / 32;
+      const double v = s.v_first() + (s.v_last() - s.v_first()) * (j + 0.5) / 32;
+      const SurfaceDerivatives d = evaluate_surface(s, u, v);
+      const Vec3 n = cross(d.s_u, d.s_v);
+      points.push_back(d.s + 0.01 * size * n / norm(n));
+    }
+  std::vector<double> ours_robust(points.size()), ours_hinted(points.size()), theirs(points.size());
+  auto robust = [&] {
+    for (std::size_t k = 0; k < points.size(); ++k)
+      ours_robust[k] = project_point(s, points[k]).distance;
+    return ours_robust[0];
+  };
+  auto hinted = [&] {
+    SurfaceProjection prev = project_point(s, points[0]);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      prev = project_point(s, points[k], prev.u, prev.v);
+      ours_hinted[k] = prev.distance;
+    }
+    return ours_hinted[0];
+  };
+  GeomAPI_ProjectPointOnSurf projector;
+  projector.Init(occt, s.u_first(), s.u_last(), s.v_first(), s.v_last());
+  auto occt_sweep = [&] {
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      projector.Perform(gp_Pnt(points[k].x, points[k].y, points[k].z));
+      theirs[k] = projector.NbPoints() > 0 ? projector.LowerDistance() : 1e300;
+    }
+    return theirs[0];
+  };
+  std::vector<Row> rows = {{"ours: project_point (robust start)", robust, 0},
+                           {"ours: project_point (hinted, tracking)", hinted, 0},
+                           {"OCCT: GeomAPI_ProjectPointOnSurf", occt_sweep, -1}};
+  for (int round = 0; round < 4; ++round)
+    for (Row& r : rows) {
+      const double ns = ns_per_eval(r.sweep, points.size());
+      if (round > 0) r.ns = std::min(r.ns, ns);
+    }
+  double worst_robust = -1e300, worst_hinted = -1e300;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    worst_robust = std::max(worst_robust, (ours_robust[k] - theirs[k]) / size);
+    worst_hinted = std::max(worst_hinted, (ours_hinted[k] - theirs[k]) / size);
+  }
+  rows[0].diff = worst_robust, rows[1].diff = worst_hinted;
+  std::printf("\n%s: projection of %zu points at 1%% of the size off the surface\n", name,
+              points.size());
+  std::printf("  %-46s %10s %16s %22s\n", "method", "us/point", "OCCT/this",
+              "max (ours-OCCT)/size");
+  for (const Row& r : rows) {
+    char d[32] = "(reference)";
+    if (r.diff > -1) std::snprintf(d, sizeof d, "%.2e", r.diff);
+    std::printf("  %-46s %10.2f %15.1fx %22s\n", r.method.c_str(), r.ns * 1e-3,
+                rows.back().ns / r.ns, d);
+  }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -184,8 +251,10 @@ int main(int argc, char** argv) {
   const BSplineSurface rational = test::random_surface(rng, spec);
   run("bicubic non-rational", plain, grid);
   run("bicubic rational", rational, grid);
-  std::printf(
-      "\n(one SurfaceGridEvaluator is built per surface outside the timing; ns per evaluation "
-      "is the best of 10 interleaved rounds of >= 0.05 s of thread CPU time per method)\n");
+  run_projection("bicubic non-rational", plain);
+  run_projection("bicubic rational", rational);
+  std::printf("\n(D2 tables: one SurfaceGridEvaluator per surface, built outside the timing; ns "
+              "per evaluation "
+              "is the best of 10 interleaved rounds of >= 0.05 s of thread CPU time per method)\n");
   return 0;
 }
