@@ -175,3 +175,26 @@ TEST_CASE("cell_metric_fields names every metric and flags folds", "[quality]") 
   CHECK(flagged == double(m.folded_cells.size()));
   CHECK(flagged > 0);
 }
+
+TEST_CASE("cell_metrics node_orthogonality at a boundary: grid line vs boundary normal",
+          "[quality]") {
+  // Rows j = 0, 1, 2 at y = 0, 1, 2; the nodes of row 1 shifted by d in x. At a jmin node the
+  // line to row 1 is (d, 1) and the boundary normal (0, 1): deviation atan(d) exactly. The
+  // interior nodes of row 1 see s_xi = (2,0), s_eta = (0,2): orthogonal.
+  const double d = 0.3;
+  auto g = test::make_grid(5, 3, [&](double s, double t) {
+    const int j = int(std::lround(2 * t));
+    return Vec3{4 * s + (j == 1 ? d : 0.0), 2 * t, 0};
+  });
+  const auto m = cell_metrics(g);
+  const double lean = std::atan(d) * 180 / M_PI;
+  for (int i = 1; i < 4; ++i) {
+    CHECK(m.node_orthogonality[g.index(i, 0)] == Approx(lean));
+    CHECK(m.node_orthogonality[g.index(i, 2)] == Approx(lean));
+    CHECK(m.node_orthogonality[g.index(i, 1)] == Approx(0).margin(1e-12));
+  }
+  // Corner (0,0): both differences one-sided, (1,0) and (d,1): again atan(d) from normal.
+  CHECK(m.node_orthogonality[g.index(0, 0)] == Approx(lean));
+  // The cells: corner angles 90 -+ lean.
+  CHECK(m.orthogonality[m.cell_index(1, 0)] == Approx(lean));
+}
