@@ -172,8 +172,17 @@ TEST_CASE("write_patch_file refuses NaN and Inf and leaves no file", "[io]") {
   CHECK_FALSE(sg::test::file_exists(path));
 
   f = sg::test::sample_patch_file();
-  f.patches[0].loops[0].edges[0].pcurve.poles[0].z = 1; // a pcurve is 2D
-  CHECK_THROWS_AS(sg::io::format_patch_file(f), sg::Error);
+  f.patches[0].loops[0].edges[2].pcurve.poles[1].z = 1; // a pcurve is 2D
+  try {
+    sg::io::write_patch_file(f, path);
+    FAIL("wrote a 3D pcurve");
+  } catch (const sg::Error& e) {
+    CHECK(e.kind() == sg::ErrorKind::Output);
+    CHECK(e.file() == path);
+    CHECK(e.place() == "/patches/0/loops/0/edges/2/pcurve/poles/2");
+    CHECK_THAT(e.reason(), Contains("z != 0"));
+  }
+  CHECK_FALSE(sg::test::file_exists(path));
 }
 
 TEST_CASE("patch_hash is stable across write and read and sees one ulp", "[io]") {

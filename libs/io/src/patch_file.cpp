@@ -341,16 +341,17 @@ Json flat(const std::vector<double>& values) {
   return a;
 }
 
-Json curve_json(const nurbs::BSplineCurve& c, int dims) {
+Json curve_json(const nurbs::BSplineCurve& c, int dims, const std::string& place) {
   Json poles = Json::array();
-  for (const Vec3& p : c.poles) {
+  for (size_t k = 0; k < c.poles.size(); ++k) {
+    const Vec3& p = c.poles[k];
     poles.push_back(p.x);
     poles.push_back(p.y);
     if (dims == 3) {
       poles.push_back(p.z);
     } else if (p.z != 0.0) {
-      throw Error(ErrorKind::Output, "", "pcurve",
-                  "refusing to write a 2D pcurve whose poles have z != 0");
+      throw Error(ErrorKind::Output, "", place + "/poles/" + std::to_string(2 * k),
+                  "refusing to write: pole " + std::to_string(k) + " of a 2D pcurve has z != 0");
     }
   }
   Json j;
@@ -392,19 +393,21 @@ Json file_json(const PatchFile& f) {
   root["source"] = {{"file", f.source_file}, {"sha256", f.source_sha256}};
   root["generator"] = f.generator;
   Json edges = Json::array();
-  for (const Edge& e : f.edges) {
+  for (size_t k = 0; k < f.edges.size(); ++k) {
+    const Edge& e = f.edges[k];
     Json j;
     j["id"] = e.id;
     j["degenerate"] = e.degenerate;
     j["tolerance"] = e.tolerance;
     j["t_first"] = e.t_first;
     j["t_last"] = e.t_last;
-    if (e.curve) j["curve"] = curve_json(*e.curve, 3);
+    if (e.curve) j["curve"] = curve_json(*e.curve, 3, "/edges/" + std::to_string(k) + "/curve");
     edges.push_back(std::move(j));
   }
   root["edges"] = std::move(edges);
   Json patches = Json::array();
-  for (const Patch& p : f.patches) {
+  for (size_t pk = 0; pk < f.patches.size(); ++pk) {
+    const Patch& p = f.patches[pk];
     Json j;
     j["id"] = p.id;
     j["name"] = p.name;
@@ -413,16 +416,21 @@ Json file_json(const PatchFile& f) {
     j["domain"] = {{"u_min", p.u_min}, {"u_max", p.u_max}, {"v_min", p.v_min}, {"v_max", p.v_max}};
     j["surface"] = surface_json(p.surface);
     Json loops = Json::array();
-    for (const Loop& l : p.loops) {
+    for (size_t lk = 0; lk < p.loops.size(); ++lk) {
+      const Loop& l = p.loops[lk];
       Json uses = Json::array();
-      for (const EdgeUse& u : l.edges) {
+      for (size_t uk = 0; uk < l.edges.size(); ++uk) {
+        const EdgeUse& u = l.edges[uk];
         Json uj;
         uj["edge"] = u.edge_id;
         uj["t_first"] = u.t_first;
         uj["t_last"] = u.t_last;
         uj["reversed"] = u.reversed;
         uj["seam"] = u.seam;
-        uj["pcurve"] = curve_json(u.pcurve, 2);
+        uj["pcurve"] =
+            curve_json(u.pcurve, 2,
+                       "/patches/" + std::to_string(pk) + "/loops/" + std::to_string(lk) +
+                           "/edges/" + std::to_string(uk) + "/pcurve");
         uses.push_back(std::move(uj));
       }
       loops.push_back({{"outer", l.outer}, {"edges", std::move(uses)}});
