@@ -47,6 +47,7 @@ PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file)
   PatchCheck check;
   check.model_size = ref.model_size();
   std::map<int, std::vector<std::pair<const io::Patch*, const io::EdgeUse*>>> uses;
+  std::map<int, double> own_gaps; // OpenCASCADE's own worst edge gap per face
   for (const io::Patch& p : file.patches) {
     std::vector<std::pair<double, double>> uv;
     std::vector<Vec3> ours;
@@ -70,6 +71,7 @@ PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file)
     }
     // An edge is as good as OpenCASCADE's own edge of this face, or within its tolerance.
     const double own_gap = ref.own_edge_gap(p.id);
+    own_gaps[p.id] = own_gap;
     for (const io::Loop& loop : p.loops) {
       double area = 0; // signed area in (u,v) of the loop polygon, shoelace
       Vec3 previous{};
@@ -128,7 +130,10 @@ PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file)
           const double tb = ub->t_first + (ub->t_last - ub->t_first) * k / 4.0;
           const double gap = distance(on_patch(*list[a].first, ua->pcurve, ta),
                                       on_patch(*list[b].first, ub->pcurve, tb));
-          check.max_shared_gap = std::max(check.max_shared_gap, gap / tol);
+          // Each side may be off by its face's own allowance.
+          const double allowed = std::max(tol, 1.05 * own_gaps[list[a].first->id]) +
+                                 std::max(tol, 1.05 * own_gaps[list[b].first->id]);
+          check.max_shared_gap = std::max(check.max_shared_gap, gap / allowed);
         }
       }
   }

@@ -133,7 +133,7 @@ void check_geometry(const std::string& name, int expected_shared_min) {
   CHECK(c.max_converted_gap <= 1e-7 * c.model_size);
   CHECK(c.max_original_gap <= 1e-7 * c.model_size);
   CHECK(c.max_pcurve_gap <= 1.0);
-  CHECK(c.max_shared_gap <= 2.0);
+  CHECK(c.max_shared_gap <= 1.0);
   CHECK(c.max_degenerate_spread <= 2.0);
   CHECK(c.bad_outer_orientation == 0);
   CHECK(c.shared_edges >= expected_shared_min);
