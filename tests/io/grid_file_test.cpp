@@ -171,6 +171,18 @@ TEST_CASE("Grid::resize marks every node unset and write_grid refuses it", "[io]
   g.y[g.index(1, 1)] = 0;
   g.x.pop_back();
   CHECK_THROWS_AS(sg::io::write_grid(g, path), sg::Error);
+  g.x.push_back(0);
+  g.sides[1].kind = sg::io::SideKind::curves; // without segments: the reader would refuse it
+  try {
+    sg::io::write_grid(g, path);
+    FAIL("wrote a curves side without segments");
+  } catch (const sg::Error& e) {
+    CHECK(e.kind() == sg::ErrorKind::Output);
+    CHECK(e.place() == "header /sides/1/segments");
+  }
+  g.sides[1].kind = sg::io::SideKind::line;
+  g.patch_hash = "not a hash";
+  CHECK_THROWS_AS(sg::io::write_grid(g, path), sg::Error);
   sg::io::Grid tiny;
   tiny.resize(1, 5);
   CHECK_THROWS_AS(sg::io::write_grid(tiny, path), sg::Error);

@@ -457,6 +457,13 @@ Grid read_grid(const std::string& path) {
 void write_grid(const Grid& grid, const std::string& path, GridEncoding encoding) {
   check_writable(grid, path);
   const std::string header = format_header(grid, encoding);
+  // Never write a header our reader would refuse (a "curves" side without segments, a malformed
+  // patch hash, ...): check it with the reader's own code.
+  try {
+    parse_header(header.substr(0, header.size() - 1), path);
+  } catch (const Error& e) {
+    throw Error(ErrorKind::Output, path, e.place(), "refusing to write: " + e.reason());
+  }
   write_file_atomically(path, [&](std::ostream& os) {
     os.write(header.data(), std::streamsize(header.size()));
     for (const std::vector<double>* f : fields_of(grid)) {
