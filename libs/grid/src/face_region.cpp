@@ -175,6 +175,54 @@ void assign_sides(FaceRegion& region, const io::Patch& patch, int loop,
   region.sides[int(io::Side::imin)] = make_side(patch, loop, reversed_chain(S[(r + 3) % 4]));
 }
 
+DirectedUse directed_use(const io::Patch& patch, int loop, int use, double t_from, double t_to,
+                         bool degenerate, bool seam) {
+  const nurbs::BSplineCurve& c = patch.loops[loop].edges[use].pcurve;
+  DirectedUse d;
+  d.use = use;
+  d.t_from = t_from, d.t_to = t_to;
+  d.start = pcurve_uv(c, t_from);
+  d.end = pcurve_uv(c, t_to);
+  const double dir = t_to >= t_from ? 1.0 : -1.0;
+  d.tangent_start = tangent_3d(patch, c, t_from, dir);
+  d.tangent_end = tangent_3d(patch, c, t_to, dir);
+  d.degenerate = degenerate, d.seam = seam;
+  return d;
+}
+
+double use_length(const io::Patch& patch, int loop, const DirectedUse& d) {
+  return SidePath::curves(patch, {{loop, d.use, d.t_from, d.t_to}}).length();
+}
+
+double chain_length(const io::Patch& patch, int loop, const Chain& c) {
+  double length = 0;
+  for (const DirectedUse& d : c.uses) length += use_length(patch, loop, d);
+  return length;
+}
+
+// Split a chain at its 3D arc-length midpoint (inside an edge use if need be).
+void split_chain(const io::Patch& patch, int loop, const Chain& c, Chain& a, Chain& b) {
+  const double half = 0.5 * chain_length(patch, loop, c);
+  double done = 0;
+  size_t k = 0;
+  a.uses.clear(), b.uses.clear();
+  for (; k < c.uses.size(); ++k) {
+    const double length = use_length(patch, loop, c.uses[k]);
+    if (done + length >= half) break;
+    a.uses.push_back(c.uses[k]);
+    done += length;
+  }
+  if (k == c.uses.size()) k = c.uses.size() - 1; // rounding: split the last use
+  const DirectedUse& d = c.uses[k];
+  const SidePath path = SidePath::curves(patch, {{loop, d.use, d.t_from, d.t_to}});
+  const double s = path.s_at_length(half - done);
+  const double t_mid = d.t_from + s * (d.t_to - d.t_from);
+  a.uses.push_back(directed_use(patch, loop, d.use, d.t_from, t_mid, d.degenerate, d.seam));
+  b.uses.push_back(directed_use(patch, loop, d.use, t_mid, d.t_to, d.degenerate, d.seam));
+  for (size_t q = k + 1; q < c.uses.size(); ++q) b.uses.push_back(c.uses[q]);
+  a.point = chain_start(a), b.point = chain_start(b);
+}
+
 double turn_degrees(Vec3 in, Vec3 out) {
   const double a = norm(in), b = norm(out);
   if (a <= 0 || b <= 0) return 180.0;
@@ -336,6 +384,7 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
   }
   std::vector<int> corners; // positions in D
   int collapse_at = -1;     // a corner that becomes a collapsed side (three-sided face)
+  bool smooth = false;      // fewer than 3 corners: sides split at arc-length midpoints
   int origin = -1;          // the corner of node (0,0), when named
   if (!options.corners.empty()) {
     const auto& named = options.corners;
@@ -366,7 +415,16 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     int count = 0;
     while (count < m && turn[order[count]] > options.corner_angle) ++count;
     if (count > 4 && turn[order[3]] - turn[order[4]] >= 15.0) count = 4; // 4 clearly sharpest
-    if (count < 3 || count > 4) {
+    if (count < 3) {
+      // A smooth loop (a disc, a rounded face): keep its corners and split the longest side at
+      // its 3D arc-length midpoint until there are four sides.
+      smooth = true;
+      corners.assign(order.begin(), order.begin() + count);
+      if (corners.empty()) corners = {0};
+      std::sort(corners.begin(), corners.end());
+      description << count << (count == 1 ? " corner" : " corners") << " from " << m
+                  << (m == 1 ? " edge" : " edges") << ", split at arc-length midpoints";
+    } else if (count > 4) {
       std::ostringstream why;
       why.precision(3);
       why << "the outer loop (" << m << " edge uses) has " << count
@@ -374,11 +432,13 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
           << " degrees; a structured block needs 3 or 4: name them with --corners";
       throw_bad_input("", place, why.str());
     }
-    corners.assign(order.begin(), order.begin() + count);
-    std::sort(corners.begin(), corners.end());
-    description << count << " corners from " << m << " edges";
-    if (count == 3) // the sharpest corner collapses
-      collapse_at = order[0];
+    if (!smooth) {
+      corners.assign(order.begin(), order.begin() + count);
+      std::sort(corners.begin(), corners.end());
+      description << count << " corners from " << m << " edges";
+      if (count == 3) // the sharpest corner collapses
+        collapse_at = order[0];
+    }
   }
   // Sides between consecutive corners; a three-sided face gets a point side at collapse_at.
   std::vector<Chain> sides;
@@ -392,8 +452,27 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
       sides.push_back(point);
       side_start.push_back(from);
     }
-    sides.push_back(chain_of(from, to));
+    if (nc == 1) { // the whole loop from its one corner
+      Chain c;
+      for (int q = 0; q < m; ++q) c.uses.push_back(D[(from + q) % m]);
+      c.point = D[from].start;
+      sides.push_back(c);
+    } else
+      sides.push_back(chain_of(from, to));
     side_start.push_back(from);
+  }
+  while (smooth && sides.size() < 4) {
+    size_t longest = 0;
+    double longest_length = -1;
+    for (size_t k = 0; k < sides.size(); ++k) {
+      const double length = chain_length(patch, outer, sides[k]);
+      if (length > longest_length) longest_length = length, longest = k;
+    }
+    Chain a, b;
+    split_chain(patch, outer, sides[longest], a, b);
+    sides[longest] = a;
+    sides.insert(sides.begin() + longest + 1, b);
+    side_start.insert(side_start.begin() + longest + 1, -1);
   }
   if (sides.size() != 4) throw_bad_input("", place, "could not cut the outer loop into 4 sides");
   std::array<Chain, 4> S = {sides[0], sides[1], sides[2], sides[3]};
