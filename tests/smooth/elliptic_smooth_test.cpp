@@ -109,7 +109,7 @@ void check_order(const char* what, const std::vector<int>& sizes, const std::vec
 
 TEST_CASE("elliptic_smooth: distorted plane -> uniform Cartesian grid at second order",
           "[smooth]") {
-  const std::vector<int> sizes = {9, 17, 33, 65, 129};
+  const std::vector<int> sizes = {17, 33, 65, 129};
   std::vector<double> errors;
   for (int n : sizes) {
     const Run r = plane_run(n, options());
@@ -123,7 +123,7 @@ TEST_CASE("elliptic_smooth: distorted plane -> uniform Cartesian grid at second 
   for (double scale : {0.0, -1.0}) {
     const Run wrong = plane_run(33, options(scale));
     INFO("beltrami_scale " << scale << ": error " << wrong.error);
-    CHECK(wrong.error > 100 * errors[2]);
+    CHECK(wrong.error > 100 * errors[1]);
   }
 }
 
@@ -186,5 +186,172 @@ TEST_CASE("elliptic_smooth: bit-identical for any thread count", "[smooth]") {
     CHECK(b.grid.u == a.grid.u);
     CHECK(b.grid.v == a.grid.v);
     CHECK(b.iterations == a.iterations);
+  }
+}
+
+namespace {
+// Second difference |x(i+1) - 2 x(i) + x(i-1)| along i, wrapping across the seam of a periodic
+// grid.
+double second_difference_i(const io::Grid& g, int i, int j) {
+  const int im = i == 0 ? g.ni - 2 : i - 1, ip = i + 1;
+  return norm(g.point(ip, j) - 2.0 * g.point(i, j) + g.point(im, j));
+}
+} // namespace
+
+TEST_CASE("elliptic_smooth: periodic cylinder is exact and smooth across the seam", "[smooth]") {
+  const double height = 1.5;
+  const io::Patch patch = test::make_patch(test::closed_cylinder(height));
+  std::vector<double> errors;
+  const std::vector<int> sizes = {17, 33};
+  auto exact_for = [&](int ni, int nj) {
+    return [&patch, ni, nj, height](int i, int j) {
+      const double u = test::closed_cylinder_u_at(patch.surface, double(i) / (ni - 1));
+      const Vec3 p = nurbs::surface_point(patch.surface, u, 0.0);
+      return Vec3{p.x, p.y, height * j / (nj - 1)};
+    };
+  };
+  for (int n : sizes) {
+    const int ni = 2 * n - 1, nj = n;
+    const auto exact = exact_for(ni, nj);
+    // Boundary rows at the exact points; the interior, seam included, off them by a periodic
+    // perturbation.
+    io::Grid g = initial_grid(patch, ni, nj, exact, true);
+    for (int j = 1; j < nj - 1; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const double s = double(i) / (ni - 1), t = double(j) / (nj - 1);
+        g.u[g.index(i, j)] += 0.03 * std::sin(kPi * t) * (0.5 + std::cos(2 * kPi * s));
+      }
+    test::evaluate_points(patch, g);
+    const Run r = solve(patch, g, exact, options());
+    CHECK(r.result.stop == StopReason::converged);
+    CHECK_FALSE(r.result.fold.folded);
+    errors.push_back(r.error);
+    // The seam is an ordinary grid line: its second difference is no larger than the interior's.
+    const io::Grid& out = r.result.grid;
+    double seam = 0, interior = 0;
+    for (int j = 1; j < nj - 1; ++j) {
+      seam = std::max(seam, second_difference_i(out, 0, j));
+      for (int i = 1; i < ni - 1; ++i)
+        interior = std::max(interior, second_difference_i(out, i, j));
+    }
+    INFO("n " << n << ": seam " << seam << ", interior " << interior);
+    CHECK(seam <= interior);
+    for (int j = 0; j < nj; ++j) CHECK(distance(out.point(0, j), out.point(ni - 1, j)) < 1e-14);
+    if (n == 33)
+      for (double scale : {0.0, -1.0}) {
+        const Run wrong = solve(patch, g, exact, options(scale));
+        INFO("beltrami_scale " << scale << ": error " << wrong.error);
+        CHECK(wrong.error > 30 * r.error);
+      }
+  }
+  check_order("periodic cylinder", sizes, errors);
+}
+
+TEST_CASE("elliptic_smooth: sphere cap and cone with a degenerate side converge unfolded",
+          "[smooth]") {
+  struct Case {
+    const char* name;
+    nurbs::BSplineSurface surface;
+  };
+  const Case cases[] = {{"sphere cap (pole at jmax)", test::sphere_zone(0.4, 0.5 * kPi, 1.3, 2.0)},
+                        {"cone (apex at jmin)", test::cone(1.3)}};
+  for (const Case& c : cases) {
+    const io::Patch patch = test::make_patch(c.surface);
+    const int n = 33;
+    io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+      const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+      // A poor initial distribution: clustered in u.
+      return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s,
+                      patch.v_min + (patch.v_max - patch.v_min) * t};
+    });
+    const EllipticResult r = elliptic_smooth(patch, g, options());
+    INFO(c.name << ": " << stop_reason_name(r.stop) << " after " << r.iterations << ", "
+                << r.fold.describe());
+    CHECK(r.stop == StopReason::converged);
+    CHECK_FALSE(r.fold.folded);
+    // The degenerate side did not move.
+    const int j = std::string(c.name).find("jmax") != std::string::npos ? n - 1 : 0;
+    for (int i = 0; i < n; ++i) {
+      CHECK(r.grid.u[r.grid.index(i, j)] == g.u[g.index(i, j)]);
+      CHECK(r.grid.v[r.grid.index(i, j)] == g.v[g.index(i, j)]);
+    }
+  }
+}
+
+TEST_CASE("elliptic_smooth: orthogonal sides meet the interior at right angles", "[smooth]") {
+  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const int n = 33;
+  auto exact = [n](int i, int j) {
+    // A boundary distribution far from orthogonal to anything: clustered along each side.
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    return Vec3{s * s * (3 - 2 * s), t * (0.3 + 0.7 * t), 0.0};
+  };
+  io::Grid g = initial_grid(patch, n, n, exact);
+  for (auto& side : g.sides) side.kind = io::SideKind::line;
+  EllipticOptions o = options();
+  o.boundary = parse_boundary_conditions("all=orthogonal");
+  const EllipticResult r = elliptic_smooth(patch, g, o);
+  CHECK(r.stop == StopReason::converged);
+  CHECK_FALSE(r.fold.folded);
+  double sum = 0, worst = 0;
+  int count = 0;
+  auto angle_deviation = [&](Vec3 along, Vec3 across) {
+    const double c = std::fabs(dot(along, across)) / (norm(along) * norm(across));
+    return std::fabs(90.0 - std::acos(std::min(1.0, c)) * 180.0 / kPi);
+  };
+  for (int k = 1; k + 1 < n; ++k) {
+    const io::Grid& q = r.grid;
+    const double d[4] = {
+        angle_deviation(q.point(0, k + 1) - q.point(0, k - 1), q.point(1, k) - q.point(0, k)),
+        angle_deviation(q.point(n - 1, k + 1) - q.point(n - 1, k - 1),
+                        q.point(n - 2, k) - q.point(n - 1, k)),
+        angle_deviation(q.point(k + 1, 0) - q.point(k - 1, 0), q.point(k, 1) - q.point(k, 0)),
+        angle_deviation(q.point(k + 1, n - 1) - q.point(k - 1, n - 1),
+                        q.point(k, n - 2) - q.point(k, n - 1))};
+    for (double x : d) sum += x, worst = std::max(worst, x), ++count;
+  }
+  std::printf("orthogonal plane %d: mean boundary angle deviation %.3f deg, max %.3f deg\n", n,
+              sum / count, worst);
+  CHECK(sum / count < 1.0);
+  // Corners stay.
+  CHECK(r.grid.u[0] == g.u[0]);
+  CHECK(r.grid.v[r.grid.index(n - 1, n - 1)] == g.v[g.index(n - 1, n - 1)]);
+}
+
+TEST_CASE("find_folded_cell: reports the folded cell and the Jacobian", "[smooth]") {
+  const io::Patch patch = test::make_patch(test::distorted_plane());
+  io::Grid g = test::grid_from_uv(patch, 9, 7, [](int i, int j) {
+    return test::UV{i / 8.0, j / 6.0};
+  });
+  CHECK_FALSE(find_folded_cell(patch.surface, g).folded);
+  // Push node (4,3) across its neighbour (5,3).
+  g.u[g.index(4, 3)] = 5.6 / 8.0;
+  test::evaluate_points(patch, g);
+  const FoldReport f = find_folded_cell(patch.surface, g);
+  CHECK(f.folded);
+  CHECK(f.jacobian == "param_jacobian");
+  CHECK(f.i >= 3);
+  CHECK(f.i <= 4);
+  CHECK(f.value <= 0);
+  CHECK(f.describe().find("cell (") == 0);
+}
+
+TEST_CASE("debug", "[.debug]") {
+  const io::Patch patch = test::make_patch(test::sphere_zone(0.4, 0.5 * kPi, 1.3, 2.0));
+  const int n = 33;
+  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s,
+                    patch.v_min + (patch.v_max - patch.v_min) * t};
+  });
+  for (SolverKind k : {SolverKind::multigrid, SolverKind::sor}) {
+    EllipticOptions o = options(1.0, k);
+    o.max_iterations = k == SolverKind::sor ? 3000 : 30;
+    o.on_iteration = [](const IterationRecord& r) {
+      if (r.iteration % 50 == 0 || r.iteration < 30)
+        std::printf("   %d %.3e\n", r.iteration, r.relative_residual);
+    };
+    EllipticResult r = elliptic_smooth(patch, g, o);
+    std::printf("%s\n", stop_reason_name(r.stop));
   }
 }

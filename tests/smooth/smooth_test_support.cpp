@@ -55,9 +55,11 @@ nurbs::BSplineSurface distorted_plane() {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double a = greville(s.knots_u, i, p), b = greville(s.knots_v, j, p);
-      // Clustered towards a = 0 (speed 0.4 .. 1.6) and b = 1, sheared both ways, not separable.
-      const double x = a * (0.4 + 0.6 * a) + 0.08 * std::sin(kPi * a) * (2 * b - 1) * (1 + a * b);
-      const double y = b * (1.5 - 0.5 * b) + 0.1 * std::sin(kPi * b) * (2 * a - 1) * (1 + 0.5 * a);
+      // Clustered towards a = 0 (speed 0.4 .. 1.6) and b = 1 (1.3 .. 0.7), sheared both ways, not
+      // separable; the speeds stay above ~0.2 (a corner where they approach 0 would need far
+      // finer grids before the second order shows).
+      const double x = a * (0.4 + 0.6 * a) + 0.06 * std::sin(kPi * a) * (2 * b - 1) * (1 + a * b);
+      const double y = b * (1.3 - 0.3 * b) + 0.06 * std::sin(kPi * b) * (2 * a - 1) * (1 + 0.5 * a);
       s.pole(i, j) = {x, y, 0.0};
     }
   return s;
@@ -92,6 +94,48 @@ nurbs::BSplineSurface full_cylinder(double height) {
       s.weights.push_back(arc.weights.empty() ? 1.0 : arc.weights[i]);
     }
   return s;
+}
+
+nurbs::BSplineSurface closed_cylinder(double height) {
+  const int m = 12, p = 3;
+  nurbs::BSplineSurface s;
+  s.degree_u = p, s.degree_v = 1;
+  s.poles_u = m + p, s.poles_v = 2;
+  for (int k = 0; k < m + 2 * p + 1; ++k) s.knots_u.push_back(double(k - p) / m);
+  s.knots_v = {0, 0, 1, 1};
+  s.periodic_u = true;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < m + p; ++i) {
+      const int k = i % m;
+      const double a = 2 * kPi * (double(k) / m + 0.06 * std::sin(2 * kPi * k / m));
+      s.poles.push_back({std::cos(a), std::sin(a), j * height});
+    }
+  return s;
+}
+
+double closed_cylinder_u_at(const nurbs::BSplineSurface& s, double fraction) {
+  static std::vector<double> table; // cumulative arc length at u = k / steps
+  const int steps = 20000;
+  if (table.empty()) {
+    auto speed = [&](double u) { return norm(nurbs::evaluate_surface(s, u, 0.0).s_u); };
+    table.assign(steps + 1, 0.0);
+    for (int k = 0; k < steps; ++k) {
+      const double a = double(k) / steps, b = double(k + 1) / steps;
+      table[k + 1] = table[k] + (b - a) / 6 * (speed(a) + 4 * speed(0.5 * (a + b)) + speed(b));
+    }
+  }
+  const double target = fraction * table[steps];
+  const int k = int(std::upper_bound(table.begin(), table.end(), target) - table.begin()) - 1;
+  if (k >= steps) return 1.0;
+  // Newton inside the step from the table's linear guess.
+  double u = (k + (target - table[k]) / (table[k + 1] - table[k])) / steps;
+  for (int it = 0; it < 4; ++it) {
+    const double a = double(k) / steps;
+    auto speed = [&](double x) { return norm(nurbs::evaluate_surface(s, x, 0.0).s_u); };
+    const double len = table[k] + (u - a) / 6 * (speed(a) + 4 * speed(0.5 * (a + u)) + speed(u));
+    u -= (len - target) / speed(u);
+  }
+  return u;
 }
 
 nurbs::BSplineSurface sphere_zone(double lat0, double lat1, double lon, double c) {

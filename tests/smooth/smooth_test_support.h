@@ -26,6 +26,14 @@ nurbs::BSplineSurface distorted_plane();
 nurbs::BSplineSurface distorted_cylinder(double height, double c = 3.0);
 /// A full cylinder of radius 1 (closed, not flagged periodic, 9 poles), height `height`.
 nurbs::BSplineSurface full_cylinder(double height);
+/// A cylinder z in [0,height] over a closed periodic uniform cubic B-spline whose poles lie on the
+/// unit circle, bunched (angle 2 pi (k/m + 0.06 sin(2 pi k/m))): C2 everywhere, seam included,
+/// strongly non-uniform in speed, flagged periodic_u. Developable: the exact harmonic grid is
+/// uniform in arc length along the curve.
+nurbs::BSplineSurface closed_cylinder(double height);
+/// The unit-speed reparametrization of closed_cylinder's curve: the u where the arc length from
+/// u = 0 is `fraction` of the whole (table of 20000 Simpson steps, inverted by bisection).
+double closed_cylinder_u_at(const nurbs::BSplineSurface& s, double fraction);
 /// The sphere of radius 1 between latitudes lat0 < lat1 (radians), longitudes 0..lon (a
 /// revolution; the meridian arc reweighted by c^k).
 nurbs::BSplineSurface sphere_zone(double lat0, double lat1, double lon, double c = 2.0);

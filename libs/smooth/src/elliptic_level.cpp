@@ -117,6 +117,7 @@ Level fine_level(const io::Grid& g) {
   const int n = g.ni * g.nj;
   l.f_u.assign(n, 0.0), l.f_v.assign(n, 0.0), l.p.assign(n, 0.0), l.q.assign(n, 0.0);
   l.role.assign(n, active);
+  l.metric.assign(n, SurfaceMetric{});
   if (l.periodic_i) {
     l.off_i_u = g.u[g.index(g.ni - 1, 0)] - g.u[0];
     l.off_i_v = g.v[g.index(g.ni - 1, 0)] - g.v[0];
@@ -178,6 +179,7 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   NodeStencil s;
   level.gather(i, j, s);
   const SurfaceMetric m = sampler.metric(level.u[k], level.v[k], hint);
+  level.metric[k] = m;
   const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], st.beltrami_scale);
   const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
   if (seen) {
@@ -238,7 +240,7 @@ std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
   return {sum, rounding};
 }
 
-ResidualNorms level_residual(const Level& level, const SurfaceSampler& sampler,
+ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool fresh,
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
                              std::vector<double>* n_u, std::vector<double>* n_v) {
@@ -256,8 +258,9 @@ ResidualNorms level_residual(const Level& level, const SurfaceSampler& sampler,
         if (level.role[k] != active) continue;
         NodeStencil s;
         level.gather(i, j, s);
-        const SurfaceMetric m = sampler.metric(level.u[k], level.v[k], hint);
-        const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], beltrami_scale);
+        if (fresh) level.metric[k] = sampler.metric(level.u[k], level.v[k], hint);
+        const NodeResidual r =
+            elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
         if (r_u) (*r_u)[k] = ru, (*r_v)[k] = rv;
         if (n_u) (*n_u)[k] = r.operator_u, (*n_v)[k] = r.operator_v;
@@ -307,7 +310,7 @@ Level coarsen_structure(const Level& fine) {
   c.off_j_u = fine.off_j_u, c.off_j_v = fine.off_j_v;
   const int n = c.ni * c.nj;
   c.u.resize(n), c.v.resize(n), c.f_u.assign(n, 0.0), c.f_v.assign(n, 0.0);
-  c.p.resize(n), c.q.resize(n), c.role.resize(n);
+  c.p.resize(n), c.q.resize(n), c.role.resize(n), c.metric.resize(n);
   for (int j = 0; j < c.nj; ++j)
     for (int i = 0; i < c.ni; ++i) {
       const int k = c.index(i, j), kf = fine.index(2 * i, 2 * j);
@@ -326,6 +329,7 @@ void inject(const Level& fine, Level& coarse) {
       const int k = coarse.index(i, j), kf = fine.index(2 * i, 2 * j);
       coarse.u[k] = fine.u[kf];
       coarse.v[k] = fine.v[kf];
+      coarse.metric[k] = fine.metric[kf];
     }
 }
 

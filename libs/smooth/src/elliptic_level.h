@@ -48,6 +48,10 @@ struct Level {
   std::vector<double> f_u, f_v; // FAS right-hand side (0 on the finest level)
   std::vector<double> p, q;     // control functions, per index step of this level
   std::vector<std::uint8_t> role;
+  // The surface metric at each active node where it was last evaluated (by its last relaxation
+  // or a fresh residual). Residuals between relaxations reuse it: it lags by one update, which
+  // vanishes at convergence, and saves 2 of the 5 fine-level evaluations of a cycle.
+  std::vector<SurfaceMetric> metric;
 
   int index(int i, int j) const { return i + ni * j; }
   void gather(int i, int j, NodeStencil& s) const noexcept;
@@ -93,8 +97,9 @@ struct ResidualNorms {
 };
 
 /// r = f - N(x) at active nodes (0 elsewhere; mirrors hold their owner's value), if r_u/r_v are
-/// non-null; N(x) itself into n_u/n_v if those are non-null. Norms in a fixed order.
-ResidualNorms level_residual(const Level& level, const SurfaceSampler& sampler,
+/// non-null; N(x) itself into n_u/n_v if those are non-null. Norms in a fixed order. `fresh`:
+/// evaluate the surface (and refresh level.metric), else use level.metric.
+ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool fresh,
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
                              std::vector<double>* n_u = nullptr,

@@ -56,7 +56,7 @@ using detail::Level;
 
 // A residual below this fraction of its rounding level estimate (elliptic_residual.h) cannot
 // fall further: measured plateaus lie at ~0.1 of the estimate (sphere zone 65^2, bench/smooth).
-constexpr double kRoundingFactor = 0.5;
+constexpr double kRoundingFactor = 0.1;
 using detail::SurfaceSampler;
 
 // Node k (0..count-1) of a side, and the node `depth` steps inside the grid from it.
@@ -244,7 +244,7 @@ private:
   void setup();
   void v_cycle(int l);
   void boundary_update(int iteration);
-  detail::ResidualNorms fine_residual();
+  detail::ResidualNorms fine_residual(bool fresh);
   bool record(int iteration, double rel, bool at_rounding, EllipticResult& result);
 
   const io::Patch& patch_;
@@ -326,9 +326,9 @@ void Solver::setup() {
   }
 }
 
-detail::ResidualNorms Solver::fine_residual() {
-  return detail::level_residual(levels_[0], samplers_[0], opt_.beltrami_scale, sweep_.threads,
-                                weight_u_, weight_v_, nullptr, nullptr);
+detail::ResidualNorms Solver::fine_residual(bool fresh) {
+  return detail::level_residual(levels_[0], samplers_[0], fresh, opt_.beltrami_scale,
+                                sweep_.threads, weight_u_, weight_v_, nullptr, nullptr);
 }
 
 void Solver::v_cycle(int l) {
@@ -341,12 +341,13 @@ void Solver::v_cycle(int l) {
   }
   for (int s = 0; s < 2; ++s) detail::colour_sweep(level, sampler, sweep_);
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
-  detail::level_residual(level, sampler, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u, &r_v);
+  detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
+                         &r_v);
   Level& coarse = levels_[l + 1];
   detail::inject(level, coarse);
   const std::vector<double> u0 = coarse.u, v0 = coarse.v;
-  detail::level_residual(coarse, samplers_[l + 1], opt_.beltrami_scale, sweep_.threads, 1.0, 1.0,
-                         nullptr, nullptr, &n_u, &n_v);
+  detail::level_residual(coarse, samplers_[l + 1], false, opt_.beltrami_scale, sweep_.threads, 1.0,
+                         1.0, nullptr, nullptr, &n_u, &n_v);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
@@ -419,7 +420,7 @@ EllipticResult Solver::run() {
   EllipticResult result;
   result.levels = int(levels_.size());
   start_ = std::chrono::steady_clock::now();
-  const detail::ResidualNorms initial = fine_residual();
+  const detail::ResidualNorms initial = fine_residual(true);
   result.initial_residual = initial.residual;
   const double r0 = initial.residual;
   const int max_it = opt_.max_iterations > 0
@@ -431,31 +432,47 @@ EllipticResult Solver::run() {
     result.stop = StopReason::converged;
     result.relative_residual = 0;
   } else if (opt_.solver == SolverKind::multigrid) {
+    result.stop = StopReason::max_iterations;
     for (int it = 1; it <= max_it; ++it) {
       v_cycle(0);
       boundary_update(it);
-      const detail::ResidualNorms norms = fine_residual();
+      // Boundary nodes that slid changed the metric of their neighbours' stencils only through
+      // (u,v) differences, so the cached metric stays valid for them.
+      const detail::ResidualNorms norms = fine_residual(false);
       double rel = norms.residual / r0;
       // At the rounding level the residual cannot fall further: converged (the floor is reached
       // before 1e-10 when the initial grid is already close, e.g. a good TFI grid at 1025^2).
       const bool at_rounding = norms.residual <= kRoundingFactor * norms.rounding;
       if (record(it, rel, at_rounding, result)) break;
     }
-  } else {
+  }
+  // Multigrid with a point smoother loses its rate where cells are very anisotropic (beside a
+  // pole or apex, where the circumferential spacing vanishes): when it stagnates, SOR takes over
+  // from where it stopped (measured: sphere cap 33^2, 0.95 per cycle vs 150 SOR sweeps).
+  if (opt_.solver == SolverKind::multigrid && result.stop == StopReason::stagnated) {
+    result.sor_fallback = true;
+    best_iteration_ = result.iterations;
+    opt_.solver = SolverKind::sor;
+  }
+  if (opt_.solver == SolverKind::sor && !solved && result.stop != StopReason::converged &&
+      result.stop != StopReason::diverged) {
     const int n = std::max(grid_.ni, grid_.nj);
     const double pi = 3.14159265358979323846;
     detail::SweepSettings sor = sweep_;
     sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(pi / (n - 1))))
                                            : opt_.sor_omega;
-    for (int it = 1; it <= max_it; ++it) {
+    const int first = result.iterations + 1;
+    const int last = result.sor_fallback ? result.iterations + 100000 : max_it;
+    for (int it = first; it <= last; ++it) {
       const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
       boundary_update(it);
       const bool at_rounding = std::sqrt(seen.first) <= kRoundingFactor * std::sqrt(seen.second);
       if (record(it, std::sqrt(seen.first) / r0, at_rounding, result)) break;
     }
-    if (result.stop != StopReason::diverged)
-      result.relative_residual = fine_residual().residual / r0;
   }
+  // The reported residual is the true one (fresh surface evaluations).
+  if (!solved && result.stop != StopReason::diverged)
+    result.relative_residual = fine_residual(true).residual / r0;
   if (result.iterations >= max_it && result.stop != StopReason::converged &&
       result.stop != StopReason::diverged && result.stop != StopReason::stagnated)
     result.stop = StopReason::max_iterations;

@@ -15,7 +15,9 @@
 //      fields, not exceptions: the caller decides (sg-smooth exits 4 on fold or divergence).
 // Solvers: `multigrid` (default): nonlinear multigrid FAS, V(2,1) cycles of four-colour
 // Gauss-Seidel, full weighting, bilinear correction, coarse operators rediscretized at each
-// level's own index spacing; `sor`: lexicographic point SOR (the baseline, single-threaded).
+// level's own index spacing; when it stagnates (very anisotropic cells beside a pole), SOR
+// continues from its state (sor_fallback); `sor`: lexicographic point SOR (the baseline,
+// single-threaded).
 // Stops when the relative residual ||R|| / ||R_0|| <= tolerance (or ||R|| is at rounding level,
 // within 10x of its rounding level, elliptic_residual.h: converged), on stagnation, divergence
 // or max_iterations.
@@ -82,6 +84,7 @@ struct EllipticResult {
   FoldReport fold;                          // of the final grid
   std::vector<double> control_p, control_q; // as used (ni*nj)
   int levels = 1;                           // multigrid levels used
+  bool sor_fallback = false; // the multigrid stagnated and SOR finished (anisotropic cells)
   bool ok() const { return !fold.folded && stop != StopReason::diverged; }
 };
 
