@@ -69,8 +69,9 @@ std::string colour(double t) {
 }
 
 struct Projection {
-  double ca, sa, ce, se;         // azimuth, elevation
-  double cx = 0, cy = 0, cz = 0; // model centre
+  double azimuth = 0, elevation = 0; // degrees
+  double ca, sa, ce, se;             // their cosines and sines
+  double cx = 0, cy = 0, cz = 0;     // model centre
   double scale = 1, ox = 0, oy = 0;
   void screen(Vec3 p, double& sx, double& sy, double& depth) const {
     const double x = p.x - cx, y = p.y - cy, z = p.z - cz;
@@ -81,9 +82,37 @@ struct Projection {
   }
 };
 
+// The view: azimuth -35, elevation 30 degrees unless that looks at the grid nearly edge-on
+// (|cos| between the view direction and the grid's area-weighted mean normal below 0.5); then
+// the first of a fixed list of azimuths (steps of 30 deg) and elevations that sees it at least
+// that well, or the best of them. A fixed list keeps the picture reproducible.
+std::pair<double, double> view_angles(const io::Grid& g) {
+  Vec3 normal;
+  for (int j = 0; j + 1 < g.nj; ++j)
+    for (int i = 0; i + 1 < g.ni; ++i)
+      normal += cross(g.point(i + 1, j + 1) - g.point(i, j), g.point(i, j + 1) - g.point(i + 1, j));
+  const double length = norm(normal);
+  double best_az = -35, best_el = 30, best = -1;
+  if (!(length > 0)) return {best_az, best_el};
+  normal = normal / length;
+  for (double el : {30.0, 50.0, 70.0, -30.0, -50.0})
+    for (int k = 0; k < 12; ++k) {
+      const double az = -35.0 + 30.0 * k;
+      const double a = az * kPi / 180, e = el * kPi / 180;
+      const Vec3 towards_viewer = {-std::cos(e) * std::sin(a), -std::cos(e) * std::cos(a),
+                                   std::sin(e)};
+      const double seen = std::fabs(dot(towards_viewer, normal));
+      if (seen >= 0.5) return {az, el};
+      if (seen > best) best = seen, best_az = az, best_el = el;
+    }
+  return {best_az, best_el};
+}
+
 Projection fit_projection(const io::Grid& g, double width, double height) {
   Projection pr;
-  const double az = -35 * kPi / 180, el = 30 * kPi / 180;
+  const auto [az_deg, el_deg] = view_angles(g);
+  pr.azimuth = az_deg, pr.elevation = el_deg;
+  const double az = az_deg * kPi / 180, el = el_deg * kPi / 180;
   pr.ca = std::cos(az), pr.sa = std::sin(az), pr.ce = std::cos(el), pr.se = std::sin(el);
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (size_t k = 0; k < g.node_count(); ++k) {
@@ -209,7 +238,8 @@ void grid_view(const GridQuality& q, const MetricInfo& metric, std::pair<double,
       << num(value_at(b_hi)) << "</text>";
   out << "<text x=\"" << lx + lw + 8 << "\" y=\"" << ly + 8 << "\">" << metric.name
       << (metric.worse == Worse::far_from_zero ? " (|value|)" : "")
-      << (stride > 1 ? ", every " + std::to_string(stride) + "th line drawn" : "")
+      << (stride > 1 ? ", every " + std::to_string(stride) + "th line drawn" : "") << "; view "
+      << num(pr.azimuth) << "/" << num(pr.elevation) << " deg"
       << "</text></g>\n";
   out << "</svg>\n";
 }
@@ -288,7 +318,7 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
          "</style>\n</head>\n<body>\n<h1>Grid quality</h1>\n";
   out << "<p>Cells coloured by <b>" << metric->name << "</b> (" << escape(metric->description)
       << "), blue good, red bad; black circles: its worst cells; magenta circles: folded cells. "
-         "View: azimuth -35&deg;, elevation 30&deg;, orthographic.</p>\n";
+         "Orthographic view from azimuth/elevation (in degrees, under each picture).</p>\n";
   const auto range = colour_range(report, *metric);
   out << "<div class=\"grids\">\n";
   static const char* main_metrics[] = {"scaled_jacobian",      "skew",

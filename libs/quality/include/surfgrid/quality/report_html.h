@@ -3,8 +3,9 @@
 //
 // In: a QualityReport, the metric to colour the grid view by (a metric_table() name).
 // Out on `out`: for each grid, side by side: a summary (nodes, cells, folded and degenerate
-// counts, gates), a projected 3D view of the grid (fixed oblique view: azimuth -35 deg,
-// elevation 30 deg, orthographic, painter's order) with every cell filled by colour_by on a
+// counts, gates), a projected 3D view of the grid (orthographic, painter's order, azimuth -35 deg
+// and elevation 30 deg unless that sees the grid nearly edge-on: then the first of a fixed list
+// of views that sees it well) with every cell filled by colour_by on a
 // blue (good) to red (bad) scale shared by all grids (p1..p99 of their values) and the worst cells
 // of colour_by and every folded cell circled, and histograms (24 bins between p0 and p100 of the
 // finite values) of the main metrics (scaled_jacobian, skew, equiangle_skew, orthogonality,
