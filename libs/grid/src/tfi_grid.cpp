@@ -35,11 +35,13 @@ std::vector<UV> nodes_at(const SidePath& path, const std::vector<double>& s) {
   return uv;
 }
 
-io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options) {
+io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
+               std::string* description) {
   if (options.ni < 2 || options.nj < 2)
     throw_usage("--size: each count must be at least 2 (got " + std::to_string(options.ni) + "x" +
                 std::to_string(options.nj) + ")");
   const FaceRegion region = face_region(patch, options.region, &file);
+  if (description) *description = region.description;
   const int ni = options.ni, nj = options.nj;
   auto params = [&](io::Side side, int n) {
     return boundary_distribution(region.sides[int(side)].path, n, options.dist[int(side)]);
@@ -85,16 +87,21 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   return grid;
 }
 
-} // namespace
-
-io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
-                  const std::string& path_for_messages) {
+io::Grid build_named(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
+                     const std::string& path_for_messages, std::string* description) {
   try {
-    return build(file, patch, options);
+    return build(file, patch, options, description);
   } catch (const Error& e) {
     if (!e.file().empty() || path_for_messages.empty()) throw;
     throw Error(e.kind(), path_for_messages, e.place(), e.reason());
   }
+}
+
+} // namespace
+
+io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
+                  const std::string& path_for_messages) {
+  return build_named(file, patch, options, path_for_messages, nullptr);
 }
 
 std::vector<TfiBatchResult> tfi_grid_all(const io::PatchFile& file, const TfiOptions& options,
@@ -110,8 +117,7 @@ std::vector<TfiBatchResult> tfi_grid_all(const io::PatchFile& file, const TfiOpt
       const io::Patch& patch = file.patches[k];
       r.patch_id = patch.id;
       try {
-        r.grid = tfi_grid(file, patch, options, path_for_messages);
-        r.region = face_region(patch, options.region, &file).description;
+        r.grid = build_named(file, patch, options, path_for_messages, &r.region);
         r.gridded = true;
       } catch (const Error& e) { // a batch skips the patch and says why
         r.reason = e.reason();
