@@ -93,6 +93,13 @@ int main(int argc, char** argv) {
         const std::string path = vm["points"].as<std::string>();
         fit::ReadPointsOptions read;
         if (vm.count("columns")) read.columns = parse_columns(vm["columns"].as<std::string>());
+        const std::string format = vm["format"].as<std::string>();
+        if (format == "text")
+          read.format = fit::PointsFormat::Text;
+        else if (format == "plot3d")
+          read.format = fit::PointsFormat::Plot3d;
+        else if (format != "auto")
+          throw_usage("--format: expected auto, text or plot3d");
         if (vm.count("ordered")) {
           auto [ni, nj] = parse_size(vm["ordered"].as<std::string>(), "--ordered", 2);
           read.ordered_ni = ni, read.ordered_nj = nj;

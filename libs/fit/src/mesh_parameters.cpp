@@ -24,6 +24,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -69,6 +71,26 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
   if (facets.empty())
     throw_bad_input(source, "--param mesh", "the surface reconstruction gave no triangle");
 
+  // The reconstruction may bridge gaps with long thin triangles (it closes a cylinder segment into
+  // a tube across its open side): drop facets with an edge longer than 6 times the median edge.
+  {
+    auto length = [&](std::size_t a, std::size_t b) {
+      return std::sqrt(CGAL::squared_distance(cgal_points[a], cgal_points[b]));
+    };
+    std::vector<double> longest(facets.size());
+    for (std::size_t f = 0; f < facets.size(); ++f) {
+      const auto& t = facets[f];
+      longest[f] = std::max({length(t[0], t[1]), length(t[1], t[2]), length(t[2], t[0])});
+    }
+    std::vector<double> sorted = longest;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit = 6 * sorted[sorted.size() / 2];
+    std::vector<std::array<std::size_t, 3>> kept;
+    for (std::size_t f = 0; f < facets.size(); ++f)
+      if (longest[f] <= limit) kept.push_back(facets[f]);
+    facets.swap(kept);
+  }
+
   Mesh mesh;
   auto point_index = mesh.add_property_map<VertexIndex, std::size_t>("v:point").first;
   std::map<std::size_t, VertexIndex> vertex_of;
@@ -107,6 +129,27 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
       for (HalfedgeIndex g : CGAL::halfedges_around_face(h, mesh)) seen.insert(g);
     }
     borders += int(holes.size());
+    const double border_length = PMP::longest_border(mesh).second;
+    for (HalfedgeIndex h : holes) {
+      double hole_length = 0;
+      for (HalfedgeIndex g : CGAL::halfedges_around_face(h, mesh))
+        hole_length += std::sqrt(
+            CGAL::squared_distance(mesh.point(mesh.source(g)), mesh.point(mesh.target(g))));
+      if (hole_length > 0.25 * border_length)
+        throw_bad_input(source, "--param mesh",
+                        "the reconstructed mesh is no topological disk (a tube or a large hole): "
+                        "--param mesh needs a patch-like cloud with one boundary");
+    }
+    if (std::getenv("SG_FIT_DEBUG")) {
+      std::fprintf(stderr, "mesh: V %zu F %zu, longest border %zu halfedges\n",
+                   size_t(mesh.number_of_vertices()), size_t(mesh.number_of_faces()),
+                   size_t(std::distance(CGAL::halfedges_around_face(border, mesh).begin(),
+                                        CGAL::halfedges_around_face(border, mesh).end())));
+      for (HalfedgeIndex h : holes)
+        std::fprintf(stderr, "  hole %zu halfedges\n",
+                     size_t(std::distance(CGAL::halfedges_around_face(h, mesh).begin(),
+                                          CGAL::halfedges_around_face(h, mesh).end())));
+    }
     std::vector<Mesh::Face_index> new_faces;
     for (HalfedgeIndex h : holes) PMP::triangulate_hole(mesh, h, std::back_inserter(new_faces));
   }
@@ -144,6 +187,12 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
     SMP::Discrete_conformal_map_parameterizer_3<Mesh, Border> parameterizer(border_map);
     status = SMP::parameterize(mesh, parameterizer, corner_h[0], uv);
   }
+  if (std::getenv("SG_FIT_DEBUG"))
+    for (int c = 0; c < 4; ++c) {
+      const size_t k = point_index[corner[c]];
+      std::fprintf(stderr, "corner %d: point %zu (%g %g %g) uv %g %g\n", c, k, points[k].x,
+                   points[k].y, points[k].z, uv[corner[c]].x(), uv[corner[c]].y());
+    }
   if (status != SMP::OK)
     throw_numerical(source, "--param mesh",
                     std::string("CGAL surface parameterization failed: ") +

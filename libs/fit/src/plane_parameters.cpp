@@ -48,6 +48,66 @@ std::vector<P2> convex_hull(std::vector<P2> p) {
   return h;
 }
 
+struct Rectangle {
+  Eigen::Vector3d normal, axis_u, axis_v;
+  double fill = 0; // area of the projected points' hull / area of the rectangle
+};
+
+double hull_area(const std::vector<P2>& h) {
+  double a = 0;
+  for (size_t i = 0; i < h.size(); ++i) {
+    const P2 &p = h[i], &q = h[(i + 1) % h.size()];
+    a += p.x * q.y - q.x * p.y;
+  }
+  return 0.5 * std::abs(a);
+}
+
+// The minimum-area rectangle enclosing the points projected along `direction` onto the plane
+// through c perpendicular to it; its side nearest to +x is u, normal towards +z (+y, +x).
+Rectangle enclosing_rectangle(const std::vector<Vec3>& points, const Eigen::Vector3d& c,
+                              Eigen::Vector3d n) {
+  if (n.z() < -1e-12 ||
+      (std::abs(n.z()) <= 1e-12 && (n.y() < -1e-12 || (std::abs(n.y()) <= 1e-12 && n.x() < 0))))
+    n = -n;
+  Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  a = (a - a.dot(n) * n).normalized();
+  const Eigen::Vector3d b = n.cross(a);
+  std::vector<P2> q(points.size());
+  for (size_t k = 0; k < points.size(); ++k) {
+    Eigen::Vector3d d(points[k].x - c.x(), points[k].y - c.y(), points[k].z - c.z());
+    q[k] = {a.dot(d), b.dot(d)};
+  }
+  std::vector<P2> hull = convex_hull(std::move(q));
+  double best_area = INFINITY, best_angle = 0;
+  // Rotating calipers would be O(h); the hull of scattered data has at most a few hundred
+  // vertices, so the O(h^2) scan over edge directions is simpler and fast enough.
+  for (size_t i = 0; i < hull.size(); ++i) {
+    P2 e{hull[(i + 1) % hull.size()].x - hull[i].x, hull[(i + 1) % hull.size()].y - hull[i].y};
+    const double len = std::hypot(e.x, e.y);
+    if (len == 0) continue;
+    const double cx = e.x / len, cy = e.y / len;
+    double lo_s = INFINITY, hi_s = -INFINITY, lo_t = INFINITY, hi_t = -INFINITY;
+    for (const P2& h : hull) {
+      const double s = cx * h.x + cy * h.y, t = -cy * h.x + cx * h.y;
+      lo_s = std::min(lo_s, s), hi_s = std::max(hi_s, s);
+      lo_t = std::min(lo_t, t), hi_t = std::max(hi_t, t);
+    }
+    const double area = (hi_s - lo_s) * (hi_t - lo_t);
+    if (area < best_area * (1 - 1e-12)) best_area = area, best_angle = std::atan2(cy, cx);
+  }
+  Rectangle r;
+  r.normal = n;
+  r.axis_u = a, r.axis_v = b;
+  double best_x = -INFINITY;
+  for (int quarter = 0; quarter < 4; ++quarter) {
+    const double angle = best_angle + quarter * M_PI / 2;
+    Eigen::Vector3d du = std::cos(angle) * a + std::sin(angle) * b;
+    if (du.x() > best_x + 1e-12) best_x = du.x(), r.axis_u = du, r.axis_v = n.cross(du);
+  }
+  r.fill = best_area > 0 ? hull_area(hull) / best_area : 0;
+  return r;
+}
+
 } // namespace
 
 PlaneParameters plane_parameters(const std::vector<Vec3>& points, const std::string& source) {
@@ -68,49 +128,26 @@ PlaneParameters plane_parameters(const std::vector<Vec3>& points, const std::str
   if (!(lambda(2) > 0)) throw_bad_input(source, "", "all points coincide: no surface to fit");
   if (lambda(1) <= 1e-18 * lambda(2)) // second extent below 1e-9 of the first
     throw_bad_input(source, "", "all points are collinear: no surface to fit");
-  Eigen::Vector3d n = eig.eigenvectors().col(0);
-  // Normal towards +z (then +y, +x) so that the orientation does not depend on the eigensolver.
-  if (n.z() < -1e-12 ||
-      (std::abs(n.z()) <= 1e-12 && (n.y() < -1e-12 || (std::abs(n.y()) <= 1e-12 && n.x() < 0))))
-    n = -n;
-  Eigen::Vector3d a = eig.eigenvectors().col(2);
-  Eigen::Vector3d b = n.cross(a).normalized();
-  a = b.cross(n).normalized();
-
-  // ---- projected coordinates and the minimum-area enclosing rectangle
-  std::vector<P2> q(m);
+  Eigen::Vector3d pca_normal = eig.eigenvectors().col(0);
+  // Candidate projection directions: the PCA normal, and the coordinate axes within 45 degrees of
+  // it. A height field whose relief tilts the PCA plane (Franke's function: ~20 degrees) projects
+  // along the PCA normal onto a distorted region whose enclosing rectangle has empty corners (poles
+  // without data); projected along z it fills the rectangle. The direction whose projection fills
+  // its minimum-area rectangle best wins; the PCA normal unless another fills 1% more.
+  std::vector<Eigen::Vector3d> directions{pca_normal};
+  for (int axis = 0; axis < 3; ++axis)
+    if (std::abs(pca_normal(axis)) > std::cos(M_PI / 4) && std::abs(pca_normal(axis)) < 1 - 1e-12)
+      directions.push_back(Eigen::Vector3d::Unit(axis));
+  Rectangle best_rect;
+  for (size_t d = 0; d < directions.size(); ++d) {
+    Rectangle r = enclosing_rectangle(points, c, directions[d]);
+    if (d == 0 || r.fill > best_rect.fill * 1.01) best_rect = r;
+  }
+  const Eigen::Vector3d n = best_rect.normal, best_u = best_rect.axis_u, best_v = best_rect.axis_v;
   double thickness2 = 0;
-  for (size_t k = 0; k < m; ++k) {
-    Eigen::Vector3d d(points[k].x - c.x(), points[k].y - c.y(), points[k].z - c.z());
-    q[k] = {a.dot(d), b.dot(d)};
-    const double h = n.dot(d);
+  for (const Vec3& p : points) {
+    const double h = pca_normal.dot(Eigen::Vector3d(p.x - c.x(), p.y - c.y(), p.z - c.z()));
     thickness2 += h * h;
-  }
-  std::vector<P2> hull = convex_hull(q);
-  double best_area = INFINITY, best_angle = 0;
-  // Rotating calipers would be O(h); the hull of scattered data has at most a few hundred
-  // vertices, so the O(h^2) scan over edge directions is simpler and fast enough.
-  for (size_t i = 0; i < hull.size(); ++i) {
-    P2 e{hull[(i + 1) % hull.size()].x - hull[i].x, hull[(i + 1) % hull.size()].y - hull[i].y};
-    const double len = std::hypot(e.x, e.y);
-    if (len == 0) continue;
-    const double cx = e.x / len, cy = e.y / len;
-    double lo_s = INFINITY, hi_s = -INFINITY, lo_t = INFINITY, hi_t = -INFINITY;
-    for (const P2& h : hull) {
-      const double s = cx * h.x + cy * h.y, t = -cy * h.x + cx * h.y;
-      lo_s = std::min(lo_s, s), hi_s = std::max(hi_s, s);
-      lo_t = std::min(lo_t, t), hi_t = std::max(hi_t, t);
-    }
-    const double area = (hi_s - lo_s) * (hi_t - lo_t);
-    if (area < best_area * (1 - 1e-12)) best_area = area, best_angle = std::atan2(cy, cx);
-  }
-  // In-plane axes of the rectangle; of its four side directions take the one closest to +x.
-  Eigen::Vector3d best_u = a, best_v = b;
-  double best_x = -INFINITY;
-  for (int quarter = 0; quarter < 4; ++quarter) {
-    const double angle = best_angle + quarter * M_PI / 2;
-    Eigen::Vector3d du = std::cos(angle) * a + std::sin(angle) * b;
-    if (du.x() > best_x + 1e-12) best_x = du.x(), best_u = du, best_v = n.cross(du);
   }
 
   PlaneParameters result;

@@ -1,6 +1,7 @@
 #include "surfgrid/fit/read_points.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/io/plot3d.h"
 
 #include <algorithm>
 #include <charconv> // std::from_chars for doubles
@@ -97,9 +98,64 @@ PointCloud parse_points_text(const std::string& text, const std::string& path,
   return cloud;
 }
 
+namespace {
+
+// Is a .xyz file a Plot3D grid? Binary content, or an ASCII header "ni nj 1" followed by exactly
+// 3*ni*nj numbers.
+bool looks_like_plot3d(const std::string& text) {
+  const size_t probe = std::min<size_t>(text.size(), 4096);
+  for (size_t i = 0; i < probe; ++i) {
+    const unsigned char c = text[i];
+    if (c == 0 || (c < 32 && c != '\n' && c != '\r' && c != '\t')) return true;
+  }
+  std::istringstream in(text);
+  std::string first;
+  std::getline(in, first);
+  std::istringstream header(first);
+  long ni = 0, nj = 0, nk = 0;
+  std::string extra;
+  if (!(header >> ni >> nj >> nk) || (header >> extra) || nk != 1 || ni < 2 || nj < 2) return false;
+  if (first.find('.') != std::string::npos || first.find('e') != std::string::npos) return false;
+  size_t count = 0;
+  bool in_number = false;
+  for (size_t i = first.size(); i < text.size(); ++i) {
+    const bool sep =
+        text[i] == ' ' || text[i] == '\n' || text[i] == '\t' || text[i] == '\r' || text[i] == ',';
+    if (!sep && !in_number) ++count;
+    in_number = !sep;
+  }
+  return count == size_t(3 * ni * nj);
+}
+
+PointCloud plot3d_cloud(const std::string& path) {
+  const io::Plot3dFile file = io::read_plot3d(path);
+  if (file.blocks.size() != 1)
+    throw_bad_input(path, "",
+                    "a Plot3D file with " + std::to_string(file.blocks.size()) +
+                        " blocks: sg-fit fits one surface block (split the file)");
+  const io::Plot3dBlock& b = file.blocks[0];
+  if (b.nk != 1 || b.ni < 2 || b.nj < 2)
+    throw_bad_input(path, "block 1", "not a surface grid (need ni x nj x 1, ni, nj >= 2)");
+  PointCloud cloud;
+  cloud.ni = b.ni, cloud.nj = b.nj;
+  cloud.points.resize(b.node_count());
+  for (size_t k = 0; k < cloud.points.size(); ++k) {
+    cloud.points[k] = {b.x[k], b.y[k], b.z[k]};
+    if (!is_finite(cloud.points[k]))
+      throw_bad_input(path, "node " + std::to_string(k + 1), "NaN or Inf coordinate");
+  }
+  return cloud;
+}
+
+} // namespace
+
 PointCloud read_points(const std::string& path, const ReadPointsOptions& options) {
   const std::string ext = lower_extension(path);
-  if (ext == "ply" || ext == "off") {
+  if (options.format == PointsFormat::Plot3d ||
+      (options.format == PointsFormat::Auto &&
+       (ext == "p3d" || ext == "x" || ext == "g" || ext == "grd" || ext == "fmt")))
+    return plot3d_cloud(path);
+  if (options.format != PointsFormat::Text && (ext == "ply" || ext == "off")) {
     PointCloud cloud;
     cloud.points = read_points_cgal(path);
     for (size_t k = 0; k < cloud.points.size(); ++k)
@@ -118,6 +174,8 @@ PointCloud read_points(const std::string& path, const ReadPointsOptions& options
   if (!in) throw_bad_input(path, "", "cannot open the file");
   std::ostringstream text;
   text << in.rdbuf();
+  if (options.format == PointsFormat::Auto && ext == "xyz" && looks_like_plot3d(text.str()))
+    return plot3d_cloud(path);
   return parse_points_text(text.str(), path, options);
 }
 

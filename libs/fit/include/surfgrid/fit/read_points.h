@@ -1,5 +1,6 @@
 // read_points: the points sg-fit fits, from a text file (.xyz .txt .csv .pts), a PLY or OFF file
-// (CGAL point-set I/O), or an ordered text grid (--ordered NIxNJ).
+// (CGAL point-set I/O), an ordered text grid (--ordered NIxNJ), or a Plot3D surface grid
+// (ni x nj x 1, one block; io/plot3d.h reads it in any layout).
 //
 // In: a path and ReadPointsOptions. Out: PointCloud, m points in model units (whatever the file
 // holds; the tool's --units names them), and for structured input ni x nj with i fastest
@@ -8,6 +9,8 @@
 // lines and lines starting with '#' or '//' are skipped; in a .csv file a first line with no number
 // in it is a header and skipped. The x, y, z fields are `columns` (0-based; the tool's --columns is
 // 1-based); further fields are ignored.
+// Plot3D: .p3d .x .g .grd .fmt, or .xyz when the file is binary or its first line is "ni nj 1"
+// and the file holds exactly 3 + 3*ni*nj numbers (`format` forces either reading).
 // Errors (sg::Error BadInput, exit 2): unreadable file; a line with a non-numeric field among the
 // chosen columns or too few fields ("file: line N: ..."); NaN or Inf; no points; for --ordered, a
 // point count other than ni*nj. Cost: one pass, std::from_chars, ~60 ns per number.
@@ -28,9 +31,12 @@ struct PointCloud {
   bool structured() const { return ni > 0 && nj > 0; }
 };
 
+enum class PointsFormat { Auto, Text, Plot3d };
+
 struct ReadPointsOptions {
-  std::array<int, 3> columns{0, 1, 2}; // 0-based fields holding x, y, z (text files)
-  int ordered_ni = 0, ordered_nj = 0;  // > 0: the file is an ordered ni x nj grid, i fastest
+  PointsFormat format = PointsFormat::Auto; // Auto: by extension and content (see above)
+  std::array<int, 3> columns{0, 1, 2};      // 0-based fields holding x, y, z (text files)
+  int ordered_ni = 0, ordered_nj = 0;       // > 0: the file is an ordered ni x nj grid, i fastest
 };
 
 PointCloud read_points(const std::string& path, const ReadPointsOptions& options = {});

@@ -1,0 +1,160 @@
+#include "surfgrid/core/error.h"
+#include "surfgrid/fit/fit_surface.h"
+#include "surfgrid/nurbs/evaluate.h"
+
+#include "fit_test_data.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <iostream>
+
+using namespace sg;
+using namespace sg::fit;
+
+namespace {
+
+// RMS and max distance of clean points to a fitted surface (closest point, hinted by `hints`).
+ErrorStats error_to(const nurbs::BSplineSurface& s, const std::vector<Vec3>& clean,
+                    const PointParameters& hints) {
+  return error_stats(project_points(s, clean, hints).distance);
+}
+
+} // namespace
+
+TEST_CASE("fit_surface Franke 10,000 points, 24x24 bicubic", "[fit]") {
+  PointCloud cloud;
+  cloud.points = test::franke_points(10000, 1);
+  FitOptions o;
+  const FitResult r = fit_surface(cloud, o);
+  std::cout << "Franke exact: rms " << r.after.rms << " max " << r.after.max << " p95 "
+            << r.after.p95 << " (before correction rms " << r.before.rms << "), corrections "
+            << r.corrections << "\n";
+  CHECK(r.after.rms < 1e-3);
+  CHECK(r.after.rms <= r.before.rms);
+  CHECK(r.parametrization == "plane");
+  CHECK(r.surface.poles_u == 24);
+  // Independent check at fresh points.
+  std::vector<Vec3> fresh = test::franke_points(2000, 99);
+  PointParameters hints;
+  for (const Vec3& p : fresh) hints.u.push_back(p.x), hints.v.push_back(p.y);
+  CHECK(error_to(r.surface, fresh, hints).rms < 1e-3);
+}
+
+TEST_CASE("fit_surface Franke with noise: GCV fairing, residual near sigma", "[fit]") {
+  const double sigma = 0.01;
+  std::vector<Vec3> clean;
+  PointCloud cloud;
+  cloud.points = test::franke_points(10000, 2, sigma, &clean);
+  for (bool fair : {false, true}) {
+    FitOptions o;
+    o.fair_auto = fair;
+    const FitResult r = fit_surface(cloud, o);
+    const ErrorStats truth = error_to(r.surface, clean, r.parameters);
+    std::cout << "Franke noisy sigma 0.01, fairing " << (fair ? "GCV" : "none") << ": lambda "
+              << r.lambda << ", residual rms " << r.after.rms << ", rms vs true function "
+              << truth.rms << " max " << truth.max << "\n";
+    // Residuals neither fit the noise nor smooth the function away: within 20% of sigma.
+    CHECK(std::abs(r.after.rms - sigma) < 0.2 * sigma);
+    // The surface itself is much closer to the truth than the noise.
+    CHECK(truth.rms < (fair ? 0.25 : 0.35) * sigma);
+    if (fair) CHECK(r.lambda > 0);
+  }
+}
+
+TEST_CASE("fit_surface rejects too few, coincident and collinear points", "[fit]") {
+  PointCloud few;
+  few.points = test::franke_points(500, 3);
+  try {
+    fit_surface(few, FitOptions{});
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::BadInput);
+    CHECK(std::string(e.what()).find("fewer points") != std::string::npos);
+  }
+  PointCloud line;
+  for (int k = 0; k < 1000; ++k) line.points.push_back({k * 1.0, k * 0.5, 3.0});
+  try {
+    fit_surface(line, FitOptions{});
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::BadInput);
+  }
+}
+
+TEST_CASE("fit_surface: a hole in the data is ill-conditioned without fairing", "[fit]") {
+  PointCloud cloud;
+  for (const Vec3& p : test::franke_points(20000, 4))
+    if (std::hypot(p.x - 0.5, p.y - 0.5) > 0.25) cloud.points.push_back(p);
+  try {
+    fit_surface(cloud, FitOptions{});
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::Numerical);
+    CHECK(std::string(e.what()).find("--fair") != std::string::npos);
+  }
+  FitOptions faired;
+  faired.fair = 1e-6;
+  const FitResult r = fit_surface(cloud, faired);
+  CHECK(r.after.rms < 2e-3);
+  // Fairing fills the hole smoothly: the surface over the hole stays near the function's range.
+  const Vec3 mid = nurbs::surface_point(r.surface, 0.5, 0.5);
+  CHECK(std::abs(mid.z - test::franke(mid.x, mid.y)) < 0.2);
+}
+
+TEST_CASE("fit_surface --tolerance refines the net until the max error is met", "[fit]") {
+  PointCloud cloud;
+  cloud.points = test::franke_points(20000, 5);
+  FitOptions o;
+  o.ctrl_u = o.ctrl_v = 8;
+  o.tolerance = 2e-3;
+  o.iterations = 1;
+  const FitResult r = fit_surface(cloud, o);
+  std::cout << "Refinement from 8x8 to " << r.surface.poles_u << "x" << r.surface.poles_v << " in "
+            << r.refinements << " rounds: max " << r.after.max << "\n";
+  CHECK(r.refinements > 0);
+  CHECK(r.after.max <= 2e-3);
+  CHECK(r.surface.poles_u > 8);
+  CHECK(r.surface.poles_u <= 32);
+  nurbs::validate(r.surface);
+}
+
+TEST_CASE("fit_surface robust IRLS ignores outliers", "[fit]") {
+  std::vector<Vec3> clean;
+  PointCloud cloud;
+  cloud.points = test::franke_points(10000, 6, 0.002, &clean);
+  std::mt19937 random(8);
+  for (size_t k = 0; k < cloud.points.size(); k += 10) cloud.points[k].z += 0.5; // 10% outliers
+  FitOptions plain;
+  plain.ctrl_u = plain.ctrl_v = 16;
+  FitOptions robust = plain;
+  robust.robust = RobustLoss::Tukey;
+  const FitResult a = fit_surface(cloud, plain);
+  const FitResult b = fit_surface(cloud, robust);
+  const double ea = error_to(a.surface, clean, a.parameters).rms;
+  const double eb = error_to(b.surface, clean, b.parameters).rms;
+  std::cout << "10% outliers of +0.5: rms vs truth plain " << ea << ", Tukey " << eb << " ("
+            << b.robust_rounds << " IRLS rounds)\n";
+  CHECK(eb < 0.2 * ea);
+  CHECK(eb < 0.005);
+  // Huber helps too, less.
+  robust.robust = RobustLoss::Huber;
+  const FitResult h = fit_surface(cloud, robust);
+  CHECK(error_to(h.surface, clean, h.parameters).rms < ea);
+}
+
+TEST_CASE("fit_surface results do not depend on the thread count", "[fit]") {
+  PointCloud cloud;
+  cloud.points = test::franke_points(70000, 9);
+  FitOptions one, two;
+  one.ctrl_u = one.ctrl_v = two.ctrl_u = two.ctrl_v = 12;
+  one.threads = 1, two.threads = 2;
+  one.iterations = two.iterations = 1;
+  const FitResult a = fit_surface(cloud, one), b = fit_surface(cloud, two);
+  bool same = true;
+  for (size_t k = 0; k < a.surface.poles.size(); ++k)
+    same = same && a.surface.poles[k].x == b.surface.poles[k].x &&
+           a.surface.poles[k].z == b.surface.poles[k].z;
+  CHECK(same);
+  CHECK(a.after.rms == b.after.rms);
+}
