@@ -1,7 +1,10 @@
 #include "surfgrid/nurbs/evaluate.h"
 
 #include "domain_parameter.h"
+#include "surface_kernel.h"
 #include "surfgrid/nurbs/basis.h"
+
+#include <cstddef>
 
 namespace sg::nurbs {
 using detail::domain_parameter;
@@ -15,49 +18,21 @@ SurfaceDerivatives evaluate_surface(const BSplineSurface& s, double u, double v)
   double nu[3 * (kMaxDegree + 1)], nv[3 * (kMaxDegree + 1)];
   basis_derivatives(p, s.knots_u, su, u, 2, nu);
   basis_derivatives(q, s.knots_v, sv, v, 2, nv);
-
-  // Homogeneous derivatives A^(k,l) (xyz times weight) and w^(k,l) for k + l <= 2.
-  Vec3 A[3][3] = {};
-  double W[3][3] = {};
+  // Gather the (p+1)(q+1) homogeneous poles and run the kernel SurfaceGridEvaluator uses
+  // (one formulation to test; by callgrind ~2.5x fewer instructions than summing Vec3s here).
+  double pw[4 * (kMaxDegree + 1) * (kMaxDegree + 1)];
   const bool rational = s.rational();
+  double* out = pw;
   for (int b = 0; b <= q; ++b) {
-    const int j = sv - q + b;
-    Vec3 row[3] = {};
-    double wrow[3] = {0, 0, 0};
-    for (int a = 0; a <= p; ++a) {
-      const int i = su - p + a;
-      const int index = i + s.poles_u * j;
-      const double w = rational ? s.weights[index] : 1.0;
-      const Vec3 pw = w * s.poles[index];
-      for (int k = 0; k <= 2; ++k) {
-        const double n = nu[k * (p + 1) + a];
-        row[k] += n * pw;
-        wrow[k] += n * w;
-      }
-    }
-    for (int l = 0; l <= 2; ++l) {
-      const double n = nv[l * (q + 1) + b];
-      for (int k = 0; k + l <= 2; ++k) {
-        A[k][l] += n * row[k];
-        W[k][l] += n * wrow[k];
-      }
+    const std::size_t row = std::size_t(s.poles_u) * (sv - q + b) + (su - p);
+    for (int a = 0; a <= p; ++a, out += 4) {
+      const double w = rational ? s.weights[row + a] : 1.0;
+      const Vec3& P = s.poles[row + a];
+      out[0] = w * P.x, out[1] = w * P.y, out[2] = w * P.z, out[3] = w;
     }
   }
-  SurfaceDerivatives d;
-  if (!rational) {
-    d.s = A[0][0], d.s_u = A[1][0], d.s_v = A[0][1];
-    d.s_uu = A[2][0], d.s_uv = A[1][1], d.s_vv = A[0][2];
-    return d;
-  }
-  // Piegl & Tiller A4.4 (quotient rule) for orders up to 2.
-  const double w = W[0][0];
-  d.s = A[0][0] / w;
-  d.s_u = (A[1][0] - W[1][0] * d.s) / w;
-  d.s_v = (A[0][1] - W[0][1] * d.s) / w;
-  d.s_uu = (A[2][0] - 2.0 * W[1][0] * d.s_u - W[2][0] * d.s) / w;
-  d.s_vv = (A[0][2] - 2.0 * W[0][1] * d.s_v - W[0][2] * d.s) / w;
-  d.s_uv = (A[1][1] - W[1][0] * d.s_v - W[0][1] * d.s_u - W[1][1] * d.s) / w;
-  return d;
+  return rational ? detail::tensor_point<true>(pw, p + 1, p, q, p, q, nu, nv)
+                  : detail::tensor_point<false>(pw, p + 1, p, q, p, q, nu, nv);
 }
 
 Vec3 surface_point(const BSplineSurface& s, double u, double v) noexcept {

@@ -1,6 +1,7 @@
 #include "surfgrid/nurbs/evaluate_batch.h"
 
 #include "domain_parameter.h"
+#include "surface_kernel.h"
 #include "surfgrid/nurbs/basis.h"
 
 #include <algorithm>
@@ -11,9 +12,7 @@ namespace {
 
 using detail::domain_parameter;
 using detail::find_span_hinted;
-
-// Derivative combinations (k, l) = d^k/du^k d^l/dv^l, in this order.
-enum { D00, D10, D01, D20, D11, D02, kCombos };
+using namespace detail;
 
 int requested_order(const SurfaceDerivativeBuffers& o) {
   if (o.x_uu || o.y_uu || o.z_uu || o.x_uv || o.y_uv || o.z_uv || o.x_vv || o.y_vv || o.z_vv)
@@ -53,33 +52,6 @@ struct Staging {
   }
 };
 
-// From homogeneous derivatives A[combo][xyzw] to S and its derivatives (P&T A4.4, orders <= 2).
-template <bool Rational>
-inline SurfaceDerivatives finish(const double (&A)[kCombos][4], int order) {
-  SurfaceDerivatives d;
-  auto v3 = [&](int c) { return Vec3{A[c][0], A[c][1], A[c][2]}; };
-  if (!Rational) {
-    d.s = v3(D00);
-    if (order >= 1) d.s_u = v3(D10), d.s_v = v3(D01);
-    if (order >= 2) d.s_uu = v3(D20), d.s_uv = v3(D11), d.s_vv = v3(D02);
-    return d;
-  }
-  const double inv = 1.0 / A[D00][3];
-  d.s = inv * v3(D00);
-  if (order >= 1) {
-    d.s_u = inv * (v3(D10) - A[D10][3] * d.s);
-    d.s_v = inv * (v3(D01) - A[D01][3] * d.s);
-  }
-  if (order >= 2) {
-    d.s_uu = inv * (v3(D20) - 2.0 * A[D10][3] * d.s_u - A[D20][3] * d.s);
-    d.s_vv = inv * (v3(D02) - 2.0 * A[D01][3] * d.s_v - A[D02][3] * d.s);
-    d.s_uv = inv * (v3(D11) - A[D10][3] * d.s_v - A[D01][3] * d.s_u - A[D11][3] * d.s);
-  }
-  return d;
-}
-
-// Grid kernel: T holds, for one v row, the v-contracted homogeneous poles of columns
-// col_lo.. : T[(col * 3 + l) * 4 + c] = sum_b N_v^(l)_b Pw[col, sv - q + b][c].
 // Degree is a template parameter for 1..3 (P > 0; P = 0: the runtime degree), so the inner
 // loops unroll: measured 1.4x faster for bicubic than the runtime-degree loop.
 template <bool Rational, int Order, int P>
@@ -242,39 +214,7 @@ void SurfaceGridEvaluator::evaluate_grid(const double* u, int m, const double* v
   }
 }
 
-namespace {
-
-// One point from its spans and basis derivatives: the full (p+1)(q+1) tensor sum.
-template <bool Rational>
-SurfaceDerivatives tensor_point(const double* pw, int nu_count, int p, int q, int su, int sv,
-                                const double* Nu, const double* Nv) {
-  constexpr int NC = Rational ? 4 : 3;
-  double A[kCombos][4] = {};
-  for (int b = 0; b <= q; ++b) {
-    double row[3][4] = {};
-    const double* P = pw + 4 * (std::size_t(su - p) + std::size_t(nu_count) * (sv - q + b));
-    for (int a = 0; a <= p; ++a, P += 4) {
-      const double n0 = Nu[a], n1 = Nu[p + 1 + a], n2 = Nu[2 * (p + 1) + a];
-      for (int c = 0; c < NC; ++c) {
-        row[0][c] += n0 * P[c];
-        row[1][c] += n1 * P[c];
-        row[2][c] += n2 * P[c];
-      }
-    }
-    const double m0 = Nv[b], m1 = Nv[q + 1 + b], m2 = Nv[2 * (q + 1) + b];
-    for (int c = 0; c < NC; ++c) {
-      A[D00][c] += m0 * row[0][c];
-      A[D10][c] += m0 * row[1][c];
-      A[D20][c] += m0 * row[2][c];
-      A[D01][c] += m1 * row[0][c];
-      A[D11][c] += m1 * row[1][c];
-      A[D02][c] += m2 * row[0][c];
-    }
-  }
-  return finish<Rational>(A, 2);
-}
-
-} // namespace
+namespace {} // namespace
 
 SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
                                                   SpanHint& hint) const noexcept {
