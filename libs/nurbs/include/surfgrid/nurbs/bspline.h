@@ -8,10 +8,10 @@
 // - Periodic means the curve closes smoothly: the knot vector is the unwrapped periodic one and the
 //   last p poles (and weights) repeat the first p. `periodic` tells evaluators to wrap parameters
 //   into the domain; it does not change the formula. From a CAD kernel's periodic form (distinct
-//   knots k_1..k_m with multiplicities m_1..m_m, m_1 = m_m, period T = k_m - k_1, N poles): take the
-//   N flat knots of one period t_0..t_{N-1} (k_1..k_{m-1} repeated), extend t_{i+N} = t_i + T, and
-//   set knots[j] = t_{j - p + m_1 - 1} for j = 0..N+2p, poles[i] = kernel pole (i mod N). With this
-//   alignment (the last copy of k_1 at index p) no pole shift is needed; tests/nurbs checks it
+//   knots k_1..k_m with multiplicities m_1..m_m, m_1 = m_m, period T = k_m - k_1, N poles): take
+//   the N flat knots of one period t_0..t_{N-1} (k_1..k_{m-1} repeated), extend t_{i+N} = t_i + T,
+//   and set knots[j] = t_{j - p + m_1 - 1} for j = 0..N+2p, poles[i] = kernel pole (i mod N). With
+//   this alignment (the last copy of k_1 at index p) no pole shift is needed; tests/nurbs checks it
 //   against OpenCASCADE's periodic constructor (occt_convert.h) and its InsertUKnot.
 //   Evaluators use t in [first, last] as given (t = last takes the last span, the left-hand
 //   limit, as for open shapes) and wrap only outside.

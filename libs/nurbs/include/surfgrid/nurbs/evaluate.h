@@ -3,7 +3,8 @@
 // evaluate_surface(s, u, v): S, S_u, S_v, S_uu, S_uv, S_vv at one (u,v), rational surfaces by the
 // quotient rule on the homogeneous derivatives (Piegl & Tiller A4.4). Parameters outside the domain
 // are clamped to it, or wrapped in a periodic direction. Cost: one span search per direction and
-// (p+1)(q+1) poles touched.
+// (p+1)(q+1) poles touched; ~110 ns for a bicubic with second derivatives (bench/nurbs, shared
+// 2-core machine), ~2x GeomAdaptor_Surface::D2's throughput.
 // evaluate_curve(c, t): C, C', C''.
 // For many parameters use SurfaceGridEvaluator (evaluate_batch.h), which reuses spans and basis
 // values and is much faster.

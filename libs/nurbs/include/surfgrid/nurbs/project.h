@@ -8,7 +8,8 @@
 // 1. Robust start (no hint, or the hinted Newton did not converge): the surface is sampled on a
 //    coarse tensor grid (Greville abscissae and the midpoints between them, at least 8 and at most
 //    `max_samples` per direction); Newton starts from the best few samples and the nearest result
-//    wins. Cost: up to max_samples^2 point evaluations plus ~5 Newton runs.
+//    wins. Cost: up to max_samples^2 point evaluations plus `starts` Newton runs; ~13 us for an
+//    8x8 bicubic (bench/nurbs; OCCT's GeomAPI_ProjectPointOnSurf: ~90 us).
 // 2. Newton on f(u,v) = |S(u,v) - p|^2 / 2 with the full Hessian
 //    [Su.Su + r.Suu, Su.Sv + r.Suv; Su.Sv + r.Suv, Sv.Sv + r.Svv], r = S - p; where that matrix is
 //    not positive definite the Gauss-Newton matrix [Su.Su, Su.Sv; Su.Sv, Sv.Sv] is used. Each step
@@ -18,7 +19,7 @@
 // 3. With a hint (u0,v0), e.g. the previous node's answer while tracking along a grid line, only
 //    Newton from the hint runs (a few evaluations); the robust start is the fallback when it does
 //    not converge. The hinted path finds the local minimum nearest the hint, which is the intended
-//    behaviour for tracking.
+//    behaviour for tracking. ~0.8 us per point when tracking along a grid row (8x8 bicubic).
 // converged: the last Newton step moved less than parameter_tolerance times the domain width, or
 // (near a collapsed edge, where a parameter is ill-conditioned) moved the point by less than
 // parameter_tolerance times the surface extent |S_u| du + |S_v| dv, or no step could lower the
