@@ -4,6 +4,7 @@
 #include "surfgrid/grid/distribution_grid.h"
 #include "surfgrid/grid/tfi.h"
 #include "surfgrid/nurbs/evaluate.h"
+#include "surfgrid/nurbs/evaluate_batch.h"
 
 #include <algorithm>
 #include <atomic>
@@ -67,17 +68,17 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   grid.resize(ni, nj);
   grid.u = uv.u;
   grid.v = uv.v;
-  for (int j = 0; j < nj; ++j)
-    for (int i = 0; i < ni; ++i) {
-      const int k = grid.index(i, j);
-      const Vec3 p = nurbs::surface_point(patch.surface, grid.u[k], grid.v[k]); // (4.6)
-      if (!is_finite(p))
-        throw_numerical("",
-                        "patch " + std::to_string(patch.id) + ": node (" + std::to_string(i) + "," +
-                            std::to_string(j) + ")",
-                        "the surface evaluates to a non-finite point");
-      grid.x[k] = p.x, grid.y[k] = p.y, grid.z[k] = p.z;
-    }
+  // (4.6): x,y,z = S(u,v), batched (rows of nodes reuse spans and basis values).
+  nurbs::SurfaceDerivativeBuffers out;
+  out.x = grid.x.data(), out.y = grid.y.data(), out.z = grid.z.data();
+  nurbs::SurfaceGridEvaluator(patch.surface)
+      .evaluate_points(grid.u.data(), grid.v.data(), grid.node_count(), out);
+  for (int k = 0; k < int(grid.node_count()); ++k)
+    if (!std::isfinite(grid.x[k]) || !std::isfinite(grid.y[k]) || !std::isfinite(grid.z[k]))
+      throw_numerical("",
+                      "patch " + std::to_string(patch.id) + ": node (" + std::to_string(k % ni) +
+                          "," + std::to_string(k / ni) + ")",
+                      "the surface evaluates to a non-finite point");
   grid.patch_id = patch.id;
   grid.patch_hash = io::patch_hash(patch);
   grid.periodic_i = region.periodic_i;
