@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 using Catch::Matchers::Contains;
@@ -97,6 +98,9 @@ TEST_CASE("write_grid / read_grid round trip is bit-identical, binary and text",
     sg::io::write_grid(back, dir.file("h.sgrid"), encoding);
     CHECK(sg::test::read_file(path) == sg::test::read_file(dir.file("h.sgrid")));
   }
+  // Written through AtomicFile: overwriting leaves exactly the two targets, no temporary files.
+  CHECK(std::distance(std::filesystem::directory_iterator(dir.path()),
+                      std::filesystem::directory_iterator()) == 2);
 }
 
 TEST_CASE("write_grid binary layout matches docs/formats.md", "[io]") {
