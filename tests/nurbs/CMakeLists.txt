@@ -5,7 +5,8 @@ sg_test(nurbs_test SOURCES bspline_test.cpp project_test.cpp evaluate_batch_test
         TIMEOUT 120)
 target_include_directories(nurbs_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-sg_test(nurbs_occt_test SOURCES evaluate_occt_test.cpp insert_knot_occt_test.cpp DEPS sg::nurbs ${SG_OCCT_LIBS}
+sg_test(nurbs_occt_test SOURCES evaluate_occt_test.cpp insert_knot_occt_test.cpp
+        curve_occt_test.cpp DEPS sg::nurbs ${SG_OCCT_LIBS}
         LABELS nurbs TIMEOUT 120)
 target_include_directories(nurbs_occt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(nurbs_occt_test SYSTEM PRIVATE ${SG_OCCT_INCLUDE_DIR})
