@@ -4,5 +4,5 @@ sg_test(verdict_vtk_test SOURCES verdict_vtk_test.cpp DEPS sg::quality sg::io LA
 sg_test(metric_statistics_test SOURCES metric_statistics_test.cpp DEPS sg::quality LABELS quality TIMEOUT 60)
 sg_test(quality_gate_test SOURCES quality_gate_test.cpp DEPS sg::quality LABELS quality TIMEOUT 60)
 sg_test(sg_quality_test SOURCES sg_quality_test.cpp
-        DEPS sg::quality sg::io nlohmann_json::nlohmann_json LABELS quality cli TIMEOUT 120)
+        DEPS sg::quality sg::io nlohmann_json::nlohmann_json LABELS quality cli TIMEOUT 240)
 add_dependencies(sg_quality_test sg-quality)

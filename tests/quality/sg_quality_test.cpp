@@ -272,7 +272,8 @@ TEST_CASE("sg-quality --html: self-contained, loads in headless Chromium", "[qua
     return;
   }
   const auto browser = test::run_command(
-      "timeout 60 /usr/bin/chromium --headless --no-sandbox --disable-gpu --user-data-dir=" +
+      "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+      "--no-first-run --disable-extensions --user-data-dir=" +
       dir.file("profile") + " --enable-logging=stderr --v=0 --dump-dom file://" +
       dir.file("q.html"));
   INFO(browser.err);

@@ -238,9 +238,9 @@ void grid_view(const GridQuality& q, const MetricInfo& metric, std::pair<double,
       << num(value_at(b_hi)) << "</text>";
   out << "<text x=\"" << lx + lw + 8 << "\" y=\"" << ly + 8 << "\">" << metric.name
       << (metric.worse == Worse::far_from_zero ? " (|value|)" : "")
-      << (stride > 1 ? ", every " + std::to_string(stride) + "th line drawn" : "") << "; view "
-      << num(pr.azimuth) << "/" << num(pr.elevation) << " deg"
-      << "</text></g>\n";
+      << (stride > 1 ? ", every " + std::to_string(stride) + "th line drawn" : "") << "</text>";
+  out << "<text x=\"" << width - 8 << "\" y=\"14\" text-anchor=\"end\">view " << num(pr.azimuth)
+      << "/" << num(pr.elevation) << " deg</text></g>\n";
   out << "</svg>\n";
 }
 
@@ -318,7 +318,7 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
          "</style>\n</head>\n<body>\n<h1>Grid quality</h1>\n";
   out << "<p>Cells coloured by <b>" << metric->name << "</b> (" << escape(metric->description)
       << "), blue good, red bad; black circles: its worst cells; magenta circles: folded cells. "
-         "Orthographic view from azimuth/elevation (in degrees, under each picture).</p>\n";
+         "Orthographic view from azimuth/elevation (degrees, top right of each picture).</p>\n";
   const auto range = colour_range(report, *metric);
   out << "<div class=\"grids\">\n";
   static const char* main_metrics[] = {"scaled_jacobian",      "skew",
