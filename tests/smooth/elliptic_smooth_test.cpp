@@ -249,32 +249,65 @@ TEST_CASE("elliptic_smooth: periodic cylinder is exact and smooth across the sea
 
 TEST_CASE("elliptic_smooth: sphere cap and cone with a degenerate side converge unfolded",
           "[smooth]") {
+  // A sector of a surface of revolution with the pole (apex) as one side. With the nodes of the
+  // remaining parallel uniform in longitude, the grid lines i = const of the harmonic grid are the
+  // meridians at uniform longitude (xi = a longitude is harmonic: (longitude, Mercator) are
+  // conformal). Revolutions are parametrized by a rational quadratic, not by the angle.
   struct Case {
     const char* name;
     nurbs::BSplineSurface surface;
+    bool pole_at_jmax;
+    double lat; // of the parallel side (cone: z = 0 circle, radius 1)
   };
-  const Case cases[] = {{"sphere cap (pole at jmax)", test::sphere_zone(0.4, 0.5 * kPi, 1.3, 2.0)},
-                        {"cone (apex at jmin)", test::cone(1.3)}};
+  const double lon = 1.3;
+  const Case cases[] = {
+      {"sphere cap (pole at jmax)", test::sphere_zone(0.4, 0.5 * kPi, lon, 2.0), true, 0.4},
+      {"cone (apex at jmin)", test::cone(lon), false, 0.0}};
   for (const Case& c : cases) {
     const io::Patch patch = test::make_patch(c.surface);
     const int n = 33;
-    io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-      const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-      // A poor initial distribution: clustered in u.
-      return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s,
-                      patch.v_min + (patch.v_max - patch.v_min) * t};
-    });
-    const EllipticResult r = elliptic_smooth(patch, g, options());
+    auto run = [&](double beltrami_scale) {
+      io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+        const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+        const int parallel = c.pole_at_jmax ? 0 : n - 1;
+        const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
+        if (j != parallel) return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s, v};
+        const double a = lon * s;
+        const Vec3 p{std::cos(c.lat) * std::cos(a), std::cos(c.lat) * std::sin(a), std::sin(c.lat)};
+        return test::invert(patch.surface, p, {s, v});
+      });
+      return std::make_pair(g, elliptic_smooth(patch, g, options(beltrami_scale)));
+    };
+    const auto [g, r] = run(1.0);
     INFO(c.name << ": " << stop_reason_name(r.stop) << " after " << r.iterations << ", "
                 << r.fold.describe());
     CHECK(r.stop == StopReason::converged);
     CHECK_FALSE(r.fold.folded);
     // The degenerate side did not move.
-    const int j = std::string(c.name).find("jmax") != std::string::npos ? n - 1 : 0;
+    const int jd = c.pole_at_jmax ? n - 1 : 0;
     for (int i = 0; i < n; ++i) {
-      CHECK(r.grid.u[r.grid.index(i, j)] == g.u[g.index(i, j)]);
-      CHECK(r.grid.v[r.grid.index(i, j)] == g.v[g.index(i, j)]);
+      CHECK(r.grid.u[r.grid.index(i, jd)] == g.u[g.index(i, jd)]);
+      CHECK(r.grid.v[r.grid.index(i, jd)] == g.v[g.index(i, jd)]);
     }
+    // Beside the pole the discretization is first order at best (triangular cells, eta maps
+    // to latitude singularly); the meridians are checked on the half of the grid away from it.
+    auto longitude_error = [&](const io::Grid& q) {
+      double e = 0;
+      for (int j = 0; j < n; ++j) {
+        if (std::abs(j - jd) < n / 2) continue;
+        for (int i = 0; i < n; ++i) {
+          const Vec3 p = q.point(i, j);
+          e = std::max(e, std::fabs(std::atan2(p.y, p.x) - lon * i / (n - 1)));
+        }
+      }
+      return e;
+    };
+    const double e = longitude_error(r.grid);
+    const double e_wrong = longitude_error(run(0.0).second.grid);
+    std::printf("%s %d: max longitude error %.3e rad (without Beltramians %.3e)\n", c.name, n, e,
+                e_wrong);
+    CHECK(e < 2e-3);
+    CHECK(e_wrong > 10 * e);
   }
 }
 
@@ -310,9 +343,16 @@ TEST_CASE("elliptic_smooth: orthogonal sides meet the interior at right angles",
                         q.point(k, n - 2) - q.point(k, n - 1))};
     for (double x : d) sum += x, worst = std::max(worst, x), ++count;
   }
-  std::printf("orthogonal plane %d: mean boundary angle deviation %.3f deg, max %.3f deg\n", n,
-              sum / count, worst);
+  // With every side sliding and the corners fixed, the harmonic grid of the square is the uniform
+  // Cartesian one, whatever the initial boundary distribution.
+  const double e = test::max_error(r.grid, [n](int i, int j) {
+    return Vec3{double(i) / (n - 1), double(j) / (n - 1), 0.0};
+  });
+  std::printf("orthogonal plane %d: mean boundary angle deviation %.3f deg, max %.3f deg, "
+              "distance from the uniform grid %.2e\n",
+              n, sum / count, worst, e);
   CHECK(sum / count < 1.0);
+  CHECK(e < 2e-3);
   // Corners stay.
   CHECK(r.grid.u[0] == g.u[0]);
   CHECK(r.grid.v[r.grid.index(n - 1, n - 1)] == g.v[g.index(n - 1, n - 1)]);
@@ -334,24 +374,4 @@ TEST_CASE("find_folded_cell: reports the folded cell and the Jacobian", "[smooth
   CHECK(f.i <= 4);
   CHECK(f.value <= 0);
   CHECK(f.describe().find("cell (") == 0);
-}
-
-TEST_CASE("debug", "[.debug]") {
-  const io::Patch patch = test::make_patch(test::sphere_zone(0.4, 0.5 * kPi, 1.3, 2.0));
-  const int n = 33;
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-    return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s,
-                    patch.v_min + (patch.v_max - patch.v_min) * t};
-  });
-  for (SolverKind k : {SolverKind::multigrid, SolverKind::sor}) {
-    EllipticOptions o = options(1.0, k);
-    o.max_iterations = k == SolverKind::sor ? 3000 : 30;
-    o.on_iteration = [](const IterationRecord& r) {
-      if (r.iteration % 50 == 0 || r.iteration < 30)
-        std::printf("   %d %.3e\n", r.iteration, r.relative_residual);
-    };
-    EllipticResult r = elliptic_smooth(patch, g, o);
-    std::printf("%s\n", stop_reason_name(r.stop));
-  }
 }
