@@ -149,3 +149,19 @@ TEST_CASE("sg-info exits 2 with one line for bad files", "[io][cli]") {
   CHECK(help.exit_code == 0);
   CHECK_THAT(help.out, Contains("--json"));
 }
+
+TEST_CASE("sg-info reads from a pipe and names directories and empty files", "[io][cli]") {
+  sg::test::TempDir dir;
+  sg::io::write_grid(sg::test::sample_grid(3, 4), dir.file("g.sgrid"));
+  const auto piped = run_command("cat " + quoted(dir.file("g.sgrid")) + " | " +
+                                 quoted(tool_path("sg-info")) + " --json /dev/stdin");
+  REQUIRE(piped.exit_code == 0);
+  CHECK(json::parse(piped.out)["nj"] == 4);
+  const auto directory = run_command(quoted(tool_path("sg-info")) + " " + quoted(dir.path()));
+  CHECK(directory.exit_code == 2);
+  CHECK_THAT(directory.err, Contains("is a directory"));
+  sg::test::write_file(dir.file("empty"), "");
+  const auto empty = run_command(quoted(tool_path("sg-info")) + " " + quoted(dir.file("empty")));
+  CHECK(empty.exit_code == 2);
+  CHECK_THAT(empty.err, Contains("empty file"));
+}

@@ -9,21 +9,37 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 namespace sg::info {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-std::string first_line(const std::string& path, size_t limit) {
+// The whole file: read once, so that pipes (sg-info <(...)) work as well as regular files.
+std::string slurp(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw_bad_input(path, "", "is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_bad_input(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::string line;
-  char c;
-  while (line.size() < limit && in.get(c) && c != '\n') line.push_back(c);
-  return line;
+  std::ostringstream out;
+  out << in.rdbuf();
+  if (in.bad()) throw_bad_input(path, "", "cannot read");
+  return out.str();
+}
+
+FileKind kind_of(const std::string& bytes, const std::string& path) {
+  const std::string line = bytes.substr(0, bytes.find('\n'));
+  if (line.find("\"surfgrid-grid\"") != std::string::npos) return FileKind::grid;
+  const size_t start = bytes.find_first_not_of(" \t\r\n");
+  if (start != std::string::npos && bytes[start] == '{') return FileKind::patch;
+  throw_bad_input(path, "",
+                  bytes.empty() ? "empty file"
+                                : "not a surfgrid patch file (JSON) or grid file (first line a "
+                                  "JSON header naming \"surfgrid-grid\")");
 }
 
 Json patch_info(const io::Patch& p, const io::PatchFile& file) {
@@ -74,8 +90,8 @@ Json patch_info(const io::Patch& p, const io::PatchFile& file) {
   return j;
 }
 
-Json patch_file_info(const std::string& path) {
-  const io::PatchFile f = io::read_patch_file(path);
+Json patch_file_info(const std::string& path, const std::string& bytes) {
+  const io::PatchFile f = io::parse_patch_file(bytes, path);
   Json j;
   j["file"] = path;
   j["kind"] = "patch";
@@ -93,8 +109,9 @@ Json patch_file_info(const std::string& path) {
   return j;
 }
 
-Json grid_info(const std::string& path, const std::string& header_line) {
-  const io::Grid g = io::read_grid(path);
+Json grid_info(const std::string& path, const std::string& bytes) {
+  const io::Grid g = io::parse_grid(bytes, path);
+  const std::string header_line = bytes.substr(0, bytes.find('\n'));
   Json j;
   j["file"] = path;
   j["kind"] = "grid";
@@ -147,19 +164,13 @@ std::string plural(size_t n, const char* one, const char* many) {
 } // namespace
 
 FileKind detect_file_kind(const std::string& path) {
-  const std::string line = first_line(path, size_t(1) << 20);
-  if (line.find("\"surfgrid-grid\"") != std::string::npos) return FileKind::grid;
-  const size_t start = line.find_first_not_of(" \t\r");
-  if (start != std::string::npos && line[start] == '{') return FileKind::patch;
-  throw_bad_input(path, "",
-                  "not a surfgrid patch file (JSON) or grid file (first line a JSON "
-                  "header naming \"surfgrid-grid\")");
+  return kind_of(slurp(path), path);
 }
 
 Json file_info(const std::string& path) {
-  if (detect_file_kind(path) == FileKind::grid)
-    return grid_info(path, first_line(path, size_t(1) << 20));
-  return patch_file_info(path);
+  const std::string bytes = slurp(path);
+  return kind_of(bytes, path) == FileKind::grid ? grid_info(path, bytes)
+                                                : patch_file_info(path, bytes);
 }
 
 std::string file_info_text(const Json& j) {

@@ -4,8 +4,8 @@
 // naming "surfgrid-grid" is a grid header; anything else must be a patch file), never by the
 // file name. Out: an ordered JSON object (members in docs/tools/sg-info.md) whose text rendering
 // is file_info_text(); both carry the same facts.
-// Errors: sg::Error(BadInput) from the readers (file, place, reason). Cost: one full read of the
-// file (a 1M-node binary grid: ~0.1 s).
+// Errors: sg::Error(BadInput) from the readers (file, place, reason). Cost: the file is read
+// once into memory (so pipes work), then parsed and checked completely.
 // See also: io/patch.h, io/grid.h.
 #pragma once
 
@@ -17,7 +17,7 @@ namespace sg::info {
 
 enum class FileKind { patch, grid };
 
-/// Recognise a surfgrid file by its first line (not its extension).
+/// Recognise a surfgrid file by its first line (not its extension). Reads the file.
 FileKind detect_file_kind(const std::string& path);
 
 /// The summary of one file (reads and validates it completely).
