@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <sstream>
 
 using namespace sg;
 using namespace sg::grid;
@@ -208,4 +209,24 @@ TEST_CASE("tfi_grid refuses a size below 2", "[grid]") {
   TfiOptions o;
   o.ni = 1, o.nj = 5;
   CHECK_THROWS_AS(tfi_grid(f, f.patches[0], o), Error);
+}
+
+TEST_CASE("tfi_grid results scale with the model (1e-6 and 1e6)", "[grid]") {
+  for (double scale : {1e-6, 1.0, 1e6}) {
+    INFO("scale " << scale);
+    std::ostringstream spec;
+    spec.precision(17);
+    spec << "tanh:first=" << 0.01 * scale;
+    const io::Grid g = grid_on(test::cubic_plane(3.0 * scale, 2.0 * scale), 21, 11, nullptr,
+                               {{io::Side::jmin, spec.str()}, {io::Side::jmax, spec.str()}});
+    CHECK(distance(g.point(0, 0), g.point(1, 0)) / scale == Approx(0.01).epsilon(1e-6));
+    double worst = 0;
+    for (int j = 0; j < 11; ++j)
+      for (int i = 0; i < 21; ++i)
+        worst = std::max(worst, std::abs(g.y[g.index(i, j)] / scale - 2.0 * j / 10));
+    CHECK(worst < 1e-13);
+    // The straight lines joining equal distributions are x = const: the columns stay straight.
+    for (int j = 1; j < 11; ++j)
+      CHECK(g.x[g.index(7, j)] == Approx(g.x[g.index(7, 0)]).epsilon(1e-13));
+  }
 }

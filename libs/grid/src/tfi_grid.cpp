@@ -44,8 +44,18 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   const FaceRegion region = face_region(patch, options.region, &file);
   if (description) *description = region.description;
   const int ni = options.ni, nj = options.nj;
+  // A collapsed side (a CAD apex within its tolerance may still have a little 3D length) gets
+  // uniform parameter steps, in its distribution and in (s,t): its 3D length is noise.
+  auto collapsed = [&](io::Side side) {
+    return region.sides[int(side)].side.kind == io::SideKind::degenerate;
+  };
   auto params = [&](io::Side side, int n) {
-    return boundary_distribution(region.sides[int(side)].path, n, options.dist[int(side)]);
+    Distribution d = options.dist[int(side)];
+    if (collapsed(side)) d.kind = Distribution::Kind::parameter;
+    return boundary_distribution(region.sides[int(side)].path, n, d);
+  };
+  auto fractions = [&](io::Side side, const std::vector<double>& s) {
+    return collapsed(side) ? s : arc_fractions(region.sides[int(side)].path, s);
   };
   const SidePath& p_imin = region.sides[int(io::Side::imin)].path;
   const SidePath& p_imax = region.sides[int(io::Side::imax)].path;
@@ -60,8 +70,8 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   const std::vector<UV> bottom = nodes_at(p_jmin, s_jmin), top = nodes_at(p_jmax, s_jmax);
   const std::vector<UV> left = nodes_at(p_imin, t_imin), right = nodes_at(p_imax, t_imax);
   const DistributionGrid st =
-      distribution_grid(arc_fractions(p_jmin, s_jmin), arc_fractions(p_jmax, s_jmax),
-                        arc_fractions(p_imin, t_imin), arc_fractions(p_imax, t_imax));
+      distribution_grid(fractions(io::Side::jmin, s_jmin), fractions(io::Side::jmax, s_jmax),
+                        fractions(io::Side::imin, t_imin), fractions(io::Side::imax, t_imax));
   const ParamGrid uv = tfi(bottom, top, left, right, st);
 
   io::Grid grid;
