@@ -279,17 +279,27 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     }
     d.degenerate = collapsed && !d.seam;
   }
-  // Closed in (u,v)?
+  // Closed? In (u,v) to 1e-6 of the domain, or else in 3D within the CAD tolerance: imported
+  // pcurves may jump in (u,v) where the surface collapses (a pole without its degenerate edge) or
+  // miss by their approximation error; such a junction joins the same 3D point.
   const double du = std::max(patch.u_max - patch.u_min, 1e-300),
                dv = std::max(patch.v_max - patch.v_min, 1e-300);
   for (int k = 0; k < m; ++k) {
-    const UV a = uses[k].end, b = uses[(k + 1) % m].start;
-    if (std::abs(a.u - b.u) > 1e-6 * du || std::abs(a.v - b.v) > 1e-6 * dv) {
-      std::ostringstream why;
-      why << "the outer loop is not closed in (u,v): edge use " << k << " ends at (" << a.u << ", "
-          << a.v << "), use " << (k + 1) % m << " starts at (" << b.u << ", " << b.v << ")";
-      throw_bad_input("", place, why.str());
-    }
+    const int next = (k + 1) % m;
+    const UV a = uses[k].end, b = uses[next].start;
+    if (std::abs(a.u - b.u) <= 1e-6 * du && std::abs(a.v - b.v) <= 1e-6 * dv) continue;
+    double tolerance = 1e-6 * size;
+    for (int q : {k, next})
+      if (const io::Edge* e = file ? file->find_edge(loop.edges[q].edge_id) : nullptr)
+        tolerance = std::max(tolerance, 10 * e->tolerance);
+    const double gap = distance(nurbs::surface_point(patch.surface, a.u, a.v),
+                                nurbs::surface_point(patch.surface, b.u, b.v));
+    if (gap <= tolerance) continue;
+    std::ostringstream why;
+    why << "the outer loop is not closed: edge use " << k << " ends at (u,v) = (" << a.u << ", "
+        << a.v << "), use " << next << " starts at (" << b.u << ", " << b.v << "), " << gap
+        << " apart in 3D (tolerance " << tolerance << ")";
+    throw_bad_input("", place, why.str());
   }
   // Orientation: signed area of the loop in (u,v), from 16 samples per use.
   double area = 0;
