@@ -32,6 +32,7 @@ bool looks_like_text(const std::string& data) {
   return true;
 }
 
+// Node counts per block; call only on plausible_dims() (no overflow).
 std::vector<int64_t> node_counts(const std::vector<int64_t>& dims) {
   std::vector<int64_t> counts;
   for (size_t b = 0; b + 2 < dims.size(); b += 3)
@@ -39,12 +40,17 @@ std::vector<int64_t> node_counts(const std::vector<int64_t>& dims) {
   return counts;
 }
 
-// Dimensions a real file could have: positive, and a node count that fits in memory addressing.
+// Dimensions a real file could have: positive, and at most 2^40 nodes per block (checked without
+// overflowing: garbage read as dimensions is the common case while detecting the layout).
 bool plausible_dims(const std::vector<int64_t>& dims) {
-  for (int64_t d : dims)
-    if (d < 1 || d > (int64_t(1) << 30)) return false;
-  for (int64_t n : node_counts(dims))
-    if (n > (int64_t(1) << 40)) return false;
+  constexpr int64_t max_nodes = int64_t(1) << 40;
+  for (size_t b = 0; b + 2 < dims.size(); b += 3) {
+    int64_t nodes = 1;
+    for (size_t k = b; k < b + 3; ++k) {
+      if (dims[k] < 1 || dims[k] > max_nodes / nodes) return false;
+      nodes *= dims[k];
+    }
+  }
   return true;
 }
 
@@ -129,7 +135,8 @@ Plot3dFile read_ascii(const std::string& data, const std::string& path) {
     size_t start = 0;
     if (!ascii_header(numbers, multi, dims, start)) continue;
     int64_t total = 0;
-    for (int64_t n : node_counts(dims)) total += n;
+    for (int64_t n : node_counts(dims))
+      if ((total += n) > int64_t(numbers.size())) break; // more nodes than numbers: no overflow
     const size_t rest = numbers.size() - start;
     bool iblank;
     if (rest == size_t(3 * total))
@@ -197,6 +204,7 @@ void decode_block_data(const char* payload, const std::vector<int64_t>& dims,
 
 // The precision and iblank for which `bytes` of data hold exactly `nodes` nodes.
 bool match_data_size(uint64_t bytes, uint64_t nodes, Plot3dLayout& layout) {
+  if (nodes > bytes) return false; // also keeps nodes * per_node below overflow
   for (Precision precision : {Precision::double_precision, Precision::single_precision})
     for (bool iblank : {false, true}) {
       const uint64_t per_node =
@@ -255,7 +263,8 @@ bool read_with_markers(const std::string& data, ByteOrder order, Plot3dFile& fil
   std::string payload;
   for (++r; r < records.size(); ++r) payload.append(data, records[r].offset, records[r].size);
   uint64_t nodes = 0;
-  for (int64_t n : node_counts(dims)) nodes += uint64_t(n);
+  for (int64_t n : node_counts(dims))
+    if ((nodes += uint64_t(n)) > data.size()) return false;
   if (!match_data_size(payload.size(), nodes, layout)) return false;
   file.layout = layout;
   decode_block_data(payload.data(), dims, layout, file.blocks);
@@ -281,7 +290,8 @@ bool read_without_markers(const std::string& data, ByteOrder order, bool multi, 
   if (!plausible_dims(dims)) return false;
   pos += 12 * size_t(nblocks);
   uint64_t nodes = 0;
-  for (int64_t n : node_counts(dims)) nodes += uint64_t(n);
+  for (int64_t n : node_counts(dims))
+    if ((nodes += uint64_t(n)) > data.size()) return false;
   if (!match_data_size(data.size() - pos, nodes, layout)) return false;
   file.layout = layout;
   decode_block_data(data.data() + pos, dims, layout, file.blocks);
