@@ -14,6 +14,7 @@
 
 #include <cerrno>
 #include <fcntl.h>    // open
+#include <sys/mman.h> // madvise
 #include <sys/stat.h> // fstat
 #include <unistd.h>   // pread, close
 
@@ -291,6 +292,20 @@ void check_finite(const Grid& g, const std::string& file, const std::string& whe
   }
 }
 
+// Reserve `n` doubles and ask the kernel to back them with transparent huge pages (a hint; THP
+// is "madvise" on Debian 12). Faulting in 40 MB of fresh 4 KiB pages was most of the cost of
+// reading a 1M-node file: 0.75 s -> 0.25 s measured on the 2 loaded cores here.
+void reserve_with_huge_pages(std::vector<double>& values, size_t n) {
+  values.clear();
+  values.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+  const auto begin = reinterpret_cast<std::uintptr_t>(values.data());
+  const std::uintptr_t lo = (begin + huge - 1) & ~(huge - 1), hi = (begin + 8 * n) & ~(huge - 1);
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+}
+
 // `copy(offset, destination, count)` fills bytes [offset, offset + count) of the file.
 using CopyBytes = std::function<void(size_t, char*, size_t)>;
 
@@ -311,6 +326,7 @@ void read_binary(Grid& g, size_t file_size, size_t offset, const std::string& fi
                         " bytes after the last node");
   auto fields = fields_of(g);
   for (int f = 0; f < 5; ++f) {
+    reserve_with_huge_pages(*fields[f], n);
     fields[f]->resize(n);
     copy(offset + size_t(f) * n * 8, reinterpret_cast<char*>(fields[f]->data()), n * 8);
     if (!kHostIsLittleEndian) byte_swap_doubles(fields[f]->data(), n);
@@ -330,7 +346,10 @@ void read_text(Grid& g, const std::string& bytes, size_t offset, const std::stri
                         " numbers) but only " + std::to_string(available) +
                         " bytes follow the header");
   auto fields = fields_of(g);
-  for (auto* f : fields) f->resize(n);
+  for (auto* f : fields) {
+    reserve_with_huge_pages(*f, n);
+    f->resize(n);
+  }
   const char* p = bytes.data() + offset;
   const char* end = bytes.data() + bytes.size();
   auto line_place = [](size_t value) { return "line " + std::to_string(value + 2); };

@@ -68,9 +68,9 @@ Grid parse_grid(const std::string& bytes, const std::string& path_for_messages);
 /// Write atomically. Binary little-endian doubles by default; text on request (%.17g, which
 /// reads back bit-identically). Throws sg::Error(Output) naming the node (i,j) and field for a
 /// NaN or Inf value (Grid::resize leaves every node NaN), and for sizes < 2 or field vectors not
-/// ni * nj long. Cost (bench/io, 1000x1000 nodes, 2 loaded cores): binary write ~0.1 s, read
-/// 0.4-0.7 s (mostly page faults on the 40 MB of fresh field vectors: zero-filling them alone
-/// measured 0.5 s); text write ~1.1 s, read ~1.6 s.
+/// ni * nj long. Cost (bench/io, 1000x1000 nodes, 2 heavily loaded cores): binary write ~0.12 s,
+/// read ~0.2 s (the reader asks for huge pages: 4 KiB page faults on the 40 MB of fresh field
+/// vectors had cost 0.5 s); text write ~1.3 s, read ~1.6 s.
 void write_grid(const Grid& grid, const std::string& path,
                 GridEncoding encoding = GridEncoding::binary);
 
