@@ -16,16 +16,21 @@
 #include <Bnd_Box2d.hxx>
 #include <Geom2dConvert.hxx>
 #include <Geom2d_BSplineCurve.hxx>
+#include <Geom2d_BezierCurve.hxx>
+#include <Geom2d_Line.hxx>
 #include <Geom2d_TrimmedCurve.hxx>
 #include <GeomConvert.hxx>
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
+#include <Geom_BezierCurve.hxx>
 #include <Geom_BezierSurface.hxx>
+#include <Geom_Line.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <Precision.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS.hxx>
 
@@ -199,6 +204,42 @@ struct Converter {
   }
 };
 
+// True when some face, 3D curve or pcurve is not already a B-spline, Bezier or line: only then
+// is NurbsConvert needed. Files of B-spline faces only (bearing_occt.igs, hammer_occt.igs) skip
+// it; it cost them 1.5x the read and transfer (bench/cad). Lines convert to degree-1 B-splines
+// with the same parameter, so pcurves and 3D curves stay in step without it.
+bool needs_nurbs_convert(const TopoDS_Shape& shape) {
+  auto simple_surface = [](Handle(Geom_Surface) s) {
+    while (auto t = Handle(Geom_RectangularTrimmedSurface)::DownCast(s)) s = t->BasisSurface();
+    return s->IsKind(STANDARD_TYPE(Geom_BSplineSurface)) ||
+           s->IsKind(STANDARD_TYPE(Geom_BezierSurface));
+  };
+  auto simple_curve = [](Handle(Geom_Curve) c) {
+    while (auto t = Handle(Geom_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
+    return c->IsKind(STANDARD_TYPE(Geom_BSplineCurve)) || c->IsKind(STANDARD_TYPE(Geom_Line)) ||
+           c->IsKind(STANDARD_TYPE(Geom_BezierCurve));
+  };
+  auto simple_pcurve = [](Handle(Geom2d_Curve) c) {
+    while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
+    return c->IsKind(STANDARD_TYPE(Geom2d_BSplineCurve)) || c->IsKind(STANDARD_TYPE(Geom2d_Line)) ||
+           c->IsKind(STANDARD_TYPE(Geom2d_BezierCurve));
+  };
+  for (TopExp_Explorer f(shape, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face face = TopoDS::Face(f.Current());
+    const Handle(Geom_Surface) s = BRep_Tool::Surface(face);
+    if (s.IsNull() || !simple_surface(s)) return true;
+    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+      const TopoDS_Edge edge = TopoDS::Edge(e.Current());
+      double a, b;
+      const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, a, b);
+      if (!c.IsNull() && !simple_curve(c)) return true;
+      const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(edge, face, a, b);
+      if (pc.IsNull() || !simple_pcurve(pc)) return true;
+    }
+  }
+  return false;
+}
+
 } // namespace
 
 ImportResult import_step_iges(const std::string& path, const ImportOptions& options) {
@@ -231,9 +272,12 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
 
   BRepBuilderAPI_NurbsConvert whole;
   bool whole_done = false;
+  const bool convert = needs_nurbs_convert(model.shape);
+  if (!convert)
+    for (int i = 1; i <= conv.edges.Extent(); ++i) conv.converted_edge_ids.Bind(conv.edges(i), i);
   try {
-    whole.Perform(model.shape, false);
-    whole_done = whole.IsDone();
+    if (convert) whole.Perform(model.shape, false);
+    whole_done = convert && whole.IsDone();
     if (whole_done)
       for (int i = 1; i <= conv.edges.Extent(); ++i)
         conv.converted_edge_ids.Bind(whole.ModifiedShape(conv.edges(i)), i);
@@ -248,7 +292,9 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
     const TopoDS_Face original = TopoDS::Face(model.faces(id));
     try {
       TopoDS_Face face;
-      if (whole_done) {
+      if (!convert) {
+        face = original;
+      } else if (whole_done) {
         face = TopoDS::Face(whole.ModifiedShape(original));
       } else {
         BRepBuilderAPI_NurbsConvert one(original, false);
