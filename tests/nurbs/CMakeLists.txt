@@ -1,7 +1,7 @@
 # libs/nurbs tests. nurbs_test is pure (no OpenCASCADE); nurbs_occt_test cross-checks against
 # OpenCASCADE, which only the tests link (libs/nurbs never does).
 sg_test(nurbs_test SOURCES bspline_test.cpp project_test.cpp evaluate_batch_test.cpp
-        insert_knot_test.cpp arc_length_test.cpp DEPS sg::nurbs LABELS nurbs
+        insert_knot_test.cpp arc_length_test.cpp evaluate_test.cpp DEPS sg::nurbs LABELS nurbs
         TIMEOUT 120)
 target_include_directories(nurbs_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

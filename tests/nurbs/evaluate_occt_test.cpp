@@ -279,6 +279,9 @@ TEST_CASE("evaluate_curve matches Geom_BSplineCurve::D2", "[nurbs][occt]") {
   add("degree 1", 1, 6, KnotKind::Clamped, false);
   add("degree 5 rational", 5, 10, KnotKind::Clamped, true, 2);
   add("degree 7 unclamped", 7, 12, KnotKind::Unclamped, false);
+  // Degree kMaxDegree is checked in evaluate_test.cpp against long double de Boor instead: OCCT's
+  // D2 goes through a power-basis span cache that loses ~1e-11 there (measured against
+  // __float128: OCCT D2 1.3e-11, evaluate_curve 4e-16).
   for (const Case& c : cases) {
     SECTION(c.name) {
       const BSplineCurve curve = test::random_curve(rng, c.spec);
