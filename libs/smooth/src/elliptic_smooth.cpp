@@ -366,7 +366,9 @@ void Solver::v_cycle(int l) {
 
 void Solver::boundary_update(int iteration) {
   Level& fine = levels_[0];
-  for (SlidingSide& side : sliding_) slide(side, fine);
+  // Sliding costs a curve projection per side node: every cycle, or every 10th SOR sweep.
+  if (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)
+    for (SlidingSide& side : sliding_) slide(side, fine);
   if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
       update_orthogonal_control(side, fine, samplers_[0], opt_);
@@ -462,7 +464,10 @@ EllipticResult Solver::run() {
     sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(pi / (n - 1))))
                                            : opt_.sor_omega;
     const int first = result.iterations + 1;
-    const int last = result.sor_fallback ? result.iterations + 100000 : max_it;
+    // A fallback gets what remains of --max-iterations, or 20000 sweeps.
+    const int last = result.sor_fallback ? (opt_.max_iterations > 0 ? opt_.max_iterations
+                                                                    : result.iterations + 20000)
+                                         : max_it;
     for (int it = first; it <= last; ++it) {
       const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
       boundary_update(it);
