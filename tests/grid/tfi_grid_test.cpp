@@ -1,4 +1,5 @@
 #include "surfgrid/core/error.h"
+#include "surfgrid/grid/param_folded_cells.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/nurbs/evaluate.h"
 
@@ -229,4 +230,18 @@ TEST_CASE("tfi_grid results scale with the model (1e-6 and 1e6)", "[grid]") {
     for (int j = 1; j < 11; ++j)
       CHECK(g.x[g.index(7, j)] == Approx(g.x[g.index(7, 0)]).epsilon(1e-13));
   }
+}
+
+TEST_CASE("param_folded_cells counts cells inverted in (u,v)", "[grid]") {
+  io::Grid g = grid_on(test::cubic_plane(), 6, 5);
+  CHECK(param_folded_cells(g) == 0);
+  // Swap two interior nodes' (u,v): the cells around them turn over.
+  std::swap(g.u[g.index(2, 2)], g.u[g.index(3, 2)]);
+  const int folded = param_folded_cells(g);
+  CHECK(folded >= 2);
+  CHECK(folded <= 4);
+  // Mirror in u: every cell is inverted.
+  io::Grid m = grid_on(test::cubic_plane(), 6, 5);
+  for (double& u : m.u) u = 1.0 - u;
+  CHECK(param_folded_cells(m) == 20);
 }

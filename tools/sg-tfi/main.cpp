@@ -2,6 +2,7 @@
 // Entry header: libs/grid/include/surfgrid/grid/tfi_grid.h. Options: docs/tools/sg-tfi.md.
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/tool_main.h"
+#include "surfgrid/grid/param_folded_cells.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
@@ -118,6 +119,10 @@ int main(int argc, char** argv) {
                                     std::to_string(file.patches.size()) + " patches)");
           const sg::io::Grid grid = sg::grid::tfi_grid(file, *patch, options, input);
           sg::io::write_grid(grid, output, encoding);
+          if (const int folded = sg::grid::param_folded_cells(grid))
+            std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": warning: " << folded
+                      << " of " << (grid.ni - 1) * (grid.nj - 1)
+                      << " cells folded in (u,v); smooth or choose other corners\n";
           return 0;
         }
         std::error_code ec;
@@ -132,7 +137,9 @@ int main(int argc, char** argv) {
             sg::io::write_grid(r.grid, path, encoding);
             ++gridded;
             std::cout << "patch " << r.patch_id << ": gridded " << r.grid.ni << "x" << r.grid.nj
-                      << " (" << r.region << ") -> " << path << "\n";
+                      << " (" << r.region << ")";
+            if (r.folded_cells) std::cout << ", " << r.folded_cells << " cells folded in (u,v)";
+            std::cout << " -> " << path << "\n";
           } else {
             std::cout << "patch " << r.patch_id << ": skipped: " << r.reason << "\n";
           }

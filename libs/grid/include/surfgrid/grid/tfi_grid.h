@@ -20,7 +20,8 @@
 //      distribution that cannot be met; sg::Error(Numerical, exit 4) if a node is not finite.
 // Cost: O(ni + nj) arc-length inversions, one distribution-grid and TFI pass (~30 flops/node), one
 //      surface evaluation per node.
-// See also: face_region.h, boundary_distribution.h, distribution_grid.h, tfi.h, side_curve.h.
+// See also: face_region.h, boundary_distribution.h, distribution_grid.h, tfi.h, side_curve.h,
+// param_folded_cells.h (TFI of a strongly concave region can fold: counted, not refused).
 #pragma once
 
 #include "surfgrid/grid/boundary_distribution.h"
@@ -48,10 +49,11 @@ io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOp
 struct TfiBatchResult {
   int patch_id = 0;
   bool gridded = false;
-  io::Grid grid;      // when gridded
-  std::string region; // FaceRegion::description, when gridded
-  std::string reason; // when skipped: the error's reason
-  int exit_code = 0;  // when skipped: the exit code the error maps to
+  io::Grid grid;        // when gridded
+  std::string region;   // FaceRegion::description, when gridded
+  int folded_cells = 0; // param_folded_cells(grid), when gridded
+  std::string reason;   // when skipped: the error's reason
+  int exit_code = 0;    // when skipped: the exit code the error maps to
 };
 
 /// Grid every patch of the file with the same options, on `threads` threads (0: all cores).
