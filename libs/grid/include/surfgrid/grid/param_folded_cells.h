@@ -5,7 +5,7 @@
 //      (u,v)(i+1,j+1) - (u,v)(i,j) and (u,v)(i,j+1) - (u,v)(i+1,j) have a cross product <= 0, i.e.
 //      cells that are inverted or flat in (u,v); of (ni-1)(nj-1) cells. The diagonal form stays
 //      positive on the triangular cells next to a collapsed side.
-// TFI of a strongly concave region can fold; sg-tfi warns, sg-smooth refuses (exit 4).
+// TFI of a strongly concave region can fold; sg-tfi reports it (a warning, the grid is written).
 // Pure, noexcept. Cost: ~6 flops per cell.
 // See also: tfi_grid.h, quality/cell_metrics.h (3D metrics of the same cells).
 #pragma once
