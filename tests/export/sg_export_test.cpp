@@ -3,6 +3,7 @@
 // output errors give the documented exit codes and one line naming the problem.
 #include "export_test_grids.h"
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
 #include "surfgrid/io/plot3d.h"
 #ifdef SG_HAVE_QUALITY
 #include "surfgrid/quality/cell_metric_fields.h"
@@ -178,4 +179,47 @@ TEST_CASE("sg-export refuses bad requests with the documented exit codes", "[exp
   const test::ToolRun patch = sg_export(in.dir.file("patches.json") + " --format vtm -o " + out);
   CHECK(patch.exit_code == 2);
   CHECK(patch.err.find("patch file") != std::string::npos);
+}
+
+TEST_CASE("sg-export hands a patch file to STEP/IGES export", "[export][cli]") {
+  test::TempDir dir;
+  // One bilinear patch over [0,10] x [0,5] mm, untrimmed.
+  io::PatchFile patches;
+  io::Patch patch;
+  patch.id = 1;
+  patch.name = "plate";
+  patch.source_type = "bspline";
+  nurbs::BSplineSurface& s = patch.surface;
+  s.degree_u = s.degree_v = 1;
+  s.poles_u = s.poles_v = 2;
+  s.knots_u = s.knots_v = {0, 0, 1, 1};
+  s.poles = {{0, 0, 0}, {10, 0, 0}, {0, 5, 1}, {10, 5, 1}};
+  patch.u_min = patch.v_min = 0;
+  patch.u_max = patch.v_max = 1;
+  patches.patches.push_back(patch);
+  const std::string input = dir.file("plate.nurbs.json");
+  io::write_patch_file(patches, input);
+
+  const test::ToolRun step = sg_export(input + " --format step -o " + dir.file("plate.step"));
+  if (step.exit_code == 1 && step.err.find("no STEP/IGES export") != std::string::npos) {
+    WARN("this build of sg-export has no STEP/IGES export (libs/cad without export_step_iges)");
+    return;
+  }
+  INFO(step.err);
+  REQUIRE(step.exit_code == 0);
+  std::ifstream step_file(dir.file("plate.step"));
+  std::string first;
+  std::getline(step_file, first);
+  CHECK(first.rfind("ISO-10303-21;", 0) == 0);
+
+  const test::ToolRun iges = sg_export(input + " --format iges -o " + dir.file("plate.igs"));
+  INFO(iges.err);
+  REQUIRE(iges.exit_code == 0);
+  std::ifstream iges_file(dir.file("plate.igs"));
+  std::getline(iges_file, first);
+  REQUIRE(first.size() >= 73);
+  CHECK(first[72] == 'S'); // IGES: the first line is in the Start section
+
+  // Two patch files, or a grid file for STEP, are refused.
+  CHECK(sg_export(input + " " + input + " --format step -o " + dir.file("x.step")).exit_code == 1);
 }
