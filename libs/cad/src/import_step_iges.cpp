@@ -29,6 +29,7 @@
 #include <Geom_TrimmedCurve.hxx>
 #include <Precision.hxx>
 #include <Standard_Failure.hxx>
+#include <TColStd_Array1OfReal.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
@@ -205,7 +206,8 @@ struct Converter {
 };
 
 // True when some face, 3D curve or pcurve is not already a B-spline, Bezier or line: only then
-// is NurbsConvert needed. Files of B-spline faces only (bearing_occt.igs, hammer_occt.igs) skip
+// is NurbsConvert needed (rational 3D curves count as not simple, see below). Files of
+// polynomial B-spline faces only (bearing_occt.igs, hammer_occt.igs) skip
 // it; it cost them 1.5x the read and transfer (bench/cad). Lines convert to degree-1 B-splines
 // with the same parameter, so pcurves and 3D curves stay in step without it.
 bool needs_nurbs_convert(const TopoDS_Shape& shape) {
@@ -214,10 +216,18 @@ bool needs_nurbs_convert(const TopoDS_Shape& shape) {
     return s->IsKind(STANDARD_TYPE(Geom_BSplineSurface)) ||
            s->IsKind(STANDARD_TYPE(Geom_BezierSurface));
   };
+  // A rational 3D curve beside a polynomial pcurve is where files claim SameParameter without
+  // it (as1_ideas_bspline.stp: 0.017 mm at 1e-7 tolerance); NurbsConvert re-fits those pcurves.
   auto simple_curve = [](Handle(Geom_Curve) c) {
     while (auto t = Handle(Geom_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
-    return c->IsKind(STANDARD_TYPE(Geom_BSplineCurve)) || c->IsKind(STANDARD_TYPE(Geom_Line)) ||
-           c->IsKind(STANDARD_TYPE(Geom_BezierCurve));
+    if (auto b = Handle(Geom_BSplineCurve)::DownCast(c)) {
+      const TColStd_Array1OfReal* w = b->Weights();
+      if (!w) return true;
+      for (int i = w->Lower(); i <= w->Upper(); ++i)
+        if ((*w)(i) != (*w)(w->Lower())) return false;
+      return true;
+    }
+    return c->IsKind(STANDARD_TYPE(Geom_Line));
   };
   auto simple_pcurve = [](Handle(Geom2d_Curve) c) {
     while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
