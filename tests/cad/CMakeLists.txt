@@ -1,7 +1,7 @@
 # libs/cad tests. The import tests read ../shared/cad; the large files are tagged [slow] and
 # registered as their own ctest entries so that `ctest -j2` runs them beside the rest.
 sg_test(cad_test SOURCES import_step_iges_test.cpp detect_cad_format_test.cpp export_step_iges_test.cpp
-        sg_import_cli_test.cpp         cad_test_support.cpp
+        sg_import_cli_test.cpp write_sample_step_test.cpp         cad_test_support.cpp
         DEPS sg::cad sg::io sg::nurbs LABELS cad TIMEOUT 300)
 # Split by tag (one process each) for parallel runs: fast part and the [slow] large files.
 add_test(NAME cad_test_slow COMMAND cad_test "[slow]")
