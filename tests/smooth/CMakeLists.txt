@@ -3,3 +3,11 @@ sg_test(smooth_test
           control_functions_test.cpp boundary_conditions_test.cpp
   DEPS sg::smooth sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 300)
+# End to end through the tool (needs sg-smooth built; the real-face case also sg-import, sg-tfi).
+sg_test(sg_smooth_cli_test
+  SOURCES smooth_test_support.cpp sg_smooth_cli_test.cpp
+  DEPS sg::smooth sg::sample sg::nurbs sg::io
+  LABELS smooth cli TIMEOUT 300)
+if(TARGET sg-smooth)
+  add_dependencies(sg_smooth_cli_test sg-smooth)
+endif()
