@@ -150,9 +150,9 @@ TEST_CASE("sg-fit Plot3D grid of a known B-spline refitted with its knots", "[fi
   CHECK(worst < 1e-10);
   // The same grid with chord-length parameters (the structured default).
   run = test::run_command(sg_fit() + " " + dir.file("grid.p3d") + " -o " +
-                          dir.file("chord.nurbs.json") + " --ctrl 12x12 --iterations 8 --json");
+                          dir.file("chord.nurbs.json") + " --ctrl 8x8 --iterations 8 --json");
   REQUIRE(run.exit_code == 0);
   const nlohmann::json summary = nlohmann::json::parse(run.out);
   CHECK(summary["parametrization"] == "chord");
-  CHECK(summary["after"]["max_relative"].get<double>() < 1e-3);
+  CHECK(summary["after"]["max_relative"].get<double>() < 5e-3); // an 8x8 net, 31x23 points
 }

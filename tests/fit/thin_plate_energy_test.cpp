@@ -47,7 +47,8 @@ TEST_CASE("thin_plate_energy is exact for quadratic surfaces", "[fit]") {
         const double v1 = blossom1(s.knots_v, j, 2), v2 = blossom2(s.knots_v, j, 2);
         s.pole(i, j) = {u1, v1, a * u2 + b * u1 * v1 + c * v2};
       }
-    CHECK(thin_plate_energy(s) == Approx(4 * a * a + 2 * b * b + 4 * c * c).epsilon(1e-12));
+    // P^T K P sums terms ~(poles/span)^3 that cancel to E: 1e-9 is rounding, not quadrature.
+    CHECK(thin_plate_energy(s) == Approx(4 * a * a + 2 * b * b + 4 * c * c).epsilon(1e-9));
   }
 }
 
@@ -60,7 +61,7 @@ TEST_CASE("thin_plate_energy vanishes on bilinear surfaces and is positive semi-
       s.pole(i, j) = {u, v, 1 + 2 * u - 3 * v + 5 * u * v};
     }
   // Bilinear: S_uu = S_vv = 0 but S_uv = 5 in z: E = 2 * 25.
-  CHECK(thin_plate_energy(s) == Approx(50).epsilon(1e-12));
+  CHECK(thin_plate_energy(s) == Approx(50).epsilon(1e-9));
   Eigen::SparseMatrix<double> k = thin_plate_energy_matrix(s);
   CHECK((Eigen::MatrixXd(k) - Eigen::MatrixXd(k).transpose()).cwiseAbs().maxCoeff() < 1e-12);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(k)};

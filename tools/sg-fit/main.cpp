@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
             ("max-ctrl", po::value<std::string>(), "refinement limit NUxNV (default 4x --ctrl)")  //
             ("ordered", po::value<std::string>(), "the points form an NIxNJ grid, i fastest")     //
             ("columns", po::value<std::string>(), "1-based x,y,z fields of a text file")          //
+            ("format", po::value<std::string>()->default_value("auto"), "auto|text|plot3d")       //
             ("units", po::value<std::string>()->default_value("mm"), "length unit of the points") //
             ("residuals", po::value<std::string>(), "write per-point distances (CSV)")            //
             ("json", "print a JSON summary on stdout")                                            //
@@ -101,15 +102,15 @@ int main(int argc, char** argv) {
         else if (format != "auto")
           throw_usage("--format: expected auto, text or plot3d");
         if (vm.count("ordered")) {
-          auto [ni, nj] = parse_size(vm["ordered"].as<std::string>(), "--ordered", 2);
+          auto [ni, nj] = parse_size(vm["ordered"].as<std::string>(), "ordered", 2);
           read.ordered_ni = ni, read.ordered_nj = nj;
         }
         fit::FitOptions options;
         options.source = path;
         std::tie(options.degree_u, options.degree_v) =
-            parse_size(vm["degree"].as<std::string>(), "--degree", 1);
+            parse_size(vm["degree"].as<std::string>(), "degree", 1);
         std::tie(options.ctrl_u, options.ctrl_v) =
-            parse_size(vm["ctrl"].as<std::string>(), "--ctrl", 2);
+            parse_size(vm["ctrl"].as<std::string>(), "ctrl", 2);
         options.param = parse_param(vm["param"].as<std::string>());
         options.knots = parse_knots(vm["knots"].as<std::string>());
         const std::string fair = vm["fair"].as<std::string>();
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
         }
         if (vm.count("max-ctrl"))
           std::tie(options.max_ctrl_u, options.max_ctrl_v) =
-              parse_size(vm["max-ctrl"].as<std::string>(), "--max-ctrl", 2);
+              parse_size(vm["max-ctrl"].as<std::string>(), "max-ctrl", 2);
         options.threads = vm["threads"].as<int>();
         options.signed_distances = vm.count("residuals") > 0;
 

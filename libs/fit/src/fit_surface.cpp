@@ -186,15 +186,34 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   const bool robust = options.robust != RobustLoss::None;
   std::vector<double> weights;
   bool first_fit = true;
+  FitResult previous; // the last complete result, restored if a refinement cannot be fitted
   for (;;) {
-    nurbs::BSplineSurface surface = fitter.fit(shape, par, weights);
+    nurbs::BSplineSurface surface;
+    if (result.refinements == 0) {
+      surface = fitter.fit(shape, par, weights);
+    } else {
+      // Knots inserted where the error is largest may leave a span that the data no longer
+      // determine; that ends the refinement (with the last good fit), it is not a failure.
+      try {
+        surface = fitter.fit(shape, par, weights);
+      } catch (const Error& error) {
+        if (error.kind() != ErrorKind::Numerical) throw;
+        previous.refinements = result.refinements - 1;
+        result = std::move(previous);
+        break;
+      }
+    }
     ClosestPoints cp =
         project_points(surface, points, par, options.signed_distances, options.threads);
     ErrorStats stats = error_stats(cp.distance);
     if (first_fit) result.before = stats;
     first_fit = false;
     result.history.push_back(stats);
-    int corrections_left = options.iterations;
+    // With --robust the parameters follow the surface in every IRLS round (parameters corrected
+    // on an early, outlier-pulled surface would otherwise stay shifted sideways).
+    int corrections_left = robust && options.iterations > 0
+                               ? std::max(options.iterations, options.robust_iterations)
+                               : options.iterations;
     int rounds_left = robust ? std::max(options.robust_iterations, options.iterations) : 0;
     RobustWeights rw;
     if (robust) {
@@ -254,6 +273,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
                               options.tolerance, max_v);
     if (added == 0) break;
     if (points.size() < size_t(shape.poles_u) * shape.poles_v) break;
+    previous = result;
     shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
     par = result.parameters;
     ++result.refinements;

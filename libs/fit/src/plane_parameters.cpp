@@ -50,17 +50,8 @@ std::vector<P2> convex_hull(std::vector<P2> p) {
 
 struct Rectangle {
   Eigen::Vector3d normal, axis_u, axis_v;
-  double fill = 0; // area of the projected points' hull / area of the rectangle
+  double fill = 0; // fraction of the rectangle's grid cells that hold a point
 };
-
-double hull_area(const std::vector<P2>& h) {
-  double a = 0;
-  for (size_t i = 0; i < h.size(); ++i) {
-    const P2 &p = h[i], &q = h[(i + 1) % h.size()];
-    a += p.x * q.y - q.x * p.y;
-  }
-  return 0.5 * std::abs(a);
-}
 
 // The minimum-area rectangle enclosing the points projected along `direction` onto the plane
 // through c perpendicular to it; its side nearest to +x is u, normal towards +z (+y, +x).
@@ -104,7 +95,24 @@ Rectangle enclosing_rectangle(const std::vector<Vec3>& points, const Eigen::Vect
     Eigen::Vector3d du = std::cos(angle) * a + std::sin(angle) * b;
     if (du.x() > best_x + 1e-12) best_x = du.x(), r.axis_u = du, r.axis_v = n.cross(du);
   }
-  r.fill = best_area > 0 ? hull_area(hull) / best_area : 0;
+  // Fill: the fraction of cells of a g x g grid over the rectangle that hold a point (the hull's
+  // area would hide concave gaps, and an empty cell is what leaves poles without data).
+  double lo_u = INFINITY, hi_u = -INFINITY, lo_v = INFINITY, hi_v = -INFINITY;
+  std::vector<P2> uv(points.size());
+  for (size_t k = 0; k < points.size(); ++k) {
+    Eigen::Vector3d d(points[k].x - c.x(), points[k].y - c.y(), points[k].z - c.z());
+    uv[k] = {r.axis_u.dot(d), r.axis_v.dot(d)};
+    lo_u = std::min(lo_u, uv[k].x), hi_u = std::max(hi_u, uv[k].x);
+    lo_v = std::min(lo_v, uv[k].y), hi_v = std::max(hi_v, uv[k].y);
+  }
+  const int g = std::clamp(int(std::sqrt(double(points.size()) / 8)), 2, 64);
+  std::vector<char> occupied(size_t(g) * g, 0);
+  for (const P2& q : uv) {
+    const int i = std::min(g - 1, int((q.x - lo_u) / (hi_u - lo_u) * g));
+    const int j = std::min(g - 1, int((q.y - lo_v) / (hi_v - lo_v) * g));
+    if (i >= 0 && j >= 0) occupied[size_t(i) + size_t(g) * j] = 1;
+  }
+  r.fill = double(std::count(occupied.begin(), occupied.end(), 1)) / double(occupied.size());
   return r;
 }
 
@@ -129,14 +137,14 @@ PlaneParameters plane_parameters(const std::vector<Vec3>& points, const std::str
   if (lambda(1) <= 1e-18 * lambda(2)) // second extent below 1e-9 of the first
     throw_bad_input(source, "", "all points are collinear: no surface to fit");
   Eigen::Vector3d pca_normal = eig.eigenvectors().col(0);
-  // Candidate projection directions: the PCA normal, and the coordinate axes within 45 degrees of
-  // it. A height field whose relief tilts the PCA plane (Franke's function: ~20 degrees) projects
+  // Candidate projection directions: the PCA normal, and the coordinate axes within 60 degrees of
+  // it. A height field whose relief tilts the PCA plane (Franke's function: 45 degrees) projects
   // along the PCA normal onto a distorted region whose enclosing rectangle has empty corners (poles
   // without data); projected along z it fills the rectangle. The direction whose projection fills
   // its minimum-area rectangle best wins; the PCA normal unless another fills 1% more.
   std::vector<Eigen::Vector3d> directions{pca_normal};
   for (int axis = 0; axis < 3; ++axis)
-    if (std::abs(pca_normal(axis)) > std::cos(M_PI / 4) && std::abs(pca_normal(axis)) < 1 - 1e-12)
+    if (std::abs(pca_normal(axis)) > std::cos(M_PI / 3) && std::abs(pca_normal(axis)) < 1 - 1e-12)
       directions.push_back(Eigen::Vector3d::Unit(axis));
   Rectangle best_rect;
   for (size_t d = 0; d < directions.size(); ++d) {

@@ -18,7 +18,8 @@
 //    last fit (point_distances.h, Newton) and the fit repeated, at most `iterations` times, until
 //    the RMS distance improves by less than 1e-4 relative (a worse fit is never kept);
 // 5. --robust: iteratively reweighted least squares (robust_weights.h) interleaved with step 4,
-//    until the weights change by less than 1e-3 or `robust_iterations` rounds;
+//    until the weights change by less than 1e-3 or `robust_iterations` rounds; the parameters
+//    are corrected in every round (unless iterations = 0);
 // 6. --tolerance: while the max distance exceeds it and the net is below max_ctrl, knots are
 //    inserted at the middle of the spans holding the largest errors (up to a quarter of the spans
 //    per direction per round), and steps 3-5 repeat.

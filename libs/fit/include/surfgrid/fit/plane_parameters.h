@@ -8,6 +8,11 @@
 // fills the whole unit square instead of the PCA axes' bounding box, which leaves empty corners.
 // The rectangle side closest to the model's +x becomes u; the frame is right-handed with the
 // normal towards +z (for a plane containing the z axis: towards +y, then +x).
+// Projection direction: the PCA normal, or a coordinate axis within 60 degrees of it if that
+// projection fills its rectangle better (more cells of a grid over it hold a point, by > 1%): a
+// height field whose relief tilts the PCA plane (Franke's function, 45 degrees) projected along
+// the PCA normal covers a distorted region and leaves poles without data; along z it does not.
+// The reported plane (origin, axes) is then the one perpendicular to that axis.
 // Errors (BadInput, exit 2): fewer than 3 points; all points coincident (extent 0) or collinear
 // (second principal extent below 1e-9 of the first): "no surface to fit".
 // Cost: O(m log m) (hull), one pass for the covariance.
