@@ -1,0 +1,68 @@
+// Runs samples/Makefile end to end at small sizes into a temporary directory and checks what a
+// user relies on: every output exists, a second make has nothing to do, no elliptic grid folds,
+// and on the badly parametrized sample the elliptic grid is far less skewed and far more
+// orthogonal than the algebraic one (the paper's main argument).
+#include "test_support.h"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+using sg::test::file_exists;
+using sg::test::run_command;
+
+namespace {
+
+const nlohmann::json& grid_report(const nlohmann::json& report, const std::string& suffix) {
+  for (const auto& g : report["grids"]) {
+    const std::string name = g["name"];
+    if (name.size() >= suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return g;
+  }
+  FAIL("no grid named *" << suffix << " in the quality report");
+  throw std::logic_error("unreachable");
+}
+
+} // namespace
+
+TEST_CASE("samples Makefile runs the whole chain and the elliptic grids win", "[samples][slow]") {
+  sg::test::TempDir dir;
+  const std::string make = "make -C " + std::string(SG_SOURCE_DIR) +
+                           "/samples BIN=" + std::string(SG_TOOL_DIR) + " OUT=" + dir.path() +
+                           " SIZE=33x25 -j2";
+  const auto run = run_command(make);
+  INFO(run.out << run.err);
+  REQUIRE(run.exit_code == 0);
+
+  const std::vector<std::string> grids = {
+      "singular-1",           "rocket-1", "rocket-2", "rocket-3", "concave-convex-1", "periodic-1",
+      "badly-parametrized-1", "cloud-1"};
+  for (const auto& g : grids) {
+    CHECK(file_exists(dir.file(g + ".tfi.sgrid")));
+    CHECK(file_exists(dir.file(g + ".ell.sgrid")));
+    CHECK(file_exists(dir.file(g + ".ell.vts")));
+  }
+  CHECK(file_exists(dir.file("report.html")));
+  CHECK(file_exists(dir.file("samples.cgns")));
+  CHECK(file_exists(dir.file("cloud.nurbs.json")));
+
+  // A second make has nothing left to do.
+  CHECK(run_command(make + " -q").exit_code == 0);
+
+  std::ifstream in(dir.file("quality.json"));
+  const nlohmann::json report = nlohmann::json::parse(in);
+  for (const auto& g : grids) {
+    INFO(g);
+    CHECK(grid_report(report, g + ".ell.sgrid")["folded"]["count"] == 0);
+  }
+  const auto& tfi = grid_report(report, "badly-parametrized-1.tfi.sgrid")["metrics"];
+  const auto& ell = grid_report(report, "badly-parametrized-1.ell.sgrid")["metrics"];
+  const double tfi_skew = tfi["skew"]["max"], ell_skew = ell["skew"]["max"];
+  const double tfi_orth = tfi["orthogonality"]["max"], ell_orth = ell["orthogonality"]["max"];
+  WARN("badly-parametrized max skew: TFI " << tfi_skew << ", elliptic " << ell_skew
+                                           << "; max orthogonality deviation: TFI " << tfi_orth
+                                           << " deg, elliptic " << ell_orth << " deg");
+  CHECK(ell_skew < 0.2 * tfi_skew);
+  CHECK(ell_orth < 0.2 * tfi_orth);
+}
