@@ -24,8 +24,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -140,16 +138,6 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
                         "the reconstructed mesh is no topological disk (a tube or a large hole): "
                         "--param mesh needs a patch-like cloud with one boundary");
     }
-    if (std::getenv("SG_FIT_DEBUG")) {
-      std::fprintf(stderr, "mesh: V %zu F %zu, longest border %zu halfedges\n",
-                   size_t(mesh.number_of_vertices()), size_t(mesh.number_of_faces()),
-                   size_t(std::distance(CGAL::halfedges_around_face(border, mesh).begin(),
-                                        CGAL::halfedges_around_face(border, mesh).end())));
-      for (HalfedgeIndex h : holes)
-        std::fprintf(stderr, "  hole %zu halfedges\n",
-                     size_t(std::distance(CGAL::halfedges_around_face(h, mesh).begin(),
-                                          CGAL::halfedges_around_face(h, mesh).end())));
-    }
     std::vector<Mesh::Face_index> new_faces;
     for (HalfedgeIndex h : holes) PMP::triangulate_hole(mesh, h, std::back_inserter(new_faces));
   }
@@ -187,12 +175,6 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
     SMP::Discrete_conformal_map_parameterizer_3<Mesh, Border> parameterizer(border_map);
     status = SMP::parameterize(mesh, parameterizer, corner_h[0], uv);
   }
-  if (std::getenv("SG_FIT_DEBUG"))
-    for (int c = 0; c < 4; ++c) {
-      const size_t k = point_index[corner[c]];
-      std::fprintf(stderr, "corner %d: point %zu (%g %g %g) uv %g %g\n", c, k, points[k].x,
-                   points[k].y, points[k].z, uv[corner[c]].x(), uv[corner[c]].y());
-    }
   if (status != SMP::OK)
     throw_numerical(source, "--param mesh",
                     std::string("CGAL surface parameterization failed: ") +
