@@ -135,6 +135,11 @@ int main(int argc, char** argv) {
           result.grid.patch_hash = sg::io::patch_hash(*patch);
           sg::io::write_grid(result.grid, out_path);
         }
+        const char* kept =
+            vm.count("keep-failed") ? "; written anyway (--keep-failed)" : "; no output written";
+        if (result.fold.folded && result.fold.jacobian == "not_finite")
+          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
+                              "numerical failure: " + result.fold.describe() + kept);
         if (result.fold.folded)
           sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
                               result.fold.describe() + (vm.count("keep-failed")

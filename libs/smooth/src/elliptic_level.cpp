@@ -10,6 +10,18 @@
 
 namespace sg::smooth::detail {
 
+namespace {
+// An active node never steps onto or past the parameter domain's bound: it goes at most half way
+// there. A bound can be a singular line (the pole of a sphere, the apex of a cone: J̄ = 0, the
+// Beltramians are not finite there), so a node clamped onto it turned the next residual into
+// NaN (rocket nose, 61x41, iteration 5).
+inline double step_within(double old_x, double new_x, double lo, double hi) noexcept {
+  if (new_x > hi) return old_x < hi ? old_x + 0.5 * (hi - old_x) : old_x;
+  if (new_x < lo) return old_x > lo ? old_x - 0.5 * (old_x - lo) : old_x;
+  return new_x;
+}
+} // namespace
+
 // ---------------------------------------------------------------------------------------------
 // Surface sampler
 
@@ -189,8 +201,9 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   if (!(r.diagonal > 0)) return; // a degenerate node: leave it (the fold check reports it)
   double u_new = level.u[k] + st.omega * res_u / r.diagonal;
   double v_new = level.v[k] + st.omega * res_v / r.diagonal;
-  u_new = std::min(std::max(u_new, st.u_min), st.u_max);
-  v_new = std::min(std::max(v_new, st.v_min), st.v_max);
+  if (!std::isfinite(u_new) || !std::isfinite(v_new)) return; // NaN never enters the grid
+  u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
+  v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
   level.set(i, j, u_new, v_new);
 }
 
@@ -375,8 +388,9 @@ void prolong_add(const Level& coarse, const std::vector<double>& e_u,
         return 0.25 * (c00 + c10 + c01 + c11);
       };
       double u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
-      u_new = std::min(std::max(u_new, st.u_min), st.u_max);
-      v_new = std::min(std::max(v_new, st.v_min), st.v_max);
+      if (!std::isfinite(u_new) || !std::isfinite(v_new)) continue;
+      u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
+      v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);
       fine.set(i, j, u_new, v_new);
     }
 }

@@ -280,6 +280,22 @@ void Solver::setup() {
                                                 opt_.control_smoothing_passes);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
+  // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place.
+  // A harmonic coordinate cannot take a value at a single point (a point has zero capacity):
+  // with the pole as the only condition on the index across it, the rows drifted into the pole
+  // without end (sphere octant 61x41: the row next to the pole at v = 2e-8 after 11000 sweeps,
+  // then a "fold" of cells of size 1e-6; rocket nose: diverged). With the ring held, the problem
+  // is well posed (on a sphere the rows then space geometrically towards the ring).
+  for (int s = 0; s < 4; ++s) {
+    if (cond[s] != SideCondition::degenerate) continue;
+    const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
+    if ((walk.along_i() ? grid_.nj : grid_.ni) < 4) continue;
+    for (int k = 0; k < walk.count(); ++k) {
+      const auto [i, j] = walk.node(k, 1);
+      if (fine.role[fine.index(i, j)] == detail::active)
+        fine.role[fine.index(i, j)] = detail::fixed;
+    }
+  }
   levels_.push_back(std::move(fine));
   if (opt_.solver == SolverKind::multigrid)
     while (detail::can_coarsen(levels_.back()))

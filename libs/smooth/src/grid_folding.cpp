@@ -11,6 +11,11 @@ namespace sg::smooth {
 std::string FoldReport::describe() const {
   if (!folded) return "not folded";
   std::ostringstream o;
+  if (jacobian == "not_finite") {
+    o << "cell (" << i << "," << j << "): a coordinate is not finite (NaN or inf) at node ("
+      << corner_i << "," << corner_j << ") (a numerical failure, not a fold)";
+    return o.str();
+  }
   o << "cell (" << i << "," << j << "): " << jacobian << " = " << value << " <= 0 at node ("
     << corner_i << "," << corner_j << ")"
     << (jacobian == "param_jacobian" ? " (the grid folded in (u,v))"
@@ -18,8 +23,44 @@ std::string FoldReport::describe() const {
   return o.str();
 }
 
+namespace {
+// A side of the grid collapsed to one point on the surface (pole, apex): declared so, or its
+// nodes within 1e-10 of the grid's extent of each other.
+bool collapsed_side(const io::Grid& g, int side) {
+  if (g.sides[side].kind == io::SideKind::degenerate) return true;
+  if ((side < 2 && g.periodic_i) || (side >= 2 && g.periodic_j)) return false;
+  const bool along_i = side >= 2;
+  const int n = along_i ? g.ni : g.nj,
+            fixed = side == 0 || side == 2 ? 0 : (along_i ? g.nj : g.ni) - 1;
+  auto at = [&](int k) { return along_i ? g.point(k, fixed) : g.point(fixed, k); };
+  double longest = 0, extent = 0;
+  for (int k = 0; k < n; ++k) longest = std::max(longest, distance(at(k), at(0)));
+  for (int j = 0; j < g.nj; j += std::max(1, g.nj / 8))
+    for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
+      extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
+  return longest <= 1e-10 * extent;
+}
+} // namespace
+
 FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& g) {
   FoldReport report;
+  // A NaN is a numerical failure, never a fold: it is reported as such.
+  for (int j = 0; j < g.nj; ++j)
+    for (int i = 0; i < g.ni; ++i) {
+      const int k = g.index(i, j);
+      if (std::isfinite(g.u[k]) && std::isfinite(g.v[k]) && std::isfinite(g.x[k]) &&
+          std::isfinite(g.y[k]) && std::isfinite(g.z[k]))
+        continue;
+      return {true, std::min(i, g.ni - 2), std::min(j, g.nj - 2), i, j, "not_finite", g.u[k]};
+    }
+  // On a collapsed side every cell touching it has a zero surface Jacobian at its pole corners
+  // by geometry: those corners are judged by the parametric Jacobian and the other corners only.
+  bool collapsed[4];
+  for (int s = 0; s < 4; ++s) collapsed[s] = collapsed_side(g, s);
+  auto on_pole = [&](int i, int j) {
+    return (collapsed[0] && i == 0) || (collapsed[1] && i == g.ni - 1) ||
+           (collapsed[2] && j == 0) || (collapsed[3] && j == g.nj - 1);
+  };
   // Corners in order (0,0), (1,0), (1,1), (0,1); at each, the edge along +xi and along +eta.
   static const int ci[4] = {0, 1, 1, 0}, cj[4] = {0, 0, 1, 1};
   for (int j = 0; j + 1 < g.nj; ++j)
@@ -60,7 +101,7 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
           report = {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};
           return report;
         }
-        if (!surface_degenerate && nn > 0) {
+        if (!surface_degenerate && nn > 0 && !on_pole(i + ci[c], j + cj[c])) {
           const double sj = dot(cross(ea, eb), normal);
           if (!(sj > 0)) {
             report = {true, i, j, i + ci[c], j + cj[c], "surface_jacobian", sj};
