@@ -1,0 +1,15 @@
+# Bad input for every tool (exit code, one stderr line, no output file) and no partial output
+# when a tool is killed while writing. Both drive the built binaries in build/bin.
+set(SG_CLI_TOOLS sg-import sg-tfi sg-smooth sg-quality sg-export sg-fit sg-info sg-sample)
+set(SG_CLI_ALL_TOOLS TRUE)
+foreach(t ${SG_CLI_TOOLS})
+  if(NOT TARGET ${t})
+    set(SG_CLI_ALL_TOOLS FALSE)
+  endif()
+endforeach()
+if(SG_CLI_ALL_TOOLS)
+  sg_test(cli_bad_input_test SOURCES bad_input_test.cpp cli_support.cpp LABELS cli TIMEOUT 180)
+  add_dependencies(cli_bad_input_test ${SG_CLI_TOOLS})
+  sg_test(cli_kill_test SOURCES kill_during_write_test.cpp cli_support.cpp LABELS cli TIMEOUT 180)
+  add_dependencies(cli_kill_test sg-sample sg-tfi sg-smooth)
+endif()
