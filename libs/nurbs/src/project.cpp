@@ -9,8 +9,7 @@
 namespace sg::nurbs {
 namespace {
 
-constexpr int kSampleCap = 256; // samples per direction on the stack
-constexpr int kStartCap = 8;    // Newton starts on the stack
+constexpr int kStartCap = 8; // Newton starts on the stack
 
 // One parameter direction: its domain and whether it wraps.
 struct Direction {
@@ -33,72 +32,140 @@ struct Direction {
   }
 };
 
-// Coarse sample parameters: (degree + 1) per non-empty knot span plus the last parameter, or a
-// uniform spread when that would exceed max_samples. Returns the count written to out.
-int sample_parameters(int degree, const std::vector<double>& knots, int pole_count, int max_samples,
-                      double* out) noexcept {
-  max_samples = std::clamp(max_samples, 8, kSampleCap);
+// Coarse sample parameters: every non-empty knot span gets `per_span` samples (its start, which is
+// the knot itself, so creases are sampled, and interior points), plus the last parameter.
+// per_span = max(3, degree + 1), lowered to fit max_samples but never below 2: a span is never
+// skipped, however many there are (the caller's storage grows then). Few spans: a uniform spread
+// of at least 8 samples is added on top.
+void sample_parameters(int degree, const std::vector<double>& knots, int pole_count,
+                       int max_samples, std::vector<double>& out) {
+  max_samples = std::max(max_samples, 8);
   const double first = knots[degree], last = knots[pole_count];
   int spans = 0;
   for (int s = degree; s < pole_count; ++s)
     if (knots[s + 1] > knots[s]) ++spans;
-  int per_span = std::max(2, degree + 1);
+  // Up to 32 samples per direction are spread over the spans: a point on the surface then has a
+  // sample in its basin even where the spans are long in model units (cone_bspline.igs: 4 spans
+  // of ~20000 mm around, 3 samples per span missed the basin of half of the points).
+  const int target = std::min(max_samples, 32);
+  int per_span = std::max({3, degree + 1, (target - 1) / std::max(spans, 1)});
   if (spans * per_span + 1 > max_samples) per_span = (max_samples - 1) / std::max(spans, 1);
-  if (per_span < 1 || spans * per_span + 1 < 8) {
-    const int n = per_span < 1 ? max_samples : 8;
-    for (int k = 0; k < n; ++k) out[k] = first + (last - first) * k / (n - 1);
-    return n;
-  }
-  int count = 0;
+  per_span = std::max(per_span, 2);
+  out.clear();
   for (int s = degree; s < pole_count; ++s) {
     const double a = knots[s], b = knots[s + 1];
     if (!(b > a)) continue;
-    for (int j = 0; j < per_span; ++j) out[count++] = a + (b - a) * j / per_span;
+    for (int j = 0; j < per_span; ++j) out.push_back(a + (b - a) * j / per_span);
   }
-  out[count++] = last;
-  return count;
+  out.push_back(last);
+  if (out.size() < 8) {
+    for (int k = 1; k < 8; ++k) out.push_back(first + (last - first) * k / 8);
+    std::sort(out.begin(), out.end());
+  }
 }
 
-// The best `cap` candidates (smallest squared distance), kept sorted.
+// The best `cap` candidates (smallest squared distance), kept sorted. Candidates at the same
+// point (a collapsed edge, where a whole row of samples maps to one pole) are kept once, so the
+// starts are distinct points.
 struct BestStarts {
   int cap, count = 0;
   double f[kStartCap];
   double a[kStartCap], b[kStartCap];
+  Vec3 q[kStartCap];
   explicit BestStarts(int c) : cap(std::clamp(c, 1, kStartCap)) {}
-  void offer(double fv, double av, double bv) {
+  void offer(double fv, double av, double bv, Vec3 qv = {}) {
     if (count == cap && fv >= f[count - 1]) return;
+    for (int k = 0; k < count; ++k) {
+      const Vec3 e = q[k] - qv;
+      if (dot(e, e) <= 1e-20 * (f[k] + fv)) {
+        if (fv < f[k]) f[k] = fv; // same point; keep the one slot
+        return;
+      }
+    }
     int k = count < cap ? count++ : count - 1;
     while (k > 0 && f[k - 1] > fv) {
-      f[k] = f[k - 1], a[k] = a[k - 1], b[k] = b[k - 1];
+      f[k] = f[k - 1], a[k] = a[k - 1], b[k] = b[k - 1], q[k] = q[k - 1];
       --k;
     }
-    f[k] = fv, a[k] = av, b[k] = bv;
+    f[k] = fv, a[k] = av, b[k] = bv, q[k] = qv;
   }
 };
 
 // ---- surface -------------------------------------------------------------------------------
 
-SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, double v,
-                                 const ProjectOptions& o) noexcept {
-  const Direction du_dir(s.u_first(), s.u_last(), s.periodic_u, o.parameter_tolerance);
-  const Direction dv_dir(s.v_first(), s.v_last(), s.periodic_v, o.parameter_tolerance);
-  u = du_dir.put_inside(std::isfinite(u) ? u : s.u_first());
-  v = dv_dir.put_inside(std::isfinite(v) ? v : s.v_first());
-  SurfaceDerivatives d = evaluate_surface(s, u, v);
-  Vec3 r = d.s - p;
-  double f = dot(r, r);
-  SurfaceProjection out;
+// A crease is an interior knot of multiplicity >= degree: the surface is only C0 across it, so
+// its derivatives jump and Newton's quadratic model is wrong across it. Newton therefore runs
+// inside one crease-free box [lo, hi] at a time, with one-sided derivatives on its sides.
+// crease_box: the box of parameter t in one direction (t on a crease: the box to its right,
+// except t = last). Linear in the knot count, no allocation.
+void crease_box(int degree, const std::vector<double>& knots, int pole_count, double t, double& lo,
+                double& hi) noexcept {
+  const double first = knots[degree], last = knots[pole_count];
+  lo = first, hi = last;
+  for (int i = degree + 1; i < pole_count;) {
+    int m = 1;
+    while (i + m < pole_count && knots[i + m] == knots[i]) ++m;
+    const double k = knots[i];
+    if (m >= degree && k > first && k < last) {
+      if (k <= t || t >= last)
+        lo = std::max(lo, k);
+      else
+        hi = std::min(hi, k);
+    }
+    i += m;
+  }
+  if (!(hi > lo)) lo = first, hi = last; // cannot happen for valid knots; be safe
+}
+
+// The box Newton runs in, for one direction: [lo, hi] inside the domain [first, last].
+struct Box {
+  double lo, hi;
+  double first, last;
+  bool periodic; // the whole periodic domain (no creases): wraps
+  bool interior_lo() const { return lo > first; }
+  bool interior_hi() const { return hi < last; }
+  bool held(double t, double g) const {
+    return !periodic && ((t <= lo && g > 0) || (t >= hi && g < 0));
+  }
+  // Parameter to evaluate at: on the upper side of an interior box, one ulp inside, so the
+  // derivatives are the one-sided ones of this box (evaluate_surface takes the right span).
+  double eval(double t) const { return t >= hi && interior_hi() ? std::nextafter(hi, lo) : t; }
+  double put_inside(double t) const {
+    return periodic ? wrap_parameter(t, first, last, true) : std::clamp(t, lo, hi);
+  }
+};
+
+Box make_box(int degree, const std::vector<double>& knots, int pole_count, bool periodic,
+             double t) noexcept {
+  Box b;
+  b.first = knots[degree], b.last = knots[pole_count];
+  crease_box(degree, knots, pole_count, t, b.lo, b.hi);
+  b.periodic = periodic && b.lo == b.first && b.hi == b.last;
+  return b;
+}
+
+SurfaceDerivatives evaluate_in(const BSplineSurface& s, const Box& bu, const Box& bv, double u,
+                               double v) noexcept {
+  return evaluate_surface(s, bu.eval(u), bv.eval(v));
+}
+
+// Newton inside the boxes bu x bv from (u, v) (inside them). Returns with u, v, d, r, f updated;
+// `iterations` counts. Ends when the step met the tolerance, or no step lowers f, or at a corner
+// held by both directions, or after max_iterations.
+void newton_in_box(const BSplineSurface& s, Vec3 p, const Box& bu, const Box& bv,
+                   const Direction& du_dir, const Direction& dv_dir, const ProjectOptions& o,
+                   double& u, double& v, SurfaceDerivatives& d, Vec3& r, double& f,
+                   int& iterations) noexcept {
   for (int it = 0; it < o.max_iterations; ++it) {
-    ++out.iterations;
+    ++iterations;
     const double gu = dot(r, d.s_u), gv = dot(r, d.s_v);
     const double guu = dot(d.s_u, d.s_u), guv = dot(d.s_u, d.s_v), gvv = dot(d.s_v, d.s_v);
     // Hessian of f/2 (P&T Eq. (6.7) with the r.S'' terms).
     const double a = guu + dot(r, d.s_uu), b = guv + dot(r, d.s_uv), c = gvv + dot(r, d.s_vv);
-    const bool hold_u = du_dir.held(u, gu), hold_v = dv_dir.held(v, gv);
+    const bool hold_u = bu.held(u, gu), hold_v = bv.held(v, gv);
     double step_u = 0, step_v = 0;
     if (hold_u && hold_v) {
-      out.converged = true; // a corner with the gradient pointing out of the domain
-      break;
+      break; // a corner with the gradient pointing out of the box
     } else if (hold_u) {
       const double cc = c > 0 ? c : gvv;
       if (cc > 0) step_v = -gv / cc;
@@ -115,6 +182,18 @@ SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, doub
       if (det > 0) {
         step_u = -(hc * gu - hb * gv) / det;
         step_v = -(ha * gv - hb * gu) / det;
+        // The model's minimum lies beyond one side of the box (typically a crease the foot
+        // point sits on): take that side, and the model's minimum along it for the other
+        // parameter, instead of a scaled-down step (which converges only linearly there).
+        const bool out_u = !bu.periodic && (u + step_u > bu.hi || u + step_u < bu.lo);
+        const bool out_v = !bv.periodic && (v + step_v > bv.hi || v + step_v < bv.lo);
+        if (out_u && !out_v) {
+          step_u = std::clamp(u + step_u, bu.lo, bu.hi) - u;
+          step_v = -(gv + hb * step_u) / hc;
+        } else if (out_v && !out_u) {
+          step_v = std::clamp(v + step_v, bv.lo, bv.hi) - v;
+          step_u = -(gu + hb * step_v) / ha;
+        }
       } else if (guu + gvv > 0) { // degenerate (a pole of the surface): steepest descent
         step_u = -gu / (guu + gvv);
         step_v = -gv / (guu + gvv);
@@ -129,13 +208,39 @@ SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, doub
     // Backtracking line search on f (keeps the iteration monotone, so it cannot cycle).
     bool accepted = false;
     double taken_u = 0, taken_v = 0;
-    for (int ls = 0; ls < 40 && (step_u != 0 || step_v != 0); ++ls) {
+    // Where the parametrisation degenerates at a side of the box (S_u -> 0 at a crease of a
+    // rational patch: f ~ (hi - u)^4), Newton approaches that side only linearly. When the step
+    // heads for a side and covers at least a third of the way, the side itself is tried first.
+    {
       double un = u + step_u, vn = v + step_v;
-      if (!du_dir.periodic) un = std::clamp(un, du_dir.first, du_dir.last);
-      if (!dv_dir.periodic) vn = std::clamp(vn, dv_dir.first, dv_dir.last);
+      bool snapped = false;
+      const auto snap = [&](const Box& b, double t, double step, double& tn) {
+        if (b.periodic || step == 0) return;
+        const double side = step > 0 ? b.hi : b.lo;
+        const double gap = std::abs(side - t);
+        if (gap > std::abs(step) && gap <= 3 * std::abs(step)) tn = side, snapped = true;
+      };
+      if (!hold_u) snap(bu, u, step_u, un);
+      if (!hold_v) snap(bv, v, step_v, vn);
+      if (snapped) {
+        un = bu.put_inside(un), vn = bv.put_inside(vn);
+        const SurfaceDerivatives dn = evaluate_in(s, bu, bv, un, vn);
+        const Vec3 rn = dn.s - p;
+        const double fn = dot(rn, rn);
+        if (fn < f) {
+          taken_u = un - u, taken_v = vn - v;
+          u = un, v = vn, d = dn, r = rn, f = fn;
+          accepted = true;
+        }
+      }
+    }
+    for (int ls = 0; !accepted && ls < 40 && (step_u != 0 || step_v != 0); ++ls) {
+      double un = u + step_u, vn = v + step_v;
+      if (!bu.periodic) un = std::clamp(un, bu.lo, bu.hi);
+      if (!bv.periodic) vn = std::clamp(vn, bv.lo, bv.hi);
       taken_u = un - u, taken_v = vn - v;
-      un = du_dir.put_inside(un), vn = dv_dir.put_inside(vn);
-      const SurfaceDerivatives dn = evaluate_surface(s, un, vn);
+      un = bu.put_inside(un), vn = bv.put_inside(vn);
+      const SurfaceDerivatives dn = evaluate_in(s, bu, bv, un, vn);
       const Vec3 rn = dn.s - p;
       const double fn = dot(rn, rn);
       // Near the minimum f is flat to rounding (a foot point error e changes f by ~e^2), so a
@@ -149,49 +254,160 @@ SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, doub
       }
       step_u *= 0.5, step_v *= 0.5;
     }
-    if (!accepted) {
-      // No decrease at any step length: f is at its minimum to rounding, provided the gradient
-      // (in the free directions) is small relative to |r| |S_u|.
-      const double rr = std::sqrt(f);
-      const bool small_u = hold_u || std::abs(gu) <= 1e-8 * rr * std::sqrt(guu);
-      const bool small_v = hold_v || std::abs(gv) <= 1e-8 * rr * std::sqrt(gvv);
-      out.converged = small_u && small_v;
-      break;
-    }
-    if (std::abs(taken_u) <= du_dir.tolerance && std::abs(taken_v) <= dv_dir.tolerance) {
-      out.converged = true;
-      break;
-    }
+    if (!accepted) break;
+    if (std::abs(taken_u) <= du_dir.tolerance && std::abs(taken_v) <= dv_dir.tolerance) break;
     // Where a parameter is ill-conditioned (near a collapsed edge |S_u| -> 0) rounding in the
     // gradient keeps the parameter step above the tolerance, yet the point no longer moves:
     // the step measured in model units, against the surface's extent, decides then.
     const double model_step = norm(taken_u * d.s_u + taken_v * d.s_v);
     const double extent = norm(d.s_u) * du_dir.width() + norm(d.s_v) * dv_dir.width();
-    if (model_step <= o.parameter_tolerance * extent) {
-      out.converged = true;
-      break;
-    }
+    if (model_step <= o.parameter_tolerance * extent) break;
   }
-  out.u = u, out.v = v, out.point = d.s, out.distance = std::sqrt(f);
+}
+
+// The first-order optimality test (P&T Eq. (6.4)): (S - p).S_u = 0 in a free direction, and in a
+// direction held on a side of its box (a domain edge or a crease) the one-sided condition, i.e.
+// the gradient points out of the box. Tolerance: rounding of the gradient, relative to |r| |S_u|
+// and to the surface extent.
+bool stationary(const SurfaceDerivatives& d, Vec3 r, const Box& bu, const Box& bv, double u,
+                double v, double extent) noexcept {
+  const double gu = dot(r, d.s_u), gv = dot(r, d.s_v);
+  const double rr = norm(r);
+  const double nu = norm(d.s_u), nv = norm(d.s_v);
+  const bool ok_u = bu.held(u, gu) || std::abs(gu) <= (1e-7 * rr + 1e-12 * extent) * nu;
+  const bool ok_v = bv.held(v, gv) || std::abs(gv) <= (1e-7 * rr + 1e-12 * extent) * nv;
+  return ok_u && ok_v;
+}
+
+SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, double v,
+                                 const ProjectOptions& o) noexcept {
+  const Direction du_dir(s.u_first(), s.u_last(), s.periodic_u, o.parameter_tolerance);
+  const Direction dv_dir(s.v_first(), s.v_last(), s.periodic_v, o.parameter_tolerance);
+  u = du_dir.put_inside(std::isfinite(u) ? u : s.u_first());
+  v = dv_dir.put_inside(std::isfinite(v) ? v : s.v_first());
+  Box bu = make_box(s.degree_u, s.knots_u, s.poles_u, s.periodic_u, u);
+  Box bv = make_box(s.degree_v, s.knots_v, s.poles_v, s.periodic_v, v);
+  SurfaceDerivatives d = evaluate_in(s, bu, bv, u, v);
+  Vec3 r = d.s - p;
+  double f = dot(r, r);
+  SurfaceProjection out;
+  // Newton box by box: where it stops on a crease (a side of its box inside the domain, or the
+  // seam of a periodic direction with creases), the one-sided derivative of the neighbouring box
+  // decides: if f decreases into it, Newton continues there; if not, the point is a minimum on
+  // the crease (one-sided conditions on both sides). f never grows, so this ends.
+  const auto try_cross = [&](bool in_u) noexcept {
+    const Box& b = in_u ? bu : bv;
+    const double t = in_u ? u : v;
+    if (b.periodic) return false;
+    const bool periodic = in_u ? s.periodic_u : s.periodic_v;
+    // Within rounding of a side counts as on it (a zero gradient across a crease leaves the
+    // parameter a few ulps inside).
+    const double near = 1e-9 * (b.hi - b.lo);
+    const bool at_hi = t >= b.hi - near, at_lo = t <= b.lo + near;
+    if (!at_hi && !at_lo) return false;
+    // On a side with a vanishing gradient (S_u = 0 there, a degenerate parametrisation at a
+    // crease or a collapsed edge): a spurious stationary point unless a probe inward is no lower.
+    const double g_here = dot(r, in_u ? d.s_u : d.s_v);
+    if (!b.held(at_hi ? b.hi : b.lo, g_here)) {
+      const double inward = at_hi ? b.hi - 1e-3 * (b.hi - b.lo) : b.lo + 1e-3 * (b.hi - b.lo);
+      const SurfaceDerivatives dp =
+          in_u ? evaluate_in(s, b, bv, inward, v) : evaluate_in(s, bu, b, u, inward);
+      const Vec3 rp = dp.s - p;
+      if (dot(rp, rp) < f) {
+        (in_u ? u : v) = inward;
+        d = dp, r = rp, f = dot(rp, rp);
+        return true;
+      }
+    }
+    double enter;
+    int dir;
+    if (at_hi && (b.interior_hi() || periodic)) {
+      enter = b.interior_hi() ? b.hi : b.first, dir = +1;
+    } else if (at_lo && (b.interior_lo() || periodic)) {
+      enter = b.interior_lo() ? b.lo : b.last, dir = -1;
+    } else {
+      return false;
+    }
+    const int degree = in_u ? s.degree_u : s.degree_v;
+    const std::vector<double>& knots = in_u ? s.knots_u : s.knots_v;
+    const int poles = in_u ? s.poles_u : s.poles_v;
+    const Box nb = make_box(degree, knots, poles, periodic,
+                            dir > 0 ? enter : std::nextafter(enter, -HUGE_VAL));
+    const double nt = dir > 0 ? nb.lo : nb.hi;
+    const SurfaceDerivatives dn =
+        in_u ? evaluate_in(s, nb, bv, nt, v) : evaluate_in(s, bu, nb, u, nt);
+    const Vec3 rn = dn.s - p;
+    const double g = dot(rn, in_u ? dn.s_u : dn.s_v);
+    if (dir > 0 ? g < 0 : g > 0) { // f decreases into the neighbour
+      (in_u ? bu : bv) = nb;
+      (in_u ? u : v) = nt;
+      d = dn, r = rn, f = dot(rn, rn);
+      return true;
+    }
+    // The one-sided derivative vanishes where the neighbour's parametrisation degenerates at
+    // the crease (S_u = 0 there: rational arcs joined at a double knot). A probe a little way
+    // into the neighbour decides then.
+    const double probe = nt + dir * 1e-3 * (nb.hi - nb.lo);
+    const SurfaceDerivatives dp =
+        in_u ? evaluate_in(s, nb, bv, probe, v) : evaluate_in(s, bu, nb, u, probe);
+    const Vec3 rp = dp.s - p;
+    if (!(dot(rp, rp) < f)) return false;
+    (in_u ? bu : bv) = nb;
+    (in_u ? u : v) = probe;
+    d = dp, r = rp, f = dot(rp, rp);
+    return true;
+  };
+  const int max_hops = 8 + 2 * (s.poles_u + s.poles_v);
+  for (int hop = 0; hop <= max_hops; ++hop) {
+    newton_in_box(s, p, bu, bv, du_dir, dv_dir, o, u, v, d, r, f, out.iterations);
+    const bool crossed_u = try_cross(true);
+    const bool crossed_v = try_cross(false);
+    if (!crossed_u && !crossed_v) break;
+  }
+  double extent = norm(d.s_u) * du_dir.width() + norm(d.s_v) * dv_dir.width();
+  out.converged = stationary(d, r, bu, bv, u, v, extent);
+  out.u = du_dir.put_inside(u), out.v = dv_dir.put_inside(v);
+  out.point = d.s, out.distance = std::sqrt(f);
   return out;
 }
 
 SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
                                  const ProjectOptions& o) noexcept {
-  double us[kSampleCap], vs[kSampleCap];
-  const int nu = sample_parameters(s.degree_u, s.knots_u, s.poles_u, o.max_samples, us);
-  const int nv = sample_parameters(s.degree_v, s.knots_v, s.poles_v, o.max_samples, vs);
+  // Allocation only here (never on the hinted path): surfaces with many knot spans get more
+  // samples than the option's cap, since every span is sampled.
+  std::vector<double> us, vs;
+  try {
+    us.reserve(64), vs.reserve(64);
+    sample_parameters(s.degree_u, s.knots_u, s.poles_u, o.max_samples, us);
+    sample_parameters(s.degree_v, s.knots_v, s.poles_v, o.max_samples, vs);
+  } catch (...) {
+    return newton_surface(s, p, 0.5 * (s.u_first() + s.u_last()), 0.5 * (s.v_first() + s.v_last()),
+                          o);
+  }
+  const int nu = static_cast<int>(us.size()), nv = static_cast<int>(vs.size());
   BestStarts best(o.starts);
   // Points only, with the basis computed once per sample column and row (the sampling dominated
   // the robust start's cost when it called evaluate_surface per sample: ~4x slower).
   const int p_u = s.degree_u, p_v = s.degree_v;
-  int span_u[kSampleCap];
-  double basis_u[kSampleCap][kMaxDegree + 1];
+  std::vector<int> span_u;
+  std::vector<double> basis_u;
+  try {
+    span_u.resize(nu), basis_u.resize(static_cast<size_t>(nu) * (kMaxDegree + 1));
+  } catch (...) {
+    return newton_surface(s, p, us[0], vs[0], o);
+  }
   for (int i = 0; i < nu; ++i) {
     span_u[i] = find_span(p_u, s.knots_u, s.poles_u, us[i]);
-    basis_derivatives(p_u, s.knots_u, span_u[i], us[i], 0, basis_u[i]);
+    basis_derivatives(p_u, s.knots_u, span_u[i], us[i], 0, &basis_u[i * (kMaxDegree + 1)]);
   }
   const bool rational = s.rational();
+  std::vector<double> fs;
+  std::vector<Vec3> qs;
+  try {
+    fs.resize(static_cast<size_t>(nu) * nv), qs.resize(fs.size());
+  } catch (...) {
+    return newton_surface(s, p, us[0], vs[0], o);
+  }
   for (int j = 0; j < nv; ++j) {
     const int span_v = find_span(p_v, s.knots_v, s.poles_v, vs[j]);
     double basis_v[kMaxDegree + 1];
@@ -199,27 +415,85 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
     for (int i = 0; i < nu; ++i) {
       Vec3 sum;
       double wsum = 0;
+      const double* bu = &basis_u[i * (kMaxDegree + 1)];
       for (int b = 0; b <= p_v; ++b) {
         const int row = (span_v - p_v + b) * s.poles_u;
         for (int a = 0; a <= p_u; ++a) {
           const int k = row + span_u[i] - p_u + a;
-          const double n = basis_u[i][a] * basis_v[b] * (rational ? s.weights[k] : 1.0);
+          const double n = bu[a] * basis_v[b] * (rational ? s.weights[k] : 1.0);
           sum += n * s.poles[k];
           wsum += n;
         }
       }
-      const Vec3 r = sum / wsum - p;
-      best.offer(dot(r, r), us[i], vs[j]);
+      const Vec3 q = sum / wsum;
+      const Vec3 r = q - p;
+      fs[j * nu + i] = dot(r, r), qs[j * nu + i] = q;
     }
   }
+  // A sample on a collapsed edge (its point equals a neighbour's along a sample row or column)
+  // is no start: its parameter along the edge is arbitrary, and Newton from it runs down the
+  // wrong direction. Neither does it count as a neighbour in the local-minimum test.
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const Vec3& q : qs) {
+    lo[0] = std::min(lo[0], q.x), lo[1] = std::min(lo[1], q.y), lo[2] = std::min(lo[2], q.z);
+    hi[0] = std::max(hi[0], q.x), hi[1] = std::max(hi[1], q.y), hi[2] = std::max(hi[2], q.z);
+  }
+  const double size2 =
+      1e-24 * ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+               (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const auto same = [&](int k, int l) {
+    const Vec3 e = qs[k] - qs[l];
+    return dot(e, e) <= size2;
+  };
+  const auto degenerate = [&](int i, int j) {
+    const int k = j * nu + i;
+    return (i > 0 && same(k, k - 1)) || (i + 1 < nu && same(k, k + 1)) ||
+           (j > 0 && same(k, k - nu)) || (j + 1 < nv && same(k, k + nu));
+  };
+  // Starts: the local minima of the sampled distance (each basin of f once, so a crowd of
+  // samples near one far local minimum cannot hide the basin of the nearest point), best first;
+  // then, if there are fewer than `starts` of them, the best other samples.
+  BestStarts rest(o.starts);
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const int k = j * nu + i;
+      if (degenerate(i, j)) continue;
+      bool minimum = true;
+      for (int dj = -1; dj <= 1 && minimum; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ii = i + di, jj = j + dj;
+          if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nu || jj >= nv) continue;
+          if (fs[jj * nu + ii] < fs[k] && !degenerate(ii, jj)) {
+            minimum = false;
+            break;
+          }
+        }
+      (minimum ? best : rest).offer(fs[k], us[i], vs[j], qs[k]);
+    }
+  for (int k = 0; k < rest.count && best.count < best.cap; ++k)
+    best.offer(rest.f[k], rest.a[k], rest.b[k], rest.q[k]);
+  if (best.count == 0) { // every sample degenerate (a surface collapsed to a curve or point)
+    int k = static_cast<int>(std::min_element(fs.begin(), fs.end()) - fs.begin());
+    best.offer(fs[k], us[k % nu], vs[k / nu], qs[k]);
+  }
+  // The answer is never farther than the best sample.
   SurfaceProjection winner;
+  if (best.count > 0) {
+    winner.u = best.a[0], winner.v = best.b[0], winner.point = best.q[0];
+    winner.distance = std::sqrt(best.f[0]);
+  }
   int iterations = 0;
+  bool sample_only = true;
   for (int k = 0; k < best.count; ++k) {
     const SurfaceProjection trial = newton_surface(s, p, best.a[k], best.b[k], o);
     iterations += trial.iterations;
+    // (A Newton run from the best sample may end at that very point, evaluated to rounding.)
     if (trial.distance < winner.distance ||
-        (trial.distance == winner.distance && trial.converged && !winner.converged))
+        (sample_only && trial.distance <= winner.distance * (1 + 1e-12))) {
+      winner = trial, sample_only = false;
+    } else if (trial.distance == winner.distance && trial.converged && !winner.converged) {
       winner = trial;
+    }
   }
   winner.iterations = iterations;
   return winner;
@@ -280,12 +554,17 @@ CurveProjection newton_curve(const BSplineCurve& c, Vec3 p, double t,
 }
 
 CurveProjection robust_curve(const BSplineCurve& c, Vec3 p, const ProjectOptions& o) noexcept {
-  double ts[kSampleCap];
-  const int n = sample_parameters(c.degree, c.knots, c.pole_count(), o.max_samples, ts);
+  std::vector<double> ts;
+  try {
+    sample_parameters(c.degree, c.knots, c.pole_count(), o.max_samples, ts);
+  } catch (...) {
+    return newton_curve(c, p, 0.5 * (c.first_parameter() + c.last_parameter()), o);
+  }
   BestStarts best(o.starts);
-  for (int i = 0; i < n; ++i) {
-    const Vec3 r = curve_point(c, ts[i]) - p;
-    best.offer(dot(r, r), ts[i], 0);
+  for (double t : ts) {
+    const Vec3 q = curve_point(c, t);
+    const Vec3 r = q - p;
+    best.offer(dot(r, r), t, 0, q);
   }
   CurveProjection winner;
   int iterations = 0;

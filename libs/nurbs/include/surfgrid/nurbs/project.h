@@ -40,7 +40,7 @@ struct ProjectOptions {
   int max_iterations = 50;            // Newton iterations per start
   double parameter_tolerance = 1e-14; // converged when a step is below this x domain width
   int max_samples = 64;               // cap on coarse samples per direction for the robust start
-  int starts = 4;                     // Newton runs from this many best samples (robust start)
+  int starts = 8;                     // Newton runs from this many samples (robust start, <= 8)
 };
 
 struct SurfaceProjection {
