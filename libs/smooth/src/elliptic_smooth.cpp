@@ -135,11 +135,24 @@ void slide(SlidingSide& side, Level& fine) {
 struct OrthogonalControlSide {
   SideWalk walk;
   double spacing = 0;
-  std::vector<double> p, q; // relaxed boundary values per side node
+  std::vector<double> p, q;     // relaxed boundary values per side node
+  std::vector<double> feedback; // integral of the first-spacing error, per side node
+  int updates = 0;              // how many updates so far (the relaxation decays with it)
 };
+
+// Stability of the boundary controls. The direct solution of (3.20)-(3.21) for (P,Q) with the
+// target derivatives jumps with the interior it is computed from, and full updates fed back into
+// a grid that has not settled (concave-convex 61x41, spacing 1.0: residual x1000, then a fold).
+// So: |P|, |Q| <= kControlLimit per index step (a first spacing halved within ~2 cells needs
+// ~0.35), each update moves them by at most kControlStep, and the relaxation decays as
+// kControlDecay^updates, so that the controls settle (sum of the relaxations ~ 0.3/0.01 = 30
+// full updates) and the grid then converges for fixed P, Q.
+constexpr double kControlLimit = 0.5, kControlStep = 0.05, kControlDecay = 0.99;
 
 void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
                                const SurfaceSampler& sampler, const EllipticOptions& opt) {
+  const double relaxation = opt.boundary_relaxation * std::pow(kControlDecay, side.updates++);
+  if (relaxation < 1e-4) return; // settled
   const int n = side.walk.count();
   const double sg = side.walk.inward_sign();
   std::vector<double> un(n), vn(n);
@@ -206,9 +219,26 @@ void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
     double p = (-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac);
     double q = (-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac);
     if (!std::isfinite(p) || !std::isfinite(q)) continue;
-    p = std::min(std::max(p, -2.0), 2.0), q = std::min(std::max(q, -2.0), 2.0);
-    side.p[k] += opt.boundary_relaxation * (p - side.p[k]);
-    side.q[k] += opt.boundary_relaxation * (q - side.q[k]);
+    // The formula alone settles short of the target (the controls decay into the interior and
+    // act from the first row on: concave-convex, spacing 1.0 -> 1.12..1.9): the control across
+    // the side also integrates the relative first-spacing error. In 1D, x_nn + Q x_n = 0 gives
+    // x_n ~ exp(-Q n): a negative control across shrinks the first spacing of a side at index 0
+    // (sign sg flips it for the side at the last index).
+    {
+      const Vec3 x0 = sampler.derivatives(u0, v0).s, x1 = sampler.derivatives(u1, v1).s;
+      const double error = distance(x1, x0) / side.spacing - 1.0;
+      side.feedback[k] -= sg * relaxation * std::min(std::max(error, -1.0), 1.0);
+      side.feedback[k] = std::min(std::max(side.feedback[k], -kControlLimit), kControlLimit);
+      (t_is_xi ? q : p) += side.feedback[k];
+    }
+    p = std::min(std::max(p, -kControlLimit), kControlLimit);
+    q = std::min(std::max(q, -kControlLimit), kControlLimit);
+    auto step = [&](double target, double now) {
+      const double d = relaxation * (target - now);
+      return std::min(std::max(d, -kControlStep), kControlStep);
+    };
+    side.p[k] += step(p, side.p[k]);
+    side.q[k] += step(q, side.q[k]);
   }
 }
 
@@ -335,8 +365,9 @@ void Solver::setup() {
       sliding_.push_back(std::move(side));
     } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
                (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
-      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}};
+      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}, {}, 0};
       side.p.assign(walk.count(), 0.0), side.q.assign(walk.count(), 0.0);
+      side.feedback.assign(walk.count(), 0.0);
       controlled_.push_back(std::move(side));
     }
   }
