@@ -148,3 +148,52 @@ TEST_CASE("find_folded_cell: a valid tiny cell at a pole is no fold; a NaN is no
   CHECK(nan.jacobian == "not_finite");
   CHECK(nan.describe().find("not finite") != std::string::npos);
 }
+
+namespace {
+// Mean over the non-corner nodes of all four sides of the angle (degrees) between the side and
+// the grid line leaving it, and the mean first spacing (model units).
+std::pair<double, double> boundary_orthogonality(const io::Grid& g) {
+  double angle = 0, spacing = 0;
+  int count = 0;
+  for (int s = 0; s < 4; ++s) {
+    const bool along_i = s >= 2;
+    const int n = along_i ? g.ni : g.nj, last = (along_i ? g.nj : g.ni) - 1;
+    const int d0 = s == 0 || s == 2 ? 0 : last, d1 = s == 0 || s == 2 ? 1 : last - 1;
+    auto at = [&](int k, int d) { return along_i ? g.point(k, d) : g.point(d, k); };
+    for (int k = 1; k + 1 < n; ++k) {
+      const Vec3 t = at(k + 1, d0) - at(k - 1, d0), c = at(k, d1) - at(k, d0);
+      const double cosine = std::fabs(dot(t, c)) / (norm(t) * norm(c));
+      angle += std::asin(std::min(1.0, cosine)) * 180.0 / 3.14159265358979323846;
+      spacing += norm(c);
+      ++count;
+    }
+  }
+  return {angle / count, spacing / count};
+}
+} // namespace
+
+TEST_CASE("elliptic_smooth: dirichlet-orthogonal converges unfolded, nearer its targets",
+          "[smooth]") {
+  // Was: the boundary controls oscillated (residual x1000) and the grid folded in (u,v) at
+  // iteration 3006. The sample's TFI first spacing is ~1.9 mm; the target is 1.0 mm.
+  const Sampled s = sample_grid("concave-convex", 1, 61, 41);
+  EllipticOptions o;
+  o.control = ControlMode::boundary;
+  o.threads = 2;
+  const EllipticResult plain = elliptic_smooth(s.patch(), s.grid, o);
+  for (SideBoundary& b : o.boundary) b = {SideCondition::dirichlet_orthogonal, 1.0};
+  const EllipticResult r = elliptic_smooth(s.patch(), s.grid, o);
+  INFO(stop_reason_name(r.stop) << " after " << r.iterations << ", residual " << r.relative_residual
+                                << "; " << r.fold.describe());
+  REQUIRE(plain.ok());
+  CHECK(r.stop == StopReason::converged);
+  CHECK_FALSE(r.fold.folded);
+  const auto [angle_plain, spacing_plain] = boundary_orthogonality(plain.grid);
+  const auto [angle, spacing] = boundary_orthogonality(r.grid);
+  std::printf("concave-convex 61x41: dirichlet mean angle deviation %.2f deg, first spacing %.3f; "
+              "dirichlet-orthogonal:1.0 %.2f deg, %.3f\n",
+              angle_plain, spacing_plain, angle, spacing);
+  CHECK(angle < 0.8 * angle_plain);
+  CHECK(std::fabs(spacing - 1.0) < 0.2);
+  CHECK(std::fabs(spacing_plain - 1.0) > 0.5); // the target is not met by chance
+}
