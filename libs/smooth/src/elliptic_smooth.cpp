@@ -290,6 +290,7 @@ private:
   std::chrono::steady_clock::time_point start_;
   double best_ = 0;
   int best_iteration_ = 0;
+  bool sliding_frozen_ = false; // the sides stopped sliding (after a stagnation, see run())
 };
 
 void Solver::setup() {
@@ -414,7 +415,7 @@ void Solver::v_cycle(int l) {
 void Solver::boundary_update(int iteration) {
   Level& fine = levels_[0];
   // Sliding costs a curve projection per side node: every cycle, or every 10th SOR sweep.
-  if (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)
+  if (!sliding_frozen_ && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0))
     for (SlidingSide& side : sliding_) slide(side, fine);
   if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
@@ -521,6 +522,25 @@ EllipticResult Solver::run() {
       const bool at_rounding = std::sqrt(seen.first) <= kRoundingFactor * std::sqrt(seen.second);
       if (record(it, std::sqrt(seen.first) / r0, at_rounding, result)) break;
     }
+  }
+  // Sliding sides leave a noise floor: each slide moves the side nodes by the projection's own
+  // tolerance and the residual bounces at ~1e-8 (rocket patch 2, 61x41: 2.5e-9 at sweep 3000,
+  // 1e-8..3e-8 from then on, "stagnated" after 8260). When that happens, the sides stay where
+  // they slid (their orthogonality is that of the stagnated grid) and the interior is solved for
+  // that boundary by multigrid cycles, which converge in tens of cycles on a fixed boundary.
+  if (result.stop == StopReason::stagnated && !sliding_.empty() && !solved) {
+    sliding_frozen_ = true;
+    opt_.solver = SolverKind::multigrid;
+    const int first = result.iterations + 1, last = result.iterations + 200;
+    best_ = HUGE_VAL, best_iteration_ = result.iterations;
+    for (int it = first; it <= last; ++it) {
+      v_cycle(0);
+      const detail::ResidualNorms norms = fine_residual(false);
+      const bool at_rounding = norms.residual <= kRoundingFactor * norms.rounding;
+      if (record(it, norms.residual / r0, at_rounding, result)) break;
+    }
+    if (result.stop != StopReason::converged && result.stop != StopReason::diverged)
+      result.stop = StopReason::stagnated;
   }
   // The reported residual is the true one (fresh surface evaluations).
   if (!solved && result.stop != StopReason::diverged)
