@@ -528,7 +528,10 @@ EllipticResult Solver::run() {
   // 1e-8..3e-8 from then on, "stagnated" after 8260). When that happens, the sides stay where
   // they slid (their orthogonality is that of the stagnated grid) and the interior is solved for
   // that boundary by multigrid cycles, which converge in tens of cycles on a fixed boundary.
-  if (result.stop == StopReason::stagnated && !sliding_.empty() && !solved) {
+  // Only at such a floor (below 1e-6): a grid stagnated higher (blade 65x33: 2e-4) is still far
+  // from its orthogonal sides, and finishing it with them frozen loses orthogonality.
+  if (result.stop == StopReason::stagnated && !sliding_.empty() && !solved &&
+      result.relative_residual < 1e-6) {
     sliding_frozen_ = true;
     opt_.solver = SolverKind::multigrid;
     const int first = result.iterations + 1, last = result.iterations + 200;
