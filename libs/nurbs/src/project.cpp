@@ -481,15 +481,31 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
   if (best.count > 0) {
     winner.u = best.a[0], winner.v = best.b[0], winner.point = best.q[0];
     winner.distance = std::sqrt(best.f[0]);
+    winner.converged = best.f[0] == 0; // exactly on a sample: (S - p) = 0
   }
   int iterations = 0;
   bool sample_only = true;
-  for (int k = 0; k < best.count; ++k) {
-    const SurfaceProjection trial = newton_surface(s, p, best.a[k], best.b[k], o);
+  // A start on a crease runs on both sides of it: on a sharp ridge f can decrease into both
+  // faces, and only one of them holds the nearest point.
+  const auto on_crease = [](const Box& b, double t) {
+    return (b.interior_lo() && t == b.lo) || (b.interior_hi() && t == b.hi);
+  };
+  for (int k = 0; k < 4 * best.count; ++k) {
+    double su = best.a[k / 4], sv = best.b[k / 4];
+    if (k % 2 == 1) {
+      if (!on_crease(make_box(s.degree_u, s.knots_u, s.poles_u, s.periodic_u, su), su)) continue;
+      su = std::nextafter(su, -HUGE_VAL);
+    }
+    if ((k / 2) % 2 == 1) {
+      if (!on_crease(make_box(s.degree_v, s.knots_v, s.poles_v, s.periodic_v, sv), sv)) continue;
+      sv = std::nextafter(sv, -HUGE_VAL);
+    }
+    const SurfaceProjection trial = newton_surface(s, p, su, sv, o);
     iterations += trial.iterations;
     // (A Newton run from the best sample may end at that very point, evaluated to rounding.)
     if (trial.distance < winner.distance ||
-        (sample_only && trial.distance <= winner.distance * (1 + 1e-12))) {
+        (sample_only &&
+         trial.distance <= winner.distance * (1 + 1e-12) + 1e-3 * std::sqrt(size2))) {
       winner = trial, sample_only = false;
     } else if (trial.distance == winner.distance && trial.converged && !winner.converged) {
       winner = trial;

@@ -6,27 +6,35 @@
 // its distance to p (model units). project_point(curve, p): likewise for t.
 // Method:
 // 1. Robust start (no hint, or the hinted Newton did not converge): the surface is sampled on a
-//    coarse tensor grid (Greville abscissae and the midpoints between them, at least 8 and at most
-//    `max_samples` per direction); Newton starts from the best few samples and the nearest result
-//    wins. Cost: up to max_samples^2 point evaluations plus `starts` Newton runs; ~13 us for an
-//    8x8 bicubic (bench/nurbs; OCCT's GeomAPI_ProjectPointOnSurf: ~90 us).
+//    tensor grid that covers EVERY knot span, its start (the knot, so creases are sampled) and
+//    interior points: max(3, degree + 1) per span and up to 32 per direction spread over the
+//    spans (max_samples caps that, but never below 2 per span). Newton starts from the local
+//    minima of the sampled distance (best first; samples on a collapsed edge excluded), filled
+//    up with the best other samples, at most `starts`; a start on a crease runs on both of its
+//    sides. The nearest result wins, and it is never farther than the best sample.
+//    Cost: the samples (~31 x 31 for a few spans) plus `starts` Newton runs (bench/nurbs).
 // 2. Newton on f(u,v) = |S(u,v) - p|^2 / 2 with the full Hessian
 //    [Su.Su + r.Suu, Su.Sv + r.Suv; Su.Sv + r.Suv, Sv.Sv + r.Svv], r = S - p; where that matrix is
-//    not positive definite the Gauss-Newton matrix [Su.Su, Su.Sv; Su.Sv, Sv.Sv] is used. Each step
-//    is clamped to the domain (a bound whose gradient points outward is held fixed and Newton runs
-//    in the remaining direction), periodic directions wrap; a backtracking line search keeps f from
-//    growing.
+//    not positive definite the Gauss-Newton matrix [Su.Su, Su.Sv; Su.Sv, Sv.Sv] is used. Newton
+//    runs inside one crease-free box at a time (a crease: an interior knot of multiplicity >=
+//    degree, where the surface is only C0), with the one-sided derivatives of that box on its
+//    sides; steps are clamped to the box (a side whose gradient points outward is held fixed and
+//    Newton runs in the remaining direction; a model minimum beyond a side is taken on the
+//    side), periodic directions wrap; a backtracking line search keeps f from growing. Where it
+//    stops on a crease, the neighbouring box's one-sided derivative (or a short probe, where
+//    that derivative vanishes) decides whether f decreases across, and Newton continues there.
 // 3. With a hint (u0,v0), e.g. the previous node's answer while tracking along a grid line, only
 //    Newton from the hint runs (a few evaluations); the robust start is the fallback when it does
 //    not converge. The hinted path finds the local minimum nearest the hint, which is the intended
-//    behaviour for tracking. ~0.8 us per point when tracking along a grid row (8x8 bicubic).
-// converged: the last Newton step moved less than parameter_tolerance times the domain width, or
-// (near a collapsed edge, where a parameter is ill-conditioned) moved the point by less than
-// parameter_tolerance times the surface extent |S_u| du + |S_v| dv, or no step could lower the
-// distance and the gradient is at rounding level. Not converging is not an error: the
-// result then holds the best point found, with converged = false.
+//    behaviour for tracking (across a sharp ridge that may be a minimum on the other face).
+//    ~0.8 us per point when tracking along a grid row (8x8 bicubic). No allocation.
+// converged: the first-order condition (P&T Eq. (6.4)) holds at the answer: (S - p).S_u = 0 and
+// (S - p).S_v = 0 to rounding (1e-7 |S - p| |S_u| + 1e-12 extent |S_u|) in a free direction, and
+// in a direction held on a domain edge or a crease the one-sided condition (the gradient points
+// out of the box, and f does not decrease into the neighbouring box). Not converging is not an
+// error: the result then holds the best point found, with converged = false.
 // Parameters returned lie in [first, last] (clamped) or [first, last) (periodic directions).
-// Preconditions: validate() has passed. noexcept, no allocation on the hinted path.
+// Preconditions: validate() has passed. noexcept; the robust start allocates its samples.
 // See also: evaluate.h (evaluate_surface), basis.h (wrap_parameter).
 #pragma once
 
