@@ -18,4 +18,6 @@ TEST_CASE("parse_size accepts NIxNJ and rejects the rest", "[core]") {
   CHECK_THROWS_AS(sg::parse_size("1x5", "size"), sg::Error);
   CHECK_THROWS_AS(sg::parse_size("10", "size"), sg::Error);
   CHECK_THROWS_AS(sg::parse_size("-3x4", "size"), sg::Error);
+  CHECK(sg::parse_size("10000x10000", "size") == std::pair<int, int>(10000, 10000));
+  CHECK_THROWS_AS(sg::parse_size("100000x100000", "size"), sg::Error);
 }

@@ -72,6 +72,10 @@ std::pair<int, int> parse_size(const std::string& text, const std::string& optio
   if (a < min_value || b < min_value)
     throw_usage("--" + option_name + " '" + text + "': each count must be at least " +
                 std::to_string(min_value));
+  if (static_cast<long long>(a) * b > kMaxSizeProduct)
+    throw_usage("--" + option_name + " '" + text +
+                "': " + std::to_string(static_cast<long long>(a) * b) +
+                " in all is more than the limit of " + std::to_string(kMaxSizeProduct));
   return {a, b};
 }
 

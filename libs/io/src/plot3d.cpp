@@ -1,5 +1,7 @@
 #include "surfgrid/io/plot3d.h"
 
+#include "read_bytes.h"
+
 #include "export_bytes.h"
 #include "surfgrid/core/error.h"
 
@@ -16,10 +18,7 @@ namespace {
 using detail::load_binary;
 
 std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_bad_input(path, "", "cannot open for reading");
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw_bad_input(path, "", "read failed");
+  std::string data = detail::read_bytes(path);
   if (data.empty()) throw_bad_input(path, "", "empty file");
   return data;
 }

@@ -6,10 +6,15 @@
 #include <cstdio>  // std::fopen, std::fread
 #include <cstring> // std::strerror
 #include <memory>
+#include <sys/stat.h> // stat, S_ISDIR
 
 namespace sg::io::detail {
 
 std::string read_bytes(const std::string& path) {
+  // fopen() succeeds on a directory and ftell() then reports a huge size: refuse it by name.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+    throw_bad_input(path, "", "is a directory, not a file");
   // stdio with one sized read: a 40 MB grid file reads in one call, no stream overhead.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                        &std::fclose);

@@ -1,5 +1,5 @@
 // read_bytes: the whole content of a file as a string (internal to libs/io).
-// Throws sg::Error(BadInput) naming the file when it cannot be opened or read.
+// Throws sg::Error(BadInput) naming the file when it cannot be opened or read, or is a directory.
 #pragma once
 
 #include <string>

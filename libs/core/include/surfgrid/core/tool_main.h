@@ -36,7 +36,12 @@ int run_tool(const ToolInfo& info, int argc, char** argv,
              const std::function<void(ToolOptions&)>& declare,
              const std::function<int(const po::variables_map&)>& body);
 
-/// Parse "NIxNJ" (e.g. "101x61") into two integers >= min_value; throws a usage error otherwise.
+/// The most nodes (or poles) a size option may ask for: 10^8 nodes already take 4 GB as the five
+/// double fields of a grid file, so a larger request is a typo, refused before any allocation.
+constexpr long long kMaxSizeProduct = 100'000'000;
+
+/// Parse "NIxNJ" (e.g. "101x61") into two integers >= min_value whose product is at most
+/// kMaxSizeProduct; throws a usage error otherwise.
 std::pair<int, int> parse_size(const std::string& text, const std::string& option_name,
                                int min_value = 2);
 
