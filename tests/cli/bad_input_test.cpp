@@ -179,6 +179,14 @@ TEST_CASE("sg-fit refuses bad point files and sizes", "[cli]") {
   expect_quick_refusal("sg-fit", pts + " --ctrl 1x1 -o OUT", {1, 2}, "ctrl");
   expect_quick_refusal("sg-fit", pts + " --ctrl 100000x100000 -o OUT", {1, 2}, "ctrl");
   expect_refusal("sg-fit", pts + " --ctrl 8x8 -o OUT/x.nurbs.json", {5}, "x.nurbs.json");
+  // A 27-byte ASCII Plot3D file whose repeat count asks for 2e9 or 1e20 numbers (fuzz_plot3d
+  // finding, tests/fuzz/corpus/plot3d/regress-repeat-count-*.fmt): refused, quickly.
+  TempDir dir;
+  const std::string huge = dir.file("huge-repeat.p3d"), overflow = dir.file("overflow.p3d");
+  write_file(huge, "4 3 1\n2000000000*0.5\n");
+  write_file(overflow, "4 3 1\n99999999999999999999*0.5\n");
+  expect_quick_refusal("sg-fit", q(huge) + " -o OUT", {2}, "huge-repeat.p3d");
+  expect_quick_refusal("sg-fit", q(overflow) + " -o OUT", {2}, "overflow.p3d");
 }
 
 TEST_CASE("sg-info refuses bad files", "[cli]") {
