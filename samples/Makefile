@@ -84,7 +84,7 @@ $(OUT)/samples.cgns: $(ELL) $(BIN)/sg-export
 $(OUT)/report.html: $(TFI) $(ELL) $(BIN)/sg-quality
 	$(BIN)/sg-quality $(foreach g,$(GRIDS),$(OUT)/$(g).tfi.sgrid $(OUT)/$(g).ell.sgrid) \
 	  --html $@ --json $(OUT)/quality.json > $(OUT)/summary.txt
-	$(BIN)/sg-quality $(ELL) --require 'max.folded_cells<=0' > /dev/null
+	$(BIN)/sg-quality $(ELL) --require 'count_folded==0' > /dev/null
 
 # Real CAD: every four-sided, degenerate or periodic face of two models, gridded and smoothed.
 REAL_MODELS = exhaust k1_alias_nurbs

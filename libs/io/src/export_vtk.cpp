@@ -1,5 +1,7 @@
 #include "surfgrid/io/export_vtk.h"
 
+#include "surfgrid/core/xml_escaped.h"
+
 #include "export_bytes.h"
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
@@ -9,32 +11,6 @@
 
 namespace sg::io {
 namespace {
-
-std::string xml_escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-    case '&':
-      out += "&amp;";
-      break;
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '"':
-      out += "&quot;";
-      break;
-    case '\'':
-      out += "&apos;";
-      break;
-    default:
-      out += c;
-    }
-  }
-  return out;
-}
 
 struct Array {
   std::string name;

@@ -1,5 +1,7 @@
 #include "surfgrid/quality/report_html.h"
 
+#include "surfgrid/core/xml_escaped.h"
+
 #include "surfgrid/core/error.h"
 #include "surfgrid/quality/metric_table.h"
 #include "surfgrid/quality/report_text.h"
@@ -15,29 +17,6 @@ namespace sg::quality {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-    case '&':
-      out += "&amp;";
-      break;
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '"':
-      out += "&quot;";
-      break;
-    default:
-      out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double x, const char* format = "%.4g") {
   if (std::isnan(x)) return "&ndash;";
@@ -157,7 +136,7 @@ void grid_view(const GridQuality& q, const MetricInfo& metric, std::pair<double,
   const auto& values = m.*metric.field;
   out << "<svg class=\"view\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width
       << "\" height=\"" << height << "\" viewBox=\"0 0 " << width << " " << height << "\">\n";
-  out << "<title>" << escape(q.name) << " coloured by " << metric.name << "</title>\n";
+  out << "<title>" << xml_escaped(q.name) << " coloured by " << metric.name << "</title>\n";
   if (values.empty()) {
     out << "<text x=\"20\" y=\"40\">" << metric.name
         << " not computed for this grid</text></svg>\n";
@@ -205,7 +184,7 @@ void grid_view(const GridQuality& q, const MetricInfo& metric, std::pair<double,
     pr.screen(centre, sx, sy, d);
     out << "<circle cx=\"" << fixed(sx) << "\" cy=\"" << fixed(sy)
         << "\" r=\"7\" fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"2\"><title>"
-        << escape(label) << "</title></circle>\n";
+        << xml_escaped(label) << "</title></circle>\n";
   };
   size_t shown = 0;
   for (const auto& c : m.folded_cells)
@@ -316,7 +295,7 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
          "td:first-child,th:first-child{text-align:left}\n"
          ".fail{color:#b00;font-weight:bold}.pass{color:#070}\n"
          "</style>\n</head>\n<body>\n<h1>Grid quality</h1>\n";
-  out << "<p>Cells coloured by <b>" << metric->name << "</b> (" << escape(metric->description)
+  out << "<p>Cells coloured by <b>" << metric->name << "</b> (" << xml_escaped(metric->description)
       << "), blue good, red bad; black circles: its worst cells; magenta circles: folded cells. "
          "Orthographic view from azimuth/elevation (degrees, top right of each picture).</p>\n";
   const auto range = colour_range(report, *metric);
@@ -328,18 +307,18 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
                                        "conformality_length",  "surface_distance_centre",
                                        "surface_distance_edge"};
   for (const auto& q : report.grids) {
-    out << "<section class=\"grid\">\n<h2>" << escape(q.name) << "</h2>\n<p>" << q.ni << " &times; "
-        << q.nj << " nodes, " << q.cells.cell_count() << " cells, units " << escape(q.units)
-        << (q.periodic_i ? ", periodic in i" : "") << (q.periodic_j ? ", periodic in j" : "")
-        << "<br>folded cells: <span class=\"" << (q.cells.folded_cells.empty() ? "pass" : "fail")
-        << "\">" << q.cells.folded_cells.size()
+    out << "<section class=\"grid\">\n<h2>" << xml_escaped(q.name) << "</h2>\n<p>" << q.ni
+        << " &times; " << q.nj << " nodes, " << q.cells.cell_count() << " cells, units "
+        << xml_escaped(q.units) << (q.periodic_i ? ", periodic in i" : "")
+        << (q.periodic_j ? ", periodic in j" : "") << "<br>folded cells: <span class=\""
+        << (q.cells.folded_cells.empty() ? "pass" : "fail") << "\">" << q.cells.folded_cells.size()
         << "</span>, degenerate cells: " << q.cells.degenerate_cells.size()
         << ", mean aspect ratio F: " << num(q.cells.mean_aspect_ratio) << "</p>\n";
     for (const auto& r : report.gates)
       if (r.grid == q.name)
         out << "<div class=\"" << (r.passed ? "pass" : "fail") << "\">"
-            << (r.passed ? "PASS " : "FAIL ") << escape(r.gate.text) << ": " << num(r.value)
-            << (r.passed ? "" : " (missed by " + num(r.margin) + ")") << escape(r.note)
+            << (r.passed ? "PASS " : "FAIL ") << xml_escaped(r.gate.text) << ": " << num(r.value)
+            << (r.passed ? "" : " (missed by " + num(r.margin) + ")") << xml_escaped(r.note)
             << "</div>\n";
     grid_view(q, *metric, range, out);
     out << "<div class=\"hists\">\n";
@@ -353,9 +332,10 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
   out << "</div>\n";
   if (report.grids.size() > 1) {
     out << "<h2>Comparison</h2>\n<p>Worse-side statistic of each metric; differences to "
-        << escape(report.grids[0].name) << ".</p>\n<table><thead><tr><th>metric</th><th>stat</th>";
+        << xml_escaped(report.grids[0].name)
+        << ".</p>\n<table><thead><tr><th>metric</th><th>stat</th>";
     for (size_t k = 0; k < report.grids.size(); ++k) {
-      out << "<th>" << escape(report.grids[k].name) << "</th>";
+      out << "<th>" << xml_escaped(report.grids[k].name) << "</th>";
       if (k) out << "<th>difference</th>";
     }
     out << "</tr></thead><tbody>\n";
@@ -389,7 +369,7 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
     out << "</tr>\n</tbody></table>\n";
   }
   for (const auto& q : report.grids) {
-    out << "<h2>Statistics: " << escape(q.name) << "</h2>\n";
+    out << "<h2>Statistics: " << xml_escaped(q.name) << "</h2>\n";
     statistics_table(q, out);
   }
   out << "<p>surfgrid sg-quality; metric definitions in docs/quality-report.md.</p>\n"
