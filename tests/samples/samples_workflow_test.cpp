@@ -47,8 +47,10 @@ TEST_CASE("samples Makefile runs the whole chain and the elliptic grids win", "[
   CHECK(file_exists(dir.file("samples.cgns")));
   CHECK(file_exists(dir.file("cloud.nurbs.json")));
 
-  // A second make has nothing left to do.
-  CHECK(run_command(make + " -q").exit_code == 0);
+  // A second make has nothing left to do: it would run no tool (only print the summary).
+  const auto again = run_command(make + " -n");
+  CHECK(again.exit_code == 0);
+  CHECK(again.out.find("/sg-") == std::string::npos);
 
   std::ifstream in(dir.file("quality.json"));
   const nlohmann::json report = nlohmann::json::parse(in);
