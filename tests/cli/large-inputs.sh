@@ -3,7 +3,7 @@
 # sg-export, and 10^6 points through sg-fit. Prints one table row per run: wall time, CPU time
 # and peak resident memory from /usr/bin/time -v, and the exit code. The table goes into
 # docs/robustness.md. Usage: tests/cli/large-inputs.sh BUILD_DIR [WORK_DIR]
-# Environment: SG_SMOOTH_ITERATIONS (default 0 = the tool's default), SG_TIME_LIMIT (s, 1200).
+# Environment: SG_TIME_LIMIT (seconds per run, default 1200; a killed run shows exit 137).
 set -u
 bin=$(cd "${1:?usage: large-inputs.sh BUILD_DIR [WORK_DIR]}" && pwd)/bin
 work=${2:-$(mktemp -d /tmp/sg-large-XXXXXX)}
@@ -15,8 +15,11 @@ echo "| --- | --- | --- | --- | --- | --- | --- |"
 run() { # run NAME OUTPUT COMMAND...
   name=$1 out=$2
   shift 2
-  /usr/bin/time -v -o time.log timeout -s KILL "$limit" "$@" >run.out 2>run.err
+  rm -f time.log
+  # time inside timeout, so that it measures the tool (a killed run has no figures)
+  timeout -s KILL "$limit" /usr/bin/time -v -o time.log "$@" >run.out 2>run.err
   code=$?
+  [ -s time.log ] || echo "Elapsed (wall clock) time (h:mm:ss or m:ss): $limit" >time.log
   wall=$(sed -n 's/.*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' time.log |
     awk -F: '{ s = 0; for (i = 1; i <= NF; i++) s = s * 60 + $i; printf "%.1f", s }')
   cpu=$(awk -F': ' '/User time|System time/ { s += $2 } END { printf "%.1f", s }' time.log)
@@ -28,8 +31,9 @@ run() { # run NAME OUTPUT COMMAND...
 }
 "$bin/sg-sample" concave-convex -o cc.nurbs.json || exit 1
 run tfi g.sgrid "$bin/sg-tfi" cc.nurbs.json --patch 1 --size 2000x2000 -o g.sgrid
-smooth_iterations=${SG_SMOOTH_ITERATIONS:-0}
-run smooth e.sgrid "$bin/sg-smooth" cc.nurbs.json g.sgrid -o e.sgrid --max-iterations "$smooth_iterations"
+# A few multigrid cycles give the peak memory (allocated up front); the default run to 1e-10
+# takes longer than the time limit on 2 loaded cores (see docs/robustness.md).
+run smooth-3-cycles e3.sgrid "$bin/sg-smooth" cc.nurbs.json g.sgrid -o e3.sgrid --max-iterations 3 --keep-failed
 run quality q.json "$bin/sg-quality" g.sgrid --json q.json
 run quality-2 q2.json "$bin/sg-quality" g.sgrid --surface cc.nurbs.json --json q2.json --csv q2.csv
 run export-plot3d g.x "$bin/sg-export" g.sgrid --format plot3d -o g.x
@@ -37,4 +41,5 @@ run export-vts g.vts "$bin/sg-export" g.sgrid --format vts -o g.vts
 run export-cgns g.cgns "$bin/sg-export" g.sgrid --format cgns -o g.cgns
 run sample-cloud p.xyz "$bin/sg-sample" cloud concave-convex --count 1000000 --noise 0.01 -o p.xyz
 run fit fit.nurbs.json "$bin/sg-fit" p.xyz -o fit.nurbs.json
+run smooth e.sgrid "$bin/sg-smooth" cc.nurbs.json g.sgrid -o e.sgrid
 echo "work directory: $work"
