@@ -65,9 +65,16 @@ std::vector<Plot3dBlock> empty_blocks(const std::vector<int64_t>& dims) {
 
 // ---- ASCII -------------------------------------------------------------------------------------
 
-// All numbers of a formatted file; Fortran "1.5D+00" exponents and "r*value" repeats expanded.
-std::vector<double> ascii_numbers(const std::string& data, const std::string& path) {
-  std::vector<double> numbers;
+// A formatted file as runs "count*value", before expansion: a repeat count is only expanded once
+// the header has shown that many numbers can belong to the file.
+struct AsciiRun {
+  size_t count = 1;
+  double value = 0;
+  size_t line = 1;
+};
+
+std::vector<AsciiRun> ascii_runs(const std::string& data, const std::string& path) {
+  std::vector<AsciiRun> runs;
   size_t line = 1, pos = 0;
   while (pos < data.size()) {
     const char c = data[pos];
@@ -80,25 +87,89 @@ std::vector<double> ascii_numbers(const std::string& data, const std::string& pa
     while (end < data.size() && !std::strchr(" \t\r\n,", data[end])) ++end;
     std::string token = data.substr(pos, end - pos);
     pos = end;
-    long repeat = 1;
+    AsciiRun run;
+    run.line = line;
     if (const size_t star = token.find('*'); star != std::string::npos) {
       char* stop = nullptr;
-      repeat = std::strtol(token.c_str(), &stop, 10);
+      const long long repeat = std::strtoll(token.c_str(), &stop, 10);
       if (stop != token.c_str() + star || repeat < 1)
         throw_bad_input(path, "line " + std::to_string(line),
                         "bad repeat count in '" + token + "'");
+      run.count = size_t(repeat); // strtoll saturates; the header limit below catches it
       token = token.substr(star + 1);
     }
     for (char& t : token)
       if (t == 'd' || t == 'D') t = 'e';
-    double value = 0;
     const char* first = token.data();
     if (!token.empty() && token[0] == '+') ++first; // from_chars rejects a leading '+'
-    const auto [ptr, ec] = std::from_chars(first, token.data() + token.size(), value);
-    if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(value))
+    const auto [ptr, ec] = std::from_chars(first, token.data() + token.size(), run.value);
+    if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(run.value))
       throw_bad_input(path, "line " + std::to_string(line), "not a number: '" + token + "'");
-    numbers.insert(numbers.end(), size_t(repeat), value);
+    runs.push_back(run);
   }
+  return runs;
+}
+
+// The first `count` numbers of the runs (fewer if the file has fewer).
+std::vector<double> leading_numbers(const std::vector<AsciiRun>& runs, size_t count) {
+  std::vector<double> out;
+  for (const AsciiRun& r : runs) {
+    const size_t take = std::min(r.count, count - out.size());
+    out.insert(out.end(), take, r.value);
+    if (out.size() == count) break;
+  }
+  return out;
+}
+
+bool integer_value(double v, int64_t& out);
+
+// The most numbers a file with this header can hold: the header and x, y, z and an iblank per
+// node, under the larger of the two plausible header forms (with and without a block count).
+// 0 when neither form is plausible (the header check refuses the file later).
+size_t ascii_number_limit(const std::vector<AsciiRun>& runs) {
+  size_t limit = 0;
+  for (bool multi : {false, true}) {
+    const std::vector<double> head = leading_numbers(runs, 1);
+    int64_t blocks = 1;
+    if (multi && (head.empty() || !integer_value(head[0], blocks) || blocks < 1 ||
+                  blocks > (int64_t(1) << 20)))
+      continue;
+    const size_t header = (multi ? 1 : 0) + 3 * size_t(blocks);
+    const std::vector<double> numbers = leading_numbers(runs, header);
+    if (numbers.size() < header) continue;
+    std::vector<int64_t> dims(3 * size_t(blocks));
+    bool ok = true;
+    for (size_t d = 0; d < dims.size() && ok; ++d)
+      ok = integer_value(numbers[header - dims.size() + d], dims[d]);
+    if (!ok || !plausible_dims(dims)) continue;
+    size_t nodes = 0;
+    for (size_t b = 0; b < dims.size(); b += 3)
+      nodes += size_t(dims[b] * dims[b + 1] * dims[b + 2]);
+    limit = std::max(limit, header + 4 * nodes);
+  }
+  return limit;
+}
+
+// All numbers of a formatted file; Fortran "1.5D+00" exponents and "r*value" repeats expanded,
+// never beyond what the header allows (a repeat count of 10^20 is refused, not allocated).
+std::vector<double> ascii_numbers(const std::string& data, const std::string& path) {
+  const std::vector<AsciiRun> runs = ascii_runs(data, path);
+  // Without a plausible header the file is refused later; expanding a few numbers lets that
+  // check say what is wrong. Plain numbers are backed by bytes of the file: only repeats are
+  // bounded.
+  const size_t limit = std::max<size_t>(ascii_number_limit(runs), 64);
+  size_t total = 0;
+  for (const AsciiRun& r : runs) {
+    if (r.count > 1 && r.count > limit - std::min(total, limit))
+      throw_bad_input(path, "line " + std::to_string(r.line),
+                      "repeat count " + std::to_string(r.count) +
+                          " runs past the numbers the header's dimensions allow (" +
+                          std::to_string(limit) + ")");
+    total += r.count;
+  }
+  std::vector<double> numbers;
+  numbers.reserve(total);
+  for (const AsciiRun& r : runs) numbers.insert(numbers.end(), r.count, r.value);
   return numbers;
 }
 
