@@ -187,6 +187,11 @@ TEST_CASE("sg-fit refuses bad point files and sizes", "[cli]") {
   write_file(overflow, "4 3 1\n99999999999999999999*0.5\n");
   expect_quick_refusal("sg-fit", q(huge) + " -o OUT", {2}, "huge-repeat.p3d");
   expect_quick_refusal("sg-fit", q(overflow) + " -o OUT", {2}, "overflow.p3d");
+  // The header itself claims 10^9 nodes and the repeat fills them (fuzz_plot3d, CI of session
+  // 1): refused by the bytes-per-number bound, not allocated.
+  const std::string claimed = dir.file("claims-1e9-nodes.p3d");
+  write_file(claimed, "1000 1000 1000\n3000000000*0.5\n");
+  expect_quick_refusal("sg-fit", q(claimed) + " -o OUT", {2}, "claims-1e9-nodes.p3d");
 }
 
 TEST_CASE("sg-info refuses bad files", "[cli]") {

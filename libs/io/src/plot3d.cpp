@@ -157,14 +157,19 @@ std::vector<double> ascii_numbers(const std::string& data, const std::string& pa
   // Without a plausible header the file is refused later; expanding a few numbers lets that
   // check say what is wrong. Plain numbers are backed by bytes of the file: only repeats are
   // bounded.
-  const size_t limit = std::max<size_t>(ascii_number_limit(runs), 64);
+  // A real grid spends bytes on at least its x and y (distinct per node); repeats compress only
+  // constant z and iblank. So 8 numbers per byte of the file is generous for any real file, and
+  // keeps "1000 1000 1000 3000000000*0" (a header claiming 10^9 nodes) from allocating 24 GB.
+  const size_t per_byte_limit = 8 * data.size() + 4096;
+  const size_t limit = std::min(std::max<size_t>(ascii_number_limit(runs), 64), per_byte_limit);
   size_t total = 0;
   for (const AsciiRun& r : runs) {
     if (r.count > 1 && r.count > limit - std::min(total, limit))
       throw_bad_input(path, "line " + std::to_string(r.line),
-                      "repeat count " + std::to_string(r.count) +
-                          " runs past the numbers the header's dimensions allow (" +
-                          std::to_string(limit) + ")");
+                      "repeat count " + std::to_string(r.count) + " runs past the " +
+                          std::to_string(limit) +
+                          " numbers that the header's dimensions and the file's size allow (" +
+                          "at most 8 numbers per byte)");
     total += r.count;
   }
   std::vector<double> numbers;
