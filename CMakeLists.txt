@@ -33,15 +33,7 @@ find_package(CGAL REQUIRED)
 set(SG_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared data folder (cad/, points/, paper/)")
 get_filename_component(SG_SHARED_DIR "${SG_SHARED_DIR}" ABSOLUTE)
 
-# sg_library(NAME SOURCES... DEPS ...): a library under libs/NAME with public headers in include/.
-function(sg_library name)
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(sg_${name} STATIC ${A_SOURCES})
-  add_library(sg::${name} ALIAS sg_${name})
-  target_include_directories(sg_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_compile_options(sg_${name} PRIVATE ${SG_WARNINGS})
-  target_link_libraries(sg_${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
-endfunction()
+include(${CMAKE_SOURCE_DIR}/cmake/SgLibrary.cmake)
 
 # sg_tool(NAME SOURCES... DEPS ...): a command-line tool, tools/NAME/main.cpp.
 function(sg_tool name)

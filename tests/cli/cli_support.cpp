@@ -10,18 +10,6 @@
 
 namespace sg::test::cli {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
-
 std::set<std::string> list_dir(const std::string& dir) {
   std::set<std::string> names;
   std::error_code ec;

@@ -22,8 +22,6 @@ struct Inputs {
 };
 const Inputs& inputs();
 
-std::string read_file(const std::string& path);
-void write_file(const std::string& path, const std::string& bytes);
 /// Names in a directory (not recursive).
 std::set<std::string> list_dir(const std::string& dir);
 /// Quote for /bin/sh.

@@ -17,15 +17,10 @@ using namespace sg::io;
 
 namespace {
 
+// Every file these tests read back must exist: an empty string would compare equal to nothing.
 std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void spit(const std::string& path, const std::string& data) {
-  std::ofstream out(path, std::ios::binary);
-  out << data;
+  REQUIRE(test::file_exists(path));
+  return test::read_file(path);
 }
 
 std::string source_data(const std::string& name) {
@@ -178,7 +173,8 @@ TEST_CASE("plot3d_surface_grids gives ni x nj grids with index parameters", "[ex
   CHECK(grids[0].u == a.u);
   CHECK(grids[0].v == a.v);
 
-  spit(dir.file("volume.xyz"), "2 2 2\n0 1 0 1 0 1 0 1\n0 0 1 1 0 0 1 1\n0 0 0 0 1 1 1 1\n");
+  test::write_file(dir.file("volume.xyz"),
+                   "2 2 2\n0 1 0 1 0 1 0 1\n0 0 1 1 0 0 1 1\n0 0 0 0 1 1 1 1\n");
   const Plot3dFile volume = read_plot3d(dir.file("volume.xyz"));
   CHECK(volume.blocks[0].nk == 2);
   CHECK_THROWS_WITH(plot3d_surface_grids(volume, "volume.xyz"),
@@ -193,22 +189,22 @@ TEST_CASE("read_plot3d rejects bad files with the reason", "[export][plot3d]") {
   write_plot3d(export_blocks({a}), dir.file("a.xyz"), layout);
   std::string bytes = slurp(dir.file("a.xyz"));
 
-  spit(dir.file("truncated.xyz"), bytes.substr(0, bytes.size() - 9));
+  test::write_file(dir.file("truncated.xyz"), bytes.substr(0, bytes.size() - 9));
   CHECK_THROWS_AS(read_plot3d(dir.file("truncated.xyz")), Error);
   CHECK_THROWS_WITH(read_plot3d(dir.file("truncated.xyz")),
                     Catch::Contains("truncated.xyz") &&
                         Catch::Contains("matches no Plot3D layout"));
 
   bytes[bytes.size() - 1] ^= 1; // closing marker no longer matches the opening one
-  spit(dir.file("marker.xyz"), bytes);
+  test::write_file(dir.file("marker.xyz"), bytes);
   CHECK_THROWS_AS(read_plot3d(dir.file("marker.xyz")), Error);
 
-  spit(dir.file("short.xyz"), "3 3 1\n0 1 2\n");
+  test::write_file(dir.file("short.xyz"), "3 3 1\n0 1 2\n");
   CHECK_THROWS_WITH(read_plot3d(dir.file("short.xyz")), Catch::Contains("6 numbers"));
-  spit(dir.file("word.xyz"), "2 2 1\n0 1 zero 1\n");
+  test::write_file(dir.file("word.xyz"), "2 2 1\n0 1 zero 1\n");
   CHECK_THROWS_WITH(read_plot3d(dir.file("word.xyz")),
                     Catch::Contains("line 2") && Catch::Contains("'zero'"));
-  spit(dir.file("empty.xyz"), "");
+  test::write_file(dir.file("empty.xyz"), "");
   CHECK_THROWS_WITH(read_plot3d(dir.file("empty.xyz")), Catch::Contains("empty"));
   CHECK_THROWS_AS(read_plot3d(dir.file("missing.xyz")), Error);
 }
@@ -249,7 +245,7 @@ TEST_CASE("read_plot3d survives every truncation and byte flip", "[export][plot3
         bad.push_back(flipped);
       }
       for (const std::string& data : bad) {
-        spit(dir.file("bad.xyz"), data);
+        test::write_file(dir.file("bad.xyz"), data);
         try {
           const Plot3dFile file = read_plot3d(dir.file("bad.xyz"));
           // Whatever parsed must be self-consistent.

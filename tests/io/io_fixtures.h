@@ -3,6 +3,7 @@
 
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
+#include "test_support.h"
 
 #include <cstdint>
 #include <random>
@@ -24,8 +25,5 @@ io::Grid sample_grid(int ni, int nj, std::uint64_t seed = 2);
 
 bool same_bits(double a, double b);
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b);
-
-std::string read_file(const std::string& path);
-void write_file(const std::string& path, const std::string& bytes);
 
 } // namespace sg::test

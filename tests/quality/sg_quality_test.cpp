@@ -27,10 +27,8 @@ std::string tool() {
 }
 
 std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  REQUIRE(test::file_exists(path));
+  return test::read_file(path);
 }
 
 // A quarter cylinder of radius R and height H as an exact rational quadratic NURBS.

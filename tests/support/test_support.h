@@ -31,5 +31,9 @@ private:
 };
 
 bool file_exists(const std::string& path);
+/// The whole file as bytes; "" if it cannot be read (the callers compare contents).
+std::string read_file(const std::string& path);
+/// Write `bytes` to `path` (binary), replacing it.
+void write_file(const std::string& path, const std::string& bytes);
 
 } // namespace sg::test
