@@ -165,17 +165,17 @@ TEST_CASE("fit_surface robust IRLS ignores outliers", "[fit]") {
   const double eb = vertical_rms(b.surface, clean);
   std::cout << "10% outliers of +0.5: rms vs truth plain " << ea << ", Tukey " << eb << " ("
             << b.robust_rounds << " IRLS rounds)\n";
+  // Both losses reach the noise level (sigma 0.002): IRLS settles with the parameters fixed
+  // before any correction, and outliers keep their parameters (session 1 had 0.02 for Tukey and
+  // 0.21 for Huber, worse than the plain fit, when corrections ran on the outlier-pulled surface).
   CHECK(eb < 0.2 * ea);
-  CHECK(eb < 0.03); // noise 0.002: see the report of issue 8 (robust fit not yet at noise level)
-  // Huber: measured and reported, not required. Since the crease-aware projection (30acb04) its
-  // parameter corrections follow the outliers' feet and it ends about 6% worse than the plain
-  // fit on this cloud (0.208 vs 0.195); Tukey, which the issue's real-data test uses, is the
-  // robust loss that must work. Open: Huber's threshold or correction schedule.
+  CHECK(eb < 0.002);
   robust.robust = RobustLoss::Huber;
   const FitResult h = fit_surface(cloud, robust);
   const double eh = vertical_rms(h.surface, clean);
-  WARN("10% outliers: Huber rms vs truth " << eh << " (plain " << ea << ")");
-  CHECK(std::isfinite(eh));
+  std::cout << "10% outliers of +0.5: rms vs truth Huber " << eh << "\n";
+  CHECK(eh < 0.2 * ea);
+  CHECK(eh < 0.002);
   CHECK(error_to(b.surface, clean, xy).rms <= eb * 1.0001);
 }
 

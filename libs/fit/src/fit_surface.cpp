@@ -209,8 +209,10 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     if (first_fit) result.before = stats;
     first_fit = false;
     result.history.push_back(stats);
-    // With --robust the parameters follow the surface in every IRLS round (parameters corrected
-    // on an early, outlier-pulled surface would otherwise stay shifted sideways).
+    // With --robust, IRLS first runs with the parameters fixed until the weights settle: a
+    // correction on the plain, outlier-pulled surface moves the feet of inliers and outliers
+    // sideways, and the fit never recovers (10% outliers on Franke: 0.2 vs 0.0005 RMS to the
+    // truth). Then the parameters follow the surface in every further IRLS round.
     int corrections_left = robust && options.iterations > 0
                                ? std::max(options.iterations, options.robust_iterations)
                                : options.iterations;
@@ -220,10 +222,17 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       rw = robust_weights(cp.distance, options.robust);
       result.robust_scale = rw.scale;
     }
+    bool weights_settled = !robust;
     for (;;) {
-      const bool correct = corrections_left > 0;
+      const bool correct = corrections_left > 0 && weights_settled;
       if (!correct && !(robust && rounds_left > 0)) break;
-      const PointParameters& trial_par = correct ? cp.parameters : par;
+      PointParameters trial_par = correct ? cp.parameters : par;
+      // An outlier's foot point says nothing about where it belongs: it keeps its parameters
+      // (with Huber, whose weights never reach 0, moving outliers sideways along a slope shrinks
+      // their residuals and so raises their weights).
+      if (correct && robust)
+        for (size_t k = 0; k < trial_par.size(); ++k)
+          if (rw.weights[k] < 0.5) trial_par.u[k] = par.u[k], trial_par.v[k] = par.v[k];
       const std::vector<double>& trial_w = robust ? rw.weights : weights;
       nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
       ClosestPoints trial_cp =
@@ -243,6 +252,10 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
         result.history.push_back(stats);
         ++result.robust_rounds;
         --rounds_left;
+        if (change < 1e-3 && !weights_settled) {
+          weights_settled = true;
+          if (corrections_left > 0 && rounds_left > 0) continue;
+        }
         if (change < 1e-3 && corrections_left == 0) break;
         if (change < 1e-3 && rounds_left <= 0) break;
         continue;
