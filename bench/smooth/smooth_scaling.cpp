@@ -1,8 +1,13 @@
 // bench_smooth: iterations, seconds and seconds per node of the elliptic smoother on a curved
 // surface (a sphere zone with a Mobius-distorted meridian, a rational biquadratic NURBS), from a
-// (u,v) TFI grid with boundary nodes uniform in longitude and in Mercator ordinate, P = Q = 0,
-// Dirichlet sides, to relative residual 1e-10.
+// (u,v) TFI grid, P = Q = 0, Dirichlet sides, to relative residual 1e-10.
+// Starts: `arclength` (default): boundary nodes uniform in arc length (longitude, latitude), as
+// sg-tfi makes them; the harmonic grid is not separable, so the TFI is O(1) away from it.
+// `exact`: boundary nodes uniform in longitude and Mercator ordinate, whose harmonic grid is
+// separable in (u,v) and which the TFI reproduces up to the truncation error: ||R_0|| ~ h^5 and
+// the 1e-10 relative target lies below the rounding floor from 129^2 on (reported as such).
 // Usage: bench_smooth [--sizes 65,129,...] [--sor-max N] [--threads N] [--history]
+//                     [--start arclength|exact]
 #include "smooth_test_support.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
@@ -25,11 +30,12 @@ double mercator(double lat) {
   return std::log(std::tan(0.25 * kPi + 0.5 * lat));
 }
 
-io::Grid initial(const io::Patch& patch, int n) {
-  auto exact = [n](int i, int j) {
+io::Grid initial(const io::Patch& patch, int n, bool exact_start) {
+  auto exact = [n, exact_start](int i, int j) {
     const double lon = kLon * i / (n - 1);
     const double y = mercator(kLat0) + (mercator(kLat1) - mercator(kLat0)) * j / (n - 1);
-    const double lat = 2.0 * std::atan(std::exp(y)) - 0.5 * kPi;
+    const double lat = exact_start ? 2.0 * std::atan(std::exp(y)) - 0.5 * kPi
+                                   : kLat0 + (kLat1 - kLat0) * j / (n - 1);
     return Vec3{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
   };
   io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
@@ -46,7 +52,7 @@ io::Grid initial(const io::Patch& patch, int n) {
 int main(int argc, char** argv) {
   std::vector<int> sizes = {65, 129, 257, 513, 1025};
   int sor_max_size = 257, threads = 1;
-  bool history = false;
+  bool history = false, exact_start = false;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
       sizes.clear();
@@ -57,31 +63,35 @@ int main(int argc, char** argv) {
       sor_max_size = std::atoi(argv[++a]);
     } else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
       threads = std::atoi(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--start") && a + 1 < argc) {
+      exact_start = !std::strcmp(argv[++a], "exact");
     } else if (!std::strcmp(argv[a], "--history")) {
       history = true;
     }
   }
   const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
-  std::printf("%-10s %8s %6s %10s %12s %10s %s\n", "solver", "nodes", "iters", "seconds", "s/node",
-              "rel.res", "stop");
+  std::printf("%-10s %8s %6s %10s %12s %10s %9s %s\n", "solver", "nodes", "iters", "seconds",
+              "s/node", "rel.res", "floor", "stop");
   for (SolverKind solver : {SolverKind::multigrid, SolverKind::sor}) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
-      const io::Grid g = initial(patch, n);
+      const io::Grid g = initial(patch, n, exact_start);
       EllipticOptions o;
       o.solver = solver;
       o.threads = threads;
       if (history)
         o.on_iteration = [](const IterationRecord& r) {
-          std::printf("  %4d %.3e %.3f\n", r.iteration, r.relative_residual, r.seconds);
+          std::printf("  %4d %.3e (floor %.1e) %.3f\n", r.iteration, r.relative_residual,
+                      r.rounding_floor, r.seconds);
         };
       const auto t0 = std::chrono::steady_clock::now();
       const EllipticResult r = elliptic_smooth(patch, g, o);
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %s\n",
+      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %9.1e %s%s\n",
                   solver == SolverKind::sor ? "sor" : "multigrid", n, n, r.iterations, sec,
-                  sec / (double(n) * n), r.relative_residual, stop_reason_name(r.stop));
+                  sec / (double(n) * n), r.relative_residual, r.rounding_floor,
+                  stop_reason_name(r.stop), r.at_rounding_floor ? " at-rounding-floor" : "");
       std::fflush(stdout);
     }
   }

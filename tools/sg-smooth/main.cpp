@@ -123,11 +123,13 @@ int main(int argc, char** argv) {
           const double seconds = result.history.empty() ? 0.0 : result.history.back().seconds;
           std::fprintf(stderr,
                        "sg-smooth: %dx%d nodes, patch %d, %s solver (%d levels): %s after %d "
-                       "iterations, relative residual %.3e, %.3f s; %s\n",
+                       "iterations, relative residual %.3e%s, %.3f s; %s\n",
                        grid.ni, grid.nj, patch->id,
                        opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid",
                        result.levels, sg::smooth::stop_reason_name(result.stop), result.iterations,
-                       result.relative_residual, seconds, result.fold.describe().c_str());
+                       result.relative_residual,
+                       result.at_rounding_floor ? " (stagnated at its rounding floor)" : "",
+                       seconds, result.fold.describe().c_str());
         }
         const bool failed = !result.ok();
         if (!failed || vm.count("keep-failed")) {

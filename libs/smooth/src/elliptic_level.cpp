@@ -15,7 +15,7 @@ namespace {
 // there. A bound can be a singular line (the pole of a sphere, the apex of a cone: J̄ = 0, the
 // Beltramians are not finite there), so a node clamped onto it turned the next residual into
 // NaN (rocket nose, 61x41, iteration 5).
-inline double step_within(double old_x, double new_x, double lo, double hi) noexcept {
+inline Real step_within(Real old_x, Real new_x, double lo, double hi) noexcept {
   if (new_x > hi) return old_x < hi ? old_x + 0.5 * (hi - old_x) : old_x;
   if (new_x < lo) return old_x > lo ? old_x - 0.5 * (old_x - lo) : old_x;
   return new_x;
@@ -67,12 +67,14 @@ SurfaceMetric SurfaceSampler::metric(double u, double v, nurbs::SpanHint& hint) 
 // Level
 
 void Level::gather(int i, int j, NodeStencil& s) const noexcept {
+  const int c = index(i, j);
+  const Real uc = u[c], vc = v[c];
   if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
     for (int b = 0; b < 3; ++b) {
       const int k = index(i - 1, j + b - 1);
       for (int a = 0; a < 3; ++a) {
-        s.u[a + 3 * b] = u[k + a];
-        s.v[a + 3 * b] = v[k + a];
+        s.u[a + 3 * b] = double(u[k + a] - uc);
+        s.v[a + 3 * b] = double(v[k + a] - vc);
       }
     }
     return;
@@ -89,13 +91,13 @@ void Level::gather(int i, int j, NodeStencil& s) const noexcept {
       ii = std::min(std::max(ii, 0), ni - 1);
       jj = std::min(std::max(jj, 0), nj - 1);
       const int k = index(ii, jj);
-      s.u[a + 3 * b] = u[k] + du;
-      s.v[a + 3 * b] = v[k] + dv;
+      s.u[a + 3 * b] = double((u[k] - uc) + du);
+      s.v[a + 3 * b] = double((v[k] - vc) + dv);
     }
   }
 }
 
-void Level::set(int i, int j, double u_new, double v_new) noexcept {
+void Level::set(int i, int j, Real u_new, Real v_new) noexcept {
   const int k = index(i, j);
   u[k] = u_new;
   v[k] = v_new;
@@ -125,7 +127,7 @@ Level fine_level(const io::Grid& g) {
   Level l;
   l.ni = g.ni, l.nj = g.nj;
   l.periodic_i = g.periodic_i, l.periodic_j = g.periodic_j;
-  l.u = g.u, l.v = g.v;
+  l.u.assign(g.u.begin(), g.u.end()), l.v.assign(g.v.begin(), g.v.end());
   const int n = g.ni * g.nj;
   l.f_u.assign(n, 0.0), l.f_v.assign(n, 0.0), l.p.assign(n, 0.0), l.q.assign(n, 0.0);
   l.role.assign(n, active);
@@ -190,7 +192,7 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   const int k = level.index(i, j);
   NodeStencil s;
   level.gather(i, j, s);
-  const SurfaceMetric m = sampler.metric(level.u[k], level.v[k], hint);
+  const SurfaceMetric m = sampler.metric(double(level.u[k]), double(level.v[k]), hint);
   level.metric[k] = m;
   const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], st.beltrami_scale);
   const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
@@ -199,8 +201,8 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
     seen->operator_u = res_u, seen->operator_v = res_v;
   }
   if (!(r.diagonal > 0)) return; // a degenerate node: leave it (the fold check reports it)
-  double u_new = level.u[k] + st.omega * res_u / r.diagonal;
-  double v_new = level.v[k] + st.omega * res_v / r.diagonal;
+  Real u_new = level.u[k] + st.omega * res_u / r.diagonal;
+  Real v_new = level.v[k] + st.omega * res_v / r.diagonal;
   if (!std::isfinite(u_new) || !std::isfinite(v_new)) return; // NaN never enters the grid
   u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
   v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
@@ -271,7 +273,7 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
         if (level.role[k] != active) continue;
         NodeStencil s;
         level.gather(i, j, s);
-        if (fresh) level.metric[k] = sampler.metric(level.u[k], level.v[k], hint);
+        if (fresh) level.metric[k] = sampler.metric(double(level.u[k]), double(level.v[k]), hint);
         const NodeResidual r =
             elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
@@ -387,7 +389,7 @@ void prolong_add(const Level& coarse, const std::vector<double>& e_u,
         const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
         return 0.25 * (c00 + c10 + c01 + c11);
       };
-      double u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
+      Real u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
       if (!std::isfinite(u_new) || !std::isfinite(v_new)) continue;
       u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
       v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);

@@ -40,11 +40,20 @@ struct SurfaceSampler {
 
 enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
 
+// The unknowns are stored in extended precision (x87 80-bit on x86-64, 64-bit mantissa): in
+// double, the nearest representable (u,v) to the discrete solution moves each node by eps |u|/2,
+// which puts a floor of ~eps |u| (g11 + g22) per node under the residual, while the residual
+// itself falls as h^4 per node; measured on the sphere zone from its exact-boundary TFI start, the
+// relative floor was 1.3e-8 at 65^2, 2.2e-7 at 129^2, 3.5e-6 at 257^2 (x16 per refinement).
+// Stencils are gathered as differences from the centre (elliptic_residual.h), so the kernel works
+// in double with a rounding of eps x the local differences.
+using Real = long double;
+
 struct Level {
   int ni = 0, nj = 0;
   bool periodic_i = false, periodic_j = false;
   double off_i_u = 0, off_i_v = 0, off_j_u = 0, off_j_v = 0; // seam offsets (last - first)
-  std::vector<double> u, v;                                  // the unknowns
+  std::vector<Real> u, v;                                    // the unknowns
   std::vector<double> f_u, f_v; // FAS right-hand side (0 on the finest level)
   std::vector<double> p, q;     // control functions, per index step of this level
   std::vector<std::uint8_t> role;
@@ -54,9 +63,11 @@ struct Level {
   std::vector<SurfaceMetric> metric;
 
   int index(int i, int j) const { return i + ni * j; }
+  /// The 3x3 stencil around (i,j) as differences from the centre (s.u[4] = s.v[4] = 0), taken in
+  /// extended precision; neighbours across a seam shifted by the seam offset.
   void gather(int i, int j, NodeStencil& s) const noexcept;
   /// Set (u,v) of an owner node and copy it (with the seam offsets) to its mirrors.
-  void set(int i, int j, double u_new, double v_new) noexcept;
+  void set(int i, int j, Real u_new, Real v_new) noexcept;
   void sync_all_mirrors() noexcept;
 };
 

@@ -54,9 +54,10 @@ namespace {
 
 using detail::Level;
 
-// A residual below this fraction of its rounding level estimate (elliptic_residual.h) cannot
-// fall further: measured plateaus lie at ~0.1 of the estimate (sphere zone 65^2, bench/smooth).
-constexpr double kRoundingFactor = 0.1;
+// A residual below this fraction of its rounding level estimate (elliptic_residual.h) is solved
+// already (the initial check); a stagnation within kFloorFactor x the estimate is reported as
+// the rounding floor (StopReason::rounding_floor).
+constexpr double kRoundingFactor = 0.1, kFloorFactor = 3.0;
 using detail::SurfaceSampler;
 
 // Node k (0..count-1) of a side, and the node `depth` steps inside the grid from it.
@@ -114,7 +115,7 @@ void slide(SlidingSide& side, Level& fine) {
     const auto [ib, jb] = side.walk.node(k, 0);
     const auto [ii, jj] = side.walk.node(k, 1);
     const int kb = fine.index(ib, jb), ki = fine.index(ii, jj);
-    double s_new = side.curve.project(fine.u[ki], fine.v[ki], side.s[k]);
+    double s_new = side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]);
     // Never pass a neighbour: stay within the middle 60% of the gaps to them.
     const double lo = side.s[k - 1] + 0.2 * (side.s[k] - side.s[k - 1]);
     const double hi = side.s[k + 1] - 0.2 * (side.s[k + 1] - side.s[k]);
@@ -161,7 +162,7 @@ void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
   auto uv = [&](int k, int depth) {
     const auto [i, j] = side.walk.node(k, depth);
     const int kk = fine.index(i, j);
-    return std::pair<double, double>(fine.u[kk], fine.v[kk]);
+    return std::pair<double, double>(double(fine.u[kk]), double(fine.v[kk]));
   };
   for (int k = 0; k < n; ++k) {
     const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
@@ -275,7 +276,8 @@ private:
   void v_cycle(int l);
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
-  bool record(int iteration, double rel, bool at_rounding, EllipticResult& result);
+  detail::ResidualNorms checked_residual(double r0);
+  bool record(int iteration, double rel, double floor, EllipticResult& result);
 
   const io::Patch& patch_;
   const io::Grid& grid_;
@@ -379,6 +381,13 @@ detail::ResidualNorms Solver::fine_residual(bool fresh) {
                                 sweep_.threads, weight_u_, weight_v_, nullptr, nullptr);
 }
 
+// The residual after a cycle with the cached metric (elliptic_level.h); once that reaches the
+// tolerance, the fresh one decides (the cache lags one update behind).
+detail::ResidualNorms Solver::checked_residual(double r0) {
+  const detail::ResidualNorms lagged = fine_residual(false);
+  return lagged.residual <= opt_.tolerance * r0 ? fine_residual(true) : lagged;
+}
+
 void Solver::v_cycle(int l) {
   Level& level = levels_[l];
   const SurfaceSampler& sampler = samplers_[l];
@@ -393,7 +402,7 @@ void Solver::v_cycle(int l) {
                          &r_v);
   Level& coarse = levels_[l + 1];
   detail::inject(level, coarse);
-  const std::vector<double> u0 = coarse.u, v0 = coarse.v;
+  const std::vector<detail::Real> u0 = coarse.u, v0 = coarse.v;
   detail::level_residual(coarse, samplers_[l + 1], false, opt_.beltrami_scale, sweep_.threads, 1.0,
                          1.0, nullptr, nullptr, &n_u, &n_v);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
@@ -407,7 +416,7 @@ void Solver::v_cycle(int l) {
   v_cycle(l + 1);
   std::vector<double> e_u(coarse.u.size()), e_v(coarse.u.size());
   for (size_t k = 0; k < coarse.u.size(); ++k)
-    e_u[k] = coarse.u[k] - u0[k], e_v[k] = coarse.v[k] - v0[k];
+    e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
   detail::colour_sweep(level, sampler, sweep_);
 }
@@ -433,11 +442,13 @@ void Solver::boundary_update(int iteration) {
   }
 }
 
-// Returns true when the solver should stop.
-bool Solver::record(int iteration, double rel, bool at_rounding, EllipticResult& result) {
+// Returns true when the solver should stop. `floor` is the rounding level estimate of the
+// residual (elliptic_residual.h) relative to ||R_0||.
+bool Solver::record(int iteration, double rel, double floor, EllipticResult& result) {
   IterationRecord rec;
   rec.iteration = iteration;
   rec.relative_residual = rel;
+  rec.rounding_floor = floor;
   rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   result.history.push_back(rec);
   result.iterations = iteration;
@@ -447,18 +458,24 @@ bool Solver::record(int iteration, double rel, bool at_rounding, EllipticResult&
     result.stop = StopReason::diverged;
     return true;
   }
-  if (rel <= opt_.tolerance || at_rounding) {
+  if (rel <= opt_.tolerance) {
     result.stop = StopReason::converged;
+    result.at_rounding_floor = false;
     return true;
   }
   // Stagnation: no halving of the best residual in `window` multigrid cycles (a healthy cycle
-  // divides it by ~10), or no 1% gain in 3000 SOR sweeps.
+  // divides it by ~10), or no 1% gain in 3000 SOR sweeps. Within kFloorFactor of the rounding
+  // estimate a shorter window applies and the stop is reported as the rounding floor. The
+  // estimate alone never stops the solver: it is a bound, the measured floors lie 3-30x below
+  // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor: 3e-9).
   const bool multigrid = opt_.solver == SolverKind::multigrid;
   if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
     best_ = rel, best_iteration_ = iteration;
-  const int window = multigrid ? 5 : 3000;
+  const bool near_floor = rel <= kFloorFactor * floor;
+  const int window = multigrid ? (near_floor ? 3 : 5) : (near_floor ? 300 : 3000);
   if (iteration - best_iteration_ >= window) {
-    result.stop = StopReason::stagnated;
+    result.stop = near_floor ? StopReason::converged : StopReason::stagnated;
+    result.at_rounding_floor = near_floor;
     return true;
   }
   return false;
@@ -480,6 +497,8 @@ EllipticResult Solver::run() {
   const bool solved = !(r0 > kRoundingFactor * initial.rounding);
   if (solved) {
     result.stop = StopReason::converged;
+    result.at_rounding_floor = true;
+    result.rounding_floor = initial.rounding / r0;
     result.relative_residual = 0;
   } else if (opt_.solver == SolverKind::multigrid) {
     result.stop = StopReason::max_iterations;
@@ -488,12 +507,8 @@ EllipticResult Solver::run() {
       boundary_update(it);
       // Boundary nodes that slid changed the metric of their neighbours' stencils only through
       // (u,v) differences, so the cached metric stays valid for them.
-      const detail::ResidualNorms norms = fine_residual(false);
-      double rel = norms.residual / r0;
-      // At the rounding level the residual cannot fall further: converged (the floor is reached
-      // before 1e-10 when the initial grid is already close, e.g. a good TFI grid at 1025^2).
-      const bool at_rounding = norms.residual <= kRoundingFactor * norms.rounding;
-      if (record(it, rel, at_rounding, result)) break;
+      const detail::ResidualNorms norms = checked_residual(r0);
+      if (record(it, norms.residual / r0, norms.rounding / r0, result)) break;
     }
   }
   // Multigrid with a point smoother loses its rate where cells are very anisotropic (beside a
@@ -519,8 +534,7 @@ EllipticResult Solver::run() {
     for (int it = first; it <= last; ++it) {
       const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
       boundary_update(it);
-      const bool at_rounding = std::sqrt(seen.first) <= kRoundingFactor * std::sqrt(seen.second);
-      if (record(it, std::sqrt(seen.first) / r0, at_rounding, result)) break;
+      if (record(it, std::sqrt(seen.first) / r0, std::sqrt(seen.second) / r0, result)) break;
     }
   }
   // Sliding sides leave a noise floor: each slide moves the side nodes by the projection's own
@@ -536,18 +550,27 @@ EllipticResult Solver::run() {
     opt_.solver = SolverKind::multigrid;
     const int first = result.iterations + 1, last = result.iterations + 200;
     best_ = HUGE_VAL, best_iteration_ = result.iterations;
+    // If the cycles end above where the sweeps left the grid, the sweeps' grid is kept.
+    const std::vector<detail::Real> u_kept = levels_[0].u, v_kept = levels_[0].v;
+    const double rel_kept = fine_residual(true).residual / r0;
     for (int it = first; it <= last; ++it) {
       v_cycle(0);
-      const detail::ResidualNorms norms = fine_residual(false);
-      const bool at_rounding = norms.residual <= kRoundingFactor * norms.rounding;
-      if (record(it, norms.residual / r0, at_rounding, result)) break;
+      const detail::ResidualNorms norms = checked_residual(r0);
+      if (record(it, norms.residual / r0, norms.rounding / r0, result)) break;
     }
     if (result.stop != StopReason::converged && result.stop != StopReason::diverged)
       result.stop = StopReason::stagnated;
+    if (result.stop != StopReason::converged && !(fine_residual(true).residual / r0 <= rel_kept)) {
+      levels_[0].u = u_kept, levels_[0].v = v_kept;
+      result.stop = StopReason::stagnated;
+    }
   }
   // The reported residual is the true one (fresh surface evaluations).
-  if (!solved && result.stop != StopReason::diverged)
-    result.relative_residual = fine_residual(true).residual / r0;
+  if (!solved && result.stop != StopReason::diverged) {
+    const detail::ResidualNorms last = fine_residual(true);
+    result.relative_residual = last.residual / r0;
+    result.rounding_floor = last.rounding / r0;
+  }
   if (result.iterations >= max_it && result.stop != StopReason::converged &&
       result.stop != StopReason::diverged && result.stop != StopReason::stagnated)
     result.stop = StopReason::max_iterations;
@@ -561,7 +584,7 @@ EllipticResult Solver::run() {
       const int k = g.index(i, j);
       if (fine.role[k] == detail::mirror) continue;
       if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
-      g.u[k] = fine.u[k], g.v[k] = fine.v[k];
+      g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
       double u = g.u[k], v = g.v[k];
       samplers_[0].to_domain(u, v);
       const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
@@ -574,7 +597,7 @@ EllipticResult Solver::run() {
       const int ii = g.periodic_i && i == g.ni - 1 ? 0 : i;
       const int jj = g.periodic_j && j == g.nj - 1 ? 0 : j;
       const int ko = g.index(ii, jj);
-      g.u[k] = fine.u[k], g.v[k] = fine.v[k];
+      g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
       g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
     }
   result.control_p = fine.p, result.control_q = fine.q;

@@ -1,9 +1,11 @@
 // elliptic_residual: the residual of the elliptic system at one node, from its 3x3 stencil.
 //
 // In:  NodeStencil: u and v at the 9 nodes around (i,j) (parameter units), index [a + 3 b] for
-//      the node (i + a - 1, j + b - 1); the surface metric at the centre node (surface_metric.h);
-//      control_p, control_q at the node (per index step, Eq. (3.22)); beltrami_scale (1 for the
-//      paper's system; 0 drops the Beltramians, which gives Winslow's equations in (u,v)).
+//      the node (i + a - 1, j + b - 1), or their differences from the centre (then s.u[4] = 0:
+//      the solver gathers them so, in extended precision); the surface metric at the centre node
+//      (surface_metric.h); control_p, control_q at the node (per index step, Eq. (3.22));
+//      beltrami_scale (1 for the paper's system; 0 drops the Beltramians, which gives Winslow's
+//      equations in (u,v)).
 // Out: the operator N = g22 (u_xixi + P u_xi) - 2 g12 u_xieta + g11 (u_etaeta + Q u_eta) - J^2 Δ2u
 //      (and likewise for v), Khamayseh & Mastin 1996 Eqs. (3.20)-(3.21) with second-order central
 //      differences at unit index spacing; `diagonal` = -dN/du_centre = 2 (g11 + g22) (the metric
@@ -37,14 +39,17 @@ struct NodeResidual {
 inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric& m,
                                       double control_p, double control_q,
                                       double beltrami_scale = 1.0) noexcept {
-  const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
-  const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
-  const double u_xixi = s.u[5] - 2.0 * s.u[4] + s.u[3];
-  const double u_etaeta = s.u[7] - 2.0 * s.u[4] + s.u[1];
-  const double v_xixi = s.v[5] - 2.0 * s.v[4] + s.v[3];
-  const double v_etaeta = s.v[7] - 2.0 * s.v[4] + s.v[1];
-  const double u_xieta = 0.25 * (s.u[8] - s.u[6] - s.u[2] + s.u[0]);
-  const double v_xieta = 0.25 * (s.v[8] - s.v[6] - s.v[2] + s.v[0]);
+  // Differences from the centre first: nearby doubles subtract exactly (Sterbenz), so the
+  // second differences carry a rounding of eps x (index step x |u_xi|), not eps x |u|. Summing
+  // u[5] - 2 u[4] + u[3] directly lost eps |u| and put the solver's floor ~1/h higher.
+  double du[9], dv[9];
+  for (int k = 0; k < 9; ++k) du[k] = s.u[k] - s.u[4], dv[k] = s.v[k] - s.v[4];
+  const double u_xi = 0.5 * (du[5] - du[3]), u_eta = 0.5 * (du[7] - du[1]);
+  const double v_xi = 0.5 * (dv[5] - dv[3]), v_eta = 0.5 * (dv[7] - dv[1]);
+  const double u_xixi = du[5] + du[3], u_etaeta = du[7] + du[1];
+  const double v_xixi = dv[5] + dv[3], v_etaeta = dv[7] + dv[1];
+  const double u_xieta = 0.25 * ((du[8] - du[6]) - (du[2] - du[0]));
+  const double v_xieta = 0.25 * ((dv[8] - dv[6]) - (dv[2] - dv[0]));
   NodeResidual r;
   r.metric = grid_metric(m, u_xi, u_eta, v_xi, v_eta);
   const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
@@ -58,12 +63,17 @@ inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric&
   r.diagonal = 2.0 * (g11 + g22);
   r.scale_u = std::fabs(a_u) + std::fabs(b_u) + std::fabs(c_u) + std::fabs(d_u);
   r.scale_v = std::fabs(a_v) + std::fabs(b_v) + std::fabs(c_v) + std::fabs(d_v);
-  double u_max = 0, v_max = 0;
-  for (int k = 0; k < 9; ++k) u_max = std::fmax(u_max, std::fabs(s.u[k]));
-  for (int k = 0; k < 9; ++k) v_max = std::fmax(v_max, std::fabs(s.v[k]));
+  // The rounding level: the kernel's own (eps x the terms, eps x the coefficients times the
+  // stencil's differences) plus, for a stencil of absolute values, the quantization of unknowns
+  // stored in double: the nearest doubles to the discrete solution differ from it by eps |u| / 2
+  // per node, which moves the operator by up to the diagonal times that (dominant on fine
+  // grids). A centre-relative stencil (s.u[4] = 0) comes from extended-precision unknowns.
+  double du_max = 0, dv_max = 0;
+  for (int k = 0; k < 9; ++k) du_max = std::fmax(du_max, std::fabs(du[k]));
+  for (int k = 0; k < 9; ++k) dv_max = std::fmax(dv_max, std::fabs(dv[k]));
   const double eps = 2.220446049250313e-16, coef = 4.0 * (g11 + g22 + std::fabs(g12));
-  r.rounding_u = eps * (r.scale_u + coef * u_max);
-  r.rounding_v = eps * (r.scale_v + coef * v_max);
+  r.rounding_u = eps * (r.scale_u + coef * du_max + 0.5 * r.diagonal * std::fabs(s.u[4]));
+  r.rounding_v = eps * (r.scale_v + coef * dv_max + 0.5 * r.diagonal * std::fabs(s.v[4]));
   return r;
 }
 

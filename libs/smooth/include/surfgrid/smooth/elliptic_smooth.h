@@ -46,6 +46,9 @@ enum class SolverKind { multigrid, sor };
 /// "multigrid" | "sor"; throws sg::Error(Usage) otherwise.
 SolverKind parse_solver_kind(const std::string& text);
 
+// converged: the relative residual reached the tolerance, or (EllipticResult::at_rounding_floor)
+// it stagnated at its rounding floor above the tolerance: it cannot fall further in this
+// arithmetic, the grid is as converged as it can be. stagnated: it stopped falling above that.
 enum class StopReason { converged, stagnated, max_iterations, diverged };
 const char* stop_reason_name(StopReason reason);
 
@@ -53,6 +56,7 @@ struct IterationRecord {
   int iteration = 0;            // 1-based: multigrid cycles or SOR sweeps
   double relative_residual = 0; // ||R|| / ||R_0||
   double seconds = 0;           // wall time since the solver started
+  double rounding_floor = 0;    // the residual's rounding level estimate / ||R_0||
 };
 
 struct EllipticOptions {
@@ -85,6 +89,9 @@ struct EllipticResult {
   std::vector<double> control_p, control_q; // as used (ni*nj)
   int levels = 1;                           // multigrid levels used
   bool sor_fallback = false; // the multigrid stagnated and SOR finished (anisotropic cells)
+  // converged, but at the rounding floor (relative_residual > tolerance; see StopReason).
+  bool at_rounding_floor = false;
+  double rounding_floor = 0; // the final residual's rounding level estimate / ||R_0||
   bool ok() const { return !fold.folded && stop != StopReason::diverged; }
 };
 
