@@ -63,6 +63,14 @@ SurfaceMetric SurfaceSampler::metric(double u, double v, nurbs::SpanHint& hint) 
   return surface_metric(derivatives(u, v, hint));
 }
 
+SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil& s,
+                                          nurbs::SpanHint& hint) const noexcept {
+  const nurbs::SurfaceDerivatives d = derivatives(u, v, hint);
+  if (knots.empty()) return surface_metric(d);
+  return surface_metric_in_cell(d, u, v, s.u, s.v, knots,
+                                [this](double a, double b) { return derivatives(a, b); });
+}
+
 // ---------------------------------------------------------------------------------------------
 // Level
 
@@ -152,7 +160,7 @@ Level fine_level(const io::Grid& g) {
   return l;
 }
 
-SurfaceSampler make_sampler(const io::Patch& patch, const Level& level) {
+SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells) {
   SurfaceSampler s;
   s.surface = &patch.surface;
   s.evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
@@ -164,6 +172,14 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level) {
   s.wrap_i = level.periodic_i, s.wrap_j = level.periodic_j;
   s.off_i_u = level.off_i_u, s.off_i_v = level.off_i_v;
   s.off_j_u = level.off_j_u, s.off_j_v = level.off_j_v;
+  if (knot_cells) {
+    // A wrapped direction's seam runs along the parameter its offset mostly changes.
+    const bool seam_u = (s.wrap_i && std::fabs(s.off_i_u) >= std::fabs(s.off_i_v)) ||
+                        (s.wrap_j && std::fabs(s.off_j_u) >= std::fabs(s.off_j_v));
+    const bool seam_v = (s.wrap_i && std::fabs(s.off_i_v) > std::fabs(s.off_i_u)) ||
+                        (s.wrap_j && std::fabs(s.off_j_v) > std::fabs(s.off_j_u));
+    s.knots = c1_knot_lines(patch.surface, s.u_min, s.u_max, s.v_min, s.v_max, seam_u, seam_v);
+  }
   return s;
 }
 
@@ -192,7 +208,7 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   const int k = level.index(i, j);
   NodeStencil s;
   level.gather(i, j, s);
-  const SurfaceMetric m = sampler.metric(double(level.u[k]), double(level.v[k]), hint);
+  const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
   level.metric[k] = m;
   const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], st.beltrami_scale);
   const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
@@ -273,7 +289,8 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
         if (level.role[k] != active) continue;
         NodeStencil s;
         level.gather(i, j, s);
-        if (fresh) level.metric[k] = sampler.metric(double(level.u[k]), double(level.v[k]), hint);
+        if (fresh)
+          level.metric[k] = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
         const NodeResidual r =
             elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;

@@ -36,6 +36,13 @@ struct SurfaceSampler {
     nurbs::SpanHint hint;
     return metric(u, v, hint);
   }
+  // C1 knot lines and seams (surface_metric.h): a node whose stencil straddles one gets its
+  // Beltramians corrected by their jump there (empty: pointwise everywhere).
+  KnotLines knots;
+  /// The metric at the node (u,v) whose 3x3 stencil is s (only differences from s.u[4], s.v[4]
+  /// are used, so absolute and centre-relative stencils both work).
+  SurfaceMetric node_metric(double u, double v, const NodeStencil& s,
+                            nurbs::SpanHint& hint) const noexcept;
 };
 
 enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
@@ -75,7 +82,8 @@ struct Level {
 /// non-periodic sides fixed, the last column (row) of a periodic grid a mirror; P = Q = f = 0.
 Level fine_level(const io::Grid& grid);
 /// The sampler of a patch's surface for a level (the patch domain, or the surface's if empty).
-SurfaceSampler make_sampler(const io::Patch& patch, const Level& level);
+/// knot_cells: fill SurfaceSampler::knots (EllipticOptions::knot_cells).
+SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells = true);
 
 /// Runs f(row_begin, row_end) over [0, count) split into contiguous chunks on `threads` threads
 /// (std::thread; the caller's thread takes the first chunk).

@@ -333,7 +333,8 @@ void Solver::setup() {
   if (opt_.solver == SolverKind::multigrid)
     while (detail::can_coarsen(levels_.back()))
       levels_.push_back(detail::coarsen_structure(levels_.back()));
-  for (const Level& l : levels_) samplers_.push_back(detail::make_sampler(patch_, l));
+  for (const Level& l : levels_)
+    samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
 
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
@@ -403,8 +404,11 @@ void Solver::v_cycle(int l) {
   Level& coarse = levels_[l + 1];
   detail::inject(level, coarse);
   const std::vector<detail::Real> u0 = coarse.u, v0 = coarse.v;
-  detail::level_residual(coarse, samplers_[l + 1], false, opt_.beltrami_scale, sweep_.threads, 1.0,
-                         1.0, nullptr, nullptr, &n_u, &n_v);
+  // With knot lines the injected metric holds the fine stencil's knot correction
+  // (surface_metric.h), not the coarse one's: evaluate afresh so that N_c(I u) is consistent.
+  const bool knotted = !samplers_[l + 1].knots.empty();
+  detail::level_residual(coarse, samplers_[l + 1], knotted, opt_.beltrami_scale, sweep_.threads,
+                         1.0, 1.0, nullptr, nullptr, &n_u, &n_v);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives

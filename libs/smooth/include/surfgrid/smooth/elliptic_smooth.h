@@ -72,6 +72,10 @@ struct EllipticOptions {
   // 1: the paper's system. 0 drops the Beltramians (Winslow's equations in (u,v), what Gmsh's
   // smoother does); -1 flips their sign. Only for comparisons and the tests' negative controls.
   double beltrami_scale = 1.0;
+  // Beltramians corrected where a node's stencil straddles a C1 knot line or a seam (their jump
+  // there times the share of the stencil beyond it, surface_metric.h); false: pointwise
+  // everywhere (first order across such lines; only for the tests' negative controls).
+  bool knot_cells = true;
   double boundary_decay = 0.5;      // dirichlet-orthogonal: control decays as exp(-decay * index)
   double boundary_relaxation = 0.3; // dirichlet-orthogonal: relaxation of the boundary controls
   std::function<void(const IterationRecord&)> on_iteration; // progress, --history

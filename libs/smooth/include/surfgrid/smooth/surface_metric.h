@@ -11,12 +11,31 @@
 // Example: a cylinder (cos θ(u), sin θ(u), v) gives beltrami_u = -θ''/θ', beltrami_v = 0.
 // Precondition: a regular point (J̄ > 0). At a singular point (pole, apex) J̄ = 0 and the
 // Beltramians are not finite; callers keep such nodes fixed. noexcept. Cost: ~60 flops.
+// Knot lines (surface_metric_in_cell): where the surface is only C1 (a rational circle's double
+// knots every quarter turn, the seam of a closed circle), S_uu (S_vv) jumps across a line u = const
+// (v = const), so do the Beltramians. The central second differences of the exact grid at a node
+// whose stencil straddles such a line are the hat-weighted averages of the exact second
+// derivatives, which jump there, while the pointwise Beltramians hold one side's value: an O(1)
+// truncation error on a line of nodes (a line source), first-order accuracy. surface_metric_in_cell
+// adds to the pointwise Beltramians at such a node their jump across the line times the share of
+// the node's discrete operator that lies beyond it: the hat weight (1 - t)^2 / 2 beyond the
+// fraction t of the way to the neighbour, per index direction, weighted by how the line cuts the
+// stencil (the jump of the exact map's second derivatives across a line x = const is a n n^T with
+// n = (x_xi, x_eta)). The jump is evaluated at the node's own v (u) just either side of the line.
+// Exact for grid lines along the parameter lines (surfaces of revolution); otherwise the cross
+// term's share is the mean of the two directions'. docs/method.md "Knot lines" has the measured
+// figures (and why the flux form alone is not enough).
+// Cost of surface_metric_in_cell: 2 extra evaluations per straddled line, only at nodes beside
+// knot lines; a scan of the (few) lines otherwise.
 // Symbols: docs/method.md "Symbol table". See also: grid_metric.h, elliptic_residual.h.
 #pragma once
 
+#include "surfgrid/nurbs/bspline.h"
 #include "surfgrid/nurbs/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace sg::smooth {
 
@@ -46,6 +65,111 @@ inline SurfaceMetric surface_metric(const nurbs::SurfaceDerivatives& d) noexcept
   m.beltrami_u = g22_u - g12_v - (g22 * jac_u - g12 * jac_v) / jac;
   // (3.15): J̄[(ḡ11/J̄)_v - (ḡ12/J̄)_u] = ḡ11_v - ḡ12_u - (ḡ11 J̄_v - ḡ12 J̄_u)/J̄.
   m.beltrami_v = g11_v - g12_u - (g11 * jac_v - g12 * jac_u) / jac;
+  return m;
+}
+
+/// Parameter lines across which the surface's second derivatives may jump: interior knots of
+/// multiplicity >= degree - 1 (continuity C1 or less) strictly inside the domain, per direction,
+/// plus the domain's ends in a direction where the grid wraps round a seam (a closed rational
+/// circle is only C1 there; on a smooth seam the cell difference is merely another second-order
+/// discretization).
+struct KnotLines {
+  std::vector<double> u, v;
+  bool empty() const { return u.empty() && v.empty(); }
+};
+
+inline std::vector<double> c1_knots(const std::vector<double>& knots, int degree, double lo,
+                                    double hi) {
+  std::vector<double> out;
+  const double tol = 1e-12 * std::max(1.0, std::fabs(hi - lo));
+  for (size_t k = 0; k < knots.size();) {
+    size_t e = k;
+    while (e < knots.size() && knots[e] == knots[k]) ++e;
+    const int multiplicity = int(e - k);
+    if (multiplicity >= std::max(1, degree - 1) && knots[k] > lo + tol && knots[k] < hi - tol)
+      out.push_back(knots[k]);
+    k = e;
+  }
+  return out;
+}
+
+inline KnotLines c1_knot_lines(const nurbs::BSplineSurface& s, double u_min, double u_max,
+                               double v_min, double v_max, bool seam_u, bool seam_v) {
+  KnotLines k;
+  k.u = c1_knots(s.knots_u, s.degree_u, u_min, u_max);
+  k.v = c1_knots(s.knots_v, s.degree_v, v_min, v_max);
+  if (seam_u) k.u.push_back(u_min), k.u.push_back(u_max);
+  if (seam_v) k.v.push_back(v_min), k.v.push_back(v_max);
+  return k;
+}
+
+/// The share of a central second difference from node 0 towards a neighbour at offset `d`
+/// (parameter difference, index step 1) that lies beyond a line at offset `k` from the node:
+/// the hat function's weight (1 - t)^2 / 2 beyond t = k / d, 0 if the line is not crossed.
+inline double beyond_weight(double k, double d) noexcept {
+  if (d == 0 || k * d <= 0 || std::fabs(k) >= std::fabs(d)) return 0.0;
+  const double t = k / d;
+  return 0.5 * (1 - t) * (1 - t);
+}
+
+/// The surface metric at the node (u,v) with derivatives d, corrected for the knot lines its
+/// stencil straddles (see the top of this file). u9, v9: the node's 3x3 stencil stored [a + 3 b]
+/// (elliptic_residual.h's NodeStencil layout), absolute or relative to the centre (only
+/// differences from index 4 are used). `eval(u, v)` returns the surface derivatives at any
+/// parameter (wrapping seams as the caller's sampler does).
+template <class Eval>
+SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double u, double v,
+                                     const double* u9, const double* v9, const KnotLines& knots,
+                                     Eval&& eval) {
+  SurfaceMetric m = surface_metric(d);
+  if (knots.empty() || !(m.surface_jacobian > 0)) return m;
+  const double u_xi = 0.5 * (u9[5] - u9[3]), u_eta = 0.5 * (u9[7] - u9[1]);
+  const double v_xi = 0.5 * (v9[5] - v9[3]), v_eta = 0.5 * (v9[7] - v9[1]);
+  // Grid metric (3.18) of the node.
+  const double a = m.surface_g11, b = m.surface_g12, c = m.surface_g22;
+  const double g11 = a * u_xi * u_xi + 2 * b * u_xi * v_xi + c * v_xi * v_xi;
+  const double g12 = a * u_xi * u_eta + b * (u_xi * v_eta + u_eta * v_xi) + c * v_xi * v_eta;
+  const double g22 = a * u_eta * u_eta + 2 * b * u_eta * v_eta + c * v_eta * v_eta;
+  const double width = 1e-9;
+  for (int dir = 0; dir < 2; ++dir) {
+    const std::vector<double>& lines = dir == 0 ? knots.u : knots.v;
+    const double* x9 = dir == 0 ? u9 : v9;
+    const double x0 = dir == 0 ? u : v;
+    const double x_xi = dir == 0 ? u_xi : v_xi, x_eta = dir == 0 ? u_eta : v_eta;
+    const double dm_xi = x9[3] - x9[4], dp_xi = x9[5] - x9[4];
+    const double dm_eta = x9[1] - x9[4], dp_eta = x9[7] - x9[4];
+    for (double line : lines) {
+      const double k = line - x0;
+      // The evaluator takes the span at or after a knot: a node on the line sits on its far side.
+      const double w_xi = std::max(beyond_weight(k, dm_xi), beyond_weight(k, dp_xi));
+      const double w_eta = std::max(beyond_weight(k, dm_eta), beyond_weight(k, dp_eta));
+      double w_xi0 = w_xi, w_eta0 = w_eta;
+      if (k == 0) { // on the line: the part on the lower side counts as beyond
+        w_xi0 = 0.5 * (dm_xi < 0 || dp_xi < 0), w_eta0 = 0.5 * (dm_eta < 0 || dp_eta < 0);
+      }
+      if (w_xi0 == 0 && w_eta0 == 0) continue;
+      // The jump of the second derivatives across the line x = line is a n n^T with n the
+      // line's normal in index space, (x_xi, x_eta): its share in the discrete operator
+      // g22 (.)_xixi - 2 g12 (.)_xieta + g11 (.)_etaeta relative to the pointwise one.
+      const double full = g22 * x_xi * x_xi - 2 * g12 * x_xi * x_eta + g11 * x_eta * x_eta;
+      if (!(std::fabs(full) > 0)) continue;
+      const double share = (g22 * x_xi * x_xi * w_xi0 + g11 * x_eta * x_eta * w_eta0 -
+                            2 * g12 * x_xi * x_eta * 0.5 * (w_xi0 + w_eta0)) /
+                           full;
+      // The jump of the Beltramians from the node's side to the far side of the line.
+      const double eps = width * std::max(1.0, std::fabs(line));
+      const bool node_below = k > 0;
+      const double near_x = node_below ? line - eps : line + eps;
+      const double far_x = node_below ? line + eps : line - eps;
+      const SurfaceMetric near_m = surface_metric(dir == 0 ? eval(near_x, v) : eval(u, near_x));
+      const SurfaceMetric far_m = surface_metric(dir == 0 ? eval(far_x, v) : eval(u, far_x));
+      const double jump_u = far_m.beltrami_u - near_m.beltrami_u;
+      const double jump_v = far_m.beltrami_v - near_m.beltrami_v;
+      if (!std::isfinite(jump_u) || !std::isfinite(jump_v)) continue;
+      m.beltrami_u += share * jump_u;
+      m.beltrami_v += share * jump_v;
+    }
+  }
   return m;
 }
 
