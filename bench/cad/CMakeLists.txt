@@ -1,5 +1,5 @@
-# bench_cad: sg-import's library path (read, transfer, NurbsConvert, conversion, patch file
-# written) against a bare OpenCASCADE read + transfer, on the five largest multi-face files.
+# bench_cad: sg-import's library path (read, transfer, conversion, patch file written) against a
+# bare OpenCASCADE read + transfer, side by side, on the five largest multi-face files.
 add_executable(bench_cad bench_import.cpp)
 target_compile_options(bench_cad PRIVATE ${SG_WARNINGS})
 target_link_libraries(bench_cad PRIVATE sg::cad sg::io sg::core)

@@ -1,5 +1,6 @@
 #include "surfgrid/cad/import_step_iges.h"
 
+#include "direct_face.h"
 #include "extend_surface.h"
 #include "face_topology.h"
 #include "occt_nurbs.h"
@@ -36,8 +37,15 @@
 #include <TopoDS.hxx>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <functional>
 #include <map>
+#include <optional>
+#include <thread>
 
 namespace sg::cad {
 
@@ -51,203 +59,212 @@ double millimetres_per_unit(const std::string& unit) {
 
 namespace {
 
-struct Converter {
-  const std::string& path;
-  double scale;
-  TopTools_IndexedMapOfShape edges;                  // of the model: edge id = index
-  TopTools_DataMapOfShapeInteger converted_edge_ids; // converted edge -> id
-  std::vector<char> edge_done;
-  std::vector<io::Edge> table; // by edge id; filled in place, copied out in id order (moving an
-                               // io::Edge trips GCC 12's -Wmaybe-uninitialized in std::sort)
-  io::PatchFile& out;
-  std::vector<std::string>& warnings;
+std::string place(int face_id) {
+  return "face " + std::to_string(face_id);
+}
 
-  std::string place(int face_id) const { return "face " + std::to_string(face_id); }
-
-  // The face's surface as a B-spline. NurbsConvert leaves B-spline faces as they are and turns
-  // the others into B-splines; Bezier or trimmed leftovers are converted here.
-  Handle(Geom_BSplineSurface) face_surface(const TopoDS_Face& face, int face_id) {
-    Handle(Geom_Surface) s = BRep_Tool::Surface(face); // with the face's location applied
-    if (s.IsNull()) throw_bad_input(path, place(face_id), "face without a surface");
-    while (auto t = Handle(Geom_RectangularTrimmedSurface)::DownCast(s)) s = t->BasisSurface();
-    if (auto b = Handle(Geom_BSplineSurface)::DownCast(s)) return b;
-    if (s->IsKind(STANDARD_TYPE(Geom_BezierSurface)))
-      return GeomConvert::SurfaceToBSplineSurface(s);
-    double u0, u1, v0, v1;
-    BRepTools::UVBounds(face, u0, u1, v0, v1);
-    warnings.push_back(place(face_id) + ": surface not converted by NurbsConvert; converted on "
-                                        "its parametric box");
-    return GeomConvert::SurfaceToBSplineSurface(
-        new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1));
-  }
-
-  static nurbs::BSplineCurve pcurve(const TopoDS_Edge& edge, const TopoDS_Face& face, double& first,
-                                    double& last) {
-    Handle(Geom2d_Curve) c = BRep_Tool::CurveOnSurface(edge, face, first, last);
-    if (c.IsNull()) return {};
-    while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
-    if (auto b = Handle(Geom2d_BSplineCurve)::DownCast(c)) return to_nurbs(*b);
-    // Lines keep their parameter (degree-1 B-spline); conics are re-parametrised.
-    Handle(Geom2d_BSplineCurve) b =
-        Geom2dConvert::CurveToBSplineCurve(new Geom2d_TrimmedCurve(c, first, last));
-    first = b->FirstParameter();
-    last = b->LastParameter();
-    return to_nurbs(*b);
-  }
-
-  int edge_id(const TopoDS_Edge& edge, int face_id) {
-    int id = 0;
-    if (!converted_edge_ids.Find(edge, id) || id == 0)
-      throw_bad_input(path, place(face_id), "edge not found in the model's edge map");
-    if (edge_done[size_t(id)]) return id;
-    edge_done[size_t(id)] = 1;
-    io::Edge& e = table[size_t(id)];
-    e.id = id;
-    e.degenerate = BRep_Tool::Degenerated(edge);
-    if (!e.degenerate) {
-      double f = 0, l = 0;
-      Handle(Geom_Curve) c = BRep_Tool::Curve(edge, f, l);
-      if (c.IsNull()) {
-        // IGES trimming curves given only in (u,v): build the 3D curve from the pcurve, to the
-        // edge's tolerance; BuildCurve3d raises the tolerance to what it reached.
-        BRepLib::BuildCurve3d(edge, std::max(BRep_Tool::Tolerance(edge), Precision::Confusion()));
-        c = BRep_Tool::Curve(edge, f, l);
-      }
-      if (c.IsNull()) {
-        warnings.push_back(place(face_id) + ": edge " + std::to_string(id) +
-                           " has no 3D curve; written without one");
-      } else {
-        while (auto t = Handle(Geom_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
-        Handle(Geom_BSplineCurve) b = Handle(Geom_BSplineCurve)::DownCast(c);
-        if (b.IsNull()) {
-          b = GeomConvert::CurveToBSplineCurve(new Geom_TrimmedCurve(c, f, l));
-          f = b->FirstParameter();
-          l = b->LastParameter();
-        }
-        e.curve.emplace(to_nurbs(*b, scale));
-        e.t_first = f;
-        e.t_last = l;
-      }
-    }
-    e.tolerance = BRep_Tool::Tolerance(edge) * scale;
-    return id;
-  }
-
-  io::Patch patch(const TopoDS_Face& original, const TopoDS_Face& converted_in, int face_id) {
-    const TopoDS_Face converted = TopoDS::Face(converted_in.Oriented(TopAbs_FORWARD));
-    io::Patch p;
-    p.id = face_id;
-    p.source_type = surface_type_name(original);
-    p.name = "face " + std::to_string(face_id) + " (" + p.source_type + ")";
-    p.reversed = original.Orientation() == TopAbs_REVERSED;
-    p.surface = to_nurbs(*face_surface(converted, face_id), scale);
-    nurbs::validate(p.surface, place(face_id) + " surface");
-
-    for (const FaceWire& wire : face_wires(converted)) {
-      io::Loop loop;
-      loop.outer = wire.outer;
-      for (const TopoDS_Edge& edge : wire.edges) {
-        io::EdgeUse use;
-        use.pcurve = pcurve(edge, converted, use.t_first, use.t_last);
-        if (use.pcurve.poles.empty())
-          throw_bad_input(path, place(face_id), "edge without a 2D curve on the face");
-        use.edge_id = edge_id(edge, face_id);
-        use.reversed = edge.Orientation() == TopAbs_REVERSED;
-        use.seam = BRep_Tool::IsClosed(edge, converted);
-        loop.edges.push_back(std::move(use));
-      }
-      if (!loop.edges.empty()) p.loops.push_back(std::move(loop));
-    }
-
-    // The domain: the face's (u,v) box. BRepTools::UVBounds clamps it to the surface's
-    // domain, but trimming curves may run a little outside it (up to 1e-3 of the range in
-    // hammer_occt.igs); then the surface is extended exactly (extend_surface.h) and the box
-    // taken from the pcurves themselves.
-    BRepTools::UVBounds(converted, p.u_min, p.u_max, p.v_min, p.v_max);
-    Bnd_Box2d poles_box;
-    for (const io::Loop& loop : p.loops)
-      for (const io::EdgeUse& use : loop.edges)
-        for (const Vec3& q : use.pcurve.poles) poles_box.Add(gp_Pnt2d(q.x, q.y));
-    if (!poles_box.IsVoid()) {
-      double a, b, c, d;
-      poles_box.Get(a, c, b, d);
-      if (a < p.u_min || b > p.u_max || c < p.v_min || d > p.v_max) {
-        Bnd_Box2d exact; // the convex hull of the poles overestimates; measure the curves
-        for (const FaceWire& wire : face_wires(converted))
-          for (const TopoDS_Edge& edge : wire.edges) {
-            double f, l;
-            Handle(Geom2d_Curve) c2 = BRep_Tool::CurveOnSurface(edge, converted, f, l);
-            if (!c2.IsNull()) BndLib_Add2dCurve::AddOptimal(c2, f, l, 0.0, exact);
-          }
-        if (!exact.IsVoid()) {
-          exact.Get(a, c, b, d);
-          p.u_min = std::min(p.u_min, a);
-          p.u_max = std::max(p.u_max, b);
-          p.v_min = std::min(p.v_min, c);
-          p.v_max = std::max(p.v_max, d);
-        }
-      }
-    }
-    extend_surface(p.surface, p.u_min, p.u_max, p.v_min, p.v_max);
-    clamp_domain(p.u_min, p.u_max, p.surface.u_first(), p.surface.u_last(), p.surface.periodic_u);
-    clamp_domain(p.v_min, p.v_max, p.surface.v_first(), p.surface.v_last(), p.surface.periodic_v);
-    return p;
-  }
-
-  // UVBounds comes from the pcurves' boxes, which may stick out of the surface a little.
-  static void clamp_domain(double& lo, double& hi, double first, double last, bool periodic) {
-    if (periodic) {
-      if (hi - lo > last - first) hi = lo + (last - first);
-      return;
-    }
-    lo = std::max(lo, first);
-    hi = std::min(hi, last);
-  }
+struct Pcurve {
+  Handle(Geom2d_BSplineCurve) curve;
+  double first = 0, last = 0;
 };
 
-// True when some face, 3D curve or pcurve is not already a B-spline, Bezier or line: only then
-// is NurbsConvert needed (rational 3D curves count as not simple, see below). Files of
-// polynomial B-spline faces only (bearing_occt.igs, hammer_occt.igs) skip
-// it; it cost them 1.5x the read and transfer (bench/cad). Lines convert to degree-1 B-splines
-// with the same parameter, so pcurves and 3D curves stay in step without it.
-bool needs_nurbs_convert(const TopoDS_Shape& shape) {
-  auto simple_surface = [](Handle(Geom_Surface) s) {
-    while (auto t = Handle(Geom_RectangularTrimmedSurface)::DownCast(s)) s = t->BasisSurface();
-    return s->IsKind(STANDARD_TYPE(Geom_BSplineSurface)) ||
-           s->IsKind(STANDARD_TYPE(Geom_BezierSurface));
-  };
-  // A rational 3D curve beside a polynomial pcurve is where files claim SameParameter without
-  // it (as1_ideas_bspline.stp: 0.017 mm at 1e-7 tolerance); NurbsConvert re-fits those pcurves.
-  auto simple_curve = [](Handle(Geom_Curve) c) {
-    while (auto t = Handle(Geom_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
-    if (auto b = Handle(Geom_BSplineCurve)::DownCast(c)) {
-      const TColStd_Array1OfReal* w = b->Weights();
-      if (!w) return true;
-      for (int i = w->Lower(); i <= w->Upper(); ++i)
-        if ((*w)(i) != (*w)(w->Lower())) return false;
-      return true;
+// The pcurve of a face NurbsConvert has converted (all B-splines then), or of any face: lines
+// keep their parameter (degree-1 B-spline); conics are re-parametrised.
+Pcurve converted_pcurve(const TopoDS_Edge& edge, const TopoDS_Face& face) {
+  Pcurve out;
+  Handle(Geom2d_Curve) c = BRep_Tool::CurveOnSurface(edge, face, out.first, out.last);
+  if (c.IsNull()) return out;
+  while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
+  if (auto b = Handle(Geom2d_BSplineCurve)::DownCast(c)) {
+    out.curve = b;
+    return out;
+  }
+  out.curve = Geom2dConvert::CurveToBSplineCurve(new Geom2d_TrimmedCurve(c, out.first, out.last));
+  out.first = out.curve->FirstParameter();
+  out.last = out.curve->LastParameter();
+  return out;
+}
+
+// A face NurbsConvert did not turn into a B-spline (Bezier or trimmed leftovers): converted on
+// its parametric box.
+Handle(Geom_BSplineSurface) converted_surface(const std::string& path, const TopoDS_Face& face,
+                                              int face_id, std::vector<std::string>& warnings) {
+  Handle(Geom_Surface) s = BRep_Tool::Surface(face); // with the face's location applied
+  if (s.IsNull()) throw_bad_input(path, place(face_id), "face without a surface");
+  while (auto t = Handle(Geom_RectangularTrimmedSurface)::DownCast(s)) s = t->BasisSurface();
+  if (auto b = Handle(Geom_BSplineSurface)::DownCast(s)) return b;
+  if (s->IsKind(STANDARD_TYPE(Geom_BezierSurface))) return GeomConvert::SurfaceToBSplineSurface(s);
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  warnings.push_back(place(face_id) + ": surface not converted by NurbsConvert; converted on "
+                                      "its parametric box");
+  return GeomConvert::SurfaceToBSplineSurface(
+      new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1));
+}
+
+// UVBounds comes from the pcurves' boxes, which may stick out of the surface a little.
+void clamp_domain(double& lo, double& hi, double first, double last, bool periodic) {
+  if (periodic) {
+    if (hi - lo > last - first) hi = lo + (last - first);
+    return;
+  }
+  lo = std::max(lo, first);
+  hi = std::min(hi, last);
+}
+
+// One face as a patch. `walked` is the FORWARD face whose wires are walked (the model's face,
+// or NurbsConvert's copy of it); `pcurve_of` gives each edge use's pcurve in the surface's
+// (u,v) and `id_of` the model's edge id. Reads the shape only.
+io::Patch build_patch(const std::string& path, double scale, const TopoDS_Face& original,
+                      const TopoDS_Face& walked, const Handle(Geom_BSplineSurface) & surface,
+                      int face_id, const std::function<Pcurve(const TopoDS_Edge&)>& pcurve_of,
+                      const std::function<int(const TopoDS_Edge&)>& id_of) {
+  io::Patch p;
+  p.id = face_id;
+  p.source_type = surface_type_name(original);
+  p.name = "face " + std::to_string(face_id) + " (" + p.source_type + ")";
+  p.reversed = original.Orientation() == TopAbs_REVERSED;
+  p.surface = to_nurbs(*surface, scale);
+  nurbs::validate(p.surface, place(face_id) + " surface");
+
+  std::vector<Pcurve> curves; // for the exact (u,v) box below
+  for (const FaceWire& wire : face_wires(walked)) {
+    io::Loop loop;
+    loop.outer = wire.outer;
+    for (const TopoDS_Edge& edge : wire.edges) {
+      io::EdgeUse use;
+      const Pcurve pc = pcurve_of(edge);
+      if (pc.curve.IsNull())
+        throw_bad_input(path, place(face_id), "edge without a 2D curve on the face");
+      use.pcurve = to_nurbs(*pc.curve);
+      use.t_first = pc.first;
+      use.t_last = pc.last;
+      use.edge_id = id_of(edge);
+      use.reversed = edge.Orientation() == TopAbs_REVERSED;
+      use.seam = BRep_Tool::IsClosed(edge, walked);
+      loop.edges.push_back(std::move(use));
+      curves.push_back(pc);
     }
-    return c->IsKind(STANDARD_TYPE(Geom_Line));
-  };
-  auto simple_pcurve = [](Handle(Geom2d_Curve) c) {
-    while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
-    return c->IsKind(STANDARD_TYPE(Geom2d_BSplineCurve)) || c->IsKind(STANDARD_TYPE(Geom2d_Line)) ||
-           c->IsKind(STANDARD_TYPE(Geom2d_BezierCurve));
-  };
-  for (TopExp_Explorer f(shape, TopAbs_FACE); f.More(); f.Next()) {
-    const TopoDS_Face face = TopoDS::Face(f.Current());
-    const Handle(Geom_Surface) s = BRep_Tool::Surface(face);
-    if (s.IsNull() || !simple_surface(s)) return true;
-    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
-      const TopoDS_Edge edge = TopoDS::Edge(e.Current());
-      double a, b;
-      const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, a, b);
-      if (!c.IsNull() && !simple_curve(c)) return true;
-      const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(edge, face, a, b);
-      if (pc.IsNull() || !simple_pcurve(pc)) return true;
+    if (!loop.edges.empty()) p.loops.push_back(std::move(loop));
+  }
+
+  // The domain: the face's (u,v) box. BRepTools::UVBounds clamps it to the surface's
+  // domain, but trimming curves may run a little outside it (up to 1e-3 of the range in
+  // hammer_occt.igs); then the surface is extended exactly (extend_surface.h) and the box
+  // taken from the pcurves themselves.
+  BRepTools::UVBounds(walked, p.u_min, p.u_max, p.v_min, p.v_max);
+  Bnd_Box2d poles_box;
+  for (const io::Loop& loop : p.loops)
+    for (const io::EdgeUse& use : loop.edges)
+      for (const Vec3& q : use.pcurve.poles) poles_box.Add(gp_Pnt2d(q.x, q.y));
+  if (!poles_box.IsVoid()) {
+    double a, b, c, d;
+    poles_box.Get(a, c, b, d);
+    if (a < p.u_min || b > p.u_max || c < p.v_min || d > p.v_max) {
+      Bnd_Box2d exact; // the convex hull of the poles overestimates; measure the curves
+      for (const Pcurve& pc : curves)
+        BndLib_Add2dCurve::AddOptimal(pc.curve, pc.first, pc.last, 0.0, exact);
+      if (!exact.IsVoid()) {
+        exact.Get(a, c, b, d);
+        p.u_min = std::min(p.u_min, a);
+        p.u_max = std::max(p.u_max, b);
+        p.v_min = std::min(p.v_min, c);
+        p.v_max = std::max(p.v_max, d);
+      }
     }
   }
-  return false;
+  extend_surface(p.surface, p.u_min, p.u_max, p.v_min, p.v_max);
+  clamp_domain(p.u_min, p.u_max, p.surface.u_first(), p.surface.u_last(), p.surface.periodic_u);
+  clamp_domain(p.v_min, p.v_max, p.surface.v_first(), p.surface.v_last(), p.surface.periodic_v);
+  return p;
+}
+
+struct FaceResult {
+  std::optional<io::Patch> patch;
+  bool needs_nurbs_convert = false;
+  bool invalid = false;                       // BRepCheck, when the reader reported failures
+  std::vector<std::pair<int, double>> raised; // edge id, tolerance of NurbsConvert's edge
+  std::vector<std::string> warnings;
+  std::exception_ptr error; // an sg::Error, rethrown in face order
+};
+
+// Faces whose parameters the B-spline form keeps, straight from the model (direct_face.h);
+// nothing is written to the shape, so this runs on several threads.
+void convert_direct(const std::string& path, double scale, const TopoDS_Face& original, int face_id,
+                    const TopTools_IndexedMapOfShape& edges, const std::vector<EdgeCurve>& curves,
+                    FaceResult& r) {
+  const DirectFace direct(original);
+  if (!direct.ok()) {
+    r.needs_nurbs_convert = true;
+    return;
+  }
+  const TopoDS_Face walked = TopoDS::Face(original.Oriented(TopAbs_FORWARD));
+  struct NotExact {};
+  auto id_of = [&](const TopoDS_Edge& e) {
+    const int id = edges.FindIndex(e);
+    if (id == 0) throw_bad_input(path, place(face_id), "edge not found in the model's edge map");
+    return id;
+  };
+  auto pcurve_of = [&](const TopoDS_Edge& e) {
+    const int id = id_of(e);
+    const auto pc = direct.pcurve(e, curves[size_t(id)]);
+    if (!pc) throw NotExact{};
+    if (pc->gap > BRep_Tool::Tolerance(e)) r.raised.push_back({id, pc->gap});
+    return Pcurve{pc->curve, pc->first, pc->last};
+  };
+  try {
+    r.patch =
+        build_patch(path, scale, original, walked, direct.surface(), face_id, pcurve_of, id_of);
+  } catch (const NotExact&) {
+    r.needs_nurbs_convert = true;
+    r.raised.clear();
+  }
+}
+
+// The other faces: BRepBuilderAPI_NurbsConvert on the face alone (it re-projects the pcurves).
+// It updates the tolerances of vertices it shares with other faces: one face at a time.
+void convert_with_nurbs_convert(const std::string& path, double scale, const TopoDS_Face& original,
+                                int face_id, const TopTools_IndexedMapOfShape& edges,
+                                FaceResult& r) {
+  BRepBuilderAPI_NurbsConvert one(original, false);
+  const TopoDS_Face face = TopoDS::Face(one.Shape());
+  TopTools_DataMapOfShapeInteger ids; // NurbsConvert's edge -> model edge id
+  TopTools_IndexedMapOfShape face_edges;
+  TopExp::MapShapes(original, TopAbs_EDGE, face_edges);
+  for (int i = 1; i <= face_edges.Extent(); ++i) {
+    const TopoDS_Shape converted = one.ModifiedShape(face_edges(i));
+    const int id = edges.FindIndex(face_edges(i));
+    ids.Bind(converted, id);
+    r.raised.push_back({id, BRep_Tool::Tolerance(TopoDS::Edge(converted))});
+  }
+  const TopoDS_Face walked = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
+  auto id_of = [&](const TopoDS_Edge& e) {
+    int id = 0;
+    if (!ids.Find(e, id) || id == 0)
+      throw_bad_input(path, place(face_id), "edge not found in the model's edge map");
+    return id;
+  };
+  auto pcurve_of = [&](const TopoDS_Edge& e) { return converted_pcurve(e, walked); };
+  r.patch =
+      build_patch(path, scale, original, walked,
+                  converted_surface(path, walked, face_id, r.warnings), face_id, pcurve_of, id_of);
+}
+
+// Runs fn(i) for i in [0, n) on up to two threads (the machine's cores); results go to
+// per-index slots, so the output does not depend on the scheduling.
+void parallel_for(size_t n, const std::function<void(size_t)>& fn) {
+  const unsigned threads = std::min<unsigned>(2, std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < n; i = next++) fn(i);
+  };
+  if (threads < 2 || n < 2) {
+    work();
+    return;
+  }
+  std::thread helper(work);
+  work();
+  helper.join();
 }
 
 } // namespace
@@ -273,64 +290,105 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
                       "face " + std::to_string(id) + " does not exist (the model has " +
                           std::to_string(model.faces.Extent()) + " faces)");
 
-  // Edge ids: indices into the model's edge map; the converted edges are looked up through
-  // the converter's history.
-  Converter conv{path, scale, {}, {}, {}, {}, out, result.warnings};
-  TopExp::MapShapes(model.shape, TopAbs_EDGE, conv.edges);
-  conv.edge_done.assign(size_t(conv.edges.Extent()) + 1, 0);
-  conv.table.resize(conv.edge_done.size());
-
-  BRepBuilderAPI_NurbsConvert whole;
-  bool whole_done = false;
-  const bool convert = needs_nurbs_convert(model.shape);
-  if (!convert)
-    for (int i = 1; i <= conv.edges.Extent(); ++i) conv.converted_edge_ids.Bind(conv.edges(i), i);
-  try {
-    if (convert) whole.Perform(model.shape, false);
-    whole_done = convert && whole.IsDone();
-    if (whole_done)
-      for (int i = 1; i <= conv.edges.Extent(); ++i)
-        conv.converted_edge_ids.Bind(whole.ModifiedShape(conv.edges(i)), i);
-  } catch (const Standard_Failure& e) {
-    whole_done = false;
-    conv.converted_edge_ids.Clear();
-    result.warnings.push_back(std::string("converting the whole model to B-splines failed (") +
-                              e.GetMessageString() + "); converting face by face");
-  }
-
-  for (int id : ids) {
-    const TopoDS_Face original = TopoDS::Face(model.faces(id));
-    try {
-      TopoDS_Face face;
-      if (!convert) {
-        face = original;
-      } else if (whole_done) {
-        face = TopoDS::Face(whole.ModifiedShape(original));
-      } else {
-        BRepBuilderAPI_NurbsConvert one(original, false);
-        face = TopoDS::Face(one.Shape());
-        TopTools_IndexedMapOfShape face_edges;
-        TopExp::MapShapes(original, TopAbs_EDGE, face_edges);
-        for (int i = 1; i <= face_edges.Extent(); ++i)
-          conv.converted_edge_ids.Bind(one.ModifiedShape(face_edges(i)),
-                                       conv.edges.FindIndex(face_edges(i)));
+  // Edge ids: indices into the model's edge map. IGES trimming curves given only in (u,v) get
+  // a 3D curve built from the pcurve, to the edge's tolerance (BuildCurve3d raises the
+  // tolerance to what it reached); that writes to the shape, so it is done here, serially.
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(model.shape, TopAbs_EDGE, edges);
+  std::vector<char> used(size_t(edges.Extent()) + 1, 0);
+  for (int id : ids)
+    for (TopExp_Explorer e(model.faces(id), TopAbs_EDGE); e.More(); e.Next())
+      used[size_t(edges.FindIndex(e.Current()))] = 1;
+  for (int i = 1; i <= edges.Extent(); ++i) {
+    const TopoDS_Edge edge = TopoDS::Edge(edges(i));
+    if (!used[size_t(i)] || BRep_Tool::Degenerated(edge)) continue;
+    double f, l;
+    if (BRep_Tool::Curve(edge, f, l).IsNull()) {
+      try {
+        BRepLib::BuildCurve3d(edge, std::max(BRep_Tool::Tolerance(edge), Precision::Confusion()));
+      } catch (const Standard_Failure&) {
       }
-      out.patches.push_back(conv.patch(original, face, id));
-    } catch (const Standard_Failure& e) {
-      result.warnings.push_back(
-          conv.place(id) + ": skipped, OpenCASCADE cannot convert it: " + e.GetMessageString());
     }
   }
-  for (size_t id = 1; id < conv.table.size(); ++id)
-    if (conv.edge_done[id]) out.edges.push_back(conv.table[id]);
+  std::vector<EdgeCurve> curves(used.size());
+  parallel_for(used.size() - 1, [&](size_t k) {
+    if (used[k + 1]) {
+      try {
+        curves[k + 1] = convert_edge_curve(TopoDS::Edge(edges(int(k) + 1)));
+      } catch (const Standard_Failure&) {
+        curves[k + 1] = EdgeCurve{}; // reported below as an edge without a 3D curve
+      }
+    }
+  });
 
-  if (model.entities_failed > 0) {
+  // Faces: the direct conversion on two threads, NurbsConvert for the rest, one at a time.
+  const bool check_validity = model.entities_failed > 0;
+  std::vector<FaceResult> faces(ids.size());
+  auto guarded = [&](size_t k, const std::function<void()>& fn) {
+    try {
+      fn();
+    } catch (const Standard_Failure& e) {
+      faces[k].patch.reset();
+      faces[k].needs_nurbs_convert = false;
+      faces[k].warnings.push_back(
+          place(ids[k]) + ": skipped, OpenCASCADE cannot convert it: " + e.GetMessageString());
+    } catch (const Error&) {
+      faces[k].error = std::current_exception();
+    }
+  };
+  parallel_for(ids.size(), [&](size_t k) {
+    const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
+    guarded(k, [&] { convert_direct(path, scale, original, ids[k], edges, curves, faces[k]); });
+    if (check_validity) faces[k].invalid = !BRepCheck_Analyzer(original).IsValid();
+  });
+  for (size_t k = 0; k < ids.size(); ++k) {
+    if (!faces[k].needs_nurbs_convert) continue;
+    const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
+    guarded(k, [&] { convert_with_nurbs_convert(path, scale, original, ids[k], edges, faces[k]); });
+  }
+
+  std::vector<double> tolerance(used.size(), 0.0);
+  for (size_t i = 1; i < used.size(); ++i)
+    if (used[i]) tolerance[i] = BRep_Tool::Tolerance(TopoDS::Edge(edges(int(i))));
+  std::vector<char> referenced(used.size(), 0);
+  for (size_t k = 0; k < ids.size(); ++k) {
+    FaceResult& r = faces[k];
+    if (r.error) std::rethrow_exception(r.error);
+    for (const auto& [id, tol] : r.raised)
+      tolerance[size_t(id)] = std::max(tolerance[size_t(id)], tol);
+    result.warnings.insert(result.warnings.end(), r.warnings.begin(), r.warnings.end());
+    if (!r.patch) continue;
+    for (const io::Loop& loop : r.patch->loops)
+      for (const io::EdgeUse& use : loop.edges) referenced[size_t(use.edge_id)] = 1;
+    out.patches.push_back(std::move(*r.patch));
+  }
+  for (size_t id = 1; id < used.size(); ++id) {
+    if (!referenced[id]) continue;
+    const TopoDS_Edge edge = TopoDS::Edge(edges(int(id)));
+    io::Edge e;
+    e.id = int(id);
+    e.degenerate = BRep_Tool::Degenerated(edge);
+    e.tolerance = tolerance[id] * scale;
+    if (!e.degenerate) {
+      if (curves[id].curve.IsNull()) {
+        result.warnings.push_back("edge " + std::to_string(id) +
+                                  " has no 3D curve; written without one");
+      } else {
+        e.curve.emplace(to_nurbs(*curves[id].curve, scale));
+        e.t_first = curves[id].first;
+        e.t_last = curves[id].last;
+      }
+    }
+    out.edges.push_back(e);
+  }
+
+  if (check_validity) {
     // Damaged records: say which of the faces that were read are not valid shapes.
     std::string invalid;
     int count = 0;
-    for (int id : ids) {
-      if (!BRepCheck_Analyzer(model.faces(id)).IsValid()) {
-        if (count < 20) invalid += (invalid.empty() ? "" : ", ") + std::to_string(id);
+    for (size_t k = 0; k < ids.size(); ++k) {
+      if (faces[k].invalid) {
+        if (count < 20) invalid += (invalid.empty() ? "" : ", ") + std::to_string(ids[k]);
         ++count;
       }
     }

@@ -11,13 +11,17 @@
 //  1. read_cad_model: checks the file (missing, directory, empty, binary, truncated STEP, no
 //     faces), repairs IGES parameter data that runs into column 65 (repair_iges_columns.h), reads
 //     with STEPControl_Reader / IGESControl_Reader, transfers all roots, optional ShapeFix_Shape.
-//  2. every face of the whole shape is converted by BRepBuilderAPI_NurbsConvert: planes, cylinders,
-//     cones, spheres, tori, revolution, extrusion and offset surfaces become exact (rational where
-//     needed) B-splines. Circles are represented exactly, but a rational B-spline cannot be
-//     parametrised by angle, so the patch's (u,v) are the B-spline's, not the analytic surface's;
-//     the face's pcurves are re-expressed in the same (u,v) by OpenCASCADE. Offset surfaces that
-//     have no exact B-spline form are approximated by OpenCASCADE (GeomConvert, tolerance 1e-4
-//     model units; import warns about these faces).
+//  2. every face becomes a B-spline face, one face at a time: B-spline, Bezier and plane faces
+//     directly (direct_face.h: the B-spline keeps the surface's parameters, so the file's
+//     pcurves stay as they are, exact, each checked against its 3D edge), on two threads;
+//     the others (cylinders, cones, spheres, tori, surfaces of revolution, extrusion, offset,
+//     and faces whose line or conic pcurves miss their edge) by BRepBuilderAPI_NurbsConvert on
+//     that face: exact (rational where needed) B-splines. Circles are represented exactly, but a
+//     rational B-spline cannot be parametrised by angle, so the patch's (u,v) are the
+//     B-spline's, not the analytic surface's; the face's pcurves are re-expressed in the same
+//     (u,v) by OpenCASCADE. Offset surfaces that have no exact B-spline form are approximated by
+//     OpenCASCADE (GeomConvert, tolerance 1e-4 model units; import warns about these faces).
+//     3D edge curves are converted once per model edge, as NurbsConvert converts them.
 //  3. occt_to_nurbs: the B-splines into nurbs::BSplineSurface / BSplineCurve; OpenCASCADE's
 //     periodic B-splines into the unwrapped periodic form of nurbs/bspline.h (n + p poles, the
 //     last p repeating the first p), weights read from the poles, not from IsURational().
@@ -35,7 +39,8 @@
 // (truncated), OpenCASCADE cannot parse it, it has no faces (e.g. a 2D drawing), a face id in
 // the selection does not exist, an unknown unit. Reading problems that still leave faces (e.g.
 // garbage inside some STEP records) are warnings, with the faces BRepCheck finds invalid.
-// Cost: dominated by OpenCASCADE's read and transfer; conversion is linear in the model size.
+// Cost: OpenCASCADE's read and transfer, plus NurbsConvert's re-projection for the analytic faces
+// (bench/cad); the direct faces are linear in the model size.
 // Hangs: none seen on the 41 sample files; OpenCASCADE gives no time bound for pathological input.
 // See also: read_cad_model (src), repair_iges_columns.h, detect_cad_format.h, face_selection.h,
 // list_faces.h, export_step_iges.h.
