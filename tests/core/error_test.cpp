@@ -12,6 +12,17 @@ TEST_CASE("Error what() is file: place: reason", "[core]") {
   CHECK(sg::exit_code(no_place.kind()) == 5);
 }
 
+TEST_CASE("Error what() stays one line when the input it quotes holds control characters",
+          "[core]") {
+  // fuzz_grid_file: a side kind "deg\nerate" (a JSON string with an escaped newline) made a
+  // two-line message.
+  sg::Error e(sg::ErrorKind::BadInput, "a\nb.sgrid", "/sides/2/kind",
+              "unknown side kind \"deg\nerate\x01\t\"");
+  CHECK(std::string(e.what()) ==
+        "a\\nb.sgrid: /sides/2/kind: unknown side kind \"deg\\nerate\\x01\\t\"");
+  CHECK(e.reason() == "unknown side kind \"deg\nerate\x01\t\""); // the reason itself is kept
+}
+
 TEST_CASE("parse_size accepts NIxNJ and rejects the rest", "[core]") {
   CHECK(sg::parse_size("101x61", "size") == std::pair<int, int>(101, 61));
   CHECK(sg::parse_size("3X4", "size") == std::pair<int, int>(3, 4));

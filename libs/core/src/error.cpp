@@ -2,6 +2,27 @@
 
 namespace sg {
 namespace {
+// Reasons often quote the input ("unknown side kind \"...\""), and a JSON string or a file name
+// may hold a newline: control characters are escaped so that what() stays one line.
+std::string one_line(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += {'\\', 'x', hex[u >> 4], hex[u & 15]};
+    else
+      out += c;
+  }
+  return out;
+}
+
 std::string join_message(const std::string& file, const std::string& place,
                          const std::string& reason) {
   std::string out;
@@ -10,7 +31,7 @@ std::string join_message(const std::string& file, const std::string& place,
     out += *part;
     out += ": ";
   }
-  return out + reason;
+  return one_line(out + reason);
 }
 } // namespace
 
