@@ -47,12 +47,30 @@ io::Grid initial(const io::Patch& patch, int n, bool exact_start) {
   test::tfi_interior(patch, g);
   return g;
 }
+
+// The sphere cap from latitude kCapLat to the pole (the side jmax collapsed to the pole), the
+// parallel's nodes uniform in longitude, the meridians' uniform in their parameter, TFI inside.
+const double kCapLat = 0.4, kCapLon = 1.3;
+io::Grid cap_initial(const io::Patch& patch, int n) {
+  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
+    if (j != 0) return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s, v};
+    const double a = kCapLon * s;
+    const Vec3 p{std::cos(kCapLat) * std::cos(a), std::cos(kCapLat) * std::sin(a),
+                 std::sin(kCapLat)};
+    return test::invert(patch.surface, p, {s, v});
+  });
+  test::tfi_interior(patch, g);
+  return g;
+}
 } // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes = {65, 129, 257, 513, 1025};
   int sor_max_size = 257, threads = 1;
-  bool history = false, exact_start = false;
+  bool history = false, exact_start = false, point = false;
+  std::string which = "zone"; // zone | cap (a pole) | sliding (zone, all sides orthogonal)
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
       sizes.clear();
@@ -65,20 +83,34 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++a]);
     } else if (!std::strcmp(argv[a], "--start") && a + 1 < argc) {
       exact_start = !std::strcmp(argv[++a], "exact");
+    } else if (!std::strcmp(argv[a], "--case") && a + 1 < argc) {
+      which = argv[++a];
+    } else if (!std::strcmp(argv[a], "--point")) {
+      point = true;
     } else if (!std::strcmp(argv[a], "--history")) {
       history = true;
     }
   }
-  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  const io::Patch patch =
+      which == "cap" ? test::make_patch(test::sphere_zone(kCapLat, 0.5 * kPi, kCapLon, 2.0))
+                     : test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  std::printf("case %s, start %s, %s smoother\n", which.c_str(),
+              which == "cap" ? "cap" : (exact_start ? "exact" : "arclength"),
+              point ? "point" : "line");
   std::printf("%-10s %8s %6s %10s %12s %10s %9s %s\n", "solver", "nodes", "iters", "seconds",
               "s/node", "rel.res", "floor", "stop");
   for (SolverKind solver : {SolverKind::multigrid, SolverKind::sor}) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
-      const io::Grid g = initial(patch, n, exact_start);
       EllipticOptions o;
+      io::Grid g = which == "cap" ? cap_initial(patch, n) : initial(patch, n, exact_start);
+      if (which == "sliding") {
+        for (auto& side : g.sides) side.kind = io::SideKind::line;
+        o.boundary = parse_boundary_conditions("all=orthogonal");
+      }
       o.solver = solver;
       o.threads = threads;
+      o.line_relaxation = !point;
       if (history)
         o.on_iteration = [](const IterationRecord& r) {
           std::printf("  %4d %.3e (floor %.1e) %.3f\n", r.iteration, r.relative_residual,
@@ -88,10 +120,11 @@ int main(int argc, char** argv) {
       const EllipticResult r = elliptic_smooth(patch, g, o);
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %9.1e %s%s\n",
+      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %9.1e %s%s%s\n",
                   solver == SolverKind::sor ? "sor" : "multigrid", n, n, r.iterations, sec,
                   sec / (double(n) * n), r.relative_residual, r.rounding_floor,
-                  stop_reason_name(r.stop), r.at_rounding_floor ? " at-rounding-floor" : "");
+                  stop_reason_name(r.stop), r.at_rounding_floor ? " at-rounding-floor" : "",
+                  r.sor_fallback ? " (sor-fallback)" : "");
       std::fflush(stdout);
     }
   }

@@ -254,6 +254,147 @@ void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettin
   }
 }
 
+namespace {
+
+constexpr double kLineStep = 0.5;
+
+// Per-thread work arrays of a line solve.
+struct LineBuffers {
+  std::vector<double> lower, diag, upper, rhs_u, rhs_v, w, z_u, z_v;
+  std::vector<char> moves; // the node is active and regular: it takes part in the solve
+  void resize(int m) {
+    for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v}) a->assign(m, 0.0);
+    moves.assign(m, 0);
+  }
+};
+
+// Thomas algorithm for lower[t] x[t-1] + diag[t] x[t] + upper[t] x[t+1] = rhs[t], two right-hand
+// sides, in place (rhs becomes x; w is scratch). lower[0] and upper[m-1] are ignored.
+void thomas(int m, const std::vector<double>& lower, const std::vector<double>& diag,
+            const std::vector<double>& upper, std::vector<double>& x_u, std::vector<double>& x_v,
+            std::vector<double>& w) {
+  double beta = diag[0];
+  x_u[0] /= beta, x_v[0] /= beta;
+  for (int t = 1; t < m; ++t) {
+    w[t] = upper[t - 1] / beta;
+    beta = diag[t] - lower[t] * w[t];
+    x_u[t] = (x_u[t] - lower[t] * x_u[t - 1]) / beta;
+    x_v[t] = (x_v[t] - lower[t] * x_v[t - 1]) / beta;
+  }
+  for (int t = m - 2; t >= 0; --t) {
+    x_u[t] -= w[t + 1] * x_u[t + 1];
+    x_v[t] -= w[t + 1] * x_v[t + 1];
+  }
+}
+
+// The same with the corner couplings lower[0] (row 0 to x[m-1]) and upper[m-1] (row m-1 to x[0])
+// of a closed line, by Sherman-Morrison (m >= 3).
+void cyclic_thomas(int m, LineBuffers& b) {
+  const double alpha = b.lower[0], beta = b.upper[m - 1], gamma = -b.diag[0];
+  std::vector<double>& d = b.diag;
+  const double d0 = d[0], dm = d[m - 1];
+  d[0] = d0 - gamma, d[m - 1] = dm - alpha * beta / gamma;
+  thomas(m, b.lower, d, b.upper, b.rhs_u, b.rhs_v, b.w);
+  std::fill(b.z_u.begin(), b.z_u.begin() + m, 0.0);
+  b.z_u[0] = gamma, b.z_u[m - 1] = beta;
+  b.z_v = b.z_u;
+  thomas(m, b.lower, d, b.upper, b.z_u, b.z_v, b.w);
+  const double denom = 1.0 + b.z_u[0] + alpha * b.z_u[m - 1] / gamma;
+  const double fu = (b.rhs_u[0] + alpha * b.rhs_u[m - 1] / gamma) / denom;
+  const double fv = (b.rhs_v[0] + alpha * b.rhs_v[m - 1] / gamma) / denom;
+  for (int t = 0; t < m; ++t) b.rhs_u[t] -= fu * b.z_u[t], b.rhs_v[t] -= fv * b.z_u[t];
+  d[0] = d0, d[m - 1] = dm;
+}
+
+// One line of a line sweep: the Newton step of the nodes of the line together, with the
+// coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
+// on the line's own nodes) and the rest lagged as in relax_node.
+void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
+                int line, LineBuffers& b) {
+  const int m = along_i ? last_column(level) + 1 : last_row(level) + 1;
+  const bool closed = along_i ? level.periodic_i : level.periodic_j;
+  b.resize(m);
+  nurbs::SpanHint hint;
+  bool any = false;
+  for (int t = 0; t < m; ++t) {
+    const int i = along_i ? t : line, j = along_i ? line : t;
+    const int k = level.index(i, j);
+    b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
+    if (level.role[k] != active) continue;
+    NodeStencil s;
+    level.gather(i, j, s);
+    const SurfaceMetric m_k = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
+    level.metric[k] = m_k;
+    const NodeResidual r = elliptic_residual(s, m_k, level.p[k], level.q[k], st.beltrami_scale);
+    if (!(r.diagonal > 0)) continue;
+    const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
+    const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
+    b.diag[t] = r.diagonal;
+    b.lower[t] = -g * (1.0 - c);
+    b.upper[t] = -g * (1.0 + c);
+    b.rhs_u[t] = r.operator_u - level.f_u[k];
+    b.rhs_v[t] = r.operator_v - level.f_v[k];
+    b.moves[t] = 1;
+    any = true;
+  }
+  if (!any) return;
+  // Couplings to nodes that do not move are dropped (their correction is 0).
+  for (int t = 0; t < m; ++t) {
+    const int tm = t > 0 ? t - 1 : (closed ? m - 1 : -1);
+    const int tp = t < m - 1 ? t + 1 : (closed ? 0 : -1);
+    if (tm < 0 || !b.moves[tm] || !b.moves[t]) b.lower[t] = 0.0;
+    if (tp < 0 || !b.moves[tp] || !b.moves[t]) b.upper[t] = 0.0;
+  }
+  if (closed && m >= 3)
+    cyclic_thomas(m, b);
+  else
+    thomas(m, b.lower, b.diag, b.upper, b.rhs_u, b.rhs_v, b.w);
+  for (int t = 0; t < m; ++t) {
+    const int i = along_i ? t : line, j = along_i ? line : t;
+    const int k = level.index(i, j);
+    if (!b.moves[t]) continue;
+    // A step of the whole line can be large where the line hardly couples to its neighbours
+    // (a ring beside an apex: its shift is set by g11, which vanishes there; rocket nose, coarse
+    // level 16x11: steps of 100x the ring spacing, then divergence). A node moves at most
+    // kLineStep of the distance to its nearest neighbour in (u,v); at convergence the steps are
+    // far below that and the line solve is unchanged.
+    NodeStencil s;
+    level.gather(i, j, s);
+    double nearest = HUGE_VAL;
+    for (int a : {1, 3, 5, 7}) nearest = std::min(nearest, std::hypot(s.u[a], s.v[a]));
+    const double step = std::hypot(b.rhs_u[t], b.rhs_v[t]) * st.omega;
+    const double scale = step > kLineStep * nearest ? kLineStep * nearest / step : 1.0;
+    Real u_new = level.u[k] + st.omega * scale * b.rhs_u[t];
+    Real v_new = level.v[k] + st.omega * scale * b.rhs_v[t];
+    if (!std::isfinite(u_new) || !std::isfinite(v_new)) continue;
+    u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
+    v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
+    level.set(i, j, u_new, v_new);
+  }
+}
+
+} // namespace
+
+void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st,
+                bool along_i) {
+  // Zebra order: lines of one parity depend only on lines of the other (the 9-point stencil
+  // reaches one line either side), so they are solved in parallel without changing a bit. A
+  // closed direction across the lines with an odd count pairs the first and last line: one
+  // thread then.
+  const int lines = along_i ? last_row(level) + 1 : last_column(level) + 1;
+  const bool closed_across = along_i ? level.periodic_j : level.periodic_i;
+  const bool odd = closed_across && lines % 2 == 1;
+  const int threads = odd ? 1 : st.threads;
+  for (int parity = 0; parity < 2; ++parity) {
+    if (lines <= parity) break;
+    const int count = (lines - 1 - parity) / 2 + 1;
+    for_chunks(count, threads, [&](int rb, int re) {
+      LineBuffers b;
+      for (int r = rb; r < re; ++r) relax_line(level, sampler, st, along_i, parity + 2 * r, b);
+    });
+  }
+}
+
 std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
                                     const SweepSettings& st, double weight_u, double weight_v) {
   double sum = 0, rounding = 0;

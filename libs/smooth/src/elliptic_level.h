@@ -102,6 +102,14 @@ struct SweepSettings {
 /// Per active node: one surface evaluation with second derivatives, ~100 flops.
 void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings);
 
+/// One zebra line Gauss-Seidel sweep: every line along i (along_i) or along j solved as a whole
+/// (tridiagonal in the index along the line, cyclic on a closed line; Newton for the coupling
+/// along the line, the rest lagged), even lines then odd lines. Robust where cells are strongly
+/// anisotropic (beside a pole or apex): alternate both directions. Bit-identical for any thread
+/// count. Per active node: one surface evaluation, ~150 flops.
+void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings,
+                bool along_i);
+
 /// One lexicographic SOR sweep (j outer, i inner), single-threaded. Returns the weighted squared
 /// residual seen at the nodes before their update (the on-the-fly residual) and the weighted
 /// squared rounding level.

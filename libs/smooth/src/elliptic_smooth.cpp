@@ -274,6 +274,8 @@ public:
 private:
   void setup();
   void v_cycle(int l);
+  void smooth(int l, int step);
+  int pre_sweeps_ = 2, post_sweeps_ = 1;
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
   detail::ResidualNorms checked_residual(double r0);
@@ -333,9 +335,28 @@ void Solver::setup() {
   if (opt_.solver == SolverKind::multigrid)
     while (detail::can_coarsen(levels_.back()))
       levels_.push_back(detail::coarsen_structure(levels_.back()));
+  // The coarse levels hold their ring beside a degenerate side too (their correction there is
+  // 0): the fine ring held is not on them, and their own ring beside the pole drifted into it
+  // (rocket nose 61x41: residual x300 after one cycle with line sweeps).
+  for (size_t l = 1; l < levels_.size(); ++l) {
+    Level& c = levels_[l];
+    for (int s = 0; s < 4; ++s) {
+      if (cond[s] != SideCondition::degenerate) continue;
+      const SideWalk walk{io::Side(s), c.ni, c.nj};
+      if ((walk.along_i() ? c.nj : c.ni) < 4) continue;
+      for (int k = 0; k < walk.count(); ++k) {
+        const auto [i, j] = walk.node(k, 1);
+        if (c.role[c.index(i, j)] == detail::active) c.role[c.index(i, j)] = detail::fixed;
+      }
+    }
+  }
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
 
+  // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
+  // with point sweeps. Measured on the sphere zone 257^2: 13 cycles of 2 line sweeps, 11 of 3
+  // point sweeps, 9 of 4 line sweeps (both directions twice) for the same 1e-10.
+  if (opt_.line_relaxation) pre_sweeps_ = 1, post_sweeps_ = 1;
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
   sweep_.threads =
@@ -394,10 +415,10 @@ void Solver::v_cycle(int l) {
   const SurfaceSampler& sampler = samplers_[l];
   if (l + 1 == int(levels_.size())) {
     const int sweeps = l == 0 ? 2 : std::min(400, 2 * (level.ni + level.nj));
-    for (int s = 0; s < sweeps; ++s) detail::colour_sweep(level, sampler, sweep_);
+    for (int s = 0; s < (opt_.line_relaxation ? sweeps / 2 : sweeps); ++s) smooth(l, s);
     return;
   }
-  for (int s = 0; s < 2; ++s) detail::colour_sweep(level, sampler, sweep_);
+  for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
                          &r_v);
@@ -422,7 +443,18 @@ void Solver::v_cycle(int l) {
   for (size_t k = 0; k < coarse.u.size(); ++k)
     e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
-  detail::colour_sweep(level, sampler, sweep_);
+  for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
+}
+
+// One smoothing step of the multigrid: a zebra line sweep, along i on even steps and along j on
+// odd ones (cells beside a pole are thin across the meridians, on a long face along it: one of
+// the two families is the strong one), or one four-colour point sweep.
+void Solver::smooth(int l, int step) {
+  if (opt_.line_relaxation) {
+    detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0);
+  } else {
+    detail::colour_sweep(levels_[l], samplers_[l], sweep_);
+  }
 }
 
 void Solver::boundary_update(int iteration) {

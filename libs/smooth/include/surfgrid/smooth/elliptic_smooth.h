@@ -68,7 +68,10 @@ struct EllipticOptions {
   double tolerance = 1e-10;                  // --tolerance: relative residual
   int max_iterations = 0;                    // --max-iterations; 0: 200 cycles / 100000 sweeps
   double sor_omega = std::numeric_limits<double>::quiet_NaN(); // NaN: 2/(1+sin(pi/(n-1)))
-  int threads = 0;                                             // --threads; 0: all cores
+  // The multigrid's smoother: alternating zebra line Gauss-Seidel (true) or four-colour point
+  // Gauss-Seidel (false, the smoother before line relaxation; for comparisons).
+  bool line_relaxation = true;
+  int threads = 0; // --threads; 0: all cores
   // 1: the paper's system. 0 drops the Beltramians (Winslow's equations in (u,v), what Gmsh's
   // smoother does); -1 flips their sign. Only for comparisons and the tests' negative controls.
   double beltrami_scale = 1.0;
