@@ -98,7 +98,9 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
         if (level.role[k] == detail::fixed) continue;
         NodeStencil s;
         level.gather(i, j, s);
-        const SurfaceMetric m = sampler.metric(level.u[k], level.v[k]);
+        nurbs::SpanHint hint;
+        const SurfaceMetric m =
+            sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
         if (!(m.surface_jacobian > 0)) continue;
         // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
         // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.

@@ -103,12 +103,14 @@ inline KnotLines c1_knot_lines(const nurbs::BSplineSurface& s, double u_min, dou
   return k;
 }
 
-/// The share of a central second difference from node 0 towards a neighbour at offset `d`
+/// The share of a central second difference from a node towards a neighbour at offset `d`
 /// (parameter difference, index step 1) that lies beyond a line at offset `k` from the node:
-/// the hat function's weight (1 - t)^2 / 2 beyond t = k / d, 0 if the line is not crossed.
+/// the hat function's weight (1 - t)^2 / 2 beyond t = k / d (t clamped to [0, 1]: a node that
+/// sits on the line, or numerically just past it but evaluated on this side, gives 1/2); 0 if the
+/// neighbour is on the node's side of the line.
 inline double beyond_weight(double k, double d) noexcept {
-  if (d == 0 || k * d <= 0 || std::fabs(k) >= std::fabs(d)) return 0.0;
-  const double t = k / d;
+  if (d == 0 || (d > 0 && k >= d) || (d < 0 && k <= d)) return 0.0;
+  const double t = std::min(std::max(k / d, 0.0), 1.0);
   return 0.5 * (1 - t) * (1 - t);
 }
 
@@ -138,31 +140,41 @@ SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double 
     const double x_xi = dir == 0 ? u_xi : v_xi, x_eta = dir == 0 ? u_eta : v_eta;
     const double dm_xi = x9[3] - x9[4], dp_xi = x9[5] - x9[4];
     const double dm_eta = x9[1] - x9[4], dp_eta = x9[7] - x9[4];
+    const double lo = std::min({dm_xi, dp_xi, dm_eta, dp_eta, 0.0});
+    const double hi = std::max({dm_xi, dp_xi, dm_eta, dp_eta, 0.0});
     for (double line : lines) {
       const double k = line - x0;
-      // The evaluator takes the span at or after a knot: a node on the line sits on its far side.
-      const double w_xi = std::max(beyond_weight(k, dm_xi), beyond_weight(k, dp_xi));
-      const double w_eta = std::max(beyond_weight(k, dm_eta), beyond_weight(k, dp_eta));
-      double w_xi0 = w_xi, w_eta0 = w_eta;
-      if (k == 0) { // on the line: the part on the lower side counts as beyond
-        w_xi0 = 0.5 * (dm_xi < 0 || dp_xi < 0), w_eta0 = 0.5 * (dm_eta < 0 || dp_eta < 0);
-      }
-      if (w_xi0 == 0 && w_eta0 == 0) continue;
+      if (!(k > lo && k < hi)) continue; // the stencil does not reach the line
+      // The one-sided limits of the Beltramians on the line, at the node's other parameter.
+      const double eps = width * std::max(1.0, std::fabs(line));
+      const SurfaceMetric below =
+          surface_metric(dir == 0 ? eval(line - eps, v) : eval(u, line - eps));
+      const SurfaceMetric above =
+          surface_metric(dir == 0 ? eval(line + eps, v) : eval(u, line + eps));
+      // Which side the node's own (pointwise) value belongs to: the sign of k, but for a node on
+      // the line (or within rounding of it) the evaluator's span choice, which may be either.
+      const double to_below =
+          std::fabs(m.beltrami_u - below.beltrami_u) + std::fabs(m.beltrami_v - below.beltrami_v);
+      const double to_above =
+          std::fabs(m.beltrami_u - above.beltrami_u) + std::fabs(m.beltrami_v - above.beltrami_v);
+      const bool node_below = std::fabs(k) > 1e-6 * (hi - lo) ? k > 0 : to_below <= to_above;
+      const SurfaceMetric& near_m = node_below ? below : above;
+      const SurfaceMetric& far_m = node_below ? above : below;
+      // The neighbours beyond the line: on the far side, per index direction.
+      auto far_weight = [&](double dm, double dp) {
+        const double d = node_below ? std::max(dm, dp) : std::min(dm, dp);
+        return (node_below ? d > 0 : d < 0) ? beyond_weight(k, d) : 0.0;
+      };
+      const double w_xi = far_weight(dm_xi, dp_xi), w_eta = far_weight(dm_eta, dp_eta);
+      if (w_xi == 0 && w_eta == 0) continue;
       // The jump of the second derivatives across the line x = line is a n n^T with n the
       // line's normal in index space, (x_xi, x_eta): its share in the discrete operator
       // g22 (.)_xixi - 2 g12 (.)_xieta + g11 (.)_etaeta relative to the pointwise one.
       const double full = g22 * x_xi * x_xi - 2 * g12 * x_xi * x_eta + g11 * x_eta * x_eta;
       if (!(std::fabs(full) > 0)) continue;
-      const double share = (g22 * x_xi * x_xi * w_xi0 + g11 * x_eta * x_eta * w_eta0 -
-                            2 * g12 * x_xi * x_eta * 0.5 * (w_xi0 + w_eta0)) /
+      const double share = (g22 * x_xi * x_xi * w_xi + g11 * x_eta * x_eta * w_eta -
+                            2 * g12 * x_xi * x_eta * 0.5 * (w_xi + w_eta)) /
                            full;
-      // The jump of the Beltramians from the node's side to the far side of the line.
-      const double eps = width * std::max(1.0, std::fabs(line));
-      const bool node_below = k > 0;
-      const double near_x = node_below ? line - eps : line + eps;
-      const double far_x = node_below ? line + eps : line - eps;
-      const SurfaceMetric near_m = surface_metric(dir == 0 ? eval(near_x, v) : eval(u, near_x));
-      const SurfaceMetric far_m = surface_metric(dir == 0 ? eval(far_x, v) : eval(u, far_x));
       const double jump_u = far_m.beltrami_u - near_m.beltrami_u;
       const double jump_v = far_m.beltrami_v - near_m.beltrami_v;
       if (!std::isfinite(jump_u) || !std::isfinite(jump_v)) continue;
