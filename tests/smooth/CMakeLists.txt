@@ -13,6 +13,6 @@ if(TARGET sg-smooth)
 endif()
 # Accuracy across C1 knot lines and of the boundary controls (a few seconds; also under ASan).
 sg_test(smooth_accuracy_test
-  SOURCES smooth_test_support.cpp accuracy_knot_test.cpp
+  SOURCES smooth_test_support.cpp accuracy_knot_test.cpp accuracy_boundary_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
