@@ -56,6 +56,10 @@ def main():
         step = os.path.join(work, sample + ".step")
         tool("sg-sample", sample, "-o", step)
         cases.append((sample + " (sg-sample)", step, 1))
+    # A C1 rational revolution from CAD-like data: the rocket body (a cylinder, knots every 90 deg).
+    step = os.path.join(work, "rocket.step")
+    tool("sg-sample", "rocket", "-o", step)
+    cases.append(("rocket body (sg-sample rocket face 2)", step, 2))
     cases.append(("wing_c172 face 1 (B-spline)",
                   os.path.join(args.shared, "cad", "wing_c172_pygeo_fixed.igs"), 1))
     cases.append(("exhaust face 4 (B-spline)", os.path.join(args.shared, "cad", "exhaust.stp"), 4))
@@ -71,6 +75,16 @@ def main():
         results["surfgrid TFI"] = (t, quality(b, stem + ".tfi.sgrid"))
         t2 = tool("sg-smooth", patches, stem + ".tfi.sgrid", "-o", stem + ".ell.sgrid")
         results["surfgrid elliptic"] = (t + t2, quality(b, stem + ".ell.sgrid"))
+        # The same solver with the other two ways to keep a good TFI grid's orthogonality: control
+        # functions from the initial grid, and sliding (orthogonal) sides instead of Dirichlet.
+        for name, extra, suffix in (("surfgrid elliptic --control initial", ["--control", "initial"], "init"),
+                                    ("surfgrid elliptic --bc all=orthogonal", ["--bc", "all=orthogonal"], "orth")):
+            out = "%s.%s.sgrid" % (stem, suffix)
+            try:
+                t3 = tool("sg-smooth", patches, stem + ".tfi.sgrid", "-o", out, *extra)
+                results[name] = (t + t3, quality(b, out))
+            except RuntimeError as e:
+                results[name] = (None, "failed: " + str(e).splitlines()[-1][-120:])
         for smoothing in (0, 100):
             out = "%s.gmsh%d.sgrid" % (stem, smoothing)
             p, _ = run(["/usr/bin/python3", os.path.join(HERE, "gmsh_transfinite.py"), model,

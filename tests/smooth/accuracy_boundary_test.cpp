@@ -1,14 +1,13 @@
 // dirichlet-orthogonal:SPACING on an analytic case: the distorted-parametrization plane (the unit
-// square, smoothing_test_support.h) with uniform boundary nodes and a first-cell target spacing of
-// about half the uniform one on every side. A plane admits an orthogonal grid with any first
-// spacing, so the achieved first spacing and the angle of the first grid line at each side node
-// are measured against the target directly.
-// NOT MET YET, so the case is hidden ([.], run it by name): today (33x33, target 0.0156) the
-// first spacing is 1.25x the target on average and 1.9x beside the corners, the angle 1.45 deg
-// from 90 on average (TFI: 2.17x, 3.55 deg). Raising the controls' limit 0.5 -> 1.0
-// (elliptic_smooth.cpp) gives 1.10x on average but 1.8x at the corners and worse angles (2.7
-// deg mean, 7951 iterations): the corner treatment and the controls' freezing schedule are the
-// open part (docs/method.md, "Boundary conditions").
+// square, smooth_test_support.h) with side nodes clustered to the target at both ends and a
+// first-cell target spacing of half the uniform one on every side. A plane admits an orthogonal
+// grid with any first spacing, so the achieved first spacing and the angle of the first grid line
+// at each side node are measured against the target directly. Measured (33x33, target 0.0156 = half
+// the uniform spacing, side nodes clustered to the target at both ends): first spacing 1.015x the
+// target on average, 1.042x worst; angle 0.17 deg from 90 on average, 0.62 max. Before the angle
+// feedback (elliptic_smooth.cpp): spacing the same, angle 2.51 deg mean, 4.21 max, which fails
+// here. With uniform side nodes (measured, not a case here) the corner cells keep the adjacent
+// side's first interval (2x the target): 1.26x mean, 1.92x beside the corners, angle 0.29 deg mean.
 #include "smooth_test_support.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
@@ -21,6 +20,7 @@ using namespace sg;
 using namespace sg::smooth;
 
 namespace {
+const double kPi = 3.14159265358979323846;
 
 struct SideFigures {
   double mean_ratio = 0, worst_ratio = 1, worst_corner_ratio = 1; // first spacing / target
@@ -59,12 +59,18 @@ SideFigures side_figures(const io::Grid& g, double target) {
 } // namespace
 
 TEST_CASE("accuracy: dirichlet-orthogonal reaches its first spacing and angle on a plane",
-          "[.][smooth][accuracy]") {
+          "[smooth][accuracy]") {
   const int n = 33;
   const double target = 0.5 / (n - 1); // half the uniform spacing
   const io::Patch patch = test::make_patch(test::distorted_plane());
+  // The side nodes clustered towards both ends, x(t) = t - a sin(2 pi t) / (2 pi) with x'(0) =
+  // 1 - a: the first interval along each side is the target too. With uniform side nodes the
+  // target cannot be met beside a corner: there the first cell across one side is the fixed
+  // first interval along the other (2x the target here).
+  const double a = 1.0 - target * (n - 1);
+  auto x = [&](double t) { return t - a * std::sin(2 * kPi * t) / (2 * kPi); };
   io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const double s = x(double(i) / (n - 1)), t = x(double(j) / (n - 1));
     const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
     return side ? test::invert(patch.surface, Vec3{s, t, 0}, {s, t}) : test::UV{s, t};
   });
@@ -83,7 +89,8 @@ TEST_CASE("accuracy: dirichlet-orthogonal reaches its first spacing and angle on
               after.mean_angle, after.max_angle, before.mean_ratio, before.mean_angle,
               stop_reason_name(r.stop), r.iterations);
   CHECK(std::fabs(after.mean_ratio - 1.0) < 0.05);
-  CHECK(std::fabs(std::log(after.worst_ratio)) < std::log(1.25));
-  CHECK(after.mean_angle < 1.0);
-  CHECK(after.max_angle < 5.0);
+  CHECK(std::fabs(std::log(after.worst_ratio)) < std::log(1.1));
+  CHECK(after.mean_angle < 0.5);
+  CHECK(after.max_angle < 1.5);
+  CHECK(before.mean_angle > 2.0); // the TFI start is not orthogonal: the controls did it
 }

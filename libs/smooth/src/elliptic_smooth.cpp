@@ -139,6 +139,8 @@ struct OrthogonalControlSide {
   std::vector<double> p, q;     // relaxed boundary values per side node
   std::vector<double> feedback; // integral of the first-spacing error, per side node
   int updates = 0;              // how many updates so far (the relaxation decays with it)
+  // The integral of the first cell's tangential lean (its angle error), per side node.
+  std::vector<double> feedback_along;
 };
 
 // Stability of the boundary controls. The direct solution of (3.20)-(3.21) for (P,Q) with the
@@ -231,6 +233,20 @@ void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
       side.feedback[k] -= sg * relaxation * std::min(std::max(error, -1.0), 1.0);
       side.feedback[k] = std::min(std::max(side.feedback[k], -kControlLimit), kControlLimit);
       (t_is_xi ? q : p) += side.feedback[k];
+      // The same for the angle: the first cell's lean along the side (its tangential component
+      // over the target spacing) is integrated into the control along the side. x_tt + P x_t = 0
+      // gives x_t ~ exp(-P t): a larger control along draws the lines towards growing index, so a
+      // lean towards growing index lowers it.
+      const nurbs::SurfaceDerivatives d0 = sampler.derivatives(u0, v0);
+      const Vec3 tangent = ut[k] * d0.s_u + vt[k] * d0.s_v;
+      const double tn = norm(tangent);
+      if (tn > 0) {
+        const double lean = dot(x1 - x0, tangent) / (tn * side.spacing);
+        side.feedback_along[k] -= relaxation * std::min(std::max(lean, -1.0), 1.0);
+        side.feedback_along[k] =
+            std::min(std::max(side.feedback_along[k], -kControlLimit), kControlLimit);
+        (t_is_xi ? p : q) += side.feedback_along[k];
+      }
     }
     p = std::min(std::max(p, -kControlLimit), kControlLimit);
     q = std::min(std::max(q, -kControlLimit), kControlLimit);
@@ -390,9 +406,10 @@ void Solver::setup() {
       sliding_.push_back(std::move(side));
     } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
                (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
-      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}, {}, 0};
+      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}, {}, 0, {}};
       side.p.assign(walk.count(), 0.0), side.q.assign(walk.count(), 0.0);
       side.feedback.assign(walk.count(), 0.0);
+      side.feedback_along.assign(walk.count(), 0.0);
       controlled_.push_back(std::move(side));
     }
   }
