@@ -107,7 +107,29 @@ struct SlidingSide {
   SideWalk walk;
   grid::SideCurve curve;
   std::vector<double> s; // curve parameter of each side node
+  // The multigrid's copy of the side on every level (index 0: the fine level, whose s is the
+  // one above): curve parameters and the FAS right-hand side of the orthogonality condition.
+  std::vector<std::vector<double>> level_s, level_f;
 };
+
+// The orthogonality condition at side node k of level `level` in units of s: the component of
+// x_b - x_1 (the side node minus its interior neighbour, on the surface) along the side's
+// tangent x_s, over |x_s|^2. It is 0 where the grid line from the interior meets the side at a
+// right angle, and d/ds of it is ~1, so s - (R - f) is a Newton step. Scales as the index step:
+// 2x on the next coarser level for the same smooth grid.
+double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level& level,
+                     const SurfaceSampler& sampler, double s_k, int k) {
+  const grid::SideCurve::Point p = side.curve.at(s_k);
+  const nurbs::SurfaceDerivatives d = sampler.derivatives(p.u, p.v);
+  const auto [ii, jj] = walk.node(k, 1);
+  const int ki = level.index(ii, jj);
+  const nurbs::SurfaceDerivatives d1 =
+      sampler.derivatives(double(level.u[ki]), double(level.v[ki]));
+  const Vec3 x_s = p.u_s * d.s_u + p.v_s * d.s_v;
+  const double t2 = dot(x_s, x_s);
+  if (!(t2 > 0)) return 0.0;
+  return dot(d.s - d1.s, x_s) / t2;
+}
 
 void slide(SlidingSide& side, Level& fine) {
   const int n = side.walk.count();
@@ -291,6 +313,10 @@ private:
   void setup();
   void v_cycle(int l);
   void smooth(int l, int step);
+  void relax_sliding(int l);
+  bool mg_sliding() const {
+    return !sliding_.empty() && !sliding_frozen_ && opt_.solver == SolverKind::multigrid;
+  }
   int pre_sweeps_ = 2, post_sweeps_ = 1;
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
@@ -394,7 +420,7 @@ void Solver::setup() {
   for (int s = 0; s < 4; ++s) {
     const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
     if (cond[s] == SideCondition::orthogonal) {
-      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}};
+      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}, {}, {}};
       if (!side.curve.slidable()) continue;
       side.s.resize(walk.count());
       for (int k = 0; k < walk.count(); ++k) {
@@ -403,6 +429,15 @@ void Solver::setup() {
         side.s[k] = side.curve.project(grid_.u[kk], grid_.v[kk], double(k) / (walk.count() - 1));
       }
       side.s.front() = 0.0, side.s.back() = 1.0;
+      for (const Level& l : levels_) {
+        const SideWalk w{io::Side(s), l.ni, l.nj};
+        side.level_s.emplace_back(w.count(), 0.0);
+        side.level_f.emplace_back(w.count(), 0.0);
+      }
+      side.level_s[0] = side.s;
+      for (size_t l = 1; l < levels_.size(); ++l)
+        for (size_t k = 0; k < side.level_s[l].size(); ++k)
+          side.level_s[l][k] = side.level_s[l - 1][2 * k];
       sliding_.push_back(std::move(side));
     } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
                (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
@@ -436,6 +471,24 @@ void Solver::v_cycle(int l) {
     return;
   }
   for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
+  // Sliding sides: the FAS of the orthogonality condition, s on the side nodes at even indices
+  // injected, the residual restricted by injection (x2, see orthogonality()).
+  std::vector<std::vector<double>> s0(sliding_.size());
+  if (mg_sliding())
+    for (size_t q = 0; q < sliding_.size(); ++q) {
+      SlidingSide& side = sliding_[q];
+      const SideWalk wf{side.walk.side, level.ni, level.nj};
+      const SideWalk wc{side.walk.side, levels_[l + 1].ni, levels_[l + 1].nj};
+      std::vector<double>& sc = side.level_s[l + 1];
+      std::vector<double>& fc = side.level_f[l + 1];
+      for (int k = 0; k < wc.count(); ++k) sc[k] = side.level_s[l][2 * k];
+      s0[q] = sc;
+      for (int k = 1; k + 1 < wc.count(); ++k) {
+        const double r_f = side.level_f[l][2 * k] -
+                           orthogonality(side, wf, level, sampler, side.level_s[l][2 * k], 2 * k);
+        fc[k] = 2.0 * r_f; // + N_c(I s), added below once the coarse interior is injected
+      }
+    }
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
                          &r_v);
@@ -449,6 +502,13 @@ void Solver::v_cycle(int l) {
                          1.0, 1.0, nullptr, nullptr, &n_u, &n_v);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
+  if (mg_sliding())
+    for (SlidingSide& side : sliding_) {
+      const SideWalk wc{side.walk.side, coarse.ni, coarse.nj};
+      for (int k = 1; k + 1 < wc.count(); ++k)
+        side.level_f[l + 1][k] +=
+            orthogonality(side, wc, coarse, samplers_[l + 1], side.level_s[l + 1][k], k);
+    }
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
   // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
   for (size_t k = 0; k < coarse.u.size(); ++k) {
@@ -460,7 +520,53 @@ void Solver::v_cycle(int l) {
   for (size_t k = 0; k < coarse.u.size(); ++k)
     e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
+  if (mg_sliding())
+    for (size_t q = 0; q < sliding_.size(); ++q) {
+      SlidingSide& side = sliding_[q];
+      const SideWalk wf{side.walk.side, level.ni, level.nj};
+      std::vector<double> e(s0[q].size());
+      for (size_t k = 0; k < e.size(); ++k) e[k] = side.level_s[l + 1][k] - s0[q][k];
+      std::vector<double>& sf = side.level_s[l];
+      const int n = wf.count();
+      std::vector<double> moved = sf;
+      for (int k = 1; k + 1 < n; ++k)
+        moved[k] = sf[k] + (k % 2 == 0 ? e[k / 2] : 0.5 * (e[k / 2] + e[k / 2 + 1]));
+      // Keep the order of the nodes along the side (the middle 60% of the gaps, as slide()).
+      for (int k = 1; k + 1 < n; ++k) {
+        const double lo = sf[k - 1] + 0.2 * (sf[k] - sf[k - 1]);
+        const double hi = sf[k + 1] - 0.2 * (sf[k + 1] - sf[k]);
+        moved[k] = std::min(std::max(moved[k], std::min(lo, sf[k])), std::max(hi, sf[k]));
+      }
+      for (int k = 1; k + 1 < n; ++k) {
+        sf[k] = moved[k];
+        const grid::SideCurve::Point p = side.curve.at(sf[k]);
+        const auto [i, j] = wf.node(k);
+        level.set(i, j, p.u, p.v);
+      }
+    }
   for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
+}
+
+// One Newton step of the orthogonality condition at every node of the sliding sides of level l
+// (Gauss-Seidel along the side, each node kept within the middle 60% of the gaps to its
+// neighbours as in slide()).
+void Solver::relax_sliding(int l) {
+  Level& level = levels_[l];
+  for (SlidingSide& side : sliding_) {
+    const SideWalk w{side.walk.side, level.ni, level.nj};
+    std::vector<double>& sl = side.level_s[l];
+    const std::vector<double>& fl = side.level_f[l];
+    for (int k = 1; k + 1 < w.count(); ++k) {
+      const double r = orthogonality(side, w, level, samplers_[l], sl[k], k) - fl[k];
+      if (!std::isfinite(r)) continue;
+      const double lo = sl[k - 1] + 0.2 * (sl[k] - sl[k - 1]);
+      const double hi = sl[k + 1] - 0.2 * (sl[k + 1] - sl[k]);
+      sl[k] = std::min(std::max(sl[k] - r, lo), hi);
+      const grid::SideCurve::Point p = side.curve.at(sl[k]);
+      const auto [i, j] = w.node(k);
+      level.set(i, j, p.u, p.v);
+    }
+  }
 }
 
 // One smoothing step of the multigrid: a zebra line sweep, along i on even steps and along j on
@@ -472,12 +578,16 @@ void Solver::smooth(int l, int step) {
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
+  if (mg_sliding()) relax_sliding(l);
 }
 
 void Solver::boundary_update(int iteration) {
   Level& fine = levels_[0];
   // Sliding costs a curve projection per side node: every cycle, or every 10th SOR sweep.
-  if (!sliding_frozen_ && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0))
+  // (In multigrid cycles the sides are unknowns of every level: v_cycle, relax_sliding.)
+  if (mg_sliding())
+    for (SlidingSide& side : sliding_) side.s = side.level_s[0];
+  if (!sliding_frozen_ && opt_.solver == SolverKind::sor && iteration % 10 == 0)
     for (SlidingSide& side : sliding_) slide(side, fine);
   if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
@@ -525,7 +635,11 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
-  const int window = multigrid ? (near_floor ? 3 : 5) : (near_floor ? 300 : 3000);
+  // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way
+  // (sphere zone 257^2 all=orthogonal: 31, 17, 23, 15, 14, 5.9, 6.4, 12.7, 3.1 ...): a longer
+  // window there.
+  const int mg_window = mg_sliding() ? 12 : 5;
+  const int window = multigrid ? (near_floor ? 3 : mg_window) : (near_floor ? 300 : 3000);
   if (iteration - best_iteration_ >= window) {
     result.stop = near_floor ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
