@@ -1,11 +1,15 @@
 #include "direct_face.h"
 
+#include <Adaptor2d_Curve2d.hxx>
 #include <Adaptor3d_CurveOnSurface.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
 #include <BSplCLib.hxx>
+#include <ElCLib.hxx>
+#include <ElSLib.hxx>
 #include <Geom2dAdaptor_Curve.hxx>
 #include <Geom2dConvert.hxx>
+#include <Geom2dConvert_ApproxCurve.hxx>
 #include <Geom2d_BSplineCurve.hxx>
 #include <Geom2d_BezierCurve.hxx>
 #include <Geom2d_Circle.hxx>
@@ -19,16 +23,27 @@
 #include <Geom_BezierCurve.hxx>
 #include <Geom_BezierSurface.hxx>
 #include <Geom_Circle.hxx>
+#include <Geom_ConicalSurface.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_ElementarySurface.hxx>
 #include <Geom_Ellipse.hxx>
 #include <Geom_Line.hxx>
 #include <Geom_Plane.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_SphericalSurface.hxx>
+#include <Geom_ToroidalSurface.hxx>
 #include <Geom_TrimmedCurve.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
+#include <TopTools_ListIteratorOfListOfShape.hxx>
 #include <TopoDS.hxx>
+#include <gp_Lin.hxx>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <vector>
 
 namespace sg::cad {
 namespace {
@@ -61,6 +76,107 @@ bool whole_period(bool periodic, double period, double f, double l, double tol) 
   return periodic && std::abs(std::abs(l - f) - period) <= 0.1 * tol && l <= period;
 }
 
+// A 2D curve given by a function, with preferred cut points where it is only C1 or C0: the
+// input of OpenCASCADE's adaptive approximation (AdvApprox, through Geom2dConvert_ApproxCurve).
+class FunctionCurve : public Adaptor2d_Curve2d {
+public:
+  FunctionCurve(std::function<gp_Pnt2d(double)> f, std::vector<double> breaks)
+      : f_(std::move(f)), breaks_(std::move(breaks)) {}
+  Standard_Real FirstParameter() const override { return breaks_.front(); }
+  Standard_Real LastParameter() const override { return breaks_.back(); }
+  GeomAbs_Shape Continuity() const override { return GeomAbs_C0; }
+  Standard_Integer NbIntervals(const GeomAbs_Shape) const override {
+    return int(breaks_.size()) - 1;
+  }
+  void Intervals(TColStd_Array1OfReal& t, const GeomAbs_Shape) const override {
+    for (size_t i = 0; i < breaks_.size(); ++i) t(t.Lower() + int(i)) = breaks_[i];
+  }
+  gp_Pnt2d Value(const Standard_Real u) const override { return f_(u); }
+  void D0(const Standard_Real u, gp_Pnt2d& p) const override { p = f_(u); }
+  void D1(const Standard_Real u, gp_Pnt2d& p, gp_Vec2d& v) const override {
+    // Only the C0 approximation is used (values only); a difference quotient for callers that
+    // ask anyway.
+    const double h = 1e-7 * std::max(1.0, std::abs(breaks_.back() - breaks_.front()));
+    p = f_(u);
+    const double a = std::max(breaks_.front(), u - h), b = std::min(breaks_.back(), u + h);
+    const gp_Pnt2d pa = f_(a), pb = f_(b);
+    v = gp_Vec2d(pa, pb) / (b - a);
+  }
+  GeomAbs_CurveType GetType() const override { return GeomAbs_OtherCurve; }
+  Handle(Adaptor2d_Curve2d) Trim(const Standard_Real first, const Standard_Real last,
+                                 const Standard_Real) const override {
+    std::vector<double> b = {first};
+    for (double t : breaks_)
+      if (t > first && t < last) b.push_back(t);
+    b.push_back(last);
+    return new FunctionCurve(f_, std::move(b));
+  }
+
+private:
+  std::function<gp_Pnt2d(double)> f_;
+  std::vector<double> breaks_;
+};
+
+struct NotExact {};
+
+// Secant iterations for r(t) = 0 from t0 where r has slope close to 1 (the conversions keep
+// radians and lengths as their parameters, re-spaced within spans by a few percent).
+double solve_near(const std::function<double(double)>& r, double t0) {
+  const double scale = std::max(1.0, std::abs(t0));
+  double a = t0, ra = r(a);
+  if (std::abs(ra) <= 1e-14 * scale) return a;
+  double b = a - ra, rb = r(b);
+  for (int i = 0; i < 30 && std::abs(rb) > 1e-14 * scale; ++i) {
+    const double slope = (rb - ra) / (b - a);
+    if (!std::isfinite(slope) || !(std::abs(slope) > 1e-3)) break; // at rounding level
+    const double c = b - rb / slope;
+    a = b;
+    ra = rb;
+    b = c;
+    rb = r(b);
+  }
+  if (!(std::abs(rb) <= 1e-12 * scale)) throw NotExact{};
+  return b;
+}
+
+// The B-spline parameter of angle `a` in GeomConvert's conversion of a circular arc (OpenCASCADE's
+// Convert_TgtThetaOver2: spans of equal angle between the distinct knots, which are the angles
+// themselves; within a span of angle d, a rational quadratic with weights 1, cos(d/2), 1, for
+// which tan(phi/2) = tan(d/4) (2s - 1), phi measured from the span's middle and s in [0, 1]).
+// Confirmed against the secant solve for each face before it is used.
+double arc_parameter(double a, const std::vector<double>& knots, double period) {
+  double shift = 0;
+  if (period > 0) {
+    shift = period * std::floor((a - knots.front()) / period);
+    a -= shift;
+  }
+  size_t i = size_t(std::upper_bound(knots.begin(), knots.end(), a) - knots.begin());
+  i = std::min(std::max<size_t>(i, 1), knots.size() - 1) - 1;
+  const double d = knots[i + 1] - knots[i];
+  const double phi = a - (knots[i] + 0.5 * d);
+  const double s = 0.5 + std::tan(0.5 * phi) / (2 * std::tan(0.25 * d));
+  return knots[i] + s * d + shift;
+}
+
+// What to do with a pcurve that misses its 3D curve: within twice the tolerance (files round,
+// IGES 3D curves built from the pcurves reach about their tolerance) it is the file's geometry,
+// kept, and the edge's tolerance raised to the measured gap (x1.25: samples underestimate the
+// largest gap a little); farther (as1_ideas_bspline.stp: 0.017 mm at 1e-7) the 3D curve is
+// projected instead, as NurbsConvert does.
+template <class Projection>
+std::optional<DirectPcurve> settle(DirectPcurve out, double tol, Projection projected) {
+  if (out.gap <= tol) return out;
+  if (out.gap <= 2 * tol) {
+    out.gap *= 1.25;
+    return out;
+  }
+  return projected();
+}
+
+double wrap_angle(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
+
 } // namespace
 
 EdgeCurve convert_edge_curve(const TopoDS_Edge& edge) {
@@ -74,6 +190,7 @@ EdgeCurve convert_edge_curve(const TopoDS_Edge& edge) {
   const Handle(Geom_Curve) basis = strip(c);
   if (auto b = Handle(Geom_BSplineCurve)::DownCast(basis)) {
     out.curve = b;
+    out.original_bspline = true;
     return out;
   }
   if (basis->IsKind(STANDARD_TYPE(Geom_BezierCurve))) {
@@ -102,19 +219,51 @@ EdgeCurve convert_edge_curve(const TopoDS_Edge& edge) {
   return out;
 }
 
+bool edge_untouched(const TopoDS_Edge& edge, const TopTools_ListOfShape& faces) {
+  double f, l;
+  const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, f, l);
+  if (c.IsNull() ||
+      !(c->IsKind(STANDARD_TYPE(Geom_BSplineCurve)) || c->IsKind(STANDARD_TYPE(Geom_BezierCurve))))
+    return false;
+  auto spline_2d = [](const Handle(Geom2d_Curve) & p) {
+    return !p.IsNull() && (p->IsKind(STANDARD_TYPE(Geom2d_BSplineCurve)) ||
+                           p->IsKind(STANDARD_TYPE(Geom2d_BezierCurve)));
+  };
+  for (TopTools_ListIteratorOfListOfShape it(faces); it.More(); it.Next()) {
+    const TopoDS_Face face = TopoDS::Face(it.Value());
+    const Handle(Geom_Surface) s = BRep_Tool::Surface(face);
+    if (s.IsNull() || !(s->IsKind(STANDARD_TYPE(Geom_BSplineSurface)) ||
+                        s->IsKind(STANDARD_TYPE(Geom_BezierSurface))))
+      return false;
+    if (!spline_2d(BRep_Tool::CurveOnSurface(edge, face, f, l))) return false;
+    if (BRep_Tool::IsClosed(edge, face) &&
+        !spline_2d(BRep_Tool::CurveOnSurface(TopoDS::Edge(edge.Reversed()), face, f, l)))
+      return false;
+  }
+  return true;
+}
+
 DirectFace::DirectFace(const TopoDS_Face& face)
     : face_(TopoDS::Face(face.Oriented(TopAbs_FORWARD))) {
   const Handle(Geom_Surface) s = BRep_Tool::Surface(face_); // with the face's location
   if (s.IsNull()) return;
   if (auto b = Handle(Geom_BSplineSurface)::DownCast(s)) {
     surface_ = b;
+    file_surface_ = true;
     return;
   }
   if (s->IsKind(STANDARD_TYPE(Geom_BezierSurface))) {
     surface_ = GeomConvert::SurfaceToBSplineSurface(s); // knots 0 and 1: same parameters
     return;
   }
-  if (s->DynamicType() != STANDARD_TYPE(Geom_Plane)) return;
+  const Handle(Standard_Type) type = s->DynamicType();
+  if (type == STANDARD_TYPE(Geom_CylindricalSurface) ||
+      type == STANDARD_TYPE(Geom_ConicalSurface) || type == STANDARD_TYPE(Geom_SphericalSurface) ||
+      type == STANDARD_TYPE(Geom_ToroidalSurface)) {
+    convert_analytic(s);
+    return;
+  }
+  if (type != STANDARD_TYPE(Geom_Plane)) return;
   // NurbsConvert's bounds for a plane: the face's (u,v) box (a plane is unbounded, so it is
   // always trimmed to it); GeomConvert keeps the plane's parameters on that box.
   double u1, u2, v1, v2;
@@ -125,6 +274,156 @@ DirectFace::DirectFace(const TopoDS_Face& face)
   if (std::abs(surface_->UKnot(1) - u1) > 1e-12 * (1 + std::abs(u1)) ||
       std::abs(surface_->VKnot(1) - v1) > 1e-12 * (1 + std::abs(v1)))
     surface_.Nullify(); // not the plane's parameters: leave it to NurbsConvert
+}
+
+// NurbsConvert's surface for an analytic face (BRepTools_NurbsConvertModification::NewSurface):
+// the face's (u,v) box, snapped to the surface's bounds within a tenth of the face tolerance and
+// clamped to them in non-periodic directions, at most one period; trimmed when it differs from
+// the bounds by more than the tolerance; GeomConvert; a non-periodic direction re-knotted onto
+// the box when GeomConvert moved its start by more than the resolution of the tolerance.
+void DirectFace::convert_analytic(const Handle(Geom_Surface) & s) {
+  double cu1, cu2, cv1, cv2, su1, su2, sv1, sv2;
+  BRepTools::UVBounds(face_, cu1, cu2, cv1, cv2);
+  s->Bounds(su1, su2, sv1, sv2);
+  const double tol = BRep_Tool::Tolerance(face_);
+  double u1 = cu1, u2 = cu2, v1 = cv1, v2 = cv2;
+  auto snap = [&](double& x, double bound) {
+    if (std::abs(x - bound) <= 0.1 * tol) x = bound;
+  };
+  snap(u1, su1);
+  snap(u2, su2);
+  snap(v1, sv1);
+  snap(v2, sv2);
+  if (!s->IsUPeriodic()) {
+    u1 = std::max(su1, cu1);
+    u2 = std::min(su2, cu2);
+  } else if (u2 - u1 > s->UPeriod()) {
+    u2 = u1 + s->UPeriod();
+  }
+  if (!s->IsVPeriodic()) {
+    v1 = std::max(sv1, cv1);
+    v2 = std::min(sv2, cv2);
+  } else if (v2 - v1 > s->VPeriod()) {
+    v2 = v1 + s->VPeriod();
+  }
+  if (!(u2 > u1) || !(v2 > v1)) return;
+  Handle(Geom_Surface) trimmed = s;
+  if (std::abs(su1 - u1) > tol || std::abs(su2 - u2) > tol || std::abs(sv1 - v1) > tol ||
+      std::abs(sv2 - v2) > tol)
+    trimmed = new Geom_RectangularTrimmedSurface(s, u1, u2, v1, v2);
+  trimmed->Bounds(su1, su2, sv1, sv2);
+  Handle(Geom_BSplineSurface) b = GeomConvert::SurfaceToBSplineSurface(trimmed);
+  double ut = 0, vt = 0;
+  b->Resolution(tol, ut, vt);
+  if (std::abs(cu1 - su1) > ut && !b->IsUPeriodic()) {
+    TColStd_Array1OfReal k(1, b->NbUKnots());
+    b->UKnots(k);
+    BSplCLib::Reparametrize(u1, u2, k);
+    b->SetUKnots(k);
+  }
+  if (std::abs(cv1 - sv1) > vt && !b->IsVPeriodic()) {
+    TColStd_Array1OfReal k(1, b->NbVKnots());
+    b->VKnots(k);
+    BSplCLib::Reparametrize(v1, v2, k);
+    b->SetVKnots(k);
+  }
+  // Iso curves for psi^-1: along u at a v away from poles and apexes (the largest distance from
+  // the axis among a few), along v at the middle of u.
+  double bu1, bu2, bv1, bv2;
+  b->Bounds(bu1, bu2, bv1, bv2);
+  const gp_Ax1 axis = Handle(Geom_ElementarySurface)::DownCast(s)->Axis();
+  double best = -1, v_ref = 0.5 * (bv1 + bv2);
+  for (double w : {0.5, 0.3, 0.7, 0.1, 0.9}) {
+    const double v = bv1 + w * (bv2 - bv1);
+    const double d = gp_Lin(axis).Distance(b->Value(0.5 * (bu1 + bu2), v));
+    if (d > best * 1.5) {
+      best = d;
+      v_ref = v;
+    }
+  }
+  surface_ = b;
+  analytic_ = s;
+  u_iso_ = b->VIso(v_ref);
+  v_iso_ = b->UIso(0.5 * (bu1 + bu2));
+  v_angle_ = s->DynamicType() == STANDARD_TYPE(Geom_ToroidalSurface);
+  // Cylinders and cones keep the length along the axis (or the generatrix) as v, linearly;
+  // confirmed at a few points, then psi^-1 leaves v alone.
+  if (s->DynamicType() == STANDARD_TYPE(Geom_CylindricalSurface) ||
+      s->DynamicType() == STANDARD_TYPE(Geom_ConicalSurface)) {
+    bool linear = true;
+    for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      const double v = bv1 + w * (bv2 - bv1);
+      double a, b;
+      analytic_parameters(v_iso_->Value(v), a, b);
+      linear = linear && std::abs(b - v) <= 1e-13 * std::max(1.0, std::abs(v));
+    }
+    v_linear_ = linear;
+  }
+  // Closed-form psi^-1 along the angular directions when it agrees with the solve.
+  auto closed_form = [&](bool along_u, std::vector<double>& knots, double& period) {
+    const TColStd_Array1OfReal& k = along_u ? b->UKnots() : b->VKnots();
+    std::vector<double> ks(k.begin(), k.end());
+    const bool periodic = along_u ? b->IsUPeriodic() : b->IsVPeriodic();
+    const double p = periodic ? (along_u ? b->UPeriod() : b->VPeriod()) : 0.0;
+    const double lo = along_u ? bu1 : bv1, hi = along_u ? bu2 : bv2;
+    try {
+      for (double w : {0.0, 0.07, 0.26, 0.5, 0.61, 0.93, 1.0}) {
+        const double a = lo + w * (hi - lo);
+        const double exact = along_u ? solve_u(a) : solve_v(a);
+        if (!(std::abs(arc_parameter(a, ks, p) - exact) <= 1e-12 * std::max(1.0, std::abs(a))))
+          return;
+      }
+    } catch (const NotExact&) {
+      return;
+    }
+    knots = std::move(ks);
+    period = p;
+  };
+  closed_form(true, u_knots_, u_period_);
+  if (!v_linear_ && (s->DynamicType() == STANDARD_TYPE(Geom_SphericalSurface) || v_angle_))
+    closed_form(false, v_knots_, v_period_);
+}
+
+void DirectFace::analytic_parameters(const gp_Pnt& p, double& u, double& v) const {
+  if (auto c = Handle(Geom_CylindricalSurface)::DownCast(analytic_))
+    ElSLib::Parameters(c->Cylinder(), p, u, v);
+  else if (auto k = Handle(Geom_ConicalSurface)::DownCast(analytic_))
+    ElSLib::Parameters(k->Cone(), p, u, v);
+  else if (auto sp = Handle(Geom_SphericalSurface)::DownCast(analytic_))
+    ElSLib::Parameters(sp->Sphere(), p, u, v);
+  else
+    ElSLib::Parameters(Handle(Geom_ToroidalSurface)::DownCast(analytic_)->Torus(), p, u, v);
+}
+
+double DirectFace::new_u(double u) const {
+  if (!u_knots_.empty()) return arc_parameter(u, u_knots_, u_period_);
+  return solve_u(u);
+}
+
+double DirectFace::solve_u(double u) const {
+  return solve_near(
+      [&](double t) {
+        double a, b;
+        analytic_parameters(u_iso_->Value(t), a, b);
+        return wrap_angle(a - u);
+      },
+      u);
+}
+
+double DirectFace::new_v(double v) const {
+  if (v_linear_) return v;
+  if (!v_knots_.empty()) return arc_parameter(v, v_knots_, v_period_);
+  return solve_v(v);
+}
+
+double DirectFace::solve_v(double v) const {
+  return solve_near(
+      [&](double t) {
+        double a, b;
+        analytic_parameters(v_iso_->Value(t), a, b);
+        return v_angle_ ? wrap_angle(b - v) : b - v;
+      },
+      v);
 }
 
 std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge,
@@ -145,6 +444,7 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge,
     return Handle(Geom2d_BSplineCurve)();
   };
   if (BRep_Tool::Degenerated(edge)) {
+    if (!analytic_.IsNull()) return composed(edge, c3d, p, f2, l2);
     // No 3D curve to keep in step with: NurbsConvert converts these as they are.
     out.curve = same_parameter_form();
     if (out.curve.IsNull()) {
@@ -158,6 +458,7 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge,
   const double range = std::max(1.0, std::abs(c3d.last - c3d.first));
   if (std::abs(f2 - c3d.first) > 1e-9 * range || std::abs(l2 - c3d.last) > 1e-9 * range)
     return std::nullopt; // not SameRange: the parameters cannot be kept
+  if (!analytic_.IsNull()) return composed(edge, c3d, p, f2, l2);
   const double tol = BRep_Tool::Tolerance(edge);
   if (c3d.kind == 0) {
     out.curve = same_parameter_form();
@@ -172,27 +473,156 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge,
     if (!b->IsPeriodic()) reknot(b, f2, l2, 1e-12 * range);
     out.curve = b;
   }
-  if (out.curve.IsNull()) return std::nullopt;
+  if (out.curve.IsNull()) return composed(edge, c3d, p, f2, l2);
 
-  // The check: the pcurve through the surface lands on the 3D curve within the tolerance.
+  // The check: every pcurve, also the file's own B-spline ones, must land on the 3D curve within
+  // the edge's tolerance. Files claim SameParameter without it (as1_ideas_bspline.stp: B-spline
+  // pcurves 0.017 mm off at 1e-7); those are re-projected, as NurbsConvert does.
   const int n = std::min(129, 17 + 2 * out.curve->NbPoles());
   for (int k = 0; k < n; ++k) {
     const double t = f2 + (l2 - f2) * k / (n - 1);
     const gp_Pnt2d uv = out.curve->Value(t);
     out.gap = std::max(out.gap, surface_->Value(uv.X(), uv.Y()).Distance(c3d.curve->Value(t)));
   }
-  // A B-spline pcurve farther than the tolerance is the file's own curve: NurbsConvert keeps it
-  // too (and raises the edge's tolerance); a converted line or conic is re-projected instead.
-  if (out.gap > tol && !basis->IsKind(STANDARD_TYPE(Geom2d_BSplineCurve))) return std::nullopt;
-  if (out.gap > tol) {
-    // Samples underestimate the largest gap; the tolerance to raise to is OpenCASCADE's own
-    // maximum search (what NurbsConvert's BRepTools::EvalAndUpdateTol uses), read-only here.
-    GeomLib_CheckCurveOnSurface check(new GeomAdaptor_Curve(c3d.curve, f2, l2));
-    check.Perform(new Adaptor3d_CurveOnSurface(new Geom2dAdaptor_Curve(out.curve, f2, l2),
-                                               new GeomAdaptor_Surface(surface_)));
-    if (check.IsDone()) out.gap = std::max(out.gap, check.MaxDistance());
+  return settle(out, tol, [&] { return composed(edge, c3d, p, f2, l2, true); });
+}
+
+// p_new(t) = psi^-1(p_file(sigma(t))), approximated by AdvApprox to 1/20 of the edge tolerance
+// in (u,v) (through the surface's resolution), cut preferably where the composition is only
+// C1 or C0, then checked in 3D like the direct pcurves.
+std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const EdgeCurve& c3d,
+                                                 const Handle(Geom2d_Curve) & p, double f, double l,
+                                                 bool project) const {
+  if (c3d.kind == 3 || !(l > f)) return std::nullopt;
+  const bool degenerate = BRep_Tool::Degenerated(edge);
+  if (!degenerate && c3d.curve.IsNull()) return std::nullopt;
+  try {
+    gp_Circ circle;
+    gp_Elips ellipse;
+    if (!degenerate && c3d.kind != 0) {
+      double a, b;
+      const Handle(Geom_Curve) original = strip(BRep_Tool::Curve(edge, a, b));
+      if (auto c = Handle(Geom_Circle)::DownCast(original))
+        circle = c->Circ();
+      else if (auto e = Handle(Geom_Ellipse)::DownCast(original))
+        ellipse = e->Elips();
+      else
+        return std::nullopt;
+    }
+    const int kind = degenerate ? 0 : c3d.kind;
+    auto sigma = [&](double t) {
+      if (kind == 0) return t;
+      const gp_Pnt q = c3d.curve->Value(t);
+      double s = kind == 1 ? ElCLib::Parameter(circle, q) : ElCLib::Parameter(ellipse, q);
+      s += 2 * M_PI * std::round((t - s) / (2 * M_PI));
+      if (std::abs(s - t) > 0.5) throw NotExact{};
+      return s;
+    };
+    auto F = [&](double t) {
+      gp_Pnt2d w = p->Value(sigma(t));
+      if (!analytic_.IsNull()) w = gp_Pnt2d(new_u(w.X()), new_v(w.Y()));
+      if (project && !degenerate) {
+        // The 3D curve's point projected onto the B-spline (Gauss-Newton from the file's
+        // pcurve, damped so that it stands still along a collapsed direction at a pole).
+        const gp_Pnt target = c3d.curve->Value(t);
+        for (int it = 0; it < 8; ++it) {
+          gp_Pnt q;
+          gp_Vec su, sv;
+          surface_->D1(w.X(), w.Y(), q, su, sv);
+          const gp_Vec r(q, target);
+          const double a = su.Dot(su), b = su.Dot(sv), c = sv.Dot(sv);
+          const double lambda = 1e-14 * (a + c);
+          const double det = (a + lambda) * (c + lambda) - b * b;
+          if (!(det > 0)) break;
+          const double ru = su.Dot(r), rv = sv.Dot(r);
+          const double du = ((c + lambda) * ru - b * rv) / det;
+          const double dv = ((a + lambda) * rv - b * ru) / det;
+          w.SetCoord(w.X() + du, w.Y() + dv);
+          if (std::abs(du) + std::abs(dv) <= 1e-15 * (1 + std::abs(w.X()) + std::abs(w.Y()))) break;
+        }
+      }
+      return w;
+    };
+
+    // Preferred cuts: the 3D curve's knots (sigma), the file pcurve's knots, and where the
+    // composition crosses the B-spline surface's knots (psi^-1 is only C1 there).
+    std::vector<double> breaks = {f, l};
+    auto add_knots = [&](const TColStd_Array1OfReal& knots) {
+      for (int i = knots.Lower(); i <= knots.Upper(); ++i)
+        if (knots(i) > f && knots(i) < l) breaks.push_back(knots(i));
+    };
+    if (kind != 0) add_knots(c3d.curve->Knots());
+    if (auto b = Handle(Geom2d_BSplineCurve)::DownCast(strip(p))) add_knots(b->Knots());
+    if (!analytic_.IsNull()) {
+      const int n = 33;
+      std::vector<double> ts(n);
+      std::vector<gp_Pnt2d> ws(n);
+      for (int k = 0; k < n; ++k) {
+        ts[size_t(k)] = f + (l - f) * k / (n - 1);
+        ws[size_t(k)] = F(ts[size_t(k)]);
+      }
+      auto crossings = [&](const TColStd_Array1OfReal& knots, bool periodic, double period,
+                           bool along_u) {
+        for (int k = 0; k + 1 < n; ++k) {
+          const double a = along_u ? ws[size_t(k)].X() : ws[size_t(k)].Y();
+          const double b = along_u ? ws[size_t(k + 1)].X() : ws[size_t(k + 1)].Y();
+          const double lo = std::min(a, b), hi = std::max(a, b);
+          if (!(hi > lo)) continue;
+          for (int i = knots.Lower(); i <= knots.Upper(); ++i) {
+            double kv = knots(i);
+            if (periodic) kv += period * std::ceil((lo - kv) / period);
+            for (; kv < hi; kv += periodic ? period : 2 * (hi - lo) + 1) {
+              if (kv > lo)
+                breaks.push_back(ts[size_t(k)] +
+                                 (ts[size_t(k + 1)] - ts[size_t(k)]) * (kv - a) / (b - a));
+              if (!periodic) break;
+            }
+          }
+        }
+      };
+      crossings(surface_->UKnots(), surface_->IsUPeriodic(),
+                surface_->IsUPeriodic() ? surface_->UPeriod() : 0.0, true);
+      crossings(surface_->VKnots(), surface_->IsVPeriodic(),
+                surface_->IsVPeriodic() ? surface_->VPeriod() : 0.0, false);
+    }
+    std::sort(breaks.begin(), breaks.end());
+    std::vector<double> cuts;
+    for (double t : breaks)
+      if (cuts.empty() || t - cuts.back() > 1e-9 * (l - f)) cuts.push_back(t);
+    if (cuts.back() < l) cuts.back() = l;
+
+    const double tol = BRep_Tool::Tolerance(edge);
+    GeomAdaptor_Surface adaptor(surface_);
+    // 1/20 of the tolerance in (u,v), but not below what doubles resolve in the composition
+    // (secant solves to ~1e-14; a tighter request only multiplies AdvApprox's segments).
+    double u1, u2, v1, v2;
+    surface_->Bounds(u1, u2, v1, v2);
+    const double floor2d = 1e-11 * (1 + std::max(std::abs(u2 - u1), std::abs(v2 - v1)));
+    const double tol2d =
+        std::max(floor2d, 0.05 * std::min(adaptor.UResolution(tol), adaptor.VResolution(tol)));
+    Handle(FunctionCurve) fc = new FunctionCurve(F, cuts);
+    Geom2dConvert_ApproxCurve approx(fc, tol2d, GeomAbs_C0, 1000, 14);
+    if (!approx.HasResult() || !(approx.MaxError() <= tol2d)) return std::nullopt;
+    DirectPcurve out;
+    out.curve = approx.Curve();
+    out.first = f;
+    out.last = l;
+    if (!degenerate) {
+      const int n = std::min(257, 17 + 2 * out.curve->NbPoles());
+      for (int k = 0; k < n; ++k) {
+        const double t = f + (l - f) * k / (n - 1);
+        const gp_Pnt2d uv = out.curve->Value(t);
+        out.gap = std::max(out.gap, surface_->Value(uv.X(), uv.Y()).Distance(c3d.curve->Value(t)));
+      }
+      if (!project) return settle(out, tol, [&] { return composed(edge, c3d, p, f, l, true); });
+      if (out.gap > tol) return std::nullopt;
+    }
+    return out;
+  } catch (const NotExact&) {
+    return std::nullopt;
+  } catch (const Standard_Failure&) {
+    return std::nullopt;
   }
-  return out;
 }
 
 } // namespace sg::cad

@@ -34,6 +34,7 @@
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopoDS.hxx>
 
 #include <algorithm>
@@ -310,11 +311,15 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
       }
     }
   }
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndAncestors(model.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
   std::vector<EdgeCurve> curves(used.size());
   parallel_for(used.size() - 1, [&](size_t k) {
     if (used[k + 1]) {
+      const TopoDS_Edge edge = TopoDS::Edge(edges(int(k) + 1));
       try {
-        curves[k + 1] = convert_edge_curve(TopoDS::Edge(edges(int(k) + 1)));
+        curves[k + 1] = convert_edge_curve(edge);
+        curves[k + 1].untouched = edge_untouched(edge, edge_faces.FindFromKey(edge));
       } catch (const Standard_Failure&) {
         curves[k + 1] = EdgeCurve{}; // reported below as an edge without a 3D curve
       }
