@@ -31,6 +31,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace sg::cad {
 
@@ -140,7 +141,15 @@ CadModel read_cad_model(const std::string& path, bool heal) {
   CadModel model;
   const std::string bytes = read_bytes(path);
   if (bytes.empty()) fail(path, "empty file");
-  model.sha256 = sha256_hex(bytes);
+  // The file's hash on a second thread while OpenCASCADE parses (joined before returning or
+  // unwinding).
+  struct Hasher {
+    std::thread thread;
+    ~Hasher() {
+      if (thread.joinable()) thread.join();
+    }
+  } hasher;
+  hasher.thread = std::thread([&model, &bytes] { model.sha256 = sha256_hex(bytes); });
   model.format = detect_cad_format(bytes);
   if (model.format == DetectedFormat::binary)
     fail(path, "binary data, not an IGES or STEP text file");
@@ -200,6 +209,7 @@ CadModel read_cad_model(const std::string& path, bool heal) {
                                e.GetMessageString());
     }
   }
+  hasher.thread.join();
   if (!model.shape.IsNull()) TopExp::MapShapes(model.shape, TopAbs_FACE, model.faces);
   if (model.faces.Extent() == 0) fail(path, describe_empty(model.shape));
   return model;
