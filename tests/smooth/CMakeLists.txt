@@ -1,6 +1,7 @@
 sg_test(smooth_test
   SOURCES smooth_test_support.cpp surface_metric_test.cpp elliptic_smooth_test.cpp
           control_functions_test.cpp boundary_conditions_test.cpp pole_test.cpp
+          grid_folding_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 300)
 # End to end through the tool (needs sg-smooth built; the real-face case also sg-import, sg-tfi).

@@ -16,6 +16,11 @@ std::string FoldReport::describe() const {
       << corner_i << "," << corner_j << ") (a numerical failure, not a fold)";
     return o.str();
   }
+  if (jacobian == "edge_length") {
+    o << "cell (" << i << "," << j << "): its edge from node (" << corner_i << "," << corner_j
+      << ") has length " << value << " (nodes merged: the grid collapsed there)";
+    return o.str();
+  }
   o << "cell (" << i << "," << j << "): " << jacobian << " = " << value << " <= 0 at node ("
     << corner_i << "," << corner_j << ")"
     << (jacobian == "param_jacobian" ? " (the grid folded in (u,v))"
@@ -86,6 +91,23 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
         longest_s = std::max(longest_s, distance(g.point(i + ci[(c + 1) % 4], j + cj[(c + 1) % 4]),
                                                  g.point(i + ci[c], j + cj[c])));
       }
+      // A zero-length edge is the geometry of a collapsed side (both ends pole nodes); anywhere
+      // else nodes have merged, a degenerate cell that the Jacobian tests below would skip
+      // (exhaust.stp face 4 with sliding sides: 40 side nodes slid onto one another). Merged
+      // means equal to rounding (1e-12 of the cell); a valid cell may be thinner than the 1e-8
+      // below (the row beside a pole at 1e-7 of a cell, pole_test.cpp).
+      const double tp = 1e-8 * longest_p, ts = 1e-8 * longest_s;
+      const double merged_p = 1e-12 * longest_p, merged_s = 1e-12 * longest_s;
+      for (int c = 0; c < 4; ++c) {
+        const int ai = i + ci[c], aj = j + cj[c], bi = i + ci[(c + 1) % 4],
+                  bj = j + cj[(c + 1) % 4];
+        if (on_pole(ai, aj) && on_pole(bi, bj)) continue;
+        const int a = g.index(ai, aj), b = g.index(bi, bj);
+        const double lp = std::hypot(g.u[b] - g.u[a], g.v[b] - g.v[a]);
+        const double ls = distance(g.point(bi, bj), g.point(ai, aj));
+        if (lp <= merged_p || ls <= merged_s)
+          return {true, i, j, ai, aj, "edge_length", std::min(lp, ls)};
+      }
       for (int c = 0; c < 4; ++c) {
         const double au = g.u[xi_to[c]] - g.u[xi_from[c]], av = g.v[xi_to[c]] - g.v[xi_from[c]];
         const double bu = g.u[eta_to[c]] - g.u[eta_from[c]], bv = g.v[eta_to[c]] - g.v[eta_from[c]];
@@ -93,7 +115,6 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
                       g.z[xi_to[c]] - g.z[xi_from[c]]};
         const Vec3 eb{g.x[eta_to[c]] - g.x[eta_from[c]], g.y[eta_to[c]] - g.y[eta_from[c]],
                       g.z[eta_to[c]] - g.z[eta_from[c]]};
-        const double tp = 1e-8 * longest_p, ts = 1e-8 * longest_s;
         const bool param_degenerate = std::hypot(au, av) <= tp || std::hypot(bu, bv) <= tp;
         const bool surface_degenerate = norm(ea) <= ts || norm(eb) <= ts;
         const double pj = au * bv - av * bu;

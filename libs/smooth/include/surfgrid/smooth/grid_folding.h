@@ -4,8 +4,11 @@
 //      (0 <= i < ni-1, 0 <= j < nj-1), j outer, i inner, at each of its 4 corners: the
 //      parametric Jacobian (2D cross product of the cell's two edges at the corner, oriented
 //      +xi, +eta) and the surface Jacobian (3D cross product of the same edges, dotted with the
-//      unit normal S_u x S_v / |S_u x S_v| at the cell's centre). Corners with an edge of zero
-//      length (a degenerate side: pole, apex) are skipped.
+//      unit normal S_u x S_v / |S_u x S_v| at the cell's centre). An edge of zero length (below
+//      1e-8 of the cell's longest, in (u,v) or on the surface) is the geometry of a collapsed side
+//      (pole, apex: declared degenerate, or all its nodes at one point) and skipped there;
+//      anywhere else, if it is below 1e-12 of the cell (merged to rounding), it is reported as
+//      jacobian "edge_length" (nodes merged: a degenerate cell).
 // Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
 //      units^2 or model units^2).
 // noexcept apart from allocation. Cost: one surface evaluation per cell.
@@ -22,8 +25,9 @@ struct FoldReport {
   bool folded = false;
   int i = -1, j = -1;               // the cell
   int corner_i = -1, corner_j = -1; // the corner node where the Jacobian is <= 0
-  std::string jacobian;             // "param_jacobian" or "surface_jacobian"
-  double value = 0;                 // that Jacobian
+  std::string jacobian;             // "param_jacobian", "surface_jacobian", "edge_length"
+                                    // (from the corner node) or "not_finite"
+  double value = 0;                 // that Jacobian or length
   std::string describe() const;     // "cell (i,j): param_jacobian = -1e-3 <= 0 at node (i,j)"
 };
 
