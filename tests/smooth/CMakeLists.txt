@@ -17,3 +17,8 @@ sg_test(smooth_accuracy_test
   SOURCES smooth_test_support.cpp accuracy_knot_test.cpp accuracy_boundary_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
+# The solver: rounding floor, line relaxation beside a pole, sliding sides by multigrid, threads.
+sg_test(smooth_solver_test
+  SOURCES smooth_test_support.cpp solver_test.cpp
+  DEPS sg::smooth sg::sample sg::nurbs sg::io
+  LABELS smooth TIMEOUT 120)

@@ -58,6 +58,8 @@ using detail::Level;
 // already (the initial check); a stagnation within kFloorFactor x the estimate is reported as
 // the rounding floor (StopReason::rounding_floor).
 constexpr double kRoundingFactor = 0.1, kFloorFactor = 3.0;
+constexpr double kSlideStart = 1e-3;
+constexpr int kSlideDelay = 10;
 using detail::SurfaceSampler;
 
 // Node k (0..count-1) of a side, and the node `depth` steps inside the grid from it.
@@ -315,8 +317,21 @@ private:
   void smooth(int l, int step);
   void relax_sliding(int l);
   bool mg_sliding() const {
-    return !sliding_.empty() && !sliding_frozen_ && opt_.solver == SolverKind::multigrid;
+    return sliding_active_ && !sliding_legacy_ && !sliding_.empty() && !sliding_frozen_ &&
+           opt_.solver == SolverKind::multigrid;
   }
+  // When the cycles with sliding sides stagnate or diverge (sphere zone 513^2 all=orthogonal: a
+  // two-cycle oscillation at 5..25), the grid goes back to where the sides started sliding and
+  // the sides slide once per cycle on the fine level only (slow, but it converged before: the
+  // SOR fallback finishes it).
+  bool sliding_legacy_ = false;
+  std::vector<detail::Real> slide_start_u_, slide_start_v_;
+  std::vector<std::vector<double>> slide_start_s_;
+  // The sides start sliding once the interior has converged for the initial sides (below
+  // kSlideStart relative, or after kSlideDelay cycles): the side nodes then follow an interior
+  // that is right, not a TFI one (sphere zone 513^2 all=orthogonal sliding from the first cycle:
+  // the residual oscillated, grew to 6e6, diverged).
+  bool sliding_active_ = false;
   int pre_sweeps_ = 2, post_sweeps_ = 1;
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
@@ -587,7 +602,8 @@ void Solver::boundary_update(int iteration) {
   // (In multigrid cycles the sides are unknowns of every level: v_cycle, relax_sliding.)
   if (mg_sliding())
     for (SlidingSide& side : sliding_) side.s = side.level_s[0];
-  if (!sliding_frozen_ && opt_.solver == SolverKind::sor && iteration % 10 == 0)
+  const bool legacy = opt_.solver == SolverKind::multigrid && sliding_legacy_;
+  if (!sliding_frozen_ && ((opt_.solver == SolverKind::sor && iteration % 10 == 0) || legacy))
     for (SlidingSide& side : sliding_) slide(side, fine);
   if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
@@ -629,8 +645,8 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // Stagnation: no halving of the best residual in `window` multigrid cycles (a healthy cycle
   // divides it by ~10), or no 1% gain in 3000 SOR sweeps. Within kFloorFactor of the rounding
   // estimate a shorter window applies and the stop is reported as the rounding floor. The
-  // estimate alone never stops the solver: it is a bound, the measured floors lie 3-30x below
-  // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor: 3e-9).
+  // estimate alone never stops the solver: it is a bound, the measured floors lie 10-20x below
+  // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor now: 2.1e-9).
   const bool multigrid = opt_.solver == SolverKind::multigrid;
   if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
     best_ = rel, best_iteration_ = iteration;
@@ -675,7 +691,30 @@ EllipticResult Solver::run() {
       // Boundary nodes that slid changed the metric of their neighbours' stencils only through
       // (u,v) differences, so the cached metric stays valid for them.
       const detail::ResidualNorms norms = checked_residual(r0);
-      if (record(it, norms.residual / r0, norms.rounding / r0, result)) break;
+      const bool stop = record(it, norms.residual / r0, norms.rounding / r0, result);
+      if (!sliding_active_ && !sliding_.empty() && result.stop != StopReason::diverged) {
+        // Never stop before the sides slid.
+        if (norms.residual / r0 < kSlideStart || it >= kSlideDelay) {
+          sliding_active_ = true;
+          best_ = HUGE_VAL, best_iteration_ = it; // the residual jumps when the sides move
+          slide_start_u_ = levels_[0].u, slide_start_v_ = levels_[0].v;
+          slide_start_s_.clear();
+          for (const SlidingSide& side : sliding_) slide_start_s_.push_back(side.level_s[0]);
+        }
+        result.stop = StopReason::max_iterations;
+        continue;
+      }
+      if (stop && mg_sliding() &&
+          (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
+        sliding_legacy_ = true;
+        levels_[0].u = slide_start_u_, levels_[0].v = slide_start_v_;
+        for (size_t q = 0; q < sliding_.size(); ++q)
+          sliding_[q].s = sliding_[q].level_s[0] = slide_start_s_[q];
+        best_ = HUGE_VAL, best_iteration_ = it;
+        result.stop = StopReason::max_iterations;
+        continue;
+      }
+      if (stop) break;
     }
   }
   // Multigrid with a point smoother loses its rate where cells are very anisotropic (beside a

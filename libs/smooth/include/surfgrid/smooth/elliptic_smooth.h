@@ -13,14 +13,15 @@
 // Out: EllipticResult: the grid (u,v updated, x,y,z re-evaluated), why the solver stopped, the
 //      residual history, and the fold report of the final grid. "Not converged" and "folded" are
 //      fields, not exceptions: the caller decides (sg-smooth exits 4 on fold or divergence).
-// Solvers: `multigrid` (default): nonlinear multigrid FAS, V(2,1) cycles of four-colour
-// Gauss-Seidel, full weighting, bilinear correction, coarse operators rediscretized at each
-// level's own index spacing; when it stagnates (very anisotropic cells beside a pole), SOR
+// Solvers: `multigrid` (default): nonlinear multigrid FAS, V(1,1) cycles of zebra line
+// Gauss-Seidel (lines along i, then along j; tridiagonal, cyclic on closed lines), full
+// weighting, bilinear correction, coarse operators rediscretized at each level's own index
+// spacing; sliding (orthogonal) sides are unknowns of every level; when it stagnates, SOR
 // continues from its state (sor_fallback); `sor`: lexicographic point SOR (the baseline,
-// single-threaded).
-// Stops when the relative residual ||R|| / ||R_0|| <= tolerance (or ||R|| is at rounding level,
-// within 10x of its rounding level, elliptic_residual.h: converged), on stagnation, divergence
-// or max_iterations.
+// single-threaded). The unknowns are held in extended precision (docs/method.md "Solvers").
+// Stops when the relative residual ||R|| / ||R_0|| <= tolerance, or when it stagnates within 3x
+// of its rounding level estimate (elliptic_residual.h): converged with at_rounding_floor; on
+// other stagnation, divergence or max_iterations.
 // Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
 // sets, sums are taken in a fixed order).
 // Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),

@@ -1,0 +1,185 @@
+// The solver of sg-smooth (issue 5, solver part): the rounding floor is reached and reported, the
+// multigrid with line relaxation converges beside a pole and with sliding sides without the SOR
+// fallback (and the point smoother, the negative control, does not), and line relaxation keeps
+// the bits for any thread count on a closed grid with an odd period.
+#include "smooth_test_support.h"
+#include "surfgrid/nurbs/evaluate.h"
+#include "surfgrid/smooth/elliptic_smooth.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace sg;
+using namespace sg::smooth;
+
+namespace {
+
+const double kPi = 3.14159265358979323846;
+const double kLat0 = 0.15, kLat1 = 1.0, kLon = 1.2;
+
+double mercator(double lat) {
+  return std::log(std::tan(0.25 * kPi + 0.5 * lat));
+}
+
+// The sphere zone of bench_smooth from its TFI: boundary nodes uniform in longitude and either
+// in Mercator ordinate (exact: the harmonic grid is separable, the TFI is it up to truncation)
+// or in latitude (the TFI is O(1) away from the harmonic grid).
+io::Grid zone_grid(const io::Patch& patch, int n, bool exact) {
+  auto side_point = [n, exact](int i, int j) {
+    const double lon = kLon * i / (n - 1);
+    const double y = mercator(kLat0) + (mercator(kLat1) - mercator(kLat0)) * j / (n - 1);
+    const double lat =
+        exact ? 2.0 * std::atan(std::exp(y)) - 0.5 * kPi : kLat0 + (kLat1 - kLat0) * j / (n - 1);
+    return Vec3{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
+  };
+  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+    if (!side) return test::UV{s, t};
+    return test::invert(patch.surface, side_point(i, j), {s, t});
+  });
+  test::tfi_interior(patch, g);
+  return g;
+}
+
+// A sphere cap from latitude 0.4 to the pole (side jmax collapsed), TFI inside.
+io::Grid cap_grid(const io::Patch& patch, int n) {
+  const double lat = 0.4, lon = 1.3;
+  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
+    if (j != 0) return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s, v};
+    const Vec3 p{std::cos(lat) * std::cos(lon * s), std::cos(lat) * std::sin(lon * s),
+                 std::sin(lat)};
+    return test::invert(patch.surface, p, {s, v});
+  });
+  test::tfi_interior(patch, g);
+  return g;
+}
+
+EllipticOptions options() {
+  EllipticOptions o;
+  o.threads = 2;
+  return o;
+}
+
+} // namespace
+
+TEST_CASE("solver: the residual falls to its true floor, and a stop there is reported",
+          "[smooth]") {
+  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  // Exact start, 65^2: the residual starts at the truncation level. With (u,v) in double it
+  // stagnated at 1.3e-8 of ||R_0|| (quantization of the unknowns) and the rounding estimate
+  // stopped it at 1.5e-8; now the floor is ~3e-10.
+  const EllipticResult r = elliptic_smooth(patch, zone_grid(patch, 65, true), options());
+  std::printf("exact start 65^2: %s after %d cycles, residual %.2e, floor estimate %.2e%s\n",
+              stop_reason_name(r.stop), r.iterations, r.relative_residual, r.rounding_floor,
+              r.at_rounding_floor ? " (at the floor)" : "");
+  CHECK(r.stop == StopReason::converged);
+  CHECK(r.relative_residual < 2e-9);
+  // Below the floor the stop says so, and only once the residual has stopped falling.
+  EllipticOptions o = options();
+  o.tolerance = 1e-15;
+  const EllipticResult f = elliptic_smooth(patch, zone_grid(patch, 33, false), o);
+  std::printf("tolerance 1e-15 at 33^2: %s after %d cycles, residual %.2e, floor %.2e\n",
+              stop_reason_name(f.stop), f.iterations, f.relative_residual, f.rounding_floor);
+  CHECK(f.stop == StopReason::converged);
+  CHECK(f.at_rounding_floor);
+  CHECK(f.relative_residual > o.tolerance);
+  CHECK(f.relative_residual < 1e-12);
+  REQUIRE(f.history.size() > 4);
+  const double last = f.history.back().relative_residual;
+  CHECK(f.history[f.history.size() - 4].relative_residual < 2.0 * last); // it had stagnated
+  // A reachable tolerance is reached without the flag.
+  const EllipticResult g = elliptic_smooth(patch, zone_grid(patch, 33, false), options());
+  CHECK(g.stop == StopReason::converged);
+  CHECK_FALSE(g.at_rounding_floor);
+  CHECK(g.relative_residual <= 1e-10);
+}
+
+TEST_CASE("solver: line relaxation converges beside a pole without the SOR fallback", "[smooth]") {
+  const io::Patch patch = test::make_patch(test::sphere_zone(0.4, 0.5 * kPi, 1.3, 2.0));
+  const io::Grid g = cap_grid(patch, 65);
+  const EllipticResult r = elliptic_smooth(patch, g, options());
+  std::printf("cap 65^2, line relaxation: %s after %d cycles, residual %.2e, fallback %d\n",
+              stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback));
+  CHECK(r.stop == StopReason::converged);
+  CHECK_FALSE(r.sor_fallback);
+  CHECK(r.iterations <= 20);
+  CHECK_FALSE(r.fold.folded);
+  // The negative control: point Gauss-Seidel stagnates there (the SOR fallback finished it).
+  EllipticOptions o = options();
+  o.line_relaxation = false;
+  o.max_iterations = 60; // enough to see the stagnation, then a short fallback
+  const EllipticResult p = elliptic_smooth(patch, g, o);
+  CHECK(p.sor_fallback);
+}
+
+TEST_CASE("solver: sliding sides converge by multigrid, at right angles", "[smooth]") {
+  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  io::Grid g = zone_grid(patch, 65, false);
+  for (auto& side : g.sides) side.kind = io::SideKind::line;
+  EllipticOptions o = options();
+  o.boundary = parse_boundary_conditions("all=orthogonal");
+  const EllipticResult r = elliptic_smooth(patch, g, o);
+  CHECK(r.stop == StopReason::converged);
+  CHECK_FALSE(r.sor_fallback);
+  CHECK(r.iterations <= 80);
+  CHECK_FALSE(r.fold.folded);
+  // The angle between the side and the first grid line into the interior, at every side node
+  // but the corners' neighbours.
+  const io::Grid& q = r.grid;
+  const int n = q.ni;
+  double sum = 0, worst = 0;
+  int count = 0;
+  auto angle = [&](int i, int j, int ti, int tj, int ni_, int nj_) {
+    const Vec3 t = q.point(i + ti, j + tj) - q.point(i - ti, j - tj);
+    const Vec3 a = q.point(i + ni_, j + nj_) - q.point(i, j);
+    const double c = dot(t, a) / (norm(t) * norm(a));
+    const double dev = std::fabs(std::asin(std::min(1.0, std::fabs(c)))) * 180.0 / kPi;
+    sum += dev, worst = std::max(worst, dev), ++count;
+  };
+  for (int k = 2; k < n - 2; ++k) {
+    angle(k, 0, 1, 0, 0, 1);
+    angle(k, n - 1, 1, 0, 0, -1);
+    angle(0, k, 0, 1, 1, 0);
+    angle(n - 1, k, 0, 1, -1, 0);
+  }
+  std::printf("sliding 65^2: %d cycles, mean boundary angle deviation %.3f deg, max %.3f\n",
+              r.iterations, sum / count, worst);
+  CHECK(sum / count < 0.5);
+}
+
+TEST_CASE("solver: line relaxation is bit-identical for any thread count on a closed grid",
+          "[smooth]") {
+  // Periodic in i with an odd period (ni - 1 = 33): the first and last j-lines are neighbours of
+  // one colour; nj - 1 = 16 even.
+  const io::Patch patch = test::make_patch(test::closed_cylinder(1.5));
+  const int ni = 34, nj = 17;
+  io::Grid g = test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
+    const double s = double(i) / (ni - 1), t = double(j) / (nj - 1);
+    const double u = patch.u_min + (patch.u_max - patch.u_min) * s;
+    const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
+    const double bump = (j == 0 || j == nj - 1) ? 0.0 : 0.03 * std::sin(kPi * t);
+    return test::UV{i == ni - 1 ? u : u + bump * (0.5 + std::cos(2 * kPi * s)), v};
+  });
+  g.periodic_i = true;
+  for (int j = 0; j < nj; ++j) {
+    g.u[g.index(0, j)] = patch.u_min, g.u[g.index(ni - 1, j)] = patch.u_max;
+    g.v[g.index(ni - 1, j)] = g.v[g.index(0, j)];
+  }
+  test::evaluate_points(patch, g);
+  EllipticOptions o = options();
+  o.threads = 1;
+  const EllipticResult a = elliptic_smooth(patch, g, o);
+  CHECK(a.stop == StopReason::converged);
+  for (int t : {2, 3}) {
+    o.threads = t;
+    const EllipticResult b = elliptic_smooth(patch, g, o);
+    CHECK(b.grid.u == a.grid.u);
+    CHECK(b.grid.v == a.grid.v);
+    CHECK(b.iterations == a.iterations);
+  }
+}
