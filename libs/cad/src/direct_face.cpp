@@ -42,6 +42,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -160,17 +162,21 @@ double arc_parameter(double a, const std::vector<double>& knots, double period) 
 
 // What to do with a pcurve that misses its 3D curve: within twice the tolerance (files round,
 // IGES 3D curves built from the pcurves reach about their tolerance) it is the file's geometry,
-// kept, and the edge's tolerance raised to the measured gap (x1.25: samples underestimate the
-// largest gap a little); farther (as1_ideas_bspline.stp: 0.017 mm at 1e-7) the 3D curve is
-// projected instead, as NurbsConvert does.
+// kept. Farther (as1_ideas_bspline.stp: 0.017 mm at 1e-7) the 3D curve is projected instead, as
+// NurbsConvert does; when that misses too (the 3D curve is off the surface), the closer of the
+// two is kept. Whenever the result misses, the gap is returned (x1.25: samples underestimate
+// the largest gap a little) and the caller raises the edge's tolerance to it, as NurbsConvert
+// does.
 template <class Projection>
 std::optional<DirectPcurve> settle(DirectPcurve out, double tol, Projection projected) {
   if (out.gap <= tol) return out;
-  if (out.gap <= 2 * tol) {
-    out.gap *= 1.25;
-    return out;
+  if (out.gap > 2 * tol) {
+    const std::optional<DirectPcurve> p = projected();
+    if (p && p->gap <= tol) return p;
+    if (p && p->gap < out.gap) out = *p; // the 3D curve is off the surface too
   }
-  return projected();
+  out.gap *= 1.25;
+  return out;
 }
 
 double wrap_angle(double a) {
@@ -615,7 +621,6 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
         out.gap = std::max(out.gap, surface_->Value(uv.X(), uv.Y()).Distance(c3d.curve->Value(t)));
       }
       if (!project) return settle(out, tol, [&] { return composed(edge, c3d, p, f, l, true); });
-      if (out.gap > tol) return std::nullopt;
     }
     return out;
   } catch (const NotExact&) {
