@@ -544,7 +544,7 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
           const double du = ((c + lambda) * ru - b * rv) / det;
           const double dv = ((a + lambda) * rv - b * ru) / det;
           w.SetCoord(w.X() + du, w.Y() + dv);
-          if (std::abs(du) + std::abs(dv) <= 1e-15 * (1 + std::abs(w.X()) + std::abs(w.Y()))) break;
+          if (std::abs(du) + std::abs(dv) <= 1e-14 * (1 + std::abs(w.X()) + std::abs(w.Y()))) break;
         }
       }
       return w;
@@ -604,10 +604,13 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
     double u1, u2, v1, v2;
     surface_->Bounds(u1, u2, v1, v2);
     const double floor2d = 1e-11 * (1 + std::max(std::abs(u2 - u1), std::abs(v2 - v1)));
+    // A projection only has to stay within the tolerance of the 3D curve: 1/5 of it, and a bounded
+    // effort (3D curves off their surface make the projected points noisy at that level).
+    const double share = project ? 0.2 : 0.05;
     const double tol2d =
-        std::max(floor2d, 0.05 * std::min(adaptor.UResolution(tol), adaptor.VResolution(tol)));
+        std::max(floor2d, share * std::min(adaptor.UResolution(tol), adaptor.VResolution(tol)));
     Handle(FunctionCurve) fc = new FunctionCurve(F, cuts);
-    Geom2dConvert_ApproxCurve approx(fc, tol2d, GeomAbs_C0, 1000, 14);
+    Geom2dConvert_ApproxCurve approx(fc, tol2d, GeomAbs_C0, project ? 64 : 1000, 14);
     if (!approx.HasResult() || !(approx.MaxError() <= tol2d)) return std::nullopt;
     DirectPcurve out;
     out.curve = approx.Curve();
