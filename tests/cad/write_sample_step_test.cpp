@@ -1,5 +1,6 @@
 // write_sample_step: sample surfaces to STEP and back.
 #include "surfgrid/cad/import_step_iges.h"
+#include "surfgrid/cad/list_faces.h"
 #include "surfgrid/cad/write_sample_step.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -59,4 +60,42 @@ TEST_CASE("write_sample_step writes surfaces that re-import at the same (u,v)", 
     CHECK(p.v_max == Approx(ours[k]->v_last()).margin(1e-12));
   }
   CHECK_THROWS_AS(cad::write_sample_step({free}, {"a", "b"}, dir.file("x.step")), Error);
+}
+
+TEST_CASE("sg-import --list areas are exact on rational faces", "[cad]") {
+  // A full cylinder R = 2, H = 3 (9-pole rational quadratic circle x line, 4 spans): area
+  // 2 pi R H = 12 pi; a half of it: 6 pi; and the full spheres r = 1 of a real file: 4 pi.
+  const double w = std::sqrt(0.5), R = 2, H = 3;
+  const double cx[] = {1, 1, 0, -1, -1, -1, 0, 1, 1}, cy[] = {0, 1, 1, 1, 0, -1, -1, -1, 0};
+  const double cw[] = {1, w, 1, w, 1, w, 1, w, 1};
+  auto cylinder = [&](int poles) {
+    nurbs::BSplineSurface c;
+    c.degree_u = 2;
+    c.degree_v = 1;
+    c.poles_u = poles;
+    c.poles_v = 2;
+    c.knots_u = {0, 0, 0};
+    for (int k = 1; k < (poles - 1) / 2; ++k)
+      c.knots_u.insert(c.knots_u.end(), {double(k), double(k)});
+    c.knots_u.insert(c.knots_u.end(), 3, double((poles - 1) / 2));
+    c.knots_v = {0, 0, 1, 1};
+    for (double z : {0.0, H})
+      for (int i = 0; i < poles; ++i) {
+        c.poles.push_back({R * cx[i], R * cy[i], z});
+        c.weights.push_back(cw[i]);
+      }
+    return c;
+  };
+  test::TempDir dir;
+  const std::string path = dir.file("cylinders.step");
+  cad::write_sample_step({cylinder(9), cylinder(5)}, {}, path);
+  const cad::FaceList list = cad::list_faces(path);
+  REQUIRE(list.faces.size() == 2);
+  INFO("full " << list.faces[0].area << " half " << list.faces[1].area);
+  CHECK(std::abs(list.faces[0].area - 12 * M_PI) <= 1e-8 * 12 * M_PI);
+  CHECK(std::abs(list.faces[1].area - 6 * M_PI) <= 1e-8 * 6 * M_PI);
+
+  const cad::FaceList spheres = cad::list_faces(test::shared_path("cad/spheres_unbound.stp"));
+  REQUIRE(spheres.faces.size() == 2);
+  for (const auto& f : spheres.faces) CHECK(std::abs(f.area - 4 * M_PI) <= 1e-8 * 4 * M_PI);
 }

@@ -45,8 +45,10 @@ FaceList list_faces(const std::string& path, const ImportOptions& options) {
     }
     s.seam_edges = seams.Extent();
     try {
+      // The adaptive integral to a relative error of 1e-9: the default Gauss rule is exact for
+      // polynomial patches only (0.17% high on a rational quarter cylinder).
       GProp_GProps props;
-      BRepGProp::SurfaceProperties(face, props);
+      BRepGProp::SurfaceProperties(face, props, 1e-9);
       s.area = std::abs(props.Mass()) * scale * scale;
     } catch (const Standard_Failure&) {
       s.area = std::nan("");

@@ -3,8 +3,10 @@
 // In: path of an IGES or STEP file, options as for import_step_iges (unit for the area, heal;
 // the face selection filters the rows). Out: one FaceSummary per face, in the model's face order
 // (TopExp), ids 1..F. Nothing is written.
-// Errors: as import_step_iges. Cost: one read and transfer plus one area integral per face
-// (BRepGProp::SurfaceProperties).
+// Area: BRepGProp::SurfaceProperties with a relative error bound of 1e-9 (adaptive; the plain
+// Gauss rule is 0.17% high on rational faces).
+// Errors: as import_step_iges. Cost: one read and transfer plus one adaptive area integral per
+// face.
 // See also: import_step_iges.h.
 #pragma once
 
