@@ -42,8 +42,8 @@ Vec3 on_patch(const io::Patch& p, const nurbs::BSplineCurve& pcurve, double t) {
 
 } // namespace
 
-PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file) {
-  cad::OcctReference ref(cad_path);
+PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file, bool sew) {
+  cad::OcctReference ref(cad_path, false, sew);
   PatchCheck check;
   check.model_size = ref.model_size();
   std::map<int, std::vector<std::pair<const io::Patch*, const io::EdgeUse*>>> uses;

@@ -26,6 +26,6 @@ struct PatchCheck {
 };
 
 /// Samples every patch on a 10 x 10 grid of its domain and every edge use at 9 parameters.
-PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file);
+PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file, bool sew = false);
 
 } // namespace sg::test

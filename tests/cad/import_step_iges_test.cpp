@@ -122,11 +122,13 @@ TEST_CASE("import_step_iges repairs column-65 IGES to the same patches as the fi
 
 namespace {
 
-void check_geometry(const std::string& name, int expected_shared_min) {
-  INFO(name);
+void check_geometry(const std::string& name, int expected_shared_min, bool sew = false) {
+  INFO(name << (sew ? " sewn" : ""));
   const std::string path = test::shared_path("cad/" + name);
-  const cad::ImportResult r = cad::import_step_iges(path);
-  const test::PatchCheck c = test::check_patches(path, r.patches);
+  cad::ImportOptions options;
+  options.sew = sew;
+  const cad::ImportResult r = cad::import_step_iges(path, options);
+  const test::PatchCheck c = test::check_patches(path, r.patches, sew);
   INFO("size " << c.model_size << " converted " << c.max_converted_gap << " original "
                << c.max_original_gap << " pcurve " << c.max_pcurve_gap << " (" << c.worst_pcurve
                << ") shared " << c.max_shared_gap << " degenerate " << c.max_degenerate_spread);
@@ -158,6 +160,17 @@ TEST_CASE("import_step_iges patches agree with OpenCASCADE's faces", "[cad]") {
   check_geometry("plate_holes.stp", 20);       // cylinders and planes with holes
   check_geometry("cones_tori_holes.stp", 10);  // periodic faces bounded by two loops
   check_geometry("wing_c172_pygeo.igs", 0);    // repaired column-65 IGES
+}
+
+TEST_CASE("import_step_iges --sew: neighbouring IGES trimmed faces share edge ids", "[cad]") {
+  // Unsewn, hammer_occt.igs's 45 trimmed faces share no edge (0 above); sewn, 103 of its 105
+  // edges bound two faces, and the geometry checks hold on the sewn model.
+  check_geometry("hammer_occt.igs", 100, true);
+  check_geometry("wing_c172_pygeo_fixed.igs", 10, true);
+  cad::ImportOptions options;
+  options.sew = true;
+  const auto r = cad::import_step_iges(test::shared_path("cad/hammer_occt.igs"), options);
+  CHECK(r.patches.patches.size() == 45);
 }
 
 TEST_CASE("import_step_iges offset surfaces", "[cad]") {

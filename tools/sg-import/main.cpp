@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
             "unit", sg::po::value<std::string>()->default_value("mm"),
             "length unit of the output: mm, cm, m, in, ft, um")(
             "heal", "apply OpenCASCADE shape healing (ShapeFix_Shape) first")(
+            "sew", "sew the faces (BRepBuilderAPI_Sewing at 1e-6 of the model size) so that "
+                   "neighbouring IGES trimmed faces share edges")(
             "list", "print a table of the model's faces and write nothing")(
             "json", "with --list: the table as JSON; otherwise a JSON summary on stdout");
         t.positional.add("input", 1);
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
         options.unit = vm["unit"].as<std::string>();
         sg::cad::millimetres_per_unit(options.unit); // a usage error before any reading
         options.heal = vm.count("heal") > 0;
+        options.sew = vm.count("sew") > 0;
         if (vm.count("faces"))
           options.faces = sg::cad::parse_face_selection(vm["faces"].as<std::string>());
         const bool json = vm.count("json") > 0;

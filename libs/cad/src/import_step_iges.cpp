@@ -272,7 +272,7 @@ void parallel_for(size_t n, const std::function<void(size_t)>& fn) {
 
 ImportResult import_step_iges(const std::string& path, const ImportOptions& options) {
   const double scale = 1.0 / millimetres_per_unit(options.unit);
-  CadModel model = read_cad_model(path, options.heal);
+  CadModel model = read_cad_model(path, options.heal, options.sew);
   ImportResult result;
   result.warnings = model.warnings;
   result.model_face_count = model.faces.Extent();

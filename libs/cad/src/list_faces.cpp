@@ -17,7 +17,7 @@ namespace sg::cad {
 
 FaceList list_faces(const std::string& path, const ImportOptions& options) {
   const double scale = 1.0 / millimetres_per_unit(options.unit);
-  CadModel model = read_cad_model(path, options.heal);
+  CadModel model = read_cad_model(path, options.heal, options.sew);
   FaceList list;
   list.warnings = model.warnings;
   list.model_face_count = model.faces.Extent();

@@ -30,8 +30,8 @@ struct OcctReference::Impl {
   double size = 0;
 };
 
-OcctReference::OcctReference(const std::string& path, bool heal) : impl_(new Impl) {
-  impl_->model = read_cad_model(path, heal);
+OcctReference::OcctReference(const std::string& path, bool heal, bool sew) : impl_(new Impl) {
+  impl_->model = read_cad_model(path, heal, sew);
   impl_->nurbs.Perform(impl_->model.shape, false);
   Bnd_Box box;
   BRepBndLib::Add(impl_->model.shape, box);

@@ -4,6 +4,9 @@
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/sha256.h"
 
+#include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
+#include <Bnd_Box.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Check.hxx>
 #include <Interface_CheckIterator.hxx>
@@ -24,6 +27,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -136,7 +140,7 @@ std::string describe_empty(const TopoDS_Shape& shape) {
 
 } // namespace
 
-CadModel read_cad_model(const std::string& path, bool heal) {
+CadModel read_cad_model(const std::string& path, bool heal, bool sew) {
   silence_occt();
   CadModel model;
   const std::string bytes = read_bytes(path);
@@ -206,6 +210,24 @@ CadModel read_cad_model(const std::string& path, bool heal) {
       model.shape = fix->Shape();
     } catch (const Standard_Failure& e) {
       model.warnings.push_back(std::string("shape healing failed, using the shape as read: ") +
+                               e.GetMessageString());
+    }
+  }
+  if (!model.shape.IsNull() && sew) {
+    try {
+      Bnd_Box box;
+      BRepBndLib::Add(model.shape, box);
+      const double size = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
+      BRepBuilderAPI_Sewing sewing(1e-6 * size);
+      sewing.Add(model.shape);
+      sewing.Perform();
+      if (!sewing.SewedShape().IsNull()) model.shape = sewing.SewedShape();
+      if (sewing.NbFreeEdges() > 0)
+        model.warnings.push_back("sewing at " + std::to_string(1e-6 * size) +
+                                 " mm: " + std::to_string(sewing.NbFreeEdges()) +
+                                 " free edges remain (the model's boundary, or wider gaps)");
+    } catch (const Standard_Failure& e) {
+      model.warnings.push_back(std::string("sewing failed, using the shape unsewn: ") +
                                e.GetMessageString());
     }
   }

@@ -1,10 +1,11 @@
 // read_cad_model (internal to libs/cad): a CAD file into an OpenCASCADE shape, with the checks
 // and repairs of import_step_iges.h step 1.
 //
-// In: path, heal (ShapeFix_Shape after the transfer). Out: the transferred shape, its faces in
-// TopExp order (an indexed map: stable, each face once), warnings, the file's sha256.
-// Errors: sg::Error(BadInput) naming the file (see import_step_iges.h). OpenCASCADE exceptions
-// become BadInput errors. OpenCASCADE's own console output is switched off.
+// In: path, heal (ShapeFix_Shape after the transfer), sew (BRepBuilderAPI_Sewing after that). Out:
+// the transferred shape, its faces in TopExp order (an indexed map: stable, each face once),
+// warnings, the file's sha256. Errors: sg::Error(BadInput) naming the file (see
+// import_step_iges.h). OpenCASCADE exceptions become BadInput errors. OpenCASCADE's own console
+// output is switched off.
 #pragma once
 
 #include "surfgrid/cad/detect_cad_format.h"
@@ -26,7 +27,9 @@ struct CadModel {
   std::string sha256;
 };
 
-CadModel read_cad_model(const std::string& path, bool heal);
+/// sew: BRepBuilderAPI_Sewing after healing, at 1e-6 of the model's size (IGES trimmed faces
+/// arrive unsewn, each with its own edges); a warning says how many free edges remain.
+CadModel read_cad_model(const std::string& path, bool heal, bool sew = false);
 
 /// Read and transfer all roots with the plain OpenCASCADE readers and count the faces: no checks,
 /// no repair, no conversion (the reference for tests and benchmarks). Returns -1 when OCCT's

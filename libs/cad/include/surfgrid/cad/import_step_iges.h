@@ -10,7 +10,8 @@
 // Steps (each in its own file of libs/cad/src):
 //  1. read_cad_model: checks the file (missing, directory, empty, binary, truncated STEP, no
 //     faces), repairs IGES parameter data that runs into column 65 (repair_iges_columns.h), reads
-//     with STEPControl_Reader / IGESControl_Reader, transfers all roots, optional ShapeFix_Shape.
+//     with STEPControl_Reader / IGESControl_Reader, transfers all roots, optional ShapeFix_Shape,
+//     optional BRepBuilderAPI_Sewing (face ids are then the sewn model's, in its TopExp order).
 //  2. every face becomes a B-spline face, one face at a time: B-spline, Bezier and plane faces
 //     directly (direct_face.h: the B-spline keeps the surface's parameters, so the file's
 //     pcurves stay as they are, exact, each checked against its 3D edge), on two threads;
@@ -56,6 +57,8 @@ namespace sg::cad {
 struct ImportOptions {
   std::string unit = "mm"; // length unit of the output: mm, cm, m, in, ft, um
   bool heal = false;       // apply ShapeFix_Shape to the transferred shape first
+  bool sew = false;        // then BRepBuilderAPI_Sewing at 1e-6 of the model size, so that
+                           // neighbouring IGES trimmed faces share edges (and edge ids)
   std::vector<int> faces;  // 1-based model face ids to keep (face_selection.h); empty = all
 };
 

@@ -1,7 +1,8 @@
 // occt_reference: OpenCASCADE's own view of a model, so that tests and benchmarks outside
 // libs/cad can compare the import with it without including OpenCASCADE.
 //
-// OcctReference reads a model as import_step_iges does (same checks, same NurbsConvert), keeps
+// OcctReference reads a model as import_step_iges does (same checks, healing and sewing as asked;
+// then NurbsConvert of the whole model), keeps
 // the shapes, and answers with OpenCASCADE's evaluators:
 // - converted_face_points: BRepAdaptor_Surface of face `id` after NurbsConvert at given (u,v) —
 //   the patch's surface must agree with it point by point (same parametrisation);
@@ -27,7 +28,7 @@ namespace sg::cad {
 
 class OcctReference {
 public:
-  explicit OcctReference(const std::string& path, bool heal = false);
+  explicit OcctReference(const std::string& path, bool heal = false, bool sew = false);
   ~OcctReference();
   OcctReference(const OcctReference&) = delete;
   OcctReference& operator=(const OcctReference&) = delete;
