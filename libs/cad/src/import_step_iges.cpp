@@ -344,8 +344,10 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
   parallel_for(ids.size(), [&](size_t k) {
     const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
     guarded(k, [&] { convert_direct(path, scale, original, ids[k], edges, curves, faces[k]); });
-    if (check_validity) faces[k].invalid = !BRepCheck_Analyzer(original).IsValid();
   });
+  if (check_validity) // BRepCheck may mark the shapes it checked: one face at a time
+    for (size_t k = 0; k < ids.size(); ++k)
+      faces[k].invalid = !BRepCheck_Analyzer(model.faces(ids[k])).IsValid();
   for (size_t k = 0; k < ids.size(); ++k) {
     if (!faces[k].needs_nurbs_convert) continue;
     const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
