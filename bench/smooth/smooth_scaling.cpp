@@ -26,6 +26,18 @@ using namespace sg::smooth;
 namespace {
 const double kPi = 3.14159265358979323846;
 const double kLat0 = 0.15, kLat1 = 1.0, kLon = 1.2;
+// FNV-1a over the result's (u,v) bytes: equal for bit-identical grids (before/after a speed-up,
+// any --threads).
+unsigned long long grid_hash(const io::Grid& g) {
+  unsigned long long h = 1469598103934665603ull;
+  for (const std::vector<double>* a : {&g.u, &g.v})
+    for (double x : *a) {
+      unsigned char b[sizeof x];
+      std::memcpy(b, &x, sizeof x);
+      for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+    }
+  return h;
+}
 double mercator(double lat) {
   return std::log(std::tan(0.25 * kPi + 0.5 * lat));
 }
@@ -97,8 +109,8 @@ int main(int argc, char** argv) {
   std::printf("case %s, start %s, %s smoother\n", which.c_str(),
               which == "cap" ? "cap" : (exact_start ? "exact" : "arclength"),
               point ? "point" : "line");
-  std::printf("%-10s %8s %6s %10s %12s %10s %9s %s\n", "solver", "nodes", "iters", "seconds",
-              "s/node", "rel.res", "floor", "stop");
+  std::printf("%-10s %8s %6s %10s %12s %10s %9s %-16s %s\n", "solver", "nodes", "iters", "seconds",
+              "s/node", "rel.res", "floor", "grid-hash", "stop");
   for (SolverKind solver : {SolverKind::multigrid, SolverKind::sor}) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
@@ -120,9 +132,9 @@ int main(int argc, char** argv) {
       const EllipticResult r = elliptic_smooth(patch, g, o);
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %9.1e %s%s%s\n",
+      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %9.1e %016llx %s%s%s\n",
                   solver == SolverKind::sor ? "sor" : "multigrid", n, n, r.iterations, sec,
-                  sec / (double(n) * n), r.relative_residual, r.rounding_floor,
+                  sec / (double(n) * n), r.relative_residual, r.rounding_floor, grid_hash(r.grid),
                   stop_reason_name(r.stop), r.at_rounding_floor ? " at-rounding-floor" : "",
                   r.sor_fallback ? " (sor-fallback)" : "");
       std::fflush(stdout);

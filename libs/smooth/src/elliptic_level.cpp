@@ -105,6 +105,19 @@ void Level::gather(int i, int j, NodeStencil& s) const noexcept {
   }
 }
 
+void Level::gather_cross(int i, int j, double* du, double* dv) const noexcept {
+  const int c = index(i, j);
+  const Real uc = u[c], vc = v[c];
+  if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
+    const int k[4] = {c - ni, c - 1, c + 1, c + ni};
+    for (int a = 0; a < 4; ++a) du[a] = double(u[k[a]] - uc), dv[a] = double(v[k[a]] - vc);
+    return;
+  }
+  NodeStencil s;
+  gather(i, j, s);
+  for (int a = 0; a < 4; ++a) du[a] = s.u[2 * a + 1], dv[a] = s.v[2 * a + 1];
+}
+
 void Level::set(int i, int j, Real u_new, Real v_new) noexcept {
   const int k = index(i, j);
   u[k] = u_new;
@@ -184,7 +197,11 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
 }
 
 void for_chunks(int count, int threads, const std::function<void(int, int)>& f) {
-  threads = std::max(1, std::min(threads, count));
+  // A thread costs ~20-50 us to start: chunks of fewer than kMinChunk items (the lines and rows
+  // of the coarsest multigrid levels, ~1 us each) run on the caller's thread. The chunking never
+  // changes a result (callers are order-free), only the time.
+  constexpr int kMinChunk = 8;
+  threads = std::max(1, std::min(threads, count / kMinChunk));
   if (threads == 1) {
     f(0, count);
     return;
@@ -262,7 +279,10 @@ constexpr double kLineStep = 0.5;
 struct LineBuffers {
   std::vector<double> lower, diag, upper, rhs_u, rhs_v, w, z_u, z_v;
   std::vector<char> moves; // the node is active and regular: it takes part in the solve
+  // Sizes only: relax_line sets every entry it reads (thomas writes w before reading it,
+  // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
   void resize(int m) {
+    if (int(diag.size()) == m) return;
     for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v}) a->assign(m, 0.0);
     moves.assign(m, 0);
   }
@@ -320,6 +340,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     const int i = along_i ? t : line, j = along_i ? line : t;
     const int k = level.index(i, j);
     b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
+    b.moves[t] = 0;
     if (level.role[k] != active) continue;
     NodeStencil s;
     level.gather(i, j, s);
@@ -358,12 +379,24 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     // level 16x11: steps of 100x the ring spacing, then divergence). A node moves at most
     // kLineStep of the distance to its nearest neighbour in (u,v); at convergence the steps are
     // far below that and the line solve is unchanged.
-    NodeStencil s;
-    level.gather(i, j, s);
-    double nearest = HUGE_VAL;
-    for (int a : {1, 3, 5, 7}) nearest = std::min(nearest, std::hypot(s.u[a], s.v[a]));
-    const double step = std::hypot(b.rhs_u[t], b.rhs_v[t]) * st.omega;
-    const double scale = step > kLineStep * nearest ? kLineStep * nearest / step : 1.0;
+    // The neighbours as they are now (the previous node of the line has moved). The limit is
+    // almost never active: a test on squares with a 0.81 margin decides that without hypot
+    // (~10% of a cycle), and only a step near or past it (or a non-finite or tiny one) takes the
+    // exact comparison, so the result is the same to the bit.
+    double nu[4], nv[4];
+    level.gather_cross(i, j, nu, nv);
+    const double du = b.rhs_u[t] * st.omega, dv = b.rhs_v[t] * st.omega;
+    double scale = 1.0;
+    double nearest2 = HUGE_VAL;
+    for (int a = 0; a < 4; ++a) nearest2 = std::min(nearest2, nu[a] * nu[a] + nv[a] * nv[a]);
+    const double step2 = du * du + dv * dv;
+    const double limit2 = kLineStep * kLineStep * nearest2;
+    if (!(nearest2 > 1e-280 && step2 < 0.81 * limit2)) {
+      double nearest = HUGE_VAL;
+      for (int a = 0; a < 4; ++a) nearest = std::min(nearest, std::hypot(nu[a], nv[a]));
+      const double step = std::hypot(b.rhs_u[t], b.rhs_v[t]) * st.omega;
+      scale = step > kLineStep * nearest ? kLineStep * nearest / step : 1.0;
+    }
     Real u_new = level.u[k] + st.omega * scale * b.rhs_u[t];
     Real v_new = level.v[k] + st.omega * scale * b.rhs_v[t];
     if (!std::isfinite(u_new) || !std::isfinite(v_new)) continue;

@@ -73,6 +73,9 @@ struct Level {
   /// The 3x3 stencil around (i,j) as differences from the centre (s.u[4] = s.v[4] = 0), taken in
   /// extended precision; neighbours across a seam shifted by the seam offset.
   void gather(int i, int j, NodeStencil& s) const noexcept;
+  /// The four edge neighbours of gather()'s stencil only (indices 1, 3, 5, 7 in that order),
+  /// bit-identical to it.
+  void gather_cross(int i, int j, double* du, double* dv) const noexcept;
   /// Set (u,v) of an owner node and copy it (with the seam offsets) to its mirrors.
   void set(int i, int j, Real u_new, Real v_new) noexcept;
   void sync_all_mirrors() noexcept;

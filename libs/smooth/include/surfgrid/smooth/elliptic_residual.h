@@ -69,8 +69,10 @@ inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric&
   // per node, which moves the operator by up to the diagonal times that (dominant on fine
   // grids). A centre-relative stencil (s.u[4] = 0) comes from extended-precision unknowns.
   double du_max = 0, dv_max = 0;
-  for (int k = 0; k < 9; ++k) du_max = std::fmax(du_max, std::fabs(du[k]));
-  for (int k = 0; k < 9; ++k) dv_max = std::fmax(dv_max, std::fabs(dv[k]));
+  // fmax without the libm call (it was ~4% of a multigrid cycle): a NaN difference is skipped,
+  // as fmax skips it.
+  for (int k = 0; k < 9; ++k) du_max = std::fabs(du[k]) > du_max ? std::fabs(du[k]) : du_max;
+  for (int k = 0; k < 9; ++k) dv_max = std::fabs(dv[k]) > dv_max ? std::fabs(dv[k]) : dv_max;
   const double eps = 2.220446049250313e-16, coef = 4.0 * (g11 + g22 + std::fabs(g12));
   r.rounding_u = eps * (r.scale_u + coef * du_max + 0.5 * r.diagonal * std::fabs(s.u[4]));
   r.rounding_v = eps * (r.scale_v + coef * dv_max + 0.5 * r.diagonal * std::fabs(s.v[4]));
