@@ -432,8 +432,8 @@ double DirectFace::solve_v(double v) const {
       v);
 }
 
-std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge,
-                                               const EdgeCurve& c3d) const {
+std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge, const EdgeCurve& c3d,
+                                               bool as_is) const {
   double f2 = 0, l2 = 0;
   const Handle(Geom2d_Curve) p = BRep_Tool::CurveOnSurface(edge, face_, f2, l2);
   if (p.IsNull()) return std::nullopt;
@@ -461,6 +461,10 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge,
     return out;
   }
   if (c3d.curve.IsNull()) return std::nullopt;
+  if (as_is && file_surface_ && c3d.untouched) {
+    out.curve = same_parameter_form();
+    if (!out.curve.IsNull()) return out;
+  }
   const double range = std::max(1.0, std::abs(c3d.last - c3d.first));
   if (std::abs(f2 - c3d.first) > 1e-9 * range || std::abs(l2 - c3d.last) > 1e-9 * range)
     return std::nullopt; // not SameRange: the parameters cannot be kept

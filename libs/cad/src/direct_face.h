@@ -82,8 +82,14 @@ public:
   bool ok() const { return !surface_.IsNull(); }
   const Handle(Geom_BSplineSurface) & surface() const { return surface_; }
   /// The pcurve of `edge` (oriented as in the FORWARD face) in the B-spline's (u,v), exact and
-  /// within the edge's tolerance of `c3d`; nullopt otherwise.
-  std::optional<DirectPcurve> pcurve(const TopoDS_Edge& edge, const EdgeCurve& c3d) const;
+  /// within the edge's tolerance of `c3d`; nullopt otherwise. `as_is`: the face is one
+  /// NurbsConvert leaves untouched (its B-spline surface and all its edges: edge_untouched), so
+  /// its B-spline pcurves are the file's, returned unchecked with the file's tolerance, as
+  /// NurbsConvert keeps them.
+  std::optional<DirectPcurve> pcurve(const TopoDS_Edge& edge, const EdgeCurve& c3d,
+                                     bool as_is = false) const;
+  /// The surface is the file's own B-spline (or Bezier), not a conversion.
+  bool file_surface() const { return file_surface_; }
 
 private:
   void convert_analytic(const Handle(Geom_Surface) & s);

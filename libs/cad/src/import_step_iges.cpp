@@ -200,6 +200,11 @@ void convert_direct(const std::string& path, double scale, const TopoDS_Face& or
     return;
   }
   const TopoDS_Face walked = TopoDS::Face(original.Oriented(TopAbs_FORWARD));
+  // A face NurbsConvert would not touch at all keeps the file's pcurves unchecked (hammer_occt.igs
+  // has pcurves 4x their tolerance off; NurbsConvert and sg-import before it keep them so).
+  bool as_is = direct.file_surface();
+  for (TopExp_Explorer e(walked, TopAbs_EDGE); as_is && e.More(); e.Next())
+    as_is = curves[size_t(edges.FindIndex(e.Current()))].untouched;
   struct NotExact {};
   auto id_of = [&](const TopoDS_Edge& e) {
     const int id = edges.FindIndex(e);
@@ -208,7 +213,7 @@ void convert_direct(const std::string& path, double scale, const TopoDS_Face& or
   };
   auto pcurve_of = [&](const TopoDS_Edge& e) {
     const int id = id_of(e);
-    const auto pc = direct.pcurve(e, curves[size_t(id)]);
+    const auto pc = direct.pcurve(e, curves[size_t(id)], as_is);
     if (!pc) throw NotExact{};
     if (pc->gap > BRep_Tool::Tolerance(e)) r.raised.push_back({id, pc->gap});
     return Pcurve{pc->curve, pc->first, pc->last};
