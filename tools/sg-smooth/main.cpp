@@ -131,6 +131,8 @@ int main(int argc, char** argv) {
                        result.at_rounding_floor ? " (stagnated at its rounding floor)" : "",
                        seconds, result.fold.describe().c_str());
         }
+        for (const std::string& w : result.warnings)
+          std::fprintf(stderr, "sg-smooth: warning: %s: %s\n", grid_path.c_str(), w.c_str());
         const bool failed = !result.ok();
         if (!failed || vm.count("keep-failed")) {
           result.grid.patch_id = patch->id;

@@ -112,7 +112,28 @@ struct SlidingSide {
   // The multigrid's copy of the side on every level (index 0: the fine level, whose s is the
   // one above): curve parameters and the FAS right-hand side of the orthogonality condition.
   std::vector<std::vector<double>> level_s, level_f;
+  // The smallest gap (in s) allowed between nodes k and k+1 on every level: kMinGap x the gap of
+  // the initial grid (see bounded()).
+  std::vector<std::vector<double>> level_gap;
 };
+
+// No gap between two side nodes shrinks below this fraction of its initial size. The clamp to the
+// middle 60% of the current gaps alone keeps the order for one step but not over many: on
+// exhaust.stp face 4 (61x41, cells 66x longer across the side than along it, grid lines at up to
+// 49 deg) the perpendiculars from the interior fell beyond the side's end for 40 of its nodes,
+// each slide took 80% of the remaining gap, and after 20000 sweeps the 40 nodes had merged.
+constexpr double kMinGap = 0.25;
+
+// s_new for side node k, bounded: within the middle 60% of the gaps to its neighbours (one step
+// never passes a neighbour) and with both gaps >= their minimum `gap` (over many steps no gap
+// collapses). The interval always holds s[k] itself (the bounds hold before the step), so a node
+// whose gaps are at their minimum just stays.
+double bounded(const std::vector<double>& s, const std::vector<double>& gap, int k, double s_new) {
+  double lo = std::max(s[k - 1] + 0.2 * (s[k] - s[k - 1]), s[k - 1] + gap[k - 1]);
+  double hi = std::min(s[k + 1] - 0.2 * (s[k + 1] - s[k]), s[k + 1] - gap[k]);
+  lo = std::min(lo, s[k]), hi = std::max(hi, s[k]);
+  return std::min(std::max(s_new, lo), hi);
+}
 
 // The orthogonality condition at side node k of level `level` in units of s: the component of
 // x_b - x_1 (the side node minus its interior neighbour, on the surface) along the side's
@@ -133,17 +154,51 @@ double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level&
   return dot(d.s - d1.s, x_s) / t2;
 }
 
+const char* side_name(io::Side side) {
+  static const char* names[] = {"imin", "imax", "jmin", "jmax"};
+  return names[int(side)];
+}
+
+// Whether the orthogonality of a sliding side can be reached: the feet of the perpendiculars from
+// the interior neighbours (one Newton step of orthogonality(), from the grid as it is) must lie on
+// the side. When they fall beyond its ends at more than a tenth of its nodes (at least 3), the
+// grid lines lean by more than the side is long (exhaust.stp face 4, 61x41: cells 66x longer
+// across the side than along it, lines at 30-49 deg; the feet at s = 0.71..1.70, 42 of 59 beyond
+// the end): no sliding of the side nodes alone makes them orthogonal, and sliding bunched them
+// at the end. Such a side is held (Dirichlet) and the result says so. Returns "" when reachable,
+// else the reason.
+std::string unreachable(const SlidingSide& side, const Level& fine, const SurfaceSampler& sampler) {
+  const SideWalk w{side.walk.side, fine.ni, fine.nj};
+  const int n = w.count();
+  int beyond = 0;
+  double first = HUGE_VAL, last = -HUGE_VAL;
+  for (int k = 1; k + 1 < n; ++k) {
+    const double r = orthogonality(side, w, fine, sampler, side.s[k], k);
+    if (!std::isfinite(r)) continue;
+    const double foot = side.s[k] - r;
+    first = std::min(first, foot), last = std::max(last, foot);
+    if (foot < 0.0 || foot > 1.0) ++beyond;
+  }
+  if (beyond < 3 || 10 * beyond <= n - 2) return "";
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "side %s: orthogonality cannot be reached by sliding: the perpendiculars from the "
+                "interior fall beyond the side's ends at %d of its %d inner nodes (at s = "
+                "%.2f..%.2f of [0,1]: the grid lines lean by more than the side is long); the "
+                "side is held fixed (dirichlet)",
+                side_name(side.walk.side), beyond, n - 2, first, last);
+  return text;
+}
+
 void slide(SlidingSide& side, Level& fine) {
   const int n = side.walk.count();
   for (int k = 1; k + 1 < n; ++k) {
     const auto [ib, jb] = side.walk.node(k, 0);
     const auto [ii, jj] = side.walk.node(k, 1);
     const int kb = fine.index(ib, jb), ki = fine.index(ii, jj);
-    double s_new = side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]);
-    // Never pass a neighbour: stay within the middle 60% of the gaps to them.
-    const double lo = side.s[k - 1] + 0.2 * (side.s[k] - side.s[k - 1]);
-    const double hi = side.s[k + 1] - 0.2 * (side.s[k + 1] - side.s[k]);
-    s_new = std::min(std::max(s_new, lo), hi);
+    const double s_new =
+        bounded(side.s, side.level_gap[0], k,
+                side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]));
     side.s[k] = s_new;
     const grid::SideCurve::Point p = side.curve.at(s_new);
     fine.u[kb] = p.u, fine.v[kb] = p.v;
@@ -316,6 +371,9 @@ private:
   void v_cycle(int l);
   void smooth(int l, int step);
   void relax_sliding(int l);
+  void hold_unreachable_sides();
+  bool sliding_checked_ = false;
+  std::vector<std::string> warnings_;
   bool mg_sliding() const {
     return sliding_active_ && !sliding_legacy_ && !sliding_.empty() && !sliding_frozen_ &&
            opt_.solver == SolverKind::multigrid;
@@ -435,7 +493,7 @@ void Solver::setup() {
   for (int s = 0; s < 4; ++s) {
     const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
     if (cond[s] == SideCondition::orthogonal) {
-      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}, {}, {}};
+      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}, {}, {}, {}};
       if (!side.curve.slidable()) continue;
       side.s.resize(walk.count());
       for (int k = 0; k < walk.count(); ++k) {
@@ -453,6 +511,11 @@ void Solver::setup() {
       for (size_t l = 1; l < levels_.size(); ++l)
         for (size_t k = 0; k < side.level_s[l].size(); ++k)
           side.level_s[l][k] = side.level_s[l - 1][2 * k];
+      for (const std::vector<double>& sl : side.level_s) {
+        side.level_gap.emplace_back(sl.size(), 0.0);
+        for (size_t k = 0; k + 1 < sl.size(); ++k)
+          side.level_gap.back()[k] = kMinGap * std::max(0.0, sl[k + 1] - sl[k]);
+      }
       sliding_.push_back(std::move(side));
     } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
                (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
@@ -546,20 +609,29 @@ void Solver::v_cycle(int l) {
       std::vector<double> moved = sf;
       for (int k = 1; k + 1 < n; ++k)
         moved[k] = sf[k] + (k % 2 == 0 ? e[k / 2] : 0.5 * (e[k / 2] + e[k / 2 + 1]));
-      // Keep the order of the nodes along the side (the middle 60% of the gaps, as slide()).
+      // Keep the order of the nodes and their minimum gaps (bounded(), node after node).
       for (int k = 1; k + 1 < n; ++k) {
-        const double lo = sf[k - 1] + 0.2 * (sf[k] - sf[k - 1]);
-        const double hi = sf[k + 1] - 0.2 * (sf[k + 1] - sf[k]);
-        moved[k] = std::min(std::max(moved[k], std::min(lo, sf[k])), std::max(hi, sf[k]));
-      }
-      for (int k = 1; k + 1 < n; ++k) {
-        sf[k] = moved[k];
+        sf[k] = bounded(sf, side.level_gap[l], k, moved[k]);
         const grid::SideCurve::Point p = side.curve.at(sf[k]);
         const auto [i, j] = wf.node(k);
         level.set(i, j, p.u, p.v);
       }
     }
   for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
+}
+
+// Sliding sides whose orthogonality cannot be reached (unreachable()) are held where they are.
+void Solver::hold_unreachable_sides() {
+  sliding_checked_ = true;
+  std::vector<SlidingSide> kept;
+  for (SlidingSide& side : sliding_) {
+    const std::string why = unreachable(side, levels_[0], samplers_[0]);
+    if (why.empty())
+      kept.push_back(std::move(side));
+    else
+      warnings_.push_back(why);
+  }
+  sliding_ = std::move(kept);
 }
 
 // One Newton step of the orthogonality condition at every node of the sliding sides of level l
@@ -574,9 +646,7 @@ void Solver::relax_sliding(int l) {
     for (int k = 1; k + 1 < w.count(); ++k) {
       const double r = orthogonality(side, w, level, samplers_[l], sl[k], k) - fl[k];
       if (!std::isfinite(r)) continue;
-      const double lo = sl[k - 1] + 0.2 * (sl[k] - sl[k - 1]);
-      const double hi = sl[k + 1] - 0.2 * (sl[k + 1] - sl[k]);
-      sl[k] = std::min(std::max(sl[k] - r, lo), hi);
+      sl[k] = bounded(sl, side.level_gap[l], k, sl[k] - r);
       const grid::SideCurve::Point p = side.curve.at(sl[k]);
       const auto [i, j] = w.node(k);
       level.set(i, j, p.u, p.v);
@@ -603,8 +673,10 @@ void Solver::boundary_update(int iteration) {
   if (mg_sliding())
     for (SlidingSide& side : sliding_) side.s = side.level_s[0];
   const bool legacy = opt_.solver == SolverKind::multigrid && sliding_legacy_;
-  if (!sliding_frozen_ && ((opt_.solver == SolverKind::sor && iteration % 10 == 0) || legacy))
+  if (!sliding_frozen_ && ((opt_.solver == SolverKind::sor && iteration % 10 == 0) || legacy)) {
+    if (!sliding_checked_) hold_unreachable_sides();
     for (SlidingSide& side : sliding_) slide(side, fine);
+  }
   if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
       update_orthogonal_control(side, fine, samplers_[0], opt_);
@@ -695,6 +767,7 @@ EllipticResult Solver::run() {
       if (!sliding_active_ && !sliding_.empty() && result.stop != StopReason::diverged) {
         // Never stop before the sides slid.
         if (norms.residual / r0 < kSlideStart || it >= kSlideDelay) {
+          hold_unreachable_sides();
           sliding_active_ = true;
           best_ = HUGE_VAL, best_iteration_ = it; // the residual jumps when the sides move
           slide_start_u_ = levels_[0].u, slide_start_v_ = levels_[0].v;
@@ -807,6 +880,7 @@ EllipticResult Solver::run() {
       g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
     }
   result.control_p = fine.p, result.control_q = fine.q;
+  result.warnings = warnings_;
   result.fold = find_folded_cell(patch_.surface, g);
   return result;
 }

@@ -100,6 +100,9 @@ struct EllipticResult {
   // converged, but at the rounding floor (relative_residual > tolerance; see StopReason).
   bool at_rounding_floor = false;
   double rounding_floor = 0; // the final residual's rounding level estimate / ||R_0||
+  // What the solver could not do as asked, one sentence each (e.g. a sliding side held fixed
+  // because its orthogonality cannot be reached); sg-smooth prints them as warnings.
+  std::vector<std::string> warnings;
   bool ok() const { return !fold.folded && stop != StopReason::diverged; }
 };
 
