@@ -15,9 +15,9 @@ namespace {
 // there. A bound can be a singular line (the pole of a sphere, the apex of a cone: J̄ = 0, the
 // Beltramians are not finite there), so a node clamped onto it turned the next residual into
 // NaN (rocket nose, 61x41, iteration 5).
-inline Real step_within(Real old_x, Real new_x, double lo, double hi) noexcept {
-  if (new_x > hi) return old_x < hi ? old_x + 0.5 * (hi - old_x) : old_x;
-  if (new_x < lo) return old_x > lo ? old_x - 0.5 * (old_x - lo) : old_x;
+inline Real step_within(const Real& old_x, const Real& new_x, double lo, double hi) noexcept {
+  if (new_x.hi > hi) return old_x.hi < hi ? old_x + 0.5 * (hi - old_x.hi) : old_x;
+  if (new_x.hi < lo) return old_x.hi > lo ? old_x + (-0.5 * (old_x.hi - lo)) : old_x;
   return new_x;
 }
 } // namespace
@@ -81,8 +81,8 @@ void Level::gather(int i, int j, NodeStencil& s) const noexcept {
     for (int b = 0; b < 3; ++b) {
       const int k = index(i - 1, j + b - 1);
       for (int a = 0; a < 3; ++a) {
-        s.u[a + 3 * b] = double(u[k + a] - uc);
-        s.v[a + 3 * b] = double(v[k + a] - vc);
+        s.u[a + 3 * b] = difference(u[k + a], uc);
+        s.v[a + 3 * b] = difference(v[k + a], vc);
       }
     }
     return;
@@ -110,7 +110,7 @@ void Level::gather_cross(int i, int j, double* du, double* dv) const noexcept {
   const Real uc = u[c], vc = v[c];
   if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
     const int k[4] = {c - ni, c - 1, c + 1, c + ni};
-    for (int a = 0; a < 4; ++a) du[a] = double(u[k[a]] - uc), dv[a] = double(v[k[a]] - vc);
+    for (int a = 0; a < 4; ++a) du[a] = difference(u[k[a]], uc), dv[a] = difference(v[k[a]], vc);
     return;
   }
   NodeStencil s;
@@ -236,7 +236,7 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   if (!(r.diagonal > 0)) return; // a degenerate node: leave it (the fold check reports it)
   Real u_new = level.u[k] + st.omega * res_u / r.diagonal;
   Real v_new = level.v[k] + st.omega * res_v / r.diagonal;
-  if (!std::isfinite(u_new) || !std::isfinite(v_new)) return; // NaN never enters the grid
+  if (!finite(u_new) || !finite(v_new)) return; // NaN never enters the grid
   u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
   v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
   level.set(i, j, u_new, v_new);
@@ -399,7 +399,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     }
     Real u_new = level.u[k] + st.omega * scale * b.rhs_u[t];
     Real v_new = level.v[k] + st.omega * scale * b.rhs_v[t];
-    if (!std::isfinite(u_new) || !std::isfinite(v_new)) continue;
+    if (!finite(u_new) || !finite(v_new)) continue;
     u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
     v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
     level.set(i, j, u_new, v_new);
@@ -581,7 +581,7 @@ void prolong_add(const Level& coarse, const std::vector<double>& e_u,
         return 0.25 * (c00 + c10 + c01 + c11);
       };
       Real u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
-      if (!std::isfinite(u_new) || !std::isfinite(v_new)) continue;
+      if (!finite(u_new) || !finite(v_new)) continue;
       u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
       v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);
       fine.set(i, j, u_new, v_new);

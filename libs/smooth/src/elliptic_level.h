@@ -9,6 +9,7 @@
 #include "surfgrid/nurbs/evaluate_batch.h"
 #include "surfgrid/smooth/elliptic_residual.h"
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -47,14 +48,53 @@ struct SurfaceSampler {
 
 enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
 
-// The unknowns are stored in extended precision (x87 80-bit on x86-64, 64-bit mantissa): in
-// double, the nearest representable (u,v) to the discrete solution moves each node by eps |u|/2,
-// which puts a floor of ~eps |u| (g11 + g22) per node under the residual, while the residual
-// itself falls as h^4 per node; measured on the sphere zone from its exact-boundary TFI start, the
-// relative floor was 1.3e-8 at 65^2, 2.2e-7 at 129^2, 3.5e-6 at 257^2 (x16 per refinement).
-// Stencils are gathered as differences from the centre (elliptic_residual.h), so the kernel works
-// in double with a rounding of eps x the local differences.
-using Real = long double;
+// The unknowns are stored in more than double precision: in double, the nearest representable
+// (u,v) to the discrete solution moves each node by eps |u|/2, which puts a floor of
+// ~eps |u| (g11 + g22) per node under the residual, while the residual itself falls as h^4 per
+// node; measured on the sphere zone from its exact-boundary TFI start, the relative floor was
+// 1.3e-8 at 65^2, 2.2e-7 at 129^2, 3.5e-6 at 257^2 (x16 per refinement). Stencils are gathered as
+// differences from the centre (elliptic_residual.h), so the kernel works in double with a
+// rounding of eps x the local differences.
+// Real is an unevaluated sum hi + lo of two doubles (double-double, |lo| <= ulp(hi)/2, ~106 bits),
+// with only the operations the solver needs: + a double (a node's step: Knuth's two-sum), the
+// difference of two values and the conversion to double (hi). It replaced x87 long double
+// (64 bits), whose 80-bit loads and stores made the stencil gathers ~25% of a cycle: sphere zone
+// 257^2, 0.425 -> 0.33 s (bench/smooth/README.md). SSE2 arithmetic (no excess precision) and no
+// -ffast-math are assumed (the two-sum relies on IEEE rounding).
+struct Real {
+  double hi = 0, lo = 0;
+  Real() = default;
+  Real(double x) noexcept : hi(x) {} // NOLINT: implicit, as a long double was
+  explicit operator double() const noexcept { return hi; }
+};
+/// a + b exactly rounded to a double-double (two-sum, then renormalised).
+inline Real operator+(const Real& a, double b) noexcept {
+  const double s = a.hi + b, bb = s - a.hi;
+  const double err = (a.hi - (s - bb)) + (b - bb) + a.lo;
+  Real r;
+  r.hi = s + err;
+  r.lo = err - (r.hi - s);
+  return r;
+}
+inline Real operator-(const Real& a, const Real& b) noexcept {
+  const double s = a.hi - b.hi, bb = s - a.hi;
+  const double err = (a.hi - (s - bb)) - (b.hi + bb) + (a.lo - b.lo);
+  Real r;
+  r.hi = s + err;
+  r.lo = err - (r.hi - s);
+  return r;
+}
+inline bool operator==(const Real& a, const Real& b) noexcept {
+  return a.hi == b.hi && a.lo == b.lo;
+}
+/// (a - b) rounded to double: the stencil differences. Nearby values: the difference of the hi
+/// parts is exact (Sterbenz) or rounded to eps x itself, plus that of the lo parts.
+inline double difference(const Real& a, const Real& b) noexcept {
+  return (a.hi - b.hi) + (a.lo - b.lo);
+}
+inline bool finite(const Real& a) noexcept {
+  return std::isfinite(a.hi) && std::isfinite(a.lo);
+}
 
 struct Level {
   int ni = 0, nj = 0;
