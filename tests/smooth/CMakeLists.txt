@@ -19,6 +19,12 @@ sg_test(smooth_accuracy_test
   LABELS smooth TIMEOUT 120)
 # The solver: rounding floor, line relaxation beside a pole, sliding sides by multigrid, threads.
 sg_test(smooth_solver_test
-  SOURCES smooth_test_support.cpp solver_test.cpp
+  SOURCES smooth_test_support.cpp solver_test.cpp sliding_test.cpp
   DEPS sg::smooth sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
+# sliding_test.cpp runs sg-import and sg-tfi for its real face.
+foreach(tool sg-import sg-tfi)
+  if(TARGET ${tool})
+    add_dependencies(smooth_solver_test ${tool})
+  endif()
+endforeach()

@@ -1,0 +1,99 @@
+// Sliding (orthogonal) sides on a real face where orthogonality cannot be reached by sliding:
+// exhaust.stp face 4 at 61x41 (cells ~66x longer across the short sides than along them, grid
+// lines at 30-49 deg to them). Before: the perpendiculars from the interior fell beyond the short
+// sides' ends, each slide took 80% of the remaining gap, 40 nodes of side jmin merged after 20000
+// sweeps (fold check: exit 4). Now the short sides are held with a warning naming them, the long
+// sides slide, and no gap between side nodes shrinks below 1/4 of its initial size.
+#include "smooth_test_support.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/smooth/elliptic_smooth.h"
+#include "test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+using namespace sg;
+using namespace sg::smooth;
+
+namespace {
+
+const double kPi = 3.14159265358979323846;
+
+// Mean deviation from 90 deg of the first grid line into the interior at the inner nodes of side
+// i = i0 (step +1 or -1 into the grid).
+double mean_deviation_i(const io::Grid& q, int i0, int step) {
+  double sum = 0;
+  for (int k = 1; k + 1 < q.nj; ++k) {
+    const Vec3 along = q.point(i0, k + 1) - q.point(i0, k - 1);
+    const Vec3 across = q.point(i0 + step, k) - q.point(i0, k);
+    const double c = std::fabs(dot(along, across)) / (norm(along) * norm(across));
+    sum += std::fabs(90.0 - std::acos(std::min(1.0, c)) * 180.0 / kPi);
+  }
+  return sum / (q.nj - 2);
+}
+
+// The smallest ratio, over the gaps between consecutive nodes of side i = i0, of the gap in q to
+// the gap in the initial grid g (3D distances).
+double smallest_gap_ratio_i(const io::Grid& q, const io::Grid& g, int i0) {
+  double worst = HUGE_VAL;
+  for (int k = 0; k + 1 < q.nj; ++k)
+    worst = std::min(worst, distance(q.point(i0, k + 1), q.point(i0, k)) /
+                                distance(g.point(i0, k + 1), g.point(i0, k)));
+  return worst;
+}
+
+} // namespace
+
+TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a warning",
+          "[smooth]") {
+  const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
+  if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
+    WARN("sg-import or sg-tfi not built: skipped");
+    return;
+  }
+  sg::test::TempDir dir;
+  const std::string patches = dir.file("exhaust.nurbs.json"), grid = dir.file("t.sgrid");
+  REQUIRE(sg::test::run_command(import + " " + sg::test::shared_path("cad/exhaust.stp") + " -o " +
+                                patches)
+              .exit_code == 0);
+  REQUIRE(
+      sg::test::run_command(tfi + " " + patches + " --patch 4 --size 61x41 -o " + grid).exit_code ==
+      0);
+  const io::PatchFile file = io::read_patch_file(patches);
+  const io::Patch* patch = file.find_patch(4);
+  REQUIRE(patch != nullptr);
+  const io::Grid g = io::read_grid(grid);
+  EllipticOptions o;
+  o.threads = 2;
+  o.boundary = parse_boundary_conditions("all=orthogonal");
+  o.max_iterations = 60; // enough for the decision and the long sides' slide; no SOR fallback
+  const EllipticResult r = elliptic_smooth(*patch, g, o);
+  for (const std::string& w : r.warnings) std::printf("exhaust face 4: warning: %s\n", w.c_str());
+  std::printf("exhaust face 4, 61x41, all=orthogonal: %s after %d cycles, residual %.2e\n",
+              stop_reason_name(r.stop), r.iterations, r.relative_residual);
+  REQUIRE(r.warnings.size() == 2);
+  CHECK(r.warnings[0].find("side jmin") != std::string::npos);
+  CHECK(r.warnings[1].find("side jmax") != std::string::npos);
+  CHECK_FALSE(r.fold.folded);
+  const io::Grid& q = r.grid;
+  // The held sides did not move.
+  for (int i = 0; i < q.ni; ++i)
+    for (int j : {0, q.nj - 1}) {
+      CHECK(q.u[q.index(i, j)] == g.u[g.index(i, j)]);
+      CHECK(q.v[q.index(i, j)] == g.v[g.index(i, j)]);
+    }
+  // The long sides slid towards right angles (TFI: 48 deg at the corners, ~10 on average) and
+  // kept their gaps.
+  const double before = mean_deviation_i(g, 0, 1) + mean_deviation_i(g, g.ni - 1, -1);
+  const double after = mean_deviation_i(q, 0, 1) + mean_deviation_i(q, q.ni - 1, -1);
+  const double gaps = std::min(smallest_gap_ratio_i(q, g, 0), smallest_gap_ratio_i(q, g, q.ni - 1));
+  std::printf("long sides: mean angle deviation %.2f -> %.2f deg (sum of both), smallest gap "
+              "%.3f of the initial one\n",
+              before, after, gaps);
+  CHECK(after < 0.5 * before);
+  CHECK(gaps >= 0.25 * (1 - 1e-6));
+}
