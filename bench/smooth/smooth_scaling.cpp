@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -109,8 +110,8 @@ int main(int argc, char** argv) {
   std::printf("case %s, start %s, %s smoother\n", which.c_str(),
               which == "cap" ? "cap" : (exact_start ? "exact" : "arclength"),
               point ? "point" : "line");
-  std::printf("%-10s %8s %6s %10s %12s %10s %9s %-16s %s\n", "solver", "nodes", "iters", "seconds",
-              "s/node", "rel.res", "floor", "grid-hash", "stop");
+  std::printf("%-10s %8s %6s %10s %8s %12s %10s %9s %-16s %s\n", "solver", "nodes", "iters",
+              "seconds", "cpu-s", "s/node", "rel.res", "floor", "grid-hash", "stop");
   for (SolverKind solver : {SolverKind::multigrid, SolverKind::sor}) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
@@ -128,12 +129,16 @@ int main(int argc, char** argv) {
           std::printf("  %4d %.3e (floor %.1e) %.3f\n", r.iteration, r.relative_residual,
                       r.rounding_floor, r.seconds);
         };
+      // Wall time, and the process's CPU time (all threads): on the shared machine the wall time
+      // varies by 30% or more with the others' load, the CPU time by a few percent.
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       const EllipticResult r = elliptic_smooth(patch, g, o);
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%-10s %5dx%-4d %6d %10.3f %12.3e %10.2e %9.1e %016llx %s%s%s\n",
-                  solver == SolverKind::sor ? "sor" : "multigrid", n, n, r.iterations, sec,
+      std::printf("%-10s %5dx%-4d %6d %10.3f %8.3f %12.3e %10.2e %9.1e %016llx %s%s%s\n",
+                  solver == SolverKind::sor ? "sor" : "multigrid", n, n, r.iterations, sec, cpu,
                   sec / (double(n) * n), r.relative_residual, r.rounding_floor, grid_hash(r.grid),
                   stop_reason_name(r.stop), r.at_rounding_floor ? " at-rounding-floor" : "",
                   r.sor_fallback ? " (sor-fallback)" : "");
