@@ -183,3 +183,26 @@ TEST_CASE("solver: line relaxation is bit-identical for any thread count on a cl
     CHECK(b.iterations == a.iterations);
   }
 }
+
+TEST_CASE("solver: dirichlet-orthogonal sides converge in multigrid cycles", "[smooth]") {
+  // The cycles used to stagnate while the boundary controls moved, and SOR finished (33x33:
+  // 7850 iterations). Now they go on until the controls settle (0.3 x 0.99^update < 1e-4: 797
+  // updates) and converge with them.
+  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const int n = 17;
+  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+    return side ? test::invert(patch.surface, Vec3{s, t, 0}, {s, t}) : test::UV{s, t};
+  });
+  test::tfi_interior(patch, g);
+  EllipticOptions o = options();
+  o.boundary = parse_boundary_conditions("all=dirichlet-orthogonal:0.04");
+  const EllipticResult r = elliptic_smooth(patch, g, o);
+  std::printf("dirichlet-orthogonal 17^2: %s after %d cycles, residual %.2e, fallback %d\n",
+              stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback));
+  CHECK(r.stop == StopReason::converged);
+  CHECK_FALSE(r.sor_fallback);
+  CHECK(r.iterations <= 900);
+  CHECK_FALSE(r.fold.folded);
+}

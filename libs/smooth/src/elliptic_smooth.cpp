@@ -231,10 +231,16 @@ struct OrthogonalControlSide {
 // full updates) and the grid then converges for fixed P, Q.
 constexpr double kControlLimit = 0.5, kControlStep = 0.05, kControlDecay = 0.99;
 
+constexpr double kControlSettled = 1e-4;
+double control_relaxation(const OrthogonalControlSide& side, const EllipticOptions& opt) {
+  return opt.boundary_relaxation * std::pow(kControlDecay, side.updates);
+}
+
 void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
                                const SurfaceSampler& sampler, const EllipticOptions& opt) {
-  const double relaxation = opt.boundary_relaxation * std::pow(kControlDecay, side.updates++);
-  if (relaxation < 1e-4) return; // settled
+  const double relaxation = control_relaxation(side, opt);
+  ++side.updates;
+  if (relaxation < kControlSettled) return; // settled
   const int n = side.walk.count();
   const double sg = side.walk.inward_sign();
   std::vector<double> un(n), vn(n);
@@ -372,6 +378,11 @@ private:
   void smooth(int l, int step);
   void relax_sliding(int l);
   void hold_unreachable_sides();
+  bool controls_settled() const {
+    for (const OrthogonalControlSide& side : controlled_)
+      if (control_relaxation(side, opt_) >= kControlSettled) return false;
+    return true;
+  }
   bool sliding_checked_ = false;
   std::vector<std::string> warnings_;
   bool mg_sliding() const {
@@ -728,6 +739,14 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // window there.
   const int mg_window = mg_sliding() ? 12 : 5;
   const int window = multigrid ? (near_floor ? 3 : mg_window) : (near_floor ? 300 : 3000);
+  // The boundary controls (dirichlet-orthogonal) move the target of the cycles until they settle
+  // (~800 updates, one per cycle): the cycles stagnated on that moving problem and SOR finished it
+  // (33x33 plane: 7850 iterations; concave-convex 61x41: 8016, 7.1 s). Now the cycles go on until
+  // the controls have settled, and converge with them (799 and 800 cycles, 3.0 s for the latter).
+  if (multigrid && !controls_settled()) {
+    best_ = rel, best_iteration_ = iteration;
+    return false;
+  }
   if (iteration - best_iteration_ >= window) {
     result.stop = near_floor ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
@@ -745,9 +764,16 @@ EllipticResult Solver::run() {
   const detail::ResidualNorms initial = fine_residual(true);
   result.initial_residual = initial.residual;
   const double r0 = initial.residual;
-  const int max_it = opt_.max_iterations > 0
-                         ? opt_.max_iterations
-                         : (opt_.solver == SolverKind::multigrid ? 200 : 100000);
+  // Multigrid with boundary controls: by default enough cycles for the controls to settle
+  // (controls_settled()) and 100 more.
+  int settle = 0;
+  if (!controlled_.empty())
+    settle = int(
+        std::ceil(std::log(kControlSettled / opt_.boundary_relaxation) / std::log(kControlDecay)));
+  const int max_it =
+      opt_.max_iterations > 0
+          ? opt_.max_iterations
+          : (opt_.solver == SolverKind::multigrid ? std::max(200, settle + 100) : 100000);
   // Already solved to rounding (e.g. --control initial on its own grid with no smoothing).
   const bool solved = !(r0 > kRoundingFactor * initial.rounding);
   if (solved) {
