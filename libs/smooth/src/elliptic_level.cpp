@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 namespace sg::smooth::detail {
@@ -196,24 +198,78 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
   return s;
 }
 
+namespace {
+// Worker threads kept between calls: starting a std::thread per chunk cost ~20-50 us, ~28 starts
+// per multigrid cycle with 2 threads (two parities per line sweep and the residual passes on every
+// level of 33^2 and up): ~10-20% of a 65^2 solve. One pool per calling thread (thread_local), so
+// that solvers on different threads never share one; joined when that thread ends.
+class ChunkPool {
+public:
+  ~ChunkPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    work_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+  // f(b, e) on chunk t of `threads` (t = 1.. on the workers, chunk 0 on the caller), then wait.
+  void run(int count, int threads, const std::function<void(int, int)>& f) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      while (int(workers_.size()) < threads - 1) {
+        const int id = int(workers_.size()) + 1;
+        workers_.emplace_back([this, id] { work(id); });
+      }
+      f_ = &f, count_ = count, threads_ = threads, pending_ = threads - 1, ++generation_;
+    }
+    work_.notify_all();
+    f(0, int(int64_t(count) / threads));
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return pending_ == 0; });
+    f_ = nullptr;
+  }
+
+private:
+  void work(int id) {
+    unsigned long seen = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      work_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      if (id >= threads_) continue;
+      const std::function<void(int, int)>* f = f_;
+      const int b = int(int64_t(count_) * id / threads_);
+      const int e = int(int64_t(count_) * (id + 1) / threads_);
+      lock.unlock();
+      (*f)(b, e);
+      lock.lock();
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable work_, done_;
+  std::vector<std::thread> workers_;
+  const std::function<void(int, int)>* f_ = nullptr;
+  int count_ = 0, threads_ = 0, pending_ = 0;
+  unsigned long generation_ = 0;
+  bool stop_ = false;
+};
+} // namespace
+
 void for_chunks(int count, int threads, const std::function<void(int, int)>& f) {
-  // A thread costs ~20-50 us to start: chunks of fewer than kMinChunk items (the lines and rows
-  // of the coarsest multigrid levels, ~1 us each) run on the caller's thread. The chunking never
-  // changes a result (callers are order-free), only the time.
+  // Chunks of fewer than kMinChunk items (the lines and rows of the coarsest multigrid levels,
+  // ~1 us each) run on the caller's thread. The chunking never changes a result (callers are
+  // order-free), only the time.
   constexpr int kMinChunk = 8;
   threads = std::max(1, std::min(threads, count / kMinChunk));
   if (threads == 1) {
     f(0, count);
     return;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
-  for (int t = 1; t < threads; ++t) {
-    const int b = int(int64_t(count) * t / threads), e = int(int64_t(count) * (t + 1) / threads);
-    pool.emplace_back([&f, b, e] { f(b, e); });
-  }
-  f(0, int(int64_t(count) / threads));
-  for (auto& th : pool) th.join();
+  thread_local ChunkPool pool;
+  pool.run(count, threads, f);
 }
 
 namespace {
