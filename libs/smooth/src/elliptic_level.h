@@ -59,8 +59,9 @@ enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
 // with only the operations the solver needs: + a double (a node's step: Knuth's two-sum), the
 // difference of two values and the conversion to double (hi). It replaced x87 long double
 // (64 bits), whose 80-bit loads and stores made the stencil gathers ~25% of a cycle: sphere zone
-// 257^2, 0.425 -> 0.33 s (bench/smooth/README.md). SSE2 arithmetic (no excess precision) and no
-// -ffast-math are assumed (the two-sum relies on IEEE rounding).
+// 257^2, 1 thread, CPU time 606 -> 480 ms (bench/smooth/README.md), the same iterations and
+// rounding floors. SSE2 arithmetic (no excess precision) and no -ffast-math are assumed (the
+// two-sum relies on IEEE rounding).
 struct Real {
   double hi = 0, lo = 0;
   Real() = default;
