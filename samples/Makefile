@@ -83,7 +83,7 @@ $(OUT)/samples.cgns: $(ELL) $(BIN)/sg-export
 # One report compares the TFI and elliptic grid of every sample; elliptic grids must not fold.
 $(OUT)/report.html: $(TFI) $(ELL) $(BIN)/sg-quality
 	$(BIN)/sg-quality $(foreach g,$(GRIDS),$(OUT)/$(g).tfi.sgrid $(OUT)/$(g).ell.sgrid) \
-	  --html $@ --json $(OUT)/quality.json > $(OUT)/summary.txt
+	  --html $@ --json $(OUT)/quality.json --summary > $(OUT)/summary.txt
 	$(BIN)/sg-quality $(ELL) --require 'count_folded==0' > /dev/null
 
 # Real CAD: every four-sided, degenerate or periodic face of two models, gridded and smoothed.
@@ -101,7 +101,7 @@ $(OUT)/real/%.done: $(OUT)/real/%.nurbs.json $(BIN)/sg-tfi $(BIN)/sg-smooth $(BI
 	  $(BIN)/sg-smooth $< $$g --control none -o $${g%.sgrid}.ell.sgrid \
 	    || echo "$*: smoothing $$g failed (exit $$?)"; \
 	done
-	$(BIN)/sg-quality $(OUT)/real/$*/*.ell.sgrid > $(OUT)/real/$*.summary.txt
+	$(BIN)/sg-quality $(OUT)/real/$*/*.ell.sgrid --summary > $(OUT)/real/$*.summary.txt
 	cat $(OUT)/real/$*.summary.txt
 	touch $@
 

@@ -194,6 +194,33 @@ TEST_CASE("sg-quality folded grid: cells located, gate fails", "[quality][cli]")
   CHECK(flagged == int(m.folded_cells.size()));
 }
 
+TEST_CASE("sg-quality --summary: one line per grid with the library's values", "[quality][cli]") {
+  test::TempDir dir;
+  const auto good = test::demo_grid(21, 15, 50);
+  auto folded = test::demo_grid(11, 9, 20);
+  const Vec3 a = folded.point(4, 4), b = folded.point(5, 4);
+  test::set_point(folded, 4, 4, b);
+  test::set_point(folded, 5, 4, a);
+  io::write_grid(good, dir.file("good.sgrid"));
+  io::write_grid(folded, dir.file("folded.sgrid"));
+  const auto run = test::run_command(tool() + " --summary " + dir.file("good.sgrid") + " " +
+                                     dir.file("folded.sgrid") + " --require count_folded==0");
+  CHECK(run.exit_code == 3);
+  std::istringstream lines(run.out);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  REQUIRE(rows.size() == 4); // header, two grids, the failed gate (the passed one is not shown)
+  CHECK(rows[0].rfind("grid ", 0) == 0);
+  const GridQuality q = grid_quality(good, "good", nullptr);
+  char min_sjac[32];
+  std::snprintf(min_sjac, sizeof min_sjac, " %.4g ", q.find("scaled_jacobian")->min);
+  CHECK_THAT(rows[1], Catch::Contains(dir.file("good.sgrid")) && Catch::Contains("21x15") &&
+                          Catch::Contains(min_sjac));
+  const auto m = cell_metrics(folded);
+  CHECK_THAT(rows[2], Catch::Contains("11x9      " + std::to_string(m.folded_cells.size()) + " "));
+  CHECK_THAT(rows[3], Catch::StartsWith("FAIL count_folded==0 on " + dir.file("folded.sgrid")));
+}
+
 TEST_CASE("sg-quality --surface: distances are the cylinder's exact sagitta", "[quality][cli]") {
   test::TempDir dir;
   const double R = 2, H = 3;

@@ -37,7 +37,10 @@ int main(int argc, char** argv) {
             "a gate, e.g. 'min.scaled_jacobian>=0.3' (repeatable)")(
             "color-by", sg::po::value<std::string>()->default_value("scaled_jacobian"),
             "metric colouring the HTML grid view")("worst", sg::po::value<int>()->default_value(5),
-                                                   "worst cells listed per metric");
+                                                   "worst cells listed per metric")(
+            "summary", "print one line per grid (nodes, folded, degenerate, min scaled Jacobian, "
+                       "max equiangle skew, mean and max orthogonality deviation, max area "
+                       "ratio) instead of the tables");
         tool.positional.add("grids", -1);
       },
       [](const sg::po::variables_map& vm) {
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
         if (vm.count("require")) options.require = vm["require"].as<std::vector<std::string>>();
         options.color_by = vm["color-by"].as<std::string>();
         options.worst = vm["worst"].as<int>();
+        options.summary = vm.count("summary") > 0;
         sg::quality::run_quality_report(options, std::cout);
         return 0;
       });

@@ -181,6 +181,10 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
       double smallest_area = std::fabs(a[0]);
       for (double ak : a) smallest_area = std::min(smallest_area, std::fabs(ak));
       degenerate[c] = zero_edge || smallest_area <= tiny_area;
+      // A collapsed edge has no direction: the corner angles beside it are rounding noise (pole
+      // cells read equiangle skew 1.99 and orthogonality 90). The cell is counted and located as
+      // degenerate; its angle metrics are left out (non-finite), not made up.
+      if (degenerate[c]) m.equiangle_skew[c] = m.orthogonality[c] = kNaN;
       if (!degenerate[c] && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
 
       if (has_parameters) {

@@ -111,6 +111,8 @@ QualityReport run_quality_report(const QualityOptions& options, std::ostream& ou
         options.json_path, [&](std::ostream& s) { s << json_report(report); }, false);
   if (options.json_path == "-")
     out << json_report(report);
+  else if (options.summary)
+    write_summary_report(report, out);
   else
     write_text_report(report, out);
   out.flush();

@@ -3,6 +3,7 @@
 #include "surfgrid/quality/metric_table.h"
 #include "surfgrid/quality/quality_gate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -45,6 +46,19 @@ double worse_side(const MetricStatistics& s, const MetricInfo& info) {
   if (info.worse == Worse::low) return s.min;
   if (info.worse == Worse::far_from_zero) return std::max(std::fabs(s.min), std::fabs(s.max));
   return s.max;
+}
+
+// The gates' results; only the failed ones when `failed_only`.
+void write_gates(const QualityReport& report, std::ostream& out, bool failed_only) {
+  for (const auto& r : report.gates) {
+    if (failed_only && r.passed) continue;
+    out << (r.passed ? "PASS " : "FAIL ") << r.gate.text << " on " << r.grid << ": ";
+    if (std::isnan(r.value))
+      out << r.note << "\n";
+    else
+      out << "value " << number(r.value) << (r.passed ? "" : ", missed by " + number(r.margin))
+          << "\n";
+  }
 }
 
 } // namespace
@@ -110,14 +124,36 @@ void write_text_report(const QualityReport& report, std::ostream& out) {
       out << "  grid " << k + 1 << " = " << report.grids[k].name << "\n";
     out << "\n";
   }
-  for (const auto& r : report.gates) {
-    out << (r.passed ? "PASS " : "FAIL ") << r.gate.text << " on " << r.grid << ": ";
-    if (std::isnan(r.value))
-      out << r.note << "\n";
-    else
-      out << "value " << number(r.value) << (r.passed ? "" : ", missed by " + number(r.margin))
-          << "\n";
+  write_gates(report, out, false);
+}
+
+void write_summary_report(const QualityReport& report, std::ostream& out) {
+  size_t width = 4;
+  for (const auto& g : report.grids) width = std::max(width, g.name.size());
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%-*s %11s %6s %6s %9s %9s %9s %9s %9s\n", int(width), "grid",
+                "nodes", "folded", "degen", "min sJac", "max eqsk", "mean orth", "max orth",
+                "max arat");
+  out << buf;
+  auto stat = [](const GridQuality& g, const char* metric, double MetricStatistics::*field) {
+    const MetricStatistics* s = g.find(metric);
+    return s ? (*s).*field : NAN;
+  };
+  for (const auto& g : report.grids) {
+    const std::string nodes = std::to_string(g.ni) + "x" + std::to_string(g.nj);
+    const double area_ratio = std::fmax(stat(g, "area_ratio_i", &MetricStatistics::max),
+                                        stat(g, "area_ratio_j", &MetricStatistics::max));
+    std::snprintf(buf, sizeof buf, "%-*s %11s %6zu %6zu %9s %9s %9s %9s %9s\n", int(width),
+                  g.name.c_str(), nodes.c_str(), g.cells.folded_cells.size(),
+                  g.cells.degenerate_cells.size(),
+                  number(stat(g, "scaled_jacobian", &MetricStatistics::min)).c_str(),
+                  number(stat(g, "equiangle_skew", &MetricStatistics::max)).c_str(),
+                  number(stat(g, "orthogonality", &MetricStatistics::mean)).c_str(),
+                  number(stat(g, "orthogonality", &MetricStatistics::max)).c_str(),
+                  number(area_ratio).c_str());
+    out << buf;
   }
+  write_gates(report, out, true);
 }
 
 } // namespace sg::quality

@@ -41,6 +41,7 @@ struct QualityOptions {
   std::vector<std::string> require;         // --require EXPR ..., gate expressions
   std::string color_by = "scaled_jacobian"; // --color-by METRIC for the HTML view
   int worst = 5;                            // --worst N: worst cells listed per metric
+  bool summary = false;                     // --summary: one line per grid, not the tables
 };
 
 struct GridQuality {

@@ -17,6 +17,11 @@ namespace sg::quality {
 
 void write_text_report(const QualityReport& report, std::ostream& out);
 
+/// sg-quality --summary: a header, then one line per grid (what a Makefile run prints): nodes,
+/// folded and degenerate cell counts, min scaled Jacobian, max equiangle skewness, mean and max
+/// orthogonality deviation (deg), max area ratio (i or j); then the gates that failed.
+void write_summary_report(const QualityReport& report, std::ostream& out);
+
 /// The statistic the comparison shows for a metric: "min" for low-is-worse, else "max".
 const char* worse_side_statistic(const MetricInfo& metric);
 
