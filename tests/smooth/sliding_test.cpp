@@ -7,6 +7,7 @@
 #include "smooth_test_support.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/bspline.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 #include "test_support.h"
 
@@ -96,4 +97,49 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
               before, after, gaps);
   CHECK(after < 0.5 * before);
   CHECK(gaps >= 0.25 * (1 - 1e-6));
+}
+
+TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collapses", "[smooth]") {
+  // A plane parallelogram (bilinear: (u + v, v), 45 deg corners), 17x17 uniform in (u,v), all
+  // sides sliding: the feet of the perpendiculars fall beyond the side's end only beside the
+  // acute corners (fewer than a tenth of the nodes), so every side slides, towards the acute
+  // corners, where the gaps shrink. Without the gap bound (kMinGap = 0) the nodes beside the
+  // acute corners merged (gap 0, "nodes merged" at cell (15,0)); with it: 1.16 deg mean deviation
+  // on imin (TFI 45), smallest gap 1/4 of the initial one, converged in 40 cycles.
+  nurbs::BSplineSurface s;
+  s.degree_u = s.degree_v = 1;
+  s.poles_u = s.poles_v = 2;
+  s.knots_u = s.knots_v = {0, 0, 1, 1};
+  s.poles = {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}, Vec3{2, 1, 0}};
+  const io::Patch patch = smooth::test::make_patch(s);
+  const int n = 17;
+  io::Grid g = smooth::test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double u = double(i) / (n - 1), v = double(j) / (n - 1);
+    // The interior bent (an already harmonic start would be "solved" before any slide).
+    const double bump = 0.2 * std::sin(kPi * u) * std::sin(kPi * v);
+    return smooth::test::UV{u + bump * (1 - u), v};
+  });
+  for (auto& side : g.sides) side.kind = io::SideKind::line;
+  EllipticOptions o;
+  o.threads = 2;
+  o.boundary = parse_boundary_conditions("all=orthogonal");
+  o.max_iterations = 400;
+  const EllipticResult r = elliptic_smooth(patch, g, o);
+  const io::Grid& q = r.grid;
+  double smallest = HUGE_VAL;
+  for (int k = 0; k + 1 < n; ++k) {
+    smallest = std::min(smallest, distance(q.point(k + 1, 0), q.point(k, 0)) /
+                                      distance(g.point(k + 1, 0), g.point(k, 0)));
+    smallest = std::min(smallest, smallest_gap_ratio_i(q, g, 0));
+  }
+  const double before = mean_deviation_i(g, 0, 1), after = mean_deviation_i(q, 0, 1);
+  std::printf("parallelogram 17^2, all=orthogonal: %s after %d, residual %.2e, %zu warnings; "
+              "side imin mean angle deviation %.2f -> %.2f deg; smallest side gap %.3f of the "
+              "initial one; %s\n",
+              stop_reason_name(r.stop), r.iterations, r.relative_residual, r.warnings.size(),
+              before, after, smallest, r.fold.describe().c_str());
+  CHECK(r.warnings.empty());
+  CHECK_FALSE(r.fold.folded);
+  CHECK(smallest >= 0.25 * (1 - 1e-6));
+  CHECK(after < 0.5 * before);
 }
