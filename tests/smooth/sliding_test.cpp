@@ -142,4 +142,16 @@ TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collaps
   CHECK_FALSE(r.fold.folded);
   CHECK(smallest >= 0.25 * (1 - 1e-6));
   CHECK(after < 0.5 * before);
+  // The uniform (u,v) grid is harmonic already: it used to be "solved" before any slide and came
+  // back 45 deg off. Now the sides slide first and the solve goes on.
+  const io::Grid uniform = smooth::test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    return smooth::test::UV{double(i) / (n - 1), double(j) / (n - 1)};
+  });
+  const EllipticResult h = elliptic_smooth(patch, uniform, o);
+  const double h_after = mean_deviation_i(h.grid, 0, 1);
+  std::printf("parallelogram, harmonic start: %s after %d, imin mean angle deviation %.2f deg\n",
+              stop_reason_name(h.stop), h.iterations, h_after);
+  CHECK_FALSE(h.fold.folded);
+  CHECK(h.iterations > 0);
+  CHECK(h_after < 0.5 * mean_deviation_i(uniform, 0, 1));
 }

@@ -761,7 +761,22 @@ EllipticResult Solver::run() {
   EllipticResult result;
   result.levels = int(levels_.size());
   start_ = std::chrono::steady_clock::now();
-  const detail::ResidualNorms initial = fine_residual(true);
+  detail::ResidualNorms initial = fine_residual(true);
+  // A start that is harmonic already (residual at rounding) was "solved" before any side slid:
+  // a uniform (u,v) grid on a 45 deg parallelogram with all=orthogonal came back unchanged,
+  // 45 deg off. Sliding sides first slide once to the feet of the perpendiculars from the
+  // interior; if that moved them, the residual is taken afresh and the solve goes on.
+  if (!sliding_.empty() && !(initial.residual > kRoundingFactor * initial.rounding)) {
+    hold_unreachable_sides();
+    for (SlidingSide& side : sliding_) {
+      slide(side, levels_[0]);
+      side.level_s[0] = side.s;
+      for (size_t l = 1; l < levels_.size(); ++l)
+        for (size_t k = 0; k < side.level_s[l].size(); ++k)
+          side.level_s[l][k] = side.level_s[l - 1][2 * k];
+    }
+    initial = fine_residual(true);
+  }
   result.initial_residual = initial.residual;
   const double r0 = initial.residual;
   // Multigrid with boundary controls: by default enough cycles for the controls to settle
