@@ -394,6 +394,7 @@ private:
   // the sides slide once per cycle on the fine level only (slow, but it converged before: the
   // SOR fallback finishes it).
   bool sliding_legacy_ = false;
+  bool coarsest_held_ = false; // sliding sides held on the coarsest level (first fallback)
   std::vector<detail::Real> slide_start_u_, slide_start_v_;
   std::vector<std::vector<double>> slide_start_s_;
   // The sides start sliding once the interior has converged for the initial sides (below
@@ -674,7 +675,9 @@ void Solver::smooth(int l, int step) {
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
-  if (mg_sliding()) relax_sliding(l);
+  // Sliding sides are relaxed on every level; after a stagnation or divergence of those cycles,
+  // on every level but the coarsest, where they are then held (see run()).
+  if (mg_sliding() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held_)) relax_sliding(l);
 }
 
 void Solver::boundary_update(int iteration) {
@@ -820,7 +823,17 @@ EllipticResult Solver::run() {
       }
       if (stop && mg_sliding() &&
           (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
-        sliding_legacy_ = true;
+        // First fallback: the sides held on the coarsest level (Dirichlet for its correction).
+        // Relaxed there, its hundreds of sweeps solve the coupled side-interior problem of a grid
+        // too coarse for it, and at 513^2 (sphere zone, all=orthogonal) the correction overshot
+        // in a two-cycle oscillation (25, 6.7, 24, 6.2, ...: stagnated); held there, it dies out
+        // in ~30 cycles and the cycles converge at ~0.7 (98 cycles in all). Held from the start
+        // it costs cycles on smaller grids (65^2: 60 instead of 44; 257^2: 78 instead of 69).
+        // Second fallback: fine-level sliding once per cycle (slow, then SOR).
+        if (coarsest_held_ || levels_.size() < 2)
+          sliding_legacy_ = true;
+        else
+          coarsest_held_ = true;
         levels_[0].u = slide_start_u_, levels_[0].v = slide_start_v_;
         for (size_t q = 0; q < sliding_.size(); ++q)
           sliding_[q].s = sliding_[q].level_s[0] = slide_start_s_[q];
