@@ -395,6 +395,9 @@ private:
   // SOR fallback finishes it).
   bool sliding_legacy_ = false;
   bool coarsest_held_ = false; // sliding sides held on the coarsest level (first fallback)
+  bool oscillated_ = false;    // a cycle with sliding sides more than doubled the residual
+  double previous_rel_ = 0;
+  int slide_iteration_ = 0; // the cycle at which the sides started sliding
   std::vector<detail::Real> slide_start_u_, slide_start_v_;
   std::vector<std::vector<double>> slide_start_s_;
   // The sides start sliding once the interior has converged for the initial sides (below
@@ -813,6 +816,7 @@ EllipticResult Solver::run() {
         if (norms.residual / r0 < kSlideStart || it >= kSlideDelay) {
           hold_unreachable_sides();
           sliding_active_ = true;
+          slide_iteration_ = it;
           best_ = HUGE_VAL, best_iteration_ = it; // the residual jumps when the sides move
           slide_start_u_ = levels_[0].u, slide_start_v_ = levels_[0].v;
           slide_start_s_.clear();
@@ -820,6 +824,11 @@ EllipticResult Solver::run() {
         }
         result.stop = StopReason::max_iterations;
         continue;
+      }
+      if (mg_sliding()) {
+        const double rel = norms.residual / r0;
+        if (it > slide_iteration_ + 1 && rel > 2.0 * previous_rel_) oscillated_ = true;
+        previous_rel_ = rel;
       }
       if (stop && mg_sliding() &&
           (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
@@ -830,7 +839,10 @@ EllipticResult Solver::run() {
         // in ~30 cycles and the cycles converge at ~0.7 (98 cycles in all). Held from the start
         // it costs cycles on smaller grids (65^2: 60 instead of 44; 257^2: 78 instead of 69).
         // Second fallback: fine-level sliding once per cycle (slow, then SOR).
-        if (coarsest_held_ || levels_.size() < 2)
+        // Only after an oscillation (a cycle that more than doubled the residual): a slow
+        // monotone stagnation (rocket patch 2, 61x41: 0.96 per cycle) goes to the second
+        // fallback directly, as before (6817 iterations; 13544 through both fallbacks).
+        if (coarsest_held_ || !oscillated_ || levels_.size() < 2)
           sliding_legacy_ = true;
         else
           coarsest_held_ = true;
