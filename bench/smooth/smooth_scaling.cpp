@@ -25,8 +25,6 @@ using namespace sg;
 using namespace sg::smooth;
 
 namespace {
-const double kPi = 3.14159265358979323846;
-const double kLat0 = 0.15, kLat1 = 1.0, kLon = 1.2;
 // FNV-1a over the result's (u,v) bytes: equal for bit-identical grids (before/after a speed-up,
 // any --threads).
 unsigned long long grid_hash(const io::Grid& g) {
@@ -38,44 +36,6 @@ unsigned long long grid_hash(const io::Grid& g) {
       for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
     }
   return h;
-}
-double mercator(double lat) {
-  return std::log(std::tan(0.25 * kPi + 0.5 * lat));
-}
-
-io::Grid initial(const io::Patch& patch, int n, bool exact_start) {
-  auto exact = [n, exact_start](int i, int j) {
-    const double lon = kLon * i / (n - 1);
-    const double y = mercator(kLat0) + (mercator(kLat1) - mercator(kLat0)) * j / (n - 1);
-    const double lat = exact_start ? 2.0 * std::atan(std::exp(y)) - 0.5 * kPi
-                                   : kLat0 + (kLat1 - kLat0) * j / (n - 1);
-    return Vec3{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
-  };
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-    const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-    if (!side) return test::UV{s, t};
-    return test::invert(patch.surface, exact(i, j), {s, t});
-  });
-  test::tfi_interior(patch, g);
-  return g;
-}
-
-// The sphere cap from latitude kCapLat to the pole (the side jmax collapsed to the pole), the
-// parallel's nodes uniform in longitude, the meridians' uniform in their parameter, TFI inside.
-const double kCapLat = 0.4, kCapLon = 1.3;
-io::Grid cap_initial(const io::Patch& patch, int n) {
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-    const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
-    if (j != 0) return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s, v};
-    const double a = kCapLon * s;
-    const Vec3 p{std::cos(kCapLat) * std::cos(a), std::cos(kCapLat) * std::sin(a),
-                 std::sin(kCapLat)};
-    return test::invert(patch.surface, p, {s, v});
-  });
-  test::tfi_interior(patch, g);
-  return g;
 }
 } // namespace
 
@@ -104,9 +64,7 @@ int main(int argc, char** argv) {
       history = true;
     }
   }
-  const io::Patch patch =
-      which == "cap" ? test::make_patch(test::sphere_zone(kCapLat, 0.5 * kPi, kCapLon, 2.0))
-                     : test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  const io::Patch patch = which == "cap" ? test::cap_patch() : test::zone_patch();
   std::printf("case %s, start %s, %s smoother\n", which.c_str(),
               which == "cap" ? "cap" : (exact_start ? "exact" : "arclength"),
               point ? "point" : "line");
@@ -116,7 +74,8 @@ int main(int argc, char** argv) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
       EllipticOptions o;
-      io::Grid g = which == "cap" ? cap_initial(patch, n) : initial(patch, n, exact_start);
+      io::Grid g =
+          which == "cap" ? test::cap_start(patch, n) : test::zone_start(patch, n, exact_start);
       if (which == "sliding") {
         for (auto& side : g.sides) side.kind = io::SideKind::line;
         o.boundary = parse_boundary_conditions("all=orthogonal");

@@ -14,10 +14,8 @@ using namespace sg::smooth;
 
 namespace {
 const double kPi = 3.14159265358979323846;
-const double kLat0 = 0.15, kLat1 = 1.0, kLon = 1.2;
-double mercator(double lat) {
-  return std::log(std::tan(0.25 * kPi + 0.5 * lat));
-}
+const double kLat0 = test::kZoneLat0, kLat1 = test::kZoneLat1, kLon = test::kZoneLon;
+using test::mercator;
 // Every node of the grid at the exact point, inverted on the surface.
 io::Grid exact_grid(const io::Patch& patch, int ni, int nj,
                     const std::function<Vec3(int, int)>& exact) {

@@ -207,4 +207,49 @@ double max_error(const io::Grid& g, const std::function<Vec3(int, int)>& exact) 
   return e;
 }
 
+io::Patch zone_patch() {
+  return make_patch(sphere_zone(kZoneLat0, kZoneLat1, kZoneLon, 2.0));
+}
+
+io::Patch cap_patch() {
+  return make_patch(sphere_zone(kCapLat, 0.5 * kPi, kCapLon, 2.0));
+}
+
+double mercator(double lat) {
+  return std::log(std::tan(0.25 * kPi + 0.5 * lat));
+}
+
+io::Grid zone_start(const io::Patch& zone, int n, bool mercator_sides) {
+  auto side_point = [n, mercator_sides](int i, int j) {
+    const double lon = kZoneLon * i / (n - 1);
+    const double y =
+        mercator(kZoneLat0) + (mercator(kZoneLat1) - mercator(kZoneLat0)) * j / (n - 1);
+    const double lat = mercator_sides ? 2.0 * std::atan(std::exp(y)) - 0.5 * kPi
+                                      : kZoneLat0 + (kZoneLat1 - kZoneLat0) * j / (n - 1);
+    return Vec3{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
+  };
+  io::Grid g = grid_from_uv(zone, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+    if (!side) return UV{s, t};
+    return invert(zone.surface, side_point(i, j), {s, t});
+  });
+  tfi_interior(zone, g);
+  return g;
+}
+
+io::Grid cap_start(const io::Patch& cap, int n) {
+  io::Grid g = grid_from_uv(cap, n, n, [&](int i, int j) {
+    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+    const double v = cap.v_min + (cap.v_max - cap.v_min) * t;
+    if (j != 0) return UV{cap.u_min + (cap.u_max - cap.u_min) * s, v};
+    const double a = kCapLon * s;
+    const Vec3 p{std::cos(kCapLat) * std::cos(a), std::cos(kCapLat) * std::sin(a),
+                 std::sin(kCapLat)};
+    return invert(cap.surface, p, {s, v});
+  });
+  tfi_interior(cap, g);
+  return g;
+}
+
 } // namespace sg::smooth::test

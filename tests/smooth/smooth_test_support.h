@@ -40,6 +40,24 @@ nurbs::BSplineSurface sphere_zone(double lat0, double lat1, double lon, double c
 /// A cone: apex at (0,0,1), base circle radius 1 at z = 0, longitudes 0..lon; the apex is v = 0.
 nurbs::BSplineSurface cone(double lon);
 
+/// The sphere zone of bench_smooth and the solver tests: latitudes kZoneLat0..kZoneLat1 (rad),
+/// longitudes 0..kZoneLon, meridian reweighted by 2; and the cap from kCapLat to the pole
+/// (side jmax collapsed), longitudes 0..kCapLon.
+constexpr double kZoneLat0 = 0.15, kZoneLat1 = 1.0, kZoneLon = 1.2;
+constexpr double kCapLat = 0.4, kCapLon = 1.3;
+io::Patch zone_patch();
+io::Patch cap_patch();
+/// The Mercator ordinate log tan(pi/4 + lat/2): with longitude, conformal coordinates of the
+/// sphere, so a grid uniform in both is the exact harmonic grid.
+double mercator(double lat);
+/// The zone's n x n start: boundary nodes uniform in longitude and either in Mercator ordinate
+/// (`mercator_sides`: the harmonic grid is separable and the TFI is it up to truncation) or in
+/// latitude (as sg-tfi makes them: the TFI is O(1) from the harmonic grid); TFI inside.
+io::Grid zone_start(const io::Patch& zone, int n, bool mercator_sides);
+/// The cap's n x n start: the parallel's nodes uniform in longitude, the meridians' uniform in
+/// their parameter, TFI inside.
+io::Grid cap_start(const io::Patch& cap, int n);
+
 /// The grid with (u,v) = f(i,j) and x,y,z on the surface.
 io::Grid grid_from_uv(const io::Patch& patch, int ni, int nj, const std::function<UV(int, int)>& f);
 /// Re-evaluate x,y,z from u,v.

@@ -17,48 +17,6 @@ using namespace sg::smooth;
 namespace {
 
 const double kPi = 3.14159265358979323846;
-const double kLat0 = 0.15, kLat1 = 1.0, kLon = 1.2;
-
-double mercator(double lat) {
-  return std::log(std::tan(0.25 * kPi + 0.5 * lat));
-}
-
-// The sphere zone of bench_smooth from its TFI: boundary nodes uniform in longitude and either
-// in Mercator ordinate (exact: the harmonic grid is separable, the TFI is it up to truncation)
-// or in latitude (the TFI is O(1) away from the harmonic grid).
-io::Grid zone_grid(const io::Patch& patch, int n, bool exact) {
-  auto side_point = [n, exact](int i, int j) {
-    const double lon = kLon * i / (n - 1);
-    const double y = mercator(kLat0) + (mercator(kLat1) - mercator(kLat0)) * j / (n - 1);
-    const double lat =
-        exact ? 2.0 * std::atan(std::exp(y)) - 0.5 * kPi : kLat0 + (kLat1 - kLat0) * j / (n - 1);
-    return Vec3{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
-  };
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-    const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-    if (!side) return test::UV{s, t};
-    return test::invert(patch.surface, side_point(i, j), {s, t});
-  });
-  test::tfi_interior(patch, g);
-  return g;
-}
-
-// A sphere cap from latitude 0.4 to the pole (side jmax collapsed), TFI inside.
-io::Grid cap_grid(const io::Patch& patch, int n) {
-  const double lat = 0.4, lon = 1.3;
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
-    const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-    const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
-    if (j != 0) return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s, v};
-    const Vec3 p{std::cos(lat) * std::cos(lon * s), std::cos(lat) * std::sin(lon * s),
-                 std::sin(lat)};
-    return test::invert(patch.surface, p, {s, v});
-  });
-  test::tfi_interior(patch, g);
-  return g;
-}
-
 EllipticOptions options() {
   EllipticOptions o;
   o.threads = 2;
@@ -69,11 +27,11 @@ EllipticOptions options() {
 
 TEST_CASE("solver: the residual falls to its true floor, and a stop there is reported",
           "[smooth]") {
-  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  const io::Patch patch = test::zone_patch();
   // Exact start, 65^2: the residual starts at the truncation level. With (u,v) in double it
   // stagnated at 1.3e-8 of ||R_0|| (quantization of the unknowns) and the rounding estimate
   // stopped it at 1.5e-8; now the floor is ~3e-10.
-  const EllipticResult r = elliptic_smooth(patch, zone_grid(patch, 65, true), options());
+  const EllipticResult r = elliptic_smooth(patch, test::zone_start(patch, 65, true), options());
   std::printf("exact start 65^2: %s after %d cycles, residual %.2e, floor estimate %.2e%s\n",
               stop_reason_name(r.stop), r.iterations, r.relative_residual, r.rounding_floor,
               r.at_rounding_floor ? " (at the floor)" : "");
@@ -82,7 +40,7 @@ TEST_CASE("solver: the residual falls to its true floor, and a stop there is rep
   // Below the floor the stop says so, and only once the residual has stopped falling.
   EllipticOptions o = options();
   o.tolerance = 1e-15;
-  const EllipticResult f = elliptic_smooth(patch, zone_grid(patch, 33, false), o);
+  const EllipticResult f = elliptic_smooth(patch, test::zone_start(patch, 33, false), o);
   std::printf("tolerance 1e-15 at 33^2: %s after %d cycles, residual %.2e, floor %.2e\n",
               stop_reason_name(f.stop), f.iterations, f.relative_residual, f.rounding_floor);
   CHECK(f.stop == StopReason::converged);
@@ -93,15 +51,15 @@ TEST_CASE("solver: the residual falls to its true floor, and a stop there is rep
   const double last = f.history.back().relative_residual;
   CHECK(f.history[f.history.size() - 4].relative_residual < 2.0 * last); // it had stagnated
   // A reachable tolerance is reached without the flag.
-  const EllipticResult g = elliptic_smooth(patch, zone_grid(patch, 33, false), options());
+  const EllipticResult g = elliptic_smooth(patch, test::zone_start(patch, 33, false), options());
   CHECK(g.stop == StopReason::converged);
   CHECK_FALSE(g.at_rounding_floor);
   CHECK(g.relative_residual <= 1e-10);
 }
 
 TEST_CASE("solver: line relaxation converges beside a pole without the SOR fallback", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::sphere_zone(0.4, 0.5 * kPi, 1.3, 2.0));
-  const io::Grid g = cap_grid(patch, 65);
+  const io::Patch patch = test::cap_patch();
+  const io::Grid g = test::cap_start(patch, 65);
   const EllipticResult r = elliptic_smooth(patch, g, options());
   std::printf("cap 65^2, line relaxation: %s after %d cycles, residual %.2e, fallback %d\n",
               stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback));
@@ -118,8 +76,8 @@ TEST_CASE("solver: line relaxation converges beside a pole without the SOR fallb
 }
 
 TEST_CASE("solver: sliding sides converge by multigrid, at right angles", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
-  io::Grid g = zone_grid(patch, 65, false);
+  const io::Patch patch = test::zone_patch();
+  io::Grid g = test::zone_start(patch, 65, false);
   for (auto& side : g.sides) side.kind = io::SideKind::line;
   EllipticOptions o = options();
   o.boundary = parse_boundary_conditions("all=orthogonal");
