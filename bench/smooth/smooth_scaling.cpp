@@ -6,9 +6,14 @@
 // `exact`: boundary nodes uniform in longitude and Mercator ordinate, whose harmonic grid is
 // separable in (u,v) and which the TFI reproduces up to the truncation error: ||R_0|| ~ h^5 and
 // the 1e-10 relative target lies below the rounding floor from 129^2 on (reported as such).
+// `--case blade`: a real CAD face, blade_pygeo_fixed.igs face 1 from ../shared/cad (a curved
+// B-spline face), imported as sg-import does and started from sg-tfi's grid (uniform arc length
+// on the boundary), Dirichlet sides.
 // Usage: bench_smooth [--sizes 65,129,...] [--sor-max N] [--threads N] [--history]
-//                     [--start arclength|exact]
+//                     [--start arclength|exact] [--case zone|cap|sliding|blade] [--point]
 #include "smooth_test_support.h"
+#include "surfgrid/cad/import_step_iges.h"
+#include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
 #include <chrono>
@@ -64,9 +69,16 @@ int main(int argc, char** argv) {
       history = true;
     }
   }
-  const io::Patch patch = which == "cap" ? test::cap_patch() : test::zone_patch();
+  const bool blade = which == "blade";
+  const io::PatchFile blade_file =
+      blade
+          ? cad::import_step_iges(std::string(SG_SHARED_DIR) + "/cad/blade_pygeo_fixed.igs").patches
+          : io::PatchFile{};
+  const io::Patch patch = blade            ? blade_file.patches.at(0)
+                          : which == "cap" ? test::cap_patch()
+                                           : test::zone_patch();
   std::printf("case %s, start %s, %s smoother\n", which.c_str(),
-              which == "cap" ? "cap" : (exact_start ? "exact" : "arclength"),
+              which == "cap" ? "cap" : (blade || !exact_start ? "arclength" : "exact"),
               point ? "point" : "line");
   std::printf("%-10s %8s %6s %10s %8s %12s %10s %9s %-16s %s\n", "solver", "nodes", "iters",
               "seconds", "cpu-s", "s/node", "rel.res", "floor", "grid-hash", "stop");
@@ -74,8 +86,11 @@ int main(int argc, char** argv) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
       EllipticOptions o;
-      io::Grid g =
-          which == "cap" ? test::cap_start(patch, n) : test::zone_start(patch, n, exact_start);
+      grid::TfiOptions tfi;
+      tfi.ni = tfi.nj = n;
+      io::Grid g = blade            ? grid::tfi_grid(blade_file, patch, tfi)
+                   : which == "cap" ? test::cap_start(patch, n)
+                                    : test::zone_start(patch, n, exact_start);
       if (which == "sliding") {
         for (auto& side : g.sides) side.kind = io::SideKind::line;
         o.boundary = parse_boundary_conditions("all=orthogonal");
