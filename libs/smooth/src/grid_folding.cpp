@@ -82,15 +82,20 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
       Vec3 normal = cross(d.s_u, d.s_v);
       const double nn = norm(normal);
       if (nn > 0) normal = normal / nn;
+      // Edge e runs from corner e to corner e+1: edge 0 is the xi edge at corners 0,1, edge 2 at
+      // corners 2,3; edge 3 the eta edge at corners 0,3, edge 1 at corners 1,2.
+      static const int xi_edge[4] = {0, 0, 2, 2}, eta_edge[4] = {3, 1, 1, 3};
+      double length_p[4], length_s[4], longest_p = 0, longest_s = 0;
+      for (int e = 0; e < 4; ++e) {
+        const int a = k[e], b = k[(e + 1) % 4];
+        length_p[e] = std::hypot(g.u[b] - g.u[a], g.v[b] - g.v[a]);
+        length_s[e] = distance(g.point(i + ci[(e + 1) % 4], j + cj[(e + 1) % 4]),
+                               g.point(i + ci[e], j + cj[e]));
+        longest_p = std::max(longest_p, length_p[e]);
+        longest_s = std::max(longest_s, length_s[e]);
+      }
       // Edges shorter than 1e-8 of the cell's longest are degenerate (pole nodes are evaluated at
       // different parameters and differ by rounding, so an exact zero test would not do).
-      double longest_p = 0, longest_s = 0;
-      for (int c = 0; c < 4; ++c) {
-        const int a = k[c], b = k[(c + 1) % 4];
-        longest_p = std::max(longest_p, std::hypot(g.u[b] - g.u[a], g.v[b] - g.v[a]));
-        longest_s = std::max(longest_s, distance(g.point(i + ci[(c + 1) % 4], j + cj[(c + 1) % 4]),
-                                                 g.point(i + ci[c], j + cj[c])));
-      }
       // A zero-length edge is the geometry of a collapsed side (both ends pole nodes); anywhere
       // else nodes have merged, a degenerate cell that the Jacobian tests below would skip
       // (exhaust.stp face 4 with sliding sides: 40 side nodes slid onto one another). Merged
@@ -98,15 +103,11 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
       // below (the row beside a pole at 1e-7 of a cell, pole_test.cpp).
       const double tp = 1e-8 * longest_p, ts = 1e-8 * longest_s;
       const double merged_p = 1e-12 * longest_p, merged_s = 1e-12 * longest_s;
-      for (int c = 0; c < 4; ++c) {
-        const int ai = i + ci[c], aj = j + cj[c], bi = i + ci[(c + 1) % 4],
-                  bj = j + cj[(c + 1) % 4];
-        if (on_pole(ai, aj) && on_pole(bi, bj)) continue;
-        const int a = g.index(ai, aj), b = g.index(bi, bj);
-        const double lp = std::hypot(g.u[b] - g.u[a], g.v[b] - g.v[a]);
-        const double ls = distance(g.point(bi, bj), g.point(ai, aj));
-        if (lp <= merged_p || ls <= merged_s)
-          return {true, i, j, ai, aj, "edge_length", std::min(lp, ls)};
+      for (int e = 0; e < 4; ++e) {
+        const int ai = i + ci[e], aj = j + cj[e];
+        if (on_pole(ai, aj) && on_pole(i + ci[(e + 1) % 4], j + cj[(e + 1) % 4])) continue;
+        if (length_p[e] <= merged_p || length_s[e] <= merged_s)
+          return {true, i, j, ai, aj, "edge_length", std::min(length_p[e], length_s[e])};
       }
       for (int c = 0; c < 4; ++c) {
         const double au = g.u[xi_to[c]] - g.u[xi_from[c]], av = g.v[xi_to[c]] - g.v[xi_from[c]];
@@ -115,8 +116,8 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
                       g.z[xi_to[c]] - g.z[xi_from[c]]};
         const Vec3 eb{g.x[eta_to[c]] - g.x[eta_from[c]], g.y[eta_to[c]] - g.y[eta_from[c]],
                       g.z[eta_to[c]] - g.z[eta_from[c]]};
-        const bool param_degenerate = std::hypot(au, av) <= tp || std::hypot(bu, bv) <= tp;
-        const bool surface_degenerate = norm(ea) <= ts || norm(eb) <= ts;
+        const bool param_degenerate = length_p[xi_edge[c]] <= tp || length_p[eta_edge[c]] <= tp;
+        const bool surface_degenerate = length_s[xi_edge[c]] <= ts || length_s[eta_edge[c]] <= ts;
         const double pj = au * bv - av * bu;
         if (!param_degenerate && !(pj > 0)) {
           report = {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};
