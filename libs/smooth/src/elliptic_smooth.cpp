@@ -154,6 +154,21 @@ double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level&
   return dot(d.s - d1.s, x_s) / t2;
 }
 
+// Hold the ring of nodes beside each degenerate side of `level` (the row one step inside it), on
+// a level at least 4 nodes across that side (why: at the two calls, fine and coarse levels).
+void hold_rings_beside_poles(Level& level, const std::array<SideCondition, 4>& cond) {
+  for (int s = 0; s < 4; ++s) {
+    if (cond[s] != SideCondition::degenerate) continue;
+    const SideWalk walk{io::Side(s), level.ni, level.nj};
+    if ((walk.along_i() ? level.nj : level.ni) < 4) continue;
+    for (int k = 0; k < walk.count(); ++k) {
+      const auto [i, j] = walk.node(k, 1);
+      if (level.role[level.index(i, j)] == detail::active)
+        level.role[level.index(i, j)] = detail::fixed;
+    }
+  }
+}
+
 const char* side_name(io::Side side) {
   static const char* names[] = {"imin", "imax", "jmin", "jmax"};
   return names[int(side)];
@@ -451,16 +466,7 @@ void Solver::setup() {
   // without end (sphere octant 61x41: the row next to the pole at v = 2e-8 after 11000 sweeps,
   // then a "fold" of cells of size 1e-6; rocket nose: diverged). With the ring held, the problem
   // is well posed (on a sphere the rows then space geometrically towards the ring).
-  for (int s = 0; s < 4; ++s) {
-    if (cond[s] != SideCondition::degenerate) continue;
-    const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
-    if ((walk.along_i() ? grid_.nj : grid_.ni) < 4) continue;
-    for (int k = 0; k < walk.count(); ++k) {
-      const auto [i, j] = walk.node(k, 1);
-      if (fine.role[fine.index(i, j)] == detail::active)
-        fine.role[fine.index(i, j)] = detail::fixed;
-    }
-  }
+  hold_rings_beside_poles(fine, cond);
   levels_.push_back(std::move(fine));
   if (opt_.solver == SolverKind::multigrid)
     while (detail::can_coarsen(levels_.back()))
@@ -468,18 +474,7 @@ void Solver::setup() {
   // The coarse levels hold their ring beside a degenerate side too (their correction there is
   // 0): the fine ring held is not on them, and their own ring beside the pole drifted into it
   // (rocket nose 61x41: residual x300 after one cycle with line sweeps).
-  for (size_t l = 1; l < levels_.size(); ++l) {
-    Level& c = levels_[l];
-    for (int s = 0; s < 4; ++s) {
-      if (cond[s] != SideCondition::degenerate) continue;
-      const SideWalk walk{io::Side(s), c.ni, c.nj};
-      if ((walk.along_i() ? c.nj : c.ni) < 4) continue;
-      for (int k = 0; k < walk.count(); ++k) {
-        const auto [i, j] = walk.node(k, 1);
-        if (c.role[c.index(i, j)] == detail::active) c.role[c.index(i, j)] = detail::fixed;
-      }
-    }
-  }
+  for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
 
