@@ -226,13 +226,14 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     for (;;) {
       const bool correct = corrections_left > 0 && weights_settled;
       if (!correct && !(robust && rounds_left > 0)) break;
-      PointParameters trial_par = correct ? cp.parameters : par;
       // An outlier's foot point says nothing about where it belongs: it keeps its parameters
       // (with Huber, whose weights never reach 0, moving outliers sideways along a slope shrinks
-      // their residuals and so raises their weights).
+      // their residuals and so raises their weights). cp is replaced by this round's projection
+      // below, so its feet can be edited in place.
       if (correct && robust)
-        for (size_t k = 0; k < trial_par.size(); ++k)
-          if (rw.weights[k] < 0.5) trial_par.u[k] = par.u[k], trial_par.v[k] = par.v[k];
+        for (size_t k = 0; k < cp.parameters.size(); ++k)
+          if (rw.weights[k] < 0.5) cp.parameters.u[k] = par.u[k], cp.parameters.v[k] = par.v[k];
+      const PointParameters& trial_par = correct ? cp.parameters : par;
       const std::vector<double>& trial_w = robust ? rw.weights : weights;
       nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
       ClosestPoints trial_cp =
