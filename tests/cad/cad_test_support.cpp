@@ -107,6 +107,14 @@ PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file,
           }
           previous = uvp;
         }
+        const double size = std::max(p.u_max - p.u_min, p.v_max - p.v_min);
+        for (int k = 0; k <= 256; ++k) {
+          const Vec3 uv =
+              nurbs::curve_point(use.pcurve, use.t_first + (use.t_last - use.t_first) * k / 256.0);
+          const double outside =
+              std::max({p.u_min - uv.x, uv.x - p.u_max, p.v_min - uv.y, uv.y - p.v_max});
+          check.max_outside_domain = std::max(check.max_outside_domain, outside / size);
+        }
         if (edge->degenerate)
           check.max_degenerate_spread =
               std::max(check.max_degenerate_spread, distance(lo, hi) / tol);

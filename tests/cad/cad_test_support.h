@@ -20,12 +20,14 @@ struct PatchCheck {
   double max_shared_gap = 0;        // shared edge seen from two patches, in edge tolerances
   double max_degenerate_spread = 0; // degenerate edge image size, in edge tolerances
   int bad_outer_orientation = 0;    // outer loops with clockwise signed area
+  double max_outside_domain = 0;    // pcurve point beyond the patch's (u,v) box, in box sizes
   int shared_edges = 0;             // edge ids used by two different patches
   double model_size = 0;
   std::string worst_pcurve; // "patch P edge E" of max_pcurve_gap
 };
 
-/// Samples every patch on a 10 x 10 grid of its domain and every edge use at 9 parameters.
+/// Samples every patch on a 10 x 10 grid of its domain and every edge use at 9 parameters (at
+/// 257 for max_outside_domain).
 PatchCheck check_patches(const std::string& cad_path, const io::PatchFile& file, bool sew = false);
 
 } // namespace sg::test

@@ -131,13 +131,15 @@ void check_geometry(const std::string& name, int expected_shared_min, bool sew =
   const test::PatchCheck c = test::check_patches(path, r.patches, sew);
   INFO("size " << c.model_size << " converted " << c.max_converted_gap << " original "
                << c.max_original_gap << " pcurve " << c.max_pcurve_gap << " (" << c.worst_pcurve
-               << ") shared " << c.max_shared_gap << " degenerate " << c.max_degenerate_spread);
+               << ") shared " << c.max_shared_gap << " degenerate " << c.max_degenerate_spread
+               << " outside " << c.max_outside_domain);
   CHECK(c.max_converted_gap <= 1e-7 * c.model_size);
   CHECK(c.max_original_gap <= 1e-7 * c.model_size);
   CHECK(c.max_pcurve_gap <= 1.0);
   CHECK(c.max_shared_gap <= 1.0);
   CHECK(c.max_degenerate_spread <= 2.0);
   CHECK(c.bad_outer_orientation == 0);
+  CHECK(c.max_outside_domain <= 1e-9);
   CHECK(c.shared_edges >= expected_shared_min);
 }
 
@@ -180,6 +182,27 @@ TEST_CASE("import_step_iges offset surfaces", "[cad]") {
 TEST_CASE("import_step_iges patches agree with OpenCASCADE's faces, large files", "[cad][.slow]") {
   check_geometry("linkrods_occt.stp", 40);     // rational B-splines, tori, holes
   check_geometry("as1_ideas_bspline.stp", 40); // assembly: instanced solids, closed B-splines
+}
+
+TEST_CASE("import_step_iges domains cover narrow excursions of the trimming curves", "[cad]") {
+  // s1_revolutions.stp face 106: a degree-8 pcurve dips 0.024 below u = pi within 2e-5 of its
+  // parameter range (1e-5 of the curve), between the samples of any per-span sampling.
+  cad::ImportOptions options;
+  options.faces = {106};
+  const auto r = cad::import_step_iges(test::shared_path("cad/s1_revolutions.stp"), options);
+  REQUIRE(r.patches.patches.size() == 1);
+  const io::Patch& p = r.patches.patches[0];
+  double lowest = 1e300;
+  for (const io::Loop& loop : p.loops)
+    for (const io::EdgeUse& use : loop.edges)
+      for (int k = 0; k <= 400000; ++k) {
+        const double t = use.t_first + (use.t_last - use.t_first) * k / 400000.0;
+        lowest = std::min(lowest, nurbs::curve_point(use.pcurve, t).x);
+      }
+  INFO("u_min " << p.u_min << " lowest sampled pcurve u " << lowest);
+  CHECK(lowest < M_PI - 0.02); // the dip is there
+  CHECK(p.u_min <= lowest);    // and inside the domain
+  CHECK(p.u_min >= lowest - 1e-4);
 }
 
 TEST_CASE("import_step_iges shares edge ids between the faces of a closed solid", "[cad]") {

@@ -179,6 +179,24 @@ std::optional<DirectPcurve> settle(DirectPcurve out, double tol, Projection proj
   return out;
 }
 
+// The largest distance between the pcurve mapped through the surface and the 3D curve, at n
+// equally spaced parameters of [f, l]. Through adaptors, which cache each span's polynomial:
+// consecutive samples mostly share a span (3x faster than the B-splines' own Value).
+double gap_to_3d_curve(const Handle(Geom_BSplineSurface) & surface,
+                       const Handle(Geom2d_BSplineCurve) & pcurve, const Handle(Geom_Curve) & curve,
+                       double f, double l, int n) {
+  GeomAdaptor_Surface s(surface);
+  Geom2dAdaptor_Curve p(pcurve);
+  GeomAdaptor_Curve c(curve);
+  double gap = 0;
+  for (int k = 0; k < n; ++k) {
+    const double t = f + (l - f) * k / (n - 1);
+    const gp_Pnt2d uv = p.Value(t);
+    gap = std::max(gap, s.Value(uv.X(), uv.Y()).Distance(c.Value(t)));
+  }
+  return gap;
+}
+
 double wrap_angle(double a) {
   return std::remainder(a, 2 * M_PI);
 }
@@ -488,12 +506,8 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge, const Ed
   // The check: every pcurve, also the file's own B-spline ones, must land on the 3D curve within
   // the edge's tolerance. Files claim SameParameter without it (as1_ideas_bspline.stp: B-spline
   // pcurves 0.017 mm off at 1e-7); those are re-projected, as NurbsConvert does.
-  const int n = std::min(129, 17 + 2 * out.curve->NbPoles());
-  for (int k = 0; k < n; ++k) {
-    const double t = f2 + (l2 - f2) * k / (n - 1);
-    const gp_Pnt2d uv = out.curve->Value(t);
-    out.gap = std::max(out.gap, surface_->Value(uv.X(), uv.Y()).Distance(c3d.curve->Value(t)));
-  }
+  out.gap = gap_to_3d_curve(surface_, out.curve, c3d.curve, f2, l2,
+                            std::min(129, 17 + 2 * out.curve->NbPoles()));
   return settle(out, tol, [&] { return composed(edge, c3d, p, f2, l2, true); });
 }
 
@@ -520,25 +534,29 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
         return std::nullopt;
     }
     const int kind = degenerate ? 0 : c3d.kind;
+    GeomAdaptor_Surface adaptor(surface_); // span caches for the many evaluations below
+    GeomAdaptor_Curve curve3d;
+    if (!c3d.curve.IsNull()) curve3d.Load(c3d.curve);
+    Geom2dAdaptor_Curve file_pcurve(p);
     auto sigma = [&](double t) {
       if (kind == 0) return t;
-      const gp_Pnt q = c3d.curve->Value(t);
+      const gp_Pnt q = curve3d.Value(t);
       double s = kind == 1 ? ElCLib::Parameter(circle, q) : ElCLib::Parameter(ellipse, q);
       s += 2 * M_PI * std::round((t - s) / (2 * M_PI));
       if (std::abs(s - t) > 0.5) throw NotExact{};
       return s;
     };
     auto F = [&](double t) {
-      gp_Pnt2d w = p->Value(sigma(t));
+      gp_Pnt2d w = file_pcurve.Value(sigma(t));
       if (!analytic_.IsNull()) w = gp_Pnt2d(new_u(w.X()), new_v(w.Y()));
       if (project && !degenerate) {
         // The 3D curve's point projected onto the B-spline (Gauss-Newton from the file's
         // pcurve, damped so that it stands still along a collapsed direction at a pole).
-        const gp_Pnt target = c3d.curve->Value(t);
+        const gp_Pnt target = curve3d.Value(t);
         for (int it = 0; it < 8; ++it) {
           gp_Pnt q;
           gp_Vec su, sv;
-          surface_->D1(w.X(), w.Y(), q, su, sv);
+          adaptor.D1(w.X(), w.Y(), q, su, sv);
           const gp_Vec r(q, target);
           const double a = su.Dot(su), b = su.Dot(sv), c = sv.Dot(sv);
           const double lambda = 1e-14 * (a + c);
@@ -602,7 +620,6 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
     if (cuts.back() < l) cuts.back() = l;
 
     const double tol = BRep_Tool::Tolerance(edge);
-    GeomAdaptor_Surface adaptor(surface_);
     // 1/20 of the tolerance in (u,v), but not below what doubles resolve in the composition
     // (secant solves to ~1e-14; a tighter request only multiplies AdvApprox's segments).
     double u1, u2, v1, v2;
@@ -621,12 +638,8 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
     out.first = f;
     out.last = l;
     if (!degenerate) {
-      const int n = std::min(257, 17 + 2 * out.curve->NbPoles());
-      for (int k = 0; k < n; ++k) {
-        const double t = f + (l - f) * k / (n - 1);
-        const gp_Pnt2d uv = out.curve->Value(t);
-        out.gap = std::max(out.gap, surface_->Value(uv.X(), uv.Y()).Distance(c3d.curve->Value(t)));
-      }
+      out.gap = gap_to_3d_curve(surface_, out.curve, c3d.curve, f, l,
+                                std::min(257, 17 + 2 * out.curve->NbPoles()));
       if (!project) return settle(out, tol, [&] { return composed(edge, c3d, p, f, l, true); });
     }
     return out;

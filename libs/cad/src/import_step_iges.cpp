@@ -13,9 +13,9 @@
 #include <BRepLib.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
-#include <BndLib_Add2dCurve.hxx>
 #include <Bnd_Box2d.hxx>
 #include <Geom2dConvert.hxx>
+#include <Geom2dConvert_BSplineCurveToBezierCurve.hxx>
 #include <Geom2d_BSplineCurve.hxx>
 #include <Geom2d_BezierCurve.hxx>
 #include <Geom2d_Line.hxx>
@@ -38,6 +38,7 @@
 #include <TopoDS.hxx>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -103,6 +104,64 @@ Handle(Geom_BSplineSurface) converted_surface(const std::string& path, const Top
       new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1));
 }
 
+// The largest value of sign * coordinate (coord 0: u, 1: v) on a rational Bezier arc given by
+// homogeneous poles (w x, w y, w), to `tol`: branch and bound on the convex hull property (the
+// arc lies within the hull of its poles; halves by de Casteljau shrink it quadratically).
+double bezier_extreme(std::vector<std::array<double, 3>> poles, int coord, double sign,
+                      double tol) {
+  auto at = [&](const std::array<double, 3>& p) { return sign * p[size_t(coord)] / p[2]; };
+  double best = std::max(at(poles.front()), at(poles.back()));
+  std::vector<std::pair<std::vector<std::array<double, 3>>, int>> stack = {{poles, 0}};
+  while (!stack.empty()) {
+    auto [arc, depth] = std::move(stack.back());
+    stack.pop_back();
+    double bound = -HUGE_VAL;
+    for (const auto& p : arc) bound = std::max(bound, at(p));
+    if (bound <= best + tol || depth > 60) continue;
+    // de Casteljau at 1/2: the left half's poles are the triangle's first column, the right
+    // half's its last row.
+    const size_t n = arc.size();
+    std::vector<std::array<double, 3>> left(n), right(n);
+    for (size_t k = 0; k < n; ++k) {
+      left[k] = arc[0];
+      right[n - 1 - k] = arc[n - 1 - k];
+      for (size_t i = 0; i + k + 1 < n; ++i)
+        for (size_t d = 0; d < 3; ++d) arc[i][d] = 0.5 * (arc[i][d] + arc[i + 1][d]);
+      if (k + 1 < n) {
+        left[k + 1] = arc[0];
+        right[n - 2 - k] = arc[n - 2 - k];
+      }
+    }
+    best = std::max(best, at(left.back())); // the arc's midpoint
+    stack.push_back({std::move(left), depth + 1});
+    stack.push_back({std::move(right), depth + 1});
+  }
+  return sign * best;
+}
+
+// Adds the exact (u,v) box of `c` on [first, last] to `box` (to 1e-13 of its coordinates).
+// BndLib_Add2dCurve::AddOptimal does this by particle-swarm optimisation, a third of the
+// import's conversion time; this bounds each Bezier arc by its poles and halves where the bound
+// is not yet tight.
+void add_exact_box(const Handle(Geom2d_BSplineCurve) & c, double first, double last,
+                   Bnd_Box2d& box) {
+  Geom2dConvert_BSplineCurveToBezierCurve arcs(c, first, last, Precision::PConfusion());
+  for (int a = 1; a <= arcs.NbArcs(); ++a) {
+    const Handle(Geom2d_BezierCurve) arc = arcs.Arc(a);
+    std::vector<std::array<double, 3>> poles;
+    double scale = 1;
+    for (int k = 1; k <= arc->NbPoles(); ++k) {
+      const gp_Pnt2d p = arc->Pole(k);
+      const double w = arc->Weight(k);
+      poles.push_back({w * p.X(), w * p.Y(), w});
+      scale = std::max({scale, std::abs(p.X()), std::abs(p.Y())});
+    }
+    const double tol = 1e-13 * scale;
+    box.Add(gp_Pnt2d(bezier_extreme(poles, 0, 1, tol), bezier_extreme(poles, 1, 1, tol)));
+    box.Add(gp_Pnt2d(bezier_extreme(poles, 0, -1, tol), bezier_extreme(poles, 1, -1, tol)));
+  }
+}
+
 // UVBounds comes from the pcurves' boxes, which may stick out of the surface a little.
 void clamp_domain(double& lo, double& hi, double first, double last, bool periodic) {
   if (periodic) {
@@ -163,8 +222,7 @@ io::Patch build_patch(const std::string& path, double scale, const TopoDS_Face& 
     poles_box.Get(a, c, b, d);
     if (a < p.u_min || b > p.u_max || c < p.v_min || d > p.v_max) {
       Bnd_Box2d exact; // the convex hull of the poles overestimates; measure the curves
-      for (const Pcurve& pc : curves)
-        BndLib_Add2dCurve::AddOptimal(pc.curve, pc.first, pc.last, 0.0, exact);
+      for (const Pcurve& pc : curves) add_exact_box(pc.curve, pc.first, pc.last, exact);
       if (!exact.IsVoid()) {
         exact.Get(a, c, b, d);
         p.u_min = std::min(p.u_min, a);
