@@ -9,7 +9,7 @@
 #include <Bnd_Box.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Check.hxx>
-#include <Interface_CheckIterator.hxx>
+#include <Interface_InterfaceModel.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
@@ -112,16 +112,22 @@ private:
   std::string path_;
 };
 
-// Entities the reader's check list marks as failed, and the first message.
+// Entities whose reading failed, and the first message: the reports the reader recorded while
+// parsing (the global one first). IFSelect_WorkSession::ModelCheckList gives the same list on
+// every file of ../shared/cad but also re-runs each entity's semantic check, which found nothing
+// more there and cost 5% of a bare read + transfer.
 int count_failed_entities(XSControl_Reader& reader, std::string& first) {
+  const Handle(Interface_InterfaceModel) model = reader.WS()->Model();
+  if (model.IsNull()) return 0;
   int failed = 0;
-  const Interface_CheckIterator checks = reader.WS()->ModelCheckList();
-  for (checks.Start(); checks.More(); checks.Next()) {
-    const Handle(Interface_Check)& check = checks.Value();
-    if (!check->HasFailed()) continue;
+  auto count = [&](const Handle(Interface_Check) & check, int number) {
+    if (check.IsNull() || !check->HasFailed()) return;
     if (failed++ == 0 && check->NbFails() > 0)
-      first = "entity " + std::to_string(checks.Number()) + ": " + check->CFail(1);
-  }
+      first = "entity " + std::to_string(number) + ": " + check->CFail(1);
+  };
+  count(model->GlobalCheck(), 0);
+  for (int k = 1; k <= model->NbEntities(); ++k)
+    if (model->IsErrorEntity(k) || model->IsReportEntity(k)) count(model->Check(k, true), k);
   return failed;
 }
 
