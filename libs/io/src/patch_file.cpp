@@ -16,8 +16,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <set>
+#include <thread>
 
 namespace sg::io {
 namespace {
@@ -550,14 +552,32 @@ PatchFile read_patch_file(const std::string& path) {
 
 std::string format_patch_file(const PatchFile& file) {
   const Json root = file_json(file);
-  // Never write what we would refuse to read (NaN/Inf, bad knots, dangling edge ids, ...).
-  try {
-    Reader("").file(root);
-  } catch (const Error& e) {
-    throw Error(ErrorKind::Output, "", e.place(), "refusing to write: " + e.reason());
-  }
+  // Never write what we would refuse to read (NaN/Inf, bad knots, dangling edge ids, ...). The
+  // check runs on a second thread while the text is printed (both only read `root`): it is
+  // 40% of the formatting, and the printing the rest.
+  std::exception_ptr refused;
+  std::thread check([&] {
+    try {
+      Reader("").file(root);
+    } catch (...) {
+      refused = std::current_exception();
+    }
+  });
   std::string out;
-  print(root, out, 0);
+  try {
+    print(root, out, 0);
+  } catch (...) {
+    check.join();
+    throw;
+  }
+  check.join();
+  if (refused) {
+    try {
+      std::rethrow_exception(refused);
+    } catch (const Error& e) {
+      throw Error(ErrorKind::Output, "", e.place(), "refusing to write: " + e.reason());
+    }
+  }
   out += "\n";
   return out;
 }
