@@ -1,35 +1,20 @@
 #include "file_info.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/nurbs/bspline.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace sg::info {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-// The whole file: read once, so that pipes (sg-info <(...)) work as well as regular files.
-std::string slurp(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw_bad_input(path, "", "is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_bad_input(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream out;
-  out << in.rdbuf();
-  if (in.bad()) throw_bad_input(path, "", "cannot read");
-  return out.str();
-}
 
 FileKind kind_of(const std::string& bytes, const std::string& path) {
   const std::string line = bytes.substr(0, bytes.find('\n'));
@@ -164,11 +149,11 @@ std::string plural(size_t n, const char* one, const char* many) {
 } // namespace
 
 FileKind detect_file_kind(const std::string& path) {
-  return kind_of(slurp(path), path);
+  return kind_of(read_file_bytes(path), path);
 }
 
 Json file_info(const std::string& path) {
-  const std::string bytes = slurp(path);
+  const std::string bytes = read_file_bytes(path);
   return kind_of(bytes, path) == FileKind::grid ? grid_info(path, bytes)
                                                 : patch_file_info(path, bytes);
 }

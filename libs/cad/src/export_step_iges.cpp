@@ -5,6 +5,7 @@
 #include "surfgrid/cad/import_step_iges.h"
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 #include "surfgrid/nurbs/evaluate.h"
 
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -27,7 +28,6 @@
 #include <unistd.h>
 
 #include <cctype>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -197,10 +197,11 @@ void export_step_iges(const io::PatchFile& patches, const std::string& path, Cad
       if (fd < 0) throw Error(ErrorKind::Output, path, "", "cannot create a temporary file");
       ::close(fd);
       const IFSelect_ReturnStatus status = writer.Write(name);
-      std::ifstream in(name, std::ios::binary);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      bytes = ss.str();
+      try {
+        bytes = read_file_bytes(name);
+      } catch (const Error&) {
+        bytes.clear(); // reported below as a failed write
+      }
       ::unlink(name);
       if (status != IFSelect_RetDone || bytes.empty())
         throw Error(ErrorKind::Output, path, "", "OpenCASCADE cannot write the STEP file");

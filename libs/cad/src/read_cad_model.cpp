@@ -2,6 +2,7 @@
 
 #include "surfgrid/cad/repair_iges_columns.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 
 #include <BRepBndLib.hxx>
@@ -31,10 +32,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 namespace sg::cad {
@@ -60,18 +59,14 @@ namespace {
   throw_bad_input(path, "", reason);
 }
 
+// OpenCASCADE reads the file again by its path: only regular files.
 std::string read_bytes(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     fail(path, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) fail(path, "is a directory, not an IGES or STEP file");
   if (!S_ISREG(st.st_mode)) fail(path, "is not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) fail(path, "read error");
-  return buffer.str();
+  return read_file_bytes(path);
 }
 
 bool contains_nocase(const std::string& text, const std::string& upper_needle, size_t from) {

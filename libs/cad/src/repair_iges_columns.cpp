@@ -2,30 +2,42 @@
 
 #include <cctype>
 #include <cstdio>
+#include <string_view>
 #include <vector>
 
 namespace sg::cad {
 namespace {
 
-// The file's 80-column records. Lines end in "\n" or "\r\n"; a file without any line break is
-// cut into 80-character records.
+// Calls fn(record) for each of the file's 80-column records. Lines end in "\n" or "\r\n"; a file
+// without any line break is cut into 80-character records. A record may be shorter than 80
+// columns: the rest are blanks (column()).
+template <class F> void for_each_record(const std::string& text, F fn) {
+  const std::string_view all(text);
+  if (all.find('\n') == std::string_view::npos && all.size() > 80) {
+    for (size_t i = 0; i < all.size(); i += 80) fn(all.substr(i, 80));
+    return;
+  }
+  size_t start = 0;
+  while (start < all.size()) {
+    size_t end = all.find('\n', start);
+    if (end == std::string_view::npos) end = all.size();
+    std::string_view line = all.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    fn(line);
+    start = end + 1;
+  }
+}
+
+char column(std::string_view record, size_t i) {
+  return i < record.size() ? record[i] : ' ';
+}
+
 std::vector<std::string> split_records(const std::string& text) {
   std::vector<std::string> records;
-  if (text.find('\n') == std::string::npos && text.size() > 80) {
-    for (size_t i = 0; i < text.size(); i += 80) records.push_back(text.substr(i, 80));
-  } else {
-    size_t start = 0;
-    while (start < text.size()) {
-      size_t end = text.find('\n', start);
-      if (end == std::string::npos) end = text.size();
-      std::string line = text.substr(start, end - start);
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      records.push_back(line);
-      start = end + 1;
-    }
-  }
-  for (auto& r : records)
-    if (r.size() < 80) r.resize(80, ' ');
+  for_each_record(text, [&](std::string_view r) {
+    records.emplace_back(r);
+    if (records.back().size() < 80) records.back().resize(80, ' ');
+  });
   return records;
 }
 
@@ -96,9 +108,11 @@ bool tokenize(const std::string& text, char pd, char rd, std::vector<std::string
 } // namespace
 
 bool iges_has_column65_data(const std::string& text) {
-  for (const auto& r : split_records(text))
-    if (r[72] == 'P' && r[64] != ' ') return true;
-  return false;
+  bool found = false; // scanned in place: a copy of every record was 3% of a large import
+  for_each_record(text, [&](std::string_view r) {
+    found = found || (column(r, 72) == 'P' && column(r, 64) != ' ');
+  });
+  return found;
 }
 
 std::optional<std::string> repair_iges_columns(const std::string& text) {

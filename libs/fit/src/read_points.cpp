@@ -1,12 +1,12 @@
 #include "surfgrid/fit/read_points.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 #include "surfgrid/io/plot3d.h"
 
 #include <algorithm>
 #include <charconv> // std::from_chars for doubles
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace sg::fit {
@@ -170,13 +170,10 @@ PointCloud read_points(const std::string& path, const ReadPointsOptions& options
     }
     return cloud;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_bad_input(path, "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (options.format == PointsFormat::Auto && ext == "xyz" && looks_like_plot3d(text.str()))
+  const std::string text = read_file_bytes(path);
+  if (options.format == PointsFormat::Auto && ext == "xyz" && looks_like_plot3d(text))
     return plot3d_cloud(path);
-  return parse_points_text(text.str(), path, options);
+  return parse_points_text(text, path, options);
 }
 
 } // namespace sg::fit

@@ -6,9 +6,9 @@
 // memcpy per field and one finiteness pass (bench/io prints the measured figures).
 #include "surfgrid/io/grid.h"
 
-#include "read_bytes.h"
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 
 #include <nlohmann/json.hpp>
 
@@ -439,7 +439,7 @@ Grid read_grid(const std::string& path) {
   } closer{fd};
   struct stat info {};
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) // pipes and the like: read it all
-    return parse_grid(detail::read_bytes(path), path);
+    return parse_grid(read_file_bytes(path), path);
   const size_t file_size = size_t(info.st_size);
   auto copy = [&](size_t at, char* to, size_t count) {
     while (count > 0) {
@@ -467,7 +467,7 @@ Grid read_grid(const std::string& path) {
       return parse_grid(prefix, path); // no header line: let the common code say so
   }
   Header header = parse_header(prefix.substr(0, newline), path);
-  if (header.encoding == GridEncoding::text) return parse_grid(detail::read_bytes(path), path);
+  if (header.encoding == GridEncoding::text) return parse_grid(read_file_bytes(path), path);
   Grid grid = std::move(header.grid);
   read_binary(grid, file_size, newline + 1, path, copy);
   return grid;

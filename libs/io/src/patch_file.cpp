@@ -6,9 +6,9 @@
 // reads back to the same bits (Grisu2 + strtod), which is what makes the round trip exact.
 #include "surfgrid/io/patch.h"
 
-#include "read_bytes.h"
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 
 #include <nlohmann/json.hpp>
@@ -547,7 +547,7 @@ PatchFile parse_patch_file(const std::string& text, const std::string& path_for_
 }
 
 PatchFile read_patch_file(const std::string& path) {
-  return parse_patch_file(detail::read_bytes(path), path);
+  return parse_patch_file(read_file_bytes(path), path);
 }
 
 std::string format_patch_file(const PatchFile& file) {

@@ -1,9 +1,8 @@
 #include "surfgrid/io/plot3d.h"
 
-#include "read_bytes.h"
-
 #include "export_bytes.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
 
 #include <cmath>
 #include <cstdint>
@@ -18,7 +17,7 @@ namespace {
 using detail::load_binary;
 
 std::string read_whole_file(const std::string& path) {
-  std::string data = detail::read_bytes(path);
+  std::string data = read_file_bytes(path);
   if (data.empty()) throw_bad_input(path, "", "empty file");
   return data;
 }

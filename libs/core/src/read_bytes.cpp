@@ -1,4 +1,4 @@
-#include "read_bytes.h"
+#include "surfgrid/core/read_bytes.h"
 
 #include "surfgrid/core/error.h"
 
@@ -8,9 +8,9 @@
 #include <memory>
 #include <sys/stat.h> // stat, S_ISDIR
 
-namespace sg::io::detail {
+namespace sg {
 
-std::string read_bytes(const std::string& path) {
+std::string read_file_bytes(const std::string& path) {
   // fopen() succeeds on a directory and ftell() then reports a huge size: refuse it by name.
   struct stat info {};
   if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
@@ -36,4 +36,4 @@ std::string read_bytes(const std::string& path) {
   return bytes;
 }
 
-} // namespace sg::io::detail
+} // namespace sg
