@@ -24,10 +24,10 @@ struct KillResult {
 };
 
 // Start argv, wait until a file other than `keep` in `dir` holds at least `min_bytes`, then
-// SIGKILL it. Gives up (and kills) after `limit_s` seconds.
+// send it `signal_number`. Gives up (and kills) after `limit_s` seconds.
 KillResult kill_while_writing(const std::vector<std::string>& args, const std::string& dir,
                               const std::set<std::string>& keep, uintmax_t min_bytes,
-                              double limit_s) {
+                              double limit_s, int signal_number = SIGKILL) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -54,7 +54,7 @@ KillResult kill_while_writing(const std::vector<std::string>& args, const std::s
     if (result.caught_writing) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  kill(pid, SIGKILL);
+  kill(pid, result.caught_writing ? signal_number : SIGKILL);
   waitpid(pid, &result.status, 0);
   return result;
 }
@@ -103,6 +103,26 @@ TEST_CASE("sg-tfi killed while writing, with no previous grid, leaves no grid", 
   REQUIRE(r.caught_writing);
   CHECK(!file_exists(grid));
   report_leftovers(dir.path(), keep, "g.sgrid");
+}
+
+TEST_CASE("sg-tfi interrupted while writing (SIGINT, SIGTERM) removes its temporary file",
+          "[cli][kill]") {
+  // Ctrl-C in make, or a job killed by a scheduler: unlike SIGKILL, nothing is left behind, and
+  // the tool still dies of the signal (make sees it and stops).
+  TempDir dir;
+  const std::string patches = dir.file("rocket.nurbs.json"), grid = dir.file("g.sgrid");
+  REQUIRE(run_command(q(tool_path("sg-sample")) + " rocket -o " + q(patches)).exit_code == 0);
+  const std::set<std::string> keep = {"rocket.nurbs.json"};
+  for (int signal_number : {SIGINT, SIGTERM}) {
+    INFO("signal " << signal_number);
+    const KillResult r = kill_while_writing(
+        {tool_path("sg-tfi"), patches, "--patch", "2", "--size", "2000x2000", "--text", "-o", grid},
+        dir.path(), keep, 1 << 20, 120, signal_number);
+    REQUIRE(r.caught_writing);
+    CHECK(WIFSIGNALED(r.status));
+    CHECK(WTERMSIG(r.status) == signal_number);
+    CHECK(list_dir(dir.path()) == keep);
+  }
 }
 
 TEST_CASE("sg-smooth killed while writing leaves the previous grid intact", "[cli][kill]") {

@@ -3,8 +3,12 @@
 #include "test_support.h"
 
 #include <catch2/catch.hpp>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
 
 TEST_CASE("AtomicFile leaves no partial file when not committed", "[core]") {
   sg::test::TempDir dir;
@@ -40,4 +44,60 @@ TEST_CASE("AtomicFile in a missing directory is an output error", "[core]") {
     CHECK(e.kind() == sg::ErrorKind::Output);
     CHECK(e.file() == "/nonexistent-dir/x.dat");
   }
+}
+
+namespace {
+
+// Runs `body` in a child process and returns how it ended (waitpid status).
+template <class Body> int in_child(Body body) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    body();
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+} // namespace
+
+TEST_CASE("AtomicFile's temporary is removed when the process dies of SIGINT, SIGTERM or SIGHUP",
+          "[core]") {
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    INFO("signal " << signal_number);
+    sg::test::TempDir dir;
+    const std::string target = dir.file("grid.sgrid");
+    const std::string temporary_seen = dir.file("temporary-name");
+    const int status = in_child([&] {
+      for (int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, SIG_DFL); // Catch2 has its own
+      sg::AtomicFile file(target);
+      file.stream() << "half a grid";
+      file.stream().flush();
+      std::ofstream(temporary_seen) << file.temporary_path(); // the child's file existed
+      ::raise(signal_number);
+    });
+    CHECK(WIFSIGNALED(status));
+    CHECK(WTERMSIG(status) == signal_number);
+    std::string temporary;
+    std::getline(std::ifstream(temporary_seen), temporary);
+    CHECK(!temporary.empty());
+    CHECK(!std::filesystem::exists(temporary));
+    CHECK(!std::filesystem::exists(target));
+  }
+}
+
+TEST_CASE("RemovedOnSignal leaves an ignored signal ignored", "[core]") {
+  sg::test::TempDir dir;
+  const std::string path = dir.file("kept.tmp");
+  const int status = in_child([&] {
+    std::signal(SIGHUP, SIG_IGN); // as under nohup (and not Catch2's handler)
+    std::ofstream(path) << "x";
+    const sg::RemovedOnSignal removed(path);
+    ::raise(SIGHUP); // ignored: the child goes on and exits normally
+  });
+  CHECK(WIFEXITED(status));
+  CHECK(std::filesystem::exists(path));
 }

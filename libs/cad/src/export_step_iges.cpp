@@ -195,6 +195,7 @@ void export_step_iges(const io::PatchFile& patches, const std::string& path, Cad
       char name[] = "/tmp/sg-export-XXXXXX";
       const int fd = ::mkstemp(name);
       if (fd < 0) throw Error(ErrorKind::Output, path, "", "cannot create a temporary file");
+      const RemovedOnSignal removed_on_signal(name);
       ::close(fd);
       const IFSelect_ReturnStatus status = writer.Write(name);
       try {

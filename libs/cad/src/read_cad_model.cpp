@@ -1,6 +1,7 @@
 #include "read_cad_model.h"
 
 #include "surfgrid/cad/repair_iges_columns.h"
+#include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
@@ -88,6 +89,7 @@ public:
     const int fd = ::mkstemps(name.data(), 4);
     if (fd < 0) throw Error(ErrorKind::Output, pattern, "", "cannot create a temporary file");
     path_ = name.data();
+    removed_on_signal_ = std::make_unique<RemovedOnSignal>(path_);
     size_t done = 0;
     while (done < text.size()) {
       const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
@@ -105,6 +107,7 @@ public:
 
 private:
   std::string path_;
+  std::unique_ptr<RemovedOnSignal> removed_on_signal_;
 };
 
 // Entities whose reading failed, and the first message: the reports the reader recorded while
