@@ -1,5 +1,6 @@
-// Regression tests of the smoother beside a degenerate side (pole, apex) on the project's own
-// samples (sg::sample), gridded in memory by the TFI of libs/grid as sg-tfi does.
+// Regression tests of the smoother beside a degenerate side (pole, apex), and with sliding sides
+// on the rocket body, on the project's own samples (sg::sample), gridded in memory by the TFI of
+// libs/grid as sg-tfi does.
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/sample/sample_geometry.h"
@@ -196,4 +197,18 @@ TEST_CASE("elliptic_smooth: dirichlet-orthogonal converges unfolded, nearer its 
   CHECK(angle < 0.8 * angle_plain);
   CHECK(std::fabs(spacing - 1.0) < 0.2);
   CHECK(std::fabs(spacing_plain - 1.0) > 0.5); // the target is not met by chance
+}
+
+TEST_CASE("elliptic_smooth: rocket body all=orthogonal goes on from a slow sliding stagnation",
+          "[smooth]") {
+  // The sliding cycles slow to ~0.96 per cycle and stop on the halving rule. Restarting from
+  // where the sides started sliding, as after an oscillation, took 9460 iterations (cycles, then
+  // SOR) to stagnate at 1.6e-6; going on from the stagnated grid converges in ~270 cycles.
+  const Sampled s = sample_grid("rocket", 2, 61, 41);
+  const EllipticResult r = elliptic_smooth(s.patch(), s.grid, orthogonal_options(0));
+  INFO(stop_reason_name(r.stop) << " after " << r.iterations << ", residual " << r.relative_residual
+                                << (r.sor_fallback ? ", SOR fallback" : ""));
+  CHECK(r.stop == StopReason::converged);
+  CHECK(r.iterations < 1000);
+  CHECK_FALSE(r.fold.folded);
 }

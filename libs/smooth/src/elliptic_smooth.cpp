@@ -705,6 +705,17 @@ void Solver::boundary_update(int iteration) {
   }
 }
 
+// The last record is the lowest of the last `window` + 1 and at most 0.7 x the one `window`
+// before it: a rate of 0.97 per cycle or better, steadily.
+bool steady_progress(const std::vector<IterationRecord>& history, int window) {
+  const size_t n = history.size();
+  if (n <= size_t(window)) return false;
+  const double now = history[n - 1].relative_residual;
+  for (size_t k = n - 1 - size_t(window); k + 1 < n; ++k)
+    if (!(history[k].relative_residual > now)) return false;
+  return now <= 0.7 * history[n - 1 - size_t(window)].relative_residual;
+}
+
 // Returns true when the solver should stop. `floor` is the rounding level estimate of the
 // residual (elliptic_residual.h) relative to ||R_0||.
 bool Solver::record(int iteration, double rel, double floor, EllipticResult& result) {
@@ -748,6 +759,11 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
     best_ = rel, best_iteration_ = iteration;
     return false;
   }
+  // Cycles with sliding sides that keep a steady rate (at least 30% over the window, at a new
+  // low) are converging, not stagnating, even when they do not halve it: exhaust.stp face 4,
+  // 21x401 all=orthogonal, 0.945 per cycle from 0.3 to 2.4e-4, was stopped there by the halving
+  // rule, restarted from the slide start by the fallbacks and ended at 2e-2 after 5109 sweeps.
+  if (multigrid && mg_sliding() && steady_progress(result.history, mg_window)) return false;
   if (iteration - best_iteration_ >= window) {
     result.stop = near_floor ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
@@ -786,10 +802,13 @@ EllipticResult Solver::run() {
   if (!controlled_.empty())
     settle = int(
         std::ceil(std::log(kControlSettled / opt_.boundary_relaxation) / std::log(kControlDecay)));
+  // With sliding sides, 1000 cycles: those that keep a steady rate go on past 200
+  // (steady_progress; at 0.97 per cycle 1e-10 takes ~800), the others stagnate well before.
+  const int mg_cycles = sliding_.empty() ? 200 : 1000;
   const int max_it =
       opt_.max_iterations > 0
           ? opt_.max_iterations
-          : (opt_.solver == SolverKind::multigrid ? std::max(200, settle + 100) : 100000);
+          : (opt_.solver == SolverKind::multigrid ? std::max(mg_cycles, settle + 100) : 100000);
   // Already solved to rounding (e.g. --control initial on its own grid with no smoothing).
   const bool solved = !(r0 > kRoundingFactor * initial.rounding);
   if (solved) {
@@ -836,14 +855,20 @@ EllipticResult Solver::run() {
         // Second fallback: fine-level sliding once per cycle (slow, then SOR).
         // Only after an oscillation (a cycle that more than doubled the residual): a slow
         // monotone stagnation (rocket patch 2, 61x41: 0.96 per cycle) goes to the second
-        // fallback directly, as before (6817 iterations; 13544 through both fallbacks).
+        // fallback directly.
         if (coarsest_held_ || !oscillated_ || levels_.size() < 2)
           sliding_legacy_ = true;
         else
           coarsest_held_ = true;
-        levels_[0].u = slide_start_u_, levels_[0].v = slide_start_v_;
-        for (size_t q = 0; q < sliding_.size(); ++q)
-          sliding_[q].s = sliding_[q].level_s[0] = slide_start_s_[q];
+        // Back to where the sides started sliding only after an oscillation or a divergence; a
+        // monotone stagnation goes on from its grid, the best so far. Restarted, rocket patch 2
+        // 61x41 took 9460 iterations to stagnate at 1.6e-6 (3.9 s), exhaust.stp face 4 21x401
+        // threw away 6e-5 and ended at 2.4e-2; going on: converged in 273 (0.6 s), and 2.4e-5.
+        if (oscillated_ || result.stop == StopReason::diverged) {
+          levels_[0].u = slide_start_u_, levels_[0].v = slide_start_v_;
+          for (size_t q = 0; q < sliding_.size(); ++q)
+            sliding_[q].s = sliding_[q].level_s[0] = slide_start_s_[q];
+        }
         best_ = HUGE_VAL, best_iteration_ = it;
         result.stop = StopReason::max_iterations;
         continue;

@@ -67,7 +67,8 @@ struct EllipticOptions {
   BoundaryConditions boundary{};             // --bc; periodic and degenerate sides are automatic
   SolverKind solver = SolverKind::multigrid; // --solver
   double tolerance = 1e-10;                  // --tolerance: relative residual
-  int max_iterations = 0;                    // --max-iterations; 0: 200 cycles / 100000 sweeps
+  int max_iterations =
+      0; // --max-iterations; 0: 200 cycles (1000 with sliding sides) / 100000 sweeps
   double sor_omega = std::numeric_limits<double>::quiet_NaN(); // NaN: 2/(1+sin(pi/(n-1)))
   // The multigrid's smoother: alternating zebra line Gauss-Seidel (true) or four-colour point
   // Gauss-Seidel (false, the smoother before line relaxation; for comparisons).
