@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -60,7 +62,13 @@ TEST_CASE("sg-smooth: smooths, writes --history, same bytes for any --threads", 
   REQUIRE(b.exit_code == 0);
   CHECK(read_all(f.dir.file("a.sgrid")) == read_all(f.dir.file("b.sgrid")));
   const std::string history = read_all(f.dir.file("h.csv"));
-  CHECK(history.rfind("iteration,relative_residual,seconds\n1,", 0) == 0);
+  CHECK(history.rfind("iteration,relative_residual,rounding_floor,seconds\n1,", 0) == 0);
+  // The first record: its rounding floor is positive and far below its residual.
+  double residual = 0, floor = 0;
+  REQUIRE(std::sscanf(history.c_str() + history.find('\n') + 1, "1,%lf,%lf,", &residual, &floor) ==
+          2);
+  CHECK(floor > 0);
+  CHECK(floor < 1e-6 * residual);
   const io::Grid out = io::read_grid(f.dir.file("a.sgrid"));
   CHECK(out.patch_hash == f.g.patch_hash);
   CHECK(out.u != f.g.u);

@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
             "threads", sg::po::value<int>()->default_value(0),
             "threads (0: all cores); the result does not depend on it")(
             "history", sg::po::value<std::string>(),
-            "write the residual history as CSV (iteration,relative_residual,seconds)")(
+            "write the residual history as CSV "
+            "(iteration,relative_residual,rounding_floor,seconds)")(
             "keep-failed", "write the output even if the grid folded or the solver diverged")(
             "verbose,v", "print a summary on stderr");
         t.positional.add("patches", 1).add("grid", 1);
@@ -109,11 +110,11 @@ int main(int argc, char** argv) {
           sg::write_file_atomically(
               vm["history"].as<std::string>(),
               [&](std::ostream& o) {
-                o << "iteration,relative_residual,seconds\n";
-                char line[96];
+                o << "iteration,relative_residual,rounding_floor,seconds\n";
+                char line[128];
                 for (const auto& r : result.history) {
-                  std::snprintf(line, sizeof line, "%d,%.6e,%.6f\n", r.iteration,
-                                r.relative_residual, r.seconds);
+                  std::snprintf(line, sizeof line, "%d,%.6e,%.3e,%.6f\n", r.iteration,
+                                r.relative_residual, r.rounding_floor, r.seconds);
                   o << line;
                 }
               },
