@@ -33,6 +33,11 @@ KillResult kill_while_writing(const std::vector<std::string>& args, const std::s
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
+    // The tool under test gets the default actions, as from a terminal, whatever the runner set
+    // up: an ignored signal (a background job of a non-interactive shell ignores SIGINT) would
+    // stay ignored across exec.
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
     execv(argv[0], argv.data());
     _exit(127);
   }
