@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
             "tolerance", sg::po::value<double>()->default_value(1e-10),
             "stop at this relative residual")(
             "max-iterations", sg::po::value<int>()->default_value(0),
-            "at most this many multigrid cycles / SOR sweeps (0: 200 / 100000)")(
+            "at most this many multigrid cycles / SOR sweeps (0: 200 cycles, 1000 with sliding "
+            "sides / 100000 sweeps)")(
             "solver", sg::po::value<std::string>()->default_value("multigrid"),
             "multigrid (FAS) | sor")("sor-omega", sg::po::value<double>(),
                                      "SOR relaxation factor (default 2/(1+sin(pi/(n-1))))")(

@@ -109,41 +109,37 @@ nurbs::BSplineSurface to_nurbs(const Geom_BSplineSurface& s, double scale) {
   return out;
 }
 
-nurbs::BSplineCurve to_nurbs(const Geom_BSplineCurve& c, double scale) {
+namespace {
+
+// A 3D or 2D OCCT B-spline curve to ours; `point` maps one of its poles to a Vec3. A periodic
+// curve's first `degree` poles are repeated at the end (our periodic form).
+template <class Curve, class Point>
+nurbs::BSplineCurve curve_to_nurbs(const Curve& c, const Point& point) {
   nurbs::BSplineCurve out;
   out.degree = c.Degree();
   out.periodic = c.IsPeriodic();
   const int n = c.NbPoles();
   out.knots = flat_knots(c.Knots(), c.Multiplicities(), out.degree, out.periodic, n);
   const int count = n + (out.periodic ? out.degree : 0);
-  const TColgp_Array1OfPnt& poles = c.Poles();
+  const auto& poles = c.Poles();
   const TColStd_Array1OfReal* weights = c.Weights();
   std::vector<double> w(size_t(count), 1.0);
   for (int i = 0; i < count; ++i) {
-    out.poles.push_back(vec(poles(poles.Lower() + i % n), scale));
+    out.poles.push_back(point(poles(poles.Lower() + i % n)));
     if (weights) w[size_t(i)] = (*weights)(weights->Lower() + i % n);
   }
   if (nurbs::rational_weights_differ(w)) out.weights = std::move(w);
   return out;
 }
 
+} // namespace
+
+nurbs::BSplineCurve to_nurbs(const Geom_BSplineCurve& c, double scale) {
+  return curve_to_nurbs(c, [&](const gp_Pnt& p) { return vec(p, scale); });
+}
+
 nurbs::BSplineCurve to_nurbs(const Geom2d_BSplineCurve& c) {
-  nurbs::BSplineCurve out;
-  out.degree = c.Degree();
-  out.periodic = c.IsPeriodic();
-  const int n = c.NbPoles();
-  out.knots = flat_knots(c.Knots(), c.Multiplicities(), out.degree, out.periodic, n);
-  const int count = n + (out.periodic ? out.degree : 0);
-  const TColgp_Array1OfPnt2d& poles = c.Poles();
-  const TColStd_Array1OfReal* weights = c.Weights();
-  std::vector<double> w(size_t(count), 1.0);
-  for (int i = 0; i < count; ++i) {
-    const gp_Pnt2d& p = poles(poles.Lower() + i % n);
-    out.poles.push_back({p.X(), p.Y(), 0.0});
-    if (weights) w[size_t(i)] = (*weights)(weights->Lower() + i % n);
-  }
-  if (nurbs::rational_weights_differ(w)) out.weights = std::move(w);
-  return out;
+  return curve_to_nurbs(c, [](const gp_Pnt2d& p) { return Vec3{p.X(), p.Y(), 0.0}; });
 }
 
 Handle(Geom_BSplineSurface) to_occt(const nurbs::BSplineSurface& s, double scale) {
