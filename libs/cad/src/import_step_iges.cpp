@@ -117,7 +117,7 @@ double bezier_extreme(std::vector<std::array<double, 3>> poles, int coord, doubl
     stack.pop_back();
     double bound = -HUGE_VAL;
     for (const auto& p : arc) bound = std::max(bound, at(p));
-    if (bound <= best + tol || depth > 60) continue;
+    if (!(bound > best + tol) || depth > 60) continue; // also when not finite: never loops
     // de Casteljau at 1/2: the left half's poles are the triangle's first column, the right
     // half's its last row.
     const size_t n = arc.size();
