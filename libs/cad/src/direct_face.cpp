@@ -1,7 +1,6 @@
 #include "direct_face.h"
 
 #include <Adaptor2d_Curve2d.hxx>
-#include <Adaptor3d_CurveOnSurface.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
 #include <BSplCLib.hxx>
@@ -19,7 +18,6 @@
 #include <GeomAdaptor_Curve.hxx>
 #include <GeomAdaptor_Surface.hxx>
 #include <GeomConvert.hxx>
-#include <GeomLib_CheckCurveOnSurface.hxx>
 #include <Geom_BezierCurve.hxx>
 #include <Geom_BezierSurface.hxx>
 #include <Geom_Circle.hxx>
@@ -34,7 +32,6 @@
 #include <Geom_ToroidalSurface.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <Standard_Failure.hxx>
-#include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
 #include <TopTools_ListIteratorOfListOfShape.hxx>
 #include <TopoDS.hxx>
@@ -42,8 +39,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -393,7 +388,7 @@ void DirectFace::convert_analytic(const Handle(Geom_Surface) & s) {
     try {
       for (double w : {0.0, 0.07, 0.26, 0.5, 0.61, 0.93, 1.0}) {
         const double a = lo + w * (hi - lo);
-        const double exact = along_u ? solve_u(a) : solve_v(a);
+        const double exact = solve_iso(a, along_u);
         if (!(std::abs(arc_parameter(a, ks, p) - exact) <= 1e-12 * std::max(1.0, std::abs(a))))
           return;
       }
@@ -421,33 +416,26 @@ void DirectFace::analytic_parameters(const gp_Pnt& p, double& u, double& v) cons
 
 double DirectFace::new_u(double u) const {
   if (!u_knots_.empty()) return arc_parameter(u, u_knots_, u_period_);
-  return solve_u(u);
-}
-
-double DirectFace::solve_u(double u) const {
-  return solve_near(
-      [&](double t) {
-        double a, b;
-        analytic_parameters(u_iso_->Value(t), a, b);
-        return wrap_angle(a - u);
-      },
-      u);
+  return solve_iso(u, true);
 }
 
 double DirectFace::new_v(double v) const {
   if (v_linear_) return v;
   if (!v_knots_.empty()) return arc_parameter(v, v_knots_, v_period_);
-  return solve_v(v);
+  return solve_iso(v, false);
 }
 
-double DirectFace::solve_v(double v) const {
+double DirectFace::solve_iso(double a, bool along_u) const {
+  const Handle(Geom_Curve)& iso = along_u ? u_iso_ : v_iso_;
+  const bool angle = along_u || v_angle_; // u is an angle on all four surfaces
   return solve_near(
       [&](double t) {
-        double a, b;
-        analytic_parameters(v_iso_->Value(t), a, b);
-        return v_angle_ ? wrap_angle(b - v) : b - v;
+        double u, v;
+        analytic_parameters(iso->Value(t), u, v);
+        const double d = (along_u ? u : v) - a;
+        return angle ? wrap_angle(d) : d;
       },
-      v);
+      a);
 }
 
 std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge, const EdgeCurve& c3d,

@@ -96,8 +96,9 @@ private:
   // psi^-1 for an analytic face: the B-spline's (u,v) of the analytic (u,v); separable.
   double new_u(double u) const;
   double new_v(double v) const;
-  double solve_u(double u) const;
-  double solve_v(double v) const;
+  // The secant solve behind new_u/new_v: the parameter along the iso curve whose analytic
+  // parameter is `a`.
+  double solve_iso(double a, bool along_u) const;
   void analytic_parameters(const gp_Pnt& p, double& u, double& v) const;
   std::optional<DirectPcurve> composed(const TopoDS_Edge& edge, const EdgeCurve& c3d,
                                        const Handle(Geom2d_Curve) & p, double f, double l,
