@@ -27,7 +27,12 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 # OpenCASCADE: no COMPONENTS (the Debian config names absent Draw libraries); we link TK* by name.
 find_package(OpenCASCADE CONFIG REQUIRED)
-set(SG_OCCT_INCLUDE_DIR /usr/include/opencascade)
+# The package's config names its headers; the Debian path is the fallback for configs that do not.
+if(OpenCASCADE_INCLUDE_DIR AND EXISTS "${OpenCASCADE_INCLUDE_DIR}/Standard.hxx")
+  set(SG_OCCT_INCLUDE_DIR "${OpenCASCADE_INCLUDE_DIR}")
+else()
+  set(SG_OCCT_INCLUDE_DIR /usr/include/opencascade)
+endif()
 find_package(CGAL REQUIRED)
 
 set(SG_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared data folder (cad/, points/, paper/)")
