@@ -1,4 +1,5 @@
 #include "surfgrid/nurbs/arc_length.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/nurbs/evaluate.h"
 
@@ -14,9 +15,8 @@ struct GaussLegendre {
   static constexpr int kPoints = 15;
   double x[kPoints], w[kPoints];
   GaussLegendre() {
-    const double pi = 3.14159265358979323846;
     for (int i = 0; i < kPoints; ++i) {
-      double z = std::cos(pi * (i + 0.75) / (kPoints + 0.5)), dp = 0;
+      double z = std::cos(kPi * (i + 0.75) / (kPoints + 0.5)), dp = 0;
       for (int it = 0; it < 100; ++it) {
         double p0 = 1, p1 = z; // P_0, P_1, then the recurrence up to P_n
         for (int k = 2; k <= kPoints; ++k) {

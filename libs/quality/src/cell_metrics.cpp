@@ -1,4 +1,5 @@
 #include "surfgrid/quality/cell_metrics.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/nurbs/project.h"
@@ -13,7 +14,6 @@ namespace sg::quality {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

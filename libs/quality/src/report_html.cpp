@@ -1,4 +1,5 @@
 #include "surfgrid/quality/report_html.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/core/xml_escaped.h"
 
@@ -15,8 +16,6 @@
 namespace sg::quality {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double x, const char* format = "%.4g") {
   if (std::isnan(x)) return "&ndash;";

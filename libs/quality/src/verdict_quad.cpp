@@ -1,4 +1,5 @@
 #include "surfgrid/quality/verdict_quad.h"
+#include "surfgrid/core/numbers.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +7,6 @@
 namespace sg::quality {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Verdict keeps every value inside [-1e30, 1e30].
 double clamp_huge(double value) {

@@ -1,4 +1,5 @@
 #include "surfgrid/sample/construct.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/core/error.h"
 
@@ -10,10 +11,9 @@ nurbs::BSplineCurve circular_arc(Vec3 center, Vec3 x_axis, Vec3 y_axis, double r
                                  double a1) {
   const double sweep = a1 - a0;
   if (!(radius > 0)) throw_usage("circular_arc: radius must be positive");
-  if (!(sweep > 0) || sweep > 2 * M_PI + 1e-12)
-    throw_usage("circular_arc: sweep outside (0, 2 pi]");
+  if (!(sweep > 0) || sweep > 2 * kPi + 1e-12) throw_usage("circular_arc: sweep outside (0, 2 pi]");
   // Piegl & Tiller A7.1: one rational quadratic segment per quarter turn or less.
-  const int segments = int(std::ceil(sweep / (M_PI / 2) - 1e-12));
+  const int segments = int(std::ceil(sweep / (kPi / 2) - 1e-12));
   const double step = sweep / segments;
   const double middle_weight = std::cos(step / 2);
   auto on_circle = [&](double a, double r) {
@@ -49,7 +49,7 @@ nurbs::BSplineCurve line_curve(Vec3 a, Vec3 b) {
 }
 
 nurbs::BSplineSurface revolve(const nurbs::BSplineCurve& profile, double angle) {
-  if (!(angle > 0) || angle > 2 * M_PI + 1e-12) throw_usage("revolve: angle outside (0, 2 pi]");
+  if (!(angle > 0) || angle > 2 * kPi + 1e-12) throw_usage("revolve: angle outside (0, 2 pi]");
   // The arc every profile pole sweeps: same knots and weights for all, so take them from a unit
   // arc.
   const nurbs::BSplineCurve unit = circular_arc({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 1.0, 0.0, angle);

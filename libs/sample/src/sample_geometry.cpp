@@ -1,4 +1,5 @@
 #include "surfgrid/sample/sample_geometry.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -60,9 +61,9 @@ io::Patch patch_of(int id, const std::string& name, nurbs::BSplineSurface surfac
 io::PatchFile singular() {
   const double r = 50;
   // Profile from the pole (0,0,r) down to the equator (r,0,0) in the xz plane.
-  auto profile = circular_arc({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, r, 0.0, M_PI / 2);
+  auto profile = circular_arc({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, r, 0.0, kPi / 2);
   io::PatchFile f;
-  f.patches.push_back(patch_of(1, "sphere octant", revolve(profile, M_PI / 2), "revolution"));
+  f.patches.push_back(patch_of(1, "sphere octant", revolve(profile, kPi / 2), "revolution"));
   return f;
 }
 
@@ -75,14 +76,13 @@ io::PatchFile rocket() {
   const double tip_angle = std::atan2(-nose, ogive - radius);
   auto nose_profile = circular_arc(center, {1, 0, 0}, {0, 0, 1}, ogive, tip_angle, 0.0);
   io::PatchFile f;
-  f.patches.push_back(patch_of(1, "nose", revolve(nose_profile, 2 * M_PI), "revolution"));
+  f.patches.push_back(patch_of(1, "nose", revolve(nose_profile, 2 * kPi), "revolution"));
   f.patches.push_back(
-      patch_of(2, "body", revolve(line_curve({radius, 0, nose}, {radius, 0, body_end}), 2 * M_PI),
+      patch_of(2, "body", revolve(line_curve({radius, 0, nose}, {radius, 0, body_end}), 2 * kPi),
                "revolution"));
-  f.patches.push_back(
-      patch_of(3, "skirt",
-               revolve(line_curve({radius, 0, body_end}, {skirt_radius, 0, skirt_end}), 2 * M_PI),
-               "revolution"));
+  f.patches.push_back(patch_of(
+      3, "skirt", revolve(line_curve({radius, 0, body_end}, {skirt_radius, 0, skirt_end}), 2 * kPi),
+      "revolution"));
   return f;
 }
 
@@ -90,7 +90,7 @@ io::PatchFile rocket() {
 io::PatchFile concave_convex() {
   auto s = bicubic_from(9, 8, [](double a, double b) {
     return Vec3{100 * a, 80 * b,
-                12 * std::sin(2 * M_PI * a) * std::cos(M_PI * b) + 6 * std::cos(M_PI * a * b)};
+                12 * std::sin(2 * kPi * a) * std::cos(kPi * b) + 6 * std::cos(kPi * a * b)};
   });
   io::PatchFile f;
   f.patches.push_back(patch_of(1, "concave-convex", std::move(s), "bspline"));
@@ -100,9 +100,9 @@ io::PatchFile concave_convex() {
 // Fig. 5: half a torus (a duct bent round 180 degrees): closed around the tube, with a seam.
 io::PatchFile periodic() {
   const double bend = 40, tube = 10;
-  auto section = circular_arc({bend, 0, 0}, {1, 0, 0}, {0, 0, 1}, tube, 0.0, 2 * M_PI);
+  auto section = circular_arc({bend, 0, 0}, {1, 0, 0}, {0, 0, 1}, tube, 0.0, 2 * kPi);
   io::PatchFile f;
-  f.patches.push_back(patch_of(1, "bent duct", revolve(section, M_PI), "revolution"));
+  f.patches.push_back(patch_of(1, "bent duct", revolve(section, kPi), "revolution"));
   return f;
 }
 
@@ -112,8 +112,8 @@ io::PatchFile periodic() {
 io::PatchFile badly_parametrized() {
   auto cluster = [](double s) { return 0.4 * s + 0.6 * s * s * s; };
   auto s = bicubic_from(8, 8, [&](double a, double b) {
-    const double x = cluster(a) + 0.08 * std::sin(M_PI * a) * std::sin(2 * M_PI * b);
-    const double y = cluster(b) + 0.08 * std::sin(M_PI * b) * std::sin(2 * M_PI * a);
+    const double x = cluster(a) + 0.08 * std::sin(kPi * a) * std::sin(2 * kPi * b);
+    const double y = cluster(b) + 0.08 * std::sin(kPi * b) * std::sin(2 * kPi * a);
     return Vec3{100 * x, 60 * y, 0};
   });
   io::PatchFile f;
@@ -154,7 +154,7 @@ struct Random {
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
   double gaussian() {
     // Box-Muller; 1 - uniform() is in (0, 1] so the log is finite.
-    return std::sqrt(-2 * std::log(1 - uniform())) * std::cos(2 * M_PI * uniform());
+    return std::sqrt(-2 * std::log(1 - uniform())) * std::cos(2 * kPi * uniform());
   }
 };
 
