@@ -47,6 +47,7 @@ function(sg_tool name)
   target_compile_options(${name} PRIVATE ${SG_WARNINGS})
   target_link_libraries(${name} PRIVATE sg::core ${A_DEPS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
 set(SG_OCCT_LIBS TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKShHealing
