@@ -82,6 +82,28 @@ TEST_CASE("cell_metrics area ratios on a geometric stretching", "[quality]") {
   CHECK(m.conformality_length[m.cell_index(3, 1)] == Approx(std::fabs(8 * f - 1)));
 }
 
+TEST_CASE("cell_metrics growth ratio: size ratio along each grid line", "[quality]") {
+  // Column widths 1, 2, 4 (ratio 2 in i); one row of cells first, then rows of heights 1, 3.
+  std::vector<double> xs = {0, 1, 3, 7};
+  auto one_row = test::make_grid(4, 2, [&](double s, double t) {
+    return Vec3{xs[size_t(std::lround(s * 3))], 5 * t, 0};
+  });
+  const auto m = cell_metrics(one_row);
+  for (size_t c = 0; c < m.cell_count(); ++c) CHECK(m.growth_ratio[c] == Approx(2));
+
+  std::vector<double> ys = {0, 1, 4};
+  auto two_rows = test::make_grid(4, 3, [&](double s, double t) {
+    return Vec3{xs[size_t(std::lround(s * 3))], ys[size_t(std::lround(t * 2))], 0};
+  });
+  const auto m2 = cell_metrics(two_rows);
+  for (size_t c = 0; c < m2.cell_count(); ++c) CHECK(m2.growth_ratio[c] == Approx(3));
+
+  // Uniform in j and in i: 1 everywhere, whatever the aspect ratio.
+  auto uniform = test::make_grid(5, 4, [](double s, double t) { return Vec3{8 * s, 3 * t, 0}; });
+  const auto m3 = cell_metrics(uniform);
+  for (double r : m3.growth_ratio) CHECK(r == Approx(1));
+}
+
 TEST_CASE("cell_metrics periodic grid wraps area ratios across the seam", "[quality]") {
   // A cylinder with unequal angular steps: the seam cells (0 and last) are neighbours.
   const int ni = 9;

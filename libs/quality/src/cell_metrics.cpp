@@ -46,7 +46,8 @@ double angle_degrees(Vec3 a, Vec3 b) {
   return std::acos(std::clamp(dot(a, b) / (na * nb), -1.0, 1.0)) * 180.0 / kPi;
 }
 
-double ratio_of_areas(double a, double b) {
+// max(|a|,|b|) / min(|a|,|b|): area ratios and growth ratios (1 when both are 0, inf when one is).
+double larger_over_smaller(double a, double b) {
   a = std::fabs(a);
   b = std::fabs(b);
   const double lo = std::min(a, b), hi = std::max(a, b);
@@ -115,10 +116,10 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
   m.cells_i = g.ni - 1;
   m.cells_j = g.nj - 1;
   const size_t n = m.cell_count();
-  for (auto* field :
-       {&m.jacobian, &m.scaled_jacobian, &m.skew, &m.aspect_ratio, &m.taper, &m.warpage, &m.stretch,
-        &m.condition, &m.area, &m.equiangle_skew, &m.orthogonality, &m.area_ratio_i,
-        &m.area_ratio_j, &m.length_ratio, &m.conformality_angle, &m.conformality_length})
+  for (auto* field : {&m.jacobian, &m.scaled_jacobian, &m.skew, &m.aspect_ratio, &m.taper,
+                      &m.warpage, &m.stretch, &m.condition, &m.area, &m.equiangle_skew,
+                      &m.orthogonality, &m.area_ratio_i, &m.area_ratio_j, &m.growth_ratio,
+                      &m.length_ratio, &m.conformality_angle, &m.conformality_length})
     field->assign(n, kNaN);
 
   const auto [u_lo, u_hi] = std::minmax_element(g.u.begin(), g.u.end());
@@ -230,26 +231,29 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
   for (int j = 0; j < m.cells_j; ++j)
     for (int i = 0; i < m.cells_i; ++i) {
       const int c = m.cell_index(i, j);
-      double ratio_i = 1, ratio_j = 1;
+      double ratio_i = 1, ratio_j = 1, growth = 1;
       Vec3 around;
       for (int step : {-1, 1}) {
         const int ni_cell = neighbour_cell(i, step, m.cells_i, g.periodic_i);
         if (ni_cell >= 0) {
           const int nc = m.cell_index(ni_cell, j);
-          ratio_i = std::max(ratio_i, ratio_of_areas(m.area[c], m.area[nc]));
+          ratio_i = std::max(ratio_i, larger_over_smaller(m.area[c], m.area[nc]));
+          growth = std::max(growth, larger_over_smaller(xi_length[c], xi_length[nc]));
           const double l = norm(cell_normal[nc]);
           if (l > 0) around += cell_normal[nc] / l;
         }
         const int nj_cell = neighbour_cell(j, step, m.cells_j, g.periodic_j);
         if (nj_cell >= 0) {
           const int nc = m.cell_index(i, nj_cell);
-          ratio_j = std::max(ratio_j, ratio_of_areas(m.area[c], m.area[nc]));
+          ratio_j = std::max(ratio_j, larger_over_smaller(m.area[c], m.area[nc]));
+          growth = std::max(growth, larger_over_smaller(eta_length[c], eta_length[nc]));
           const double l = norm(cell_normal[nc]);
           if (l > 0) around += cell_normal[nc] / l;
         }
       }
       m.area_ratio_i[c] = ratio_i;
       m.area_ratio_j[c] = ratio_j;
+      m.growth_ratio[c] = growth;
       if (degenerate[c]) continue;
       if (dot(cell_normal[c], around) < 0) folded[c] = 1;
       if (has_parameters && !(m.param_jacobian[c] * majority > 0)) folded[c] = 1;

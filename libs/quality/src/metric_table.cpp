@@ -35,6 +35,10 @@ const std::vector<MetricInfo>& metric_table() {
        &CellMetrics::area_ratio_i},
       {"area_ratio_j", "", Worse::high, "cfd", "largest area ratio to the j neighbours, 1 best",
        &CellMetrics::area_ratio_j},
+      {"growth_ratio", "", Worse::high, "cfd",
+       "largest size ratio to the neighbours along the grid lines (|s_xi| in i, |s_eta| in j), 1 "
+       "best",
+       &CellMetrics::growth_ratio},
       {"length_ratio", "", Worse::far_from_one, "cfd", "|s_xi| / |s_eta| at the cell centre",
        &CellMetrics::length_ratio},
       {"conformality_angle", "", Worse::far_from_zero, "paper",

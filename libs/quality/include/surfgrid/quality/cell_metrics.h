@@ -12,7 +12,10 @@
 //     |corner angle - 90 deg| (degrees); area_ratio_i / area_ratio_j = the largest of
 //     max(|A|,|A_n|)/min(|A|,|A_n|) over the cell's neighbours n in i / in j (1 without a
 //     neighbour; periodic grids wrap across the seam; +inf next to a zero-area cell);
-//     length_ratio = |s_xi| / |s_eta|.
+//     growth_ratio = the largest of max(h,h_n)/min(h,h_n) over the cell's neighbours n, with
+//     h = |s_xi| towards the i neighbours and |s_eta| towards the j neighbours: how fast cells
+//     grow along a grid line (CFD guidelines ask for <= 1.25-1.3; Verdict's stretch measures one
+//     cell's shape, not this); length_ratio = |s_xi| / |s_eta|.
 //   Paper (Khamayseh & Mastin 1996, Eqs. (2.2)-(2.3), docs/method.md): conformality_angle =
 //     s_xi.s_eta / (|s_xi||s_eta|) (0 for an orthogonal cell, signed); conformality_length =
 //     |F|s_xi| - |s_eta|| / |s_eta| with F = mean_aspect_ratio, the mean over non-degenerate
@@ -61,7 +64,8 @@ struct CellMetrics {
   std::vector<double> jacobian, scaled_jacobian, skew, aspect_ratio, taper, warpage, stretch,
       condition, area;
   // CFD metrics
-  std::vector<double> equiangle_skew, orthogonality, area_ratio_i, area_ratio_j, length_ratio;
+  std::vector<double> equiangle_skew, orthogonality, area_ratio_i, area_ratio_j, growth_ratio,
+      length_ratio;
   // Paper (2.2)-(2.3)
   std::vector<double> conformality_angle, conformality_length;
   double mean_aspect_ratio = 0; // F of (2.3)
