@@ -1,5 +1,6 @@
 // write_cgns: the node layout read back through libcgns (base dimensions, units, zone names and
 // sizes, solution locations, data classes), atomic output, refused units.
+#include "cgns_connectivity_check.h"
 #include "export_test_grids.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/io/export_cgns.h"
@@ -143,4 +144,43 @@ TEST_CASE("write_cgns refuses units CGNS cannot record and leaves nothing behind
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::Output);
   }
+}
+
+TEST_CASE("write_cgns connectivity: 1-to-1 interfaces and boundaries read back node for node",
+          "[export][cgns]") {
+  test::TempDir dir;
+  test::ConnectedBlocks connected;
+  std::vector<ExportBlock>& blocks = connected.blocks;
+  const std::string path = dir.file("connected.cgns");
+  write_cgns(blocks, path);
+
+  const auto summary = test::check_cgns_connectivity(path);
+  CHECK(summary.interfaces == 4);
+  CHECK(summary.boundaries == 4);
+  CHECK(summary.unmatched_nodes == 0);
+  CHECK(summary.matched_nodes == 5 + 5 + 3 + 3);
+
+  // A wrong pairing (B's range not reversed) puts nodes on other points: the check sees it.
+  blocks[0].interfaces = {{"edge12", {Side::imax, 0, 4}, 1, {Side::jmin, 0, 4}}};
+  blocks[1].interfaces.clear();
+  blocks[2].interfaces.clear();
+  write_cgns(blocks, path);
+  CHECK(test::check_cgns_connectivity(path).unmatched_nodes == 4); // all but the middle node
+}
+
+TEST_CASE("write_cgns refuses connectivity that does not fit its blocks", "[export][cgns]") {
+  test::TempDir dir;
+  std::vector<Grid> grids = {test::wavy_grid(4, 3), test::wavy_grid(5, 3)};
+  std::vector<ExportBlock> blocks = export_blocks(grids);
+  blocks[0].interfaces = {{"e", {Side::imax, 0, 3}, 1, {Side::imin, 0, 2}}};
+  CHECK_THROWS_WITH(write_cgns(blocks, dir.file("a.cgns")),
+                    Catch::Contains("block 1") && Catch::Contains("not a range of side imax"));
+  blocks[0].interfaces = {{"e", {Side::imax, 0, 2}, 1, {Side::jmin, 0, 4}}};
+  CHECK_THROWS_WITH(write_cgns(blocks, dir.file("a.cgns")), Catch::Contains("another node count"));
+  blocks[0].interfaces = {{"e", {Side::imax, 0, 2}, 7, {Side::imin, 0, 2}}};
+  CHECK_THROWS_WITH(write_cgns(blocks, dir.file("a.cgns")), Catch::Contains("donor 8"));
+  blocks[0].interfaces.clear();
+  blocks[1].boundaries = {{"b", {Side::jmax, 3, 3}}};
+  CHECK_THROWS_WITH(write_cgns(blocks, dir.file("a.cgns")), Catch::Contains("boundary 'b'"));
+  CHECK_FALSE(test::file_exists(dir.file("a.cgns")));
 }

@@ -3,9 +3,11 @@
 #pragma once
 
 #include "surfgrid/core/vec3.h"
+#include "surfgrid/io/export_block.h"
 #include "surfgrid/io/grid.h"
 
 #include <cmath>
+#include <vector>
 
 namespace sg::test {
 
@@ -42,5 +44,34 @@ inline io::Grid simple_grid(int ni, int nj) {
     return Vec3{double(i) / 2.0, double(j) / 4.0, double(i + j) / 3.0};
   });
 }
+
+/// Three connected blocks with their interfaces and boundaries. A: the unit square, i along x,
+/// j along y (5 x 5 nodes). B: the square beside it, i running down y (5 nodes), j along x (3
+/// nodes): B's jmin side is A's imax side, run backwards. Steps of 1/4 and 1/2 are exact in
+/// binary (and so is z = xy/2), so matched nodes are equal to the bit. C: a cylinder periodic in i
+/// (9 x 3 nodes, the last column on the first), connected to itself across its seam.
+struct ConnectedBlocks {
+  std::vector<io::Grid> grids;
+  std::vector<io::ExportBlock> blocks;
+  ConnectedBlocks() {
+    using io::Side;
+    auto lifted = [](double x, double y) { return Vec3{x, y, x * y / 2}; }; // a saddle, not flat
+    auto square = [&](int i, int j, double, double) { return lifted(i / 4.0, j / 4.0); };
+    auto beside = [&](int i, int j, double, double) { return lifted(1 + j / 2.0, 1 - i / 4.0); };
+    auto cylinder = [](int i, int, double, double v) {
+      const double a = 2 * M_PI * (i % 8) / 8.0;
+      return Vec3{std::cos(a), std::sin(a), v};
+    };
+    grids = {grid_of(5, 5, square), grid_of(5, 3, beside), grid_of(9, 3, cylinder)};
+    grids[2].periodic_i = true;
+    blocks = io::export_blocks(grids);
+    blocks[0].interfaces = {{"edge12", {Side::imax, 0, 4}, 1, {Side::jmin, 4, 0}}};
+    blocks[1].interfaces = {{"edge12", {Side::jmin, 0, 4}, 0, {Side::imax, 4, 0}}};
+    blocks[2].interfaces = {{"seam", {Side::imin, 0, 2}, 2, {Side::imax, 0, 2}},
+                            {"seam_back", {Side::imax, 0, 2}, 2, {Side::imin, 0, 2}}};
+    blocks[0].boundaries = {{"edge1", {Side::imin, 0, 4}}, {"edge2", {Side::jmin, 0, 4}}};
+    blocks[2].boundaries = {{"bottom", {Side::jmin, 0, 8}}, {"top", {Side::jmax, 0, 8}}};
+  }
+};
 
 } // namespace sg::test

@@ -225,3 +225,21 @@ TEST_CASE("write_cgns is read by vtkCGNSReader and passes cgnscheck", "[export][
         }
   check_with_vtk(dir, cases);
 }
+
+TEST_CASE("write_cgns with connectivity passes cgnscheck and loads every zone in VTK",
+          "[export][cgns]") {
+  test::TempDir dir;
+  test::ConnectedBlocks connected;
+  const std::string file = dir.file("connected.cgns");
+  write_cgns(connected.blocks, file);
+  const CgnsCheck level2 = run_cgnscheck("-w 2", file);
+  INFO(level2.output);
+  CHECK(level2.errors == 0);
+  CHECK(level2.warnings == 0);
+  json cases = json::array();
+  json c = case_json("cgns connected 3 zones", "cgns", file, Precision::double_precision,
+                     connected.blocks, false);
+  c["fields"] = true;
+  cases.push_back(c);
+  check_with_vtk(dir, cases);
+}

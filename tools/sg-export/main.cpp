@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
         }
         std::vector<sg::io::ExportBlock> blocks;
         for (size_t b = 0; b < grids.size(); ++b) {
-          sg::io::ExportBlock block{&grids[b], block_name(inputs[b]), {}};
+          sg::io::ExportBlock block{&grids[b], block_name(inputs[b]), {}, {}, {}};
 #ifdef SG_HAVE_QUALITY
           if (quality)
             for (auto& [name, values] : sg::quality::cell_metric_fields(grids[b]))

@@ -113,6 +113,60 @@ void write_fields(int fn, int base, int zone, const char* node, CGNS_ENUMT(GridL
   check(cg_dataclass_write(data_class), path, where + " " + node);
 }
 
+// SIDS PointRange of a side range: 1-based (i, j) of its first node, then of its last.
+std::array<cgsize_t, 4> point_range(const Grid& g, const SideRange& r) {
+  const auto first = side_node(g, r.side, r.begin), last = side_node(g, r.side, r.end);
+  return {first[0] + 1, first[1] + 1, last[0] + 1, last[1] + 1};
+}
+
+// The index axis a side runs along (0 = i, 1 = j), the one across it, and the sign of the
+// step into the block across the side.
+int along_axis(Side s) {
+  return s == Side::imin || s == Side::imax ? 1 : 0;
+}
+int inward_sign(Side s) {
+  return s == Side::imin || s == Side::jmin ? 1 : -1;
+}
+
+// SIDS Transform (a signed permutation, 1-based axes): where each index direction of the zone
+// goes in the donor's. Along the interface: the donor's along axis, backwards if the donor range
+// runs backwards. Across it: a step into this zone is a step out of the donor.
+std::array<int, 2> transform(const ExportInterface& f) {
+  const Side me = f.range.side, donor = f.donor_range.side;
+  std::array<int, 2> t{};
+  const int along_sign = f.donor_range.end > f.donor_range.begin ? 1 : -1;
+  t[size_t(along_axis(me))] = along_sign * (along_axis(donor) + 1);
+  const int across_sign = inward_sign(me) * -inward_sign(donor);
+  t[size_t(1 - along_axis(me))] = across_sign * (1 - along_axis(donor) + 1);
+  return t;
+}
+
+// The zone's ZoneGridConnectivity (GridConnectivity1to1_t) and ZoneBC (BC_t) nodes.
+void write_connectivity(int fn, int base, int zone, const ExportBlock& block,
+                        const std::vector<ExportBlock>& blocks,
+                        const std::vector<std::string>& zone_names, const std::string& path,
+                        const std::string& where) {
+  std::set<std::string> used;
+  for (const ExportInterface& f : block.interfaces) {
+    const std::string name = zone_name(f.name, used.size(), used);
+    auto range = point_range(*block.grid, f.range);
+    auto donor_range = point_range(*blocks[f.donor].grid, f.donor_range);
+    auto t = transform(f);
+    int index = 0;
+    check(cg_1to1_write(fn, base, zone, name.c_str(), zone_names[f.donor].c_str(), range.data(),
+                        donor_range.data(), t.data(), &index),
+          path, where + " interface " + name);
+  }
+  for (const ExportBoundary& b : block.boundaries) {
+    const std::string name = zone_name(b.name, used.size(), used);
+    auto range = point_range(*block.grid, b.range);
+    int index = 0;
+    check(cg_boco_write(fn, base, zone, name.c_str(), CGNS_ENUMV(BCTypeUserDefined),
+                        CGNS_ENUMV(PointRange), 2, range.data(), &index),
+          path, where + " boundary " + name);
+  }
+}
+
 } // namespace
 
 void write_cgns(const std::vector<ExportBlock>& blocks, const std::string& path,
@@ -135,10 +189,13 @@ void write_cgns(const std::vector<ExportBlock>& blocks, const std::string& path,
   write_units(units[0], path);
 
   std::set<std::string> used_names;
+  std::vector<std::string> names;
+  for (size_t b = 0; b < blocks.size(); ++b)
+    names.push_back(zone_name(blocks[b].name, b, used_names));
   for (size_t b = 0; b < blocks.size(); ++b) {
     const ExportBlock& block = blocks[b];
     const Grid& g = *block.grid;
-    const std::string name = zone_name(block.name, b, used_names);
+    const std::string& name = names[b];
     const std::string where = "zone " + name;
     cgsize_t size[6] = {g.ni, g.nj, g.ni - 1, g.nj - 1, 0, 0};
     int zone = 0;
@@ -178,6 +235,7 @@ void write_cgns(const std::vector<ExportBlock>& blocks, const std::string& path,
                    CGNS_ENUMV(NormalizedByUnknownDimensional), cells, {g.ni - 1, g.nj - 1}, options,
                    path, where);
     }
+    write_connectivity(fn, base, zone, block, blocks, names, path, where);
   }
   const int closing = file.fn;
   file.fn = -1;

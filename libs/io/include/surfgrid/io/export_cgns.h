@@ -15,7 +15,10 @@
 //     per cell field (cell (i,j) i fastest, CGNS's own order), DataClass
 //     NormalizedByUnknownDimensional (the exporter does not know each metric's dimensions);
 //   (DiscreteData_t instead of FlowSolution_t with CgnsFieldsNode::discrete_data, below);
-//   a Descriptor "SurfgridSource" with the patch id and hash the grid was made on.
+//   a Descriptor "SurfgridSource" with the patch id and hash the grid was made on;
+//   the block's interfaces as GridConnectivity1to1_t (PointRange, PointRangeDonor, Transform as
+//     SIDS defines them for structured zones of index dimension 2) and its boundaries as BC_t
+//     (BCTypeUserDefined, PointRange), names made unique like zone names.
 // Written to a temporary file beside `path` (cg_open on AtomicFile's temporary path) and renamed
 // over `path` only once cg_close succeeded, so a reader never sees half a file.
 // Units other than those five are refused (sg::Error BadInput): CGNS has no other length unit.
