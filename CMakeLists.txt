@@ -47,7 +47,7 @@ endfunction()
 set(SG_OCCT_LIBS TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKShHealing
     TKPrim TKBool TKBO TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES)
 
-foreach(lib core nurbs io sample cad grid fit smooth quality)
+foreach(lib core nurbs io sample cad grid block fit smooth quality)
   if(EXISTS ${CMAKE_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
     add_subdirectory(libs/${lib})
   endif()

@@ -1,1 +1,1 @@
-sg_tool(sg-tfi SOURCES main.cpp DEPS sg::grid sg::io)
+sg_tool(sg-tfi SOURCES main.cpp DEPS sg::grid sg::block sg::io)

@@ -1,15 +1,20 @@
 // sg-tfi: algebraic surface grid by transfinite interpolation in (u,v) (paper §4).
 // Entry header: libs/grid/include/surfgrid/grid/tfi_grid.h. Options: docs/tools/sg-tfi.md.
+#include "surfgrid/block/block_grid.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
+#include "surfgrid/core/sha256.h"
 #include "surfgrid/core/tool_main.h"
 #include "surfgrid/grid/param_folded_cells.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
 
+#include <atomic>
 #include <filesystem> // create_directories
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 namespace {
 
@@ -52,13 +57,92 @@ std::vector<int> parse_corners(const std::string& text) {
   return corners;
 }
 
+void make_directory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw sg::Error(sg::ErrorKind::Output, dir, "", "cannot create the directory");
+}
+
+// sg-tfi --blocks: grid one block (--block K) or all of them (--all) from the blocks file.
+int grid_blocks(const std::string& input, const std::string& blocks_path, bool all, int block_id,
+                const std::string& output, sg::io::GridEncoding encoding, int threads) {
+  const sg::io::PatchFile file = sg::io::read_patch_file(input);
+  const std::string bytes = sg::read_file_bytes(blocks_path);
+  const sg::io::BlocksFile blocks = sg::io::parse_blocks_file(bytes, blocks_path);
+  if (blocks.patch_sha256 != sg::sha256_file(input))
+    sg::throw_bad_input(blocks_path, "/patch_file",
+                        "made from another patch file than " + input + " (" + blocks.patch_file +
+                            ", SHA-256 differs): run sg-block again");
+  const std::string name = std::filesystem::path(blocks_path).filename().string();
+  const std::string hash = sg::sha256_hex(bytes);
+  auto grid_one = [&](const sg::io::Block& b) {
+    try {
+      return sg::block::block_grid(file, blocks, b, name, hash);
+    } catch (const sg::Error& e) {
+      if (!e.file().empty()) throw;
+      throw sg::Error(e.kind(), blocks_path, e.place(), e.reason());
+    }
+  };
+  auto warn_folded = [&](const sg::block::BlockGrid& r) {
+    if (r.folded_cells)
+      std::cerr << "sg-tfi: " << blocks_path << ": block " << r.grid.block_id
+                << ": warning: " << r.folded_cells << " of " << (r.grid.ni - 1) * (r.grid.nj - 1)
+                << " cells folded in (u,v)\n";
+  };
+  if (!all) {
+    const sg::io::Block* b = blocks.find_block(block_id);
+    if (!b)
+      sg::throw_bad_input(blocks_path, "--block " + std::to_string(block_id),
+                          "no such block (the file has " + std::to_string(blocks.blocks.size()) +
+                              ")");
+    const sg::block::BlockGrid r = grid_one(*b);
+    sg::io::write_grid(r.grid, output, encoding);
+    warn_folded(r);
+    return 0;
+  }
+  make_directory(output);
+  const int count = int(blocks.blocks.size());
+  std::vector<sg::block::BlockGrid> results(static_cast<size_t>(count));
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(count));
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, count));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k = next++; k < count; k = next++) try {
+        results[size_t(k)] = grid_one(blocks.blocks[size_t(k)]);
+      } catch (...) {
+        errors[size_t(k)] = std::current_exception();
+      }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) // a watertight model needs every block
+    if (e) std::rethrow_exception(e);
+  double gap = 0;
+  for (const sg::block::BlockGrid& r : results) {
+    const std::string path = output + "/" + r.grid.block_name + ".tfi.sgrid";
+    sg::io::write_grid(r.grid, path, encoding);
+    warn_folded(r);
+    gap = std::max(gap, r.max_edge_gap);
+  }
+  std::cout << "gridded " << count << " blocks into " << output
+            << "; largest distance between a face's S(u,v) and its edge points: " << gap << " "
+            << file.units << "\n";
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   sg::ToolInfo info;
   info.name = "sg-tfi";
   info.usage = "sg-tfi PATCHES.nurbs.json --patch N --size NIxNJ -o GRID.sgrid [--dist ...] "
-               "[--corners ...]\n       sg-tfi PATCHES.nurbs.json --all --size NIxNJ -o DIR";
+               "[--corners ...]\n       sg-tfi PATCHES.nurbs.json --all --size NIxNJ -o DIR\n"
+               "       sg-tfi PATCHES.nurbs.json --blocks B.blocks.json (--block K -o GRID.sgrid | "
+               "--all -o DIR)";
   info.description =
       "Build the algebraic surface grid of one patch (or of every patch, --all) by transfinite "
       "interpolation in the patch's (u,v): boundary distribution, distribution grid (s,t), TFI, "
@@ -71,9 +155,9 @@ int main(int argc, char** argv) {
                 "Later --dist options override earlier ones.\n"
                 "Example: sg-tfi wing.nurbs.json --patch 2 --size 121x41 --dist "
                 "j=tanh:first=0.01 -o w2.sgrid";
-  std::string input, output, size, corners;
+  std::string input, output, size, corners, blocks;
   std::vector<std::string> dists;
-  int patch_id = 0, threads = 0;
+  int patch_id = 0, block_id = 0, threads = 0;
   double corner_angle = 30.0;
   return sg::run_tool(
       info, argc, argv,
@@ -82,7 +166,11 @@ int main(int argc, char** argv) {
                                 "the patch file (.nurbs.json)")("patch", sg::po::value(&patch_id),
                                                                 "the id of the patch to grid")(
             "all", "grid every patch; -o names a directory (DIR/patch-N.sgrid)")(
-            "size", sg::po::value(&size)->required(), "nodes NIxNJ, e.g. 101x61")(
+            "size", sg::po::value(&size), "nodes NIxNJ, e.g. 101x61 (not with --blocks)")(
+            "blocks", sg::po::value(&blocks),
+            "grid the blocks of this blocks file (sg-block): --block K or --all "
+            "(DIR/block-K.tfi.sgrid)")("block", sg::po::value(&block_id),
+                                       "with --blocks: the id of the block to grid")(
             "output,o", sg::po::value(&output)->required(), "the grid file (or directory, --all)")(
             "dist", sg::po::value(&dists)->composing(),
             "boundary distribution [SIDE=]SPEC, repeatable (see below)")(
@@ -98,6 +186,19 @@ int main(int argc, char** argv) {
       },
       [&](const sg::po::variables_map& vm) {
         const bool all = vm.count("all") > 0;
+        const auto encoding =
+            vm.count("text") ? sg::io::GridEncoding::text : sg::io::GridEncoding::binary;
+        if (vm.count("blocks")) {
+          if (all == (vm.count("block") > 0))
+            sg::throw_usage("--blocks: give exactly one of --block K and --all");
+          for (const char* o : {"patch", "size", "dist", "corners"})
+            if (vm.count(o))
+              sg::throw_usage(std::string("--") + o +
+                              " does not apply with --blocks (the blocks file sets it)");
+          return grid_blocks(input, blocks, all, block_id, output, encoding, threads);
+        }
+        if (vm.count("block")) sg::throw_usage("--block needs --blocks");
+        if (size.empty()) sg::throw_usage("--size is required (without --blocks)");
         if (all == (vm.count("patch") > 0))
           sg::throw_usage("give exactly one of --patch N and --all");
         sg::grid::TfiOptions options;
@@ -107,8 +208,6 @@ int main(int argc, char** argv) {
         if (!(corner_angle > 0 && corner_angle < 180))
           sg::throw_usage("--corner-angle must be between 0 and 180 degrees");
         options.region.corner_angle = corner_angle;
-        const auto encoding =
-            vm.count("text") ? sg::io::GridEncoding::text : sg::io::GridEncoding::binary;
         const sg::io::PatchFile file = sg::io::read_patch_file(input);
 
         if (!all) {
@@ -125,10 +224,7 @@ int main(int argc, char** argv) {
                       << " cells folded in (u,v); smooth or choose other corners\n";
           return 0;
         }
-        std::error_code ec;
-        std::filesystem::create_directories(output, ec);
-        if (ec || !std::filesystem::is_directory(output))
-          throw sg::Error(sg::ErrorKind::Output, output, "", "cannot create the directory");
+        make_directory(output);
         const auto results = sg::grid::tfi_grid_all(file, options, threads, input);
         int gridded = 0;
         for (const auto& r : results) {

@@ -223,6 +223,27 @@ Header parse_header(const std::string& line, const std::string& file) {
     }
     if (g.sides[s].kind == SideKind::curves && g.sides[s].segments.empty())
       r.fail(here + "/segments", "a side of kind \"curves\" needs at least one segment");
+    if (auto it = sides[s].find("shared"); it != sides[s].end()) {
+      const int n = s < 2 ? g.nj : g.ni;
+      if (!it->is_array()) r.fail(here + "/shared", "expected an array of [first, last] ranges");
+      for (const Json& range : *it) {
+        if (!range.is_array() || range.size() != 2 || !range[0].is_number_integer() ||
+            !range[1].is_number_integer())
+          r.fail(here + "/shared", "expected [first, last] node index pairs");
+        const int a = range[0].get<int>(), b = range[1].get<int>();
+        if (a < 0 || b >= n || a >= b)
+          r.fail(here + "/shared", "range [" + std::to_string(a) + ", " + std::to_string(b) +
+                                       "] outside the side's nodes 0.." + std::to_string(n - 1));
+        g.sides[s].shared.push_back({a, b});
+      }
+    }
+  }
+  if (auto it = h.find("block"); it != h.end()) {
+    g.block_id = r.integer(*it, "id", "/block");
+    if (g.block_id < 1) r.fail("/block/id", "block id < 1");
+    g.block_name = r.string(*it, "name", "/block");
+    g.blocks_file = r.string(*it, "file", "/block");
+    g.blocks_hash = r.string(*it, "hash", "/block");
   }
   return out;
 }
@@ -245,9 +266,20 @@ std::string format_header(const Grid& g, GridEncoding encoding) {
     for (const SideSegment& s : side.segments)
       segments.push_back(
           {{"loop", s.loop}, {"use", s.use}, {"t_from", s.t_from}, {"t_to", s.t_to}});
-    sides.push_back({{"kind", side_kind_name(side.kind)}, {"segments", std::move(segments)}});
+    Json sj = {{"kind", side_kind_name(side.kind)}, {"segments", std::move(segments)}};
+    if (!side.shared.empty()) {
+      Json shared = Json::array();
+      for (const auto& r : side.shared) shared.push_back({r[0], r[1]});
+      sj["shared"] = std::move(shared);
+    }
+    sides.push_back(std::move(sj));
   }
   h["sides"] = std::move(sides);
+  if (g.block_id > 0)
+    h["block"] = {{"id", g.block_id},
+                  {"name", g.block_name},
+                  {"file", g.blocks_file},
+                  {"hash", g.blocks_hash}};
   return h.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 

@@ -34,6 +34,9 @@ struct SideSegment {
 struct GridSide {
   SideKind kind = SideKind::polyline;
   std::vector<SideSegment> segments; // for kind == curves
+  // Node ranges [first, last] (inclusive, along the side) shared with another block of a blocks
+  // file: their x, y, z are the CAD edge's points, which later tools keep as they are.
+  std::vector<std::array<int, 2>> shared;
 };
 
 struct Grid {
@@ -44,6 +47,10 @@ struct Grid {
   bool periodic_i = false, periodic_j = false;
   std::string units = "mm";
   std::array<GridSide, 4> sides{}; // indexed by Side
+  // A grid made from a blocks file (sg-tfi --blocks): the block and the file (base name, SHA-256
+  // of its bytes). block_id 0: not made from a blocks file.
+  int block_id = 0;
+  std::string block_name, blocks_file, blocks_hash;
 
   int index(int i, int j) const { return i + ni * j; }
   size_t node_count() const { return size_t(ni) * size_t(nj); }

@@ -1,0 +1,423 @@
+#include "surfgrid/block/blocking.h"
+
+#include "surfgrid/block/interval_assignment.h"
+#include "surfgrid/core/error.h"
+#include "surfgrid/core/sha256.h"
+#include "surfgrid/grid/face_region.h"
+#include "surfgrid/nurbs/arc_length.h"
+#include "surfgrid/nurbs/evaluate.h"
+
+#include "edge_parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace sg::block {
+
+namespace {
+
+// Break parameters closer than this fraction of the edge's range are one break.
+constexpr double kBreakMerge = 1e-9;
+// Vertex matching: edge ends within 10x the CAD tolerance (or 1e-7 of the model size) are one.
+constexpr double kVertexToleranceFactor = 10.0;
+constexpr double kVertexModelFraction = 1e-7;
+// Tangent samples per piece for the turning angle (--max-turn).
+constexpr int kTurnSamples = 64;
+// A piece deviates when its cells are off the target by this factor (and by more than a cell).
+constexpr double kDeviationFactor = 2.0;
+
+// One run of an edge on a block side, in side order, as edge parameters a -> b.
+struct SideRun {
+  int loop = 0, use = 0, edge = 0;
+  double a = 0, b = 0;
+};
+
+struct FaceBlock {
+  const io::Patch* patch = nullptr;
+  std::array<std::vector<SideRun>, 4> runs; // empty: a point side
+  bool periodic_i = false, periodic_j = false;
+};
+
+const io::Edge& edge_of(const io::PatchFile& f, int id) {
+  const io::Edge* e = f.find_edge(id);
+  if (!e) throw_bad_input("", "edge " + std::to_string(id), "not in the patch file's edge table");
+  return *e;
+}
+
+FaceBlock face_block(const io::PatchFile& file, const io::Patch& patch,
+                     const BlockOptions& options) {
+  if (patch.loops.empty())
+    throw_bad_input("", "patch " + std::to_string(patch.id),
+                    "no boundary loops (not a CAD face): sg-block needs the edges a face shares");
+  grid::FaceRegionOptions ro;
+  ro.corner_angle = options.corner_angle;
+  if (auto it = options.corners.find(patch.id); it != options.corners.end())
+    ro.corners = it->second;
+  const grid::FaceRegion region = grid::face_region(patch, ro, &file);
+  FaceBlock fb;
+  fb.patch = &patch;
+  fb.periodic_i = region.periodic_i;
+  fb.periodic_j = region.periodic_j;
+  for (int k = 0; k < 4; ++k)
+    for (const io::SideSegment& s : region.sides[k].side.segments) {
+      const io::EdgeUse& use = patch.loops[s.loop].edges[s.use];
+      const io::Edge& e = edge_of(file, use.edge_id);
+      fb.runs[k].push_back({s.loop, s.use, use.edge_id, pcurve_to_edge(e, use, s.t_from),
+                            pcurve_to_edge(e, use, s.t_to)});
+    }
+  // A side cut at an arc-length point that fell on a vertex has a sliver run there: drop it.
+  for (auto& runs : fb.runs) {
+    if (runs.size() < 2) continue;
+    std::vector<SideRun> kept;
+    for (const SideRun& r : runs) {
+      const io::EdgeUse& use = patch.loops[r.loop].edges[r.use];
+      if (std::abs(r.b - r.a) > kBreakMerge * std::abs(use.t_last - use.t_first)) kept.push_back(r);
+    }
+    if (!kept.empty()) runs = kept;
+  }
+  return fb;
+}
+
+// The break of `edge` nearest to t (the breaks include every run end).
+int break_index(const std::vector<double>& breaks, double t) {
+  int best = 0;
+  for (int k = 1; k < int(breaks.size()); ++k)
+    if (std::abs(breaks[k] - t) < std::abs(breaks[best] - t)) best = k;
+  return best;
+}
+
+double turn_degrees(const nurbs::BSplineCurve& c, double a, double b) {
+  double total = 0;
+  Vec3 previous = nurbs::evaluate_curve(c, a).c_t;
+  for (int k = 1; k <= kTurnSamples; ++k) {
+    const Vec3 d = nurbs::evaluate_curve(c, a + (b - a) * k / kTurnSamples).c_t;
+    const double na = norm(previous), nb = norm(d);
+    if (na > 0 && nb > 0)
+      total += std::acos(std::clamp(dot(previous, d) / (na * nb), -1.0, 1.0)) * 180.0 / M_PI;
+    previous = d;
+  }
+  return total;
+}
+
+struct EdgeState {
+  const io::Edge* edge = nullptr;
+  double t_first = 0, t_last = 0; // the edge's range (a rangeless degenerate edge: its pcurve's)
+  std::vector<double> breaks;     // edge parameters, t_first .. t_last
+  int first_piece = 0;            // index of its first piece in the global piece list
+  double length = 0;
+  int start_vertex = 0, end_vertex = 0;
+  Vec3 start_point, end_point; // for the vertex matching
+};
+
+// Vertices: edge ends (in edge id order) joined when within the CAD tolerance.
+void match_vertices(std::map<int, EdgeState>& edges, double model_size, io::BlocksFile& out) {
+  std::vector<double> vertex_tolerance;
+  auto find_or_add = [&](Vec3 p, double tol) {
+    for (size_t k = 0; k < out.vertices.size(); ++k)
+      if (distance(out.vertices[k].point, p) <= std::max(tol, vertex_tolerance[k]))
+        return out.vertices[k].id;
+    out.vertices.push_back({int(out.vertices.size()) + 1, p});
+    vertex_tolerance.push_back(tol);
+    return out.vertices.back().id;
+  };
+  for (auto& [id, es] : edges) {
+    const double tol =
+        std::max(kVertexToleranceFactor * es.edge->tolerance, kVertexModelFraction * model_size);
+    es.start_vertex = find_or_add(es.start_point, tol);
+    es.end_vertex = find_or_add(es.end_point, tol);
+  }
+}
+
+// Node parameters of one piece [a, b] with n cells.
+std::vector<double> piece_nodes(const io::Edge& e, const nurbs::CurveArcLength* arc, double a,
+                                double b, int n, const grid::Distribution& d, bool whole_edge) {
+  std::vector<double> t(size_t(n) + 1);
+  if (!arc || d.kind == grid::Distribution::Kind::parameter) {
+    for (int k = 0; k <= n; ++k) t[k] = a + (b - a) * k / n;
+  } else {
+    const double length = arc->length(a, b);
+    std::vector<double> f(size_t(n) + 1);
+    if (d.kind == grid::Distribution::Kind::tanh) {
+      if (!whole_edge)
+        throw_usage("--dist " + std::to_string(e.id) +
+                    "=tanh: the edge is cut into pieces by a block side; stretch it whole");
+      f = grid::distribution_fractions(d, n + 1, length);
+    } else {
+      for (int k = 0; k <= n; ++k) f[k] = double(k) / n;
+    }
+    for (int k = 1; k < n; ++k) t[k] = arc->parameter_at(a, f[k] * length).t;
+  }
+  t.front() = a, t.back() = b;
+  for (int k = 1; k <= n; ++k)
+    if (!(t[k] > t[k - 1]))
+      throw_numerical("", "edge " + std::to_string(e.id),
+                      "node parameters do not increase (a piece too short for its cells)");
+  return t;
+}
+
+std::string join_ids(const std::set<int>& ids) {
+  std::ostringstream s;
+  for (int id : ids) s << (s.tellp() > 0 ? ", " : "") << id;
+  return s.str();
+}
+
+} // namespace
+
+io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_path,
+                           const BlockOptions& options, BlockingReport* report) {
+  if (!(options.spacing > 0)) throw_usage("--spacing must be a positive length");
+  if (options.min_cells < 1) throw_usage("--min-cells must be at least 1");
+  if (options.max_turn < 0 || options.max_turn >= 180)
+    throw_usage("--max-turn must be between 0 (off) and 180 degrees");
+  io::BlocksFile out;
+  out.patch_file = std::filesystem::path(patch_path).filename().string();
+  out.patch_sha256 = sha256_file(patch_path);
+  out.units = file.units;
+  out.spacing = options.spacing;
+  out.min_cells = options.min_cells;
+  out.max_turn = options.max_turn;
+  out.corner_angle = options.corner_angle;
+
+  // 1. Logical blocks per face.
+  std::vector<FaceBlock> faces;
+  std::set<int> wanted(options.patches.begin(), options.patches.end());
+  for (int id : wanted)
+    if (!file.find_patch(id))
+      throw_bad_input(patch_path, "--patches", "no patch " + std::to_string(id));
+  for (const io::Patch& patch : file.patches) {
+    if (!wanted.empty() && !wanted.count(patch.id)) continue;
+    try {
+      faces.push_back(face_block(file, patch, options));
+    } catch (const Error& e) {
+      if (!options.skip_unsupported || e.kind() != ErrorKind::BadInput)
+        throw Error(e.kind(), patch_path, e.place(),
+                    e.reason() + (e.kind() == ErrorKind::BadInput
+                                      ? " (--skip-unsupported leaves such faces out)"
+                                      : ""));
+      out.skipped.push_back({patch.id, e.reason()});
+    }
+  }
+  if (faces.empty()) throw_bad_input(patch_path, "", "no face could be blocked");
+
+  // 2-3. Edges, breaks, vertices.
+  std::map<int, EdgeState> edges;
+  double model_size = 0;
+  for (const FaceBlock& fb : faces)
+    model_size = std::max(model_size, nurbs::bounding_box_diagonal(fb.patch->surface.poles));
+  for (const FaceBlock& fb : faces)
+    for (const auto& side : fb.runs)
+      for (const SideRun& r : side) {
+        EdgeState& es = edges[r.edge];
+        if (!es.edge) {
+          es.edge = &edge_of(file, r.edge);
+          const io::EdgeUse& use = fb.patch->loops[r.loop].edges[r.use];
+          es.t_first = has_range(*es.edge) ? es.edge->t_first : use.t_first;
+          es.t_last = has_range(*es.edge) ? es.edge->t_last : use.t_last;
+          auto end_point = [&](double t) {
+            if (es.edge->curve) return nurbs::curve_point(*es.edge->curve, t);
+            const Vec3 uv = nurbs::curve_point(use.pcurve, edge_to_pcurve(*es.edge, use, t));
+            return nurbs::surface_point(fb.patch->surface, uv.x, uv.y);
+          };
+          es.start_point = end_point(es.t_first);
+          es.end_point = end_point(es.t_last);
+        }
+        es.breaks.push_back(r.a);
+        es.breaks.push_back(r.b);
+      }
+  int piece_count = 0;
+  for (auto& [id, es] : edges) {
+    std::sort(es.breaks.begin(), es.breaks.end());
+    const double merge = kBreakMerge * (es.t_last - es.t_first);
+    std::vector<double> kept = {es.t_first};
+    for (double t : es.breaks)
+      if (t - kept.back() > merge && es.t_last - t > merge) kept.push_back(t);
+    kept.push_back(es.t_last);
+    es.breaks = kept;
+    es.first_piece = piece_count;
+    piece_count += int(kept.size()) - 1;
+  }
+  match_vertices(edges, model_size, out);
+
+  // 4. Interval assignment.
+  IntervalProblem problem;
+  problem.target.assign(size_t(piece_count), 0.0);
+  problem.lower.assign(size_t(piece_count), 1);
+  problem.weight.assign(size_t(piece_count), 0.0);
+  std::map<int, std::unique_ptr<nurbs::CurveArcLength>> arcs;
+  for (auto& [id, es] : edges) {
+    const bool has_length = es.edge->curve && !es.edge->degenerate;
+    if (has_length) arcs[id] = std::make_unique<nurbs::CurveArcLength>(*es.edge->curve);
+    es.length = has_length ? arcs[id]->length(es.t_first, es.t_last) : 0.0;
+    for (int k = 0; k + 1 < int(es.breaks.size()); ++k) {
+      const int p = es.first_piece + k;
+      if (!has_length) continue; // a degenerate edge follows the opposite side
+      const double a = es.breaks[k], b = es.breaks[k + 1], length = arcs[id]->length(a, b);
+      problem.target[p] = length / options.spacing;
+      problem.weight[p] = 1.0 / std::max(problem.target[p], 1.0);
+      int lower = int(std::ceil(options.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
+      if (options.max_turn > 0)
+        lower = std::max(
+            lower, int(std::ceil(turn_degrees(*es.edge->curve, a, b) / options.max_turn - 1e-9)));
+      problem.lower[p] = std::max(1, lower);
+    }
+  }
+  auto side_pieces = [&](const std::vector<SideRun>& runs) {
+    std::vector<int> pieces;
+    for (const SideRun& r : runs) {
+      const EdgeState& es = edges[r.edge];
+      int i = break_index(es.breaks, r.a), j = break_index(es.breaks, r.b);
+      if (i > j) std::swap(i, j);
+      for (int k = i; k < j; ++k) pieces.push_back(es.first_piece + k);
+    }
+    return pieces;
+  };
+  std::map<int, std::set<int>> faces_of_piece;
+  for (const FaceBlock& fb : faces) {
+    for (int pair = 0; pair < 2; ++pair) {
+      const auto &A = fb.runs[2 * pair], &B = fb.runs[2 * pair + 1];
+      for (int p : side_pieces(A)) faces_of_piece[p].insert(fb.patch->id);
+      for (int p : side_pieces(B)) faces_of_piece[p].insert(fb.patch->id);
+      if (A.empty() || B.empty()) continue; // a point side takes the opposite's count
+      problem.equalities.push_back({side_pieces(A), side_pieces(B), fb.patch->id});
+    }
+  }
+  const IntervalSolution solution = solve_intervals(problem);
+  if (!solution.feasible) {
+    std::set<int> conflict(solution.conflicts.begin(), solution.conflicts.end());
+    throw_bad_input(patch_path, "interval assignment",
+                    "no node counts satisfy every block: the opposite sides of faces " +
+                        join_ids(conflict) +
+                        " cannot be equal together (each piece needs at least its --min-cells / "
+                        "--max-turn cells); give those faces other corners (--corners) or leave "
+                        "one out (--patches)");
+  }
+
+  // 5. Distributions, blocks, interfaces, free sides.
+  std::map<int, std::vector<int>> break_node; // per edge: node index of each break
+  for (auto& [id, es] : edges) {
+    io::BlockEdge be;
+    be.id = id;
+    be.start_vertex = es.start_vertex;
+    be.end_vertex = es.end_vertex;
+    be.length = es.length;
+    grid::Distribution d;
+    if (auto it = options.distributions.find(id); it != options.distributions.end()) d = it->second;
+    be.distribution = grid::to_string(d);
+    const int pieces = int(es.breaks.size()) - 1;
+    be.t = {es.breaks.front()};
+    be.breaks = {0};
+    for (int k = 0; k < pieces; ++k) {
+      const int n = solution.cells[size_t(es.first_piece + k)];
+      const std::vector<double> t = piece_nodes(*es.edge, arcs.count(id) ? arcs[id].get() : nullptr,
+                                                es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
+      be.t.insert(be.t.end(), t.begin() + 1, t.end());
+      be.breaks.push_back(be.cells());
+    }
+    break_node[id] = be.breaks;
+    out.edges.push_back(std::move(be));
+  }
+  for (const auto& [id, d] : options.distributions)
+    if (!edges.count(id))
+      throw_usage("--dist " + std::to_string(id) + "=...: no block uses edge " +
+                  std::to_string(id));
+
+  struct PieceUse {
+    int block, side, begin, end; // side node range
+    bool forward;                // the side runs along the edge
+  };
+  std::map<int, std::vector<PieceUse>> uses_of_piece; // global piece index -> uses
+  int block_id = 0;
+  for (const FaceBlock& fb : faces) {
+    io::Block b;
+    b.id = ++block_id;
+    b.name = "block-" + std::to_string(b.id);
+    b.patch = fb.patch->id;
+    b.periodic_i = fb.periodic_i;
+    b.periodic_j = fb.periodic_j;
+    for (int k = 0; k < 4; ++k) {
+      io::BlockSide& side = b.sides[k];
+      int offset = 0;
+      for (const SideRun& r : fb.runs[k]) {
+        const EdgeState& es = edges[r.edge];
+        const int ia = break_index(es.breaks, r.a), ib = break_index(es.breaks, r.b);
+        io::BlockSegment g{r.loop, r.use, r.edge, break_node[r.edge][ia], break_node[r.edge][ib]};
+        const bool forward = g.to > g.from;
+        for (int q = std::min(ia, ib); q < std::max(ia, ib); ++q) {
+          const int ps = break_node[r.edge][q], pe = break_node[r.edge][q + 1];
+          const int sb = forward ? offset + ps - g.from : offset + g.from - pe;
+          const int se = forward ? offset + pe - g.from : offset + g.from - ps;
+          uses_of_piece[es.first_piece + q].push_back({b.id, k, sb, se, forward});
+        }
+        offset += std::abs(g.to - g.from);
+        side.segments.push_back(g);
+      }
+    }
+    auto nodes = [&](int a, int c) { return std::max(b.sides[a].nodes(), b.sides[c].nodes()); };
+    b.ni = nodes(int(io::Side::jmin), int(io::Side::jmax));
+    b.nj = nodes(int(io::Side::imin), int(io::Side::imax));
+    // A point side sits at the vertex where its neighbours meet.
+    auto end_vertex = [&](const io::BlockSide& s, bool last) {
+      const io::BlockSegment& g = last ? s.segments.back() : s.segments.front();
+      const int node = last ? g.to : g.from;
+      const io::BlockEdge& e = *out.find_edge(g.edge);
+      return node == 0 ? e.start_vertex : e.end_vertex;
+    };
+    const std::array<std::pair<int, bool>, 4> neighbour = {
+        std::pair{int(io::Side::jmin), false}, std::pair{int(io::Side::jmin), true},
+        std::pair{int(io::Side::imin), false}, std::pair{int(io::Side::imin), true}};
+    for (int k = 0; k < 4; ++k)
+      if (b.sides[k].segments.empty()) {
+        b.sides[k].kind = io::BlockSideKind::point;
+        b.sides[k].vertex = end_vertex(b.sides[neighbour[k].first], neighbour[k].second);
+      }
+    out.blocks.push_back(std::move(b));
+  }
+  std::vector<std::string> deviations;
+  for (const auto& [piece, uses] : uses_of_piece) {
+    const auto owner =
+        std::upper_bound(edges.begin(), edges.end(), piece,
+                         [](int p, const auto& e) { return p < e.second.first_piece; });
+    const int edge = std::prev(owner)->first;
+    if (std::prev(owner)->second.edge->degenerate) continue; // a pole: no boundary condition
+    if (uses.size() == 1) {
+      out.free_sides.push_back({uses[0].block, uses[0].side, uses[0].begin, uses[0].end, edge});
+      continue;
+    }
+    for (size_t k = 1; k < uses.size(); ++k) {
+      const PieceUse &a = uses[0], &d = uses[k];
+      if (a.block == d.block && a.side != d.side) continue; // a seam: the block is periodic
+      io::BlockInterface f;
+      f.block = a.block, f.side = a.side, f.begin = a.begin, f.end = a.end;
+      f.donor = d.block, f.donor_side = d.side;
+      f.reversed = a.forward != d.forward;
+      f.donor_begin = f.reversed ? d.end : d.begin;
+      f.donor_end = f.reversed ? d.begin : d.end;
+      f.edge = edge;
+      out.interfaces.push_back(f);
+    }
+    const int n = solution.cells[size_t(piece)];
+    const double target = problem.target[size_t(piece)];
+    if (problem.weight[size_t(piece)] > 0 && std::abs(n - target) > 1 &&
+        (n > kDeviationFactor * target || kDeviationFactor * n < target)) {
+      std::ostringstream line;
+      line.precision(3);
+      line << "edge " << edge << ": " << n << " cells for a target of " << target
+           << " (length / spacing), forced by the blocks of faces "
+           << join_ids(faces_of_piece[piece]);
+      deviations.push_back(line.str());
+    }
+  }
+  if (report) {
+    report->deviations = deviations;
+    report->faces = int(faces.size());
+    report->blocks = int(out.blocks.size());
+    report->edges = int(edges.size());
+    report->pieces = piece_count;
+  }
+  return out;
+}
+
+} // namespace sg::block

@@ -1,0 +1,1 @@
+sg_tool(sg-block SOURCES main.cpp DEPS sg::block sg::io)
