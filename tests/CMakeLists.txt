@@ -18,7 +18,9 @@ function(sg_test name)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 600)
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
+  # 77: test::skip() was called (data or a tool missing) and nothing failed (catch_main.cpp).
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}"
+                                          SKIP_RETURN_CODE 77)
 endfunction()
 
 foreach(dir core nurbs io sample cad grid fit smooth quality export cli samples)

@@ -202,7 +202,8 @@ TEST_CASE("sg-export hands a patch file to STEP/IGES export", "[export][cli]") {
 
   const test::ToolRun step = sg_export(input + " --format step -o " + dir.file("plate.step"));
   if (step.exit_code == 1 && step.err.find("no STEP/IGES export") != std::string::npos) {
-    WARN("this build of sg-export has no STEP/IGES export (libs/cad without export_step_iges)");
+    test::skip(
+        "this build of sg-export has no STEP/IGES export (libs/cad without export_step_iges)");
     return;
   }
   INFO(step.err);

@@ -28,9 +28,10 @@ std::string imported(const std::string& model) {
   static std::map<std::string, std::string> done;
   if (done.count(model)) return done[model];
   if (!test::file_exists(test::tool_path("sg-import"))) {
-    WARN("sg-import is not built: skipping the real-data sg-tfi checks on " << model);
+    test::skip("sg-import is not built: the real-data sg-tfi checks on " + model);
     return done[model] = "";
   }
+  if (!test::have_shared({("cad/" + model).c_str()})) return done[model] = "";
   if (!dir) dir = std::make_unique<test::TempDir>();
   const std::string out = dir->file(model + ".nurbs.json");
   const test::ToolRun run = test::run_command(test::tool_path("sg-import") + " " +

@@ -16,7 +16,7 @@ using nlohmann::json;
 TEST_CASE("formats.md: an independent Python reader agrees with read/write", "[io]") {
   const std::string python = "/usr/bin/python3";
   if (!sg::test::file_exists(python)) {
-    WARN("no " << python << ": cross-check skipped");
+    sg::test::skip("no " + python + ": cross-check skipped");
     return;
   }
   sg::test::TempDir dir;

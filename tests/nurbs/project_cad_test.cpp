@@ -17,9 +17,10 @@ namespace {
 
 void check_file(const std::string& cad) {
   if (!test::file_exists(test::tool_path("sg-import"))) {
-    WARN("sg-import is not built in this build directory: " << cad << " not checked");
+    test::skip("sg-import is not built in this build directory: " + cad + " not checked");
     return;
   }
+  if (!test::have_shared({("cad/" + cad).c_str()})) return;
   test::TempDir dir;
   const std::string out = dir.file("p.nurbs.json");
   const test::ToolRun run = test::run_command(test::tool_path("sg-import") + " " +

@@ -293,7 +293,7 @@ TEST_CASE("sg-quality --html: self-contained, loads in headless Chromium", "[qua
   CHECK(html.find("src=") == std::string::npos);
 
   if (!test::file_exists("/usr/bin/chromium")) {
-    WARN("chromium not installed: HTML not loaded in a browser (apt-get install chromium)");
+    test::skip("chromium not installed: HTML not loaded in a browser (apt-get install chromium)");
     return;
   }
   const auto browser = test::run_command(

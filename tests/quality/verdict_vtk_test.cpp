@@ -98,7 +98,8 @@ TEST_CASE("verdict_quad agrees with vtkMeshQuality on a real smoothed CAD grid (
   // clustering, smoothed by the elliptic system, exported as .vts; VTK reads that file itself.
   for (const char* t : {"sg-import", "sg-tfi", "sg-smooth", "sg-export"})
     if (!test::file_exists(test::tool_path(t))) {
-      WARN(t << " not built: the pipeline cross-check is skipped (build all tools)");
+      test::skip(std::string(t) +
+                 " not built: the pipeline cross-check is skipped (build all tools)");
       return;
     }
   test::TempDir dir;

@@ -109,7 +109,7 @@ TEST_CASE("sg-smooth: a folded result exits 4 and writes nothing unless --keep-f
 TEST_CASE("sg-smooth: orthogonal sides on a real B-spline face (blade)", "[smooth][cli]") {
   const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
   if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
-    WARN("sg-import or sg-tfi not built: skipped");
+    sg::test::skip("sg-import or sg-tfi not built");
     return;
   }
   sg::test::TempDir dir;

@@ -53,7 +53,7 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
           "[smooth]") {
   const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
   if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
-    WARN("sg-import or sg-tfi not built: skipped");
+    sg::test::skip("sg-import or sg-tfi not built");
     return;
   }
   sg::test::TempDir dir;

@@ -18,6 +18,37 @@ std::string tool_path(const std::string& tool) {
   return std::string(SG_TOOL_DIR) + "/" + tool;
 }
 
+namespace {
+int skips = 0;
+}
+
+void skip(const std::string& why) {
+  ++skips;
+  std::fprintf(stderr, "SKIPPED: %s\n", why.c_str());
+}
+
+int skipped_count() {
+  return skips;
+}
+
+bool have_shared(std::initializer_list<const char*> relative) {
+  for (const char* r : relative)
+    if (!file_exists(shared_path(r))) {
+      skip("shared data " + shared_path(r) + " is missing");
+      return false;
+    }
+  return true;
+}
+
+bool have_tools(std::initializer_list<const char*> tools) {
+  for (const char* t : tools)
+    if (!file_exists(tool_path(t))) {
+      skip(std::string(t) + " is not built in this build directory");
+      return false;
+    }
+  return true;
+}
+
 ToolRun run_command(const std::string& command) {
   TempDir dir;
   const std::string out = dir.file("out"), err = dir.file("err");

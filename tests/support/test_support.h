@@ -2,6 +2,7 @@
 // temporary directories.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 
 namespace sg::test {
@@ -10,6 +11,17 @@ namespace sg::test {
 std::string shared_path(const std::string& relative);
 /// The built tool's path, e.g. tool_path("sg-tfi").
 std::string tool_path(const std::string& tool);
+
+/// ctest's SKIP_RETURN_CODE for every test binary (tests/CMakeLists.txt).
+constexpr int kSkipExitCode = 77;
+/// Marks this test binary as skipped: it exits with kSkipExitCode when nothing failed, so ctest
+/// reports it as skipped, not passed. Says why on stderr; the caller then returns from its case.
+void skip(const std::string& why);
+int skipped_count();
+/// False, after skip() naming what is missing, unless every one of these exists: shared data
+/// ("cad/exhaust.stp", relative to ../shared) or built tools ("sg-import").
+bool have_shared(std::initializer_list<const char*> relative);
+bool have_tools(std::initializer_list<const char*> tools);
 
 struct ToolRun {
   int exit_code = -1;
