@@ -6,9 +6,15 @@ sg_test(export_test SOURCES plot3d_test.cpp export_cgns_test.cpp
 sg_test(export_readers_test SOURCES readers_test.cpp DEPS sg::io nlohmann_json::nlohmann_json
         LABELS export TIMEOUT 120)
 if(TARGET sg-export)
-  sg_test(export_cli_test SOURCES sg_export_test.cpp DEPS sg::io nlohmann_json::nlohmann_json
-          LABELS export cli TIMEOUT 120)
+  sg_test(export_cli_test SOURCES sg_export_test.cpp
+          DEPS sg::io nlohmann_json::nlohmann_json ${SG_TEST_CGNS_LIBRARY} LABELS export cli
+          TIMEOUT 120)
   add_dependencies(export_cli_test sg-export)
+  foreach(tool sg-import sg-block sg-tfi)
+    if(TARGET ${tool})
+      add_dependencies(export_cli_test ${tool})
+    endif()
+  endforeach()
   if(TARGET sg_quality)
     target_link_libraries(export_cli_test PRIVATE sg::quality)
     target_compile_definitions(export_cli_test PRIVATE SG_HAVE_QUALITY=1)

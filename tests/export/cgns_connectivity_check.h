@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cgnslib.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <map>
@@ -29,6 +30,7 @@ struct CgnsConnectivitySummary {
   int interfaces = 0, boundaries = 0;
   long long matched_nodes = 0, unmatched_nodes = 0;
   double max_gap = 0;
+  std::string first_unmatched; // "zone Z interface I node (i,j): gap G", for the message
 };
 
 inline CgnsConnectivitySummary check_cgns_connectivity(const std::string& path) {
@@ -93,8 +95,10 @@ inline CgnsConnectivitySummary check_cgns_connectivity(const std::string& path) 
         summary.max_gap = std::max(summary.max_gap, gap);
         if (gap == 0)
           ++summary.matched_nodes;
-        else
-          ++summary.unmatched_nodes;
+        else if (summary.unmatched_nodes++ == 0)
+          summary.first_unmatched = "zone " + names[size_t(z)] + " interface " + name + " node (" +
+                                    std::to_string(i) + "," + std::to_string(j) + "): gap " +
+                                    std::to_string(gap);
       }
       const auto end = map(range[2], range[3]);
       CHECK(end[0] == donor_range[2]);

@@ -1,6 +1,7 @@
 // sg-export end to end: grid files in, every format out, read back by VTK (check_readers.py) and
 // by our Plot3D reader; --quality cell fields equal quality::cell_metric_fields; usage, input and
 // output errors give the documented exit codes and one line naming the problem.
+#include "cgns_connectivity_check.h"
 #include "export_test_grids.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"

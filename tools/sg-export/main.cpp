@@ -1,7 +1,10 @@
 // sg-export: grid files to Plot3D, VTK or CGNS (the work is in io/export_grids.h); patch files to
 // STEP or IGES through cad/export_step_iges.h when this build has it.
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
+#include "surfgrid/core/sha256.h"
 #include "surfgrid/core/tool_main.h"
+#include "surfgrid/io/export_connectivity.h"
 #include "surfgrid/io/export_grids.h"
 #include "surfgrid/io/grid.h"
 #ifdef SG_HAVE_QUALITY
@@ -101,6 +104,7 @@ int main(int argc, char** argv) {
                 "  sg-export f3.ell.sgrid --format plot3d --record-markers -o f3.xyz\n"
                 "  sg-export f1.sgrid f2.sgrid --format vtm --quality -o model.vtm\n"
                 "  sg-export f3.ell.sgrid --format cgns --precision single -o f3.cgns\n"
+                "  sg-export --blocks m.blocks.json grids/*.sgrid --format cgns -o m.cgns\n"
                 "Formats in detail: docs/exports.md.";
   return sg::run_tool(
       info, argc, argv,
@@ -123,6 +127,9 @@ int main(int argc, char** argv) {
             "CGNS: where u,v and cell fields go: flow-solution (default; VTK/ParaView read it) "
             "or discrete-data (no cgnscheck style warnings)")(
             "quality", "add the cell metrics of sg-quality as cell fields (vts, vtm, cgns)")(
+            "blocks", sg::po::value<std::string>(),
+            "the blocks file the grids were made from (sg-block, sg-tfi --blocks): CGNS gets its "
+            "1-to-1 interfaces, seams and free sides as GridConnectivity1to1_t and BC_t")(
             "input", sg::po::value<std::vector<std::string>>()->required(),
             "grid files (.sgrid) or one patch file (positional)");
         tool.positional.add("input", -1);
@@ -156,6 +163,12 @@ int main(int argc, char** argv) {
               block.cell_fields.push_back({name, std::move(values)});
 #endif
           blocks.push_back(std::move(block));
+        }
+        if (vm.count("blocks")) {
+          const std::string path = vm["blocks"].as<std::string>();
+          const std::string bytes = sg::read_file_bytes(path);
+          sg::io::add_block_connectivity(sg::io::parse_blocks_file(bytes, path), path,
+                                         sg::sha256_hex(bytes), blocks);
         }
         sg::io::export_grids(blocks, output, options);
         return 0;

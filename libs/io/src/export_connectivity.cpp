@@ -1,0 +1,98 @@
+#include "surfgrid/io/export_connectivity.h"
+
+#include "surfgrid/core/error.h"
+
+#include <map>
+
+namespace sg::io {
+namespace {
+
+std::string edge_name(int edge) {
+  return "edge" + std::to_string(edge);
+}
+
+// The export block of every block id; refuses grids that are not this file's blocks.
+std::map<int, size_t> index_by_block(const BlocksFile& blocks, const std::string& blocks_path,
+                                     const std::string& blocks_hash,
+                                     const std::vector<ExportBlock>& exported) {
+  std::map<int, size_t> index;
+  for (size_t k = 0; k < exported.size(); ++k) {
+    const Grid& g = *exported[k].grid;
+    const std::string place = "grid " + exported[k].name;
+    if (g.block_id == 0)
+      throw_bad_input(blocks_path, place, "was not made from a blocks file (sg-tfi --blocks)");
+    if (g.blocks_hash != blocks_hash)
+      throw_bad_input(blocks_path, place,
+                      "was made from another blocks file ('" + g.blocks_file + "', hash " +
+                          g.blocks_hash.substr(0, 12) + ")");
+    const Block* b = blocks.find_block(g.block_id);
+    if (!b)
+      throw_bad_input(blocks_path, place,
+                      "names block " + std::to_string(g.block_id) + ", which the file lacks");
+    if (b->ni != g.ni || b->nj != g.nj)
+      throw_bad_input(blocks_path, place,
+                      "is " + std::to_string(g.ni) + "x" + std::to_string(g.nj) + ", block " +
+                          std::to_string(b->id) + " is " + std::to_string(b->ni) + "x" +
+                          std::to_string(b->nj));
+    if (!index.emplace(g.block_id, k).second)
+      throw_bad_input(blocks_path, place,
+                      "is block " + std::to_string(g.block_id) + " a second time");
+  }
+  return index;
+}
+
+// `self`: the block's own index in the export, the donor of its seam.
+void add_seams_and_poles(const Block& b, size_t self, ExportBlock& out) {
+  const Grid& g = *out.grid;
+  if (b.periodic_i) {
+    out.interfaces.push_back({"seam", {Side::imin, 0, g.nj - 1}, self, {Side::imax, 0, g.nj - 1}});
+    out.interfaces.push_back({"seam", {Side::imax, 0, g.nj - 1}, self, {Side::imin, 0, g.nj - 1}});
+  }
+  if (b.periodic_j) {
+    out.interfaces.push_back({"seam", {Side::jmin, 0, g.ni - 1}, self, {Side::jmax, 0, g.ni - 1}});
+    out.interfaces.push_back({"seam", {Side::jmax, 0, g.ni - 1}, self, {Side::jmin, 0, g.ni - 1}});
+  }
+  for (int s = 0; s < 4; ++s)
+    if (b.sides[size_t(s)].kind == BlockSideKind::point)
+      out.boundaries.push_back({"pole" + std::to_string(b.sides[size_t(s)].vertex),
+                                {Side(s), 0, side_nodes(g, Side(s)) - 1}});
+}
+
+} // namespace
+
+void add_block_connectivity(const BlocksFile& blocks, const std::string& blocks_path,
+                            const std::string& blocks_hash, std::vector<ExportBlock>& exported) {
+  const std::map<int, size_t> index = index_by_block(blocks, blocks_path, blocks_hash, exported);
+  for (const auto& [block_id, k] : index)
+    add_seams_and_poles(*blocks.find_block(block_id), k, exported[k]);
+  for (const BlockInterface& f : blocks.interfaces) {
+    const auto me = index.find(f.block), donor = index.find(f.donor);
+    const SideRange mine{Side(f.side), f.begin, f.end};
+    const SideRange theirs{Side(f.donor_side), f.donor_begin, f.donor_end};
+    if (me != index.end() && donor != index.end()) {
+      exported[me->second].interfaces.push_back({edge_name(f.edge), mine, donor->second, theirs});
+      // The donor's view: its range ascending, paired with ours in the same node order.
+      const bool backwards = theirs.begin > theirs.end;
+      const SideRange donor_range{theirs.side, std::min(theirs.begin, theirs.end),
+                                  std::max(theirs.begin, theirs.end)};
+      const SideRange back{mine.side, backwards ? mine.end : mine.begin,
+                           backwards ? mine.begin : mine.end};
+      exported[donor->second].interfaces.push_back(
+          {edge_name(f.edge), donor_range, me->second, back});
+    } else if (me != index.end()) {
+      exported[me->second].boundaries.push_back({edge_name(f.edge), mine});
+    } else if (donor != index.end()) {
+      exported[donor->second].boundaries.push_back(
+          {edge_name(f.edge),
+           {theirs.side, std::min(theirs.begin, theirs.end), std::max(theirs.begin, theirs.end)}});
+    }
+  }
+  for (const BlockFreeSide& s : blocks.free_sides) {
+    const auto me = index.find(s.block);
+    if (me != index.end())
+      exported[me->second].boundaries.push_back(
+          {edge_name(s.edge), {Side(s.side), s.begin, s.end}});
+  }
+}
+
+} // namespace sg::io
