@@ -4,6 +4,7 @@
 #include "export_test_grids.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/io/export_cgns.h"
+#include "surfgrid/io/export_connectivity.h"
 #include "test_support.h"
 
 #include <catch2/catch.hpp>
@@ -183,4 +184,63 @@ TEST_CASE("write_cgns refuses connectivity that does not fit its blocks", "[expo
   blocks[1].boundaries = {{"b", {Side::jmax, 3, 3}}};
   CHECK_THROWS_WITH(write_cgns(blocks, dir.file("a.cgns")), Catch::Contains("boundary 'b'"));
   CHECK_FALSE(test::file_exists(dir.file("a.cgns")));
+}
+
+TEST_CASE("add_block_connectivity: a blocks file's interfaces, seams and poles for CGNS",
+          "[export][cgns]") {
+  // The blocks of test::ConnectedBlocks as a blocks file: A-B share edge 12 (once in the file),
+  // C is periodic in i with a collapsed jmax side (a pole), A's imin is the free edge 1.
+  test::ConnectedBlocks connected;
+  BlocksFile file;
+  for (int id : {1, 2, 3}) {
+    Block b;
+    b.id = id;
+    b.ni = connected.grids[size_t(id - 1)].ni, b.nj = connected.grids[size_t(id - 1)].nj;
+    file.blocks.push_back(b);
+  }
+  file.blocks[2].periodic_i = true;
+  file.blocks[2].sides[size_t(Side::jmax)].kind = BlockSideKind::point;
+  file.blocks[2].sides[size_t(Side::jmax)].vertex = 9;
+  BlockInterface f;
+  f.block = 1, f.side = int(Side::imax), f.begin = 0, f.end = 4;
+  f.donor = 2, f.donor_side = int(Side::jmin), f.donor_begin = 4, f.donor_end = 0;
+  f.reversed = true, f.edge = 12;
+  file.interfaces = {f};
+  file.free_sides = {{1, int(Side::imin), 0, 4, 1}};
+  std::vector<ExportBlock> blocks = export_blocks(connected.grids);
+  for (int id : {1, 2, 3}) {
+    connected.grids[size_t(id - 1)].block_id = id;
+    connected.grids[size_t(id - 1)].blocks_hash = "h";
+  }
+  add_block_connectivity(file, "m.blocks.json", "h", blocks);
+
+  REQUIRE(blocks[0].interfaces.size() == 1);
+  REQUIRE(blocks[1].interfaces.size() == 1);
+  CHECK(blocks[1].interfaces[0].name == "edge12");
+  CHECK(blocks[1].interfaces[0].donor == 0);
+  CHECK(blocks[1].interfaces[0].range.begin == 0); // the donor's view, ascending
+  CHECK(blocks[1].interfaces[0].donor_range.begin == 4);
+  REQUIRE(blocks[2].interfaces.size() == 2); // the seam, from both sides
+  CHECK(blocks[2].interfaces[0].donor == 2);
+  REQUIRE(blocks[2].boundaries.size() == 1);
+  CHECK(blocks[2].boundaries[0].name == "pole9");
+  REQUIRE(blocks[0].boundaries.size() == 1);
+  CHECK(blocks[0].boundaries[0].name == "edge1");
+
+  test::TempDir dir;
+  const std::string path = dir.file("m.cgns");
+  write_cgns(blocks, path);
+  const auto summary = test::check_cgns_connectivity(path);
+  CHECK(summary.interfaces == 4);
+  CHECK(summary.unmatched_nodes == 0);
+
+  // Without B, edge 12 is an open edge of A; a grid of another blocking is refused.
+  std::vector<ExportBlock> part = {export_blocks(connected.grids)[0]};
+  add_block_connectivity(file, "m.blocks.json", "h", part);
+  CHECK(part[0].interfaces.empty());
+  CHECK(part[0].boundaries.size() == 2);
+  connected.grids[0].blocks_hash = "other";
+  std::vector<ExportBlock> foreign = {export_blocks(connected.grids)[0]};
+  CHECK_THROWS_WITH(add_block_connectivity(file, "m.blocks.json", "h", foreign),
+                    Catch::Contains("another blocks file"));
 }
