@@ -21,7 +21,7 @@ function(sg_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
 endfunction()
 
-foreach(dir core nurbs io sample cad grid fit smooth quality export cli samples)
+foreach(dir core nurbs io sample cad grid block fit smooth quality export cli samples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,277 @@
+// sg-block and sg-tfi --blocks on whole models: ../shared/cad/exhaust.stp and k1_alias_nurbs.stp
+// (via sg-import) and a cylinder with its caps made here with OpenCASCADE (exact radius known).
+// Every check reads the grid files' coordinates: shared nodes must be bit-identical between any
+// two grids whose sides hold the same CAD edge. SKIPPED (exit 77) when the shared data is missing.
+#include "surfgrid/grid/boundary_distribution.h"
+#include "surfgrid/grid/param_folded_cells.h"
+#include "surfgrid/io/blocks.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/evaluate.h"
+
+#include "test_support.h"
+
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <STEPControl_Writer.hxx>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <regex>
+#include <set>
+
+using namespace sg;
+
+namespace {
+
+[[noreturn]] void skip(const std::string& why) {
+  std::cerr << "SKIPPED: " << why << "\n";
+  std::exit(77);
+}
+
+struct Model {
+  std::string patches, blocks, grids, block_err;
+  io::PatchFile pf;
+  io::BlocksFile bf;
+  std::vector<io::Grid> g; // in block order
+};
+
+test::TempDir& work() {
+  static test::TempDir dir;
+  return dir;
+}
+
+Model run_model(const std::string& cad, const std::string& name, double spacing,
+                const std::string& extra = "") {
+  if (!test::file_exists(cad)) skip(cad + " is missing");
+  Model m;
+  m.patches = work().file(name + ".nurbs.json");
+  m.blocks = work().file(name + ".blocks.json");
+  m.grids = work().file(name + "-grids");
+  test::ToolRun r =
+      test::run_command(test::tool_path("sg-import") + " " + cad + " -o " + m.patches);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  r = test::run_command(test::tool_path("sg-block") + " " + m.patches + " --spacing " +
+                        std::to_string(spacing) + " -o " + m.blocks + " " + extra);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  m.block_err = r.err;
+  r = test::run_command(test::tool_path("sg-tfi") + " " + m.patches + " --blocks " + m.blocks +
+                        " --all -o " + m.grids);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  m.pf = io::read_patch_file(m.patches);
+  m.bf = io::read_blocks_file(m.blocks);
+  for (const io::Block& b : m.bf.blocks)
+    m.g.push_back(io::read_grid(m.grids + "/" + b.name + ".tfi.sgrid"));
+  return m;
+}
+
+std::set<int> edge_ids(const Model& m, const io::Grid& g) {
+  const io::Patch* p = m.pf.find_patch(g.patch_id);
+  std::set<int> ids;
+  for (const io::GridSide& s : g.sides)
+    for (const io::SideSegment& seg : s.segments)
+      ids.insert(p->loops[seg.loop].edges[seg.use].edge_id);
+  return ids;
+}
+
+std::vector<Vec3> boundary(const io::Grid& g) {
+  std::vector<Vec3> out;
+  for (int i = 0; i < g.ni; ++i) out.push_back(g.point(i, 0)), out.push_back(g.point(i, g.nj - 1));
+  for (int j = 1; j + 1 < g.nj; ++j)
+    out.push_back(g.point(0, j)), out.push_back(g.point(g.ni - 1, j));
+  return out;
+}
+
+bool same_bits(Vec3 a, Vec3 b) {
+  return std::memcmp(&a.x, &b.x, 8) == 0 && std::memcmp(&a.y, &b.y, 8) == 0 &&
+         std::memcmp(&a.z, &b.z, 8) == 0;
+}
+
+// Every boundary node of a grid that lies on the boundary of a grid sharing a CAD edge with it
+// (within 1e-6 of the model size) has a bit-identical node there. Returns the nodes compared.
+int check_watertight(const Model& m) {
+  double size = 0;
+  for (const io::Grid& g : m.g)
+    for (const Vec3& p : boundary(g)) size = std::max(size, norm(p));
+  const double tol = 1e-6 * size;
+  int compared = 0, unmatched = 0;
+  for (size_t a = 0; a < m.g.size(); ++a)
+    for (size_t b = 0; b < m.g.size(); ++b) {
+      if (a == b) continue;
+      const std::set<int> ea = edge_ids(m, m.g[a]), eb = edge_ids(m, m.g[b]);
+      if (std::none_of(ea.begin(), ea.end(), [&](int e) { return eb.count(e) > 0; })) continue;
+      const std::vector<Vec3> pb = boundary(m.g[b]);
+      for (const Vec3& p : boundary(m.g[a])) {
+        bool near = false, exact = false;
+        for (const Vec3& q : pb)
+          if (distance(p, q) <= tol) near = true, exact = exact || same_bits(p, q);
+        compared += near;
+        unmatched += near && !exact;
+      }
+    }
+  CHECK(unmatched == 0);
+  return compared;
+}
+
+// Opposite sides of every block have the cells the grid has; (u,v) and space unfolded.
+void check_blocks(const Model& m, bool unfolded) {
+  for (size_t k = 0; k < m.g.size(); ++k) {
+    const io::Block& b = m.bf.blocks[k];
+    const io::Grid& g = m.g[k];
+    INFO("block " << b.id << " on patch " << b.patch);
+    CHECK(g.ni == b.ni);
+    CHECK(g.nj == b.nj);
+    for (int s = 0; s < 4; ++s)
+      if (b.sides[s].kind == io::BlockSideKind::edges)
+        CHECK(b.sides[s].nodes() == (s < 2 ? b.nj : b.ni));
+    CHECK(g.block_id == b.id);
+    if (!unfolded) continue;
+    CHECK(grid::param_folded_cells(g) == 0);
+    // In space: each cell's normal agrees in sign with S_u x S_v at its centre (collapsed
+    // cells, with no area, are left out).
+    const io::Patch& p = *m.pf.find_patch(g.patch_id);
+    int positive = 0, negative = 0;
+    for (int j = 0; j + 1 < g.nj; ++j)
+      for (int i = 0; i + 1 < g.ni; ++i) {
+        const Vec3 n =
+            cross(g.point(i + 1, j + 1) - g.point(i, j), g.point(i, j + 1) - g.point(i + 1, j));
+        const int c = g.index(i, j), d = g.index(i + 1, j + 1);
+        const auto s =
+            nurbs::evaluate_surface(p.surface, 0.5 * (g.u[c] + g.u[d]), 0.5 * (g.v[c] + g.v[d]));
+        const double w = dot(n, cross(s.s_u, s.s_v));
+        if (std::abs(w) <= 1e-12 * norm(n) * norm(cross(s.s_u, s.s_v))) continue;
+        (w > 0 ? positive : negative)++;
+      }
+    CHECK(std::min(positive, negative) == 0);
+  }
+}
+
+// Every edge whose target (length / H) is at least one cell gets a spacing within 2x of H,
+// unless sg-block reported it.
+void check_spacing(const Model& m) {
+  for (const io::BlockEdge& e : m.bf.edges) {
+    if (e.length < m.bf.spacing) continue;
+    if (m.block_err.find("edge " + std::to_string(e.id) + ":") != std::string::npos) continue;
+    const double h = e.length / e.cells();
+    INFO("edge " << e.id << ": " << e.cells() << " cells over " << e.length);
+    CHECK(h <= 2 * m.bf.spacing);
+    CHECK(h >= 0.5 * m.bf.spacing);
+  }
+}
+
+} // namespace
+
+TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli]") {
+  const Model m =
+      run_model(test::shared_path("cad/exhaust.stp"), "exhaust", 5, "--skip-unsupported");
+  CHECK(m.bf.blocks.size() == 44);
+  REQUIRE(m.bf.skipped.size() == 2); // the two faces with a hole
+  CHECK(m.bf.skipped[0].patch == 34);
+  CHECK(m.bf.skipped[1].patch == 40);
+  CHECK(check_watertight(m) > 1000);
+  check_blocks(m, true);
+  check_spacing(m);
+  // Interfaces name both sides with ranges of equal length; free sides name their edge.
+  CHECK(m.bf.interfaces.size() > 40);
+  for (const io::BlockFreeSide& f : m.bf.free_sides) CHECK(m.pf.find_edge(f.edge));
+}
+
+TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
+  const Model m =
+      run_model(test::shared_path("cad/k1_alias_nurbs.stp"), "k1", 5, "--skip-unsupported");
+  CHECK(m.bf.blocks.size() + m.bf.skipped.size() == m.pf.patches.size());
+  CHECK(check_watertight(m) > 100);
+  check_blocks(m, false); // some TFI blocks of k1 have collapsed cells; counts still checked
+  check_spacing(m);
+}
+
+TEST_CASE("sg-block: a face it cannot block is refused, naming it", "[block][cli]") {
+  const std::string cad = test::shared_path("cad/exhaust.stp");
+  if (!test::file_exists(cad)) skip(cad + " is missing");
+  const std::string patches = work().file("exhaust-refuse.nurbs.json");
+  REQUIRE(
+      test::run_command(test::tool_path("sg-import") + " " + cad + " -o " + patches).exit_code ==
+      0);
+  const test::ToolRun r = test::run_command(test::tool_path("sg-block") + " " + patches +
+                                            " --spacing 5 -o " + work().file("x.blocks.json"));
+  CHECK(r.exit_code == 2);
+  CHECK(std::regex_search(r.err, std::regex("patch 34: the face has 1 hole")));
+  CHECK_FALSE(test::file_exists(work().file("x.blocks.json")));
+}
+
+TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
+  const double R = 10, h = 30;
+  const std::string step = work().file("cylinder.step");
+  {
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakeCylinder(R, h).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "cylinder", 2, "--make-rules " + work().file("cylinder.mk"));
+  REQUIRE(m.bf.blocks.size() == 3); // lateral (periodic) and two caps: every face covered
+  CHECK(m.bf.skipped.empty());
+  int periodic = 0;
+  for (size_t k = 0; k < m.g.size(); ++k) {
+    const io::Grid& g = m.g[k];
+    periodic += g.periodic_i;
+    for (size_t n = 0; n < g.node_count(); ++n) {
+      const double r = std::hypot(g.x[n], g.y[n]);
+      if (g.periodic_i)
+        CHECK(std::abs(r - R) <= 1e-9 * R); // on the lateral face exactly
+      else
+        CHECK((std::abs(g.z[n]) <= 1e-9 * h || std::abs(g.z[n] - h) <= 1e-9 * h));
+    }
+  }
+  CHECK(periodic == 1);
+  CHECK(check_watertight(m) > 60);
+  check_blocks(m, false); // a cap cut into four at arc-length points has 180-degree corners
+  check_spacing(m);
+
+  // The make fragment grids the same blocks, byte for byte, and --block K equals --all.
+  const std::string dir = work().file("cylinder-make");
+  test::write_file(work().file("Makefile"),
+                   "all:\ninclude " + work().file("cylinder.mk") + "\nall: $(SG_BLOCK_GRIDS)\n");
+  const test::ToolRun r =
+      test::run_command("make -s -j2 -C " + work().path() + " SG_TFI=" + test::tool_path("sg-tfi") +
+                        " SG_BLOCK_DIR=" + dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  for (const io::Block& b : m.bf.blocks)
+    CHECK(test::read_file(dir + "/" + b.name + ".tfi.sgrid") ==
+          test::read_file(m.grids + "/" + b.name + ".tfi.sgrid"));
+}
+
+TEST_CASE("sg-block: a tanh edge is stretched the same in both faces", "[block][cli]") {
+  const std::string step = work().file("cylinder2.step");
+  {
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakeCylinder(10, 30).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  // Find the seam edge of the lateral face first (the one line edge, 30 long).
+  const Model plain = run_model(step, "cyl-plain", 2);
+  int seam = 0;
+  for (const io::BlockEdge& e : plain.bf.edges)
+    if (std::abs(e.length - 30) < 1e-9) seam = e.id;
+  REQUIRE(seam > 0);
+  const Model m =
+      run_model(step, "cyl-tanh", 2, "--dist " + std::to_string(seam) + "=tanh:first=0.1");
+  const io::BlockEdge& e = *m.bf.find_edge(seam);
+  CHECK(grid::parse_distribution(e.distribution).first == 0.1); // exact round trip
+  // The periodic block holds the seam twice (imin and imax): both columns bit-identical, first
+  // spacing 0.1 from the edge's t_first end.
+  for (const io::Grid& g : m.g)
+    if (g.periodic_i) {
+      for (int j = 0; j < g.nj; ++j) CHECK(same_bits(g.point(0, j), g.point(g.ni - 1, j)));
+      const double first = std::min(distance(g.point(0, 0), g.point(0, 1)),
+                                    distance(g.point(0, g.nj - 1), g.point(0, g.nj - 2)));
+      CHECK(first == Approx(0.1).epsilon(1e-6));
+    }
+  check_watertight(m);
+}
