@@ -230,8 +230,28 @@ double turn_degrees(Vec3 in, Vec3 out) {
   return std::acos(c) * 180.0 / kPi;
 }
 
-FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
-                       const io::PatchFile* file) {
+// ---- loop_region, step by step.
+
+// Tolerances of the loop analysis.
+// An edge use whose points on the surface stay within this fraction of the patch size of its start
+// (sampled at kCollapseSamples points) is degenerate (a pole without its degenerate flag).
+constexpr double kCollapsedFraction = 1e-7;
+constexpr int kCollapseSamples = 8;
+// Consecutive uses join when their ends agree in (u,v) to this fraction of the domain, or in 3D
+// to this fraction of the patch size or kEdgeToleranceFactor times the edges' CAD tolerance.
+constexpr double kClosedUvFraction = 1e-6;
+constexpr double kClosedModelFraction = 1e-6;
+constexpr double kEdgeToleranceFactor = 10.0;
+// Samples per edge use for the loop's signed area in (u,v) (its orientation).
+constexpr int kAreaSamplesPerUse = 16;
+// With more than four junctions beyond --corner-angle, the four sharpest are the corners when
+// they turn this many degrees more than the fifth.
+constexpr double kClearlySharpestGap = 15.0;
+// Ties in "runs most nearly along +u" go to the earlier side.
+constexpr double kTieBreak = 1e-9;
+
+// The outer loop's index; the face must have no holes.
+int outer_loop_of(const io::Patch& patch) {
   const std::string place = place_of(patch);
   int outer = -1, holes = 0;
   for (int k = 0; k < int(patch.loops.size()); ++k) {
@@ -245,13 +265,16 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     throw_bad_input("", place,
                     "the face has " + std::to_string(holes) + (holes == 1 ? " hole" : " holes") +
                         " (inner loops): a face with holes is not one structured block");
-  const io::Loop& loop = patch.loops[outer];
-  const int m = int(loop.edges.size());
-  if (m == 0) throw_bad_input("", place, "the outer loop has no edges");
-  const double size = model_size(patch);
-  const double tol3 = 1e-7 * size;
+  if (patch.loops[outer].edges.empty()) throw_bad_input("", place, "the outer loop has no edges");
+  return outer;
+}
 
-  // Directed uses in file order, and seam edges (an edge used twice in the loop).
+// The loop's uses in file order with their ends, tangents, and seam and degenerate flags (a seam:
+// an edge used twice in the loop).
+std::vector<DirectedUse> directed_uses(const io::Patch& patch, const io::Loop& loop,
+                                       const io::PatchFile* file) {
+  const int m = int(loop.edges.size());
+  const double tol3 = kCollapsedFraction * model_size(patch);
   std::map<int, int> use_count;
   for (const io::EdgeUse& e : loop.edges) ++use_count[e.edge_id];
   std::vector<DirectedUse> uses(m);
@@ -272,26 +295,34 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     if (!collapsed) { // no 3D extent on the surface either
       collapsed = true;
       const Vec3 p0 = nurbs::surface_point(patch.surface, d.start.u, d.start.v);
-      for (int q = 1; q <= 8 && collapsed; ++q) {
-        const UV p = pcurve_uv(e.pcurve, d.t_from + (d.t_to - d.t_from) * q / 8.0);
+      for (int q = 1; q <= kCollapseSamples && collapsed; ++q) {
+        const UV p = pcurve_uv(e.pcurve, d.t_from + (d.t_to - d.t_from) * q / kCollapseSamples);
         collapsed = distance(nurbs::surface_point(patch.surface, p.u, p.v), p0) <= tol3;
       }
     }
     d.degenerate = collapsed && !d.seam;
   }
-  // Closed? In (u,v) to 1e-6 of the domain, or else in 3D within the CAD tolerance: imported
-  // pcurves may jump in (u,v) where the surface collapses (a pole without its degenerate edge) or
-  // miss by their approximation error; such a junction joins the same 3D point.
+  return uses;
+}
+
+// Closed? In (u,v), or else in 3D within the CAD tolerance: imported pcurves may jump in (u,v)
+// where the surface collapses (a pole without its degenerate edge) or miss by their approximation
+// error; such a junction joins the same 3D point.
+void check_closed(const io::Patch& patch, const io::Loop& loop,
+                  const std::vector<DirectedUse>& uses, const io::PatchFile* file) {
+  const int m = int(uses.size());
   const double du = std::max(patch.u_max - patch.u_min, 1e-300),
                dv = std::max(patch.v_max - patch.v_min, 1e-300);
   for (int k = 0; k < m; ++k) {
     const int next = (k + 1) % m;
     const UV a = uses[k].end, b = uses[next].start;
-    if (std::abs(a.u - b.u) <= 1e-6 * du && std::abs(a.v - b.v) <= 1e-6 * dv) continue;
-    double tolerance = 1e-6 * size;
+    if (std::abs(a.u - b.u) <= kClosedUvFraction * du &&
+        std::abs(a.v - b.v) <= kClosedUvFraction * dv)
+      continue;
+    double tolerance = kClosedModelFraction * model_size(patch);
     for (int q : {k, next})
       if (const io::Edge* e = file ? file->find_edge(loop.edges[q].edge_id) : nullptr)
-        tolerance = std::max(tolerance, 10 * e->tolerance);
+        tolerance = std::max(tolerance, kEdgeToleranceFactor * e->tolerance);
     const double gap = distance(nurbs::surface_point(patch.surface, a.u, a.v),
                                 nurbs::surface_point(patch.surface, b.u, b.v));
     if (gap <= tolerance) continue;
@@ -299,124 +330,154 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     why << "the outer loop is not closed: edge use " << k << " ends at (u,v) = (" << a.u << ", "
         << a.v << "), use " << next << " starts at (" << b.u << ", " << b.v << "), " << gap
         << " apart in 3D (tolerance " << tolerance << ")";
-    throw_bad_input("", place, why.str());
+    throw_bad_input("", place_of(patch), why.str());
   }
-  // Orientation: signed area of the loop in (u,v), from 16 samples per use.
-  double area = 0;
-  {
-    std::vector<UV> poly;
-    for (int k = 0; k < m; ++k)
-      for (int q = 0; q < 16; ++q)
-        poly.push_back(pcurve_uv(loop.edges[k].pcurve,
-                                 uses[k].t_from + (uses[k].t_to - uses[k].t_from) * q / 16.0));
-    for (size_t k = 0; k < poly.size(); ++k) {
-      const UV a = poly[k], b = poly[(k + 1) % poly.size()];
-      area += a.u * b.v - b.u * a.v;
-    }
-  }
-  const bool ccw = area >= 0;
-  // D: the uses in counter-clockwise order; vertex p of D = where D[p] starts.
+}
+
+// The loop counter-clockwise in (u,v) (by its signed area); vertex p = where use D[p] starts.
+struct CcwLoop {
   std::vector<DirectedUse> D;
-  if (ccw)
-    D = uses;
-  else {
+  bool ccw = true; // the file's order was counter-clockwise already
+  int size() const { return int(D.size()); }
+  int position_of_vertex(int file_vertex) const {
+    return ccw ? file_vertex : (size() - file_vertex) % size();
+  }
+  Chain chain(int from, int to) const { // D[from .. to-1] cyclically
+    Chain c;
+    for (int p = from; p != to; p = (p + 1) % size()) c.uses.push_back(D[p]);
+    c.point = D[from % size()].start;
+    return c;
+  }
+};
+
+CcwLoop counter_clockwise(const io::Loop& loop, const std::vector<DirectedUse>& uses) {
+  double area = 0;
+  std::vector<UV> poly;
+  for (size_t k = 0; k < uses.size(); ++k)
+    for (int q = 0; q < kAreaSamplesPerUse; ++q)
+      poly.push_back(
+          pcurve_uv(loop.edges[k].pcurve,
+                    uses[k].t_from + (uses[k].t_to - uses[k].t_from) * q / kAreaSamplesPerUse));
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const UV a = poly[k], b = poly[(k + 1) % poly.size()];
+    area += a.u * b.v - b.u * a.v;
+  }
+  CcwLoop L;
+  L.ccw = area >= 0;
+  if (L.ccw) {
+    L.D = uses;
+  } else {
     Chain all;
     all.uses = uses;
-    D = reversed_chain(all).uses;
+    L.D = reversed_chain(all).uses;
   }
-  auto position_of_vertex = [&](int file_vertex) {
-    return ccw ? file_vertex : (m - file_vertex) % m;
-  };
-  auto chain_of = [&](int from, int to) { // D[from .. to-1] cyclically
-    Chain c;
-    for (int p = from; p != to; p = (p + 1) % m) c.uses.push_back(D[p]);
-    c.point = D[from % m].start;
-    return c;
-  };
+  return L;
+}
 
+// How nearly a chain runs along +u (1: exactly), -2 for a collapsed one (which goes to jmax).
+double along_u(const io::Patch& patch, const Chain& c) {
+  if (c.uses.empty() || chain_degenerate(c)) return -2.0;
+  const double du = std::max(patch.u_max - patch.u_min, 1e-300),
+               dv = std::max(patch.v_max - patch.v_min, 1e-300);
+  const UV a = chain_start(c), b = chain_end(c);
+  const double eu = (b.u - a.u) / du, ev = (b.v - a.v) / dv, len = std::hypot(eu, ev);
+  return len > 0 ? eu / len : -1.0;
+}
+
+// A loop with seam uses: the seams are imin and imax (one seam), or all four sides (a torus).
+FaceRegion periodic_region(const io::Patch& patch, int outer, const CcwLoop& L,
+                           const std::vector<int>& seams, const FaceRegionOptions& options) {
+  const std::string place = place_of(patch);
+  const io::Loop& loop = patch.loops[outer];
+  const std::vector<DirectedUse>& D = L.D;
+  const int m = L.size();
+  if (!options.corners.empty())
+    throw_bad_input("", place, "--corners does not apply to a periodic face (its seam is the cut)");
   FaceRegion region;
   std::ostringstream description;
-
-  // ---- periodic faces: the seam uses are imin and imax.
-  std::vector<int> seam_positions;
-  for (int p = 0; p < m; ++p)
-    if (D[p].seam) seam_positions.push_back(p);
-  if (!seam_positions.empty()) {
-    if (!options.corners.empty())
-      throw_bad_input("", place,
-                      "--corners does not apply to a periodic face (its seam is the cut)");
-    if (seam_positions.size() == 2) {
-      const int p = seam_positions[0], q = seam_positions[1];
-      std::array<Chain, 4> S;
-      S[0].uses = {D[p]};
-      S[1] = chain_of((p + 1) % m, q);
-      S[1].point = D[p].end;
-      S[2].uses = {D[q]};
-      S[3] = chain_of((q + 1) % m, p);
-      S[3].point = D[q].end;
-      // jmin = S1 (imax = seam S2) or jmin = S3 (imax = seam S0): a collapsed side goes to jmax.
-      // jmin is S1 or S3: not a collapsed chain (that goes to jmax), else the one running most
-      // nearly along +u.
-      auto score = [&](const Chain& c) {
-        if (c.uses.empty() || chain_degenerate(c)) return -2.0;
-        const UV a = chain_start(c), b = chain_end(c);
-        const double eu = (b.u - a.u) / du, ev = (b.v - a.v) / dv, len = std::hypot(eu, ev);
-        return len > 0 ? eu / len : -1.0;
-      };
-      const int r = score(S[3]) > score(S[1]) + 1e-9 ? 3 : 1;
-      assign_sides(region, patch, outer, S, r);
-      region.periodic_i = true;
-      description << "periodic face (seam), " << m << " edge uses";
-    } else if (seam_positions.size() == 4 && m == 4 && D[0].seam && D[1].seam &&
-               loop.edges[D[0].use].edge_id == loop.edges[D[2].use].edge_id &&
-               loop.edges[D[1].use].edge_id == loop.edges[D[3].use].edge_id) {
-      std::array<Chain, 4> S;
-      for (int k = 0; k < 4; ++k) S[k].uses = {D[k]};
-      assign_sides(region, patch, outer, S, 0);
-      region.periodic_i = region.periodic_j = true;
-      description << "doubly periodic face (two seams)";
-    } else {
-      throw_bad_input("", place,
-                      "the outer loop has " + std::to_string(seam_positions.size()) +
-                          " seam edge uses mixed with other edges: not one periodic block");
-    }
-    region.description = description.str();
-    return region;
+  if (seams.size() == 2) {
+    const int p = seams[0], q = seams[1];
+    std::array<Chain, 4> S;
+    S[0].uses = {D[p]};
+    S[1] = L.chain((p + 1) % m, q);
+    S[1].point = D[p].end;
+    S[2].uses = {D[q]};
+    S[3] = L.chain((q + 1) % m, p);
+    S[3].point = D[q].end;
+    // jmin is S1 or S3: not a collapsed chain (that goes to jmax), else the one running most
+    // nearly along +u.
+    const int r = along_u(patch, S[3]) > along_u(patch, S[1]) + kTieBreak ? 3 : 1;
+    assign_sides(region, patch, outer, S, r);
+    region.periodic_i = true;
+    description << "periodic face (seam), " << m << " edge uses";
+  } else if (seams.size() == 4 && m == 4 && D[0].seam && D[1].seam &&
+             loop.edges[D[0].use].edge_id == loop.edges[D[2].use].edge_id &&
+             loop.edges[D[1].use].edge_id == loop.edges[D[3].use].edge_id) {
+    std::array<Chain, 4> S;
+    for (int k = 0; k < 4; ++k) S[k].uses = {D[k]};
+    assign_sides(region, patch, outer, S, 0);
+    region.periodic_i = region.periodic_j = true;
+    description << "doubly periodic face (two seams)";
+  } else {
+    throw_bad_input("", place,
+                    "the outer loop has " + std::to_string(seams.size()) +
+                        " seam edge uses mixed with other edges: not one periodic block");
   }
+  region.description = description.str();
+  return region;
+}
 
-  // ---- corners.
+// The 3D turning angle at each vertex p of the loop (from D[p-1] into D[p]); 180 at either end of
+// a degenerate use, so that it is a side of its own.
+std::vector<double> junction_turns(const CcwLoop& L) {
+  const int m = L.size();
   std::vector<double> turn(m);
   for (int p = 0; p < m; ++p) {
-    const DirectedUse& in = D[(p + m - 1) % m];
-    const DirectedUse& out = D[p];
+    const DirectedUse& in = L.D[(p + m - 1) % m];
+    const DirectedUse& out = L.D[p];
     turn[p] =
         (in.degenerate || out.degenerate) ? 180.0 : turn_degrees(in.tangent_end, out.tangent_start);
   }
-  std::vector<int> corners; // positions in D
-  int collapse_at = -1;     // a corner that becomes a collapsed side (three-sided face)
-  bool smooth = false;      // fewer than 3 corners: sides split at arc-length midpoints
-  int origin = -1;          // the corner of node (0,0), when named
+  return turn;
+}
+
+struct Corners {
+  std::vector<int> at;  // positions in D, ascending
+  int collapse_at = -1; // a corner that becomes a collapsed side (three-sided face)
+  bool smooth = false;  // fewer than 3 corners: sides split at arc-length midpoints
+  int origin = -1;      // the corner of node (0,0), when named
+  std::string description;
+};
+
+// Named corners (--corners), the four junctions of a four-edge loop, or the junctions turning by
+// more than corner_angle.
+Corners find_corners(const io::Patch& patch, const CcwLoop& L, const std::vector<double>& turn,
+                     const FaceRegionOptions& options) {
+  const std::string place = place_of(patch);
+  const int m = L.size();
+  Corners c;
+  std::ostringstream description;
   if (!options.corners.empty()) {
     const auto& named = options.corners;
     if (named.size() != 3 && named.size() != 4)
       throw_usage("--corners: name 3 or 4 corners (outer-loop use indices), got " +
                   std::to_string(named.size()));
-    for (int c : named) {
-      if (c < 0 || c >= m)
+    for (int k : named) {
+      if (k < 0 || k >= m)
         throw_bad_input("", place,
-                        "--corners: " + std::to_string(c) +
+                        "--corners: " + std::to_string(k) +
                             " is not an edge use of the outer loop (0.." + std::to_string(m - 1) +
                             ")");
-      corners.push_back(position_of_vertex(c));
+      c.at.push_back(L.position_of_vertex(k));
     }
-    origin = corners[0];
-    if (named.size() == 3) collapse_at = corners[2];
-    std::sort(corners.begin(), corners.end());
-    if (std::adjacent_find(corners.begin(), corners.end()) != corners.end())
+    c.origin = c.at[0];
+    if (named.size() == 3) c.collapse_at = c.at[2];
+    std::sort(c.at.begin(), c.at.end());
+    if (std::adjacent_find(c.at.begin(), c.at.end()) != c.at.end())
       throw_bad_input("", place, "--corners names the same corner twice");
     description << "corners named";
   } else if (m == 4) {
-    corners = {0, 1, 2, 3};
+    c.at = {0, 1, 2, 3};
     description << "4 edges";
   } else {
     std::vector<int> order(m);
@@ -424,17 +485,8 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return turn[a] > turn[b]; });
     int count = 0;
     while (count < m && turn[order[count]] > options.corner_angle) ++count;
-    if (count > 4 && turn[order[3]] - turn[order[4]] >= 15.0) count = 4; // 4 clearly sharpest
-    if (count < 3) {
-      // A smooth loop (a disc, a rounded face): keep its corners and split the longest side at
-      // its 3D arc-length midpoint until there are four sides.
-      smooth = true;
-      corners.assign(order.begin(), order.begin() + count);
-      if (corners.empty()) corners = {0};
-      std::sort(corners.begin(), corners.end());
-      description << count << (count == 1 ? " corner" : " corners") << " from " << m
-                  << (m == 1 ? " edge" : " edges") << ", split at arc-length midpoints";
-    } else if (count > 4) {
+    if (count > 4 && turn[order[3]] - turn[order[4]] >= kClearlySharpestGap) count = 4;
+    if (count > 4) {
       std::ostringstream why;
       why.precision(3);
       why << "the outer loop (" << m << " edge uses) has " << count
@@ -442,36 +494,51 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
           << " degrees; a structured block needs 3 or 4: name them with --corners";
       throw_bad_input("", place, why.str());
     }
-    if (!smooth) {
-      corners.assign(order.begin(), order.begin() + count);
-      std::sort(corners.begin(), corners.end());
+    c.at.assign(order.begin(), order.begin() + count);
+    if (count < 3) {
+      // A smooth loop (a disc, a rounded face): keep its corners and split the longest side at
+      // its 3D arc-length midpoint until there are four sides.
+      c.smooth = true;
+      if (c.at.empty()) c.at = {0};
+      description << count << (count == 1 ? " corner" : " corners") << " from " << m
+                  << (m == 1 ? " edge" : " edges") << ", split at arc-length midpoints";
+    } else {
       description << count << " corners from " << m << " edges";
-      if (count == 3) // the sharpest corner collapses
-        collapse_at = order[0];
+      if (count == 3) c.collapse_at = order[0]; // the sharpest corner collapses
     }
+    std::sort(c.at.begin(), c.at.end());
   }
-  // Sides between consecutive corners; a three-sided face gets a point side at collapse_at.
+  c.description = description.str();
+  return c;
+}
+
+// The chains between consecutive corners (a point chain at a collapsed corner), split at 3D
+// arc-length midpoints while a smooth loop has fewer than four. side_start: each side's corner
+// (-1 for a split point).
+std::vector<Chain> sides_between(const io::Patch& patch, int outer, const CcwLoop& L,
+                                 const Corners& c, std::vector<int>& side_start) {
+  const int m = L.size(), nc = int(c.at.size());
   std::vector<Chain> sides;
-  std::vector<int> side_start; // the corner each side starts at
-  const int nc = int(corners.size());
+  side_start.clear();
   for (int k = 0; k < nc; ++k) {
-    const int from = corners[k], to = corners[(k + 1) % nc];
-    if (from == collapse_at) {
+    const int from = c.at[k], to = c.at[(k + 1) % nc];
+    if (from == c.collapse_at) {
       Chain point;
-      point.point = D[from].start;
+      point.point = L.D[from].start;
       sides.push_back(point);
       side_start.push_back(from);
     }
     if (nc == 1) { // the whole loop from its one corner
-      Chain c;
-      for (int q = 0; q < m; ++q) c.uses.push_back(D[(from + q) % m]);
-      c.point = D[from].start;
-      sides.push_back(c);
-    } else
-      sides.push_back(chain_of(from, to));
+      Chain whole;
+      for (int q = 0; q < m; ++q) whole.uses.push_back(L.D[(from + q) % m]);
+      whole.point = L.D[from].start;
+      sides.push_back(whole);
+    } else {
+      sides.push_back(L.chain(from, to));
+    }
     side_start.push_back(from);
   }
-  while (smooth && sides.size() < 4) {
+  while (c.smooth && sides.size() < 4) {
     size_t longest = 0;
     double longest_length = -1;
     for (size_t k = 0; k < sides.size(); ++k) {
@@ -484,35 +551,53 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
     sides.insert(sides.begin() + longest + 1, b);
     side_start.insert(side_start.begin() + longest + 1, -1);
   }
-  if (sides.size() != 4) throw_bad_input("", place, "could not cut the outer loop into 4 sides");
-  std::array<Chain, 4> S = {sides[0], sides[1], sides[2], sides[3]};
-  int r = 0;
+  if (sides.size() != 4)
+    throw_bad_input("", place_of(patch), "could not cut the outer loop into 4 sides");
+  return sides;
+}
+
+// Which side is jmin: the one starting at the named origin, else opposite a collapsed side, else
+// the one running most nearly along +u.
+int jmin_side(const io::Patch& patch, const std::array<Chain, 4>& S,
+              const std::vector<int>& side_start, int origin) {
   if (origin >= 0) {
     for (int k = 0; k < 4; ++k)
-      if (side_start[k] == origin && !S[k].uses.empty()) {
-        r = k;
-        break;
-      }
-  } else {
-    int collapsed = -1;
-    for (int k = 0; k < 4; ++k)
-      if (S[k].uses.empty() || chain_degenerate(S[k])) collapsed = k;
-    if (collapsed >= 0)
-      r = (collapsed + 2) % 4; // the collapsed side at jmax
-    else {
-      double best = -1e300;
-      for (int k = 0; k < 4; ++k) {
-        const UV a = chain_start(S[k]), b = chain_end(S[k]);
-        const double eu = (b.u - a.u) / du, ev = (b.v - a.v) / dv;
-        const double len = std::hypot(eu, ev);
-        const double along_u = len > 0 ? eu / len : -1.0;
-        if (along_u > best + 1e-9) best = along_u, r = k;
-      }
-    }
+      if (side_start[k] == origin && !S[k].uses.empty()) return k;
+    return 0;
   }
-  assign_sides(region, patch, outer, S, r);
-  if (collapse_at >= 0) description << ", three-sided (collapsed corner)";
-  region.description = description.str();
+  int collapsed = -1;
+  for (int k = 0; k < 4; ++k)
+    if (S[k].uses.empty() || chain_degenerate(S[k])) collapsed = k;
+  if (collapsed >= 0) return (collapsed + 2) % 4; // the collapsed side at jmax
+  int r = 0;
+  double best = -1e300;
+  for (int k = 0; k < 4; ++k) {
+    const double a = along_u(patch, S[k]);
+    if (a > best + kTieBreak) best = a, r = k;
+  }
+  return r;
+}
+
+FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
+                       const io::PatchFile* file) {
+  const int outer = outer_loop_of(patch);
+  const io::Loop& loop = patch.loops[outer];
+  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
+  check_closed(patch, loop, uses, file);
+  const CcwLoop L = counter_clockwise(loop, uses);
+  std::vector<int> seams;
+  for (int p = 0; p < L.size(); ++p)
+    if (L.D[p].seam) seams.push_back(p);
+  if (!seams.empty()) return periodic_region(patch, outer, L, seams, options);
+
+  const Corners corners = find_corners(patch, L, junction_turns(L), options);
+  std::vector<int> side_start;
+  const std::vector<Chain> sides = sides_between(patch, outer, L, corners, side_start);
+  const std::array<Chain, 4> S = {sides[0], sides[1], sides[2], sides[3]};
+  FaceRegion region;
+  assign_sides(region, patch, outer, S, jmin_side(patch, S, side_start, corners.origin));
+  region.description = corners.description;
+  if (corners.collapse_at >= 0) region.description += ", three-sided (collapsed corner)";
   return region;
 }
 
