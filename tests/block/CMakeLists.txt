@@ -5,7 +5,8 @@
 sg_test(block_test SOURCES interval_assignment_test.cpp blocks_file_test.cpp
         DEPS sg::block sg::io LABELS block TIMEOUT 60)
 if(TARGET sg-block AND TARGET sg-tfi AND TARGET sg-import)
-  sg_test(block_model_test SOURCES block_model_test.cpp DEPS sg::block sg::grid sg::io ${SG_OCCT_LIBS}
+  # TKFillet only for the filleted box the test makes.
+  sg_test(block_model_test SOURCES block_model_test.cpp DEPS sg::block sg::grid sg::io ${SG_OCCT_LIBS} TKFillet
           LABELS block cli TIMEOUT 180)
   target_include_directories(block_model_test SYSTEM PRIVATE ${SG_OCCT_INCLUDE_DIR})
   set_tests_properties(block_model_test PROPERTIES SKIP_RETURN_CODE 77)

@@ -11,8 +11,15 @@
 
 #include "test_support.h"
 
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepFilletAPI_MakeFillet.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
 #include <STEPControl_Writer.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
 
 #include <catch2/catch.hpp>
 
@@ -274,4 +281,82 @@ TEST_CASE("sg-block: a tanh edge is stretched the same in both faces", "[block][
       CHECK(first == Approx(0.1).epsilon(1e-6));
     }
   check_watertight(m);
+}
+
+TEST_CASE("sg-block: a box with filleted edges (three-sided sphere corners)", "[block][cli]") {
+  const double a = 20, r = 3;
+  const std::string step = work().file("fillet-box.step");
+  {
+    const TopoDS_Shape box = BRepPrimAPI_MakeBox(a, a, a).Shape();
+    BRepFilletAPI_MakeFillet fillet(box);
+    for (TopExp_Explorer e(box, TopAbs_EDGE); e.More(); e.Next())
+      fillet.Add(r, TopoDS::Edge(e.Current()));
+    STEPControl_Writer w;
+    w.Transfer(fillet.Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "fillet-box", 1);
+  // 6 flat faces, 12 cylindrical fillets, 8 spherical corners: every face one block.
+  CHECK(m.pf.patches.size() == 26);
+  CHECK(m.bf.blocks.size() == 26);
+  int collapsed = 0;
+  for (const io::Block& b : m.bf.blocks) {
+    bool point = false;
+    for (const io::BlockSide& s : b.sides) {
+      bool no_length = s.kind == io::BlockSideKind::point;
+      for (const io::BlockSegment& g : s.segments) no_length = m.bf.find_edge(g.edge)->length == 0;
+      point = point || no_length;
+    }
+    collapsed += point;
+    INFO("block " << b.id << " on a " << m.pf.find_patch(b.patch)->source_type);
+    CHECK(point == (m.pf.find_patch(b.patch)->source_type == "sphere"));
+  }
+  CHECK(collapsed == 8); // the sphere corners are three-sided: a collapsed side (pole or point)
+  // Every node on a sphere corner lies on its sphere: distance r from the nearest box corner
+  // pulled in by r.
+  for (const io::Grid& g : m.g) {
+    if (m.pf.find_patch(g.patch_id)->source_type != "sphere") continue;
+    for (size_t n = 0; n < g.node_count(); ++n) {
+      const Vec3 p{g.x[n], g.y[n], g.z[n]};
+      const Vec3 c{p.x < a / 2 ? r : a - r, p.y < a / 2 ? r : a - r, p.z < a / 2 ? r : a - r};
+      CHECK(std::abs(distance(p, c) - r) <= 1e-7 * r);
+    }
+  }
+  CHECK(check_watertight(m) > 500);
+  check_blocks(m, true);
+  check_spacing(m);
+}
+
+TEST_CASE("sg-block: a triangular prism (three-sided faces collapse a corner)", "[block][cli]") {
+  const std::string step = work().file("prism.step");
+  {
+    BRepBuilderAPI_MakePolygon triangle(gp_Pnt(0, 0, 0), gp_Pnt(12, 0, 0), gp_Pnt(3, 9, 0), true);
+    const TopoDS_Face face = BRepBuilderAPI_MakeFace(triangle.Wire());
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, 10)).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "prism", 1);
+  REQUIRE(m.bf.blocks.size() == 5);
+  int point_sides = 0;
+  for (size_t k = 0; k < m.g.size(); ++k)
+    for (int s = 0; s < 4; ++s)
+      if (m.bf.blocks[k].sides[s].kind == io::BlockSideKind::point) {
+        ++point_sides;
+        // All nodes of the collapsed side at its vertex, bit for bit.
+        const io::Grid& g = m.g[k];
+        const Vec3 v = m.bf.find_vertex(m.bf.blocks[k].sides[s].vertex)->point;
+        const int n = s < 2 ? g.nj : g.ni;
+        for (int q = 0; q < n; ++q) {
+          const int i = s < 2 ? (s == 0 ? 0 : g.ni - 1) : q,
+                    j = s < 2 ? q : (s == 2 ? 0 : g.nj - 1);
+          CHECK(same_bits(g.point(i, j), v));
+        }
+      }
+  CHECK(point_sides == 2); // the two triangles
+  // Interfaces: each of the 9 edges is shared by two faces.
+  CHECK(m.bf.free_sides.empty());
+  CHECK(check_watertight(m) > 100);
+  check_blocks(m, true);
+  check_spacing(m);
 }
