@@ -23,7 +23,7 @@ function(sg_test name)
                                           SKIP_RETURN_CODE 77)
 endfunction()
 
-foreach(dir core nurbs io sample cad grid fit smooth quality export cli samples)
+foreach(dir core nurbs io sample cad grid block fit smooth quality export cli samples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
