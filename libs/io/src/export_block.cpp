@@ -1,5 +1,7 @@
 #include "surfgrid/io/export_block.h"
 
+#include "surfgrid/io/block_grids.h"
+
 #include "surfgrid/core/error.h"
 
 #include <algorithm>
@@ -15,24 +17,6 @@ ByteOrder native_byte_order() {
   unsigned char first;
   std::memcpy(&first, &probe, 1);
   return first == 1 ? ByteOrder::little_endian : ByteOrder::big_endian;
-}
-
-int side_nodes(const Grid& grid, Side side) {
-  return side == Side::imin || side == Side::imax ? grid.nj : grid.ni;
-}
-
-std::array<int, 2> side_node(const Grid& grid, Side side, int k) {
-  switch (side) {
-  case Side::imin:
-    return {0, k};
-  case Side::imax:
-    return {grid.ni - 1, k};
-  case Side::jmin:
-    return {k, 0};
-  case Side::jmax:
-    return {k, grid.nj - 1};
-  }
-  return {0, 0};
 }
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/io/block_grids.h"
 
 #include <cgnslib.h>
 

@@ -1,6 +1,6 @@
 #include "surfgrid/io/export_connectivity.h"
 
-#include "surfgrid/core/error.h"
+#include "surfgrid/io/block_grids.h"
 
 #include <map>
 
@@ -15,29 +15,12 @@ std::string edge_name(int edge) {
 std::map<int, size_t> index_by_block(const BlocksFile& blocks, const std::string& blocks_path,
                                      const std::string& blocks_hash,
                                      const std::vector<ExportBlock>& exported) {
+  std::vector<const Grid*> grids;
+  std::vector<std::string> names;
+  for (const ExportBlock& e : exported) grids.push_back(e.grid), names.push_back(e.name);
+  const auto of = blocks_of_grids(blocks, blocks_path, blocks_hash, grids, names);
   std::map<int, size_t> index;
-  for (size_t k = 0; k < exported.size(); ++k) {
-    const Grid& g = *exported[k].grid;
-    const std::string place = "grid " + exported[k].name;
-    if (g.block_id == 0)
-      throw_bad_input(blocks_path, place, "was not made from a blocks file (sg-tfi --blocks)");
-    if (g.blocks_hash != blocks_hash)
-      throw_bad_input(blocks_path, place,
-                      "was made from another blocks file ('" + g.blocks_file + "', hash " +
-                          g.blocks_hash.substr(0, 12) + ")");
-    const Block* b = blocks.find_block(g.block_id);
-    if (!b)
-      throw_bad_input(blocks_path, place,
-                      "names block " + std::to_string(g.block_id) + ", which the file lacks");
-    if (b->ni != g.ni || b->nj != g.nj)
-      throw_bad_input(blocks_path, place,
-                      "is " + std::to_string(g.ni) + "x" + std::to_string(g.nj) + ", block " +
-                          std::to_string(b->id) + " is " + std::to_string(b->ni) + "x" +
-                          std::to_string(b->nj));
-    if (!index.emplace(g.block_id, k).second)
-      throw_bad_input(blocks_path, place,
-                      "is block " + std::to_string(g.block_id) + " a second time");
-  }
+  for (size_t k = 0; k < of.size(); ++k) index[of[k]->id] = k;
   return index;
 }
 

@@ -60,11 +60,6 @@ struct ExportBlock {
   std::vector<ExportBoundary> boundaries;
 };
 
-/// Number of nodes along `side` of a grid (nj for imin/imax, ni for jmin/jmax).
-int side_nodes(const Grid& grid, Side side);
-/// Grid indices (i, j) of node k along `side` (k counted as in SideRange).
-std::array<int, 2> side_node(const Grid& grid, Side side, int k);
-
 /// Floating-point width of the coordinates (and fields) in the output.
 enum class Precision { double_precision, single_precision };
 /// Byte order of binary output.
