@@ -29,16 +29,19 @@ TEST_CASE("quality_gate parses the documented forms", "[quality]") {
   CHECK(g.op == GateOp::eq);
   g = parse_gate("count_nonfinite.condition<=2");
   CHECK(g.metric == "nonfinite.condition");
+  g = parse_gate("model.unmatched==0");
+  CHECK(g.stat == "model");
+  CHECK(g.metric == "unmatched");
   g = parse_gate("max.node_orthogonality!=-1e-3");
   CHECK(g.op == GateOp::ne);
   CHECK(g.threshold == -1e-3);
 }
 
 TEST_CASE("quality_gate rejects malformed expressions as usage errors", "[quality]") {
-  for (const char* bad :
-       {"min.scaled_jacobian", "min.scaled_jacobian>=", "scaled_jacobian>=0.3", "median.skew<1",
-        "min.no_such_metric>=0", "min.skew>=abc", "min.skew>=1x", "count_foldd==0",
-        "count_folded.skew==0", "min.skew=>1", ">=0.3", "", "min.skew>=nan"}) {
+  for (const char* bad : {"min.scaled_jacobian", "min.scaled_jacobian>=", "scaled_jacobian>=0.3",
+                          "median.skew<1", "min.no_such_metric>=0", "min.skew>=abc", "min.skew>=1x",
+                          "count_foldd==0", "count_folded.skew==0", "min.skew=>1", ">=0.3", "",
+                          "min.skew>=nan", "model.gaps==0", "model>=1"}) {
     INFO(bad);
     try {
       parse_gate(bad);
@@ -72,4 +75,16 @@ TEST_CASE("quality_gate evaluates with the margin of failure", "[quality]") {
   CHECK_FALSE(missing.passed);
   CHECK(std::isnan(missing.value));
   CHECK_THAT(missing.note, Catch::Contains("--surface"));
+}
+
+TEST_CASE("quality_gate evaluates model gates once, on the model", "[quality][model]") {
+  ModelQuality model;
+  model.unmatched = 2;
+  auto r = evaluate_model_gate(parse_gate("model.unmatched==0"), model);
+  CHECK(r.grid == "model");
+  CHECK_FALSE(r.passed);
+  CHECK(r.value == 2);
+  CHECK(r.margin == 2);
+  model.unmatched = 0;
+  CHECK(evaluate_model_gate(parse_gate("model.unmatched==0"), model).passed);
 }

@@ -9,8 +9,8 @@ int main(int argc, char** argv) {
   sg::ToolInfo info;
   info.name = "sg-quality";
   info.usage = "sg-quality GRID.sgrid [GRID2.sgrid ...] [--surface PATCHES.nurbs.json] "
-               "[--json FILE|-] [--csv FILE] [--html FILE] [--require EXPR ...] "
-               "[--color-by METRIC]";
+               "[--blocks MODEL.blocks.json] [--json FILE|-] [--csv FILE] [--html FILE] "
+               "[--require EXPR ...] [--color-by METRIC] [--worst N] [--summary]";
   info.description =
       "Computes the Verdict (vtkMeshQuality), CFD and conformality metrics of every cell of "
       "each grid, prints a table of their statistics (min, percentiles, max, mean, worst cells) "
@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
       "are compared side by side. Gates (--require) make it a Makefile check.";
   info.epilog =
       "Gate expressions: STAT.METRIC OP NUMBER, STAT one of min max mean p1 p5 p50 p95 p99, OP "
-      "one of >= <= > < == !=, or count_folded / count_degenerate / count_cells OP NUMBER.\n"
+      "one of >= <= > < == !=, or count_folded / count_degenerate / count_cells OP NUMBER, or "
+      "(with --blocks) model.FIGURE OP NUMBER, e.g. 'model.unmatched==0'.\n"
       "Example: sg-quality f3.tfi.sgrid f3.ell.sgrid --html q.html --require "
       "'min.scaled_jacobian>=0.3' --require 'count_folded==0'\n"
       "A failed gate exits 3 and names the gate, the grid and by how much it missed.\n"
@@ -30,7 +31,11 @@ int main(int argc, char** argv) {
                                    "grid files (.sgrid), positional")(
             "surface", sg::po::value<std::string>(),
             "patch file (.nurbs.json) the grids lie on: adds surface distances")(
-            "json", sg::po::value<std::string>(), "write the JSON report to FILE ('-': stdout)")(
+            "blocks", sg::po::value<std::string>(),
+            "the blocks file the grids were made from (sg-tfi --blocks): adds the model section "
+            "(unmatched interface nodes, holes, spacing jumps across interfaces, growth ratio) "
+            "and model.FIGURE gates")("json", sg::po::value<std::string>(),
+                                      "write the JSON report to FILE ('-': stdout)")(
             "csv", sg::po::value<std::string>(), "write every cell's metrics to FILE")(
             "html", sg::po::value<std::string>(), "write a self-contained HTML page to FILE")(
             "require", sg::po::value<std::vector<std::string>>()->composing(),
@@ -47,6 +52,7 @@ int main(int argc, char** argv) {
         sg::quality::QualityOptions options;
         if (vm.count("grids")) options.grid_paths = vm["grids"].as<std::vector<std::string>>();
         if (vm.count("surface")) options.surface_path = vm["surface"].as<std::string>();
+        if (vm.count("blocks")) options.blocks_path = vm["blocks"].as<std::string>();
         if (vm.count("json")) options.json_path = vm["json"].as<std::string>();
         if (vm.count("csv")) options.csv_path = vm["csv"].as<std::string>();
         if (vm.count("html")) options.html_path = vm["html"].as<std::string>();

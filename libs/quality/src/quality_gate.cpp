@@ -2,6 +2,7 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/quality/metric_table.h"
+#include "surfgrid/quality/model_quality.h"
 #include "surfgrid/quality/quality_report.h"
 
 #include <cmath>
@@ -35,6 +36,39 @@ double statistic(const MetricStatistics& s, const std::string& stat) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// Sets passed and margin from r.value and the gate (a NaN value fails).
+void compare(GateResult& r) {
+  const Gate& gate = r.gate;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double v = r.value, t = gate.threshold;
+  if (std::isnan(v)) {
+    r.passed = false;
+    r.margin = nan;
+    return;
+  }
+  switch (gate.op) {
+  case GateOp::ge:
+    r.passed = v >= t, r.margin = t - v;
+    break;
+  case GateOp::le:
+    r.passed = v <= t, r.margin = v - t;
+    break;
+  case GateOp::gt:
+    r.passed = v > t, r.margin = t - v;
+    break;
+  case GateOp::lt:
+    r.passed = v < t, r.margin = v - t;
+    break;
+  case GateOp::eq:
+    r.passed = v == t, r.margin = std::fabs(v - t);
+    break;
+  case GateOp::ne:
+    r.passed = v != t, r.margin = 0;
+    break;
+  }
+  if (r.passed) r.margin = 0;
+}
+
 } // namespace
 
 const char* gate_op_text(GateOp op) {
@@ -66,7 +100,16 @@ Gate parse_gate(const std::string& text) {
   Gate gate;
   gate.text = text;
   const std::string head = m[1], tail = m[2], op = m[3], number = m[4];
-  if (head.rfind("count_", 0) == 0) {
+  double unused = 0;
+  if (head == "model") {
+    if (!model_figure(ModelQuality{}, tail, unused))
+      bad_gate(text, "unknown model figure '" + tail +
+                         "' (unmatched, interface_nodes, max_gap, max_gap_relative, "
+                         "undeclared_free_edges, open_by_omission, skipped_faces, "
+                         "max_interface_jump, max_growth_ratio, blocks)");
+    gate.stat = head;
+    gate.metric = tail;
+  } else if (head.rfind("count_", 0) == 0) {
     gate.stat = "count";
     gate.metric = head.substr(6);
     if (gate.metric == "nonfinite") {
@@ -128,33 +171,19 @@ GateResult evaluate_gate(const Gate& gate, const GridQuality& grid) {
       if (std::isnan(r.value)) r.note = "no finite value of " + gate.metric;
     }
   }
-  const double v = r.value, t = gate.threshold;
-  if (std::isnan(v)) {
-    r.passed = false;
-    r.margin = nan;
-    return r;
+  compare(r);
+  return r;
+}
+
+GateResult evaluate_model_gate(const Gate& gate, const ModelQuality& model) {
+  GateResult r;
+  r.gate = gate;
+  r.grid = "model";
+  if (!model_figure(model, gate.metric, r.value)) {
+    r.value = std::numeric_limits<double>::quiet_NaN();
+    r.note = "no model figure " + gate.metric;
   }
-  switch (gate.op) {
-  case GateOp::ge:
-    r.passed = v >= t, r.margin = t - v;
-    break;
-  case GateOp::le:
-    r.passed = v <= t, r.margin = v - t;
-    break;
-  case GateOp::gt:
-    r.passed = v > t, r.margin = t - v;
-    break;
-  case GateOp::lt:
-    r.passed = v < t, r.margin = v - t;
-    break;
-  case GateOp::eq:
-    r.passed = v == t, r.margin = std::fabs(v - t);
-    break;
-  case GateOp::ne:
-    r.passed = v != t, r.margin = 0;
-    break;
-  }
-  if (r.passed) r.margin = 0;
+  compare(r);
   return r;
 }
 

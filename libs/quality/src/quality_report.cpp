@@ -2,6 +2,9 @@
 
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/read_bytes.h"
+#include "surfgrid/core/sha256.h"
+#include "surfgrid/io/block_grids.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/quality/metric_table.h"
 #include "surfgrid/quality/quality_gate.h"
@@ -74,6 +77,23 @@ const io::Patch& matching_patch(const io::PatchFile& patches, const io::Grid& gr
   return *found;
 }
 
+ModelQuality model_of(const QualityReport& report, const std::string& blocks_path) {
+  const std::string bytes = read_file_bytes(blocks_path);
+  const io::BlocksFile blocks = io::parse_blocks_file(bytes, blocks_path);
+  std::vector<const io::Grid*> grids;
+  std::vector<std::string> names;
+  std::vector<double> growth;
+  for (const GridQuality& q : report.grids) {
+    grids.push_back(&q.grid), names.push_back(q.name);
+    const MetricStatistics* s = q.find("growth_ratio");
+    growth.push_back(s ? s->max : NAN);
+  }
+  const auto of = io::blocks_of_grids(blocks, blocks_path, sha256_hex(bytes), grids, names);
+  ModelQuality model = model_quality(blocks, of, grids, growth);
+  model.blocks_file = blocks_path;
+  return model;
+}
+
 } // namespace
 
 QualityReport run_quality_report(const QualityOptions& options, std::ostream& out) {
@@ -96,8 +116,19 @@ QualityReport run_quality_report(const QualityOptions& options, std::ostream& ou
       surface = &matching_patch(patches, grid, path, options.surface_path).surface;
     report.grids.push_back(grid_quality(grid, path, surface, options.worst));
   }
+  if (!options.blocks_path.empty()) {
+    report.model = model_of(report, options.blocks_path);
+    report.has_model = true;
+  }
+  for (const auto& gate : gates) {
+    if (gate.stat != "model") continue;
+    if (!report.has_model)
+      throw_usage("--require '" + gate.text + "': model gates need --blocks MODEL.blocks.json");
+    report.gates.push_back(evaluate_model_gate(gate, report.model));
+  }
   for (const auto& grid : report.grids)
-    for (const auto& gate : gates) report.gates.push_back(evaluate_gate(gate, grid));
+    for (const auto& gate : gates)
+      if (gate.stat != "model") report.gates.push_back(evaluate_gate(gate, grid));
 
   if (!options.csv_path.empty())
     write_file_atomically(

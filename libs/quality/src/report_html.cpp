@@ -1,9 +1,8 @@
 #include "surfgrid/quality/report_html.h"
-#include "surfgrid/core/numbers.h"
-
-#include "surfgrid/core/xml_escaped.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/numbers.h"
+#include "surfgrid/core/xml_escaped.h"
 #include "surfgrid/quality/metric_table.h"
 #include "surfgrid/quality/report_text.h"
 
@@ -64,11 +63,16 @@ struct Projection {
 // (|cos| between the view direction and the grid's area-weighted mean normal below 0.5); then
 // the first of a fixed list of azimuths (steps of 30 deg) and elevations that sees it at least
 // that well, or the best of them. A fixed list keeps the picture reproducible.
-std::pair<double, double> view_angles(const io::Grid& g) {
+// Several grids (a whole model) are seen along the mean normal of all their cells.
+std::pair<double, double> view_angles(const std::vector<const io::Grid*>& grids) {
   Vec3 normal;
-  for (int j = 0; j + 1 < g.nj; ++j)
-    for (int i = 0; i + 1 < g.ni; ++i)
-      normal += cross(g.point(i + 1, j + 1) - g.point(i, j), g.point(i, j + 1) - g.point(i + 1, j));
+  for (const io::Grid* grid : grids) {
+    const io::Grid& g = *grid;
+    for (int j = 0; j + 1 < g.nj; ++j)
+      for (int i = 0; i + 1 < g.ni; ++i)
+        normal +=
+            cross(g.point(i + 1, j + 1) - g.point(i, j), g.point(i, j + 1) - g.point(i + 1, j));
+  }
   const double length = norm(normal);
   double best_az = -35, best_el = 30, best = -1;
   if (!(length > 0)) return {best_az, best_el};
@@ -86,26 +90,28 @@ std::pair<double, double> view_angles(const io::Grid& g) {
   return {best_az, best_el};
 }
 
-Projection fit_projection(const io::Grid& g, double width, double height) {
+Projection fit_projection(const std::vector<const io::Grid*>& grids, double width, double height) {
   Projection pr;
-  const auto [az_deg, el_deg] = view_angles(g);
+  const auto [az_deg, el_deg] = view_angles(grids);
   pr.azimuth = az_deg, pr.elevation = el_deg;
   const double az = az_deg * kPi / 180, el = el_deg * kPi / 180;
   pr.ca = std::cos(az), pr.sa = std::sin(az), pr.ce = std::cos(el), pr.se = std::sin(el);
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (size_t k = 0; k < g.node_count(); ++k) {
-    const double c[3] = {g.x[k], g.y[k], g.z[k]};
-    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], c[d]), hi[d] = std::max(hi[d], c[d]);
-  }
+  for (const io::Grid* g : grids)
+    for (size_t k = 0; k < g->node_count(); ++k) {
+      const double c[3] = {g->x[k], g->y[k], g->z[k]};
+      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], c[d]), hi[d] = std::max(hi[d], c[d]);
+    }
   pr.cx = 0.5 * (lo[0] + hi[0]), pr.cy = 0.5 * (lo[1] + hi[1]), pr.cz = 0.5 * (lo[2] + hi[2]);
   double sx_lo = INFINITY, sx_hi = -INFINITY, sy_lo = INFINITY, sy_hi = -INFINITY;
   pr.scale = 1, pr.ox = 0, pr.oy = 0;
-  for (size_t k = 0; k < g.node_count(); ++k) {
-    double sx, sy, d;
-    pr.screen({g.x[k], g.y[k], g.z[k]}, sx, sy, d);
-    sx_lo = std::min(sx_lo, sx), sx_hi = std::max(sx_hi, sx);
-    sy_lo = std::min(sy_lo, sy), sy_hi = std::max(sy_hi, sy);
-  }
+  for (const io::Grid* g : grids)
+    for (size_t k = 0; k < g->node_count(); ++k) {
+      double sx, sy, d;
+      pr.screen({g->x[k], g->y[k], g->z[k]}, sx, sy, d);
+      sx_lo = std::min(sx_lo, sx), sx_hi = std::max(sx_hi, sx);
+      sy_lo = std::min(sy_lo, sy), sy_hi = std::max(sy_hi, sy);
+    }
   const double margin = 14;
   const double w = std::max(sx_hi - sx_lo, 1e-300), h = std::max(sy_hi - sy_lo, 1e-300);
   pr.scale = std::min((width - 2 * margin) / w, (height - 2 * margin) / h);
@@ -126,47 +132,57 @@ std::pair<double, double> colour_range(const QualityReport& report, const Metric
   return {percentile_of_sorted(bad, 1), percentile_of_sorted(bad, 99)};
 }
 
-void grid_view(const GridQuality& q, const MetricInfo& metric, std::pair<double, double> range,
-               std::ostream& out) {
+// The cells of one grid, or of every grid of a model in one view (`grids` > 1: one projection,
+// one colour scale, folded cells marked; worst cells are marked only in a single grid's view).
+void grid_view(const std::vector<const GridQuality*>& grids, const std::string& title,
+               const MetricInfo& metric, std::pair<double, double> range, double width,
+               double height, std::ostream& out) {
   const double b_lo = range.first, b_hi = range.second;
-  const double width = 460, height = 360;
-  const auto& g = q.grid;
-  const auto& m = q.cells;
-  const auto& values = m.*metric.field;
   out << "<svg class=\"view\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width
       << "\" height=\"" << height << "\" viewBox=\"0 0 " << width << " " << height << "\">\n";
-  out << "<title>" << xml_escaped(q.name) << " coloured by " << metric.name << "</title>\n";
-  if (values.empty()) {
+  out << "<title>" << xml_escaped(title) << " coloured by " << metric.name << "</title>\n";
+  size_t cells = 0;
+  std::vector<const io::Grid*> nodes;
+  for (const GridQuality* q : grids)
+    if (!(q->cells.*metric.field).empty())
+      cells += q->cells.cell_count(), nodes.push_back(&q->grid);
+  if (nodes.empty()) {
     out << "<text x=\"20\" y=\"40\">" << metric.name
         << " not computed for this grid</text></svg>\n";
     return;
   }
-  const Projection pr = fit_projection(g, width, height);
+  const Projection pr = fit_projection(nodes, width, height);
   auto shade = [&](double v) {
     if (!is_usable_value(v)) return colour(NAN);
     return colour(b_hi > b_lo ? (badness(metric, v) - b_lo) / (b_hi - b_lo) : 0.0);
   };
-  const int stride = std::max(1, int(std::ceil(std::sqrt(double(m.cell_count()) / 40000.0))));
+  const int stride = std::max(1, int(std::ceil(std::sqrt(double(cells) / 40000.0))));
   struct Poly {
     double depth;
     double x[4], y[4];
     double value;
   };
   std::vector<Poly> polys;
-  for (int j = 0; j < m.cells_j; j += stride)
-    for (int i = 0; i < m.cells_i; i += stride) {
-      const int i1 = std::min(i + stride, m.cells_i), j1 = std::min(j + stride, m.cells_j);
-      const Vec3 c[4] = {g.point(i, j), g.point(i1, j), g.point(i1, j1), g.point(i, j1)};
-      Poly p;
-      p.depth = 0;
-      for (int k = 0; k < 4; ++k) {
-        double d;
-        pr.screen(c[k], p.x[k], p.y[k], d);
-        p.depth += 0.25 * d;
+  for (const GridQuality* q : grids) {
+    const auto& g = q->grid;
+    const auto& m = q->cells;
+    const auto& values = m.*metric.field;
+    if (values.empty()) continue;
+    for (int j = 0; j < m.cells_j; j += stride)
+      for (int i = 0; i < m.cells_i; i += stride) {
+        const int i1 = std::min(i + stride, m.cells_i), j1 = std::min(j + stride, m.cells_j);
+        const Vec3 c[4] = {g.point(i, j), g.point(i1, j), g.point(i1, j1), g.point(i, j1)};
+        Poly p;
+        p.depth = 0;
+        for (int k = 0; k < 4; ++k) {
+          double d;
+          pr.screen(c[k], p.x[k], p.y[k], d);
+          p.depth += 0.25 * d;
+        }
+        p.value = values[m.cell_index(i, j)];
+        polys.push_back(p);
       }
-      p.value = values[m.cell_index(i, j)];
-      polys.push_back(p);
-    }
+  }
   std::stable_sort(polys.begin(), polys.end(),
                    [](const Poly& a, const Poly& b) { return a.depth < b.depth; });
   out << "<g stroke=\"#333\" stroke-width=\"0.3\" stroke-linejoin=\"round\">\n";
@@ -176,25 +192,30 @@ void grid_view(const GridQuality& q, const MetricInfo& metric, std::pair<double,
     out << "\" fill=\"" << shade(p.value) << "\"/>\n";
   }
   out << "</g>\n";
-  auto mark = [&](int i, int j, const char* stroke, const std::string& label) {
-    const Vec3 centre =
-        0.25 * (g.point(i, j) + g.point(i + 1, j) + g.point(i + 1, j + 1) + g.point(i, j + 1));
-    double sx, sy, d;
-    pr.screen(centre, sx, sy, d);
-    out << "<circle cx=\"" << fixed(sx) << "\" cy=\"" << fixed(sy)
-        << "\" r=\"7\" fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"2\"><title>"
-        << xml_escaped(label) << "</title></circle>\n";
-  };
   size_t shown = 0;
-  for (const auto& c : m.folded_cells)
-    if (shown++ < 200)
-      mark(c.i, c.j, "#e0129a",
-           "folded cell (" + std::to_string(c.i) + "," + std::to_string(c.j) + ")");
-  if (const auto* s = q.find(metric.name))
-    for (const auto& w : s->worst)
-      mark(w.i, w.j, "#000",
-           "worst " + metric.name + " (" + std::to_string(w.i) + "," + std::to_string(w.j) +
-               ") = " + num(w.value));
+  for (const GridQuality* q : grids) {
+    const auto& g = q->grid;
+    auto mark = [&](int i, int j, const char* stroke, const std::string& label) {
+      const Vec3 centre =
+          0.25 * (g.point(i, j) + g.point(i + 1, j) + g.point(i + 1, j + 1) + g.point(i, j + 1));
+      double sx, sy, d;
+      pr.screen(centre, sx, sy, d);
+      out << "<circle cx=\"" << fixed(sx) << "\" cy=\"" << fixed(sy)
+          << "\" r=\"7\" fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"2\"><title>"
+          << xml_escaped(label) << "</title></circle>\n";
+    };
+    const std::string where = grids.size() > 1 ? q->name + " " : std::string();
+    for (const auto& c : q->cells.folded_cells)
+      if (shown++ < 200)
+        mark(c.i, c.j, "#e0129a",
+             where + "folded cell (" + std::to_string(c.i) + "," + std::to_string(c.j) + ")");
+    if (grids.size() == 1)
+      if (const auto* s = q->find(metric.name))
+        for (const auto& w : s->worst)
+          mark(w.i, w.j, "#000",
+               "worst " + metric.name + " (" + std::to_string(w.i) + "," + std::to_string(w.j) +
+                   ") = " + num(w.value));
+  }
   // Legend: the colour bar with the metric values at its ends (good on the left).
   const double lx = 14, ly = height - 22, lw = 160;
   out << "<g font-size=\"10\">";
@@ -277,6 +298,29 @@ void statistics_table(const GridQuality& q, std::ostream& out) {
 
 } // namespace
 
+// The whole model in one view, its watertightness figures and its gates.
+void model_section(const QualityReport& report, const MetricInfo& metric,
+                   std::pair<double, double> range, std::ostream& out) {
+  const ModelQuality& m = report.model;
+  out << "<section class=\"grid\">\n<h2>Model " << xml_escaped(m.blocks_file) << "</h2>\n<p>"
+      << m.blocks << " blocks, " << m.interface_nodes
+      << " interface nodes, unmatched: <span class=\"" << (m.unmatched ? "fail" : "pass") << "\">"
+      << m.unmatched << "</span> (largest gap " << num(m.max_gap)
+      << "), undeclared free cell edges: <span class=\""
+      << (m.undeclared_free_edges ? "fail" : "pass") << "\">" << m.undeclared_free_edges
+      << "</span>, faces left out by the blocking: " << m.skipped_faces << "<br>max interface jump "
+      << num(m.max_interface_jump) << ", max growth ratio " << num(m.max_growth_ratio) << "</p>\n";
+  for (const auto& r : report.gates)
+    if (r.grid == "model")
+      out << "<div class=\"" << (r.passed ? "pass" : "fail") << "\">"
+          << (r.passed ? "PASS " : "FAIL ") << xml_escaped(r.gate.text) << ": " << num(r.value)
+          << "</div>\n";
+  std::vector<const GridQuality*> grids;
+  for (const GridQuality& q : report.grids) grids.push_back(&q);
+  grid_view(grids, "model", metric, range, 940, 620, out);
+  out << "</section>\n";
+}
+
 void write_html_report(const QualityReport& report, const std::string& color_by,
                        std::ostream& out) {
   const MetricInfo* metric = find_metric(color_by);
@@ -298,6 +342,7 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
       << "), blue good, red bad; black circles: its worst cells; magenta circles: folded cells. "
          "Orthographic view from azimuth/elevation (degrees, top right of each picture).</p>\n";
   const auto range = colour_range(report, *metric);
+  if (report.has_model) model_section(report, *metric, range, out);
   out << "<div class=\"grids\">\n";
   static const char* main_metrics[] = {"scaled_jacobian",      "skew",
                                        "equiangle_skew",       "orthogonality",
@@ -319,7 +364,7 @@ void write_html_report(const QualityReport& report, const std::string& color_by,
             << (r.passed ? "PASS " : "FAIL ") << xml_escaped(r.gate.text) << ": " << num(r.value)
             << (r.passed ? "" : " (missed by " + num(r.margin) + ")") << xml_escaped(r.note)
             << "</div>\n";
-    grid_view(q, *metric, range, out);
+    grid_view({&q}, q.name, *metric, range, 460, 360, out);
     out << "<div class=\"hists\">\n";
     for (const char* name : main_metrics) {
       const auto* s = q.find(name);

@@ -100,6 +100,22 @@ std::string json_report(const QualityReport& report) {
     comparison.push_back(c);
   }
   root["comparison"] = comparison;
+  if (report.has_model) {
+    const ModelQuality& m = report.model;
+    root["model"] = {{"blocks_file", m.blocks_file},
+                     {"blocks", m.blocks},
+                     {"interface_nodes", m.interface_nodes},
+                     {"unmatched", m.unmatched},
+                     {"max_gap", number(m.max_gap)},
+                     {"model_size", number(m.model_size)},
+                     {"max_gap_relative", number(m.max_gap_relative)},
+                     {"undeclared_free_edges", m.undeclared_free_edges},
+                     {"open_by_omission", m.open_by_omission},
+                     {"skipped_faces", m.skipped_faces},
+                     {"max_interface_jump", number(m.max_interface_jump)},
+                     {"worst_interface", m.worst_interface},
+                     {"max_growth_ratio", number(m.max_growth_ratio)}};
+  }
   ordered_json gates = ordered_json::array();
   for (const auto& r : report.gates) {
     ordered_json j;

@@ -61,6 +61,20 @@ void write_gates(const QualityReport& report, std::ostream& out, bool failed_onl
   }
 }
 
+// One paragraph: does the model close up, and how does the spacing jump across interfaces.
+void write_model(const QualityReport& report, std::ostream& out) {
+  if (!report.has_model) return;
+  const ModelQuality& m = report.model;
+  out << "model " << m.blocks_file << ": " << m.blocks << " blocks, " << m.interface_nodes
+      << " interface nodes, " << m.unmatched << " unmatched (largest gap " << number(m.max_gap)
+      << ", " << number(m.max_gap_relative) << " of the model size), " << m.undeclared_free_edges
+      << " undeclared free cell edges, " << m.open_by_omission << " open by omitted blocks, "
+      << m.skipped_faces << " faces left out by the blocking\n"
+      << "  max interface jump " << number(m.max_interface_jump)
+      << (m.worst_interface.empty() ? "" : " (" + m.worst_interface + ")") << ", max growth ratio "
+      << number(m.max_growth_ratio) << "\n";
+}
+
 } // namespace
 
 const char* worse_side_statistic(const MetricInfo& metric) {
@@ -124,6 +138,7 @@ void write_text_report(const QualityReport& report, std::ostream& out) {
       out << "  grid " << k + 1 << " = " << report.grids[k].name << "\n";
     out << "\n";
   }
+  write_model(report, out);
   write_gates(report, out, false);
 }
 
@@ -153,6 +168,7 @@ void write_summary_report(const QualityReport& report, std::ostream& out) {
                   number(area_ratio).c_str());
     out << buf;
   }
+  write_model(report, out);
   write_gates(report, out, true);
 }
 

@@ -3,6 +3,7 @@
 // Grammar (whitespace allowed between tokens; docs/quality-report.md "Gates"):
 //   gate   := term op number
 //   term   := stat "." metric        e.g. min.scaled_jacobian, p95.orthogonality
+//           | "model." figure        e.g. model.unmatched (model_quality.h model_figure names)
 //           | count                  count_folded, count_degenerate, count_cells,
 //                                    count_nonfinite.METRIC
 //   stat   := min | max | mean | p1 | p5 | p50 | p95 | p99
@@ -22,13 +23,14 @@
 
 namespace sg::quality {
 
-struct GridQuality; // quality_report.h
+struct GridQuality;  // quality_report.h
+struct ModelQuality; // model_quality.h
 
 enum class GateOp { ge, le, gt, lt, eq, ne };
 
 struct Gate {
   std::string text;   // as given
-  std::string stat;   // "min", ..., or "count"
+  std::string stat;   // "min", ..., "count" or "model"
   std::string metric; // metric name, or "folded", "degenerate", "cells", "nonfinite.METRIC"
   GateOp op = GateOp::ge;
   double threshold = 0;
@@ -45,6 +47,8 @@ struct GateResult {
 
 Gate parse_gate(const std::string& text);
 GateResult evaluate_gate(const Gate& gate, const GridQuality& grid);
+/// A gate whose stat is "model", on the model section; its grid is named "model".
+GateResult evaluate_model_gate(const Gate& gate, const ModelQuality& model);
 const char* gate_op_text(GateOp op);
 
 } // namespace sg::quality

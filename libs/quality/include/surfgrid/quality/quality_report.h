@@ -13,6 +13,8 @@
 // and evaluated on every grid after the reports are written; if any fails, run_quality_report
 // throws sg::Error(GateFailed, exit 3) naming each failed gate, the grid, the value and by how
 // much it missed.
+// With blocks_path, the grids are blocks of one model (sg-tfi --blocks): the report adds the
+// model section (model_quality.h) and `model.NAME` gates are evaluated once, on it.
 // Errors: unreadable or invalid grid/patch file, no matching patch, hash mismatch -> BadInput
 // (exit 2); unknown --color-by metric, bad --worst -> Usage (exit 1); output files -> Output (5).
 // Cost: cell_metrics() per grid plus one sort per metric; with a surface, projections dominate.
@@ -24,6 +26,7 @@
 #include "surfgrid/nurbs/bspline.h"
 #include "surfgrid/quality/cell_metrics.h"
 #include "surfgrid/quality/metric_statistics.h"
+#include "surfgrid/quality/model_quality.h"
 #include "surfgrid/quality/quality_gate.h"
 
 #include <iosfwd>
@@ -42,6 +45,7 @@ struct QualityOptions {
   std::string color_by = "scaled_jacobian"; // --color-by METRIC for the HTML view
   int worst = 5;                            // --worst N: worst cells listed per metric
   bool summary = false;                     // --summary: one line per grid, not the tables
+  std::string blocks_path; // --blocks MODEL.blocks.json: the grids are blocks of one model
 };
 
 struct GridQuality {
@@ -58,7 +62,9 @@ struct GridQuality {
 
 struct QualityReport {
   std::vector<GridQuality> grids;
-  std::vector<GateResult> gates; // filled by run_quality_report
+  bool has_model = false; // with --blocks: the model section (model_quality.h)
+  ModelQuality model;
+  std::vector<GateResult> gates; // filled by run_quality_report; model gates on grid "model"
 };
 
 /// Metrics and statistics of one in-memory grid (no I/O). surface may be null.
