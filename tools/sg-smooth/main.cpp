@@ -92,6 +92,15 @@ int main(int argc, char** argv) {
                                   std::to_string(patch->id) + " of " + patch_path +
                                   " (the grid was made on a different version of the patch)");
 
+        // A side shared with another block keeps its nodes, or the model would open there.
+        for (sg::io::Side side : sg::smooth::hold_shared_sides(grid, opt.boundary))
+          if (verbose)
+            std::fprintf(stderr, "sg-smooth: side %s is shared with another block: held\n",
+                         side == sg::io::Side::imin   ? "imin"
+                         : side == sg::io::Side::imax ? "imax"
+                         : side == sg::io::Side::jmin ? "jmin"
+                                                      : "jmax");
+
         sg::Progress progress("sg-smooth");
         opt.on_iteration = [&](const sg::smooth::IterationRecord& r) {
           char line[128];
@@ -106,6 +115,7 @@ int main(int argc, char** argv) {
           throw sg::Error(e.kind(), e.file().empty() ? grid_path : e.file(), e.place(), e.reason());
         }
         progress.done();
+        sg::smooth::keep_shared_nodes(grid, result.grid);
 
         if (vm.count("history")) {
           sg::write_file_atomically(

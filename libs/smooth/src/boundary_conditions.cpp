@@ -1,5 +1,7 @@
 #include "surfgrid/smooth/boundary_conditions.h"
 
+#include "surfgrid/io/block_grids.h"
+
 #include "surfgrid/core/error.h"
 
 #include <cmath>
@@ -68,6 +70,29 @@ BoundaryConditions parse_boundary_conditions(const std::string& text) {
     }
   }
   return bc;
+}
+
+std::vector<io::Side> hold_shared_sides(const io::Grid& grid, BoundaryConditions& conditions) {
+  std::vector<io::Side> held;
+  for (int s = 0; s < 4; ++s)
+    if (!grid.sides[size_t(s)].shared.empty() &&
+        conditions[size_t(s)].condition == SideCondition::orthogonal) {
+      conditions[size_t(s)].condition = SideCondition::dirichlet;
+      held.push_back(io::Side(s));
+    }
+  return held;
+}
+
+void keep_shared_nodes(const io::Grid& input, io::Grid& output) {
+  for (int s = 0; s < 4; ++s)
+    for (const auto& [first, last] : input.sides[size_t(s)].shared)
+      for (int k = first; k <= last; ++k) {
+        const auto ij = io::side_node(input, io::Side(s), k);
+        const int n = input.index(ij[0], ij[1]);
+        output.u[size_t(n)] = input.u[size_t(n)], output.v[size_t(n)] = input.v[size_t(n)];
+        output.x[size_t(n)] = input.x[size_t(n)], output.y[size_t(n)] = input.y[size_t(n)];
+        output.z[size_t(n)] = input.z[size_t(n)];
+      }
 }
 
 } // namespace sg::smooth

@@ -10,11 +10,19 @@
 // parse_boundary_conditions("all=orthogonal,imin=dirichlet-orthogonal:0.01"): items are applied
 // left to right; sides are imin, imax, jmin, jmax or all. Throws sg::Error(Usage) on anything
 // else (unknown side or kind, a spacing that is missing, not finite or <= 0).
+// hold_shared_sides: a side with nodes shared with another block (io::GridSide::shared, from
+// sg-tfi --blocks) must keep them, or the model opens: an orthogonal (sliding) condition there
+// becomes dirichlet (dirichlet_orthogonal already keeps its nodes); returns the sides changed.
+// keep_shared_nodes: copies the input's u, v, x, y, z of every shared node into the output, so
+// those nodes stay the CAD edge's points to the bit, whatever the solver evaluated there.
 #pragma once
+
+#include "surfgrid/io/grid.h"
 
 #include <array>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace sg::smooth {
 
@@ -29,5 +37,8 @@ using BoundaryConditions = std::array<SideBoundary, 4>; // indexed by io::Side
 
 BoundaryConditions parse_boundary_conditions(const std::string& text);
 const char* side_condition_name(SideCondition condition);
+
+std::vector<io::Side> hold_shared_sides(const io::Grid& grid, BoundaryConditions& conditions);
+void keep_shared_nodes(const io::Grid& input, io::Grid& output);
 
 } // namespace sg::smooth
