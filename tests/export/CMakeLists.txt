@@ -1,7 +1,7 @@
 # Exporters (libs/io export_*, plot3d) and sg-export, checked by our reader and by readers no one
 # here wrote (VTK, cgnscheck): see the Python scripts beside this file.
 find_library(SG_TEST_CGNS_LIBRARY NAMES cgns REQUIRED)
-sg_test(export_test SOURCES plot3d_test.cpp export_cgns_test.cpp
+sg_test(export_test SOURCES plot3d_test.cpp export_cgns_test.cpp block_orientation_test.cpp
         DEPS sg::io ${SG_TEST_CGNS_LIBRARY} LABELS export TIMEOUT 60)
 sg_test(export_readers_test SOURCES readers_test.cpp DEPS sg::io nlohmann_json::nlohmann_json
         LABELS export TIMEOUT 120)

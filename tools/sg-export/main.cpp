@@ -4,6 +4,8 @@
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 #include "surfgrid/core/tool_main.h"
+#include "surfgrid/io/block_grids.h"
+#include "surfgrid/io/block_orientation.h"
 #include "surfgrid/io/export_connectivity.h"
 #include "surfgrid/io/export_grids.h"
 #include "surfgrid/io/grid.h"
@@ -15,6 +17,7 @@
 #include "surfgrid/io/patch.h"
 #endif
 
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -85,6 +88,24 @@ int export_patches(const std::vector<std::string>& inputs, const std::string& fo
   (void)inputs, (void)output;
   sg::throw_usage("--format " + format + ": this build of sg-export has no STEP/IGES export");
 #endif
+}
+
+// Plot3D readers (hyperbolic marchers) march along i x j: every block turned so that its normal
+// agrees with its neighbours' across each interface and points out of a closed model.
+void orient_for_plot3d(const sg::io::BlocksFile& file, const std::string& path,
+                       const std::string& hash, std::vector<sg::io::Grid>& grids) {
+  std::vector<const sg::io::Grid*> pointers;
+  std::vector<std::string> names;
+  for (const auto& g : grids) pointers.push_back(&g), names.push_back(g.block_name);
+  const auto of = sg::io::blocks_of_grids(file, path, hash, pointers, names);
+  const sg::io::BlockTurns turns = sg::io::orient_blocks(file, of, pointers);
+  if (turns.conflicts)
+    std::fprintf(stderr,
+                 "sg-export: warning: %s: %d interfaces cannot be oriented consistently (a "
+                 "non-orientable set of blocks)\n",
+                 path.c_str(), turns.conflicts);
+  for (size_t k = 0; k < grids.size(); ++k)
+    if (turns.turn[k]) grids[k] = sg::io::reversed_in_i(grids[k]);
 }
 
 } // namespace
@@ -167,8 +188,11 @@ int main(int argc, char** argv) {
         if (vm.count("blocks")) {
           const std::string path = vm["blocks"].as<std::string>();
           const std::string bytes = sg::read_file_bytes(path);
-          sg::io::add_block_connectivity(sg::io::parse_blocks_file(bytes, path), path,
-                                         sg::sha256_hex(bytes), blocks);
+          const sg::io::BlocksFile file = sg::io::parse_blocks_file(bytes, path);
+          const std::string hash = sg::sha256_hex(bytes);
+          sg::io::add_block_connectivity(file, path, hash, blocks);
+          if (options.format == sg::io::ExportFormat::plot3d)
+            orient_for_plot3d(file, path, hash, grids);
         }
         sg::io::export_grids(blocks, output, options);
         return 0;
