@@ -21,10 +21,12 @@ void write_geometry(const std::string& name, const std::string& out) {
   const sg::io::PatchFile patches = sg::sample::make_sample(name);
   if (ends_with(out, ".nurbs.json")) return sg::io::write_patch_file(patches, out);
 #ifdef SG_HAVE_CAD
+  // A sample of several faces is one model: sewn, so that its faces share their edges.
+  const bool sew = patches.patches.size() > 1;
   if (ends_with(out, ".step") || ends_with(out, ".stp"))
-    return sg::cad::export_step_iges(patches, out, sg::cad::CadFormat::step);
+    return sg::cad::export_step_iges(patches, out, sg::cad::CadFormat::step, sew);
   if (ends_with(out, ".igs") || ends_with(out, ".iges"))
-    return sg::cad::export_step_iges(patches, out, sg::cad::CadFormat::iges);
+    return sg::cad::export_step_iges(patches, out, sg::cad::CadFormat::iges, sew);
 #endif
   sg::throw_usage("-o " + out + ": the extension must be .step, .stp, .igs, .iges or .nurbs.json");
 }

@@ -8,10 +8,13 @@
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/nurbs/evaluate.h"
 
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepLib.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
 #include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
 #include <Precision.hxx>
@@ -137,9 +140,22 @@ struct ShapeBuilder {
   TopoDS_Edge edge_of(const io::Edge& e, const gp_Pnt& at) { return edge(e, at); }
 };
 
+// Faces whose boundary edges coincide share them afterwards; the tolerance is relative to the
+// shape's size (the samples are exact: their circles agree to rounding).
+TopoDS_Shape sewn(const TopoDS_Shape& shape) {
+  Bnd_Box box;
+  BRepBndLib::Add(shape, box);
+  const double size = std::sqrt(box.SquareExtent());
+  BRepBuilderAPI_Sewing sewing(std::max(1e-6 * size, Precision::Confusion()));
+  sewing.Add(shape);
+  sewing.Perform();
+  return sewing.SewedShape();
+}
+
 } // namespace
 
-void export_step_iges(const io::PatchFile& patches, const std::string& path, CadFormat format) {
+void export_step_iges(const io::PatchFile& patches, const std::string& path, CadFormat format,
+                      bool sew) {
   silence_occt();
   double scale = 1.0;
   try {
@@ -185,10 +201,12 @@ void export_step_iges(const io::PatchFile& patches, const std::string& path, Cad
       b.builder.Add(shells[r], b.face(p));
     }
     for (int r : shell_order) b.builder.Add(shell, shells[r]);
+    TopoDS_Shape shape = shell;
+    if (sew) shape = sewn(shell);
     if (format == CadFormat::step) {
       Interface_Static::SetCVal("write.step.unit", unit.c_str());
       STEPControl_Writer writer;
-      if (writer.Transfer(shell, STEPControl_AsIs) != IFSelect_RetDone)
+      if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
         throw Error(ErrorKind::Output, path, "",
                     "OpenCASCADE cannot translate the patches to STEP");
       // STEPControl_Writer writes to a path only: a private temporary, then into AtomicFile.
@@ -208,7 +226,7 @@ void export_step_iges(const io::PatchFile& patches, const std::string& path, Cad
         throw Error(ErrorKind::Output, path, "", "OpenCASCADE cannot write the STEP file");
     } else {
       IGESControl_Writer writer(unit.c_str(), 1); // 1: B-rep faces (510/514) keep shared edges
-      if (!writer.AddShape(shell))
+      if (!writer.AddShape(shape))
         throw Error(ErrorKind::Output, path, "",
                     "OpenCASCADE cannot translate the patches to IGES");
       writer.ComputeModel();
