@@ -5,7 +5,8 @@
 #
 # Every step is a rule with its real prerequisites (the tool binaries included), so `make -j`
 # runs faces in parallel and a second `make` does nothing. `make real` runs the same chain over
-# the griddable faces of two real CAD models from ../../shared/cad. Outputs go to $(OUT)/.
+# the griddable faces of two real CAD models from ../../shared/cad. `make model` grids whole
+# models as one watertight multi-block grid each (model.mk). Outputs go to $(OUT)/.
 #
 # Settings follow the paper's figures (Khamayseh & Mastin 1996, §4):
 #   singular, rocket   zero control functions, orthogonal (Neumann) boundaries      (Figs. 2, 3)
@@ -35,7 +36,7 @@ TFI  = $(GRIDS:%=$(OUT)/%.tfi.sgrid)
 ELL  = $(GRIDS:%=$(OUT)/%.ell.sgrid)
 VTS  = $(GRIDS:%=$(OUT)/%.ell.vts)
 
-.PHONY: all real clean
+.PHONY: all real model clean
 .DELETE_ON_ERROR:
 .SECONDARY:
 
@@ -104,6 +105,13 @@ $(OUT)/real/%.done: $(OUT)/real/%.nurbs.json $(BIN)/sg-tfi $(BIN)/sg-smooth $(BI
 	$(BIN)/sg-quality $(OUT)/real/$*/*.ell.sgrid --summary > $(OUT)/real/$*.summary.txt
 	cat $(OUT)/real/$*.summary.txt
 	touch $@
+
+# Whole models as one watertight multi-block grid each (model.mk): the sample rocket (its nose,
+# body and skirt sewn into one model) and exhaust.stp from ../../shared/cad.
+model: $(OUT)/rocket.step
+	$(MAKE) -f model.mk MODEL=rocket STEP=$(OUT)/rocket.step SPACING=4 BIN=$(BIN) OUT=$(OUT)
+	$(MAKE) -f model.mk MODEL=exhaust STEP=$(SHARED)/cad/exhaust.stp SPACING=8 BIN=$(BIN) \
+	  OUT=$(OUT)
 
 clean:
 	rm -rf $(OUT)

@@ -92,6 +92,16 @@ int main(int argc, char** argv) {
                                   std::to_string(patch->id) + " of " + patch_path +
                                   " (the grid was made on a different version of the patch)");
 
+        // A block one cell across (a narrow face of a model) has no interior node: no unknown,
+        // so the solution is the grid itself. Written as it is, so a model's make goes on.
+        if (grid.ni < 3 || grid.nj < 3) {
+          if (verbose)
+            std::fprintf(stderr, "sg-smooth: %dx%d nodes: no interior node, nothing to solve\n",
+                         grid.ni, grid.nj);
+          sg::io::write_grid(grid, out_path);
+          return 0;
+        }
+
         // A side shared with another block keeps its nodes, or the model would open there.
         for (sg::io::Side side : sg::smooth::hold_shared_sides(grid, opt.boundary))
           if (verbose)
