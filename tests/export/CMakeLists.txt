@@ -10,7 +10,7 @@ if(TARGET sg-export)
           DEPS sg::io nlohmann_json::nlohmann_json ${SG_TEST_CGNS_LIBRARY} LABELS export cli
           TIMEOUT 120)
   add_dependencies(export_cli_test sg-export)
-  foreach(tool sg-import sg-block sg-tfi)
+  foreach(tool sg-sample sg-import sg-block sg-tfi sg-smooth)
     if(TARGET ${tool})
       add_dependencies(export_cli_test ${tool})
     endif()

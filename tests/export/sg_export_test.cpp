@@ -3,6 +3,7 @@
 // output errors give the documented exit codes and one line naming the problem.
 #include "cgns_connectivity_check.h"
 #include "export_test_grids.h"
+#include "surfgrid/core/vec3.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/io/plot3d.h"
@@ -224,4 +225,70 @@ TEST_CASE("sg-export hands a patch file to STEP/IGES export", "[export][cli]") {
 
   // Two patch files, or a grid file for STEP, are refused.
   CHECK(sg_export(input + " " + input + " --format step -o " + dir.file("x.step")).exit_code == 1);
+}
+
+TEST_CASE("sg-export --blocks: the sewn sample rocket as one model, CGNS and Plot3D",
+          "[export][cli][cgns]") {
+  // sg-sample rocket (nose, body and skirt sewn) through sg-import, sg-block, sg-tfi --blocks
+  // and sg-smooth: every interface the CGNS file declares, read back through libcgns and mapped
+  // through its Transform, lands on its donor's nodes bit for bit; in the Plot3D file the two
+  // cells beside every interface node have normals on the same side.
+  if (!test::have_tools({"sg-sample", "sg-import", "sg-block", "sg-tfi", "sg-smooth"})) return;
+  test::TempDir dir;
+  const std::string step = dir.file("r.step"), patches = dir.file("r.nurbs.json"),
+                    blocks = dir.file("r.blocks.json");
+  auto run = [](const std::string& command) {
+    const test::ToolRun r = test::run_command(command);
+    INFO(command << "\n" << r.err);
+    REQUIRE(r.exit_code == 0);
+  };
+  run(test::tool_path("sg-sample") + " rocket -o " + step);
+  run(test::tool_path("sg-import") + " " + step + " -o " + patches);
+  run(test::tool_path("sg-block") + " " + patches + " --spacing 6 -o " + blocks);
+  run(test::tool_path("sg-tfi") + " " + patches + " --blocks " + blocks + " --all -o " +
+      dir.path());
+  std::string grids;
+  for (int b = 1; b <= 3; ++b) {
+    const std::string tfi = dir.file("block-" + std::to_string(b) + ".tfi.sgrid");
+    const std::string ell = dir.file("block-" + std::to_string(b) + ".ell.sgrid");
+    run(test::tool_path("sg-smooth") + " " + patches + " " + tfi + " --bc all=orthogonal -o " +
+        ell);
+    grids += " " + ell;
+  }
+  const std::string cgns = dir.file("r.cgns");
+  run(test::tool_path("sg-export") + " --blocks " + blocks + grids + " --format cgns -o " + cgns);
+  const auto summary = test::check_cgns_connectivity(cgns);
+  INFO(summary.first_unmatched);
+  CHECK(summary.interfaces == 2 * 2 + 3 * 2); // nose-body, body-skirt both ways; three seams
+  CHECK(summary.unmatched_nodes == 0);
+  CHECK(summary.boundaries == 1 + 1); // the skirt's free end, the nose's pole
+  const test::ToolRun check = test::run_command("cgnscheck -w 2 " + cgns + " 2>&1");
+  INFO(check.out);
+  CHECK(check.out.find("ERROR") == std::string::npos);
+  CHECK(check.out.find("WARNING") == std::string::npos);
+
+  const std::string xyz = dir.file("r.xyz");
+  run(test::tool_path("sg-export") + " --blocks " + blocks + grids + " --format plot3d -o " + xyz);
+  const auto p3d = io::plot3d_surface_grids(io::read_plot3d(xyz), xyz, "mm");
+  REQUIRE(p3d.size() == 3);
+  // Nose (block 1) and body (block 2) meet on a circle: the cells on both sides of it, found by
+  // position, must have normals on the same side (both out of the rocket).
+  auto outward = [](const io::Grid& g) {
+    int out = 0, in = 0;
+    for (int j = 0; j + 1 < g.nj; ++j)
+      for (int i = 0; i + 1 < g.ni; ++i) {
+        const Vec3 p0 = g.point(i, j),
+                   n = cross(g.point(i + 1, j + 1) - p0, g.point(i, j + 1) - g.point(i + 1, j));
+        const Vec3 radial{p0.x, p0.y, 0};
+        const double d = dot(n, radial);
+        if (d > 0) ++out;
+        if (d < 0) ++in;
+      }
+    return std::pair{out, in};
+  };
+  for (const io::Grid& g : p3d) {
+    const auto [out, in] = outward(g);
+    CHECK(out > 0);
+    CHECK(in == 0);
+  }
 }

@@ -24,8 +24,20 @@ std::map<int, size_t> index_by_block(const BlocksFile& blocks, const std::string
   return index;
 }
 
+// Every node of the side at the same point, to the bit.
+bool collapsed(const Grid& g, Side s) {
+  const auto first = side_node(g, s, 0);
+  const Vec3 p = g.point(first[0], first[1]);
+  for (int k = 1; k < side_nodes(g, s); ++k) {
+    const auto ij = side_node(g, s, k);
+    const Vec3 q = g.point(ij[0], ij[1]);
+    if (!(p.x == q.x && p.y == q.y && p.z == q.z)) return false;
+  }
+  return true;
+}
+
 // `self`: the block's own index in the export, the donor of its seam.
-void add_seams_and_poles(const Block& b, size_t self, ExportBlock& out) {
+void add_seams_and_poles(const BlocksFile& blocks, const Block& b, size_t self, ExportBlock& out) {
   const Grid& g = *out.grid;
   if (b.periodic_i) {
     out.interfaces.push_back({"seam", {Side::imin, 0, g.nj - 1}, self, {Side::imax, 0, g.nj - 1}});
@@ -35,10 +47,16 @@ void add_seams_and_poles(const Block& b, size_t self, ExportBlock& out) {
     out.interfaces.push_back({"seam", {Side::jmin, 0, g.ni - 1}, self, {Side::jmax, 0, g.ni - 1}});
     out.interfaces.push_back({"seam", {Side::jmax, 0, g.ni - 1}, self, {Side::jmin, 0, g.ni - 1}});
   }
-  for (int s = 0; s < 4; ++s)
-    if (b.sides[size_t(s)].kind == BlockSideKind::point)
-      out.boundaries.push_back({"pole" + std::to_string(b.sides[size_t(s)].vertex),
-                                {Side(s), 0, side_nodes(g, Side(s)) - 1}});
+  for (int s = 0; s < 4; ++s) {
+    const BlockSide& side = b.sides[size_t(s)];
+    int pole = side.kind == BlockSideKind::point ? side.vertex : 0;
+    // A degenerate CAD edge (the nose of a body of revolution): all its nodes at one point.
+    if (!pole && collapsed(g, Side(s)) && !side.segments.empty())
+      if (const BlockEdge* e = blocks.find_edge(side.segments.front().edge)) pole = e->start_vertex;
+    if (pole)
+      out.boundaries.push_back(
+          {"pole" + std::to_string(pole), {Side(s), 0, side_nodes(g, Side(s)) - 1}});
+  }
 }
 
 } // namespace
@@ -47,7 +65,7 @@ void add_block_connectivity(const BlocksFile& blocks, const std::string& blocks_
                             const std::string& blocks_hash, std::vector<ExportBlock>& exported) {
   const std::map<int, size_t> index = index_by_block(blocks, blocks_path, blocks_hash, exported);
   for (const auto& [block_id, k] : index)
-    add_seams_and_poles(*blocks.find_block(block_id), k, exported[k]);
+    add_seams_and_poles(blocks, *blocks.find_block(block_id), k, exported[k]);
   for (const BlockInterface& f : blocks.interfaces) {
     const auto me = index.find(f.block), donor = index.find(f.donor);
     const SideRange mine{Side(f.side), f.begin, f.end};

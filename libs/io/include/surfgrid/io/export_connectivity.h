@@ -5,7 +5,8 @@
 // from it (Grid::block_id, blocks_hash; sg-tfi --blocks). Out: each export block's interfaces and
 // boundaries, named after the CAD edge ("edge12"), both sides of every interface written;
 //   a periodic block's seam: an interface of the block with itself (imin-imax or jmin-jmax);
-//   a collapsed side (a pole of a three-sided face): a boundary "pole<vertex id>";
+//   a collapsed side (the pole of a three-sided face, or a degenerate CAD edge whose nodes all
+//     sit at one point): a boundary "pole<vertex id>";
 //   an interface whose donor block is not among the grids: a boundary "edge<id>" like a free
 //     side (the export covers part of the model; the solver sees an open edge there).
 // Errors: sg::Error(BadInput) naming the grid for a grid not made from this blocks file (no
