@@ -192,7 +192,10 @@ TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli
 TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
   const Model m =
       run_model(test::shared_path("cad/k1_alias_nurbs.stp"), "k1", 5, "--skip-unsupported");
-  CHECK(m.bf.blocks.size() + m.bf.skipped.size() == m.pf.patches.size());
+  std::set<int> covered;
+  for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
+  CHECK(covered.size() + m.bf.skipped.size() == m.pf.patches.size());
+  CHECK(m.bf.blocks.size() > covered.size()); // some faces submapped into several blocks
   CHECK(check_watertight(m) > 100);
   check_blocks(m, false); // some TFI blocks of k1 have collapsed cells; counts still checked
   check_spacing(m);
@@ -356,6 +359,39 @@ TEST_CASE("sg-block: a triangular prism (three-sided faces collapse a corner)", 
   CHECK(point_sides == 2); // the two triangles
   // Interfaces: each of the 9 edges is shared by two faces.
   CHECK(m.bf.free_sides.empty());
+  CHECK(check_watertight(m) > 100);
+  check_blocks(m, true);
+  check_spacing(m);
+}
+
+TEST_CASE("sg-block: an L-shaped bracket is submapped, its cut shared", "[block][cli]") {
+  const std::string step = work().file("bracket.step");
+  {
+    BRepBuilderAPI_MakePolygon l;
+    for (const auto& [x, y] :
+         std::vector<std::pair<double, double>>{{0, 0}, {20, 0}, {20, 5}, {5, 5}, {5, 15}, {0, 15}})
+      l.Add(gp_Pnt(x, y, 0));
+    l.Close();
+    const TopoDS_Face face = BRepBuilderAPI_MakeFace(l.Wire());
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, 10)).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "bracket", 1);
+  REQUIRE(m.pf.patches.size() == 8);
+  // The two L faces become two blocks each, sharing a cut; the six walls one each.
+  CHECK(m.bf.blocks.size() == 10);
+  int cuts = 0;
+  for (const io::BlockEdge& e : m.bf.edges)
+    if (e.cut) {
+      ++cuts;
+      int users = 0;
+      for (const io::BlockInterface& f : m.bf.interfaces) users += f.edge == e.id;
+      CHECK(users == 1);              // one interface: the two blocks of its face
+      CHECK(e.length == Approx(5.0)); // from the reflex corner (5,5) to the opposite side
+    }
+  CHECK(cuts == 2);
+  CHECK(m.block_err.find("warning") == std::string::npos); // every edge on target
   CHECK(check_watertight(m) > 100);
   check_blocks(m, true);
   check_spacing(m);

@@ -29,9 +29,27 @@ std::string place_of(const io::Block& b) {
 SideNodes edge_side(const io::PatchFile& patches, const io::BlocksFile& blocks,
                     const io::Patch& patch, const io::Block& b, const io::BlockSide& s) {
   SideNodes out;
-  bool degenerate = true;
+  bool degenerate = true, on_cut = false;
   for (size_t q = 0; q < s.segments.size(); ++q) {
     const io::BlockSegment& g = s.segments[q];
+    const int step = g.to > g.from ? 1 : -1;
+    if (g.loop < 0) { // a cut: its (u,v) line on this face; interior points S(u,v)
+      const io::BlockEdge* be = blocks.find_edge(g.edge);
+      if (!be || !be->cut || be->cut_patch != b.patch)
+        throw_bad_input("", place_of(b),
+                        "edge " + std::to_string(g.edge) + " is not a cut of this block's patch");
+      on_cut = true, degenerate = false;
+      for (int k = g.from + (q > 0 ? step : 0); k != g.to + step; k += step) {
+        const double t = be->t[size_t(k)];
+        const grid::UV uv{be->cut_from.x + t * (be->cut_to.x - be->cut_from.x),
+                          be->cut_from.y + t * (be->cut_to.y - be->cut_from.y)};
+        out.uv.push_back(uv);
+        out.xyz.push_back(k == 0             ? blocks.find_vertex(be->start_vertex)->point
+                          : k == be->cells() ? blocks.find_vertex(be->end_vertex)->point
+                                             : nurbs::surface_point(patch.surface, uv.u, uv.v));
+      }
+      continue;
+    }
     if (g.loop >= int(patch.loops.size()) || g.use >= int(patch.loops[g.loop].edges.size()))
       throw_bad_input("", place_of(b), "names an edge use its patch does not have");
     const io::EdgeUse& use = patch.loops[g.loop].edges[g.use];
@@ -44,7 +62,6 @@ SideNodes edge_side(const io::PatchFile& patches, const io::BlocksFile& blocks,
     degenerate = degenerate && e->degenerate;
     const Vec3 start = blocks.find_vertex(be->start_vertex)->point;
     const Vec3 end = blocks.find_vertex(be->end_vertex)->point;
-    const int step = g.to > g.from ? 1 : -1;
     for (int k = g.from + (q > 0 ? step : 0); k != g.to + step; k += step) {
       const double t = be->t[size_t(k)];
       const Vec3 uv = nurbs::curve_point(use.pcurve, edge_to_pcurve(*e, use, t));
@@ -60,6 +77,10 @@ SideNodes edge_side(const io::PatchFile& patches, const io::BlocksFile& blocks,
                                  edge_to_pcurve(*e, use, be->t[size_t(g.to)])});
   }
   out.side.kind = degenerate ? io::SideKind::degenerate : io::SideKind::curves;
+  if (on_cut) { // a cut is no pcurve of the patch: only the side's own nodes describe it
+    out.side.kind = io::SideKind::polyline;
+    out.side.segments.clear();
+  }
   return out;
 }
 

@@ -8,10 +8,12 @@
 #include "surfgrid/nurbs/evaluate.h"
 
 #include "edge_parameters.h"
+#include "face_blocks.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -29,26 +31,32 @@ constexpr int kTurnSamples = 64;
 // A piece deviates when its cells are off the target by this factor (and by more than a cell).
 constexpr double kDeviationFactor = 2.0;
 
-// One run of an edge on a block side, in side order, as edge parameters a -> b.
-struct SideRun {
-  int loop = 0, use = 0, edge = 0;
-  double a = 0, b = 0;
-};
-
-struct FaceBlock {
-  const io::Patch* patch = nullptr;
-  std::array<std::vector<SideRun>, 4> runs; // empty: a point side
-  bool periodic_i = false, periodic_j = false;
-};
-
 const io::Edge& edge_of(const io::PatchFile& f, int id) {
   const io::Edge* e = f.find_edge(id);
   if (!e) throw_bad_input("", "edge " + std::to_string(id), "not in the patch file's edge table");
   return *e;
 }
 
-FaceBlock face_block(const io::PatchFile& file, const io::Patch& patch,
-                     const BlockOptions& options) {
+// The sliver run a side cut at an arc-length point leaves where the point fell on a vertex.
+void drop_slivers(const io::Patch& patch, FaceBlock& fb) {
+  for (auto& runs : fb.runs) {
+    if (runs.size() < 2) continue;
+    std::vector<SideRun> kept;
+    for (const SideRun& r : runs) {
+      const double range = r.loop < 0 ? 1.0
+                                      : std::abs(patch.loops[r.loop].edges[r.use].t_last -
+                                                 patch.loops[r.loop].edges[r.use].t_first);
+      if (std::abs(r.b - r.a) > kBreakMerge * range) kept.push_back(r);
+    }
+    if (!kept.empty()) runs = kept;
+  }
+}
+
+// A face's blocks: one (face_region), or several by submapping when it has more than four
+// corners and none are named.
+std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& patch,
+                                   const BlockOptions& options, int& next_cut_id,
+                                   std::vector<Cut>& cuts) {
   if (patch.loops.empty())
     throw_bad_input("", "patch " + std::to_string(patch.id),
                     "no boundary loops (not a CAD face): sg-block needs the edges a face shares");
@@ -56,7 +64,18 @@ FaceBlock face_block(const io::PatchFile& file, const io::Patch& patch,
   ro.corner_angle = options.corner_angle;
   if (auto it = options.corners.find(patch.id); it != options.corners.end())
     ro.corners = it->second;
-  const grid::FaceRegion region = grid::face_region(patch, ro, &file);
+  grid::FaceRegion region;
+  try {
+    region = grid::face_region(patch, ro, &file);
+  } catch (const Error& e) {
+    if (!ro.corners.empty() ||
+        e.reason().find("a structured block needs 3 or 4") == std::string::npos)
+      throw;
+    std::vector<FaceBlock> blocks =
+        submap_face(file, patch, options.corner_angle, next_cut_id, cuts);
+    for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
+    return blocks;
+  }
   FaceBlock fb;
   fb.patch = &patch;
   fb.periodic_i = region.periodic_i;
@@ -68,17 +87,8 @@ FaceBlock face_block(const io::PatchFile& file, const io::Patch& patch,
       fb.runs[k].push_back({s.loop, s.use, use.edge_id, pcurve_to_edge(e, use, s.t_from),
                             pcurve_to_edge(e, use, s.t_to)});
     }
-  // A side cut at an arc-length point that fell on a vertex has a sliver run there: drop it.
-  for (auto& runs : fb.runs) {
-    if (runs.size() < 2) continue;
-    std::vector<SideRun> kept;
-    for (const SideRun& r : runs) {
-      const io::EdgeUse& use = patch.loops[r.loop].edges[r.use];
-      if (std::abs(r.b - r.a) > kBreakMerge * std::abs(use.t_last - use.t_first)) kept.push_back(r);
-    }
-    if (!kept.empty()) runs = kept;
-  }
-  return fb;
+  drop_slivers(patch, fb);
+  return {fb};
 }
 
 // The break of `edge` nearest to t (the breaks include every run end).
@@ -102,7 +112,31 @@ double turn_degrees(const nurbs::BSplineCurve& c, double a, double b) {
   return total;
 }
 
+// Length along an edge between two of its parameters, and the parameter at a length: the CAD
+// edge's 3D curve, or a cut's (u,v) line on its surface; none for a degenerate edge.
+class EdgeMeasure {
+public:
+  EdgeMeasure() = default;
+  explicit EdgeMeasure(const nurbs::BSplineCurve& c)
+      : arc_(std::make_shared<nurbs::CurveArcLength>(c)) {}
+  explicit EdgeMeasure(grid::SidePath path)
+      : path_(std::make_shared<grid::SidePath>(std::move(path))) {}
+  bool has_length() const { return arc_ || path_; }
+  double length(double a, double b) const {
+    return arc_ ? arc_->length(a, b) : path_->length_at(b) - path_->length_at(a);
+  }
+  double parameter_at(double a, double length) const {
+    return arc_ ? arc_->parameter_at(a, length).t
+                : path_->s_at_length(path_->length_at(a) + length);
+  }
+
+private:
+  std::shared_ptr<nurbs::CurveArcLength> arc_;
+  std::shared_ptr<grid::SidePath> path_;
+};
+
 struct EdgeState {
+  const Cut* cut = nullptr; // a cut of submapping instead of a CAD edge
   const io::Edge* edge = nullptr;
   double t_first = 0, t_last = 0; // the edge's range (a rangeless degenerate edge: its pcurve's)
   std::vector<double> breaks;     // edge parameters, t_first .. t_last
@@ -132,13 +166,13 @@ void match_vertices(std::map<int, EdgeState>& edges, double model_size, io::Bloc
 }
 
 // Node parameters of one piece [a, b] with n cells.
-std::vector<double> piece_nodes(const io::Edge& e, const nurbs::CurveArcLength* arc, double a,
-                                double b, int n, const grid::Distribution& d, bool whole_edge) {
+std::vector<double> piece_nodes(const io::Edge& e, const EdgeMeasure& arc, double a, double b,
+                                int n, const grid::Distribution& d, bool whole_edge) {
   std::vector<double> t(size_t(n) + 1);
-  if (!arc || d.kind == grid::Distribution::Kind::parameter) {
+  if (!arc.has_length() || d.kind == grid::Distribution::Kind::parameter) {
     for (int k = 0; k <= n; ++k) t[k] = a + (b - a) * k / n;
   } else {
-    const double length = arc->length(a, b);
+    const double length = arc.length(a, b);
     std::vector<double> f(size_t(n) + 1);
     if (d.kind == grid::Distribution::Kind::tanh) {
       if (!whole_edge)
@@ -148,7 +182,7 @@ std::vector<double> piece_nodes(const io::Edge& e, const nurbs::CurveArcLength* 
     } else {
       for (int k = 0; k <= n; ++k) f[k] = double(k) / n;
     }
-    for (int k = 1; k < n; ++k) t[k] = arc->parameter_at(a, f[k] * length).t;
+    for (int k = 1; k < n; ++k) t[k] = arc.parameter_at(a, f[k] * length);
   }
   t.front() = a, t.back() = b;
   for (int k = 1; k <= n; ++k)
@@ -183,6 +217,9 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
 
   // 1. Logical blocks per face.
   std::vector<FaceBlock> faces;
+  std::vector<Cut> cuts;
+  int next_cut_id = 1;
+  for (const io::Edge& e : file.edges) next_cut_id = std::max(next_cut_id, e.id + 1);
   std::set<int> wanted(options.patches.begin(), options.patches.end());
   for (int id : wanted)
     if (!file.find_patch(id))
@@ -190,7 +227,8 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
   for (const io::Patch& patch : file.patches) {
     if (!wanted.empty() && !wanted.count(patch.id)) continue;
     try {
-      faces.push_back(face_block(file, patch, options));
+      for (FaceBlock& fb : face_blocks(file, patch, options, next_cut_id, cuts))
+        faces.push_back(std::move(fb));
     } catch (const Error& e) {
       if (!options.skip_unsupported || e.kind() != ErrorKind::BadInput)
         throw Error(e.kind(), patch_path, e.place(),
@@ -204,6 +242,16 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
 
   // 2-3. Edges, breaks, vertices.
   std::map<int, EdgeState> edges;
+  std::map<int, io::Edge> cut_edges; // the io::Edge of each cut: range [0, 1], no curve
+  for (const Cut& c : cuts) {
+    io::Edge& e = cut_edges[c.id];
+    e.id = c.id, e.t_first = 0, e.t_last = 1;
+  }
+  auto cut_of = [&](int id) -> const Cut* {
+    for (const Cut& c : cuts)
+      if (c.id == id) return &c;
+    return nullptr;
+  };
   double model_size = 0;
   for (const FaceBlock& fb : faces)
     model_size = std::max(model_size, nurbs::bounding_box_diagonal(fb.patch->surface.poles));
@@ -211,7 +259,18 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
     for (const auto& side : fb.runs)
       for (const SideRun& r : side) {
         EdgeState& es = edges[r.edge];
-        if (!es.edge) {
+        if (!es.edge && r.loop < 0) { // a cut: its ends are CAD edges' points
+          es.cut = cut_of(r.edge);
+          es.edge = &cut_edges.at(r.edge);
+          es.t_first = 0, es.t_last = 1;
+          auto end_point = [&](int edge, double t, grid::UV uv) {
+            const io::Edge* e = edge ? file.find_edge(edge) : nullptr;
+            return e && e->curve ? nurbs::curve_point(*e->curve, t)
+                                 : nurbs::surface_point(es.cut->patch->surface, uv.u, uv.v);
+          };
+          es.start_point = end_point(es.cut->start_edge, es.cut->start_t, es.cut->from);
+          es.end_point = end_point(es.cut->end_edge, es.cut->end_t, es.cut->to);
+        } else if (!es.edge) {
           es.edge = &edge_of(file, r.edge);
           const io::EdgeUse& use = fb.patch->loops[r.loop].edges[r.use];
           es.t_first = has_range(*es.edge) ? es.edge->t_first : use.t_first;
@@ -246,19 +305,23 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
   problem.target.assign(size_t(piece_count), 0.0);
   problem.lower.assign(size_t(piece_count), 1);
   problem.weight.assign(size_t(piece_count), 0.0);
-  std::map<int, std::unique_ptr<nurbs::CurveArcLength>> arcs;
+  std::map<int, EdgeMeasure> arcs;
   for (auto& [id, es] : edges) {
-    const bool has_length = es.edge->curve && !es.edge->degenerate;
-    if (has_length) arcs[id] = std::make_unique<nurbs::CurveArcLength>(*es.edge->curve);
-    es.length = has_length ? arcs[id]->length(es.t_first, es.t_last) : 0.0;
+    if (es.cut)
+      arcs[id] =
+          EdgeMeasure(grid::SidePath::line(es.cut->patch->surface, es.cut->from, es.cut->to));
+    else if (es.edge->curve && !es.edge->degenerate)
+      arcs[id] = EdgeMeasure(*es.edge->curve);
+    const bool has_length = arcs[id].has_length();
+    es.length = has_length ? arcs[id].length(es.t_first, es.t_last) : 0.0;
     for (int k = 0; k + 1 < int(es.breaks.size()); ++k) {
       const int p = es.first_piece + k;
       if (!has_length) continue; // a degenerate edge follows the opposite side
-      const double a = es.breaks[k], b = es.breaks[k + 1], length = arcs[id]->length(a, b);
+      const double a = es.breaks[k], b = es.breaks[k + 1], length = arcs[id].length(a, b);
       problem.target[p] = length / options.spacing;
       problem.weight[p] = 1.0 / std::max(problem.target[p], 1.0);
       int lower = int(std::ceil(options.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
-      if (options.max_turn > 0)
+      if (options.max_turn > 0 && es.edge->curve)
         lower = std::max(
             lower, int(std::ceil(turn_degrees(*es.edge->curve, a, b) / options.max_turn - 1e-9)));
       problem.lower[p] = std::max(1, lower);
@@ -311,10 +374,16 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
     be.breaks = {0};
     for (int k = 0; k < pieces; ++k) {
       const int n = solution.cells[size_t(es.first_piece + k)];
-      const std::vector<double> t = piece_nodes(*es.edge, arcs.count(id) ? arcs[id].get() : nullptr,
-                                                es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
+      const std::vector<double> t =
+          piece_nodes(*es.edge, arcs[id], es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
       be.t.insert(be.t.end(), t.begin() + 1, t.end());
       be.breaks.push_back(be.cells());
+    }
+    if (es.cut) {
+      be.cut = true;
+      be.cut_patch = es.cut->patch->id;
+      be.cut_from = {es.cut->from.u, es.cut->from.v, 0};
+      be.cut_to = {es.cut->to.u, es.cut->to.v, 0};
     }
     break_node[id] = be.breaks;
     out.edges.push_back(std::move(be));
@@ -412,7 +481,9 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
   }
   if (report) {
     report->deviations = deviations;
-    report->faces = int(faces.size());
+    std::set<int> patches;
+    for (const FaceBlock& fb : faces) patches.insert(fb.patch->id);
+    report->faces = int(patches.size());
     report->blocks = int(out.blocks.size());
     report->edges = int(edges.size());
     report->pieces = piece_count;

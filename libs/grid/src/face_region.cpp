@@ -603,6 +603,27 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
 
 } // namespace
 
+OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file) {
+  OuterLoop out;
+  out.loop = outer_loop_of(patch);
+  const io::Loop& loop = patch.loops[out.loop];
+  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
+  check_closed(patch, loop, uses, file);
+  const CcwLoop L = counter_clockwise(loop, uses);
+  const std::vector<double> turn = junction_turns(L);
+  const int m = L.size();
+  for (int p = 0; p < m; ++p) {
+    const DirectedUse& d = L.D[p];
+    out.uses.push_back({d.use, d.t_from, d.t_to, d.degenerate, d.seam});
+    const DirectedUse& in = L.D[(p + m - 1) % m];
+    const nurbs::SurfaceDerivatives s =
+        nurbs::evaluate_surface(patch.surface, d.start.u, d.start.v);
+    const double side = dot(cross(in.tangent_end, d.tangent_start), cross(s.s_u, s.s_v));
+    out.turn.push_back(side < 0 ? -turn[p] : turn[p]);
+  }
+  return out;
+}
+
 FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options,
                        const io::PatchFile* file) {
   if (patch.loops.empty()) {

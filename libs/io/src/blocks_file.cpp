@@ -65,6 +65,15 @@ public:
       fail(place + "/breaks", "must start at node 0 and end at the last node");
     for (size_t k = 1; k < e.breaks.size(); ++k)
       if (e.breaks[k] <= e.breaks[k - 1]) fail(place + "/breaks", "breaks must increase");
+    if (const Json* c = optional_member(j, "cut", place)) {
+      const std::string here = place + "/cut";
+      e.cut = true;
+      e.cut_patch = integer_at(*c, "patch", here);
+      const std::vector<double> a = numbers(member(*c, "from", here), here + "/from", 2, "u, v");
+      const std::vector<double> b = numbers(member(*c, "to", here), here + "/to", 2, "u, v");
+      e.cut_from = {a[0], a[1], 0}, e.cut_to = {b[0], b[1], 0};
+      if (e.t.front() < 0 || e.t.back() > 1) fail(place + "/t", "a cut's parameters lie in [0, 1]");
+    }
     return e;
   }
 
@@ -87,10 +96,11 @@ public:
       BlockSegment g;
       g.loop = integer_at(segs[k], "loop", here);
       g.use = integer_at(segs[k], "use", here);
-      if (g.loop < 0 || g.use < 0) fail(here, "negative loop or use index");
       g.edge = integer_at(segs[k], "edge", here);
       const auto it = edges.find(g.edge);
       if (it == edges.end()) fail(here + "/edge", "dangling edge id " + std::to_string(g.edge));
+      if (it->second->cut ? (g.loop != -1 || g.use != -1) : (g.loop < 0 || g.use < 0))
+        fail(here, "loop and use must be -1 on a cut and >= 0 on a CAD edge");
       g.from = integer_at(segs[k], "from", here);
       g.to = integer_at(segs[k], "to", here);
       const int last = it->second->cells();
@@ -268,6 +278,10 @@ Json file_json(const BlocksFile& f) {
     j["cells"] = e.cells();
     j["distribution"] = e.distribution;
     j["breaks"] = e.breaks;
+    if (e.cut)
+      j["cut"] = {{"patch", e.cut_patch},
+                  {"from", {e.cut_from.x, e.cut_from.y}},
+                  {"to", {e.cut_to.x, e.cut_to.y}}};
     j["t"] = e.t;
     edges.push_back(std::move(j));
   }

@@ -64,4 +64,21 @@ struct FaceRegion {
 FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options = {},
                        const io::PatchFile* file = nullptr);
 
+/// The outer loop of a CAD face as face_region sees it, for submapping (libs/block): the uses
+/// counter-clockwise in (u,v), and at each vertex p (where uses[p] starts) the 3D turning angle
+/// from uses[p-1] into uses[p], signed: positive turning left about S_u x S_v (a convex corner,
+/// interior angle 180 - turn), negative turning right (a reflex corner, 180 + |turn|); 180 at
+/// either end of a degenerate use. Errors as face_region (holes, a loop not closed).
+struct OuterLoopUse {
+  int use = 0;                 // index in the loop
+  double t_from = 0, t_to = 0; // pcurve parameters in counter-clockwise order
+  bool degenerate = false, seam = false;
+};
+struct OuterLoop {
+  int loop = 0; // index into Patch::loops
+  std::vector<OuterLoopUse> uses;
+  std::vector<double> turn; // degrees, signed, per vertex
+};
+OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file = nullptr);
+
 } // namespace sg::grid

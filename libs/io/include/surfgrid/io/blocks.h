@@ -36,13 +36,20 @@ struct BlockEdge {
   std::string distribution = "arc";     // as given to --dist (arc, tanh:first=F,last=L)
   std::vector<double> t;                // node parameters, strictly increasing, >= 2
   std::vector<int> breaks;              // node indices 0 = first < ... < last = t.size() - 1
+  // A cut of submapping instead of a CAD edge: the straight (u,v) segment from cut_from to
+  // cut_to (u, v in x, y) on patch cut_patch, node k at (u,v) = from + t[k] (to - from), t in
+  // [0, 1]. Its id is above every CAD edge id.
+  bool cut = false;
+  int cut_patch = 0;
+  Vec3 cut_from, cut_to;
   int cells() const { return int(t.size()) - 1; }
 };
 
 struct BlockSegment {
-  int loop = 0, use = 0; // the edge use in the block's patch (loop index, index in the loop)
-  int edge = 0;          // its edge id
-  int from = 0, to = 0;  // node indices into the edge's t, in side order
+  // The edge use in the block's patch (loop index, index in the loop); -1, -1 on a cut.
+  int loop = 0, use = 0;
+  int edge = 0;         // its edge id
+  int from = 0, to = 0; // node indices into the edge's t, in side order
 };
 
 enum class BlockSideKind { edges, point };

@@ -1,0 +1,46 @@
+// Internal to libs/block: a face's logical blocks as runs of edges (CAD edges or cuts) per side.
+#pragma once
+
+#include "surfgrid/grid/side_path.h"
+#include "surfgrid/io/patch.h"
+
+#include <array>
+#include <optional>
+#include <vector>
+
+namespace sg::block {
+
+// One run of an edge on a block side, in side order, as edge parameters a -> b. A cut (loop and
+// use -1) runs along its straight (u,v) line, parameter 0 at its start, 1 at its end.
+struct SideRun {
+  int loop = 0, use = 0, edge = 0;
+  double a = 0, b = 0;
+};
+
+struct FaceBlock {
+  const io::Patch* patch = nullptr;
+  std::array<std::vector<SideRun>, 4> runs; // empty: a point side
+  bool periodic_i = false, periodic_j = false;
+};
+
+// A cut of submapping: the straight (u,v) segment from `from` to `to` on a patch, an edge of its
+// own shared by the two blocks on either side. It starts at a corner (a vertex) and ends on the
+// boundary, at a vertex or inside an edge. Its end points are those of CAD edges, so that the
+// nodes there are the edges' own: start_edge's curve at start_t, end_edge's at end_t (edge 0:
+// S(u,v) of the end).
+struct Cut {
+  int id = 0;
+  const io::Patch* patch = nullptr;
+  grid::UV from, to;
+  int start_edge = 0, end_edge = 0;
+  double start_t = 0, end_t = 0;
+};
+
+/// Submapping: the face's outer loop (more than four corners, none named) cut from its reflex
+/// corners into regions of three or four corners, each one block. New cuts are appended to `cuts`
+/// with ids from next_cut_id on. Throws sg::Error(BadInput) naming the patch when the corners do
+/// not allow it (convex minus reflex corners other than 4, a cut that finds no boundary).
+std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& patch,
+                                   double corner_angle, int& next_cut_id, std::vector<Cut>& cuts);
+
+} // namespace sg::block
