@@ -11,6 +11,7 @@
 
 #include "test_support.h"
 
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
@@ -20,6 +21,7 @@
 #include <STEPControl_Writer.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <gp_Ax2.hxx>
 
 #include <catch2/catch.hpp>
 
@@ -175,12 +177,13 @@ void check_spacing(const Model& m) {
 } // namespace
 
 TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli]") {
-  const Model m =
-      run_model(test::shared_path("cad/exhaust.stp"), "exhaust", 5, "--skip-unsupported");
-  CHECK(m.bf.blocks.size() == 44);
-  REQUIRE(m.bf.skipped.size() == 2); // the two faces with a hole
-  CHECK(m.bf.skipped[0].patch == 34);
-  CHECK(m.bf.skipped[1].patch == 40);
+  const Model m = run_model(test::shared_path("cad/exhaust.stp"), "exhaust", 5);
+  // Every face covered: 44 one block each, the two faces with a hole (34, 40) four blocks each.
+  CHECK(m.bf.skipped.empty());
+  CHECK(m.bf.blocks.size() == 52);
+  int around_holes = 0;
+  for (const io::Block& b : m.bf.blocks) around_holes += b.patch == 34 || b.patch == 40;
+  CHECK(around_holes == 8);
   CHECK(check_watertight(m) > 1000);
   check_blocks(m, true);
   check_spacing(m);
@@ -202,17 +205,24 @@ TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
 }
 
 TEST_CASE("sg-block: a face it cannot block is refused, naming it", "[block][cli]") {
-  const std::string cad = test::shared_path("cad/exhaust.stp");
+  const std::string cad = test::shared_path("cad/cornetta.stp");
   if (!test::file_exists(cad)) skip(cad + " is missing");
-  const std::string patches = work().file("exhaust-refuse.nurbs.json");
+  const std::string patches = work().file("cornetta-refuse.nurbs.json");
   REQUIRE(
       test::run_command(test::tool_path("sg-import") + " " + cad + " -o " + patches).exit_code ==
       0);
-  const test::ToolRun r = test::run_command(test::tool_path("sg-block") + " " + patches +
-                                            " --spacing 5 -o " + work().file("x.blocks.json"));
+  const std::string out = work().file("x.blocks.json");
+  const test::ToolRun r =
+      test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 5 -o " + out);
   CHECK(r.exit_code == 2);
-  CHECK(std::regex_search(r.err, std::regex("patch 34: the face has 1 hole")));
-  CHECK_FALSE(test::file_exists(work().file("x.blocks.json")));
+  CHECK(std::regex_search(r.err, std::regex("patch 6: the face has 3 holes")));
+  CHECK_FALSE(test::file_exists(out));
+  // Left out with --skip-unsupported, and listed.
+  const test::ToolRun s = test::run_command(test::tool_path("sg-block") + " " + patches +
+                                            " --spacing 5 --skip-unsupported -o " + out);
+  CHECK(s.exit_code == 0);
+  CHECK(std::regex_search(s.err, std::regex("patch 6: left out: the face has 3 holes")));
+  CHECK_FALSE(io::read_blocks_file(out).skipped.empty());
 }
 
 TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
@@ -395,4 +405,43 @@ TEST_CASE("sg-block: an L-shaped bracket is submapped, its cut shared", "[block]
   CHECK(check_watertight(m) > 100);
   check_blocks(m, true);
   check_spacing(m);
+}
+
+TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-grid",
+          "[block][cli]") {
+  const std::string step = work().file("plate.step");
+  {
+    const TopoDS_Shape plate = BRepPrimAPI_MakeBox(40, 40, 4).Shape();
+    const TopoDS_Shape pin =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(20, 20, -1), gp_Dir(0, 0, 1)), 8, 6).Shape();
+    STEPControl_Writer w;
+    w.Transfer(BRepAlgoAPI_Cut(plate, pin).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  // Default: four blocks around each hole face (top, bottom), every cell unfolded.
+  const Model four = run_model(step, "plate-four", 2);
+  REQUIRE(four.pf.patches.size() == 7); // top, bottom, 4 walls, the hole's cylinder
+  CHECK(four.bf.blocks.size() == 5 + 2 * 4);
+  CHECK(check_watertight(four) > 200);
+  check_blocks(four, true);
+  // Every node of the hole faces' blocks is on the plate (z = 0 or 4), outside the hole.
+  for (const io::Grid& g : four.g) {
+    if (four.pf.find_patch(g.patch_id)->loops.size() != 2) continue;
+    for (size_t n = 0; n < g.node_count(); ++n) {
+      CHECK((std::abs(g.z[n]) < 1e-9 || std::abs(g.z[n] - 4) < 1e-9));
+      CHECK(std::hypot(g.x[n] - 20, g.y[n] - 20) >= 8 - 1e-6);
+    }
+  }
+  // The O-grid: one periodic block per hole face, its branch cut shared with itself.
+  const Model o = run_model(step, "plate-o", 2, "--hole-blocks o-grid");
+  CHECK(o.bf.blocks.size() == 5 + 2);
+  int periodic = 0;
+  for (const io::Grid& g : o.g)
+    if (o.pf.find_patch(g.patch_id)->loops.size() == 2) {
+      periodic += g.periodic_i;
+      for (int j = 0; j < g.nj; ++j) CHECK(same_bits(g.point(0, j), g.point(g.ni - 1, j)));
+    }
+  CHECK(periodic == 2);
+  CHECK(check_watertight(o) > 200);
+  check_blocks(o, false); // TFI of the O-grid folds at the plate's corners (bench/block/holes.sh)
 }

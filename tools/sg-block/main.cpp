@@ -112,6 +112,8 @@ int main(int argc, char** argv) {
             "make-rules", sg::po::value(&make_rules),
             "also write a make fragment, one rule per block")(
             "skip-unsupported", "leave out faces that cannot be blocked (listed in the file)")(
+            "hole-blocks", sg::po::value(&options.hole_blocks)->default_value("four"),
+            "a face with one hole: four (blocks around it) or o-grid")(
             "verbose,v", "print a summary of the blocking on stdout");
         t.positional.add("input", 1);
       },
@@ -128,6 +130,8 @@ int main(int argc, char** argv) {
         if (!(options.corner_angle > 0 && options.corner_angle < 180))
           sg::throw_usage("--corner-angle must be between 0 and 180 degrees");
         options.skip_unsupported = vm.count("skip-unsupported") > 0;
+        if (options.hole_blocks != "four" && options.hole_blocks != "o-grid")
+          sg::throw_usage("--hole-blocks: four or o-grid, not '" + options.hole_blocks + "'");
         const sg::io::PatchFile file = sg::io::read_patch_file(input);
         sg::block::BlockingReport report;
         sg::io::BlocksFile blocks = sg::block::make_blocks(file, input, options, &report);

@@ -68,6 +68,13 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
   try {
     region = grid::face_region(patch, ro, &file);
   } catch (const Error& e) {
+    if (ro.corners.empty() && e.reason().find("the face has 1 hole") != std::string::npos) {
+      if (options.hole_blocks == "o-grid") return o_grid_face(file, patch, next_cut_id, cuts);
+      std::vector<FaceBlock> blocks =
+          four_block_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+      for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
+      return blocks;
+    }
     if (!ro.corners.empty() ||
         e.reason().find("a structured block needs 3 or 4") == std::string::npos)
       throw;

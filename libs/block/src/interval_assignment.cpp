@@ -16,6 +16,12 @@ namespace {
 
 // An upper bound keeps every variable finite for the solver; no sane grid needs more cells.
 constexpr double kMaxCellsPerPiece = 1e6;
+// Cells beyond a factor kBand of the target (n < target / kBand or n > kBand target) cost
+// kBandPenalty times more: the deviation a constraint forces is spread over many edges rather
+// than put on a few (an O-grid around exhaust.stp's holes had squeezed two 33-cell edges to one
+// cell each).
+constexpr double kBand = 2.0;
+constexpr double kBandPenalty = 10.0;
 
 struct ProblemDeleter {
   void operator()(glp_prob* p) const { glp_delete_prob(p); }
@@ -29,15 +35,17 @@ int solve(const IntervalProblem& pb, const std::set<int>* dropped, bool relax,
   std::unique_ptr<glp_prob, ProblemDeleter> lp(glp_create_prob());
   glp_prob* p = lp.get();
   glp_set_obj_dir(p, GLP_MIN);
-  // Columns: n_p (1..n), d+_p (n+1..2n), d-_p (2n+1..3n).
-  glp_add_cols(p, 3 * n);
+  // Columns: n_p (1..n), d+_p (n+1..2n), d-_p (2n+1..3n), below-band b_p (3n+1..4n),
+  // above-band a_p (4n+1..5n).
+  glp_add_cols(p, 5 * n);
   for (int k = 0; k < n; ++k) {
     glp_set_col_bnds(p, 1 + k, GLP_DB, std::max(1, pb.lower[k]), kMaxCellsPerPiece);
     if (!relax) glp_set_col_kind(p, 1 + k, GLP_IV);
-    glp_set_col_bnds(p, 1 + n + k, GLP_LO, 0, 0);
-    glp_set_col_bnds(p, 1 + 2 * n + k, GLP_LO, 0, 0);
+    for (int c = 1; c <= 4; ++c) glp_set_col_bnds(p, 1 + c * n + k, GLP_LO, 0, 0);
     glp_set_obj_coef(p, 1 + n + k, pb.weight[k]);
     glp_set_obj_coef(p, 1 + 2 * n + k, pb.weight[k]);
+    glp_set_obj_coef(p, 1 + 3 * n + k, kBandPenalty * pb.weight[k]);
+    glp_set_obj_coef(p, 1 + 4 * n + k, kBandPenalty * pb.weight[k]);
   }
   std::vector<int> ia(1), ja(1);
   std::vector<double> ar(1);
@@ -51,6 +59,12 @@ int solve(const IntervalProblem& pb, const std::set<int>* dropped, bool relax,
   // Deviation rows: n_p - d+_p + d-_p = target_p.
   for (int k = 0; k < n; ++k)
     add_row({{1 + k, 1.0}, {1 + n + k, -1.0}, {1 + 2 * n + k, 1.0}}, GLP_FX, pb.target[k]);
+  // Band rows: n_p + b_p >= target / kBand, n_p - a_p <= kBand target.
+  for (int k = 0; k < n; ++k) {
+    if (pb.weight[k] <= 0) continue;
+    add_row({{1 + k, 1.0}, {1 + 3 * n + k, 1.0}}, GLP_LO, pb.target[k] / kBand);
+    add_row({{1 + k, 1.0}, {1 + 4 * n + k, -1.0}}, GLP_UP, kBand * pb.target[k]);
+  }
   for (const IntervalProblem::Equality& e : pb.equalities) {
     if (dropped && dropped->count(e.owner)) continue;
     std::map<int, double> coef;

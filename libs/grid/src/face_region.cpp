@@ -604,8 +604,16 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
 } // namespace
 
 OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file) {
+  return loop_counter_clockwise(patch, outer_loop_of(patch), file);
+}
+
+OuterLoop loop_counter_clockwise(const io::Patch& patch, int loop_index,
+                                 const io::PatchFile* file) {
+  if (loop_index < 0 || loop_index >= int(patch.loops.size()) ||
+      patch.loops[loop_index].edges.empty())
+    throw_bad_input("", place_of(patch), "no loop " + std::to_string(loop_index) + " with edges");
   OuterLoop out;
-  out.loop = outer_loop_of(patch);
+  out.loop = loop_index;
   const io::Loop& loop = patch.loops[out.loop];
   const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
   check_closed(patch, loop, uses, file);

@@ -41,7 +41,8 @@ struct BlockOptions {
   std::vector<int> patches;                // empty: all (--patches)
   std::map<int, std::vector<int>> corners; // per patch id (--corners ID=LIST)
   std::map<int, grid::Distribution> distributions; // per edge id (--dist EDGE=SPEC)
-  bool skip_unsupported = false; // leave out faces that cannot be blocked (else refuse)
+  bool skip_unsupported = false;    // leave out faces that cannot be blocked (else refuse)
+  std::string hole_blocks = "four"; // a face with one hole: four blocks around it, or o-grid
 };
 
 struct BlockingReport {

@@ -80,5 +80,8 @@ struct OuterLoop {
   std::vector<double> turn; // degrees, signed, per vertex
 };
 OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file = nullptr);
+/// The same for any loop of the patch (a hole too), counter-clockwise in (u,v); no hole check.
+OuterLoop loop_counter_clockwise(const io::Patch& patch, int loop,
+                                 const io::PatchFile* file = nullptr);
 
 } // namespace sg::grid
