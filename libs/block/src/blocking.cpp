@@ -70,8 +70,13 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
   } catch (const Error& e) {
     if (ro.corners.empty() && e.reason().find("the face has 1 hole") != std::string::npos) {
       if (options.hole_blocks == "o-grid") return o_grid_face(file, patch, next_cut_id, cuts);
-      std::vector<FaceBlock> blocks =
-          four_block_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+      std::vector<FaceBlock> blocks;
+      try {
+        blocks = four_block_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+      } catch (const Error& four) { // no four corners to cut to: the O-grid
+        if (four.reason().find("need an outer loop of 4 corners") == std::string::npos) throw;
+        return o_grid_face(file, patch, next_cut_id, cuts);
+      }
       for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
       return blocks;
     }
