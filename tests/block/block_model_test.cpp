@@ -178,9 +178,10 @@ void check_spacing(const Model& m) {
 
 TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli]") {
   const Model m = run_model(test::shared_path("cad/exhaust.stp"), "exhaust", 5);
-  // Every face covered: 44 one block each, the two faces with a hole (34, 40) four blocks each.
+  // Every face covered: 36 one block each, the two faces with a hole (34, 40) four blocks each,
+  // the 8 disks (faces 2, 3, 24, 25, 26, 32, 35, 46) butterflies of five.
   CHECK(m.bf.skipped.empty());
-  CHECK(m.bf.blocks.size() == 52);
+  CHECK(m.bf.blocks.size() == 36 + 2 * 4 + 8 * 5);
   int around_holes = 0;
   for (const io::Block& b : m.bf.blocks) around_holes += b.patch == 34 || b.patch == 40;
   CHECK(around_holes == 8);
@@ -234,7 +235,8 @@ TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
     REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
   }
   const Model m = run_model(step, "cylinder", 2, "--make-rules " + work().file("cylinder.mk"));
-  REQUIRE(m.bf.blocks.size() == 3); // lateral (periodic) and two caps: every face covered
+  // The lateral face one periodic block, each cap a butterfly: a centre block and four around.
+  REQUIRE(m.bf.blocks.size() == 1 + 2 * 5);
   CHECK(m.bf.skipped.empty());
   int periodic = 0;
   for (size_t k = 0; k < m.g.size(); ++k) {
@@ -250,7 +252,17 @@ TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
   }
   CHECK(periodic == 1);
   CHECK(check_watertight(m) > 60);
-  check_blocks(m, false); // a cap cut into four at arc-length points has 180-degree corners
+  check_blocks(m, true);
+  // The butterfly's centre block touches no CAD edge; the cap's nodes on the circle are its 4
+  // outer blocks' jmax sides.
+  int centres = 0;
+  for (const io::Block& b : m.bf.blocks) {
+    bool cad = false;
+    for (const io::BlockSide& s : b.sides)
+      for (const io::BlockSegment& g : s.segments) cad = cad || !m.bf.find_edge(g.edge)->cut;
+    centres += !cad;
+  }
+  CHECK(centres == 2);
   check_spacing(m);
 
   // The make fragment grids the same blocks, byte for byte, and --block K equals --all.

@@ -52,6 +52,19 @@ void drop_slivers(const io::Patch& patch, FaceBlock& fb) {
   }
 }
 
+// A loop that face_region would cut at arc-length points (fewer than three corners, not four
+// edges, no seam or pole): a butterfly instead (no 180-degree corners).
+bool disk_like(const io::PatchFile& file, const io::Patch& patch, const BlockOptions& options) {
+  const grid::OuterLoop loop = grid::outer_loop(patch, &file);
+  if (loop.uses.size() == 4) return false;
+  int corners = 0;
+  for (size_t k = 0; k < loop.uses.size(); ++k) {
+    if (loop.uses[k].seam || loop.uses[k].degenerate) return false;
+    corners += std::abs(loop.turn[k]) > options.corner_angle;
+  }
+  return corners < 3;
+}
+
 // A face's blocks: one (face_region), or several by submapping when it has more than four
 // corners and none are named.
 std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& patch,
@@ -64,6 +77,11 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
   ro.corner_angle = options.corner_angle;
   if (auto it = options.corners.find(patch.id); it != options.corners.end())
     ro.corners = it->second;
+  if (ro.corners.empty() && patch.loops.size() == 1 && disk_like(file, patch, options)) {
+    std::vector<FaceBlock> blocks = butterfly_face(file, patch, next_cut_id, cuts);
+    for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
+    return blocks;
+  }
   grid::FaceRegion region;
   try {
     region = grid::face_region(patch, ro, &file);

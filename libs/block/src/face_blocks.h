@@ -66,3 +66,13 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
                                             std::vector<Cut>& cuts);
 
 } // namespace sg::block
+
+namespace sg::block {
+
+/// A face whose outer loop has fewer than three corners and no hole (a disk, a cap) as a
+/// butterfly: a centre block and four around it (docs/blocking.md "Disks"). Throws
+/// sg::Error(BadInput) naming the patch for other faces.
+std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch& patch,
+                                      int& next_cut_id, std::vector<Cut>& cuts);
+
+} // namespace sg::block

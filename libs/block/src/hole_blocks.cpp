@@ -1,5 +1,5 @@
-// Faces with one hole (docs/blocking.md "Faces with a hole"): the O-grid, one block periodic
-// around the hole with a branch cut from the hole to the outer loop.
+// Faces with one hole (docs/blocking.md "Faces with a hole"): four blocks around the hole or the
+// O-grid; and disks (docs/blocking.md "Disks"): the butterfly.
 #include "face_blocks.h"
 
 #include "surfgrid/core/error.h"
@@ -9,6 +9,7 @@
 #include "edge_parameters.h"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 
 namespace sg::block {
@@ -88,7 +89,121 @@ Vec3 loop_point(const LoopRuns& L, LoopPoint p) {
   return nurbs::surface_point(L.patch.surface, uv.x, uv.y);
 }
 
+grid::UV run_uv_at(const io::PatchFile& file, const io::Patch& patch, const std::vector<Cut>& cuts,
+                   const SideRun& r, bool at_end) {
+  const double t = at_end ? r.b : r.a;
+  if (r.loop < 0) {
+    for (const Cut& c : cuts)
+      if (c.id == r.edge)
+        return {c.from.u + t * (c.to.u - c.from.u), c.from.v + t * (c.to.v - c.from.v)};
+  }
+  const io::EdgeUse& use = patch.loops[r.loop].edges[r.use];
+  const Vec3 p =
+      nurbs::curve_point(use.pcurve, edge_to_pcurve(*file.find_edge(use.edge_id), use, t));
+  return {p.x, p.y};
+}
+
+// Make the block's (u,v) Jacobian positive: i mirrored (jmin, jmax reversed, imin and imax
+// swapped) when the corners at (0,0), (ni-1,0), (0,nj-1) turn clockwise.
+void orient(const io::PatchFile& file, const io::Patch& patch, const std::vector<Cut>& cuts,
+            FaceBlock& fb) {
+  auto& jmin = fb.runs[int(io::Side::jmin)];
+  auto& imin = fb.runs[int(io::Side::imin)];
+  const grid::UV a = run_uv_at(file, patch, cuts, jmin.front(), false);
+  const grid::UV b = run_uv_at(file, patch, cuts, jmin.back(), true);
+  const grid::UV d = run_uv_at(file, patch, cuts, imin.back(), true);
+  if ((b.u - a.u) * (d.v - a.v) - (b.v - a.v) * (d.u - a.u) >= 0) return;
+  fb.runs[int(io::Side::jmin)] = reversed_runs(fb.runs[int(io::Side::jmin)]);
+  fb.runs[int(io::Side::jmax)] = reversed_runs(fb.runs[int(io::Side::jmax)]);
+  std::swap(fb.runs[int(io::Side::imin)], fb.runs[int(io::Side::imax)]);
+}
+
 } // namespace
+
+std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch& patch,
+                                      int& next_cut_id, std::vector<Cut>& cuts) {
+  const std::string place = "patch " + std::to_string(patch.id);
+  if (patch.loops.size() != 1) throw_bad_input("", place, "a butterfly needs one loop");
+  const LoopRuns O{patch, grid::loop_counter_clockwise(patch, 0, &file)};
+  for (const grid::OuterLoopUse& u : O.loop.uses)
+    if (u.seam || u.degenerate)
+      throw_bad_input("", place, "a disk with a seam or pole is not a butterfly");
+  // Quarter points by 3D arc length along the loop (the first at its first vertex), and the
+  // (u,v) centre of the loop's samples.
+  constexpr int kSamples = 256;
+  std::vector<LoopPoint> samples;
+  std::vector<double> along = {0};
+  grid::UV centre{0, 0};
+  for (size_t k = 0; k < O.loop.uses.size(); ++k)
+    for (int q = 0; q < kSamples; ++q) {
+      const grid::OuterLoopUse& u = O.loop.uses[k];
+      samples.push_back({k, u.t_from + (u.t_to - u.t_from) * q / kSamples});
+    }
+  for (size_t q = 0; q < samples.size(); ++q) {
+    const Vec3 uv = nurbs::curve_point(
+        patch.loops[O.loop.loop].edges[O.loop.uses[samples[q].k].use].pcurve, samples[q].t);
+    centre.u += uv.x / samples.size(), centre.v += uv.y / samples.size();
+    if (q > 0)
+      along.push_back(along.back() +
+                      distance(loop_point(O, samples[q]), loop_point(O, samples[q - 1])));
+  }
+  const double total =
+      along.back() + distance(loop_point(O, samples.back()), loop_point(O, samples.front()));
+  std::vector<LoopPoint> quarter = {samples.front()};
+  for (int k = 1; k < 4; ++k) {
+    size_t q = 0;
+    while (q + 1 < samples.size() && along[q + 1] < k * total / 4) ++q;
+    quarter.push_back(samples[q]);
+  }
+  auto loop_uv = [&](const LoopPoint& p) {
+    const Vec3 uv =
+        nurbs::curve_point(patch.loops[O.loop.loop].edges[O.loop.uses[p.k].use].pcurve, p.t);
+    return grid::UV{uv.x, uv.y};
+  };
+  // The centre square's corners: half-way from the centre to the quarter points, in (u,v).
+  std::array<grid::UV, 4> inner;
+  for (int k = 0; k < 4; ++k) {
+    const grid::UV p = loop_uv(quarter[size_t(k)]);
+    inner[size_t(k)] = {centre.u + 0.5 * (p.u - centre.u), centre.v + 0.5 * (p.v - centre.v)};
+  }
+  auto make_cut = [&](grid::UV from, grid::UV to, const LoopPoint* on_loop) {
+    Cut c;
+    c.id = next_cut_id++;
+    c.patch = &patch;
+    c.from = from, c.to = to;
+    if (on_loop) {
+      const SideRun r = run_of(file, O, on_loop->k, on_loop->t, on_loop->t);
+      c.end_edge = r.edge, c.end_t = r.a;
+    }
+    cuts.push_back(c);
+    return c.id;
+  };
+  std::array<int, 4> spoke, rim;
+  for (int k = 0; k < 4; ++k)
+    spoke[size_t(k)] = make_cut(inner[size_t(k)], loop_uv(quarter[size_t(k)]), &quarter[size_t(k)]);
+  for (int k = 0; k < 4; ++k)
+    rim[size_t(k)] = make_cut(inner[size_t(k)], inner[size_t((k + 1) % 4)], nullptr);
+  std::vector<FaceBlock> blocks;
+  FaceBlock centre_block; // jmin rim 0, imax rim 1, jmax rim 2 reversed, imin rim 3 reversed
+  centre_block.patch = &patch;
+  centre_block.runs[int(io::Side::jmin)] = {{-1, -1, rim[0], 0.0, 1.0}};
+  centre_block.runs[int(io::Side::imax)] = {{-1, -1, rim[1], 0.0, 1.0}};
+  centre_block.runs[int(io::Side::jmax)] = {{-1, -1, rim[2], 1.0, 0.0}};
+  centre_block.runs[int(io::Side::imin)] = {{-1, -1, rim[3], 1.0, 0.0}};
+  blocks.push_back(centre_block);
+  for (size_t k = 0; k < 4; ++k) {
+    const size_t r = (k + 1) % 4;
+    FaceBlock fb; // jmin the rim, jmax the loop, imin and imax the spokes
+    fb.patch = &patch;
+    fb.runs[int(io::Side::jmin)] = {{-1, -1, rim[k], 0.0, 1.0}};
+    fb.runs[int(io::Side::jmax)] = walk_ccw(file, O, quarter[k], quarter[r]);
+    fb.runs[int(io::Side::imin)] = {{-1, -1, spoke[k], 0.0, 1.0}};
+    fb.runs[int(io::Side::imax)] = {{-1, -1, spoke[r], 0.0, 1.0}};
+    blocks.push_back(fb);
+  }
+  for (FaceBlock& fb : blocks) orient(file, patch, cuts, fb);
+  return blocks;
+}
 
 std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
                                             double corner_angle, int& next_cut_id,
