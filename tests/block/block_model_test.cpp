@@ -11,6 +11,7 @@
 
 #include "test_support.h"
 
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
@@ -20,6 +21,7 @@
 #include <STEPControl_Writer.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <gp_Ax2.hxx>
 
 #include <catch2/catch.hpp>
 
@@ -175,12 +177,14 @@ void check_spacing(const Model& m) {
 } // namespace
 
 TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli]") {
-  const Model m =
-      run_model(test::shared_path("cad/exhaust.stp"), "exhaust", 5, "--skip-unsupported");
-  CHECK(m.bf.blocks.size() == 44);
-  REQUIRE(m.bf.skipped.size() == 2); // the two faces with a hole
-  CHECK(m.bf.skipped[0].patch == 34);
-  CHECK(m.bf.skipped[1].patch == 40);
+  const Model m = run_model(test::shared_path("cad/exhaust.stp"), "exhaust", 5);
+  // Every face covered: 36 one block each, the two faces with a hole (34, 40) four blocks each,
+  // the 8 disks (faces 2, 3, 24, 25, 26, 32, 35, 46) butterflies of five.
+  CHECK(m.bf.skipped.empty());
+  CHECK(m.bf.blocks.size() == 36 + 2 * 4 + 8 * 5);
+  int around_holes = 0;
+  for (const io::Block& b : m.bf.blocks) around_holes += b.patch == 34 || b.patch == 40;
+  CHECK(around_holes == 8);
   CHECK(check_watertight(m) > 1000);
   check_blocks(m, true);
   check_spacing(m);
@@ -192,24 +196,34 @@ TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli
 TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
   const Model m =
       run_model(test::shared_path("cad/k1_alias_nurbs.stp"), "k1", 5, "--skip-unsupported");
-  CHECK(m.bf.blocks.size() + m.bf.skipped.size() == m.pf.patches.size());
+  std::set<int> covered;
+  for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
+  CHECK(covered.size() + m.bf.skipped.size() == m.pf.patches.size());
+  CHECK(m.bf.blocks.size() > covered.size()); // some faces submapped into several blocks
   CHECK(check_watertight(m) > 100);
   check_blocks(m, false); // some TFI blocks of k1 have collapsed cells; counts still checked
   check_spacing(m);
 }
 
 TEST_CASE("sg-block: a face it cannot block is refused, naming it", "[block][cli]") {
-  const std::string cad = test::shared_path("cad/exhaust.stp");
+  const std::string cad = test::shared_path("cad/cornetta.stp");
   if (!test::file_exists(cad)) skip(cad + " is missing");
-  const std::string patches = work().file("exhaust-refuse.nurbs.json");
+  const std::string patches = work().file("cornetta-refuse.nurbs.json");
   REQUIRE(
       test::run_command(test::tool_path("sg-import") + " " + cad + " -o " + patches).exit_code ==
       0);
-  const test::ToolRun r = test::run_command(test::tool_path("sg-block") + " " + patches +
-                                            " --spacing 5 -o " + work().file("x.blocks.json"));
+  const std::string out = work().file("x.blocks.json");
+  const test::ToolRun r =
+      test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 5 -o " + out);
   CHECK(r.exit_code == 2);
-  CHECK(std::regex_search(r.err, std::regex("patch 34: the face has 1 hole")));
-  CHECK_FALSE(test::file_exists(work().file("x.blocks.json")));
+  CHECK(std::regex_search(r.err, std::regex("patch 6: the face has 3 holes")));
+  CHECK_FALSE(test::file_exists(out));
+  // Left out with --skip-unsupported, and listed.
+  const test::ToolRun s = test::run_command(test::tool_path("sg-block") + " " + patches +
+                                            " --spacing 5 --skip-unsupported -o " + out);
+  CHECK(s.exit_code == 0);
+  CHECK(std::regex_search(s.err, std::regex("patch 6: left out: the face has 3 holes")));
+  CHECK_FALSE(io::read_blocks_file(out).skipped.empty());
 }
 
 TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
@@ -221,7 +235,8 @@ TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
     REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
   }
   const Model m = run_model(step, "cylinder", 2, "--make-rules " + work().file("cylinder.mk"));
-  REQUIRE(m.bf.blocks.size() == 3); // lateral (periodic) and two caps: every face covered
+  // The lateral face one periodic block, each cap a butterfly: a centre block and four around.
+  REQUIRE(m.bf.blocks.size() == 1 + 2 * 5);
   CHECK(m.bf.skipped.empty());
   int periodic = 0;
   for (size_t k = 0; k < m.g.size(); ++k) {
@@ -237,7 +252,17 @@ TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
   }
   CHECK(periodic == 1);
   CHECK(check_watertight(m) > 60);
-  check_blocks(m, false); // a cap cut into four at arc-length points has 180-degree corners
+  check_blocks(m, true);
+  // The butterfly's centre block touches no CAD edge; the cap's nodes on the circle are its 4
+  // outer blocks' jmax sides.
+  int centres = 0;
+  for (const io::Block& b : m.bf.blocks) {
+    bool cad = false;
+    for (const io::BlockSide& s : b.sides)
+      for (const io::BlockSegment& g : s.segments) cad = cad || !m.bf.find_edge(g.edge)->cut;
+    centres += !cad;
+  }
+  CHECK(centres == 2);
   check_spacing(m);
 
   // The make fragment grids the same blocks, byte for byte, and --block K equals --all.
@@ -359,4 +384,76 @@ TEST_CASE("sg-block: a triangular prism (three-sided faces collapse a corner)", 
   CHECK(check_watertight(m) > 100);
   check_blocks(m, true);
   check_spacing(m);
+}
+
+TEST_CASE("sg-block: an L-shaped bracket is submapped, its cut shared", "[block][cli]") {
+  const std::string step = work().file("bracket.step");
+  {
+    BRepBuilderAPI_MakePolygon l;
+    for (const auto& [x, y] :
+         std::vector<std::pair<double, double>>{{0, 0}, {20, 0}, {20, 5}, {5, 5}, {5, 15}, {0, 15}})
+      l.Add(gp_Pnt(x, y, 0));
+    l.Close();
+    const TopoDS_Face face = BRepBuilderAPI_MakeFace(l.Wire());
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, 10)).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "bracket", 1);
+  REQUIRE(m.pf.patches.size() == 8);
+  // The two L faces become two blocks each, sharing a cut; the six walls one each.
+  CHECK(m.bf.blocks.size() == 10);
+  int cuts = 0;
+  for (const io::BlockEdge& e : m.bf.edges)
+    if (e.cut) {
+      ++cuts;
+      int users = 0;
+      for (const io::BlockInterface& f : m.bf.interfaces) users += f.edge == e.id;
+      CHECK(users == 1);              // one interface: the two blocks of its face
+      CHECK(e.length == Approx(5.0)); // from the reflex corner (5,5) to the opposite side
+    }
+  CHECK(cuts == 2);
+  CHECK(m.block_err.find("warning") == std::string::npos); // every edge on target
+  CHECK(check_watertight(m) > 100);
+  check_blocks(m, true);
+  check_spacing(m);
+}
+
+TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-grid",
+          "[block][cli]") {
+  const std::string step = work().file("plate.step");
+  {
+    const TopoDS_Shape plate = BRepPrimAPI_MakeBox(40, 40, 4).Shape();
+    const TopoDS_Shape pin =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(20, 20, -1), gp_Dir(0, 0, 1)), 8, 6).Shape();
+    STEPControl_Writer w;
+    w.Transfer(BRepAlgoAPI_Cut(plate, pin).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  // Default: four blocks around each hole face (top, bottom), every cell unfolded.
+  const Model four = run_model(step, "plate-four", 2);
+  REQUIRE(four.pf.patches.size() == 7); // top, bottom, 4 walls, the hole's cylinder
+  CHECK(four.bf.blocks.size() == 5 + 2 * 4);
+  CHECK(check_watertight(four) > 200);
+  check_blocks(four, true);
+  // Every node of the hole faces' blocks is on the plate (z = 0 or 4), outside the hole.
+  for (const io::Grid& g : four.g) {
+    if (four.pf.find_patch(g.patch_id)->loops.size() != 2) continue;
+    for (size_t n = 0; n < g.node_count(); ++n) {
+      CHECK((std::abs(g.z[n]) < 1e-9 || std::abs(g.z[n] - 4) < 1e-9));
+      CHECK(std::hypot(g.x[n] - 20, g.y[n] - 20) >= 8 - 1e-6);
+    }
+  }
+  // The O-grid: one periodic block per hole face, its branch cut shared with itself.
+  const Model o = run_model(step, "plate-o", 2, "--hole-blocks o-grid");
+  CHECK(o.bf.blocks.size() == 5 + 2);
+  int periodic = 0;
+  for (const io::Grid& g : o.g)
+    if (o.pf.find_patch(g.patch_id)->loops.size() == 2) {
+      periodic += g.periodic_i;
+      for (int j = 0; j < g.nj; ++j) CHECK(same_bits(g.point(0, j), g.point(g.ni - 1, j)));
+    }
+  CHECK(periodic == 2);
+  CHECK(check_watertight(o) > 200);
+  check_blocks(o, false); // TFI of the O-grid folds at the plate's corners (bench/block/holes.sh)
 }

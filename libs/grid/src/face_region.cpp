@@ -603,6 +603,35 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
 
 } // namespace
 
+OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file) {
+  return loop_counter_clockwise(patch, outer_loop_of(patch), file);
+}
+
+OuterLoop loop_counter_clockwise(const io::Patch& patch, int loop_index,
+                                 const io::PatchFile* file) {
+  if (loop_index < 0 || loop_index >= int(patch.loops.size()) ||
+      patch.loops[loop_index].edges.empty())
+    throw_bad_input("", place_of(patch), "no loop " + std::to_string(loop_index) + " with edges");
+  OuterLoop out;
+  out.loop = loop_index;
+  const io::Loop& loop = patch.loops[out.loop];
+  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
+  check_closed(patch, loop, uses, file);
+  const CcwLoop L = counter_clockwise(loop, uses);
+  const std::vector<double> turn = junction_turns(L);
+  const int m = L.size();
+  for (int p = 0; p < m; ++p) {
+    const DirectedUse& d = L.D[p];
+    out.uses.push_back({d.use, d.t_from, d.t_to, d.degenerate, d.seam});
+    const DirectedUse& in = L.D[(p + m - 1) % m];
+    const nurbs::SurfaceDerivatives s =
+        nurbs::evaluate_surface(patch.surface, d.start.u, d.start.v);
+    const double side = dot(cross(in.tangent_end, d.tangent_start), cross(s.s_u, s.s_v));
+    out.turn.push_back(side < 0 ? -turn[p] : turn[p]);
+  }
+  return out;
+}
+
 FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options,
                        const io::PatchFile* file) {
   if (patch.loops.empty()) {
