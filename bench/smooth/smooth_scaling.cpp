@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
     for (int n : sizes) {
       if (solver == SolverKind::sor && n > sor_max_size) continue;
       EllipticOptions o;
+      o.control = ControlMode::none; // the figures of bench/smooth/README.md
       grid::TfiOptions tfi;
       tfi.ni = tfi.nj = n;
       io::Grid g = blade            ? grid::tfi_grid(blade_file, patch, tfi)

@@ -76,6 +76,7 @@ TEST_CASE("accuracy: dirichlet-orthogonal reaches its first spacing and angle on
   });
   test::tfi_interior(patch, g);
   EllipticOptions o;
+  o.control = ControlMode::none; // the boundary controls alone
   o.threads = 1;
   o.boundary = parse_boundary_conditions("all=dirichlet-orthogonal:" + std::to_string(target));
   const EllipticResult r = elliptic_smooth(patch, g, o);

@@ -83,6 +83,7 @@ double torus_error(int n, bool knot_cells, EllipticResult* out = nullptr) {
   });
   test::tfi_interior(c.patch, g);
   EllipticOptions o;
+  o.control = ControlMode::none; // the exact harmonic grid
   o.threads = 1;
   o.knot_cells = knot_cells;
   EllipticResult r = elliptic_smooth(c.patch, g, o);

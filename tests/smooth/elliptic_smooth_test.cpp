@@ -23,6 +23,7 @@ struct Run {
 
 EllipticOptions options(double beltrami_scale = 1.0, SolverKind solver = SolverKind::multigrid) {
   EllipticOptions o;
+  o.control = ControlMode::none; // the exact harmonic grids
   o.beltrami_scale = beltrami_scale;
   o.solver = solver;
   o.threads = 1;

@@ -122,9 +122,14 @@ TEST_CASE("sg-smooth: orthogonal sides on a real B-spline face (blade)", "[smoot
               .exit_code == 0);
   const auto r = sg::test::run_command(sg::test::tool_path("sg-smooth") + " " + patches + " " +
                                        dir.file("t.sgrid") + " -o " + dir.file("o.sgrid") +
-                                       " --bc all=orthogonal --max-iterations 2000");
+                                       " --control none --bc all=orthogonal --max-iterations "
+                                       "2000 --keep-failed");
   INFO(r.err);
-  REQUIRE(r.exit_code == 0);
+  // The sides reach their orthogonality, but the cycles stall at 1.8e-2 (as before issue 16,
+  // when this was written with exit 0 and a warning): not converged is a numerical failure, the
+  // grid is written only because of --keep-failed.
+  REQUIRE(r.exit_code == 4);
+  CHECK(r.err.find("not converged: stagnated after 2000 iterations") != std::string::npos);
   const io::Grid q = io::read_grid(dir.file("o.sgrid"));
   const int ni = q.ni, nj = q.nj;
   auto deviation = [](Vec3 along, Vec3 across) {

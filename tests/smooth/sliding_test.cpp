@@ -69,6 +69,7 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
   REQUIRE(patch != nullptr);
   const io::Grid g = io::read_grid(grid);
   EllipticOptions o;
+  o.control = ControlMode::none;
   o.threads = 2;
   o.boundary = parse_boundary_conditions("all=orthogonal");
   o.max_iterations = 60; // enough for the decision and the long sides' slide; no SOR fallback
@@ -121,6 +122,7 @@ TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collaps
   });
   for (auto& side : g.sides) side.kind = io::SideKind::line;
   EllipticOptions o;
+  o.control = ControlMode::none;
   o.threads = 2;
   o.boundary = parse_boundary_conditions("all=orthogonal");
   o.max_iterations = 400;

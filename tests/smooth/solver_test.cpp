@@ -19,6 +19,7 @@ namespace {
 const double kPi = 3.14159265358979323846;
 EllipticOptions options() {
   EllipticOptions o;
+  o.control = ControlMode::none; // the harmonic grids of the cases
   o.threads = 2;
   return o;
 }

@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
       "  sg-smooth model.nurbs.json f3.tfi.sgrid -o f3.ell.sgrid --bc all=orthogonal\n"
       "  sg-smooth m.nurbs.json g.sgrid -o h.sgrid --control initial --bc "
       "jmin=dirichlet-orthogonal:0.01\n"
-      "Exit code 4 (and no output unless --keep-failed) if the solver diverges or the grid folds.";
+      "Exit code 4 (and no output unless --keep-failed) if the solver diverges, does not\n"
+      "converge (a stall within 10x of the tolerance or at the rounding floor counts as\n"
+      "converged) or the grid folds.";
   return sg::run_tool(
       info, argc, argv,
       [](sg::ToolOptions& t) {
@@ -35,8 +37,8 @@ int main(int argc, char** argv) {
                                 "patch file (.nurbs.json)")(
             "grid", sg::po::value<std::string>()->required(), "initial grid (.sgrid)")(
             "output,o", sg::po::value<std::string>()->required(),
-            "output grid (.sgrid)")("control", sg::po::value<std::string>()->default_value("none"),
-                                    "control functions: none | initial | boundary")(
+            "output grid (.sgrid)")("control", sg::po::value<std::string>()->default_value("blend"),
+                                    "control functions: blend | none | initial | boundary")(
             "control-weight", sg::po::value<double>()->default_value(1.0),
             "multiply the control functions by this weight in [0,1]")(
             "bc", sg::po::value<std::string>()->default_value(""),
@@ -46,8 +48,9 @@ int main(int argc, char** argv) {
             "tolerance", sg::po::value<double>()->default_value(1e-10),
             "stop at this relative residual")(
             "max-iterations", sg::po::value<int>()->default_value(0),
-            "at most this many multigrid cycles / SOR sweeps (0: 200 cycles, 1000 with sliding "
-            "sides / 100000 sweeps)")(
+            "at most this many iterations in all, multigrid cycles and any fallback sweeps "
+            "together (0: 200, 1000 with sliding sides / 100000 SOR sweeps); reaching it "
+            "unconverged is exit 4")(
             "solver", sg::po::value<std::string>()->default_value("multigrid"),
             "multigrid (FAS) | sor")("sor-omega", sg::po::value<double>(),
                                      "SOR relaxation factor (default 2/(1+sin(pi/(n-1))))")(
@@ -130,7 +133,9 @@ int main(int argc, char** argv) {
                        opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid",
                        result.levels, sg::smooth::stop_reason_name(result.stop), result.iterations,
                        result.relative_residual,
-                       result.at_rounding_floor ? " (stagnated at its rounding floor)" : "",
+                       result.at_rounding_floor ? " (stagnated at its rounding floor)"
+                       : result.near_tolerance  ? " (stalled within 10x of the tolerance)"
+                                                : "",
                        seconds, result.fold.describe().c_str());
         }
         for (const std::string& w : result.warnings)
@@ -154,15 +159,18 @@ int main(int argc, char** argv) {
         if (result.stop == sg::smooth::StopReason::diverged)
           sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
                               "the solver diverged (relative residual " +
-                                  std::to_string(result.relative_residual) + ")" +
-                                  (vm.count("keep-failed") ? "; written anyway (--keep-failed)"
-                                                           : "; no output written"));
-        if (result.stop != sg::smooth::StopReason::converged)
-          std::fprintf(stderr,
-                       "sg-smooth: warning: %s: not converged (%s after %d iterations, relative "
-                       "residual %.3e > %.1e); the grid is valid and was written\n",
-                       grid_path.c_str(), sg::smooth::stop_reason_name(result.stop),
-                       result.iterations, result.relative_residual, opt.tolerance);
+                                  std::to_string(result.relative_residual) +
+                                  " of the initial residual)" + kept);
+        if (result.stop != sg::smooth::StopReason::converged) {
+          char text[200];
+          std::snprintf(text, sizeof text,
+                        "not converged: %s after %d iterations at relative residual %.3e "
+                        "(tolerance %.1e)",
+                        sg::smooth::stop_reason_name(result.stop), result.iterations,
+                        result.relative_residual, opt.tolerance);
+          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
+                              text + std::string(kept));
+        }
         return 0;
       });
 }

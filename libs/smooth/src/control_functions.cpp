@@ -13,7 +13,8 @@ ControlMode parse_control_mode(const std::string& text) {
   if (text == "none") return ControlMode::none;
   if (text == "initial") return ControlMode::initial;
   if (text == "boundary") return ControlMode::boundary;
-  throw_usage("--control: '" + text + "' is not none, initial or boundary");
+  if (text == "blend") return ControlMode::blend;
+  throw_usage("--control: '" + text + "' is not blend, none, initial or boundary");
 }
 
 namespace {
@@ -50,20 +51,52 @@ std::vector<double> line_control(const std::vector<Vec3>& pts, bool closed) {
   return out;
 }
 
-// One 1-2-1 pass along i (along_i) or j over the active nodes; a neighbour that is not active
-// (a side) counts as the node itself, a seam wraps.
-void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i) {
-  std::vector<double> b = a;
+// The nodes whose stencil straddles a C0 knot line of the surface (knot_lines_of_continuity):
+// their controls hold what the pointwise Beltramians miss there (the line's delta functions),
+// a spike that must stay where it is. fuselage_bare.stp face 5 (41x31, tanh sides, |S_u| jumps
+// at u = 1): one 1-2-1 pass that spread the spike to the neighbouring columns took the smoothed
+// grid from max skew 0.17 to 0.90.
+std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch, const detail::Level& l) {
+  std::vector<std::uint8_t> mask(size_t(l.ni) * l.nj, 0);
+  const detail::SurfaceSampler sampler = detail::make_sampler(patch, l, false);
+  const KnotLines c0 = knot_lines_of_continuity(patch.surface, sampler.u_min, sampler.u_max,
+                                                sampler.v_min, sampler.v_max, true);
+  if (c0.empty()) return mask;
   for (int j = 0; j < l.nj; ++j)
     for (int i = 0; i < l.ni; ++i) {
       const int k = l.index(i, j);
       if (l.role[k] != detail::active) continue;
+      NodeStencil s;
+      l.gather(i, j, s);
+      const double u0 = double(l.u[k]), v0 = double(l.v[k]);
+      for (int e : {1, 3, 5, 7}) {
+        auto crosses = [](const std::vector<double>& lines, double x0, double dx) {
+          for (double line : lines)
+            if ((line - x0) * (line - x0 - dx) < 0 || line == x0) return true;
+          return false;
+        };
+        if (crosses(c0.u, u0, s.u[e]) || crosses(c0.v, v0, s.v[e])) mask[k] = 1;
+      }
+    }
+  return mask;
+}
+
+// One 1-2-1 pass along i (along_i) or j over the active nodes; a neighbour that is not active
+// (a side) or is held (`held`, beside a C0 line) counts as the node itself, a seam wraps; held
+// nodes keep their value.
+void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
+                 const std::vector<std::uint8_t>& held) {
+  std::vector<double> b = a;
+  for (int j = 0; j < l.nj; ++j)
+    for (int i = 0; i < l.ni; ++i) {
+      const int k = l.index(i, j);
+      if (l.role[k] != detail::active || held[k]) continue;
       auto value = [&](int ii, int jj) {
         if (l.periodic_i) ii = (ii + l.ni - 1) % (l.ni - 1);
         if (l.periodic_j) jj = (jj + l.nj - 1) % (l.nj - 1);
         if (ii < 0 || jj < 0 || ii >= l.ni || jj >= l.nj) return a[k];
         const int kk = l.index(ii, jj);
-        return l.role[kk] == detail::fixed ? a[k] : a[kk];
+        return l.role[kk] == detail::fixed || held[kk] ? a[k] : a[kk];
       };
       b[k] = along_i ? 0.25 * (value(i - 1, j) + 2.0 * a[k] + value(i + 1, j))
                      : 0.25 * (value(i, j - 1) + 2.0 * a[k] + value(i, j + 1));
@@ -80,90 +113,127 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i) {
     }
 }
 
+// --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
+// differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
+// (NaN where the metric is degenerate).
+void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail::Level& level,
+                      ControlFunctions& cf, std::vector<double>* angle_error) {
+  const int ni = grid.ni, nj = grid.nj;
+  const detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
+  if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const int k = grid.index(i, j);
+      if (level.role[k] == detail::fixed) continue;
+      NodeStencil s;
+      level.gather(i, j, s);
+      nurbs::SpanHint hint;
+      const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
+      if (!(m.surface_jacobian > 0)) continue;
+      // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
+      // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
+      const NodeResidual r = elliptic_residual(s, m, 0.0, 0.0);
+      const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
+      const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
+      const double jac = r.metric.param_jacobian;
+      const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
+      cf.control_p[k] = clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
+      cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
+      if (angle_error && g11 * g22 > 0) (*angle_error)[k] = std::fabs(g12) / std::sqrt(g11 * g22);
+    }
+}
+
+// --control boundary (Thomas & Middlecoff): from the sides' arc-length distributions, linear in
+// between.
+void boundary_controls(const io::Grid& grid, const detail::Level& level, ControlFunctions& cf) {
+  const int ni = grid.ni, nj = grid.nj;
+  auto row = [&](int j) {
+    std::vector<Vec3> pts(ni);
+    for (int i = 0; i < ni; ++i) pts[i] = grid.point(i, j);
+    return line_control(pts, grid.periodic_i);
+  };
+  auto column = [&](int i) {
+    std::vector<Vec3> pts(nj);
+    for (int j = 0; j < nj; ++j) pts[j] = grid.point(i, j);
+    return line_control(pts, grid.periodic_j);
+  };
+  auto length = [](const std::vector<Vec3>& pts) {
+    double s = 0;
+    for (size_t k = 1; k < pts.size(); ++k) s += distance(pts[k], pts[k - 1]);
+    return s;
+  };
+  auto row_length = [&](int j) {
+    std::vector<Vec3> pts(ni);
+    for (int i = 0; i < ni; ++i) pts[i] = grid.point(i, j);
+    return length(pts);
+  };
+  auto column_length = [&](int i) {
+    std::vector<Vec3> pts(nj);
+    for (int j = 0; j < nj; ++j) pts[j] = grid.point(i, j);
+    return length(pts);
+  };
+  // Which lines carry the distributions: the sides, or the seam line when periodic.
+  const int jb = 0, je = grid.periodic_j ? 0 : nj - 1;
+  const int ib = 0, ie = grid.periodic_i ? 0 : ni - 1;
+  const double lb = row_length(jb), le = row_length(je);
+  const double tiny = 1e-12 * std::max(lb, le);
+  const std::vector<double> p_lo = row(lb > tiny ? jb : je), p_hi = row(le > tiny ? je : jb);
+  const double cb = column_length(ib), ce = column_length(ie);
+  const double tinyc = 1e-12 * std::max(cb, ce);
+  const std::vector<double> q_lo = column(cb > tinyc ? ib : ie),
+                            q_hi = column(ce > tinyc ? ie : ib);
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const int k = grid.index(i, j);
+      if (level.role[k] == detail::fixed) continue;
+      const double t = nj > 1 ? double(j) / (nj - 1) : 0.0;
+      const double s = ni > 1 ? double(i) / (ni - 1) : 0.0;
+      cf.control_p[k] = (1.0 - t) * p_lo[i] + t * p_hi[i];
+      cf.control_q[k] = (1.0 - s) * q_lo[j] + s * q_hi[j];
+    }
+}
+
+// The blend's weight of the initial grid's controls at a node from its grid-line angle error
+// |cos| (see control_functions.h): 1 up to kBlendGood, 0 from kBlendBad, linear in between.
+constexpr double kBlendGood = 0.1, kBlendBad = 0.3; // |cos|: ~6 and ~17 deg off a right angle
+
 } // namespace
 
 ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
                                    double weight, int smoothing_passes) {
-  const int ni = grid.ni, nj = grid.nj, n = ni * nj;
+  const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
   cf.control_q.assign(n, 0.0);
   if (mode == ControlMode::none || weight == 0.0) return cf;
   const detail::Level level = detail::fine_level(grid);
-  if (mode == ControlMode::initial) {
-    const detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
-    for (int j = 0; j < nj; ++j)
-      for (int i = 0; i < ni; ++i) {
-        const int k = grid.index(i, j);
-        if (level.role[k] == detail::fixed) continue;
-        NodeStencil s;
-        level.gather(i, j, s);
-        nurbs::SpanHint hint;
-        const SurfaceMetric m =
-            sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-        if (!(m.surface_jacobian > 0)) continue;
-        // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
-        // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
-        const NodeResidual r = elliptic_residual(s, m, 0.0, 0.0);
-        const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
-        const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
-        const double jac = r.metric.param_jacobian;
-        const double g11 = r.metric.grid_g11, g22 = r.metric.grid_g22;
-        cf.control_p[k] =
-            clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
-        cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
-      }
-    // P along eta lines, Q along xi lines: the spacing along each line family is kept.
-    for (int pass = 0; pass < smoothing_passes; ++pass) {
-      smooth_pass(level, cf.control_p, false);
-      smooth_pass(level, cf.control_q, true);
-    }
+  if (mode == ControlMode::boundary) {
+    boundary_controls(grid, level, cf);
   } else {
-    // Thomas & Middlecoff: from the sides' arc-length distributions, linear in between.
-    auto row = [&](int j) {
-      std::vector<Vec3> pts(ni);
-      for (int i = 0; i < ni; ++i) pts[i] = grid.point(i, j);
-      return line_control(pts, grid.periodic_i);
-    };
-    auto column = [&](int i) {
-      std::vector<Vec3> pts(nj);
-      for (int j = 0; j < nj; ++j) pts[j] = grid.point(i, j);
-      return line_control(pts, grid.periodic_j);
-    };
-    auto length = [](const std::vector<Vec3>& pts) {
-      double s = 0;
-      for (size_t k = 1; k < pts.size(); ++k) s += distance(pts[k], pts[k - 1]);
-      return s;
-    };
-    auto row_length = [&](int j) {
-      std::vector<Vec3> pts(ni);
-      for (int i = 0; i < ni; ++i) pts[i] = grid.point(i, j);
-      return length(pts);
-    };
-    auto column_length = [&](int i) {
-      std::vector<Vec3> pts(nj);
-      for (int j = 0; j < nj; ++j) pts[j] = grid.point(i, j);
-      return length(pts);
-    };
-    // Which lines carry the distributions: the sides, or the seam line when periodic.
-    const int jb = 0, je = grid.periodic_j ? 0 : nj - 1;
-    const int ib = 0, ie = grid.periodic_i ? 0 : ni - 1;
-    const double lb = row_length(jb), le = row_length(je);
-    const double tiny = 1e-12 * std::max(lb, le);
-    const std::vector<double> p_lo = row(lb > tiny ? jb : je), p_hi = row(le > tiny ? je : jb);
-    const double cb = column_length(ib), ce = column_length(ie);
-    const double tinyc = 1e-12 * std::max(cb, ce);
-    const std::vector<double> q_lo = column(cb > tinyc ? ib : ie),
-                              q_hi = column(ce > tinyc ? ie : ib);
-    for (int j = 0; j < nj; ++j)
-      for (int i = 0; i < ni; ++i) {
-        const int k = grid.index(i, j);
-        if (level.role[k] == detail::fixed) continue;
-        const double t = nj > 1 ? double(j) / (nj - 1) : 0.0;
-        const double s = ni > 1 ? double(i) / (ni - 1) : 0.0;
-        cf.control_p[k] = (1.0 - t) * p_lo[i] + t * p_hi[i];
-        cf.control_q[k] = (1.0 - s) * q_lo[j] + s * q_hi[j];
+    std::vector<double> angle_error;
+    initial_controls(patch, grid, level, cf, mode == ControlMode::blend ? &angle_error : nullptr);
+    // P along eta lines, Q along xi lines: the spacing along each line family is kept.
+    const std::vector<std::uint8_t> held = beside_c0_lines(patch, level);
+    for (int pass = 0; pass < smoothing_passes; ++pass) {
+      smooth_pass(level, cf.control_p, false, held);
+      smooth_pass(level, cf.control_q, true, held);
+    }
+    if (mode == ControlMode::blend) {
+      ControlFunctions from_sides = cf;
+      boundary_controls(grid, level, from_sides);
+      std::vector<double> w(n, 1.0);
+      for (int k = 0; k < n; ++k)
+        if (std::isfinite(angle_error[k]))
+          w[k] =
+              std::min(1.0, std::max(0.0, (kBlendBad - angle_error[k]) / (kBlendBad - kBlendGood)));
+      const std::vector<std::uint8_t> none(w.size(), 0);
+      for (int pass = 0; pass < 2; ++pass)
+        smooth_pass(level, w, true, none), smooth_pass(level, w, false, none);
+      for (int k = 0; k < n; ++k) {
+        cf.control_p[k] = w[k] * cf.control_p[k] + (1.0 - w[k]) * from_sides.control_p[k];
+        cf.control_q[k] = w[k] * cf.control_q[k] + (1.0 - w[k]) * from_sides.control_q[k];
       }
+    }
   }
   for (int k = 0; k < n; ++k) cf.control_p[k] *= weight, cf.control_q[k] *= weight;
   return cf;

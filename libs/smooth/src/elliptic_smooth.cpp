@@ -58,6 +58,14 @@ using detail::Level;
 // already (the initial check); a stagnation within kFloorFactor x the estimate is reported as
 // the rounding floor (StopReason::rounding_floor).
 constexpr double kRoundingFactor = 0.1, kFloorFactor = 3.0;
+// A stagnation within this factor of the tolerance is convergence (Autzen ground 81x81: the
+// cycles stalled at 1.4e-10 for a tolerance of 1e-10, and the SOR fallback that followed ran 3000
+// sweeps to 6.7e-10).
+constexpr double kToleranceFactor = 10.0;
+// Default caps on the iterations of a run, fallbacks included: multigrid (of which at most 200
+// cycles, 1000 with sliding sides, the rest SOR sweeps after a stagnation; a two-pole sphere face,
+// cone_sphere_catia.stp face 11 at 41x31, needs ~3000 of them) and SOR alone.
+constexpr int kDefaultCap = 20000, kDefaultSorCap = 100000;
 constexpr double kSlideStart = 1e-3;
 constexpr int kSlideDelay = 10;
 using detail::SurfaceSampler;
@@ -425,6 +433,14 @@ private:
   detail::ResidualNorms fine_residual(bool fresh);
   detail::ResidualNorms checked_residual(double r0);
   bool record(int iteration, double rel, double floor, EllipticResult& result);
+  // The fine level's state and its true residual, to go back to when a fallback ends worse.
+  struct Kept {
+    std::vector<detail::Real> u, v;
+    std::vector<std::vector<double>> s;
+    double relative_residual = 0;
+  };
+  Kept keep(const EllipticResult& result, double r0);
+  void restore_if_worse(const Kept& kept, EllipticResult& result, double r0);
 
   const io::Patch& patch_;
   const io::Grid& grid_;
@@ -746,11 +762,13 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
+  const bool near_tolerance = rel <= kToleranceFactor * opt_.tolerance;
   // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way
   // (sphere zone 257^2 all=orthogonal: 31, 17, 23, 15, 14, 5.9, 6.4, 12.7, 3.1 ...): a longer
   // window there.
   const int mg_window = mg_sliding() ? 12 : 5;
-  const int window = multigrid ? (near_floor ? 3 : mg_window) : (near_floor ? 300 : 3000);
+  const bool near = near_floor || near_tolerance;
+  const int window = multigrid ? (near ? 3 : mg_window) : (near ? 300 : 3000);
   // The boundary controls (dirichlet-orthogonal) move the target of the cycles until they settle
   // (~800 updates, one per cycle): the cycles stagnated on that moving problem and SOR finished it
   // (33x33 plane: 7850 iterations; concave-convex 61x41: 8016, 7.1 s). Now the cycles go on until
@@ -765,11 +783,27 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // rule, restarted from the slide start by the fallbacks and ended at 2e-2 after 5109 sweeps.
   if (multigrid && mg_sliding() && steady_progress(result.history, mg_window)) return false;
   if (iteration - best_iteration_ >= window) {
-    result.stop = near_floor ? StopReason::converged : StopReason::stagnated;
+    result.stop = near ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
+    result.near_tolerance = near_tolerance && !near_floor;
     return true;
   }
   return false;
+}
+
+Solver::Kept Solver::keep(const EllipticResult&, double r0) {
+  Kept k{levels_[0].u, levels_[0].v, {}, fine_residual(true).residual / r0};
+  for (const SlidingSide& side : sliding_) k.s.push_back(side.s);
+  return k;
+}
+
+void Solver::restore_if_worse(const Kept& kept, EllipticResult& result, double r0) {
+  if (fine_residual(true).residual / r0 <= kept.relative_residual) return;
+  levels_[0].u = kept.u, levels_[0].v = kept.v;
+  for (size_t q = 0; q < sliding_.size() && q < kept.s.size(); ++q)
+    sliding_[q].s = sliding_[q].level_s[0] = kept.s[q];
+  result.relative_residual = kept.relative_residual;
+  if (result.stop != StopReason::converged) result.stop = StopReason::stagnated;
 }
 
 EllipticResult Solver::run() {
@@ -805,20 +839,28 @@ EllipticResult Solver::run() {
   // With sliding sides, 1000 cycles: those that keep a steady rate go on past 200
   // (steady_progress; at 0.97 per cycle 1e-10 takes ~800), the others stagnate well before.
   const int mg_cycles = sliding_.empty() ? 200 : 1000;
-  const int max_it =
-      opt_.max_iterations > 0
-          ? opt_.max_iterations
-          : (opt_.solver == SolverKind::multigrid ? std::max(mg_cycles, settle + 100) : 100000);
-  // Already solved to rounding (e.g. --control initial on its own grid with no smoothing).
-  const bool solved = !(r0 > kRoundingFactor * initial.rounding);
+  // The cap counts every iteration, cycles and fallback sweeps alike (--max-iterations, or
+  // kDefaultCap); the multigrid cycles among them are at most mg_cycles by default.
+  const int max_it = opt_.max_iterations > 0                ? opt_.max_iterations
+                     : opt_.solver == SolverKind::multigrid ? kDefaultCap
+                                                            : kDefaultSorCap;
+  const int mg_max =
+      opt_.max_iterations > 0 ? max_it : std::min(max_it, std::max(mg_cycles, settle + 100));
+  // Already solved to rounding (e.g. --control initial on its own grid with no smoothing), or to
+  // the tolerance against the size of the equations' terms: a start that solves the system to
+  // 3e-11 of its terms (--control initial on a two-pole sphere face, cone_sphere_catia.stp face
+  // 11, whose TFI solves it but for the nodes on the equator's knot line) is not to be reduced by
+  // another 1e-10: the sweeps only wandered at that level (x1.2..x6 per cycle, then "diverged").
+  const bool at_rounding = !(r0 > kRoundingFactor * initial.rounding);
+  const bool solved = at_rounding || r0 <= opt_.tolerance * initial.scale;
   if (solved) {
     result.stop = StopReason::converged;
-    result.at_rounding_floor = true;
+    result.at_rounding_floor = at_rounding;
     result.rounding_floor = initial.rounding / r0;
     result.relative_residual = 0;
   } else if (opt_.solver == SolverKind::multigrid) {
     result.stop = StopReason::max_iterations;
-    for (int it = 1; it <= max_it; ++it) {
+    for (int it = 1; it <= mg_max; ++it) {
       v_cycle(0);
       boundary_update(it);
       // Boundary nodes that slid changed the metric of their neighbours' stencils only through
@@ -892,15 +934,15 @@ EllipticResult Solver::run() {
     sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(pi / (n - 1))))
                                            : opt_.sor_omega;
     const int first = result.iterations + 1;
-    // A fallback gets what remains of --max-iterations, or 20000 sweeps.
-    const int last = result.sor_fallback ? (opt_.max_iterations > 0 ? opt_.max_iterations
-                                                                    : result.iterations + 20000)
-                                         : max_it;
-    for (int it = first; it <= last; ++it) {
+    // A fallback gets what remains of the cap (it counts against it), and never leaves the
+    // residual above where it took over: then the grid it started from is kept.
+    const Kept kept = keep(result, r0);
+    for (int it = first; it <= max_it; ++it) {
       const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
       boundary_update(it);
       if (record(it, std::sqrt(seen.first) / r0, std::sqrt(seen.second) / r0, result)) break;
     }
+    if (result.sor_fallback) restore_if_worse(kept, result, r0);
   }
   // Sliding sides leave a noise floor: each slide moves the side nodes by the projection's own
   // tolerance and the residual bounces at ~1e-8 (rocket patch 2, 61x41: 2.5e-9 at sweep 3000,
@@ -913,7 +955,7 @@ EllipticResult Solver::run() {
       result.relative_residual < 1e-6) {
     sliding_frozen_ = true;
     opt_.solver = SolverKind::multigrid;
-    const int first = result.iterations + 1, last = result.iterations + 200;
+    const int first = result.iterations + 1, last = std::min(max_it, result.iterations + 200);
     best_ = HUGE_VAL, best_iteration_ = result.iterations;
     // If the cycles end above where the sweeps left the grid, the sweeps' grid is kept.
     const std::vector<detail::Real> u_kept = levels_[0].u, v_kept = levels_[0].v;
@@ -936,9 +978,14 @@ EllipticResult Solver::run() {
     result.relative_residual = last.residual / r0;
     result.rounding_floor = last.rounding / r0;
   }
-  if (result.iterations >= max_it && result.stop != StopReason::converged &&
-      result.stop != StopReason::diverged && result.stop != StopReason::stagnated)
+  if (result.iterations >= std::min(max_it, opt_.solver == SolverKind::sor ? max_it : mg_max) &&
+      result.stop != StopReason::converged && result.stop != StopReason::diverged &&
+      result.stop != StopReason::stagnated)
     result.stop = StopReason::max_iterations;
+  // A run that ends with the residual above where it started has diverged, whatever stopped it
+  // (fuselage_bare.stp face 1 ended "stagnated" at 1.3e4 x its start).
+  if (result.stop != StopReason::converged && !(result.relative_residual < 1.0))
+    result.stop = StopReason::diverged;
 
   // The grid: (u,v) of the fine level, points re-evaluated where a node moved.
   const Level& fine = levels_[0];

@@ -61,7 +61,7 @@ struct IterationRecord {
 };
 
 struct EllipticOptions {
-  ControlMode control = ControlMode::none;   // --control
+  ControlMode control = ControlMode::blend;  // --control
   double control_weight = 1.0;               // --control-weight: P, Q multiplied by it, [0,1]
   int control_smoothing_passes = 2;          // 1-2-1 passes for --control initial
   BoundaryConditions boundary{};             // --bc; periodic and degenerate sides are automatic
@@ -100,11 +100,15 @@ struct EllipticResult {
   bool sor_fallback = false; // the multigrid stagnated and SOR finished (anisotropic cells)
   // converged, but at the rounding floor (relative_residual > tolerance; see StopReason).
   bool at_rounding_floor = false;
+  // converged, stalled within 10x of the tolerance (relative_residual > tolerance).
+  bool near_tolerance = false;
   double rounding_floor = 0; // the final residual's rounding level estimate / ||R_0||
   // What the solver could not do as asked, one sentence each (e.g. a sliding side held fixed
   // because its orthogonality cannot be reached); sg-smooth prints them as warnings.
   std::vector<std::string> warnings;
-  bool ok() const { return !fold.folded && stop != StopReason::diverged; }
+  // Converged (to the tolerance, within 10x of it, or at the rounding floor) and not folded:
+  // anything else is a numerical failure (sg-smooth exits 4).
+  bool ok() const { return !fold.folded && stop == StopReason::converged; }
 };
 
 EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,

@@ -93,11 +93,53 @@ inline std::vector<double> c1_knots(const std::vector<double>& knots, int degree
   return out;
 }
 
-inline KnotLines c1_knot_lines(const nurbs::BSplineSurface& s, double u_min, double u_max,
-                               double v_min, double v_max, bool seam_u, bool seam_v) {
+/// Whether the first derivatives are continuous across the knot line x = line (x = u if along_u,
+/// else v), sampled at 9 points along it: a knot of multiplicity = degree is C1 on a rational
+/// circle (equal weights either side) but only C0 where the parametric speed jumps
+/// (fuselage_bare.stp faces 1-4: |S_u| halves across u = 2). The correction of
+/// surface_metric_in_cell is for jumps of the second derivatives; across a C0 line the
+/// Beltramians hold a line of delta functions that it does not represent, and it made the
+/// solver diverge there (residual x1e4, then a fold of the row beside the line).
+inline bool first_derivatives_continuous(const nurbs::BSplineSurface& s, double line, bool along_u,
+                                         double lo, double hi) {
+  const double eps = 1e-9 * std::max(1.0, std::fabs(line));
+  for (int k = 0; k <= 8; ++k) {
+    const double t = lo + (hi - lo) * (k + 0.5) / 9.0;
+    const nurbs::SurfaceDerivatives a = along_u ? nurbs::evaluate_surface(s, line - eps, t)
+                                                : nurbs::evaluate_surface(s, t, line - eps);
+    const nurbs::SurfaceDerivatives b = along_u ? nurbs::evaluate_surface(s, line + eps, t)
+                                                : nurbs::evaluate_surface(s, t, line + eps);
+    const Vec3 da = along_u ? a.s_u : a.s_v, db = along_u ? b.s_u : b.s_v;
+    if (norm(da - db) > 1e-4 * std::max(norm(da), norm(db))) return false;
+  }
+  return true;
+}
+
+/// The interior knot lines of a surface across which its first derivatives jump (C0 lines,
+/// first_derivatives_continuous), c0 = true, or those across which they are continuous and only
+/// the second derivatives may jump (C1 lines), c0 = false.
+inline KnotLines knot_lines_of_continuity(const nurbs::BSplineSurface& s, double u_min,
+                                          double u_max, double v_min, double v_max, bool c0) {
   KnotLines k;
   k.u = c1_knots(s.knots_u, s.degree_u, u_min, u_max);
   k.v = c1_knots(s.knots_v, s.degree_v, v_min, v_max);
+  auto keep = [&](std::vector<double>& lines, bool along_u) {
+    std::vector<double> kept;
+    for (double line : lines)
+      if (c0 != (along_u ? first_derivatives_continuous(s, line, true, v_min, v_max)
+                         : first_derivatives_continuous(s, line, false, u_min, u_max)))
+        kept.push_back(line);
+    lines.swap(kept);
+  };
+  keep(k.u, true);
+  keep(k.v, false);
+  return k;
+}
+
+inline KnotLines c1_knot_lines(const nurbs::BSplineSurface& s, double u_min, double u_max,
+                               double v_min, double v_max, bool seam_u, bool seam_v) {
+  // C0 lines keep the pointwise Beltramians (see first_derivatives_continuous).
+  KnotLines k = knot_lines_of_continuity(s, u_min, u_max, v_min, v_max, false);
   if (seam_u) k.u.push_back(u_min), k.u.push_back(u_max);
   if (seam_v) k.v.push_back(v_min), k.v.push_back(v_max);
   return k;
