@@ -28,3 +28,16 @@ foreach(tool sg-import sg-tfi)
     add_dependencies(smooth_solver_test ${tool})
   endif()
 endforeach()
+# Issue 16 on real CAD (../shared/cad) and the samples through the tools: the worst faces of the
+# old default, poles, clustered sides, the badly parametrized sample, refusals. Skipped (77)
+# without the data or the tools.
+sg_test(real_cad_smooth_test
+  SOURCES smooth_test_support.cpp real_cad_smooth_test.cpp
+  DEPS sg::smooth sg::grid sg::sample sg::quality sg::nurbs sg::io
+  LABELS smooth cli data TIMEOUT 300)
+set_tests_properties(real_cad_smooth_test PROPERTIES SKIP_RETURN_CODE 77)
+foreach(tool sg-import sg-tfi sg-smooth sg-sample sg-fit)
+  if(TARGET ${tool})
+    add_dependencies(real_cad_smooth_test ${tool})
+  endif()
+endforeach()

@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
                        result.levels, sg::smooth::stop_reason_name(result.stop), result.iterations,
                        result.relative_residual,
                        result.at_rounding_floor ? " (stagnated at its rounding floor)"
-                       : result.near_tolerance  ? " (stalled within 10x of the tolerance)"
+                       : result.near_tolerance  ? " (stalled within 10x of the tolerance, against ||R0|| or the terms' size)"
                                                 : "",
                        seconds, result.fold.describe().c_str());
         }

@@ -218,7 +218,14 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
       smooth_pass(level, cf.control_p, false, held);
       smooth_pass(level, cf.control_q, true, held);
     }
-    if (mode == ControlMode::blend) {
+    // Beside a pole the sides' distributions say nothing about the rings' spacing (the harmonic
+    // index there goes as log r, Thomas-Middlecoff interpolates between a side and a point): on a
+    // face with a degenerate side the blend is the initial grid's controls alone (measured:
+    // s1_revolutions face 65 with tanh sides, max skew 0.297 -> 0.381 blended, 0.296 initial).
+    bool pole = false;
+    for (int side = 0; side < 4; ++side)
+      pole = pole || detail::side_is_degenerate(grid, io::Side(side));
+    if (mode == ControlMode::blend && !pole) {
       ControlFunctions from_sides = cf;
       boundary_controls(grid, level, from_sides);
       std::vector<double> w(n, 1.0);

@@ -558,6 +558,21 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
 // ---------------------------------------------------------------------------------------------
 // Multigrid transfers
 
+bool side_is_degenerate(const io::Grid& g, io::Side side) {
+  if (g.sides[int(side)].kind == io::SideKind::degenerate) return true;
+  const bool along_i = side == io::Side::jmin || side == io::Side::jmax;
+  const int n = along_i ? g.ni : g.nj;
+  const int fixed =
+      side == io::Side::imin || side == io::Side::jmin ? 0 : (along_i ? g.nj : g.ni) - 1;
+  auto at = [&](int k) { return along_i ? g.point(k, fixed) : g.point(fixed, k); };
+  double longest = 0, extent = 0;
+  for (int k = 0; k < n; ++k) longest = std::max(longest, distance(at(k), at(0)));
+  for (int j = 0; j < g.nj; j += std::max(1, g.nj / 8))
+    for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
+      extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
+  return longest <= 1e-10 * extent;
+}
+
 bool can_coarsen(const Level& fine) {
   return (fine.ni - 1) % 2 == 0 && (fine.nj - 1) % 2 == 0 && (fine.ni - 1) / 2 + 1 >= 5 &&
          (fine.nj - 1) / 2 + 1 >= 5;

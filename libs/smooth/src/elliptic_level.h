@@ -176,6 +176,10 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
                              std::vector<double>* n_u = nullptr,
                              std::vector<double>* n_v = nullptr);
 
+/// Whether a side of the grid is collapsed to one point (pole, apex): declared degenerate, or its
+/// nodes within 1e-10 of the grid's extent of each other.
+bool side_is_degenerate(const io::Grid& g, io::Side side);
+
 /// The next coarser level (every other node), or false if the level cannot be coarsened.
 bool can_coarsen(const Level& fine);
 Level coarsen_structure(const Level& fine); // sizes, roles, offsets, P and Q (x2); u,v injected

@@ -94,21 +94,6 @@ struct SideWalk {
   }
 };
 
-bool side_is_degenerate(const io::Grid& g, io::Side side) {
-  if (g.sides[int(side)].kind == io::SideKind::degenerate) return true;
-  const SideWalk w{side, g.ni, g.nj};
-  double longest = 0, extent = 0;
-  const auto [i0, j0] = w.node(0);
-  for (int k = 0; k < w.count(); ++k) {
-    const auto [i, j] = w.node(k);
-    longest = std::max(longest, distance(g.point(i, j), g.point(i0, j0)));
-  }
-  for (int j = 0; j < g.nj; j += std::max(1, g.nj / 8))
-    for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
-      extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
-  return longest <= 1e-10 * extent;
-}
-
 // --------------------------------------------------------------------------------------------
 // Orthogonal (Neumann) sides: nodes slide along the side curve to the foot of the perpendicular
 // from their interior neighbour (the discrete form of s_xi . s_eta = 0 at the side).
@@ -456,6 +441,7 @@ private:
   double best_ = 0;
   int best_iteration_ = 0;
   bool sliding_frozen_ = false; // the sides stopped sliding (after a stagnation, see run())
+  double scale_over_r0_ = 1;    // the size of the initial residual's terms / ||R_0||
 };
 
 void Solver::setup() {
@@ -467,7 +453,7 @@ void Solver::setup() {
     const bool periodic = s < 2 ? grid_.periodic_i : grid_.periodic_j;
     if (periodic)
       cond[s] = SideCondition::periodic;
-    else if (side_is_degenerate(grid_, side))
+    else if (detail::side_is_degenerate(grid_, side))
       cond[s] = SideCondition::degenerate;
     else
       cond[s] = opt_.boundary[s].condition;
@@ -762,7 +748,11 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
-  const bool near_tolerance = rel <= kToleranceFactor * opt_.tolerance;
+  // Near the tolerance: within 10x of it, against ||R_0|| or against the size of the terms,
+  // whichever is larger (a start that nearly solves the system has a small ||R_0||: Autzen ground
+  // 81x81 with the initial grid's controls, ||R_0|| = 0.04 x its terms, stalled at 1.7e-9 of it).
+  const bool near_tolerance =
+      rel <= kToleranceFactor * opt_.tolerance * std::max(1.0, scale_over_r0_);
   // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way
   // (sphere zone 257^2 all=orthogonal: 31, 17, 23, 15, 14, 5.9, 6.4, 12.7, 3.1 ...): a longer
   // window there.
@@ -830,6 +820,7 @@ EllipticResult Solver::run() {
   }
   result.initial_residual = initial.residual;
   const double r0 = initial.residual;
+  scale_over_r0_ = initial.scale / r0;
   // Multigrid with boundary controls: by default enough cycles for the controls to settle
   // (controls_settled()) and 100 more.
   int settle = 0;

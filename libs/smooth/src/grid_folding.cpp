@@ -119,6 +119,13 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
         const bool param_degenerate = length_p[xi_edge[c]] <= tp || length_p[eta_edge[c]] <= tp;
         const bool surface_degenerate = length_s[xi_edge[c]] <= ts || length_s[eta_edge[c]] <= ts;
         const double pj = au * bv - av * bu;
+        // A corner of the grid (a fixed node) where the face's boundary runs straight on (a face
+        // of three sides gridded as a quad: s1_revolutions.stp faces 44, 45, 57, 58) has edges at
+        // 180 deg, a zero Jacobian by geometry, in the start as in any result: not a fold.
+        const int ni_c = i + ci[c], nj_c = j + cj[c];
+        const bool grid_corner = (ni_c == 0 || ni_c == g.ni - 1) && (nj_c == 0 || nj_c == g.nj - 1);
+        const double straight = 1e-9 * std::hypot(au, av) * std::hypot(bu, bv);
+        if (grid_corner && std::fabs(pj) <= straight) continue;
         if (!param_degenerate && !(pj > 0)) {
           report = {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};
           return report;

@@ -8,7 +8,9 @@
 //      1e-8 of the cell's longest, in (u,v) or on the surface) is the geometry of a collapsed side
 //      (pole, apex: declared degenerate, or all its nodes at one point) and skipped there;
 //      anywhere else, if it is below 1e-12 of the cell (merged to rounding), it is reported as
-//      jacobian "edge_length" (nodes merged: a degenerate cell).
+//      jacobian "edge_length" (nodes merged: a degenerate cell). At the grid's four corners a
+//      Jacobian of zero to 1e-9 of its edges' product (the boundary running straight on through
+//      the corner) is the face's geometry and not reported.
 // Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
 //      units^2 or model units^2).
 // noexcept apart from allocation. Cost: one surface evaluation per cell.

@@ -1,0 +1,288 @@
+// Issue 16 regression tests: sg-smooth with its defaults on real CAD faces (../shared/cad) and on
+// the samples, through the tools as a user runs them (sg-import, sg-tfi, sg-smooth): never worse
+// than the TFI start (max equiangle skew above 1.05 x TFI + 0.01, or min scaled Jacobian below
+// TFI / 1.05 - 0.01, cells with a collapsed edge left out), converged or refused, poles smoothed.
+// The whole-model sweep behind these faces is bench/smooth/real_cad_sweep. Exits 77 (ctest:
+// skipped) when the shared data or a tool is missing.
+#include "smooth_test_support.h"
+#include "surfgrid/grid/tfi_grid.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/quality/cell_metrics.h"
+#include "surfgrid/sample/sample_geometry.h"
+#include "surfgrid/smooth/elliptic_smooth.h"
+#include "test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+using namespace sg;
+using namespace sg::smooth;
+
+namespace {
+
+void require_or_skip(const std::string& path) {
+  if (sg::test::file_exists(path)) return;
+  std::printf("SKIPPED: %s is missing\n", path.c_str());
+  std::exit(77);
+}
+
+std::string tool(const std::string& name) {
+  const std::string path = sg::test::tool_path(name);
+  require_or_skip(path);
+  return path;
+}
+
+struct Figures {
+  double min_scaled_jacobian = HUGE_VAL, max_skew = 0;
+};
+
+// Over the cells without a collapsed edge (quality's degenerate cells), as sg-quality reports.
+Figures figures(const io::Grid& g) {
+  const quality::CellMetrics m = quality::cell_metrics(g);
+  std::vector<char> degenerate(m.cell_count(), 0);
+  for (const quality::CellIndex& c : m.degenerate_cells) degenerate[m.cell_index(c.i, c.j)] = 1;
+  Figures f;
+  for (size_t c = 0; c < m.cell_count(); ++c) {
+    if (degenerate[c]) continue;
+    if (std::isfinite(m.scaled_jacobian[c]))
+      f.min_scaled_jacobian = std::min(f.min_scaled_jacobian, m.scaled_jacobian[c]);
+    if (std::isfinite(m.equiangle_skew[c])) f.max_skew = std::max(f.max_skew, m.equiangle_skew[c]);
+  }
+  return f;
+}
+
+bool worse(const Figures& tfi, const Figures& ell) {
+  return ell.max_skew > 1.05 * tfi.max_skew + 0.01 ||
+         ell.min_scaled_jacobian < tfi.min_scaled_jacobian / 1.05 - 0.01;
+}
+
+// One model imported into a temporary directory.
+struct Model {
+  sg::test::TempDir dir;
+  std::string patches;
+  explicit Model(const std::string& cad) : patches(dir.file("model.nurbs.json")) {
+    const std::string file = sg::test::shared_path("cad/" + cad);
+    require_or_skip(file);
+    const auto r = sg::test::run_command(tool("sg-import") + " " + file + " -o " + patches);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+  }
+  // sg-tfi of one face; `dist` is passed as is ("" for arc length).
+  std::string tfi(int face, const std::string& size, const std::string& dist = "") const {
+    const std::string out = dir.file("f" + std::to_string(face) + ".tfi.sgrid");
+    const auto r =
+        sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch " + std::to_string(face) +
+                              " --size " + size + " " + dist + " -o " + out);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return out;
+  }
+  // sg-smooth with `options`; the exit code and stderr.
+  sg::test::ToolRun smooth(const std::string& grid, const std::string& out,
+                           const std::string& options = "") const {
+    return sg::test::run_command(tool("sg-smooth") + " " + patches + " " + grid + " -o " + out +
+                                 " -v " + options);
+  }
+};
+
+// Smooths face `face` of `m` with the defaults and checks: exit 0 (converged), not worse.
+void check_not_worse(const Model& m, int face, const std::string& size,
+                     const std::string& dist = "") {
+  const std::string tfi = m.tfi(face, size, dist), out = m.dir.file("o.sgrid");
+  const auto r = m.smooth(tfi, out);
+  INFO("face " << face << " " << dist << ": " << r.err);
+  REQUIRE(r.exit_code == 0);
+  const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
+  std::printf("face %d %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f\n", face,
+              dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian);
+  CHECK_FALSE(worse(a, b));
+}
+
+} // namespace
+
+TEST_CASE("issue 16: the worst faces of the harmonic default come out at least as good as TFI",
+          "[smooth][data]") {
+  // Before (P = Q = 0): cone_sphere 11-12 skew 0.025 -> 0.51, k1_alias 19-20 0.026 -> 0.62,
+  // exhaust's periodic faces 28, 30, 42, 44 0.006 -> 0.11-0.20.
+  {
+    const Model m("cone_sphere_catia.stp");
+    for (int face : {11, 12}) check_not_worse(m, face, "41x31");
+  }
+  {
+    const Model m("k1_alias_nurbs.stp");
+    for (int face : {19, 20}) check_not_worse(m, face, "41x31");
+  }
+  {
+    const Model m("exhaust.stp");
+    for (int face : {28, 30, 42, 44}) check_not_worse(m, face, "41x31");
+  }
+}
+
+TEST_CASE("issue 16: poles of real CAD smooth with the defaults", "[smooth][data]") {
+  // fuselage_bare faces 1-4 (the paper's rocket case on real CAD, a nose pole on jmax): before,
+  // "param_jacobian <= 0 at cell (0,0)" with every option, from the C0 knot at u = 2. (With
+  // all=orthogonal they do not converge yet: stagnated at 5e-4 after 20000 iterations, exit 4.)
+  const Model m("fuselage_bare.stp");
+  for (int face : {1, 2, 3, 4}) {
+    const std::string tfi = m.tfi(face, "41x31");
+    for (const std::string options : {""}) {
+      const std::string out = m.dir.file("o.sgrid");
+      const auto r = m.smooth(tfi, out, options);
+      INFO("face " << face << " " << options << ": " << r.err);
+      CHECK(r.exit_code == 0);
+      CHECK(r.err.find(": converged after") != std::string::npos);
+      if (r.exit_code == 0)
+        CHECK(smooth::find_folded_cell(io::read_patch_file(m.patches).find_patch(face)->surface,
+                                       io::read_grid(out))
+                  .folded == false);
+    }
+  }
+}
+
+TEST_CASE("issue 16: the sample rocket's nose smooths with the defaults and all=orthogonal",
+          "[smooth][data]") {
+  sg::test::TempDir dir;
+  const std::string step = dir.file("rocket.step");
+  REQUIRE(sg::test::run_command(tool("sg-sample") + " rocket -o " + step).exit_code == 0);
+  const std::string patches = dir.file("rocket.nurbs.json");
+  REQUIRE(sg::test::run_command(tool("sg-import") + " " + step + " -o " + patches).exit_code == 0);
+  const std::string tfi = dir.file("nose.sgrid");
+  REQUIRE(
+      sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch 1 --size 41x31 -o " + tfi)
+          .exit_code == 0);
+  for (const std::string options : {"", "--bc all=orthogonal"}) {
+    const auto r = sg::test::run_command(tool("sg-smooth") + " " + patches + " " + tfi + " -o " +
+                                         dir.file("o.sgrid") + " -v " + options);
+    INFO(options << ": " << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.find(": converged after") != std::string::npos);
+  }
+}
+
+TEST_CASE("issue 16: a clustered boundary is kept (wing_c172 face 5, first cell 0.001)",
+          "[smooth][data]") {
+  // Before: the default turned the 0.001 first cell into 0.11 (median along the side).
+  const Model m("wing_c172_pygeo_fixed.igs");
+  const std::string tfi = m.tfi(5, "81x41", "--dist j=tanh:first=0.001");
+  const std::string out = m.dir.file("o.sgrid");
+  const auto r = m.smooth(tfi, out);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const io::Grid g = io::read_grid(out);
+  std::vector<double> first;
+  for (int i = 1; i + 1 < g.ni; ++i) first.push_back(distance(g.point(i, 1), g.point(i, 0)));
+  std::nth_element(first.begin(), first.begin() + first.size() / 2, first.end());
+  const double median = first[first.size() / 2];
+  std::printf("wing_c172 face 5: median first cell along jmin %.5f (TFI 0.001)\n", median);
+  CHECK(median > 0.0008);
+  CHECK(median < 0.0013);
+  check_not_worse(m, 5, "81x41", "--dist j=tanh:first=0.001");
+}
+
+TEST_CASE("issue 16: the badly parametrized sample comes out near-Cartesian by default",
+          "[smooth][data]") {
+  sg::test::TempDir dir;
+  const std::string step = dir.file("bp.step"), patches = dir.file("bp.nurbs.json");
+  REQUIRE(sg::test::run_command(tool("sg-sample") + " badly-parametrized -o " + step).exit_code ==
+          0);
+  REQUIRE(sg::test::run_command(tool("sg-import") + " " + step + " -o " + patches).exit_code == 0);
+  // Before: with the clustered sides the default folded (exit 4).
+  for (const std::string dist : {"", "--dist tanh:first=0.002,last=0.02"}) {
+    const std::string tfi = dir.file("t.sgrid"), out = dir.file("o.sgrid");
+    REQUIRE(sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch 1 --size 61x41 " +
+                                  dist + " -o " + tfi)
+                .exit_code == 0);
+    const auto r =
+        sg::test::run_command(tool("sg-smooth") + " " + patches + " " + tfi + " -o " + out + " -v");
+    INFO(dist << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
+    std::printf("badly-parametrized %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f\n",
+                dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian);
+    CHECK(b.min_scaled_jacobian > 0.9);
+    CHECK(b.max_skew < 0.2);
+  }
+}
+
+TEST_CASE("issue 16: a start that is not converged within the cap is refused (exit 4)",
+          "[smooth][cli]") {
+  sg::test::TempDir dir;
+  const std::string step = dir.file("bp.step"), patches = dir.file("bp.nurbs.json");
+  REQUIRE(sg::test::run_command(tool("sg-sample") + " badly-parametrized -o " + step).exit_code ==
+          0);
+  REQUIRE(sg::test::run_command(tool("sg-import") + " " + step + " -o " + patches).exit_code == 0);
+  const std::string tfi = dir.file("t.sgrid"), out = dir.file("o.sgrid");
+  REQUIRE(
+      sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch 1 --size 61x41 -o " + tfi)
+          .exit_code == 0);
+  const std::string base = tool("sg-smooth") + " " + patches + " " + tfi + " -o " + out;
+  const auto r = sg::test::run_command(base + " --max-iterations 3");
+  INFO(r.err);
+  CHECK(r.exit_code == 4);
+  CHECK(r.err.find("not converged: max-iterations after 3 iterations") != std::string::npos);
+  CHECK_FALSE(sg::test::file_exists(out));
+  const auto k = sg::test::run_command(base + " --max-iterations 3 --keep-failed");
+  CHECK(k.exit_code == 4);
+  CHECK(sg::test::file_exists(out));
+}
+
+TEST_CASE("issue 16: the default keeps an orthogonal TFI beside a pole (synthetic revolution)",
+          "[smooth]") {
+  // The sample rocket's nose (a surface of revolution with its pole on a side), gridded in memory
+  // as sg-tfi does: meridians and parallels, orthogonal. The default must keep it so.
+  const io::PatchFile file = sample::make_sample("rocket");
+  const io::Patch* patch = file.find_patch(1);
+  REQUIRE(patch);
+  grid::TfiOptions t;
+  t.ni = 41, t.nj = 31;
+  io::Grid g = grid::tfi_grid(file, *patch, t);
+  g.patch_id = 1;
+  EllipticOptions o;
+  o.threads = 2;
+  const EllipticResult r = elliptic_smooth(*patch, g, o);
+  INFO(stop_reason_name(r.stop) << " after " << r.iterations << "; " << r.fold.describe());
+  REQUIRE(r.ok());
+  auto max_deviation = [](const io::Grid& q) {
+    const quality::CellMetrics m = quality::cell_metrics(q);
+    double worst = 0;
+    for (double d : m.node_orthogonality)
+      if (std::isfinite(d)) worst = std::max(worst, d);
+    return worst;
+  };
+  const double before = max_deviation(g), after = max_deviation(r.grid);
+  std::printf("rocket nose 41x31: max orthogonality deviation TFI %.3f deg, default %.3f deg\n",
+              before, after);
+  CHECK(after <= 1.05 * before + 0.05);
+}
+
+TEST_CASE("issue 16: a stall just above the tolerance is convergence (Autzen ground 81x81)",
+          "[smooth][data]") {
+  // Before: the cycles stalled at 1.4e-10 in 12 cycles, then the SOR fallback ran 3000 sweeps
+  // that raised it to 6.7e-10 (3.4 s), written with a "not converged" warning.
+  sg::test::TempDir dir;
+  const std::string points = sg::test::shared_path("points/autzen_thin_ground.xyz");
+  require_or_skip(points);
+  const std::string patches = dir.file("autzen.nurbs.json"), tfi = dir.file("t.sgrid");
+  REQUIRE(sg::test::run_command(tool("sg-fit") + " " + points + " --ctrl 16x16 --fair auto -o " +
+                                patches)
+              .exit_code == 0);
+  REQUIRE(sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch 1 --size 81x81 -o " +
+                                tfi)
+              .exit_code == 0);
+  for (const std::string options : {"", "--control none"}) {
+    const auto r = sg::test::run_command(tool("sg-smooth") + " " + patches + " " + tfi + " -o " +
+                                         dir.file("o.sgrid") + " -v " + options);
+    INFO(options << ": " << r.err);
+    CHECK(r.exit_code == 0);
+    const size_t at = r.err.find(": converged after ");
+    REQUIRE(at != std::string::npos);
+    CHECK(std::atoi(r.err.c_str() + at + 18) <= 30);
+  }
+}
