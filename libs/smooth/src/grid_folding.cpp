@@ -121,10 +121,12 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
         const double pj = au * bv - av * bu;
         // A corner of the grid (a fixed node) where the face's boundary runs straight on (a face
         // of three sides gridded as a quad: s1_revolutions.stp faces 44, 45, 57, 58) has edges at
-        // 180 deg, a zero Jacobian by geometry, in the start as in any result: not a fold.
+        // 180 deg, a zero Jacobian by geometry, in the start as in any result: not a fold. Both
+        // edges there are side edges the smoother does not move (Dirichlet sides); within 1e-3
+        // (0.06 deg): k1_alias_nurbs.stp face 22 with tanh sides, sin = 3.9e-6.
         const int ni_c = i + ci[c], nj_c = j + cj[c];
         const bool grid_corner = (ni_c == 0 || ni_c == g.ni - 1) && (nj_c == 0 || nj_c == g.nj - 1);
-        const double straight = 1e-9 * std::hypot(au, av) * std::hypot(bu, bv);
+        const double straight = 1e-3 * std::hypot(au, av) * std::hypot(bu, bv);
         if (grid_corner && std::fabs(pj) <= straight) continue;
         if (!param_degenerate && !(pj > 0)) {
           report = {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};

@@ -9,7 +9,7 @@
 //      (pole, apex: declared degenerate, or all its nodes at one point) and skipped there;
 //      anywhere else, if it is below 1e-12 of the cell (merged to rounding), it is reported as
 //      jacobian "edge_length" (nodes merged: a degenerate cell). At the grid's four corners a
-//      Jacobian of zero to 1e-9 of its edges' product (the boundary running straight on through
+//      Jacobian within 1e-3 of its edges' product of zero (the boundary running straight on through
 //      the corner) is the face's geometry and not reported.
 // Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
 //      units^2 or model units^2).
