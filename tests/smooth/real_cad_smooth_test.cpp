@@ -125,6 +125,14 @@ TEST_CASE("issue 16: the worst faces of the harmonic default come out at least a
   }
 }
 
+TEST_CASE("issue 16: turbine face 14 converges and is not worse than its TFI", "[smooth][data]") {
+  // Before: "stagnated after 3415 iterations, relative residual 9.1e-01" written with exit 0,
+  // max skew 0.35 -> 0.65. Its parametrization varies at the scale of the cells; the Beltramians
+  // averaged over the cells converge (second run, warned).
+  const Model m("turbine.stp");
+  check_not_worse(m, 14, "41x31");
+}
+
 TEST_CASE("issue 16: poles of real CAD smooth with the defaults", "[smooth][data]") {
   // fuselage_bare faces 1-4 (the paper's rocket case on real CAD, a nose pole on jmax): before,
   // "param_jacobian <= 0 at cell (0,0)" with every option, from the C0 knot at u = 2. (With

@@ -117,9 +117,11 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate).
 void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail::Level& level,
-                      ControlFunctions& cf, std::vector<double>* angle_error) {
+                      bool average_beltramians, ControlFunctions& cf,
+                      std::vector<double>* angle_error) {
   const int ni = grid.ni, nj = grid.nj;
-  const detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
+  detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
+  sampler.average_beltramians = average_beltramians;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
   for (int j = 0; j < nj; ++j)
     for (int i = 0; i < ni; ++i) {
@@ -200,7 +202,7 @@ constexpr double kBlendGood = 0.1, kBlendBad = 0.3; // |cos|: ~6 and ~17 deg off
 } // namespace
 
 ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
-                                   double weight, int smoothing_passes) {
+                                   double weight, int smoothing_passes, bool average_beltramians) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
@@ -211,7 +213,8 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     boundary_controls(grid, level, cf);
   } else {
     std::vector<double> angle_error;
-    initial_controls(patch, grid, level, cf, mode == ControlMode::blend ? &angle_error : nullptr);
+    initial_controls(patch, grid, level, average_beltramians, cf,
+                     mode == ControlMode::blend ? &angle_error : nullptr);
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     const std::vector<std::uint8_t> held = beside_c0_lines(patch, level);
     for (int pass = 0; pass < smoothing_passes; ++pass) {

@@ -68,9 +68,23 @@ SurfaceMetric SurfaceSampler::metric(double u, double v, nurbs::SpanHint& hint) 
 SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil& s,
                                           nurbs::SpanHint& hint) const noexcept {
   const nurbs::SurfaceDerivatives d = derivatives(u, v, hint);
-  if (knots.empty()) return surface_metric(d);
-  return surface_metric_in_cell(d, u, v, s.u, s.v, knots,
-                                [this](double a, double b) { return derivatives(a, b); });
+  SurfaceMetric m =
+      knots.empty() ? surface_metric(d)
+                    : surface_metric_in_cell(d, u, v, s.u, s.v, knots, [this](double a, double b) {
+                        return derivatives(a, b);
+                      });
+  if (average_beltramians) average_over_cell(m, u, v, s);
+  return m;
+}
+
+void SurfaceSampler::average_over_cell(SurfaceMetric& m, double u, double v,
+                                       const NodeStencil& s) const noexcept {
+  double bu = 0.5 * m.beltrami_u, bv = 0.5 * m.beltrami_v;
+  for (int e : {1, 3, 5, 7}) {
+    const SurfaceMetric h = surface_metric(derivatives(u + 0.5 * s.u[e], v + 0.5 * s.v[e]));
+    bu += 0.125 * h.beltrami_u, bv += 0.125 * h.beltrami_v;
+  }
+  if (std::isfinite(bu) && std::isfinite(bv)) m.beltrami_u = bu, m.beltrami_v = bv;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -44,6 +44,12 @@ struct SurfaceSampler {
   /// are used, so absolute and centre-relative stencils both work).
   SurfaceMetric node_metric(double u, double v, const NodeStencil& s,
                             nurbs::SpanHint& hint) const noexcept;
+  // The Beltramians of node_metric averaged over the node's cell: half the node's value plus an
+  // eighth of each value half way to the four edge neighbours (Simpson-like, second order like
+  // the pointwise value; 4 more evaluations a node). For a parametrization that varies at the
+  // grid's scale (EllipticOptions::average_beltramians).
+  bool average_beltramians = false;
+  void average_over_cell(SurfaceMetric& m, double u, double v, const NodeStencil& s) const noexcept;
 };
 
 enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };

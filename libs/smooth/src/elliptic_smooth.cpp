@@ -458,8 +458,9 @@ void Solver::setup() {
     else
       cond[s] = opt_.boundary[s].condition;
   }
+  const bool averaged = opt_.average_beltramians;
   const ControlFunctions cf = control_functions(patch_, grid_, opt_.control, opt_.control_weight,
-                                                opt_.control_smoothing_passes);
+                                                opt_.control_smoothing_passes, averaged);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
   // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place.
@@ -479,6 +480,7 @@ void Solver::setup() {
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
+  for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
   // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
   // with point sweeps. Measured on the sphere zone 257^2: 13 cycles of 2 line sweeps, 11 of 3
@@ -912,7 +914,11 @@ EllipticResult Solver::run() {
   // Multigrid with a point smoother loses its rate where cells are very anisotropic (beside a
   // pole or apex, where the circumferential spacing vanishes): when it stagnates, SOR takes over
   // from where it stopped (measured: sphere cap 33^2, 0.95 per cycle vs 150 SOR sweeps).
-  if (opt_.solver == SolverKind::multigrid && result.stop == StopReason::stagnated) {
+  // Not after cycles that never got the residual below a tenth of its start (turbine.stp face 14,
+  // 41x31: oscillating at 1..18; SOR went on for 3000 sweeps to the same end): no smoother fixes
+  // that, elliptic_smooth's second run with averaged Beltramians does.
+  if (opt_.solver == SolverKind::multigrid && result.stop == StopReason::stagnated &&
+      !(opt_.average_beltramians == false && sliding_.empty() && best_ >= 0.1)) {
     result.sor_fallback = true;
     best_iteration_ = result.iterations;
     opt_.solver = SolverKind::sor;
@@ -1028,7 +1034,34 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                           std::to_string(k / initial.ni) + ")",
                       "u or v is not finite");
   Solver solver(patch, initial, options);
-  return solver.run();
+  EllipticResult result = solver.run();
+  // A parametrization that varies at the scale of the cells (turbine.stp face 14 at 41x31: |S_v|
+  // 1.0 -> 2.7 -> 1.5 within 3 cells, the Beltramians changing sign every 1-2 cells) leaves the
+  // lagged iteration without a stable fixed point with pointwise Beltramians: a run that did not
+  // converge is done again with them averaged over the cells. The retry counts against the cap.
+  const int cap = options.max_iterations > 0                ? options.max_iterations
+                  : options.solver == SolverKind::multigrid ? kDefaultCap
+                                                            : kDefaultSorCap;
+  if (result.stop != StopReason::converged && !options.average_beltramians &&
+      result.iterations < cap) {
+    EllipticOptions retry = options;
+    retry.average_beltramians = true;
+    retry.max_iterations = cap - result.iterations;
+    Solver second(patch, initial, retry);
+    EllipticResult averaged = second.run();
+    if (averaged.ok()) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "%s after %d iterations with the Beltramians at the nodes; solved with them "
+                    "averaged over the cells (the parametrization varies at the scale of the "
+                    "cells; a finer grid resolves it)",
+                    stop_reason_name(result.stop), result.iterations);
+      averaged.warnings.insert(averaged.warnings.begin(), text);
+      averaged.iterations += result.iterations;
+      return averaged;
+    }
+  }
+  return result;
 }
 
 } // namespace sg::smooth

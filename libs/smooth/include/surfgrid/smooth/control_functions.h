@@ -47,7 +47,10 @@ struct ControlFunctions {
   std::vector<double> control_p, control_q; // ni*nj, per index step
 };
 
+/// average_beltramians: the Beltramians averaged over the cells, as the solver does on a
+/// parametrization that varies at the grid's scale (elliptic_smooth.h).
 ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
-                                   double weight = 1.0, int smoothing_passes = 2);
+                                   double weight = 1.0, int smoothing_passes = 2,
+                                   bool average_beltramians = false);
 
 } // namespace sg::smooth

@@ -81,6 +81,11 @@ struct EllipticOptions {
   // there times the share of the stencil beyond it, surface_metric.h); false: pointwise
   // everywhere (first order across such lines; only for the tests' negative controls).
   bool knot_cells = true;
+  // The Beltramians averaged over each node's cell (half the node's value and an eighth of each
+  // value half way to its edge neighbours; second order, 4 more evaluations a node) instead of
+  // sampled at it. elliptic_smooth sets it by itself for a second run when the first did not
+  // converge (a parametrization that varies at the scale of the cells).
+  bool average_beltramians = false;
   double boundary_decay = 0.5;      // dirichlet-orthogonal: control decays as exp(-decay * index)
   double boundary_relaxation = 0.3; // dirichlet-orthogonal: relaxation of the boundary controls
   std::function<void(const IterationRecord&)> on_iteration; // progress, --history
