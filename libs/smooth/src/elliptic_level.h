@@ -44,6 +44,12 @@ struct SurfaceSampler {
   /// are used, so absolute and centre-relative stencils both work).
   SurfaceMetric node_metric(double u, double v, const NodeStencil& s,
                             nurbs::SpanHint& hint) const noexcept;
+  // The Beltramians of node_metric averaged over the node's cell: half the node's value plus an
+  // eighth of each value half way to the four edge neighbours (Simpson-like, second order like
+  // the pointwise value; 4 more evaluations a node). For a parametrization that varies at the
+  // grid's scale (EllipticOptions::average_beltramians).
+  bool average_beltramians = false;
+  void average_over_cell(SurfaceMetric& m, double u, double v, const NodeStencil& s) const noexcept;
 };
 
 enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
@@ -175,6 +181,10 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
                              std::vector<double>* r_u, std::vector<double>* r_v,
                              std::vector<double>* n_u = nullptr,
                              std::vector<double>* n_v = nullptr);
+
+/// Whether a side of the grid is collapsed to one point (pole, apex): declared degenerate, or its
+/// nodes within 1e-10 of the grid's extent of each other.
+bool side_is_degenerate(const io::Grid& g, io::Side side);
 
 /// The next coarser level (every other node), or false if the level cannot be coarsened.
 bool can_coarsen(const Level& fine);
