@@ -1,7 +1,8 @@
 // No partial output: a tool killed with SIGKILL while it writes a large grid leaves the previous
-// output byte-identical (or, with none before, no output at all). A SIGKILLed process cannot
-// remove its temporary file (AtomicFile: TARGET.tmp.PID.N beside the target); the test reports
-// such leftovers (WARN) and checks they never carry the target's name.
+// output byte-identical (or, with none before, no output at all), and nothing else: AtomicFile
+// writes into an unnamed file (O_TMPFILE) that goes with the process. The kill comes once the
+// tool's output file, seen through /proc/PID/fd (it has no name in the directory), or a new
+// file in the directory holds a megabyte.
 #include "cli_support.h"
 
 #include <catch2/catch.hpp>
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -17,6 +19,21 @@ using namespace sg::test;
 using namespace sg::test::cli;
 
 namespace {
+
+// Whether process `pid` holds an unnamed file (O_TMPFILE: "/dir/#123 (deleted)") in `dir` of
+// at least `min_bytes`.
+bool writes_unnamed_file(pid_t pid, const std::string& dir, uintmax_t min_bytes) {
+  const std::string fds = "/proc/" + std::to_string(pid) + "/fd";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(fds, ec)) {
+    const auto target = std::filesystem::read_symlink(entry.path(), ec).string();
+    if (ec || target.rfind(dir + "/", 0) != 0 || target.find("(deleted)") == std::string::npos)
+      continue;
+    struct stat st {};
+    if (::stat(entry.path().c_str(), &st) == 0 && uintmax_t(st.st_size) >= min_bytes) return true;
+  }
+  return false;
+}
 
 struct KillResult {
   bool caught_writing = false; // a temporary file was growing when the kill came
@@ -56,6 +73,7 @@ KillResult kill_while_writing(const std::vector<std::string>& args, const std::s
       if (std::filesystem::file_size(dir + "/" + name, ec) >= min_bytes && !ec)
         result.caught_writing = true;
     }
+    result.caught_writing = result.caught_writing || writes_unnamed_file(pid, dir, min_bytes);
     if (result.caught_writing) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -64,14 +82,9 @@ KillResult kill_while_writing(const std::vector<std::string>& args, const std::s
   return result;
 }
 
-void report_leftovers(const std::string& dir, const std::set<std::string>& expected,
-                      const std::string& target_name) {
-  for (const auto& name : list_dir(dir)) {
-    if (expected.count(name)) continue;
-    WARN("leftover after SIGKILL: " << name);
-    CHECK(name != target_name);
-    CHECK(name.rfind(target_name + ".tmp.", 0) == 0);
-  }
+// After a SIGKILL the directory holds what it held before, and nothing else.
+void check_no_leftovers(const std::string& dir, const std::set<std::string>& expected) {
+  CHECK(list_dir(dir) == expected);
 }
 
 } // namespace
@@ -94,7 +107,7 @@ TEST_CASE("sg-tfi killed while writing a 3000x3000 grid leaves the previous grid
   REQUIRE(r.caught_writing);
   CHECK(WIFSIGNALED(r.status));
   CHECK(read_file(grid) == before); // byte-identical
-  report_leftovers(dir.path(), keep, "g.sgrid");
+  check_no_leftovers(dir.path(), keep);
 }
 
 TEST_CASE("sg-tfi killed while writing, with no previous grid, leaves no grid", "[cli][kill]") {
@@ -107,7 +120,7 @@ TEST_CASE("sg-tfi killed while writing, with no previous grid, leaves no grid", 
       dir.path(), keep, 1 << 20, 120);
   REQUIRE(r.caught_writing);
   CHECK(!file_exists(grid));
-  report_leftovers(dir.path(), keep, "g.sgrid");
+  check_no_leftovers(dir.path(), keep);
 }
 
 TEST_CASE("sg-tfi interrupted while writing (SIGINT, SIGTERM) removes its temporary file",
@@ -149,5 +162,5 @@ TEST_CASE("sg-smooth killed while writing leaves the previous grid intact", "[cl
       dir.path(), keep, 1 << 20, 120);
   if (!r.caught_writing) WARN("sg-smooth finished or never wrote before the kill");
   if (r.caught_writing) CHECK(read_file(out) == before);
-  report_leftovers(dir.path(), keep, "ell.sgrid");
+  check_no_leftovers(dir.path(), keep);
 }

@@ -3,12 +3,15 @@
 #include "test_support.h"
 
 #include <catch2/catch.hpp>
+
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 TEST_CASE("AtomicFile leaves no partial file when not committed", "[core]") {
   sg::test::TempDir dir;
@@ -64,7 +67,8 @@ template <class Body> int in_child(Body body) {
 
 } // namespace
 
-TEST_CASE("AtomicFile's temporary is removed when the process dies of SIGINT, SIGTERM or SIGHUP",
+TEST_CASE("AtomicFile's named temporary is removed when the process dies of SIGINT, SIGTERM or "
+          "SIGHUP",
           "[core]") {
   for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
     INFO("signal " << signal_number);
@@ -73,7 +77,7 @@ TEST_CASE("AtomicFile's temporary is removed when the process dies of SIGINT, SI
     const std::string temporary_seen = dir.file("temporary-name");
     const int status = in_child([&] {
       for (int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, SIG_DFL); // Catch2 has its own
-      sg::AtomicFile file(target);
+      sg::AtomicFile file(target, true, sg::AtomicFile::Naming::named);
       file.stream() << "half a grid";
       file.stream().flush();
       std::ofstream(temporary_seen) << file.temporary_path(); // the child's file existed
@@ -100,4 +104,60 @@ TEST_CASE("RemovedOnSignal leaves an ignored signal ignored", "[core]") {
   });
   CHECK(WIFEXITED(status));
   CHECK(std::filesystem::exists(path));
+}
+
+TEST_CASE("AtomicFile killed with SIGKILL while writing leaves nothing but the old target",
+          "[core]") {
+  for (bool before : {false, true}) {
+    INFO("a target before: " << before);
+    sg::test::TempDir dir;
+    const std::string target = dir.file("grid.sgrid");
+    if (before) std::ofstream(target) << "old";
+    const int status = in_child([&] {
+      sg::AtomicFile file(target); // anonymous: O_TMPFILE
+      for (int k = 0; k < 100000; ++k) file.stream() << "half a grid ";
+      file.stream().flush();
+      ::raise(SIGKILL);
+    });
+    CHECK(WIFSIGNALED(status));
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+      names.push_back(e.path().filename().string());
+    CHECK(names == (before ? std::vector<std::string>{"grid.sgrid"} : std::vector<std::string>{}));
+    if (before) CHECK(sg::test::read_file(target) == "old");
+  }
+}
+
+TEST_CASE("AtomicFile removes the named temporaries of dead processes, not of live ones",
+          "[core]") {
+  sg::test::TempDir dir;
+  const std::string target = dir.file("m.cgns");
+  // A process id that is not running: a child that has exited and been reaped.
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string stale = target + ".tmp." + std::to_string(dead) + ".0";
+  const std::string live = target + ".tmp." + std::to_string(::getpid()) + ".7";
+  const std::string other = dir.file("n.cgns.tmp." + std::to_string(dead) + ".0");
+  for (const std::string& f : {stale, live, other}) std::ofstream(f) << "x";
+  {
+    sg::AtomicFile file(target, true, sg::AtomicFile::Naming::named);
+    file.stream() << "new";
+    file.commit();
+  }
+  CHECK_FALSE(std::filesystem::exists(stale));
+  CHECK(std::filesystem::exists(live));  // its process is alive (this one)
+  CHECK(std::filesystem::exists(other)); // another target's
+  CHECK(sg::test::read_file(target) == "new");
+}
+
+TEST_CASE("AtomicFile's output has the mode the umask gives", "[core]") {
+  sg::test::TempDir dir;
+  const std::string target = dir.file("a.dat");
+  sg::write_file_atomically(target, [](std::ostream& o) { o << "x"; });
+  struct stat st {};
+  REQUIRE(::stat(target.c_str(), &st) == 0);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  CHECK((st.st_mode & 0777) == (0666 & ~mask));
 }

@@ -180,7 +180,7 @@ void write_cgns(const std::vector<ExportBlock>& blocks, const std::string& path,
                       "units '" + blocks[b].grid->units +
                           "' have no CGNS LengthUnits (mm, cm, m, in, ft)");
 
-  AtomicFile target(path, true);
+  AtomicFile target(path, true, AtomicFile::Naming::named); // libcgns opens it by name
   OpenFile file;
   check(cg_open(target.temporary_path().c_str(), CG_MODE_WRITE, &file.fn), path, "open");
   const int fn = file.fn;

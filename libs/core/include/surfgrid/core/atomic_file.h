@@ -1,15 +1,21 @@
-// AtomicFile: write an output file so that readers see either the old file or the whole new one.
+// AtomicFile: write an output file so that readers see either the old file or the whole new one,
+// and a process killed at any moment (SIGKILL included) leaves nothing else behind.
 //
-// The data goes to a temporary file beside the target (same directory, so rename() is atomic);
-// commit() flushes, fsyncs and renames it over the target. If commit() is never called (an
-// exception, a failed check), the destructor removes the temporary file: no partial output.
+// Anonymous (the default): the data goes to an unnamed file in the target's directory
+// (O_TMPFILE); commit() fsyncs it, gives it a temporary name (linkat) and renames that over the
+// target, so a name exists only for those two system calls. Named (for a library that opens the
+// file by its name, such as libcgns), or where the file system has no O_TMPFILE: a temporary
+// TARGET.tmp.PID.N beside the target, renamed over it by commit(). Either way, opening a target
+// first removes the TARGET.tmp.PID.N files of processes that are no longer alive (what a SIGKILL
+// left), and an interrupted process (SIGINT, SIGTERM, SIGHUP: Ctrl-C in make, a killed job)
+// removes its named temporaries before it dies of the signal (RemovedOnSignal). If commit() is
+// never called (an exception, a failed check), nothing is left: no partial output.
 // Errors opening, writing or renaming throw sg::Error of kind Output naming the target file.
-// Interrupted (SIGINT, SIGTERM, SIGHUP: Ctrl-C in make, a killed job), the process removes its
-// temporary files before it dies of the signal (RemovedOnSignal); only SIGKILL leaves one.
 #pragma once
 
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
 
 namespace sg {
@@ -33,22 +39,30 @@ private:
 
 class AtomicFile {
 public:
-  explicit AtomicFile(std::string target_path, bool binary = true);
+  enum class Naming { anonymous, named };
+  explicit AtomicFile(std::string target_path, bool binary = true,
+                      Naming naming = Naming::anonymous);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ostream& stream() { return out_; }
   const std::string& target_path() const { return target_; }
+  /// The named temporary (Naming::named, or the fallback); empty while anonymous.
   const std::string& temporary_path() const { return temp_; }
   /// Flush, fsync and rename over the target. Throws sg::Error(Output) on failure.
   void commit();
 
 private:
   std::string target_, temp_;
-  RemovedOnSignal removed_on_signal_;
-  std::ofstream out_;
+  std::unique_ptr<RemovedOnSignal> removed_on_signal_;
+  std::unique_ptr<std::streambuf> buffer_; // the anonymous file's descriptor, buffered
+  std::ofstream named_;
+  std::ostream out_{nullptr};
+  int fd_ = -1; // the anonymous file
   bool committed_ = false;
+  void open_named(bool binary);
+  void commit_anonymous();
 };
 
 /// One-shot: write(stream) into an AtomicFile for path, then commit.
