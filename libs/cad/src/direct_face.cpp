@@ -1,5 +1,7 @@
 #include "direct_face.h"
 
+#include "surfgrid/core/numbers.h"
+
 #include <Adaptor2d_Curve2d.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -193,7 +195,7 @@ double gap_to_3d_curve(const Handle(Geom_BSplineSurface) & surface,
 }
 
 double wrap_angle(double a) {
-  return std::remainder(a, 2 * M_PI);
+  return std::remainder(a, 2 * kPi);
 }
 
 } // namespace
@@ -217,13 +219,13 @@ EdgeCurve convert_edge_curve(const TopoDS_Edge& edge) {
     return out;
   }
   if (basis->IsKind(STANDARD_TYPE(Geom_Line)))
-    out.kind = 0;
+    out.kind = EdgeCurveKind::parameter_kept;
   else if (basis->IsKind(STANDARD_TYPE(Geom_Circle)))
-    out.kind = 1;
+    out.kind = EdgeCurveKind::circle;
   else if (basis->IsKind(STANDARD_TYPE(Geom_Ellipse)))
-    out.kind = 2;
+    out.kind = EdgeCurveKind::ellipse;
   else
-    out.kind = 3;
+    out.kind = EdgeCurveKind::other;
   const double tol = BRep_Tool::Tolerance(edge);
   Handle(Geom_Curve) whole = c;
   if (!whole_period(c->IsPeriodic(), c->IsPeriodic() ? c->Period() : 0.0, f, l, tol))
@@ -476,10 +478,10 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge, const Ed
     return std::nullopt; // not SameRange: the parameters cannot be kept
   if (!analytic_.IsNull()) return composed(edge, c3d, p, f2, l2);
   const double tol = BRep_Tool::Tolerance(edge);
-  if (c3d.kind == 0) {
+  if (c3d.kind == EdgeCurveKind::parameter_kept) {
     out.curve = same_parameter_form();
-  } else if ((c3d.kind == 1 && basis->IsKind(STANDARD_TYPE(Geom2d_Circle))) ||
-             (c3d.kind == 2 && basis->IsKind(STANDARD_TYPE(Geom2d_Ellipse)))) {
+  } else if ((c3d.kind == EdgeCurveKind::circle && basis->IsKind(STANDARD_TYPE(Geom2d_Circle))) ||
+             (c3d.kind == EdgeCurveKind::ellipse && basis->IsKind(STANDARD_TYPE(Geom2d_Ellipse)))) {
     // The same conic conversion as the 3D curve's on the same range: the same angular
     // parametrisation; the check below confirms it.
     Handle(Geom2d_Curve) whole = p;
@@ -505,13 +507,13 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge, const Ed
 std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const EdgeCurve& c3d,
                                                  const Handle(Geom2d_Curve) & p, double f, double l,
                                                  bool project) const {
-  if (c3d.kind == 3 || !(l > f)) return std::nullopt;
+  if (c3d.kind == EdgeCurveKind::other || !(l > f)) return std::nullopt;
   const bool degenerate = BRep_Tool::Degenerated(edge);
   if (!degenerate && c3d.curve.IsNull()) return std::nullopt;
   try {
     gp_Circ circle;
     gp_Elips ellipse;
-    if (!degenerate && c3d.kind != 0) {
+    if (!degenerate && c3d.kind != EdgeCurveKind::parameter_kept) {
       double a, b;
       const Handle(Geom_Curve) original = strip(BRep_Tool::Curve(edge, a, b));
       if (auto c = Handle(Geom_Circle)::DownCast(original))
@@ -521,16 +523,17 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
       else
         return std::nullopt;
     }
-    const int kind = degenerate ? 0 : c3d.kind;
+    const EdgeCurveKind kind = degenerate ? EdgeCurveKind::parameter_kept : c3d.kind;
     GeomAdaptor_Surface adaptor(surface_); // span caches for the many evaluations below
     GeomAdaptor_Curve curve3d;
     if (!c3d.curve.IsNull()) curve3d.Load(c3d.curve);
     Geom2dAdaptor_Curve file_pcurve(p);
     auto sigma = [&](double t) {
-      if (kind == 0) return t;
+      if (kind == EdgeCurveKind::parameter_kept) return t;
       const gp_Pnt q = curve3d.Value(t);
-      double s = kind == 1 ? ElCLib::Parameter(circle, q) : ElCLib::Parameter(ellipse, q);
-      s += 2 * M_PI * std::round((t - s) / (2 * M_PI));
+      double s = kind == EdgeCurveKind::circle ? ElCLib::Parameter(circle, q)
+                                               : ElCLib::Parameter(ellipse, q);
+      s += 2 * kPi * std::round((t - s) / (2 * kPi));
       if (std::abs(s - t) > 0.5) throw NotExact{};
       return s;
     };
@@ -567,7 +570,7 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
       for (int i = knots.Lower(); i <= knots.Upper(); ++i)
         if (knots(i) > f && knots(i) < l) breaks.push_back(knots(i));
     };
-    if (kind != 0) add_knots(c3d.curve->Knots());
+    if (kind != EdgeCurveKind::parameter_kept) add_knots(c3d.curve->Knots());
     if (auto b = Handle(Geom2d_BSplineCurve)::DownCast(strip(p))) add_knots(b->Knots());
     if (!analytic_.IsNull()) {
       const int n = 33;

@@ -53,13 +53,20 @@
 
 namespace sg::cad {
 
+/// How NurbsConvert treats an edge's 3D curve, which decides how its pcurve is matched.
+enum class EdgeCurveKind {
+  parameter_kept, // B-spline, Bezier, line: the parameter carries over
+  circle,
+  ellipse,
+  other // another conic or curve: no direct match
+};
+
 struct EdgeCurve {
   Handle(Geom_BSplineCurve) curve; // null: degenerate, or no 3D curve
   double first = 0, last = 0;      // the edge's range on `curve`
   bool original_bspline = false;   // the edge's own curve is a B-spline (used as it is)
   bool untouched = false; // NurbsConvert keeps the edge (set by the caller: edge_untouched)
-  int kind = 0;           // 0 parameter kept (B-spline, Bezier, line), 1 circle,
-                          // 2 ellipse, 3 other conic or curve
+  EdgeCurveKind kind = EdgeCurveKind::parameter_kept;
 };
 
 /// The edge's 3D curve as NurbsConvert converts it. Reads the edge only.
