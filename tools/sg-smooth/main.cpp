@@ -6,6 +6,7 @@
 #include "surfgrid/core/progress.h"
 #include "surfgrid/core/tool_main.h"
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/grid_patch.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
@@ -82,18 +83,7 @@ int main(int argc, char** argv) {
 
         const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
         const sg::io::Grid grid = sg::io::read_grid(grid_path);
-        const sg::io::Patch* patch = patches.find_patch(grid.patch_id);
-        if (!patch && grid.patch_id == 0 && patches.patches.size() == 1)
-          patch = &patches.patches[0];
-        if (!patch)
-          sg::throw_bad_input(grid_path, "header",
-                              "the grid was made on patch " + std::to_string(grid.patch_id) +
-                                  ", which " + patch_path + " does not contain");
-        if (!grid.patch_hash.empty() && grid.patch_hash != sg::io::patch_hash(*patch))
-          sg::throw_bad_input(grid_path, "header",
-                              "the grid's patch hash does not match patch " +
-                                  std::to_string(patch->id) + " of " + patch_path +
-                                  " (the grid was made on a different version of the patch)");
+        const sg::io::Patch* patch = &sg::io::patch_of_grid(patches, grid, grid_path, patch_path);
 
         // A block one cell across (a narrow face of a model) has no interior node: no unknown,
         // so the solution is the grid itself. Written as it is, so a model's make goes on.
@@ -146,17 +136,19 @@ int main(int argc, char** argv) {
         }
         if (verbose) {
           const double seconds = result.history.empty() ? 0.0 : result.history.back().seconds;
-          std::fprintf(stderr,
-                       "sg-smooth: %dx%d nodes, patch %d, %s solver (%d levels): %s after %d "
-                       "iterations, relative residual %.3e%s, %.3f s; %s\n",
-                       grid.ni, grid.nj, patch->id,
-                       opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid",
-                       result.levels, sg::smooth::stop_reason_name(result.stop), result.iterations,
-                       result.relative_residual,
-                       result.at_rounding_floor ? " (stagnated at its rounding floor)"
-                       : result.near_tolerance  ? " (stalled within 10x of the tolerance, against ||R0|| or the terms' size)"
-                                                : "",
-                       seconds, result.fold.describe().c_str());
+          std::fprintf(
+              stderr,
+              "sg-smooth: %dx%d nodes, patch %d, %s solver (%d levels): %s after %d "
+              "iterations, relative residual %.3e%s, %.3f s; %s\n",
+              grid.ni, grid.nj, patch->id,
+              opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid", result.levels,
+              sg::smooth::stop_reason_name(result.stop), result.iterations,
+              result.relative_residual,
+              result.at_rounding_floor ? " (stagnated at its rounding floor)"
+              : result.near_tolerance
+                  ? " (stalled within 10x of the tolerance, against ||R0|| or the terms' size)"
+                  : "",
+              seconds, result.fold.describe().c_str());
         }
         for (const std::string& w : result.warnings)
           std::fprintf(stderr, "sg-smooth: warning: %s: %s\n", grid_path.c_str(), w.c_str());

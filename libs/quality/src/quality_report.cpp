@@ -5,6 +5,7 @@
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 #include "surfgrid/io/block_grids.h"
+#include "surfgrid/io/grid_patch.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/quality/metric_table.h"
 #include "surfgrid/quality/quality_gate.h"
@@ -61,22 +62,6 @@ GridQuality grid_quality(const io::Grid& grid, const std::string& name,
 
 namespace {
 
-const io::Patch& matching_patch(const io::PatchFile& patches, const io::Grid& grid,
-                                const std::string& grid_path, const std::string& patch_path) {
-  const io::Patch* found = nullptr;
-  if (grid.patch_id == 0 && patches.patches.size() == 1) found = &patches.patches[0];
-  for (const auto& p : patches.patches)
-    if (p.id == grid.patch_id) found = &p;
-  if (!found)
-    throw_bad_input(patch_path, "patch " + std::to_string(grid.patch_id),
-                    "no such patch for grid " + grid_path);
-  if (!grid.patch_hash.empty() && io::patch_hash(*found) != grid.patch_hash)
-    throw_bad_input(grid_path, "patch_hash",
-                    "the grid was made on a different patch " + std::to_string(found->id) +
-                        " than the one in " + patch_path + " (hash mismatch)");
-  return *found;
-}
-
 ModelQuality model_of(const QualityReport& report, const std::string& blocks_path) {
   const std::string bytes = read_file_bytes(blocks_path);
   const io::BlocksFile blocks = io::parse_blocks_file(bytes, blocks_path);
@@ -113,7 +98,7 @@ QualityReport run_quality_report(const QualityOptions& options, std::ostream& ou
     const io::Grid grid = io::read_grid(path);
     const nurbs::BSplineSurface* surface = nullptr;
     if (!options.surface_path.empty())
-      surface = &matching_patch(patches, grid, path, options.surface_path).surface;
+      surface = &io::patch_of_grid(patches, grid, path, options.surface_path).surface;
     report.grids.push_back(grid_quality(grid, path, surface, options.worst));
   }
   if (!options.blocks_path.empty()) {
