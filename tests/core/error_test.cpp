@@ -23,6 +23,16 @@ TEST_CASE("Error what() stays one line when the input it quotes holds control ch
   CHECK(e.reason() == "unknown side kind \"deg\nerate\x01\t\""); // the reason itself is kept
 }
 
+TEST_CASE("Error what() escapes bytes that are not UTF-8, keeps those that are", "[core]") {
+  // A parser quoting a binary file ("last read: '\xf8...'"), next to a name in UTF-8.
+  const sg::Error e(sg::ErrorKind::BadInput,
+                    "gr\xc3\xb6\xc3\x9f"
+                    "e.sgrid",
+                    "", "last read: '\xf8\x01\xc3'");
+  CHECK(std::string(e.what()) == "gr\xc3\xb6\xc3\x9f"
+                                 "e.sgrid: last read: '\\xf8\\x01\\xc3'");
+}
+
 TEST_CASE("parse_size accepts NIxNJ and rejects the rest", "[core]") {
   CHECK(sg::parse_size("101x61", "size") == std::pair<int, int>(101, 61));
   CHECK(sg::parse_size("3X4", "size") == std::pair<int, int>(3, 4));
