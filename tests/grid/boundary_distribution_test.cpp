@@ -64,7 +64,29 @@ TEST_CASE("distribution_fractions two-sided Vinokur meets both spacings", "[grid
   }
 }
 
+TEST_CASE("distribution_fractions two-sided down to 1e-8 of the side (no cancellation)", "[grid]") {
+  // 1 + tanh(a)/tanh(b) written as a ratio of sinh and cosh: the spacings are met to about
+  // 1e-16 absolute on f (what a double near 1 holds), where the old form was refused below 1e-6.
+  struct Case {
+    int n;
+    double first, last;
+  };
+  for (Case c : {Case{81, 1e-5, 1e-5}, Case{81, 1e-7, 1e-7}, Case{81, 1e-8, 1e-6},
+                 Case{41, 1e-6, 1e-8}, Case{201, 2e-8, 2e-8}}) {
+    Distribution d;
+    d.kind = Distribution::Kind::tanh;
+    d.first = c.first, d.last = c.last;
+    const std::vector<double> f = distribution_fractions(d, c.n, 1.0);
+    INFO("n " << c.n << " first " << c.first << " last " << c.last);
+    CHECK(f[1] == Approx(c.first).epsilon(1e-9));
+    CHECK(1.0 - f[c.n - 2] == Approx(c.last).margin(4e-16));
+    for (int k = 1; k < c.n; ++k) CHECK(f[k] > f[k - 1]);
+  }
+}
+
 TEST_CASE("distribution_fractions refuses spacings that do not fit", "[grid]") {
+  CHECK_THROWS_WITH(parse_distribution("tanh:first=0.1,first=0.2"),
+                    Catch::Contains("first is given twice"));
   CHECK_THROWS_AS(distribution_fractions(parse_distribution("tanh:first=0.6,last=0.5"), 11, 1.0),
                   Error);
   CHECK_THROWS_AS(distribution_fractions(parse_distribution("tanh:first=2"), 11, 1.0), Error);

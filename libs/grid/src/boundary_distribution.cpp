@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <utility>
 
 namespace sg::grid {
 
@@ -54,15 +55,21 @@ std::vector<double> one_sided_fractions(double first, int n) {
 
 // ---- two-sided (Vinokur 1983): u = (1 + T(d (x - 1/2)) / T(d/2)) / 2, s = u / (A + (1 - A) u).
 // d > 0 uses tanh, d < 0 uses tan with |d| < pi, d = 0 is linear; A = exp(a).
+// Written without the cancellation in 1 + T/T (which cost every digit of a first spacing near
+// 1e-7): u = S(d x) / (2 C(d (x - 1/2)) S(d/2)) and 1 - u the same at 1 - x, with S, C = sinh,
+// cosh (or sin, cos for the tan branch). Returns s and 1 - s, each to full relative precision.
 
-double two_sided(double d, double a, double x) {
-  double u = x;
-  if (d > 1e-9)
-    u = 0.5 * (1.0 + std::tanh(d * (x - 0.5)) / std::tanh(0.5 * d));
-  else if (d < -1e-9)
-    u = 0.5 * (1.0 + std::tan(-d * (x - 0.5)) / std::tan(-0.5 * d));
-  const double A = std::exp(a);
-  return u / (A + (1.0 - A) * u);
+std::pair<double, double> two_sided(double d, double a, double x) {
+  double u = x, w = 1.0 - x;
+  if (d > 1e-9) {
+    const double denominator = 2.0 * std::cosh(d * (x - 0.5)) * std::sinh(0.5 * d);
+    u = std::sinh(d * x) / denominator, w = std::sinh(d * (1.0 - x)) / denominator;
+  } else if (d < -1e-9) {
+    const double c = -d, denominator = 2.0 * std::cos(c * (x - 0.5)) * std::sin(0.5 * c);
+    u = std::sin(c * x) / denominator, w = std::sin(c * (1.0 - x)) / denominator;
+  }
+  const double A = std::exp(a), total = A * w + u; // A + (1 - A) u
+  return {u / total, A * w / total};
 }
 
 std::vector<double> two_sided_fractions(double first, double last, int n) {
@@ -88,7 +95,7 @@ std::vector<double> two_sided_fractions(double first, double last, int n) {
   }
   double a = 0.5 * std::log(last / first);
   auto residual = [&](double dd, double aa, double r[2]) {
-    const double f1 = two_sided(dd, aa, h), f2 = 1.0 - two_sided(dd, aa, 1.0 - h);
+    const double f1 = two_sided(dd, aa, h).first, f2 = two_sided(dd, aa, 1.0 - h).second;
     r[0] = std::log(std::max(f1, 1e-300)) - std::log(first);
     r[1] = std::log(std::max(f2, 1e-300)) - std::log(last);
   };
@@ -140,7 +147,7 @@ std::vector<double> two_sided_fractions(double first, double last, int n) {
   }
   std::vector<double> f(n);
   f[0] = 0, f[n - 1] = 1;
-  for (int k = 1; k < intervals; ++k) f[k] = two_sided(d, a, double(k) / intervals);
+  for (int k = 1; k < intervals; ++k) f[k] = two_sided(d, a, double(k) / intervals).first;
   return f;
 }
 
@@ -165,7 +172,9 @@ Distribution parse_distribution(const std::string& text) {
     const std::string key = item.substr(0, eq);
     if (eq == std::string::npos || (key != "first" && key != "last"))
       throw_usage("--dist '" + text + "': '" + item + "' is not first=F or last=L");
-    (key == "first" ? d.first : d.last) = parse_positive(item.substr(eq + 1), text);
+    double& value = key == "first" ? d.first : d.last;
+    if (!std::isnan(value)) throw_usage("--dist '" + text + "': " + key + " is given twice");
+    value = parse_positive(item.substr(eq + 1), text);
   }
   if (std::isnan(d.first) && std::isnan(d.last))
     throw_usage("--dist '" + text + "': tanh needs first=F and/or last=L");
