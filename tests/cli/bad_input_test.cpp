@@ -155,6 +155,7 @@ TEST_CASE("sg-export refuses bad grids, formats and outputs", "[cli]") {
   expect_refusal("sg-export", g + " --format step -o OUT", {1, 2}, base(in.grid));
   expect_refusal("sg-export", q(in.step) + " --format vts -o OUT", {2}, base(in.step));
   expect_refusal("sg-export", g + " --format bogus -o OUT", {1}, "bogus");
+  expect_refusal("sg-export", g + " --format stl -o OUT", {1}, "step, iges"); // every format named
   expect_refusal("sg-export", g + " --format cgns --ascii -o OUT", {1}, "ascii");
   expect_refusal("sg-export", g + " --format plot3d --precision half -o OUT", {1}, "half");
   expect_refusal("sg-export", g + " --format plot3d -o OUT/x.xyz", {5}, "x.xyz");
@@ -250,4 +251,10 @@ TEST_CASE("a good run of each tool on the same inputs succeeds (the refusals abo
   CHECK(list_dir(out.path()) == std::set<std::string>{"t.sgrid", "s.sgrid", "q.json", "g.x",
                                                       "f.nurbs.json", "r.nurbs.json",
                                                       "r2.nurbs.json"});
+}
+
+TEST_CASE("sg-sample says how to ask for a cloud and refuses cloud options on geometry", "[cli]") {
+  expect_refusal("sg-sample", "cloud -o OUT/c.xyz", {1}, "cloud NAME");
+  expect_refusal("sg-sample", "rocket --count 5 -o OUT/r.step", {1}, "sg-sample cloud rocket");
+  expect_refusal("sg-sample", "rocket --noise 0.1 -o OUT/r.step", {1}, "point clouds");
 }

@@ -160,6 +160,9 @@ int main(int argc, char** argv) {
         const std::string output = vm["output"].as<std::string>();
         const std::string format = vm["format"].as<std::string>();
         if (format == "step" || format == "iges") return export_patches(inputs, format, output);
+        if (format != "plot3d" && format != "vts" && format != "vtm" && format != "cgns")
+          sg::throw_usage("--format: unknown format '" + format +
+                          "' (plot3d, vts, vtm, cgns for grid files; step, iges for a patch file)");
         const sg::io::ExportOptions options = export_options(vm);
         const bool quality = vm.count("quality") > 0;
         sg::io::check_export_options(options, inputs.size(), quality);

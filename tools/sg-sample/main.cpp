@@ -81,7 +81,15 @@ int main(int argc, char** argv) {
         if (vm.count("words")) words = vm["words"].as<std::vector<std::string>>();
         if (!vm.count("output")) sg::throw_usage("-o FILE is required (see sg-sample --help)");
         const std::string out = vm["output"].as<std::string>();
+        const bool cloud_options =
+            !vm["count"].defaulted() || !vm["noise"].defaulted() || !vm["seed"].defaulted();
+        if (words.size() == 1 && words[0] == "cloud")
+          sg::throw_usage("cloud needs the name of the sample to sample: sg-sample cloud NAME -o "
+                          "FILE.xyz (sg-sample --list shows the names)");
         if (words.size() == 1) {
+          if (cloud_options)
+            sg::throw_usage("--count, --noise and --seed are for point clouds: sg-sample cloud " +
+                            words[0] + " -o FILE.xyz");
           write_geometry(words[0], out);
         } else if (words.size() == 2 && words[0] == "cloud") {
           write_cloud(words[1], out, vm["count"].as<int>(), vm["noise"].as<double>(),
