@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <dirent.h>
 
 #include <fstream>
@@ -318,5 +320,26 @@ TEST_CASE("import_step_iges rejects broken input with one clear line", "[cad]") 
       CHECK(std::string(e.what()).find('\n') == std::string::npos);
       CHECK(e.file() == path);
     }
+  }
+}
+
+TEST_CASE("import_step_iges warns of loops that do not close, naming the face and the gap",
+          "[cad]") {
+  // s1_revolutions.stp faces 71, 72, 94, 95: an edge is missing, 0.15 apart where the tolerance
+  // is 4e-5 (sg-tfi refuses them); face 70 beside them closes. Of the 41 files these four are
+  // the only open loops.
+  cad::ImportOptions options;
+  options.faces = {70, 71, 72, 94, 95};
+  const auto r = cad::import_step_iges(test::shared_path("cad/s1_revolutions.stp"), options);
+  std::vector<std::string> open;
+  for (const std::string& w : r.warnings)
+    if (w.find("is open") != std::string::npos) open.push_back(w);
+  REQUIRE(open.size() == 4);
+  for (const char* face : {"face 71:", "face 72:", "face 94:", "face 95:"}) {
+    INFO(face);
+    CHECK(std::any_of(open.begin(), open.end(), [&](const std::string& w) {
+      return w.rfind(face, 0) == 0 && w.find("0.15064 apart") != std::string::npos &&
+             w.find("an edge is missing") != std::string::npos;
+    }));
   }
 }

@@ -1,6 +1,7 @@
 #include "surfgrid/cad/export_step_iges.h"
 
 #include "occt_nurbs.h"
+#include "occt_shapes.h"
 #include "read_cad_model.h"
 #include "surfgrid/cad/import_step_iges.h"
 #include "surfgrid/core/atomic_file.h"
@@ -8,13 +9,10 @@
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/nurbs/evaluate.h"
 
-#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
-#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepLib.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
-#include <Bnd_Box.hxx>
 #include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
 #include <Precision.hxx>
@@ -140,18 +138,6 @@ struct ShapeBuilder {
   TopoDS_Edge edge_of(const io::Edge& e, const gp_Pnt& at) { return edge(e, at); }
 };
 
-// Faces whose boundary edges coincide share them afterwards; the tolerance is relative to the
-// shape's size (the samples are exact: their circles agree to rounding).
-TopoDS_Shape sewn(const TopoDS_Shape& shape) {
-  Bnd_Box box;
-  BRepBndLib::Add(shape, box);
-  const double size = std::sqrt(box.SquareExtent());
-  BRepBuilderAPI_Sewing sewing(std::max(1e-6 * size, Precision::Confusion()));
-  sewing.Add(shape);
-  sewing.Perform();
-  return sewing.SewedShape();
-}
-
 } // namespace
 
 void export_step_iges(const io::PatchFile& patches, const std::string& path, CadFormat format,
@@ -202,7 +188,8 @@ void export_step_iges(const io::PatchFile& patches, const std::string& path, Cad
     }
     for (int r : shell_order) b.builder.Add(shell, shells[r]);
     TopoDS_Shape shape = shell;
-    if (sew) shape = sewn(shell);
+    // The samples are exact: their shared circles agree to rounding.
+    if (sew) shape = sewn(shell, std::max(1e-6 * shape_size(shell), Precision::Confusion()));
     if (format == CadFormat::step) {
       Interface_Static::SetCVal("write.step.unit", unit.c_str());
       STEPControl_Writer writer;

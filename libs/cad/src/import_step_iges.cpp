@@ -7,6 +7,7 @@
 #include "read_cad_model.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/tool_main.h"
+#include "surfgrid/io/loop_closure.h"
 
 #include <BRepBuilderAPI_NurbsConvert.hxx>
 #include <BRepCheck_Analyzer.hxx>
@@ -40,6 +41,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 namespace sg::cad {
@@ -324,6 +326,27 @@ void parallel_for(size_t n, const std::function<void(size_t)>& fn) {
   helper.join();
 }
 
+// Loops that do not close (io::loop_gaps, the rule sg-tfi and sg-block refuse them by): one line
+// per face with its widest gap. A gap far above the tolerance is a missing edge, not rounding.
+void warn_open_loops(const io::PatchFile& file, bool healed, std::vector<std::string>& warnings) {
+  for (const io::Patch& p : file.patches) {
+    const std::vector<io::LoopGap> gaps = io::loop_gaps(p, &file);
+    if (gaps.empty()) continue;
+    const auto widest = std::max_element(
+        gaps.begin(), gaps.end(), [](const auto& a, const auto& b) { return a.gap < b.gap; });
+    std::ostringstream line;
+    line.precision(5);
+    line << place(p.id) << ": loop " << widest->loop << " is open after edge use " << widest->use
+         << ": " << widest->gap << " apart in 3D (tolerance " << widest->tolerance << ")"
+         << (widest->gap > 100 * widest->tolerance ? ", an edge is missing" : "")
+         << (healed ? ", wider than --heal closes (" + std::to_string(kHealGapFraction) +
+                          " of the model size)"
+                    : std::string())
+         << "; sg-tfi and sg-block will refuse the face";
+    warnings.push_back(line.str());
+  }
+}
+
 } // namespace
 
 ImportResult import_step_iges(const std::string& path, const ImportOptions& options) {
@@ -444,6 +467,8 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
     }
     out.edges.push_back(e);
   }
+
+  warn_open_loops(out, options.heal, result.warnings);
 
   if (check_validity) {
     // Damaged records: say which of the faces that were read are not valid shapes.

@@ -1,14 +1,13 @@
 #include "read_cad_model.h"
 
+#include "occt_shapes.h"
+
 #include "surfgrid/cad/repair_iges_columns.h"
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 
-#include <BRepBndLib.hxx>
-#include <BRepBuilderAPI_Sewing.hxx>
-#include <Bnd_Box.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Check.hxx>
 #include <Interface_InterfaceModel.hxx>
@@ -18,6 +17,7 @@
 #include <Message_PrinterOStream.hxx>
 #include <STEPControl_Reader.hxx>
 #include <ShapeFix_Shape.hxx>
+#include <ShapeFix_Wire.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
@@ -209,7 +209,15 @@ CadModel read_cad_model(const std::string& path, bool heal, bool sew) {
   }
   if (!model.shape.IsNull() && heal) {
     try {
+      // Gaps up to kHealGapFraction of the model size are closed (vertices moved, lacking edges
+      // added to wires); wider ones are left to the open-loop warnings of the import.
+      const double size = shape_size(model.shape);
       Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(model.shape);
+      fix->SetPrecision(1e-7 * size);
+      fix->SetMaxTolerance(kHealGapFraction * size);
+      fix->FixWireTool()->FixLackingMode() = 1;
+      fix->FixWireTool()->FixGaps3dMode() = 1;
+      fix->FixWireTool()->FixGaps2dMode() = 1;
       fix->Perform();
       model.shape = fix->Shape();
     } catch (const Standard_Failure& e) {
@@ -219,16 +227,12 @@ CadModel read_cad_model(const std::string& path, bool heal, bool sew) {
   }
   if (!model.shape.IsNull() && sew) {
     try {
-      Bnd_Box box;
-      BRepBndLib::Add(model.shape, box);
-      const double size = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
-      BRepBuilderAPI_Sewing sewing(1e-6 * size);
-      sewing.Add(model.shape);
-      sewing.Perform();
-      if (!sewing.SewedShape().IsNull()) model.shape = sewing.SewedShape();
-      if (sewing.NbFreeEdges() > 0)
-        model.warnings.push_back("sewing at " + std::to_string(1e-6 * size) +
-                                 " mm: " + std::to_string(sewing.NbFreeEdges()) +
+      const double tolerance = 1e-6 * shape_size(model.shape);
+      int free_edges = 0;
+      model.shape = sewn(model.shape, tolerance, &free_edges);
+      if (free_edges > 0)
+        model.warnings.push_back("sewing at " + std::to_string(tolerance) +
+                                 " mm: " + std::to_string(free_edges) +
                                  " free edges remain (the model's boundary, or wider gaps)");
     } catch (const Standard_Failure& e) {
       model.warnings.push_back(std::string("sewing failed, using the shape unsewn: ") +

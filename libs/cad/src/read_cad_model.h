@@ -29,6 +29,9 @@ struct CadModel {
 
 /// sew: BRepBuilderAPI_Sewing after healing, at 1e-6 of the model's size (IGES trimmed faces
 /// arrive unsewn, each with its own edges); a warning says how many free edges remain.
+/// --heal closes gaps up to this fraction of the model size (docs/tools/sg-import.md).
+constexpr double kHealGapFraction = 1e-3;
+
 CadModel read_cad_model(const std::string& path, bool heal, bool sew = false);
 
 /// Read and transfer all roots with the plain OpenCASCADE readers and count the faces: no checks,
