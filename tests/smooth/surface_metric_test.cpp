@@ -73,3 +73,31 @@ TEST_CASE("grid_metric: (3.18) equals the dot products of s_xi and s_eta", "[smo
   CHECK(g.grid_g11 * g.grid_g22 - g.grid_g12 * g.grid_g12 ==
         Approx(std::pow(m.surface_jacobian * g.param_jacobian, 2)).epsilon(1e-10));
 }
+
+TEST_CASE("knot lines: a C0 knot (speed jump) is not a C1 knot line; a rational circle's is",
+          "[smooth]") {
+  // A plane, cubic in u with a triple knot at u = 1 where |S_u| halves (the fuselage_bare.stp
+  // faces 1-4 case), linear in v: the knot-line correction (for jumps of the second
+  // derivatives) must not apply there.
+  nurbs::BSplineSurface s;
+  s.degree_u = 3, s.degree_v = 1;
+  s.knots_u = {0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 2};
+  s.knots_v = {0, 0, 1, 1};
+  s.poles_u = 7, s.poles_v = 2;
+  const double x[7] = {0, 1, 2, 3, 3.5, 4, 4.5}; // speed 3 before u = 1, 1.5 after
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 7; ++i) s.poles.push_back({x[i], double(j), 0.0});
+  CHECK_FALSE(first_derivatives_continuous(s, 1.0, true, 0.0, 1.0));
+  CHECK(c1_knot_lines(s, 0, 2, 0, 1, false, false).u.empty());
+  CHECK(knot_lines_of_continuity(s, 0, 2, 0, 1, true).u == std::vector<double>{1.0});
+  // The same knot with equal speeds either side (x = 0..6 evenly): C1, a knot line.
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 7; ++i) s.pole(i, j).x = double(i);
+  CHECK(first_derivatives_continuous(s, 1.0, true, 0.0, 1.0));
+  CHECK(c1_knot_lines(s, 0, 2, 0, 1, false, false).u == std::vector<double>{1.0});
+  // A full rational circle (double knots every quarter turn, multiplicity = degree): C1 there.
+  const nurbs::BSplineSurface c = test::full_cylinder(1.0);
+  const KnotLines k =
+      c1_knot_lines(c, c.u_first(), c.u_last(), c.v_first(), c.v_last(), false, false);
+  CHECK(k.u.size() + k.v.size() == 3); // the three inner quarter knots
+}

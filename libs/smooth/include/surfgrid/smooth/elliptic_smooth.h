@@ -12,7 +12,7 @@
 //      not folded), options (below).
 // Out: EllipticResult: the grid (u,v updated, x,y,z re-evaluated), why the solver stopped, the
 //      residual history, and the fold report of the final grid. "Not converged" and "folded" are
-//      fields, not exceptions: the caller decides (sg-smooth exits 4 on fold or divergence).
+//      fields, not exceptions; ok() is "converged and not folded" (sg-smooth exits 4 otherwise).
 // Solvers: `multigrid` (default): nonlinear multigrid FAS, V(1,1) cycles of zebra line
 // Gauss-Seidel (lines along i, then along j; tridiagonal, cyclic on closed lines), full
 // weighting, bilinear correction, coarse operators rediscretized at each level's own index
@@ -20,8 +20,12 @@
 // continues from its state (sor_fallback); `sor`: lexicographic point SOR (the baseline,
 // single-threaded). The unknowns are held in extended precision (docs/method.md "Solvers").
 // Stops when the relative residual ||R|| / ||R_0|| <= tolerance, or when it stagnates within 3x
-// of its rounding level estimate (elliptic_residual.h): converged with at_rounding_floor; on
-// other stagnation, divergence or max_iterations.
+// of its rounding level estimate (elliptic_residual.h): converged with at_rounding_floor, or
+// within 10x of the tolerance against the larger of ||R_0|| and its terms' size: converged with
+// near_tolerance; on other stagnation, divergence (also: a residual that ends above ||R_0||) or
+// the cap (max_iterations; every iteration counts, fallbacks included). A run that does not
+// converge is done once more with the Beltramians averaged over the cells (average_beltramians;
+// its first warning says so), within what is left of the cap.
 // Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
 // sets, sums are taken in a fixed order).
 // Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),
@@ -67,8 +71,9 @@ struct EllipticOptions {
   BoundaryConditions boundary{};             // --bc; periodic and degenerate sides are automatic
   SolverKind solver = SolverKind::multigrid; // --solver
   double tolerance = 1e-10;                  // --tolerance: relative residual
-  int max_iterations =
-      0; // --max-iterations; 0: 200 cycles (1000 with sliding sides) / 100000 sweeps
+  // --max-iterations: iterations in all, cycles and fallback sweeps; 0: 20000 (of which at most
+  // 200 multigrid cycles, 1000 with sliding sides) / 100000 SOR sweeps
+  int max_iterations = 0;
   double sor_omega = std::numeric_limits<double>::quiet_NaN(); // NaN: 2/(1+sin(pi/(n-1)))
   // The multigrid's smoother: alternating zebra line Gauss-Seidel (true) or four-colour point
   // Gauss-Seidel (false, the smoother before line relaxation; for comparisons).
