@@ -268,6 +268,15 @@ TEST_CASE("issue 16: the default keeps an orthogonal TFI beside a pole (syntheti
   std::printf("rocket nose 41x31: max orthogonality deviation TFI %.3f deg, default %.3f deg\n",
               before, after);
   CHECK(after <= 1.05 * before + 0.05);
+  // The sphere cap of the solver tests (pole on jmax, parallels and meridians): the same.
+  const io::Patch cap = smooth::test::cap_patch();
+  const io::Grid c = smooth::test::cap_start(cap, 33);
+  const EllipticResult rc = elliptic_smooth(cap, c, o);
+  REQUIRE(rc.ok());
+  const double cap_before = max_deviation(c), cap_after = max_deviation(rc.grid);
+  std::printf("sphere cap 33^2: max orthogonality deviation TFI %.4f deg, default %.4f deg\n",
+              cap_before, cap_after);
+  CHECK(cap_after <= 1.05 * cap_before + 0.05);
 }
 
 TEST_CASE("issue 16: a stall just above the tolerance is convergence (Autzen ground 81x81)",
@@ -281,9 +290,9 @@ TEST_CASE("issue 16: a stall just above the tolerance is convergence (Autzen gro
   REQUIRE(sg::test::run_command(tool("sg-fit") + " " + points + " --ctrl 16x16 --fair auto -o " +
                                 patches)
               .exit_code == 0);
-  REQUIRE(sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch 1 --size 81x81 -o " +
-                                tfi)
-              .exit_code == 0);
+  REQUIRE(
+      sg::test::run_command(tool("sg-tfi") + " " + patches + " --patch 1 --size 81x81 -o " + tfi)
+          .exit_code == 0);
   for (const std::string options : {"", "--control none"}) {
     const auto r = sg::test::run_command(tool("sg-smooth") + " " + patches + " " + tfi + " -o " +
                                          dir.file("o.sgrid") + " -v " + options);
