@@ -156,8 +156,35 @@ TEST_CASE("cell_metrics degenerate side: a cone apex", "[quality]") {
   REQUIRE(m.degenerate_cells.size() == 6);
   for (const auto& c : m.degenerate_cells) CHECK(c.j == 2);
   CHECK(m.folded_cells.empty());
-  // Verdict treats these (p3 == p2) as triangles: finite values.
-  for (int i = 0; i < 6; ++i) CHECK(std::isfinite(m.scaled_jacobian[m.cell_index(i, 2)]));
+  // Their Jacobian and angle metrics are rounding beside the collapsed edge: left out (NaN), so
+  // that min.scaled_jacobian speaks of the real cells; the other metrics stay finite.
+  for (int i = 0; i < 6; ++i) {
+    const int c = m.cell_index(i, 2);
+    CHECK(std::isnan(m.scaled_jacobian[c]));
+    CHECK(std::isnan(m.jacobian[c]));
+    CHECK(std::isnan(m.equiangle_skew[c]));
+    CHECK(std::isfinite(m.area[c]));
+  }
+  for (int i = 0; i < 6; ++i) CHECK(m.scaled_jacobian[m.cell_index(i, 0)] > 0.5);
+}
+
+TEST_CASE("cell_metrics pole whose nodes differ by rounding: degenerate, not folded",
+          "[quality]") {
+  // A sphere cap gridded to its pole, the pole's nodes 1e-15 apart (what evaluating a patch at a
+  // collapsed edge gives): the pole cells' corner areas there have random signs of 1e-30.
+  auto g = test::make_grid(9, 6, [](double s, double t) {
+    const double a = 2 * M_PI * s, polar = 0.5 * (1 - t);
+    return Vec3{std::sin(polar) * std::cos(a), std::sin(polar) * std::sin(a), std::cos(polar)};
+  });
+  for (int i = 0; i < 9; ++i)
+    test::set_point(g, i, 5, {1e-15 * std::cos(7.0 * i), 1e-15 * std::sin(3.0 * i), 1.0});
+  const auto m = cell_metrics(g);
+  CHECK(m.folded_cells.empty());
+  CHECK(m.degenerate_cells.size() == 8);
+  double smallest = 1;
+  for (double v : m.scaled_jacobian)
+    if (std::isfinite(v)) smallest = std::min(smallest, v);
+  CHECK(smallest > 0.3);
 }
 
 TEST_CASE("cell_metrics rejects malformed grids", "[quality]") {

@@ -5,6 +5,7 @@
 // vtkStructuredGrid.
 #include "surfgrid/io/grid.h"
 #include "surfgrid/quality/cell_metrics.h"
+#include "surfgrid/quality/verdict_quad.h"
 
 #include "grid_fixtures.h"
 #include "test_support.h"
@@ -46,6 +47,26 @@ void compare_with_vtk(const io::Grid& g, std::string vtk_file = "") {
                                        &m.stretch,      &m.condition,       &m.area};
   const char* names[] = {"jacobian", "scaled_jacobian", "skew",      "aspect_ratio", "taper",
                          "warpage",  "stretch",         "condition", "area"};
+  // cell_metrics leaves the Jacobian and angle metrics of degenerate cells out (NaN): there the
+  // Verdict functions themselves are compared with VTK.
+  std::vector<char> degenerate(m.cell_count(), 0);
+  for (const CellIndex& d : m.degenerate_cells) degenerate[size_t(m.cell_index(d.i, d.j))] = 1;
+  auto verdict = [&](size_t c, int k) {
+    const int i = int(c) % m.cells_i, j = int(c) / m.cells_i;
+    const QuadCorners p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                           g.point(i, j + 1)};
+    switch (k) {
+    case 0:
+      return quad_jacobian(p);
+    case 1:
+      return quad_scaled_jacobian(p);
+    case 2:
+      return quad_skew(p);
+    case 7:
+      return quad_condition(p);
+    }
+    return (*ours[k])[c];
+  };
   std::istringstream lines(run.out);
   size_t cells = 0, mismatches = 0;
   double worst = 0;
@@ -53,7 +74,8 @@ void compare_with_vtk(const io::Grid& g, std::string vtk_file = "") {
     for (int k = 0; k < 9; ++k) {
       double vtk_value = NAN;
       REQUIRE(lines >> vtk_value);
-      const double our = (*ours[k])[c];
+      const double our = degenerate[c] ? verdict(c, k) : (*ours[k])[c];
+      if (degenerate[c] && (k == 0 || k == 1 || k == 2 || k == 7)) CHECK(std::isnan((*ours[k])[c]));
       const double error = std::fabs(our - vtk_value) / std::max(1.0, std::fabs(vtk_value));
       worst = std::max(worst, error);
       if (!(error <= 1e-9)) {

@@ -16,6 +16,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A corner whose signed area is below this fraction of its two edges' product (an angle of
+// 1e-12 rad, or 180 degrees to that) is degenerate: its sign is rounding, not a fold.
+constexpr double kFlatCorner = 1e-12;
 
 void check_grid(const io::Grid& grid) {
   if (grid.ni < 2 || grid.nj < 2)
@@ -180,12 +183,21 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
 
       const auto a = quad_signed_corner_areas(p);
       double smallest_area = std::fabs(a[0]);
-      for (double ak : a) smallest_area = std::min(smallest_area, std::fabs(ak));
-      degenerate[c] = zero_edge || smallest_area <= tiny_area;
-      // A collapsed edge has no direction: the corner angles beside it are rounding noise (pole
-      // cells read equiangle skew 1.99 and orthogonality 90). The cell is counted and located as
-      // degenerate; its angle metrics are left out (non-finite), not made up.
-      if (degenerate[c]) m.equiangle_skew[c] = m.orthogonality[c] = kNaN;
+      bool flat_corner = false;
+      for (int k = 0; k < 4; ++k) {
+        smallest_area = std::min(smallest_area, std::fabs(a[size_t(k)]));
+        const double edges = norm(p[(k + 1) % 4] - p[k]) * norm(p[(k + 3) % 4] - p[k]);
+        if (std::fabs(a[size_t(k)]) <= kFlatCorner * edges) flat_corner = true;
+      }
+      degenerate[c] = zero_edge || smallest_area <= tiny_area || flat_corner;
+      // A collapsed edge has no direction: the corner angles and Jacobians beside it are
+      // rounding noise (healthy pole cells read scaled Jacobian -0.99, equiangle skew 1.99,
+      // orthogonality 90). The cell is counted and located as degenerate; its angle and Jacobian
+      // metrics are left out (non-finite), not made up, and it is never called folded.
+      if (degenerate[c])
+        for (auto* field : {&m.jacobian, &m.scaled_jacobian, &m.skew, &m.condition,
+                            &m.equiangle_skew, &m.orthogonality, &m.conformality_angle})
+          (*field)[c] = kNaN;
       if (!degenerate[c] && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
 
       if (has_parameters) {

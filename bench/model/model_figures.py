@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""Whole-model figures (issue 15): each model through sg-import, sg-block, sg-tfi --blocks,
+sg-smooth, sg-quality --blocks and sg-export --blocks, timed stage by stage, with the model
+figures of sg-quality's JSON before and after smoothing and what cgnscheck says of the CGNS.
+
+  bench/model/model_figures.py [--bin build/bin] [--shared ../shared] [--jobs 2]
+
+Prints one table row per model. Run by hand (not a test): it grids whole real models.
+"""
+import argparse, json, os, subprocess, sys, tempfile, time
+from concurrent.futures import ThreadPoolExecutor
+
+MODELS = [  # name, STEP source (None: the sample), spacing H (mm)
+    ("rocket", None, 4.0),
+    ("exhaust", "cad/exhaust.stp", 8.0),
+    ("k1_alias_nurbs", "cad/k1_alias_nurbs.stp", 10.0),
+]
+
+
+def run(cmd, check=True):
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise RuntimeError(" ".join(cmd) + "\n" + r.stderr)
+    return r
+
+
+def timed(fn):
+    t = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - t
+
+
+def quality(bin_dir, blocks, grids):
+    r = run([f"{bin_dir}/sg-quality", "--blocks", blocks, *grids, "--json", "-"], check=False)
+    if r.returncode not in (0, 3):
+        raise RuntimeError(r.stderr)
+    j = json.loads(r.stdout)
+    m = j["model"]
+    sjac = min(g["metrics"]["scaled_jacobian"]["min"] for g in j["grids"])
+    skew = max(g["metrics"]["equiangle_skew"]["max"] for g in j["grids"]
+               if g["metrics"]["equiangle_skew"]["max"] is not None)
+    nodes = sum(g["ni"] * g["nj"] for g in j["grids"])
+    folded = sum(g["folded"]["count"] for g in j["grids"])
+    return m, sjac, skew, nodes, folded
+
+
+def model_row(args, name, source, spacing, work):
+    b = args.bin
+    d = os.path.join(work, name)
+    os.makedirs(d)
+    step = os.path.join(d, name + ".step")
+    if source is None:
+        run([f"{b}/sg-sample", name, "-o", step])
+    else:
+        step = os.path.join(args.shared, source)
+    patches, blocks = os.path.join(d, "m.nurbs.json"), os.path.join(d, "m.blocks.json")
+    _, t_import = timed(lambda: run([f"{b}/sg-import", step, "-o", patches]))
+    _, t_block = timed(lambda: run([f"{b}/sg-block", patches, "--spacing", str(spacing),
+                                     "--skip-unsupported", "-o", blocks]))
+    grids = os.path.join(d, "grids")
+    _, t_tfi = timed(lambda: run([f"{b}/sg-tfi", patches, "--blocks", blocks, "--all", "-o", grids]))
+    tfi = sorted(os.path.join(grids, f) for f in os.listdir(grids) if f.endswith(".tfi.sgrid"))
+    before = quality(b, blocks, tfi)
+
+    def smooth(g):
+        out = g.replace(".tfi.sgrid", ".ell.sgrid")
+        r = run([f"{b}/sg-smooth", patches, g, "-o", out], check=False)
+        return out if r.returncode == 0 else None
+
+    with ThreadPoolExecutor(args.jobs) as pool:
+        smoothed, t_smooth = timed(lambda: list(pool.map(smooth, tfi)))
+    failed = sum(1 for s in smoothed if s is None)
+    ell = [s if s else g for s, g in zip(smoothed, tfi)]  # a refused block keeps its TFI grid
+    after, t_quality = timed(lambda: quality(b, blocks, ell))
+    cgns = os.path.join(d, "m.cgns")
+    _, t_export = timed(lambda: run([f"{b}/sg-export", "--blocks", blocks, *ell, "--format", "cgns",
+                                      "-o", cgns]))
+    check = run(["cgnscheck", "-w", "2", cgns], check=False).stdout.splitlines()
+    said = sorted({l.strip() for l in check if l.strip().startswith(("ERROR", "WARNING"))})
+    bj = json.load(open(blocks))
+    return {
+        "model": name, "faces": len({x["patch"] for x in bj["blocks"]}) + len(bj.get("skipped", [])),
+        "blocks": len(bj["blocks"]), "skipped": len(bj.get("skipped", [])), "nodes": after[3],
+        "interface nodes": after[0]["interface_nodes"],
+        "unmatched TFI": before[0]["unmatched"], "unmatched smoothed": after[0]["unmatched"],
+        "holes TFI": before[0]["undeclared_free_edges"],
+        "min sJac TFI": before[1], "min sJac smoothed": after[1],
+        "max skew TFI": before[2], "max skew smoothed": after[2], "folded smoothed": after[4],
+        "smooth refused": failed,
+        "max growth": after[0]["max_growth_ratio"], "max jump": after[0]["max_interface_jump"],
+        "t import": t_import, "t block": t_block, "t tfi": t_tfi, "t smooth": t_smooth,
+        "t quality": t_quality, "t export": t_export, "cgnscheck": "; ".join(said) or "silent",
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", default="build/bin")
+    ap.add_argument("--shared", default="../shared")
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    args.bin = os.path.abspath(args.bin)
+    args.shared = os.path.abspath(args.shared)
+    rows = []
+    with tempfile.TemporaryDirectory() as work:
+        for name, source, spacing in MODELS:
+            try:
+                rows.append(model_row(args, name, source, spacing, work))
+            except RuntimeError as e:
+                print(f"{name}: {e}", file=sys.stderr)
+    if not rows:
+        return 1
+    keys = list(rows[0].keys())
+    for k in keys:
+        cells = []
+        for r in rows:
+            v = r[k]
+            cells.append(f"{v:.3g}" if isinstance(v, float) else str(v))
+        print(f"| {k} | " + " | ".join(cells) + " |")
+    print(f"(load: {os.getloadavg()[0]:.2f})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
