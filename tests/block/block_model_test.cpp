@@ -166,7 +166,8 @@ void check_blocks(const Model& m, bool unfolded) {
 void check_spacing(const Model& m) {
   for (const io::BlockEdge& e : m.bf.edges) {
     if (e.length < m.bf.spacing) continue;
-    if (m.block_err.find("edge " + std::to_string(e.id) + ":") != std::string::npos) continue;
+    const std::string id = std::to_string(e.id) + ":";
+    if (m.block_err.find((e.cut ? "cut " : "edge ") + id) != std::string::npos) continue;
     const double h = e.length / e.cells();
     INFO("edge " << e.id << ": " << e.cells() << " cells over " << e.length);
     CHECK(h <= 2 * m.bf.spacing);

@@ -7,6 +7,7 @@
 #include "surfgrid/io/blocks.h"
 #include "surfgrid/io/patch.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -147,8 +148,13 @@ int main(int argc, char** argv) {
           std::cout << report.faces << " faces -> " << report.blocks << " blocks, " << report.edges
                     << " edges (" << report.pieces << " pieces), " << blocks.interfaces.size()
                     << " interfaces, " << blocks.free_sides.size() << " free sides, "
-                    << blocks.skipped.size() << " faces left out, " << report.deviations.size()
-                    << " edges off target by more than 2x\n";
+                    << blocks.skipped.size() << " faces left out, "
+                    << std::count_if(report.deviations.begin(), report.deviations.end(),
+                                     [](const std::string& d) { return d.rfind("edge", 0) == 0; })
+                    << " edges and "
+                    << std::count_if(report.deviations.begin(), report.deviations.end(),
+                                     [](const std::string& d) { return d.rfind("cut", 0) == 0; })
+                    << " cuts off target by more than 2x\n";
         return 0;
       });
 }

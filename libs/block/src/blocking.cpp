@@ -28,6 +28,11 @@ constexpr double kVertexToleranceFactor = 10.0;
 constexpr double kVertexModelFraction = 1e-7;
 // Tangent samples per piece for the turning angle (--max-turn).
 constexpr int kTurnSamples = 64;
+// Cuts (lines inside a face, no CAD edge) weigh this much of an edge in the objective, so that
+// their spacing gives way to the CAD edges opposite them: with full weight a butterfly's rims
+// (0.45 of its arcs' length) pulled exhaust.stp's caps, and through a tube its plates' edges, to
+// less than half their target.
+constexpr double kCutWeight = 0.1;
 // A piece deviates when its cells are off the target by this factor (and by more than a cell).
 constexpr double kDeviationFactor = 2.0;
 
@@ -228,159 +233,194 @@ std::string join_ids(const std::set<int>& ids) {
   return s.str();
 }
 
-} // namespace
+// The whole model's blocking, one step per member function (blocking.h "Steps").
+class ModelBlocking {
+public:
+  ModelBlocking(const io::PatchFile& file, const std::string& path, const BlockOptions& options)
+      : file_(file), path_(path), options_(options) {}
 
-io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_path,
-                           const BlockOptions& options, BlockingReport* report) {
-  if (!(options.spacing > 0)) throw_usage("--spacing must be a positive length");
-  if (options.min_cells < 1) throw_usage("--min-cells must be at least 1");
-  if (options.max_turn < 0 || options.max_turn >= 180)
-    throw_usage("--max-turn must be between 0 (off) and 180 degrees");
-  io::BlocksFile out;
-  out.patch_file = std::filesystem::path(patch_path).filename().string();
-  out.patch_sha256 = sha256_file(patch_path);
-  out.units = file.units;
-  out.spacing = options.spacing;
-  out.min_cells = options.min_cells;
-  out.max_turn = options.max_turn;
-  out.corner_angle = options.corner_angle;
+  io::BlocksFile run(BlockingReport* report) {
+    header();
+    collect_faces();
+    collect_edges();
+    set_up_problem();
+    solve();
+    write_edges();
+    write_blocks();
+    write_connections();
+    if (report) {
+      report->deviations = deviations_;
+      std::set<int> patches;
+      for (const FaceBlock& fb : faces_) patches.insert(fb.patch->id);
+      report->faces = int(patches.size());
+      report->blocks = int(out_.blocks.size());
+      report->edges = int(edges_.size());
+      report->pieces = piece_count_;
+    }
+    return std::move(out_);
+  }
+
+private:
+  struct PieceUse {
+    int block, side, begin, end; // side node range
+    bool forward;                // the side runs along the edge
+  };
+
+  void header() {
+    if (!(options_.spacing > 0)) throw_usage("--spacing must be a positive length");
+    if (options_.min_cells < 1) throw_usage("--min-cells must be at least 1");
+    if (options_.max_turn < 0 || options_.max_turn >= 180)
+      throw_usage("--max-turn must be between 0 (off) and 180 degrees");
+    out_.patch_file = std::filesystem::path(path_).filename().string();
+    out_.patch_sha256 = sha256_file(path_);
+    out_.units = file_.units;
+    out_.spacing = options_.spacing;
+    out_.min_cells = options_.min_cells;
+    out_.max_turn = options_.max_turn;
+    out_.corner_angle = options_.corner_angle;
+  }
 
   // 1. Logical blocks per face.
-  std::vector<FaceBlock> faces;
-  std::vector<Cut> cuts;
-  int next_cut_id = 1;
-  for (const io::Edge& e : file.edges) next_cut_id = std::max(next_cut_id, e.id + 1);
-  std::set<int> wanted(options.patches.begin(), options.patches.end());
-  for (int id : wanted)
-    if (!file.find_patch(id))
-      throw_bad_input(patch_path, "--patches", "no patch " + std::to_string(id));
-  for (const io::Patch& patch : file.patches) {
-    if (!wanted.empty() && !wanted.count(patch.id)) continue;
-    try {
-      for (FaceBlock& fb : face_blocks(file, patch, options, next_cut_id, cuts))
-        faces.push_back(std::move(fb));
-    } catch (const Error& e) {
-      if (!options.skip_unsupported || e.kind() != ErrorKind::BadInput)
-        throw Error(e.kind(), patch_path, e.place(),
-                    e.reason() + (e.kind() == ErrorKind::BadInput
-                                      ? " (--skip-unsupported leaves such faces out)"
-                                      : ""));
-      out.skipped.push_back({patch.id, e.reason()});
+  void collect_faces() {
+    int next_cut_id = 1;
+    for (const io::Edge& e : file_.edges) next_cut_id = std::max(next_cut_id, e.id + 1);
+    const std::set<int> wanted(options_.patches.begin(), options_.patches.end());
+    for (int id : wanted)
+      if (!file_.find_patch(id))
+        throw_bad_input(path_, "--patches", "no patch " + std::to_string(id));
+    for (const io::Patch& patch : file_.patches) {
+      if (!wanted.empty() && !wanted.count(patch.id)) continue;
+      try {
+        for (FaceBlock& fb : face_blocks(file_, patch, options_, next_cut_id, cuts_))
+          faces_.push_back(std::move(fb));
+      } catch (const Error& e) {
+        if (!options_.skip_unsupported || e.kind() != ErrorKind::BadInput)
+          throw Error(e.kind(), path_, e.place(),
+                      e.reason() + (e.kind() == ErrorKind::BadInput
+                                        ? " (--skip-unsupported leaves such faces out)"
+                                        : ""));
+        out_.skipped.push_back({patch.id, e.reason()});
+      }
     }
+    if (faces_.empty()) throw_bad_input(path_, "", "no face could be blocked");
   }
-  if (faces.empty()) throw_bad_input(patch_path, "", "no face could be blocked");
 
-  // 2-3. Edges, breaks, vertices.
-  std::map<int, EdgeState> edges;
-  std::map<int, io::Edge> cut_edges; // the io::Edge of each cut: range [0, 1], no curve
-  for (const Cut& c : cuts) {
-    io::Edge& e = cut_edges[c.id];
-    e.id = c.id, e.t_first = 0, e.t_last = 1;
-  }
-  auto cut_of = [&](int id) -> const Cut* {
-    for (const Cut& c : cuts)
+  const Cut* cut_of(int id) const {
+    for (const Cut& c : cuts_)
       if (c.id == id) return &c;
     return nullptr;
-  };
-  double model_size = 0;
-  for (const FaceBlock& fb : faces)
-    model_size = std::max(model_size, nurbs::bounding_box_diagonal(fb.patch->surface.poles));
-  for (const FaceBlock& fb : faces)
-    for (const auto& side : fb.runs)
-      for (const SideRun& r : side) {
-        EdgeState& es = edges[r.edge];
-        if (!es.edge && r.loop < 0) { // a cut: its ends are CAD edges' points
-          es.cut = cut_of(r.edge);
-          es.edge = &cut_edges.at(r.edge);
-          es.t_first = 0, es.t_last = 1;
-          auto end_point = [&](int edge, double t, grid::UV uv) {
-            const io::Edge* e = edge ? file.find_edge(edge) : nullptr;
-            return e && e->curve ? nurbs::curve_point(*e->curve, t)
-                                 : nurbs::surface_point(es.cut->patch->surface, uv.u, uv.v);
-          };
-          es.start_point = end_point(es.cut->start_edge, es.cut->start_t, es.cut->from);
-          es.end_point = end_point(es.cut->end_edge, es.cut->end_t, es.cut->to);
-        } else if (!es.edge) {
-          es.edge = &edge_of(file, r.edge);
-          const io::EdgeUse& use = fb.patch->loops[r.loop].edges[r.use];
-          es.t_first = has_range(*es.edge) ? es.edge->t_first : use.t_first;
-          es.t_last = has_range(*es.edge) ? es.edge->t_last : use.t_last;
-          auto end_point = [&](double t) {
-            if (es.edge->curve) return nurbs::curve_point(*es.edge->curve, t);
-            const Vec3 uv = nurbs::curve_point(use.pcurve, edge_to_pcurve(*es.edge, use, t));
-            return nurbs::surface_point(fb.patch->surface, uv.x, uv.y);
-          };
-          es.start_point = end_point(es.t_first);
-          es.end_point = end_point(es.t_last);
-        }
-        es.breaks.push_back(r.a);
-        es.breaks.push_back(r.b);
-      }
-  int piece_count = 0;
-  for (auto& [id, es] : edges) {
-    std::sort(es.breaks.begin(), es.breaks.end());
-    const double merge = kBreakMerge * (es.t_last - es.t_first);
-    std::vector<double> kept = {es.t_first};
-    for (double t : es.breaks)
-      if (t - kept.back() > merge && es.t_last - t > merge) kept.push_back(t);
-    kept.push_back(es.t_last);
-    es.breaks = kept;
-    es.first_piece = piece_count;
-    piece_count += int(kept.size()) - 1;
   }
-  match_vertices(edges, model_size, out);
 
-  // 4. Interval assignment.
-  IntervalProblem problem;
-  problem.target.assign(size_t(piece_count), 0.0);
-  problem.lower.assign(size_t(piece_count), 1);
-  problem.weight.assign(size_t(piece_count), 0.0);
-  std::map<int, EdgeMeasure> arcs;
-  for (auto& [id, es] : edges) {
-    if (es.cut)
-      arcs[id] =
-          EdgeMeasure(grid::SidePath::line(es.cut->patch->surface, es.cut->from, es.cut->to));
-    else if (es.edge->curve && !es.edge->degenerate)
-      arcs[id] = EdgeMeasure(*es.edge->curve);
-    const bool has_length = arcs[id].has_length();
-    es.length = has_length ? arcs[id].length(es.t_first, es.t_last) : 0.0;
-    for (int k = 0; k + 1 < int(es.breaks.size()); ++k) {
-      const int p = es.first_piece + k;
-      if (!has_length) continue; // a degenerate edge follows the opposite side
-      const double a = es.breaks[k], b = es.breaks[k + 1], length = arcs[id].length(a, b);
-      problem.target[p] = length / options.spacing;
-      problem.weight[p] = 1.0 / std::max(problem.target[p], 1.0);
-      int lower = int(std::ceil(options.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
-      if (options.max_turn > 0 && es.edge->curve)
-        lower = std::max(
-            lower, int(std::ceil(turn_degrees(*es.edge->curve, a, b) / options.max_turn - 1e-9)));
-      problem.lower[p] = std::max(1, lower);
+  // The first run of an edge sets its range and end points (a cut's ends are CAD points).
+  void start_edge(EdgeState& es, const FaceBlock& fb, const SideRun& r) {
+    if (r.loop < 0) {
+      es.cut = cut_of(r.edge);
+      io::Edge& e = cut_edges_[r.edge];
+      e.id = r.edge, e.t_first = 0, e.t_last = 1;
+      es.edge = &e;
+      es.t_first = 0, es.t_last = 1;
+      auto end_point = [&](int edge, double t, grid::UV uv) {
+        const io::Edge* ce = edge ? file_.find_edge(edge) : nullptr;
+        return ce && ce->curve ? nurbs::curve_point(*ce->curve, t)
+                               : nurbs::surface_point(es.cut->patch->surface, uv.u, uv.v);
+      };
+      es.start_point = end_point(es.cut->start_edge, es.cut->start_t, es.cut->from);
+      es.end_point = end_point(es.cut->end_edge, es.cut->end_t, es.cut->to);
+      return;
     }
+    es.edge = &edge_of(file_, r.edge);
+    const io::EdgeUse& use = fb.patch->loops[r.loop].edges[r.use];
+    es.t_first = has_range(*es.edge) ? es.edge->t_first : use.t_first;
+    es.t_last = has_range(*es.edge) ? es.edge->t_last : use.t_last;
+    auto end_point = [&](double t) {
+      if (es.edge->curve) return nurbs::curve_point(*es.edge->curve, t);
+      const Vec3 uv = nurbs::curve_point(use.pcurve, edge_to_pcurve(*es.edge, use, t));
+      return nurbs::surface_point(fb.patch->surface, uv.x, uv.y);
+    };
+    es.start_point = end_point(es.t_first);
+    es.end_point = end_point(es.t_last);
   }
-  auto side_pieces = [&](const std::vector<SideRun>& runs) {
+
+  // 2-3. Edges, their breaks (pieces) and vertices.
+  void collect_edges() {
+    double model_size = 0;
+    for (const FaceBlock& fb : faces_)
+      model_size = std::max(model_size, nurbs::bounding_box_diagonal(fb.patch->surface.poles));
+    for (const FaceBlock& fb : faces_)
+      for (const auto& side : fb.runs)
+        for (const SideRun& r : side) {
+          EdgeState& es = edges_[r.edge];
+          if (!es.edge) start_edge(es, fb, r);
+          es.breaks.push_back(r.a);
+          es.breaks.push_back(r.b);
+        }
+    for (auto& [id, es] : edges_) {
+      std::sort(es.breaks.begin(), es.breaks.end());
+      const double merge = kBreakMerge * (es.t_last - es.t_first);
+      std::vector<double> kept = {es.t_first};
+      for (double t : es.breaks)
+        if (t - kept.back() > merge && es.t_last - t > merge) kept.push_back(t);
+      kept.push_back(es.t_last);
+      es.breaks = kept;
+      es.first_piece = piece_count_;
+      piece_count_ += int(kept.size()) - 1;
+    }
+    match_vertices(edges_, model_size, out_);
+  }
+
+  std::vector<int> side_pieces(const std::vector<SideRun>& runs) {
     std::vector<int> pieces;
     for (const SideRun& r : runs) {
-      const EdgeState& es = edges[r.edge];
+      const EdgeState& es = edges_[r.edge];
       int i = break_index(es.breaks, r.a), j = break_index(es.breaks, r.b);
       if (i > j) std::swap(i, j);
       for (int k = i; k < j; ++k) pieces.push_back(es.first_piece + k);
     }
     return pieces;
-  };
-  std::map<int, std::set<int>> faces_of_piece;
-  for (const FaceBlock& fb : faces) {
-    for (int pair = 0; pair < 2; ++pair) {
-      const auto &A = fb.runs[2 * pair], &B = fb.runs[2 * pair + 1];
-      for (int p : side_pieces(A)) faces_of_piece[p].insert(fb.patch->id);
-      for (int p : side_pieces(B)) faces_of_piece[p].insert(fb.patch->id);
-      if (A.empty() || B.empty()) continue; // a point side takes the opposite's count
-      problem.equalities.push_back({side_pieces(A), side_pieces(B), fb.patch->id});
-    }
   }
-  const IntervalSolution solution = solve_intervals(problem);
-  if (!solution.feasible) {
-    std::set<int> conflict(solution.conflicts.begin(), solution.conflicts.end());
-    throw_bad_input(patch_path, "interval assignment",
+
+  // 4. The integer program: targets, lower bounds, one equality per pair of opposite sides.
+  void set_up_problem() {
+    problem_.target.assign(size_t(piece_count_), 0.0);
+    problem_.lower.assign(size_t(piece_count_), 1);
+    problem_.weight.assign(size_t(piece_count_), 0.0);
+    for (auto& [id, es] : edges_) {
+      if (es.cut)
+        arcs_[id] =
+            EdgeMeasure(grid::SidePath::line(es.cut->patch->surface, es.cut->from, es.cut->to));
+      else if (es.edge->curve && !es.edge->degenerate)
+        arcs_[id] = EdgeMeasure(*es.edge->curve);
+      const bool has_length = arcs_[id].has_length();
+      es.length = has_length ? arcs_[id].length(es.t_first, es.t_last) : 0.0;
+      for (int k = 0; has_length && k + 1 < int(es.breaks.size()); ++k) {
+        const int p = es.first_piece + k; // (a degenerate edge follows the opposite side)
+        const double a = es.breaks[k], b = es.breaks[k + 1], length = arcs_[id].length(a, b);
+        problem_.target[p] = length / options_.spacing;
+        problem_.weight[p] = (es.cut ? kCutWeight : 1.0) / std::max(problem_.target[p], 1.0);
+        int lower =
+            int(std::ceil(options_.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
+        if (options_.max_turn > 0 && es.edge->curve)
+          lower = std::max(
+              lower,
+              int(std::ceil(turn_degrees(*es.edge->curve, a, b) / options_.max_turn - 1e-9)));
+        problem_.lower[p] = std::max(1, lower);
+      }
+    }
+    for (const FaceBlock& fb : faces_)
+      for (int pair = 0; pair < 2; ++pair) {
+        const auto &A = fb.runs[2 * pair], &B = fb.runs[2 * pair + 1];
+        for (int p : side_pieces(A)) faces_of_piece_[p].insert(fb.patch->id);
+        for (int p : side_pieces(B)) faces_of_piece_[p].insert(fb.patch->id);
+        if (A.empty() || B.empty()) continue; // a point side takes the opposite's count
+        problem_.equalities.push_back({side_pieces(A), side_pieces(B), fb.patch->id});
+      }
+  }
+
+  void solve() {
+    solution_ = solve_intervals(problem_);
+    if (solution_.feasible) return;
+    const std::set<int> conflict(solution_.conflicts.begin(), solution_.conflicts.end());
+    throw_bad_input(path_, "interval assignment",
                     "no node counts satisfy every block: the opposite sides of faces " +
                         join_ids(conflict) +
                         " cannot be equal together (each piece needs at least its --min-cells / "
@@ -388,137 +428,155 @@ io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_p
                         "one out (--patches)");
   }
 
-  // 5. Distributions, blocks, interfaces, free sides.
-  std::map<int, std::vector<int>> break_node; // per edge: node index of each break
-  for (auto& [id, es] : edges) {
-    io::BlockEdge be;
-    be.id = id;
-    be.start_vertex = es.start_vertex;
-    be.end_vertex = es.end_vertex;
-    be.length = es.length;
-    grid::Distribution d;
-    if (auto it = options.distributions.find(id); it != options.distributions.end()) d = it->second;
-    be.distribution = grid::to_string(d);
-    const int pieces = int(es.breaks.size()) - 1;
-    be.t = {es.breaks.front()};
-    be.breaks = {0};
-    for (int k = 0; k < pieces; ++k) {
-      const int n = solution.cells[size_t(es.first_piece + k)];
-      const std::vector<double> t =
-          piece_nodes(*es.edge, arcs[id], es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
-      be.t.insert(be.t.end(), t.begin() + 1, t.end());
-      be.breaks.push_back(be.cells());
+  // 5. One distribution per edge.
+  void write_edges() {
+    for (auto& [id, es] : edges_) {
+      io::BlockEdge be;
+      be.id = id;
+      be.start_vertex = es.start_vertex;
+      be.end_vertex = es.end_vertex;
+      be.length = es.length;
+      grid::Distribution d;
+      if (auto it = options_.distributions.find(id); it != options_.distributions.end())
+        d = it->second;
+      be.distribution = grid::to_string(d);
+      const int pieces = int(es.breaks.size()) - 1;
+      be.t = {es.breaks.front()};
+      be.breaks = {0};
+      for (int k = 0; k < pieces; ++k) {
+        const int n = solution_.cells[size_t(es.first_piece + k)];
+        const std::vector<double> t =
+            piece_nodes(*es.edge, arcs_[id], es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
+        be.t.insert(be.t.end(), t.begin() + 1, t.end());
+        be.breaks.push_back(be.cells());
+      }
+      if (es.cut) {
+        be.cut = true;
+        be.cut_patch = es.cut->patch->id;
+        be.cut_from = {es.cut->from.u, es.cut->from.v, 0};
+        be.cut_to = {es.cut->to.u, es.cut->to.v, 0};
+      }
+      break_node_[id] = be.breaks;
+      out_.edges.push_back(std::move(be));
     }
-    if (es.cut) {
-      be.cut = true;
-      be.cut_patch = es.cut->patch->id;
-      be.cut_from = {es.cut->from.u, es.cut->from.v, 0};
-      be.cut_to = {es.cut->to.u, es.cut->to.v, 0};
-    }
-    break_node[id] = be.breaks;
-    out.edges.push_back(std::move(be));
+    for (const auto& [id, d] : options_.distributions)
+      if (!edges_.count(id))
+        throw_usage("--dist " + std::to_string(id) + "=...: no block uses edge " +
+                    std::to_string(id));
   }
-  for (const auto& [id, d] : options.distributions)
-    if (!edges.count(id))
-      throw_usage("--dist " + std::to_string(id) + "=...: no block uses edge " +
-                  std::to_string(id));
 
-  struct PieceUse {
-    int block, side, begin, end; // side node range
-    bool forward;                // the side runs along the edge
-  };
-  std::map<int, std::vector<PieceUse>> uses_of_piece; // global piece index -> uses
-  int block_id = 0;
-  for (const FaceBlock& fb : faces) {
-    io::Block b;
-    b.id = ++block_id;
-    b.name = "block-" + std::to_string(b.id);
-    b.patch = fb.patch->id;
-    b.periodic_i = fb.periodic_i;
-    b.periodic_j = fb.periodic_j;
-    for (int k = 0; k < 4; ++k) {
-      io::BlockSide& side = b.sides[k];
-      int offset = 0;
-      for (const SideRun& r : fb.runs[k]) {
-        const EdgeState& es = edges[r.edge];
-        const int ia = break_index(es.breaks, r.a), ib = break_index(es.breaks, r.b);
-        io::BlockSegment g{r.loop, r.use, r.edge, break_node[r.edge][ia], break_node[r.edge][ib]};
-        const bool forward = g.to > g.from;
-        for (int q = std::min(ia, ib); q < std::max(ia, ib); ++q) {
-          const int ps = break_node[r.edge][q], pe = break_node[r.edge][q + 1];
-          const int sb = forward ? offset + ps - g.from : offset + g.from - pe;
-          const int se = forward ? offset + pe - g.from : offset + g.from - ps;
-          uses_of_piece[es.first_piece + q].push_back({b.id, k, sb, se, forward});
+  // The blocks: their sides as segments of edge nodes, ni x nj, point sides at their vertex.
+  void write_blocks() {
+    int block_id = 0;
+    for (const FaceBlock& fb : faces_) {
+      io::Block b;
+      b.id = ++block_id;
+      b.name = "block-" + std::to_string(b.id);
+      b.patch = fb.patch->id;
+      b.periodic_i = fb.periodic_i;
+      b.periodic_j = fb.periodic_j;
+      for (int k = 0; k < 4; ++k) {
+        int offset = 0;
+        for (const SideRun& r : fb.runs[k]) {
+          const EdgeState& es = edges_[r.edge];
+          const std::vector<int>& nodes = break_node_[r.edge];
+          const int ia = break_index(es.breaks, r.a), ib = break_index(es.breaks, r.b);
+          const io::BlockSegment g{r.loop, r.use, r.edge, nodes[ia], nodes[ib]};
+          const bool forward = g.to > g.from;
+          for (int q = std::min(ia, ib); q < std::max(ia, ib); ++q) {
+            const int ps = nodes[q], pe = nodes[q + 1];
+            const int sb = forward ? offset + ps - g.from : offset + g.from - pe;
+            const int se = forward ? offset + pe - g.from : offset + g.from - ps;
+            uses_of_piece_[es.first_piece + q].push_back({b.id, k, sb, se, forward});
+          }
+          offset += std::abs(g.to - g.from);
+          b.sides[k].segments.push_back(g);
         }
-        offset += std::abs(g.to - g.from);
-        side.segments.push_back(g);
+      }
+      auto nodes = [&](int a, int c) { return std::max(b.sides[a].nodes(), b.sides[c].nodes()); };
+      b.ni = nodes(int(io::Side::jmin), int(io::Side::jmax));
+      b.nj = nodes(int(io::Side::imin), int(io::Side::imax));
+      auto end_vertex = [&](const io::BlockSide& s, bool last) {
+        const io::BlockSegment& g = last ? s.segments.back() : s.segments.front();
+        const io::BlockEdge& e = *out_.find_edge(g.edge);
+        return (last ? g.to : g.from) == 0 ? e.start_vertex : e.end_vertex;
+      };
+      const std::array<std::pair<int, bool>, 4> neighbour = {
+          std::pair{int(io::Side::jmin), false}, std::pair{int(io::Side::jmin), true},
+          std::pair{int(io::Side::imin), false}, std::pair{int(io::Side::imin), true}};
+      for (int k = 0; k < 4; ++k)
+        if (b.sides[k].segments.empty()) { // where its neighbours meet
+          b.sides[k].kind = io::BlockSideKind::point;
+          b.sides[k].vertex = end_vertex(b.sides[neighbour[k].first], neighbour[k].second);
+        }
+      out_.blocks.push_back(std::move(b));
+    }
+  }
+
+  // Interfaces, free sides, and the pieces off target by more than 2x.
+  void write_connections() {
+    for (const auto& [piece, uses] : uses_of_piece_) {
+      const auto owner =
+          std::upper_bound(edges_.begin(), edges_.end(), piece,
+                           [](int p, const auto& e) { return p < e.second.first_piece; });
+      const int edge = std::prev(owner)->first;
+      report_deviation(piece, edge);
+      if (std::prev(owner)->second.edge->degenerate) continue; // a pole: no boundary condition
+      if (uses.size() == 1) {
+        out_.free_sides.push_back({uses[0].block, uses[0].side, uses[0].begin, uses[0].end, edge});
+        continue;
+      }
+      for (size_t k = 1; k < uses.size(); ++k) {
+        const PieceUse &a = uses[0], &d = uses[k];
+        if (a.block == d.block && a.side != d.side) continue; // a seam: the block is periodic
+        io::BlockInterface f;
+        f.block = a.block, f.side = a.side, f.begin = a.begin, f.end = a.end;
+        f.donor = d.block, f.donor_side = d.side;
+        f.reversed = a.forward != d.forward;
+        f.donor_begin = f.reversed ? d.end : d.begin;
+        f.donor_end = f.reversed ? d.begin : d.end;
+        f.edge = edge;
+        out_.interfaces.push_back(f);
       }
     }
-    auto nodes = [&](int a, int c) { return std::max(b.sides[a].nodes(), b.sides[c].nodes()); };
-    b.ni = nodes(int(io::Side::jmin), int(io::Side::jmax));
-    b.nj = nodes(int(io::Side::imin), int(io::Side::imax));
-    // A point side sits at the vertex where its neighbours meet.
-    auto end_vertex = [&](const io::BlockSide& s, bool last) {
-      const io::BlockSegment& g = last ? s.segments.back() : s.segments.front();
-      const int node = last ? g.to : g.from;
-      const io::BlockEdge& e = *out.find_edge(g.edge);
-      return node == 0 ? e.start_vertex : e.end_vertex;
-    };
-    const std::array<std::pair<int, bool>, 4> neighbour = {
-        std::pair{int(io::Side::jmin), false}, std::pair{int(io::Side::jmin), true},
-        std::pair{int(io::Side::imin), false}, std::pair{int(io::Side::imin), true}};
-    for (int k = 0; k < 4; ++k)
-      if (b.sides[k].segments.empty()) {
-        b.sides[k].kind = io::BlockSideKind::point;
-        b.sides[k].vertex = end_vertex(b.sides[neighbour[k].first], neighbour[k].second);
-      }
-    out.blocks.push_back(std::move(b));
   }
-  std::vector<std::string> deviations;
-  for (const auto& [piece, uses] : uses_of_piece) {
-    const auto owner =
-        std::upper_bound(edges.begin(), edges.end(), piece,
-                         [](int p, const auto& e) { return p < e.second.first_piece; });
-    const int edge = std::prev(owner)->first;
-    if (std::prev(owner)->second.edge->degenerate) continue; // a pole: no boundary condition
-    if (uses.size() == 1) {
-      out.free_sides.push_back({uses[0].block, uses[0].side, uses[0].begin, uses[0].end, edge});
-      continue;
-    }
-    for (size_t k = 1; k < uses.size(); ++k) {
-      const PieceUse &a = uses[0], &d = uses[k];
-      if (a.block == d.block && a.side != d.side) continue; // a seam: the block is periodic
-      io::BlockInterface f;
-      f.block = a.block, f.side = a.side, f.begin = a.begin, f.end = a.end;
-      f.donor = d.block, f.donor_side = d.side;
-      f.reversed = a.forward != d.forward;
-      f.donor_begin = f.reversed ? d.end : d.begin;
-      f.donor_end = f.reversed ? d.begin : d.end;
-      f.edge = edge;
-      out.interfaces.push_back(f);
-    }
-    const int n = solution.cells[size_t(piece)];
-    const double target = problem.target[size_t(piece)];
-    if (problem.weight[size_t(piece)] > 0 && std::abs(n - target) > 1 &&
-        (n > kDeviationFactor * target || kDeviationFactor * n < target)) {
-      std::ostringstream line;
-      line.precision(3);
-      line << "edge " << edge << ": " << n << " cells for a target of " << target
-           << " (length / spacing), forced by the blocks of faces "
-           << join_ids(faces_of_piece[piece]);
-      deviations.push_back(line.str());
-    }
+
+  void report_deviation(int piece, int edge) {
+    const int n = solution_.cells[size_t(piece)];
+    const double target = problem_.target[size_t(piece)];
+    if (problem_.weight[size_t(piece)] <= 0 || std::abs(n - target) <= 1) return;
+    if (n <= kDeviationFactor * target && kDeviationFactor * n >= target) return;
+    std::ostringstream line;
+    line.precision(3);
+    line << (edges_[edge].cut ? "cut " : "edge ") << edge << ": " << n << " cells for a target of "
+         << target << " (length / spacing), forced by the blocks of faces "
+         << join_ids(faces_of_piece_[piece]);
+    deviations_.push_back(line.str());
   }
-  if (report) {
-    report->deviations = deviations;
-    std::set<int> patches;
-    for (const FaceBlock& fb : faces) patches.insert(fb.patch->id);
-    report->faces = int(patches.size());
-    report->blocks = int(out.blocks.size());
-    report->edges = int(edges.size());
-    report->pieces = piece_count;
-  }
-  return out;
+
+  const io::PatchFile& file_;
+  const std::string& path_;
+  const BlockOptions& options_;
+  io::BlocksFile out_;
+  std::vector<FaceBlock> faces_;
+  std::vector<Cut> cuts_;
+  std::map<int, io::Edge> cut_edges_; // the io::Edge of each cut: range [0, 1], no curve
+  std::map<int, EdgeState> edges_;
+  std::map<int, EdgeMeasure> arcs_;
+  int piece_count_ = 0;
+  IntervalProblem problem_;
+  IntervalSolution solution_;
+  std::map<int, std::set<int>> faces_of_piece_;
+  std::map<int, std::vector<int>> break_node_; // per edge: node index of each break
+  std::map<int, std::vector<PieceUse>> uses_of_piece_;
+  std::vector<std::string> deviations_;
+};
+
+} // namespace
+
+io::BlocksFile make_blocks(const io::PatchFile& file, const std::string& patch_path,
+                           const BlockOptions& options, BlockingReport* report) {
+  return ModelBlocking(file, patch_path, options).run(report);
 }
 
 } // namespace sg::block
