@@ -458,3 +458,23 @@ TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-gr
   CHECK(check_watertight(o) > 200);
   check_blocks(o, false); // TFI of the O-grid folds at the plate's corners (bench/block/holes.sh)
 }
+
+TEST_CASE("sg-block: --max-turn refines curved edges, --min-cells short ones", "[block][cli]") {
+  const std::string step = work().file("cylinder3.step");
+  {
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakeCylinder(10, 30).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  // H = 20: the circles (62.8 long) want 3 cells, the seam (30) 1.5; no cell may turn by more
+  // than 5 degrees (so at least 72 per circle) and every edge has at least 4 cells.
+  const Model m = run_model(step, "cyl-turn", 20, "--max-turn 5 --min-cells 4");
+  for (const io::BlockEdge& e : m.bf.edges) {
+    if (e.cut) continue;
+    INFO("edge " << e.id << " of length " << e.length);
+    CHECK(e.cells() >= 4);
+    if (std::abs(e.length - 2 * M_PI * 10) < 1e-6) CHECK(e.cells() >= 72);
+  }
+  CHECK(check_watertight(m) > 100);
+  check_blocks(m, true);
+}

@@ -549,8 +549,11 @@ private:
     std::ostringstream line;
     line.precision(3);
     line << (edges_[edge].cut ? "cut " : "edge ") << edge << ": " << n << " cells for a target of "
-         << target << " (length / spacing), forced by the blocks of faces "
-         << join_ids(faces_of_piece_[piece]);
+         << target << " (length / spacing), forced by ";
+    if (n == problem_.lower[size_t(piece)] && n > target)
+      line << "--min-cells / --max-turn";
+    else
+      line << "the blocks of faces " << join_ids(faces_of_piece_[piece]);
     deviations_.push_back(line.str());
   }
 
