@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -55,6 +56,44 @@ void drop_slivers(const io::Patch& patch, FaceBlock& fb) {
     }
     if (!kept.empty()) runs = kept;
   }
+}
+
+// The four junctions of the outer loop that turn most to the left, in file order of the loop
+// (face_region's --corners numbering).
+std::vector<int> sharpest_corners(const io::PatchFile& file, const io::Patch& patch) {
+  const grid::OuterLoop loop = grid::outer_loop(patch, &file);
+  std::vector<size_t> order(loop.uses.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return loop.turn[a] > loop.turn[b]; });
+  std::vector<int> corners;
+  for (size_t k = 0; k < 4 && k < order.size(); ++k) {
+    // Corner K of --corners is where use K (file order) starts; loop.uses[p] starts at p's vertex.
+    const grid::OuterLoopUse& u = loop.uses[order[k]];
+    const io::EdgeUse& e = patch.loops[loop.loop].edges[u.use];
+    corners.push_back(u.t_from == (e.reversed ? e.t_last : e.t_first)
+                          ? u.use
+                          : (u.use + 1) % int(loop.uses.size()));
+  }
+  std::sort(corners.begin(), corners.end());
+  return corners;
+}
+
+FaceBlock region_block(const io::PatchFile& file, const io::Patch& patch,
+                       const grid::FaceRegion& region) {
+  FaceBlock fb;
+  fb.patch = &patch;
+  fb.periodic_i = region.periodic_i;
+  fb.periodic_j = region.periodic_j;
+  for (int k = 0; k < 4; ++k)
+    for (const io::SideSegment& s : region.sides[k].side.segments) {
+      const io::EdgeUse& use = patch.loops[s.loop].edges[s.use];
+      const io::Edge& e = edge_of(file, use.edge_id);
+      fb.runs[k].push_back({s.loop, s.use, use.edge_id, pcurve_to_edge(e, use, s.t_from),
+                            pcurve_to_edge(e, use, s.t_to)});
+    }
+  drop_slivers(patch, fb);
+  return fb;
 }
 
 // A loop that face_region would cut at arc-length points (fewer than three corners, not four
@@ -106,24 +145,20 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
     if (!ro.corners.empty() ||
         e.reason().find("a structured block needs 3 or 4") == std::string::npos)
       throw;
-    std::vector<FaceBlock> blocks =
-        submap_face(file, patch, options.corner_angle, next_cut_id, cuts);
+    std::vector<FaceBlock> blocks;
+    try {
+      blocks = submap_face(file, patch, options.corner_angle, next_cut_id, cuts);
+    } catch (const Error& sub) {
+      if (sub.reason().find("convex minus reflex") == std::string::npos) throw;
+      // Not rectilinear: the four sharpest convex corners, the others on the sides.
+      ro.corners = sharpest_corners(file, patch);
+      region = grid::face_region(patch, ro, &file);
+      return {region_block(file, patch, region)};
+    }
     for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
     return blocks;
   }
-  FaceBlock fb;
-  fb.patch = &patch;
-  fb.periodic_i = region.periodic_i;
-  fb.periodic_j = region.periodic_j;
-  for (int k = 0; k < 4; ++k)
-    for (const io::SideSegment& s : region.sides[k].side.segments) {
-      const io::EdgeUse& use = patch.loops[s.loop].edges[s.use];
-      const io::Edge& e = edge_of(file, use.edge_id);
-      fb.runs[k].push_back({s.loop, s.use, use.edge_id, pcurve_to_edge(e, use, s.t_from),
-                            pcurve_to_edge(e, use, s.t_to)});
-    }
-  drop_slivers(patch, fb);
-  return {fb};
+  return {region_block(file, patch, region)};
 }
 
 // The break of `edge` nearest to t (the breaks include every run end).
