@@ -25,9 +25,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <regex>
 #include <set>
@@ -128,6 +130,38 @@ int check_watertight(const Model& m) {
   return compared;
 }
 
+// Node k of a side (0-based, in increasing grid index).
+Vec3 side_node(const io::Grid& g, int side, int k) {
+  switch (side) {
+  case 0:
+    return g.point(0, k);
+  case 1:
+    return g.point(g.ni - 1, k);
+  case 2:
+    return g.point(k, 0);
+  default:
+    return g.point(k, g.nj - 1);
+  }
+}
+
+// Every interface of the blocks file joins its two node ranges node for node, bit for bit, and
+// the grids' headers list the ranges as shared.
+void check_interfaces(const Model& m) {
+  std::map<int, const io::Grid*> grid_of;
+  for (size_t k = 0; k < m.g.size(); ++k) grid_of[m.bf.blocks[k].id] = &m.g[k];
+  for (const io::BlockInterface& f : m.bf.interfaces) {
+    const io::Grid &a = *grid_of.at(f.block), &d = *grid_of.at(f.donor);
+    INFO("interface of block " << f.block << " and " << f.donor << " on edge " << f.edge);
+    const int step = f.reversed ? -1 : 1;
+    for (int k = 0; k <= f.end - f.begin; ++k)
+      CHECK(same_bits(side_node(a, f.side, f.begin + k),
+                      side_node(d, f.donor_side, f.donor_begin + step * k)));
+    const auto& shared = a.sides[f.side].shared;
+    CHECK(std::find(shared.begin(), shared.end(), std::array<int, 2>{f.begin, f.end}) !=
+          shared.end());
+  }
+}
+
 // Opposite sides of every block have the cells the grid has; (u,v) and space unfolded.
 void check_blocks(const Model& m, bool unfolded) {
   for (size_t k = 0; k < m.g.size(); ++k) {
@@ -187,6 +221,7 @@ TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli
   for (const io::Block& b : m.bf.blocks) around_holes += b.patch == 34 || b.patch == 40;
   CHECK(around_holes == 8);
   CHECK(check_watertight(m) > 1000);
+  check_interfaces(m);
   check_blocks(m, true);
   check_spacing(m);
   // Interfaces name both sides with ranges of equal length; free sides name their edge.
@@ -414,6 +449,7 @@ TEST_CASE("sg-block: an L-shaped bracket is submapped, its cut shared", "[block]
       CHECK(e.length == Approx(5.0)); // from the reflex corner (5,5) to the opposite side
     }
   CHECK(cuts == 2);
+  check_interfaces(m);
   CHECK(m.block_err.find("warning") == std::string::npos); // every edge on target
   CHECK(check_watertight(m) > 100);
   check_blocks(m, true);
@@ -436,6 +472,7 @@ TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-gr
   REQUIRE(four.pf.patches.size() == 7); // top, bottom, 4 walls, the hole's cylinder
   CHECK(four.bf.blocks.size() == 5 + 2 * 4);
   CHECK(check_watertight(four) > 200);
+  check_interfaces(four);
   check_blocks(four, true);
   // Every node of the hole faces' blocks is on the plate (z = 0 or 4), outside the hole.
   for (const io::Grid& g : four.g) {

@@ -214,24 +214,56 @@ struct EdgeState {
   double length = 0;
   int start_vertex = 0, end_vertex = 0;
   Vec3 start_point, end_point; // for the vertex matching
+  // A cut's end inside a CAD edge is that edge's node at the break, bit for bit: it is matched
+  // only to the identical point, never to a vertex within tolerance.
+  bool start_exact = false, end_exact = false;
 };
 
-// Vertices: edge ends (in edge id order) joined when within the CAD tolerance.
-void match_vertices(std::map<int, EdgeState>& edges, double model_size, io::BlocksFile& out) {
-  std::vector<double> vertex_tolerance;
-  auto find_or_add = [&](Vec3 p, double tol) {
-    for (size_t k = 0; k < out.vertices.size(); ++k)
-      if (distance(out.vertices[k].point, p) <= std::max(tol, vertex_tolerance[k]))
+// An edge end: (edge id, 0 start / 1 end).
+using EdgeEnd = std::pair<int, int>;
+
+// Vertices. Edge ends that meet in a face's loop are one vertex whatever their distance (the CAD
+// model may leave gaps: exhaust.stp has 0.2 mm), so that a block corner has one point; other ends
+// within the CAD tolerance are joined too. A vertex's point is its first end in edge id order.
+void match_vertices(std::map<int, EdgeState>& edges,
+                    const std::vector<std::pair<EdgeEnd, EdgeEnd>>& joins, double model_size,
+                    io::BlocksFile& out) {
+  std::map<EdgeEnd, EdgeEnd> parent;
+  auto find = [&](EdgeEnd e) {
+    while (parent.count(e) && parent[e] != e) e = parent[e];
+    return e;
+  };
+  for (const auto& [a, b] : joins)
+    if (edges.count(a.first) && edges.count(b.first)) {
+      const EdgeEnd ra = find(a), rb = find(b);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  std::map<EdgeEnd, int> vertex_of_root;
+  std::vector<double> vertex_tolerance; // -1: exact matches only
+  auto find_or_add = [&](Vec3 p, double tol, bool exact) {
+    for (size_t k = 0; k < out.vertices.size(); ++k) {
+      const double d = distance(out.vertices[k].point, p);
+      if (d == 0 || (!exact && vertex_tolerance[k] >= 0 && d <= std::max(tol, vertex_tolerance[k])))
         return out.vertices[k].id;
+    }
     out.vertices.push_back({int(out.vertices.size()) + 1, p});
-    vertex_tolerance.push_back(tol);
+    vertex_tolerance.push_back(exact ? -1.0 : tol);
     return out.vertices.back().id;
   };
   for (auto& [id, es] : edges) {
     const double tol =
         std::max(kVertexToleranceFactor * es.edge->tolerance, kVertexModelFraction * model_size);
-    es.start_vertex = find_or_add(es.start_point, tol);
-    es.end_vertex = find_or_add(es.end_point, tol);
+    for (int end = 0; end < 2; ++end) {
+      const EdgeEnd root = find({id, end});
+      int& vertex = end ? es.end_vertex : es.start_vertex;
+      if (auto it = vertex_of_root.find(root); it != vertex_of_root.end()) {
+        vertex = it->second;
+        continue;
+      }
+      vertex = find_or_add(end ? es.end_point : es.start_point, tol,
+                           end ? es.end_exact : es.start_exact);
+      vertex_of_root[root] = vertex;
+    }
   }
 }
 
@@ -361,6 +393,12 @@ private:
       };
       es.start_point = end_point(es.cut->start_edge, es.cut->start_t, es.cut->from);
       es.end_point = end_point(es.cut->end_edge, es.cut->end_t, es.cut->to);
+      auto inside = [&](int edge, double t) {
+        const io::Edge* ce = edge ? file_.find_edge(edge) : nullptr;
+        return ce && has_range(*ce) && t != ce->t_first && t != ce->t_last;
+      };
+      es.start_exact = inside(es.cut->start_edge, es.cut->start_t);
+      es.end_exact = inside(es.cut->end_edge, es.cut->end_t);
       return;
     }
     es.edge = &edge_of(file_, r.edge);
@@ -400,7 +438,19 @@ private:
       es.first_piece = piece_count_;
       piece_count_ += int(kept.size()) - 1;
     }
-    match_vertices(edges_, model_size, out_);
+    // Consecutive uses of every loop of the faces share the vertex between them.
+    std::vector<std::pair<EdgeEnd, EdgeEnd>> joins;
+    std::set<int> seen;
+    for (const FaceBlock& fb : faces_) {
+      if (!seen.insert(fb.patch->id).second) continue;
+      for (const io::Loop& loop : fb.patch->loops)
+        for (size_t k = 0; k < loop.edges.size(); ++k) {
+          const io::EdgeUse& a = loop.edges[k];
+          const io::EdgeUse& b = loop.edges[(k + 1) % loop.edges.size()];
+          joins.push_back({{a.edge_id, a.reversed ? 0 : 1}, {b.edge_id, b.reversed ? 1 : 0}});
+        }
+    }
+    match_vertices(edges_, joins, model_size, out_);
   }
 
   std::vector<int> side_pieces(const std::vector<SideRun>& runs) {
