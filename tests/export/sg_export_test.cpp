@@ -292,3 +292,46 @@ TEST_CASE("sg-export --blocks: the sewn sample rocket as one model, CGNS and Plo
     CHECK(in == 0);
   }
 }
+
+TEST_CASE("sg-export --blocks: a whole real model as CGNS zones with 1-to-1 connectivity",
+          "[export][cli][cgns]") {
+  // exhaust.stp through sg-import, sg-block and sg-tfi --blocks: every interface that the CGNS
+  // file declares, read back through libcgns and mapped through its Transform, lands on its
+  // donor's nodes bit for bit; cgnscheck finds no error.
+  if (!test::have_tools({"sg-import", "sg-block", "sg-tfi"}) ||
+      !test::have_shared({"cad/exhaust.stp"}))
+    return;
+  test::TempDir dir;
+  const std::string patches = dir.file("ex.nurbs.json"), blocks = dir.file("ex.blocks.json");
+  auto run = [](const std::string& command) {
+    const test::ToolRun r = test::run_command(command);
+    INFO(command << "\n" << r.err);
+    REQUIRE(r.exit_code == 0);
+  };
+  run(test::tool_path("sg-import") + " " + test::shared_path("cad/exhaust.stp") + " -o " + patches);
+  run(test::tool_path("sg-block") + " " + patches + " --spacing 8 --skip-unsupported -o " + blocks);
+  run(test::tool_path("sg-tfi") + " " + patches + " --blocks " + blocks + " --all -o " +
+      dir.path());
+  const std::string cgns = dir.file("ex.cgns");
+  run(test::tool_path("sg-export") + " --blocks " + blocks + " " + dir.path() +
+      "/*.sgrid --format cgns -o " + cgns);
+  const auto summary = test::check_cgns_connectivity(cgns);
+  CHECK(summary.interfaces > 80);
+  CHECK(summary.boundaries == 0); // the exhaust is closed: every face covered, every edge shared
+  INFO(summary.first_unmatched);
+  CHECK(summary.unmatched_nodes == 0);
+  CHECK(summary.matched_nodes > 0);
+  const test::ToolRun check = test::run_command("cgnscheck -w 1 " + cgns + " 2>&1");
+  INFO(check.out);
+  CHECK(check.out.find("ERROR") == std::string::npos);
+
+  // A grid of another blocking is refused with exit 2, naming it; nothing is written.
+  const std::string other = dir.file("other.blocks.json");
+  run(test::tool_path("sg-block") + " " + patches + " --spacing 20 --skip-unsupported -o " + other);
+  const test::ToolRun refused =
+      sg_export("--blocks " + other + " " + dir.path() + "/block-1.tfi.sgrid --format cgns -o " +
+                dir.file("x.cgns"));
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.err.find("another blocks file") != std::string::npos);
+  CHECK_FALSE(test::file_exists(dir.file("x.cgns")));
+}

@@ -68,3 +68,32 @@ TEST_CASE("samples Makefile runs the whole chain and the elliptic grids win", "[
   CHECK(ell_skew < 0.2 * tfi_skew);
   CHECK(ell_orth < 0.2 * tfi_orth);
 }
+
+TEST_CASE("make model: the sewn rocket and exhaust.stp as watertight multi-block CGNS",
+          "[samples][model]") {
+  // The Makefile gates each model on model.unmatched==0, no undeclared hole and no fold before it
+  // writes the CGNS; the test then reads each model's quality JSON and checks what it says.
+  if (!sg::test::have_shared({"cad/exhaust.stp"})) return;
+  sg::test::TempDir dir;
+  const std::string make = "make -C " + std::string(SG_SOURCE_DIR) +
+                           "/samples model BIN=" + std::string(SG_TOOL_DIR) + " OUT=" + dir.path() +
+                           " SHARED=" + std::string(SG_SHARED_DIR) + " -j2";
+  const auto run = run_command(make);
+  INFO(run.out << run.err);
+  REQUIRE(run.exit_code == 0);
+  for (const std::string model : {"rocket", "exhaust"}) {
+    INFO(model);
+    const std::string d = dir.file("model/" + model + "/");
+    CHECK(file_exists(d + model + ".cgns"));
+    CHECK(file_exists(d + model + ".xyz"));
+    std::ifstream in(d + "quality.json");
+    const nlohmann::json q = nlohmann::json::parse(in);
+    CHECK(q["model"]["unmatched"] == 0);
+    CHECK(q["model"]["undeclared_free_edges"] == 0);
+    CHECK(q["model"]["interface_nodes"].get<int>() > 100);
+    for (const auto& g : q["grids"]) CHECK(g["folded"]["count"] == 0);
+  }
+  // A second make has nothing to do.
+  const auto again = run_command(make + " -n");
+  CHECK(again.out.find("/sg-") == std::string::npos);
+}
