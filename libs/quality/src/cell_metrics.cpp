@@ -2,6 +2,7 @@
 #include "surfgrid/core/numbers.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/project.h"
 #include "surfgrid/quality/verdict_quad.h"
 
@@ -16,9 +17,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// A corner whose signed area is below this fraction of its two edges' product (an angle of
-// 1e-12 rad, or 180 degrees to that) is degenerate: its sign is rounding, not a fold.
-constexpr double kFlatCorner = 1e-12;
 
 void check_grid(const io::Grid& grid) {
   if (grid.ni < 2 || grid.nj < 2)
@@ -139,11 +137,12 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
       if (j + 1 < g.nj) edge_sum += distance(g.point(i, j), g.point(i, j + 1)), ++edge_count;
     }
   const double tiny_length = options.degenerate_tolerance * edge_sum / double(edge_count);
-  const double tiny_area = tiny_length * tiny_length;
+  const io::GridFolds folds = io::grid_folds(g, options.degenerate_tolerance);
+  m.folded_cells = folds.folded;
+  m.degenerate_cells = folds.degenerate;
+  const std::vector<char>& degenerate = folds.is_degenerate;
 
-  std::vector<Vec3> cell_normal(n);
   std::vector<double> xi_length(n), eta_length(n);
-  std::vector<char> degenerate(n, 0), folded(n, 0);
 
   // ---- Per cell: Verdict and CFD metrics (j outer, i inner: storage order) ----
   for (int j = 0; j < m.cells_j; ++j)
@@ -162,10 +161,8 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
       m.equiangle_skew[c] = quad_equiangle_skew(p);
 
       double worst_corner = 0;
-      bool zero_edge = false;
       for (int k = 0; k < 4; ++k) {
         const Vec3 along = p[(k + 1) % 4] - p[k], back = p[(k + 3) % 4] - p[k];
-        if (norm(along) <= tiny_length) zero_edge = true;
         const double deviation = std::fabs(angle_degrees(along, back) - 90.0);
         worst_corner = std::isnan(deviation) ? 90.0 : std::max(worst_corner, deviation);
       }
@@ -179,26 +176,15 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
       m.conformality_angle[c] = (xi_length[c] > 0 && eta_length[c] > 0)
                                     ? dot(s_xi, s_eta) / (xi_length[c] * eta_length[c])
                                     : kNaN; // Eq. (2.2)
-      cell_normal[c] = cross(p[2] - p[0], p[3] - p[1]);
 
-      const auto a = quad_signed_corner_areas(p);
-      double smallest_area = std::fabs(a[0]);
-      bool flat_corner = false;
-      for (int k = 0; k < 4; ++k) {
-        smallest_area = std::min(smallest_area, std::fabs(a[size_t(k)]));
-        const double edges = norm(p[(k + 1) % 4] - p[k]) * norm(p[(k + 3) % 4] - p[k]);
-        if (std::fabs(a[size_t(k)]) <= kFlatCorner * edges) flat_corner = true;
-      }
-      degenerate[c] = zero_edge || smallest_area <= tiny_area || flat_corner;
       // A collapsed edge has no direction: the corner angles and Jacobians beside it are
       // rounding noise (healthy pole cells read scaled Jacobian -0.99, equiangle skew 1.99,
-      // orthogonality 90). The cell is counted and located as degenerate; its angle and Jacobian
-      // metrics are left out (non-finite), not made up, and it is never called folded.
-      if (degenerate[c])
+      // orthogonality 90). The cell is counted and located as degenerate (io::grid_folds); its
+      // angle and Jacobian metrics are left out (non-finite), not made up.
+      if (degenerate[size_t(c)])
         for (auto* field : {&m.jacobian, &m.scaled_jacobian, &m.skew, &m.condition,
                             &m.equiangle_skew, &m.orthogonality, &m.conformality_angle})
           (*field)[c] = kNaN;
-      if (!degenerate[c] && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
 
       if (has_parameters) {
         auto uv = [&](int di, int dj, const std::vector<double>& f) {
@@ -231,50 +217,29 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
             ? std::fabs(m.mean_aspect_ratio * xi_length[c] - eta_length[c]) / eta_length[c]
             : kNaN; // Eq. (2.3)
 
-  // ---- Neighbour metrics: area ratios and flipped cells ----
+  // ---- Neighbour metrics: area and growth ratios ----
   // A grid periodic in i has cells 0 and cells_i-1 side by side across the seam.
-  int positive = 0, negative = 0;
-  if (has_parameters)
-    for (double jac : m.param_jacobian) {
-      if (jac > 0) ++positive;
-      if (jac < 0) ++negative;
-    }
-  const double majority = positive >= negative ? 1.0 : -1.0;
   for (int j = 0; j < m.cells_j; ++j)
     for (int i = 0; i < m.cells_i; ++i) {
       const int c = m.cell_index(i, j);
       double ratio_i = 1, ratio_j = 1, growth = 1;
-      Vec3 around;
       for (int step : {-1, 1}) {
         const int ni_cell = neighbour_cell(i, step, m.cells_i, g.periodic_i);
         if (ni_cell >= 0) {
           const int nc = m.cell_index(ni_cell, j);
           ratio_i = std::max(ratio_i, larger_over_smaller(m.area[c], m.area[nc]));
           growth = std::max(growth, larger_over_smaller(xi_length[c], xi_length[nc]));
-          const double l = norm(cell_normal[nc]);
-          if (l > 0) around += cell_normal[nc] / l;
         }
         const int nj_cell = neighbour_cell(j, step, m.cells_j, g.periodic_j);
         if (nj_cell >= 0) {
           const int nc = m.cell_index(i, nj_cell);
           ratio_j = std::max(ratio_j, larger_over_smaller(m.area[c], m.area[nc]));
           growth = std::max(growth, larger_over_smaller(eta_length[c], eta_length[nc]));
-          const double l = norm(cell_normal[nc]);
-          if (l > 0) around += cell_normal[nc] / l;
         }
       }
       m.area_ratio_i[c] = ratio_i;
       m.area_ratio_j[c] = ratio_j;
       m.growth_ratio[c] = growth;
-      if (degenerate[c]) continue;
-      if (dot(cell_normal[c], around) < 0) folded[c] = 1;
-      if (has_parameters && !(m.param_jacobian[c] * majority > 0)) folded[c] = 1;
-    }
-  for (int j = 0; j < m.cells_j; ++j)
-    for (int i = 0; i < m.cells_i; ++i) {
-      const int c = m.cell_index(i, j);
-      if (folded[c]) m.folded_cells.push_back({i, j});
-      if (degenerate[c]) m.degenerate_cells.push_back({i, j});
     }
 
   node_orthogonality(g, m.node_orthogonality);

@@ -1,5 +1,7 @@
 #include "surfgrid/quality/verdict_quad.h"
+
 #include "surfgrid/core/numbers.h"
+#include "surfgrid/io/grid_folds.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,11 +55,7 @@ double triangle_condition(const QuadCorners& p) {
 } // namespace
 
 std::array<double, 4> quad_signed_corner_areas(const QuadCorners& p) noexcept {
-  const auto L = edges(p);
-  Vec3 centre_normal = cross(L[0] - L[2], L[1] - L[3]);
-  normalize(centre_normal);
-  return {dot(centre_normal, cross(L[3], L[0])), dot(centre_normal, cross(L[0], L[1])),
-          dot(centre_normal, cross(L[1], L[2])), dot(centre_normal, cross(L[2], L[3]))};
+  return io::quad_corner_areas(p);
 }
 
 double quad_jacobian(const QuadCorners& p) noexcept {

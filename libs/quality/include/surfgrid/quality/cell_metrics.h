@@ -29,12 +29,11 @@
 //     central differences; at a boundary node the angle between the grid line leaving the
 //     boundary and the boundary normal (in the plane of that line and the boundary tangent);
 //     at a corner the larger of the two. Degenerate nodes (zero difference) give NaN.
-//   folded_cells / degenerate_cells: (i,j) of each cell, in storage order. Folded: a negative
-//     signed corner area (jacobian < 0, a non-convex or bow-tie cell), or its param_jacobian of
-//     the minority sign, or its normal (p2-p0)x(p3-p1) opposing the sum of its neighbours'
-//     unit normals (a cell flipped over). Degenerate: an edge shorter than degenerate_tolerance
-//     x the grid's mean edge length, or a corner area below that squared (poles, collapsed
-//     sides). A cell may be both. Never averaged away: the report lists them separately.
+//   folded_cells / degenerate_cells: (i,j) of each cell, in storage order, as io::grid_folds
+//     defines them (the one definition sg-tfi and the blocking use too): folded in space or in
+//     (u,v), degenerate (poles, collapsed sides, flat corners; never folded). Degenerate cells
+//     have their Jacobian and angle metrics left out (NaN). Never averaged away: the report
+//     lists them separately.
 // Preconditions: ni, nj >= 2, field sizes ni*nj, finite values; else sg::Error(BadInput).
 // Cost: per cell ~1.5 kflops (all metrics); with a surface add 5 hinted projections per cell
 // (centre + shared edge midpoints, ~2.5 per cell), each a few Newton steps.
@@ -42,6 +41,7 @@
 #pragma once
 
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/bspline.h"
 
 #include <utility>
@@ -54,9 +54,7 @@ struct CellMetricsOptions {
   double degenerate_tolerance = 1e-10;            // relative to the mean edge length
 };
 
-struct CellIndex {
-  int i = 0, j = 0;
-};
+using CellIndex = io::CellIndex;
 
 struct CellMetrics {
   int cells_i = 0, cells_j = 0; // ni-1, nj-1

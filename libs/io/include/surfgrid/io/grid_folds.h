@@ -1,0 +1,47 @@
+// grid_folds: which cells of a structured surface grid are folded and which are degenerate, the
+// one definition sg-tfi warns by, sg-quality counts by and the blocking checks by.
+//
+// In: a grid (ni x nj nodes, i fastest, x,y,z and u,v), the degenerate tolerance (relative to the
+// grid's mean edge length). Cell (i,j) has the corners p0 (i,j), p1 (i+1,j), p2 (i+1,j+1),
+// p3 (i,j+1).
+// Degenerate: an edge shorter than `degenerate_tolerance` x the mean edge, a corner area below
+// that squared, or a corner whose signed area is below kFlatCorner of its two edges' product (a
+// pole's or an apex's triangles, merged nodes): its orientation is rounding, so it is never
+// called folded.
+// Folded (a non-degenerate cell): a negative signed corner area (quad_corner_areas: a
+// non-convex or bow-tie cell), or a parametric Jacobian u_xi v_eta - u_eta v_xi (centre
+// differences) of the minority sign over the grid (folded in (u,v)), or its normal
+// (p2-p0) x (p3-p1) opposing the sum of its neighbours' unit normals (flipped over whole, which
+// its own corner areas do not see; periodic grids wrap). Grids whose u,v are all equal (no
+// parametrization) skip the (u,v) test.
+// Out: both lists in storage order (j outer, i inner). Preconditions: ni, nj >= 2 and fields of
+// ni*nj finite values (not checked here). Cost: ~100 flops per cell.
+#pragma once
+
+#include "surfgrid/core/vec3.h"
+#include "surfgrid/io/grid.h"
+
+#include <array>
+#include <vector>
+
+namespace sg::io {
+
+constexpr double kFlatCorner = 1e-12;
+
+struct CellIndex {
+  int i = 0, j = 0;
+};
+
+struct GridFolds {
+  std::vector<CellIndex> folded, degenerate;
+  std::vector<char> is_degenerate; // (ni-1)*(nj-1), i fastest
+};
+
+GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = 1e-10);
+
+/// Verdict's signed corner areas of a quad (vtkMeshQuality): each corner's edge cross product
+/// projected on the unit normal at the centre (from the diagonals' cross product), corner k
+/// between edges k-1 and k.
+std::array<double, 4> quad_corner_areas(const std::array<Vec3, 4>& p) noexcept;
+
+} // namespace sg::io

@@ -1,0 +1,116 @@
+#include "surfgrid/io/grid_folds.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg::io {
+
+std::array<double, 4> quad_corner_areas(const std::array<Vec3, 4>& p) noexcept {
+  const std::array<Vec3, 4> L = {p[1] - p[0], p[2] - p[1], p[3] - p[2], p[0] - p[3]};
+  Vec3 n = cross(L[0] - L[2], L[1] - L[3]);
+  const double length = norm(n);
+  if (length != 0) n = n / length; // Verdict's normalize(): a zero normal stays zero
+  return {dot(n, cross(L[3], L[0])), dot(n, cross(L[0], L[1])), dot(n, cross(L[1], L[2])),
+          dot(n, cross(L[2], L[3]))};
+}
+
+namespace {
+
+int neighbour_cell(int k, int step, int cells, bool periodic) {
+  const int m = k + step;
+  if (m >= 0 && m < cells) return m;
+  if (!periodic || cells < 2) return -1;
+  return (m + cells) % cells;
+}
+
+double param_jacobian(const Grid& g, int i, int j) {
+  auto at = [&](const std::vector<double>& f, int di, int dj) {
+    return f[size_t(g.index(i + di, j + dj))];
+  };
+  const double u_xi = 0.5 * ((at(g.u, 1, 0) - at(g.u, 0, 0)) + (at(g.u, 1, 1) - at(g.u, 0, 1)));
+  const double v_xi = 0.5 * ((at(g.v, 1, 0) - at(g.v, 0, 0)) + (at(g.v, 1, 1) - at(g.v, 0, 1)));
+  const double u_eta = 0.5 * ((at(g.u, 0, 1) - at(g.u, 0, 0)) + (at(g.u, 1, 1) - at(g.u, 1, 0)));
+  const double v_eta = 0.5 * ((at(g.v, 0, 1) - at(g.v, 0, 0)) + (at(g.v, 1, 1) - at(g.v, 1, 0)));
+  return u_xi * v_eta - u_eta * v_xi;
+}
+
+double mean_edge(const Grid& g) {
+  double sum = 0;
+  size_t count = 0;
+  for (int j = 0; j < g.nj; ++j)
+    for (int i = 0; i < g.ni; ++i) {
+      if (i + 1 < g.ni) sum += distance(g.point(i, j), g.point(i + 1, j)), ++count;
+      if (j + 1 < g.nj) sum += distance(g.point(i, j), g.point(i, j + 1)), ++count;
+    }
+  return count ? sum / double(count) : 0.0;
+}
+
+} // namespace
+
+GridFolds grid_folds(const Grid& g, double degenerate_tolerance) {
+  const int ci = g.ni - 1, cj = g.nj - 1;
+  const size_t n = size_t(ci) * size_t(cj);
+  const double tiny_length = degenerate_tolerance * mean_edge(g),
+               tiny_area = tiny_length * tiny_length;
+  const auto [u_lo, u_hi] = std::minmax_element(g.u.begin(), g.u.end());
+  const auto [v_lo, v_hi] = std::minmax_element(g.v.begin(), g.v.end());
+  const bool has_parameters = *u_lo != *u_hi || *v_lo != *v_hi;
+
+  GridFolds out;
+  out.is_degenerate.assign(n, 0);
+  std::vector<char> folded(n, 0);
+  std::vector<Vec3> normal(n);
+  std::vector<double> jacobian(n, 0.0);
+  int positive = 0, negative = 0;
+  for (int j = 0; j < cj; ++j)
+    for (int i = 0; i < ci; ++i) {
+      const size_t c = size_t(i) + size_t(ci) * size_t(j);
+      const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                                     g.point(i, j + 1)};
+      const auto a = quad_corner_areas(p);
+      bool degenerate = false;
+      for (int k = 0; k < 4; ++k) {
+        const double along = norm(p[size_t((k + 1) % 4)] - p[size_t(k)]);
+        const double back = norm(p[size_t((k + 3) % 4)] - p[size_t(k)]);
+        degenerate = degenerate || along <= tiny_length || std::fabs(a[size_t(k)]) <= tiny_area ||
+                     std::fabs(a[size_t(k)]) <= kFlatCorner * along * back;
+      }
+      out.is_degenerate[c] = degenerate;
+      if (!degenerate && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
+      normal[c] = cross(p[2] - p[0], p[3] - p[1]);
+      if (has_parameters) {
+        jacobian[c] = param_jacobian(g, i, j);
+        positive += jacobian[c] > 0, negative += jacobian[c] < 0;
+      }
+    }
+  const double majority = positive >= negative ? 1.0 : -1.0;
+  for (int j = 0; j < cj; ++j)
+    for (int i = 0; i < ci; ++i) {
+      const size_t c = size_t(i) + size_t(ci) * size_t(j);
+      if (out.is_degenerate[c]) continue;
+      Vec3 around;
+      for (int step : {-1, 1}) {
+        const int a = neighbour_cell(i, step, ci, g.periodic_i);
+        if (a >= 0) {
+          const Vec3 m = normal[size_t(a) + size_t(ci) * size_t(j)];
+          if (norm(m) > 0) around += m / norm(m);
+        }
+        const int b = neighbour_cell(j, step, cj, g.periodic_j);
+        if (b >= 0) {
+          const Vec3 m = normal[size_t(i) + size_t(ci) * size_t(b)];
+          if (norm(m) > 0) around += m / norm(m);
+        }
+      }
+      if (dot(normal[c], around) < 0) folded[c] = 1;
+      if (has_parameters && !(jacobian[c] * majority > 0)) folded[c] = 1;
+    }
+  for (int j = 0; j < cj; ++j)
+    for (int i = 0; i < ci; ++i) {
+      const size_t c = size_t(i) + size_t(ci) * size_t(j);
+      if (folded[c]) out.folded.push_back({i, j});
+      if (out.is_degenerate[c]) out.degenerate.push_back({i, j});
+    }
+  return out;
+}
+
+} // namespace sg::io
