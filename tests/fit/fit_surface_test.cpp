@@ -1,5 +1,7 @@
 #include "surfgrid/core/error.h"
+#include "surfgrid/fit/fit_knots.h"
 #include "surfgrid/fit/fit_surface.h"
+#include "surfgrid/fit/least_squares_fit.h"
 #include "surfgrid/nurbs/evaluate.h"
 
 #include "fit_test_data.h"
@@ -56,6 +58,7 @@ TEST_CASE("fit_surface Franke 10,000 points, 24x24 bicubic", "[fit]") {
   CHECK(r.after.rms <= r.before.rms);
   CHECK(r.parametrization == "plane");
   CHECK(r.surface.poles_u == 24);
+  CHECK_FALSE(r.smooth_correction); // exact data: the residual is approximation error, not noise
   // Independent check at fresh points.
   std::vector<Vec3> fresh = test::franke_points(2000, 99);
   PointParameters hints;
@@ -86,6 +89,41 @@ TEST_CASE("fit_surface Franke with noise: GCV fairing, residual near sigma", "[f
     // GCV fairing brings the error below 20% of sigma.
     CHECK(truth_vertical < (fair ? 0.2 : 0.4) * sigma);
     if (fair) CHECK(r.lambda > 0);
+  }
+}
+
+TEST_CASE("fit_surface defaults on noisy height fields: no farther from the truth than plain LS",
+          "[fit]") {
+  // Issue 20: 20,000 points, sigma 0.01, 24x24. The raw closest-point correction made the fit
+  // 1.6x farther from the true surface than plain least squares with the points' (x,y) as
+  // parameters (Franke 1.96e-3 vs 1.21e-3, wave 1.79e-3 vs 1.20e-3); the defaults must not.
+  for (auto height : {test::franke, test::wave}) {
+    std::vector<Vec3> clean;
+    PointCloud cloud;
+    cloud.points = test::franke_points(20000, 21, 0.01, &clean, height);
+    PointParameters xy;
+    for (const Vec3& p : cloud.points) xy.u.push_back(p.x), xy.v.push_back(p.y);
+    nurbs::BSplineSurface shape;
+    shape.degree_u = shape.degree_v = 3;
+    shape.poles_u = shape.poles_v = 24;
+    shape.knots_u = shape.knots_v = uniform_knots(3, 24);
+    shape.poles.resize(24 * 24);
+    LeastSquaresFit plain(shape, cloud.points, xy);
+    const double e_plain = error_to(plain.solve(0), clean, xy).rms;
+    const FitResult r = fit_surface(cloud, FitOptions{});
+    const double e_default = error_to(r.surface, clean, r.parameters).rms;
+    FitOptions none;
+    none.iterations = 0;
+    const double e_none = error_to(fit_surface(cloud, none).surface, clean, xy).rms;
+    std::cout << (height == test::franke ? "Franke" : "wave") << " 20,000 points sigma 0.01, "
+              << "distance to the true surface: plain LS (x,y) " << e_plain << ", defaults "
+              << e_default << " (" << r.corrections << " corrections"
+              << (r.smooth_correction ? ", smoothed" : "") << "), no correction " << e_none << "\n";
+    CHECK(r.smooth_correction);
+    // Within 1% of plain LS: the plane parametrization maps the points' bounding box (slightly
+    // inside the unit square) onto [0,1]^2, so the knots are not exactly those of the (x,y) fit.
+    CHECK(e_default <= 1.01 * e_plain);
+    CHECK(e_default <= 1.001 * e_none);
   }
 }
 

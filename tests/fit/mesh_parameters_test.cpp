@@ -1,6 +1,8 @@
 #include "surfgrid/fit/fit_surface.h"
 #include "surfgrid/fit/mesh_parameters.h"
 
+#include "fit_test_data.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,30 +12,9 @@
 using namespace sg;
 using namespace sg::fit;
 
-namespace {
-
-// m random points on a cylinder segment (radius 1, 200 degrees, height 1.5, axis x): more than a
-// half cylinder, so no height field over any plane.
-std::vector<Vec3> cylinder_points(size_t m, unsigned seed,
-                                  std::vector<std::pair<double, double>>* local) {
-  std::mt19937_64 random(seed);
-  std::uniform_real_distribution<double> uniform(0, 1);
-  std::vector<Vec3> p;
-  for (size_t k = 0; k < m; ++k) {
-    double a = uniform(random), h = uniform(random);
-    if (k < 4) a = double(k & 1), h = double(k >> 1); // the corners are in the data
-    const double angle = (-100 + 200 * a) * M_PI / 180;
-    p.push_back({1.5 * h, std::sin(angle), std::cos(angle)});
-    if (local) local->emplace_back(a, h);
-  }
-  return p;
-}
-
-} // namespace
-
 TEST_CASE("mesh_parameters maps a cylinder segment onto the unit square", "[fit]") {
   std::vector<std::pair<double, double>> local;
-  const std::vector<Vec3> points = cylinder_points(3000, 1, &local);
+  const std::vector<Vec3> points = test::cylinder_points(3000, 1, &local);
   const MeshParameters mp = mesh_parameters(points);
   std::cout << "Mesh parameterization: " << mp.vertices << " vertices, " << mp.faces << " faces, "
             << mp.borders << " border(s)\n";
@@ -62,7 +43,7 @@ TEST_CASE("mesh_parameters maps a cylinder segment onto the unit square", "[fit]
 TEST_CASE("fit_surface --param mesh fits a 200 degree cylinder segment to 1e-3 of its size",
           "[fit]") {
   PointCloud cloud;
-  cloud.points = cylinder_points(10000, 2, nullptr);
+  cloud.points = test::cylinder_points(10000, 2, nullptr);
   FitOptions o;
   o.param = Parametrization::Mesh;
   o.iterations = 30;
@@ -79,4 +60,29 @@ TEST_CASE("fit_surface --param mesh fits a 200 degree cylinder segment to 1e-3 o
   plane.param = Parametrization::Plane;
   const FitResult rp = fit_surface(cloud, plane);
   std::cout << "Cylinder segment, --param plane: max/size " << rp.after.max / rp.size << "\n";
+}
+
+TEST_CASE("fit_surface --param mesh on a noisy cylinder segment: correction brings it closer",
+          "[fit]") {
+  // Issue 20: the noisy-data rule must not turn correction off where it matters. 4,000 points,
+  // radial noise sigma 0.01 (1% of the radius), 16x16: the mesh parameters carry per-point
+  // errors (barycentric coordinates on a noisy reconstruction) that only the feet remove.
+  double e_default = 0, e_none = 0;
+  for (unsigned seed : {1u, 2u}) {
+    std::vector<Vec3> clean;
+    PointCloud cloud;
+    cloud.points = test::cylinder_points(4000, seed, nullptr, 0.01, &clean);
+    FitOptions o;
+    o.param = Parametrization::Mesh;
+    o.ctrl_u = o.ctrl_v = 16;
+    const FitResult r = fit_surface(cloud, o);
+    CHECK_FALSE(r.smooth_correction);
+    e_default += error_stats(project_points(r.surface, clean, r.parameters).distance).rms / 2;
+    o.iterations = 0;
+    const FitResult n = fit_surface(cloud, o);
+    e_none += error_stats(project_points(n.surface, clean, n.parameters).distance).rms / 2;
+  }
+  std::cout << "Noisy cylinder segment, --param mesh, 16x16: distance to the true surface "
+            << e_default << " with the default correction, " << e_none << " without\n";
+  CHECK(e_default < 0.85 * e_none);
 }

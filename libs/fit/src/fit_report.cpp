@@ -73,6 +73,7 @@ std::string fit_summary_json(const FitResult& result, size_t point_count) {
       {"lambda", result.lambda},
       {"lambda_rule", result.lambda_auto ? "gcv" : "given"},
       {"corrections", result.corrections},
+      {"correction", result.smooth_correction ? "smoothed" : "feet"},
       {"robust_rounds", result.robust_rounds},
       {"robust_scale", result.robust_scale},
       {"refinements", result.refinements},

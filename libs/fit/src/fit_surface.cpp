@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace sg::fit {
 namespace {
@@ -22,28 +23,113 @@ std::vector<double> normalized_knots(const std::vector<double>& k, double first,
   return out;
 }
 
+// Whether the residuals of a fit are mostly noise rather than approximation error: the same data
+// fitted with half the spans per direction (uniform knots) leave a residual sum hardly larger
+// (noise: the ratio is (m - n/4)/(m - n) or so) or many times larger (a degree-p fit's
+// approximation error falls like h^(p+1), 16x in the sum for a cubic); the split is at 4x. A
+// coarse net that the data cannot determine counts as "not noise" (the raw correction, as before).
+bool noise_dominated(const nurbs::BSplineSurface& shape, const std::vector<Vec3>& points,
+                     const PointParameters& par, const std::vector<double>& weights, double rss,
+                     int threads) {
+  nurbs::BSplineSurface coarse;
+  coarse.degree_u = shape.degree_u, coarse.degree_v = shape.degree_v;
+  coarse.poles_u = std::max(1, (shape.poles_u - shape.degree_u) / 2) + shape.degree_u;
+  coarse.poles_v = std::max(1, (shape.poles_v - shape.degree_v) / 2) + shape.degree_v;
+  coarse.knots_u = uniform_knots(coarse.degree_u, coarse.poles_u);
+  coarse.knots_v = uniform_knots(coarse.degree_v, coarse.poles_v);
+  coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
+  try {
+    LeastSquaresFit lsq(coarse, points, par, weights, threads);
+    return lsq.weighted_residual_sum(lsq.solve(0)) < 4 * rss;
+  } catch (const Error& error) {
+    if (error.kind() != ErrorKind::Numerical) throw;
+    return false;
+  }
+}
+
 // The fit of one shape with the given parameters and weights; lambda chosen by GCV on first use.
+// Keeps the last fit's normal equations (and its own copy of the parameters and weights they
+// refer to) for the parameter correction.
 struct Fitter {
   const std::vector<Vec3>& points;
   const FitOptions& options;
   FitResult& result;
   bool lambda_chosen = false;
+  PointParameters par_;
+  std::vector<double> weights_;
+  std::unique_ptr<LeastSquaresFit> lsq_;
+  bool smooth_correction = false;
 
   nurbs::BSplineSurface fit(const nurbs::BSplineSurface& shape, const PointParameters& par,
                             const std::vector<double>& weights) {
-    LeastSquaresFit lsq(shape, points, par, weights, options.threads);
+    lsq_.reset();
+    par_ = par, weights_ = weights;
+    lsq_ = std::make_unique<LeastSquaresFit>(shape, points, par_, weights_, options.threads);
     nurbs::BSplineSurface s;
     if (options.fair_auto && !lambda_chosen) {
-      FairingChoice choice = choose_fairing(lsq);
+      FairingChoice choice = choose_fairing(*lsq_);
       result.lambda = choice.lambda;
       result.gcv = choice.gcv;
       lambda_chosen = true;
       s = std::move(choice.surface);
     } else {
-      s = lsq.solve(result.lambda);
+      s = lsq_->solve(result.lambda);
     }
-    result.pivot_ratio = lsq.pivot_ratio();
+    result.pivot_ratio = lsq_->pivot_ratio();
     return s;
+  }
+
+  // Parameter correction of the last fit (Hoschek & Lasser 1993 §4.4): every point moves to its
+  // closest-point foot, or, with `smooth_correction`, by the smoothed shift to its foot (see
+  // noise_dominated). On noisy data the raw feet chase the noise: every residual becomes
+  // orthogonal, and orthogonal fitting of noisy points is biased towards the convex side (20,000
+  // noisy Franke points came out 1.6x farther from the true surface after 3 corrections than with
+  // none, bench_fit_noise). The shift smoothed by a least-squares fit in the fit's own spline
+  // space and shrunk by its signal share (shrinkage) keeps what a systematic parametrization
+  // error contributes and averages the noise away. An outlier (robust weight below 0.5) keeps its
+  // parameters or, smoothed, gives no shift of its own and follows the field.
+  PointParameters corrected(const PointParameters& feet, const std::vector<double>& robust_w) {
+    auto outlier = [&](size_t k) { return !robust_w.empty() && robust_w[k] < 0.5; };
+    if (!smooth_correction) {
+      PointParameters out = feet;
+      for (size_t k = 0; k < feet.size(); ++k)
+        if (outlier(k)) out.u[k] = par_.u[k], out.v[k] = par_.v[k];
+      return out;
+    }
+    const size_t m = feet.size();
+    std::vector<double> du(m), dv(m);
+    for (size_t k = 0; k < m; ++k) {
+      du[k] = outlier(k) ? 0.0 : feet.u[k] - par_.u[k];
+      dv[k] = outlier(k) ? 0.0 : feet.v[k] - par_.v[k];
+    }
+    const std::vector<double> raw_u = du, raw_v = dv;
+    lsq_->smooth(du, dv);
+    const double gain_u = shrinkage(raw_u, du), gain_v = shrinkage(raw_v, dv);
+    PointParameters out = par_;
+    for (size_t k = 0; k < m; ++k) {
+      out.u[k] = std::clamp(par_.u[k] + gain_u * du[k], 0.0, 1.0);
+      out.v[k] = std::clamp(par_.v[k] + gain_v * dv[k], 0.0, 1.0);
+    }
+    return out;
+  }
+
+  // The share of a smoothed shift field that is signal, not noise (a Wiener / James-Stein factor):
+  // with s^2 the variance of the raw shifts about the smoothed field (m - n degrees of freedom),
+  // noise alone gives the smoothed field an energy of about n s^2 (n poles); the factor is
+  // max(0, 1 - n s^2 / |smoothed|^2). On a height field with its own (x,y) as parameters the
+  // shifts are noise and the correction vanishes; a systematic parametrization error keeps ~1.
+  double shrinkage(const std::vector<double>& raw, const std::vector<double>& smoothed) const {
+    double signal = 0, residual = 0, weight = 0;
+    for (size_t k = 0; k < raw.size(); ++k) {
+      const double w = weights_.empty() ? 1.0 : weights_[k];
+      signal += w * smoothed[k] * smoothed[k];
+      residual += w * (raw[k] - smoothed[k]) * (raw[k] - smoothed[k]);
+      weight += w;
+    }
+    const double n = double(lsq_->pole_count()), m = double(raw.size());
+    if (!(signal > 0) || !(m > n)) return 0.0;
+    const double noise = n * residual / (m - n);
+    return std::max(0.0, 1.0 - noise / signal);
   }
 };
 
@@ -176,7 +262,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   // ---- 3-6. fit, correct, reweight, refine
   result.lambda = options.fair_auto ? 0.0 : options.fair;
   result.lambda_auto = options.fair_auto;
-  Fitter fitter{points, options, result};
+  Fitter fitter{points, options, result, false, {}, {}, {}};
   const int max_u = options.max_ctrl_u > 0
                         ? options.max_ctrl_u
                         : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
@@ -206,7 +292,20 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     ClosestPoints cp =
         project_points(surface, points, par, options.signed_distances, options.threads);
     ErrorStats stats = error_stats(cp.distance);
+    // Plane and grid-line parameters are smooth maps of the points, so what the feet move beyond
+    // a smooth field is noise when the residuals are; mesh and surface parameters come from
+    // per-point projections and carry per-point errors that only the raw feet remove. Decided on
+    // the first fit of each net, or with --robust when the weights first settle (on the inliers).
+    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
+    auto choose_correction = [&](const nurbs::BSplineSurface& fitted) {
+      if (smooth_map && options.iterations > 0)
+        fitter.smooth_correction =
+            noise_dominated(shape, points, fitter.par_, fitter.weights_,
+                            fitter.lsq_->weighted_residual_sum(fitted), options.threads);
+      result.smooth_correction = fitter.smooth_correction;
+    };
     if (first_fit) result.before = stats;
+    if (!robust) choose_correction(surface);
     first_fit = false;
     result.history.push_back(stats);
     // With --robust, IRLS first runs with the parameters fixed until the weights settle: a
@@ -226,14 +325,12 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     for (;;) {
       const bool correct = corrections_left > 0 && weights_settled;
       if (!correct && !(robust && rounds_left > 0)) break;
-      // An outlier's foot point says nothing about where it belongs: it keeps its parameters
+      // An outlier's foot point says nothing about where it belongs: it gives no shift of its own
       // (with Huber, whose weights never reach 0, moving outliers sideways along a slope shrinks
-      // their residuals and so raises their weights). cp is replaced by this round's projection
-      // below, so its feet can be edited in place.
-      if (correct && robust)
-        for (size_t k = 0; k < cp.parameters.size(); ++k)
-          if (rw.weights[k] < 0.5) cp.parameters.u[k] = par.u[k], cp.parameters.v[k] = par.v[k];
-      const PointParameters& trial_par = correct ? cp.parameters : par;
+      // their residuals and so raises their weights).
+      PointParameters next;
+      if (correct) next = fitter.corrected(cp.parameters, robust ? rw.weights : weights);
+      const PointParameters& trial_par = correct ? next : par;
       const std::vector<double>& trial_w = robust ? rw.weights : weights;
       nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
       ClosestPoints trial_cp =
@@ -255,6 +352,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
         --rounds_left;
         if (change < 1e-3 && !weights_settled) {
           weights_settled = true;
+          choose_correction(surface);
           if (corrections_left > 0 && rounds_left > 0) continue;
         }
         if (change < 1e-3 && corrections_left == 0) break;

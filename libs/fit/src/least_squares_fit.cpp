@@ -177,6 +177,46 @@ double LeastSquaresFit::hat_trace() {
   return sum / probes;
 }
 
+void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) const {
+  const size_t m = points_.size();
+  const int lu = shape_.degree_u + 1, lv = shape_.degree_v + 1, nu = shape_.poles_u;
+  const size_t block = 65536, blocks = (m + block - 1) / block;
+  std::vector<std::vector<double>> partial(blocks);
+  parallel_blocks(m, block, threads_, [&](size_t blk, size_t first, size_t last) {
+    std::vector<double>& rb = partial[blk];
+    rb.assign(2 * size_t(n_), 0.0);
+    PointBasis pb;
+    for (size_t k = first; k < last; ++k) {
+      const double w = weights_.empty() ? 1.0 : weights_[k];
+      if (w == 0) continue;
+      point_basis(shape_, parameters_.u[k], parameters_.v[k], pb);
+      for (int c = 0; c < lv; ++c)
+        for (int r = 0; r < lu; ++r) {
+          const size_t i = 2 * size_t((pb.i0 + r) + nu * (pb.j0 + c));
+          const double wb = w * pb.value[r + lu * c];
+          rb[i] += wb * a[k], rb[i + 1] += wb * b[k];
+        }
+    }
+  });
+  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(n_, 2);
+  for (const std::vector<double>& rb : partial)
+    for (int i = 0; i < n_; ++i) rhs(i, 0) += rb[2 * size_t(i)], rhs(i, 1) += rb[2 * size_t(i) + 1];
+  const Eigen::MatrixX2d x = factor_->ldlt.solve(rhs);
+  parallel_blocks(m, block, threads_, [&](size_t, size_t first, size_t last) {
+    PointBasis pb;
+    for (size_t k = first; k < last; ++k) {
+      point_basis(shape_, parameters_.u[k], parameters_.v[k], pb);
+      double sa = 0, sb = 0;
+      for (int c = 0; c < lv; ++c)
+        for (int r = 0; r < lu; ++r) {
+          const int i = (pb.i0 + r) + nu * (pb.j0 + c);
+          sa += pb.value[r + lu * c] * x(i, 0), sb += pb.value[r + lu * c] * x(i, 1);
+        }
+      a[k] = sa, b[k] = sb;
+    }
+  });
+}
+
 double LeastSquaresFit::weighted_residual_sum(const nurbs::BSplineSurface& surface) const {
   const size_t m = points_.size();
   const size_t block = 65536;

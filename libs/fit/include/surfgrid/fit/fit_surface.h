@@ -15,8 +15,11 @@
 // 3. least squares with thin-plate fairing: least_squares_fit.h, thin_plate_energy.h, lambda
 //    given or by GCV (choose_fairing.h);
 // 4. parameter correction: the parameters are replaced by the closest-point parameters on the
-//    last fit (point_distances.h, Newton) and the fit repeated, at most `iterations` times, until
-//    the RMS distance improves by less than 1e-4 relative (a worse fit is never kept);
+//    last fit (point_distances.h, Newton), or, for plane and grid-line parameters when the
+//    residuals are mostly noise, moved by the smoothed and shrunk shift to them (the raw feet
+//    chase the noise; fit_surface.cpp, docs/tools/sg-fit.md), and the fit repeated, at most
+//    `iterations` times, until the RMS distance improves by less than 1e-4 relative (a worse fit
+//    is never kept);
 // 5. --robust: iteratively reweighted least squares (robust_weights.h) interleaved with step 4,
 //    until the weights change by less than 1e-3 or `robust_iterations` rounds; the parameters
 //    are corrected in every round (unless iterations = 0);
@@ -77,15 +80,16 @@ struct FitResult {
   std::vector<ErrorStats> history; // after each accepted fit
   double lambda = 0;               // fairing weight used
   bool lambda_auto = false;
-  double gcv = NAN;            // GCV value at lambda (auto only)
-  int corrections = 0;         // parameter corrections accepted
-  int robust_rounds = 0;       // IRLS rounds done
-  double robust_scale = 0;     // last robust scale (model units)
-  int refinements = 0;         // knot-insertion rounds
-  std::string parametrization; // "plane", "surface", "mesh", "chord", "centripetal", "uniform"
-  std::string knot_placement;  // "uniform", "data", "base"
-  double size = 0;             // diagonal of the points' bounding box (model units)
-  double pivot_ratio = 0;      // conditioning indicator of the last factorization
+  double gcv = NAN;               // GCV value at lambda (auto only)
+  int corrections = 0;            // parameter corrections accepted
+  bool smooth_correction = false; // corrections by the smoothed shift (noisy data), not the feet
+  int robust_rounds = 0;          // IRLS rounds done
+  double robust_scale = 0;        // last robust scale (model units)
+  int refinements = 0;            // knot-insertion rounds
+  std::string parametrization;    // "plane", "surface", "mesh", "chord", "centripetal", "uniform"
+  std::string knot_placement;     // "uniform", "data", "base"
+  double size = 0;                // diagonal of the points' bounding box (model units)
+  double pivot_ratio = 0;         // conditioning indicator of the last factorization
 };
 
 FitResult fit_surface(const PointCloud& cloud, const FitOptions& options,

@@ -46,6 +46,11 @@ public:
   /// estimate with 32 fixed-seed Rademacher probes.
   double hat_trace();
 
+  /// The least-squares fit of two scalars per point (e.g. parameter shifts) in the same spline
+  /// space with the last factorization (same parameters, weights and fairing), evaluated at the
+  /// points and returned in place. Cost: two basis evaluations per point and one solve.
+  void smooth(std::vector<double>& a, std::vector<double>& b) const;
+
   /// sum_k w_k |S(u_k,v_k) - p_k|^2 of a surface of this shape (parametric residuals).
   double weighted_residual_sum(const nurbs::BSplineSurface& surface) const;
 
