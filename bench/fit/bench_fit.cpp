@@ -1,7 +1,18 @@
-// bench_fit: the sg-fit benchmark of issue 8: 10^6 scattered Franke points, a 64x64 bicubic net,
-// plane parametrization, 3 parameter corrections. Prints the time of each stage and of the whole
-// fit_surface call, and the peak resident memory (getrusage). Target: < 5 s, < 1 GB.
-// Usage: bench_fit [points=1000000] [ctrl=64] [iterations=3] [threads=0]
+// bench_fit: the sg-fit speed benchmark of issues 8 and 20: scattered Franke points, a bicubic net,
+// plane parametrization. The machine is shared, so every figure is the minimum over `repeats`
+// runs, the configurations interleaved, with wall and CPU time side by side and the load average
+// (`uptime`) printed beside the table.
+//
+//   bench_fit stages [points=1000000] [ctrl=64] [repeats=3] [threads=0]
+//       the stages one by one: plane parametrization, assembly of the normal equations, factor +
+//       solve, one projection pass (closest points hinted by the previous parameters), the noise
+//       test's coarse fit.
+//   bench_fit table [ctrl=64] [repeats=3] [threads=0] [points...=100000 1000000 4000000]
+//       whole fit_surface calls, each in a child process (so that its peak resident memory is its
+//       own), with correction off (--iterations 0) and on (--iterations 3), per point count.
+//   bench_fit tolerance [points=1000000] [ctrl=16] [tolerance=1e-3] [threads=0]
+//       --tolerance refinement to tolerance x the bounding-box diagonal: time and net size.
+//   bench_fit one POINTS CTRL ITERATIONS THREADS [TOLERANCE]: one fit, one result line (internal).
 #include "surfgrid/fit/fit_knots.h"
 #include "surfgrid/fit/fit_surface.h"
 #include "surfgrid/fit/least_squares_fit.h"
@@ -11,74 +22,222 @@
 #include "fit_test_data.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <functional>
+#include <string>
 #include <thread>
+#include <vector>
 
 using namespace sg;
 using namespace sg::fit;
 
 namespace {
-double now() {
+
+double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 double peak_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0; // Linux: kilobytes
+  return double(u.ru_maxrss) / 1024.0; // Linux: kilobytes
 }
-} // namespace
+void print_load() {
+  std::fflush(stdout);
+  if (std::system("uptime") != 0) std::printf("(uptime failed)\n");
+}
 
-int main(int argc, char** argv) {
-  const size_t m = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 1000000;
-  const int ctrl = argc > 2 ? std::atoi(argv[2]) : 64;
-  const int iterations = argc > 3 ? std::atoi(argv[3]) : 3;
-  const int threads = argc > 4 ? std::atoi(argv[4]) : 0;
-  std::printf("bench_fit: %zu Franke points, %dx%d bicubic, plane, %d corrections, threads %d "
-              "(hardware %u)\n",
-              m, ctrl, ctrl, iterations, threads, std::thread::hardware_concurrency());
-  double t = now();
-  PointCloud cloud;
-  cloud.points = test::franke_points(m, 2024);
-  std::printf("  %-36s %8.3f s\n", "generate points (not counted)", now() - t);
+struct Timing {
+  double wall = INFINITY, cpu = INFINITY;
+  void add(double w, double c) { wall = std::min(wall, w), cpu = std::min(cpu, c); }
+};
 
-  // Stages one by one.
-  t = now();
-  PlaneParameters plane = plane_parameters(cloud.points);
-  const double t_plane = now() - t;
+template <class F> void timed(Timing& t, F&& f) {
+  const double w = wall_now(), c = cpu_now();
+  f();
+  t.add(wall_now() - w, cpu_now() - c);
+}
+
+nurbs::BSplineSurface bicubic_shape(int ctrl) {
   nurbs::BSplineSurface shape;
   shape.degree_u = shape.degree_v = 3;
   shape.poles_u = shape.poles_v = ctrl;
   shape.knots_u = shape.knots_v = uniform_knots(3, ctrl);
   shape.poles.resize(size_t(ctrl) * ctrl);
-  t = now();
-  LeastSquaresFit lsq(shape, cloud.points, plane.parameters, {}, threads);
-  const double t_assemble = now() - t;
-  t = now();
-  nurbs::BSplineSurface s = lsq.solve(0);
-  const double t_solve = now() - t;
-  t = now();
-  ClosestPoints cp = project_points(s, cloud.points, plane.parameters, false, threads);
-  const double t_project = now() - t;
-  std::printf("  %-36s %8.3f s\n", "plane parametrization", t_plane);
-  std::printf("  %-36s %8.3f s\n", "normal equations (assembly)", t_assemble);
-  std::printf("  %-36s %8.3f s\n", "factor + solve (3 rhs)", t_solve);
-  std::printf("  %-36s %8.3f s\n", "closest points (one pass)", t_project);
+  return shape;
+}
 
-  // The whole tool path.
+int stages(size_t m, int ctrl, int repeats, int threads) {
+  std::printf("bench_fit stages: %zu Franke points, %dx%d bicubic, threads %d (hardware %u), "
+              "min of %d interleaved runs\n",
+              m, ctrl, ctrl, threads, std::thread::hardware_concurrency(), repeats);
+  // In the order of their knot-span cells, as fit_surface orders them before its passes.
+  std::vector<Vec3> points = test::franke_points(m, 2024);
+  const int spans = ctrl - 3;
+  auto cell = [&](const Vec3& p) {
+    return std::min(spans - 1, int(p.x * spans)) + spans * std::min(spans - 1, int(p.y * spans));
+  };
+  std::stable_sort(points.begin(), points.end(),
+                   [&](const Vec3& a, const Vec3& b) { return cell(a) < cell(b); });
+  const nurbs::BSplineSurface shape = bicubic_shape(ctrl);
+  const char* names[] = {"plane parametrization", "normal equations (assembly)",
+                         "factor + solve (3 rhs)", "closest points (one pass, hinted)",
+                         "noise test (coarse fit)"};
+  Timing t[5];
+  for (int r = 0; r < repeats; ++r) {
+    PlaneParameters plane;
+    timed(t[0], [&] { plane = plane_parameters(points); });
+    std::unique_ptr<LeastSquaresFit> lsq;
+    timed(t[1], [&] {
+      lsq = std::make_unique<LeastSquaresFit>(shape, points, plane.parameters,
+                                              std::vector<double>{}, threads);
+    });
+    nurbs::BSplineSurface s;
+    timed(t[2], [&] { s = lsq->solve(0); });
+    ClosestPoints cp = project_points(s, points, plane.parameters, false, threads);
+    // The pass of a correction round: hinted by the previous round's feet.
+    timed(t[3], [&] { cp = project_points(s, points, cp.parameters, false, threads); });
+    nurbs::BSplineSurface coarse = bicubic_shape((ctrl - 3) / 2 + 3);
+    timed(t[4], [&] {
+      LeastSquaresFit c(coarse, points, plane.parameters, {}, threads);
+      (void)c.weighted_residual_sum(c.solve(0));
+    });
+  }
+  std::printf("  %-36s %9s %9s %12s\n", "stage", "wall s", "cpu s", "cpu us/point");
+  for (int i = 0; i < 5; ++i)
+    std::printf("  %-36s %9.3f %9.3f %12.3f\n", names[i], t[i].wall, t[i].cpu,
+                1e6 * t[i].cpu / double(m));
+  std::printf("  peak resident memory %.1f MB\n", peak_mb());
+  print_load();
+  return 0;
+}
+
+// One fit in this process; prints "RESULT wall cpu peak_mb corrections poles_u poles_v rms max".
+int one(size_t m, int ctrl, int iterations, int threads, double tolerance) {
+  PointCloud cloud;
+  cloud.points = test::franke_points(m, 2024);
   FitOptions o;
   o.ctrl_u = o.ctrl_v = ctrl;
   o.iterations = iterations;
   o.threads = threads;
-  t = now();
+  if (tolerance > 0) o.tolerance = tolerance * nurbs::bounding_box_diagonal(cloud.points);
+  const double w = wall_now(), c = cpu_now();
   const FitResult r = fit_surface(cloud, o);
-  const double total = now() - t;
-  std::printf("  %-36s %8.3f s   (target < 5 s)\n", "fit_surface total", total);
-  std::printf("  %-36s %8.1f MB  (target < 1024 MB)\n", "peak resident memory", peak_mb());
-  std::printf("  errors: before correction rms %.3g max %.3g; after rms %.3g max %.3g "
-              "(%d corrections)\n",
-              r.before.rms, r.before.max, r.after.rms, r.after.max, r.corrections);
+  const double wall = wall_now() - w, cpu = cpu_now() - c;
+  std::printf("RESULT %.6f %.6f %.3f %d %d %d %.6g %.6g %d\n", wall, cpu, peak_mb(), r.corrections,
+              r.surface.poles_u, r.surface.poles_v, r.after.rms, r.after.max, r.refinements);
   return 0;
+}
+
+struct ChildResult {
+  double wall = 0, cpu = 0, mb = 0, rms = 0, max = 0;
+  int corrections = 0, poles_u = 0, poles_v = 0, refinements = 0;
+  bool ok = false;
+};
+
+ChildResult run_child(const std::string& self, const std::string& args) {
+  ChildResult r;
+  FILE* f = popen((self + " one " + args).c_str(), "r");
+  if (!f) return r;
+  char line[512];
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "RESULT %lf %lf %lf %d %d %d %lf %lf %d", &r.wall, &r.cpu, &r.mb,
+                    &r.corrections, &r.poles_u, &r.poles_v, &r.rms, &r.max, &r.refinements) == 9)
+      r.ok = true;
+  pclose(f);
+  return r;
+}
+
+std::string self_path() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  return n > 0 ? std::string(buf, size_t(n)) : std::string("bench_fit");
+}
+
+int table(int ctrl, int repeats, int threads, std::vector<size_t> sizes) {
+  std::printf("bench_fit table: Franke points, %dx%d bicubic, plane, threads %d (hardware %u), "
+              "fit_surface in a child process, min of %d interleaved runs\n",
+              ctrl, ctrl, threads, std::thread::hardware_concurrency(), repeats);
+  print_load();
+  const std::string self = self_path();
+  struct Cell {
+    Timing t;
+    ChildResult last;
+    double mb = 0;
+  };
+  std::vector<Cell> cells(sizes.size() * 2);
+  for (int r = 0; r < repeats; ++r)
+    for (size_t s = 0; s < sizes.size(); ++s)
+      for (int it : {0, 3}) {
+        const ChildResult c =
+            run_child(self, std::to_string(sizes[s]) + " " + std::to_string(ctrl) + " " +
+                                std::to_string(it) + " " + std::to_string(threads));
+        Cell& cell = cells[2 * s + (it ? 1 : 0)];
+        if (!c.ok) continue;
+        cell.t.add(c.wall, c.cpu);
+        cell.mb = std::max(cell.mb, c.mb);
+        cell.last = c;
+      }
+  std::printf("  %9s %11s %8s %8s %11s %11s %9s %5s %10s\n", "points", "iterations", "wall s",
+              "cpu s", "wall us/pt", "cpu us/pt", "peak MB", "corr", "rms");
+  for (size_t s = 0; s < sizes.size(); ++s)
+    for (int it : {0, 3}) {
+      const Cell& c = cells[2 * s + (it ? 1 : 0)];
+      std::printf("  %9zu %11d %8.3f %8.3f %11.3f %11.3f %9.1f %5d %10.3g\n", sizes[s], it,
+                  c.t.wall, c.t.cpu, 1e6 * c.t.wall / double(sizes[s]),
+                  1e6 * c.t.cpu / double(sizes[s]), c.mb, c.last.corrections, c.last.rms);
+    }
+  print_load();
+  return 0;
+}
+
+int tolerance_run(size_t m, int ctrl, double tol, int threads) {
+  std::printf("bench_fit tolerance: %zu Franke points, from %dx%d, --tolerance %.3g x bbox "
+              "diagonal, threads %d\n",
+              m, ctrl, ctrl, tol, threads);
+  print_load();
+  const ChildResult c =
+      run_child(self_path(), std::to_string(m) + " " + std::to_string(ctrl) + " 3 " +
+                                 std::to_string(threads) + " " + std::to_string(tol));
+  if (!c.ok) {
+    std::printf("  the fit failed\n");
+    return 1;
+  }
+  std::printf("  wall %.3f s, cpu %.3f s, peak %.1f MB, net %dx%d after %d refinements, "
+              "max %.3g, rms %.3g\n",
+              c.wall, c.cpu, c.mb, c.poles_u, c.poles_v, c.refinements, c.max, c.rms);
+  print_load();
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "stages";
+  auto arg = [&](int i, double fallback) { return argc > i ? std::atof(argv[i]) : fallback; };
+  if (mode == "one" && argc >= 6)
+    return one(size_t(arg(2, 0)), int(arg(3, 64)), int(arg(4, 3)), int(arg(5, 0)), arg(6, 0));
+  if (mode == "stages")
+    return stages(size_t(arg(2, 1e6)), int(arg(3, 64)), int(arg(4, 3)), int(arg(5, 0)));
+  if (mode == "table") {
+    std::vector<size_t> sizes;
+    for (int i = 5; i < argc; ++i) sizes.push_back(size_t(std::atof(argv[i])));
+    if (sizes.empty()) sizes = {100000, 1000000, 4000000};
+    return table(int(arg(2, 64)), int(arg(3, 3)), int(arg(4, 0)), sizes);
+  }
+  if (mode == "tolerance")
+    return tolerance_run(size_t(arg(2, 1e6)), int(arg(3, 16)), arg(4, 1e-3), int(arg(5, 0)));
+  std::fprintf(stderr, "usage: bench_fit stages|table|tolerance [...] (see the source's header)\n");
+  return 1;
 }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 
 namespace sg::fit {
@@ -21,6 +22,43 @@ std::vector<double> normalized_knots(const std::vector<double>& k, double first,
   std::vector<double> out(k.size());
   for (size_t i = 0; i < k.size(); ++i) out[i] = (k[i] - first) / (last - first);
   return out;
+}
+
+// The order of the points by the knot-span cell of their parameters (a stable counting sort).
+// Point counts are far below 2^32 (4e9 points would be ~100 GB of coordinates).
+std::vector<std::uint32_t> cell_order(const nurbs::BSplineSurface& shape,
+                                      const PointParameters& par) {
+  const int su = shape.poles_u - shape.degree_u, sv = shape.poles_v - shape.degree_v;
+  std::vector<std::uint32_t> cell(par.size()), start(size_t(su) * sv + 1, 0), order(par.size());
+  for (size_t k = 0; k < par.size(); ++k) {
+    const int i = nurbs::find_span(shape.degree_u, shape.knots_u, shape.poles_u, par.u[k]);
+    const int j = nurbs::find_span(shape.degree_v, shape.knots_v, shape.poles_v, par.v[k]);
+    cell[k] = std::uint32_t((i - shape.degree_u) + su * (j - shape.degree_v));
+    ++start[cell[k] + 1];
+  }
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  for (size_t k = 0; k < par.size(); ++k) order[start[cell[k]]++] = std::uint32_t(k);
+  return order;
+}
+
+template <class T>
+std::vector<T> permuted(const std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(order.size());
+  for (size_t k = 0; k < order.size(); ++k) out[k] = values[order[k]];
+  return out;
+}
+
+// Back to the input order: out[order[k]] = in[k] for every per-point vector of the result.
+void unpermute(FitResult& r, const std::vector<std::uint32_t>& order) {
+  auto back = [&](std::vector<double>& values) {
+    if (values.size() != order.size()) return;
+    std::vector<double> out(values.size());
+    for (size_t k = 0; k < order.size(); ++k) out[order[k]] = values[k];
+    values.swap(out);
+  };
+  back(r.parameters.u), back(r.parameters.v), back(r.closest.parameters.u);
+  back(r.closest.parameters.v), back(r.closest.distance), back(r.closest.signed_distance);
+  back(r.weights);
 }
 
 // Whether the residuals of a fit are mostly noise rather than approximation error: the same data
@@ -259,10 +297,15 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   shape.poles.assign(poles, Vec3{});
   nurbs::validate(shape, "fit shape");
 
-  // ---- 3-6. fit, correct, reweight, refine
+  // ---- 3-6. fit, correct, reweight, refine, on the points in the order of their knot-span
+  // cells (the assembly groups them by cell, and reading them in random order costs a few cache
+  // misses per point: 1e6 scattered points assembled 4x slower). Undone on return.
+  const std::vector<std::uint32_t> perm = cell_order(shape, par);
+  const std::vector<Vec3> ordered = permuted(points, perm);
+  par.u = permuted(par.u, perm), par.v = permuted(par.v, perm);
   result.lambda = options.fair_auto ? 0.0 : options.fair;
   result.lambda_auto = options.fair_auto;
-  Fitter fitter{points, options, result, false, {}, {}, {}};
+  Fitter fitter{ordered, options, result, false, {}, {}, {}};
   const int max_u = options.max_ctrl_u > 0
                         ? options.max_ctrl_u
                         : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
@@ -290,7 +333,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       }
     }
     ClosestPoints cp =
-        project_points(surface, points, par, options.signed_distances, options.threads);
+        project_points(surface, ordered, par, options.signed_distances, options.threads);
     ErrorStats stats = error_stats(cp.distance);
     // Plane and grid-line parameters are smooth maps of the points, so what the feet move beyond
     // a smooth field is noise when the residuals are; mesh and surface parameters come from
@@ -300,7 +343,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     auto choose_correction = [&](const nurbs::BSplineSurface& fitted) {
       if (smooth_map && options.iterations > 0)
         fitter.smooth_correction =
-            noise_dominated(shape, points, fitter.par_, fitter.weights_,
+            noise_dominated(shape, ordered, fitter.par_, fitter.weights_,
                             fitter.lsq_->weighted_residual_sum(fitted), options.threads);
       result.smooth_correction = fitter.smooth_correction;
     };
@@ -334,7 +377,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       const std::vector<double>& trial_w = robust ? rw.weights : weights;
       nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
       ClosestPoints trial_cp =
-          project_points(trial, points, trial_par, options.signed_distances, options.threads);
+          project_points(trial, ordered, trial_par, options.signed_distances, options.threads);
       ErrorStats trial_stats = error_stats(trial_cp.distance);
       if (robust) {
         // IRLS: accept every round; stop when the weights settle.
@@ -391,6 +434,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     ++result.refinements;
   }
   if (robust) result.weights = weights;
+  unpermute(result, perm);
   return result;
 }
 

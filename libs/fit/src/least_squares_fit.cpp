@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace sg::fit {
@@ -59,46 +60,73 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
   weight_sum_ = ws;
   centroid_ = ws > 0 ? Vec3{cx / ws, cy / ws, cz / ws} : Vec3{};
 
-  // ---- band assembly per block of points
-  const size_t block = std::max<size_t>(32768, m / 32 + 1);
-  const size_t blocks = (m + block - 1) / block;
-  std::vector<std::vector<double>> band(blocks), rhs(blocks);
-  parallel_blocks(m, block, threads, [&](size_t b, size_t first, size_t last) {
-    std::vector<double>& nb = band[b];
-    std::vector<double>& rb = rhs[b];
-    nb.assign(size_t(n_) * width, 0.0);
-    rb.assign(size_t(n_) * 3, 0.0);
-    PointBasis pb;
-    const int lu = p + 1, lv = q + 1;
+  // ---- band assembly per knot-span cell. The points are grouped by cell (a stable counting
+  // sort); each cell's (p+1)(q+1) x (p+1)(q+1) Gram block and right-hand side are summed in a
+  // small dense buffer (cache-resident, vectorizable) and scattered into the band once per cell.
+  // Cell rows j = c mod (q+1) touch disjoint pole rows, so they run in parallel, colour by
+  // colour: every band entry receives its contributions in the same order for any thread count.
+  const int spans_u = nu - p, spans_v = nv - q, lu = p + 1, lv = q + 1, local = lu * lv;
+  std::vector<std::uint32_t> cell_of(m), start(size_t(spans_u) * spans_v + 1, 0), order(m);
+  parallel_blocks(m, 65536, threads, [&](size_t, size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
-      const double w = weights.empty() ? 1.0 : weights[k];
-      if (w == 0) continue;
-      point_basis(shape, parameters.u[k], parameters.v[k], pb);
-      const Vec3 d = points[k] - centroid_;
-      for (int c = 0; c < lv; ++c)
-        for (int r = 0; r < lu; ++r) {
-          const double wb = w * pb.value[r + lu * c];
-          const int a = (pb.i0 + r) + nu * (pb.j0 + c);
-          rb[3 * size_t(a)] += wb * d.x;
-          rb[3 * size_t(a) + 1] += wb * d.y;
-          rb[3 * size_t(a) + 2] += wb * d.z;
-          double* row = nb.data() + size_t(a) * width;
-          for (int c2 = 0; c2 < lv; ++c2) {
-            double* diag = row + (c2 - c + q) * bw_u + (p - r);
-            const double* bv = pb.value + lu * c2;
-            for (int r2 = 0; r2 < lu; ++r2) diag[r2] += wb * bv[r2];
-          }
-        }
+      const int su = nurbs::find_span(p, shape.knots_u, nu, parameters.u[k]) - p;
+      const int sv = nurbs::find_span(q, shape.knots_v, nv, parameters.v[k]) - q;
+      cell_of[k] = std::uint32_t(su + spans_u * sv);
     }
   });
-  std::vector<double> total(size_t(n_) * width, 0.0);
-  rhs_.setZero(n_, 3);
-  for (size_t b = 0; b < blocks; ++b) {
-    for (size_t e = 0; e < total.size(); ++e) total[e] += band[b][e];
-    for (int a = 0; a < n_; ++a)
-      for (int c = 0; c < 3; ++c) rhs_(a, c) += rhs[b][3 * size_t(a) + c];
-    std::vector<double>().swap(band[b]);
+  for (size_t k = 0; k < m; ++k) ++start[cell_of[k] + 1];
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t k = 0; k < m; ++k) order[fill[cell_of[k]]++] = std::uint32_t(k);
   }
+  std::vector<double> total(size_t(n_) * width, 0.0);
+  std::vector<double> rhs_band(size_t(n_) * 3, 0.0);
+  for (int colour = 0; colour < lv; ++colour) {
+    const size_t rows = size_t((spans_v - colour + lv - 1) / lv);
+    parallel_blocks(rows, 1, threads, [&](size_t row, size_t, size_t) {
+      const int sv = colour + int(row) * lv;
+      std::vector<double> gram(size_t(local) * local), rl(size_t(local) * 3);
+      double bu[nurbs::kMaxDegree + 1], bv[nurbs::kMaxDegree + 1],
+          b[(nurbs::kMaxDegree + 1) * (nurbs::kMaxDegree + 1)];
+      for (int su = 0; su < spans_u; ++su) {
+        const size_t cell = size_t(su) + size_t(spans_u) * sv;
+        if (start[cell] == start[cell + 1]) continue;
+        std::fill(gram.begin(), gram.end(), 0.0);
+        std::fill(rl.begin(), rl.end(), 0.0);
+        for (std::uint32_t o = start[cell]; o < start[cell + 1]; ++o) {
+          const size_t k = order[o];
+          const double w = weights.empty() ? 1.0 : weights[k];
+          if (w == 0) continue;
+          nurbs::basis_derivatives(p, shape.knots_u, su + p, parameters.u[k], 0, bu);
+          nurbs::basis_derivatives(q, shape.knots_v, sv + q, parameters.v[k], 0, bv);
+          for (int c = 0; c < lv; ++c)
+            for (int r = 0; r < lu; ++r) b[r + lu * c] = bu[r] * bv[c];
+          const Vec3 d = points[k] - centroid_;
+          for (int i = 0; i < local; ++i) {
+            const double wb = w * b[i];
+            double* row_i = gram.data() + size_t(i) * local;
+            for (int j = 0; j < local; ++j) row_i[j] += wb * b[j];
+            rl[3 * size_t(i)] += wb * d.x, rl[3 * size_t(i) + 1] += wb * d.y;
+            rl[3 * size_t(i) + 2] += wb * d.z;
+          }
+        }
+        for (int c = 0; c < lv; ++c)
+          for (int r = 0; r < lu; ++r) {
+            const int i = r + lu * c, a = (su + r) + nu * (sv + c);
+            double* band_row = total.data() + size_t(a) * width;
+            for (int c2 = 0; c2 < lv; ++c2)
+              for (int r2 = 0; r2 < lu; ++r2)
+                band_row[(c2 - c + q) * bw_u + (r2 - r + p)] +=
+                    gram[size_t(i) * local + r2 + lu * c2];
+            for (int x = 0; x < 3; ++x) rhs_band[3 * size_t(a) + x] += rl[3 * size_t(i) + x];
+          }
+      }
+    });
+  }
+  rhs_.setZero(n_, 3);
+  for (int a = 0; a < n_; ++a)
+    for (int c = 0; c < 3; ++c) rhs_(a, c) = rhs_band[3 * size_t(a) + c];
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(total.size());
   for (int j = 0; j < nv; ++j)

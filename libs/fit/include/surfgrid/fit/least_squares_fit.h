@@ -64,7 +64,7 @@ private:
   nurbs::BSplineSurface shape_;
   const std::vector<Vec3>& points_;
   const PointParameters& parameters_;
-  const std::vector<double>& weights_;
+  std::vector<double> weights_; // a copy: callers pass temporaries ({} = all 1)
   int threads_;
   int n_ = 0;
   Vec3 centroid_;
