@@ -1,18 +1,22 @@
-// bench_fit: the sg-fit speed benchmark of issues 8 and 20: scattered Franke points, a bicubic net,
-// plane parametrization. The machine is shared, so every figure is the minimum over `repeats`
-// runs, the configurations interleaved, with wall and CPU time side by side and the load average
+// bench_fit: the sg-fit speed benchmark of issues 8 and 20: scattered points of a height field
+// (Franke's, or the chirp, on which parameter correction keeps paying for three rounds; on
+// Franke's the loop stops after one or two, when a round improves the RMS by less than 1e-4), a
+// bicubic net, plane parametrization. The machine is shared, so every figure is the minimum over
+// `repeats` runs, the configurations interleaved, with wall and CPU time side by side and the load
+// average
 // (`uptime`) printed beside the table.
 //
 //   bench_fit stages [points=1000000] [ctrl=64] [repeats=3] [threads=0]
 //       the stages one by one: plane parametrization, assembly of the normal equations, factor +
-//       solve, one projection pass (closest points hinted by the previous parameters), the noise
-//       test's coarse fit.
-//   bench_fit table [ctrl=64] [repeats=3] [threads=0] [points...=100000 1000000 4000000]
+//       solve, one projection pass (closest points hinted by the previous parameters).
+//   bench_fit table [field=chirp|franke] [ctrl=64] [repeats=3] [threads=0]
+//                   [points...=100000 1000000 4000000]
 //       whole fit_surface calls, each in a child process (so that its peak resident memory is its
 //       own), with correction off (--iterations 0) and on (--iterations 3), per point count.
 //   bench_fit tolerance [points=1000000] [ctrl=16] [tolerance=1e-3] [threads=0]
 //       --tolerance refinement to tolerance x the bounding-box diagonal: time and net size.
-//   bench_fit one POINTS CTRL ITERATIONS THREADS [TOLERANCE]: one fit, one result line (internal).
+//   bench_fit one FIELD POINTS CTRL ITERATIONS THREADS [TOLERANCE]: one fit, one result line
+//       (internal).
 #include "surfgrid/fit/fit_knots.h"
 #include "surfgrid/fit/fit_surface.h"
 #include "surfgrid/fit/least_squares_fit.h"
@@ -92,9 +96,8 @@ int stages(size_t m, int ctrl, int repeats, int threads) {
                    [&](const Vec3& a, const Vec3& b) { return cell(a) < cell(b); });
   const nurbs::BSplineSurface shape = bicubic_shape(ctrl);
   const char* names[] = {"plane parametrization", "normal equations (assembly)",
-                         "factor + solve (3 rhs)", "closest points (one pass, hinted)",
-                         "noise test (coarse fit)"};
-  Timing t[5];
+                         "factor + solve (3 rhs)", "closest points (one pass, hinted)"};
+  Timing t[4];
   for (int r = 0; r < repeats; ++r) {
     PlaneParameters plane;
     timed(t[0], [&] { plane = plane_parameters(points); });
@@ -108,14 +111,9 @@ int stages(size_t m, int ctrl, int repeats, int threads) {
     ClosestPoints cp = project_points(s, points, plane.parameters, false, threads);
     // The pass of a correction round: hinted by the previous round's feet.
     timed(t[3], [&] { cp = project_points(s, points, cp.parameters, false, threads); });
-    nurbs::BSplineSurface coarse = bicubic_shape((ctrl - 3) / 2 + 3);
-    timed(t[4], [&] {
-      LeastSquaresFit c(coarse, points, plane.parameters, {}, threads);
-      (void)c.weighted_residual_sum(c.solve(0));
-    });
   }
   std::printf("  %-36s %9s %9s %12s\n", "stage", "wall s", "cpu s", "cpu us/point");
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < 4; ++i)
     std::printf("  %-36s %9.3f %9.3f %12.3f\n", names[i], t[i].wall, t[i].cpu,
                 1e6 * t[i].cpu / double(m));
   std::printf("  peak resident memory %.1f MB\n", peak_mb());
@@ -124,9 +122,14 @@ int stages(size_t m, int ctrl, int repeats, int threads) {
 }
 
 // One fit in this process; prints "RESULT wall cpu peak_mb corrections poles_u poles_v rms max".
-int one(size_t m, int ctrl, int iterations, int threads, double tolerance) {
+double (*field_of(const std::string& name))(double, double) {
+  return name == "chirp" ? test::chirp : test::franke;
+}
+
+int one(const std::string& field, size_t m, int ctrl, int iterations, int threads,
+        double tolerance) {
   PointCloud cloud;
-  cloud.points = test::franke_points(m, 2024);
+  cloud.points = test::franke_points(m, 2024, 0, nullptr, field_of(field));
   FitOptions o;
   o.ctrl_u = o.ctrl_v = ctrl;
   o.iterations = iterations;
@@ -165,10 +168,10 @@ std::string self_path() {
   return n > 0 ? std::string(buf, size_t(n)) : std::string("bench_fit");
 }
 
-int table(int ctrl, int repeats, int threads, std::vector<size_t> sizes) {
-  std::printf("bench_fit table: Franke points, %dx%d bicubic, plane, threads %d (hardware %u), "
+int table(const std::string& field, int ctrl, int repeats, int threads, std::vector<size_t> sizes) {
+  std::printf("bench_fit table: %s points, %dx%d bicubic, plane, threads %d (hardware %u), "
               "fit_surface in a child process, min of %d interleaved runs\n",
-              ctrl, ctrl, threads, std::thread::hardware_concurrency(), repeats);
+              field.c_str(), ctrl, ctrl, threads, std::thread::hardware_concurrency(), repeats);
   print_load();
   const std::string self = self_path();
   struct Cell {
@@ -181,8 +184,8 @@ int table(int ctrl, int repeats, int threads, std::vector<size_t> sizes) {
     for (size_t s = 0; s < sizes.size(); ++s)
       for (int it : {0, 3}) {
         const ChildResult c =
-            run_child(self, std::to_string(sizes[s]) + " " + std::to_string(ctrl) + " " +
-                                std::to_string(it) + " " + std::to_string(threads));
+            run_child(self, field + " " + std::to_string(sizes[s]) + " " + std::to_string(ctrl) +
+                                " " + std::to_string(it) + " " + std::to_string(threads));
         Cell& cell = cells[2 * s + (it ? 1 : 0)];
         if (!c.ok) continue;
         cell.t.add(c.wall, c.cpu);
@@ -226,15 +229,17 @@ int tolerance_run(size_t m, int ctrl, double tol, int threads) {
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "stages";
   auto arg = [&](int i, double fallback) { return argc > i ? std::atof(argv[i]) : fallback; };
-  if (mode == "one" && argc >= 6)
-    return one(size_t(arg(2, 0)), int(arg(3, 64)), int(arg(4, 3)), int(arg(5, 0)), arg(6, 0));
+  if (mode == "one" && argc >= 7)
+    return one(argv[2], size_t(arg(3, 0)), int(arg(4, 64)), int(arg(5, 3)), int(arg(6, 0)),
+               arg(7, 0));
   if (mode == "stages")
     return stages(size_t(arg(2, 1e6)), int(arg(3, 64)), int(arg(4, 3)), int(arg(5, 0)));
   if (mode == "table") {
     std::vector<size_t> sizes;
-    for (int i = 5; i < argc; ++i) sizes.push_back(size_t(std::atof(argv[i])));
+    for (int i = 6; i < argc; ++i) sizes.push_back(size_t(std::atof(argv[i])));
     if (sizes.empty()) sizes = {100000, 1000000, 4000000};
-    return table(int(arg(2, 64)), int(arg(3, 3)), int(arg(4, 0)), sizes);
+    return table(argc > 2 ? argv[2] : "chirp", int(arg(3, 64)), int(arg(4, 3)), int(arg(5, 0)),
+                 sizes);
   }
   if (mode == "tolerance")
     return tolerance_run(size_t(arg(2, 1e6)), int(arg(3, 16)), arg(4, 1e-3), int(arg(5, 0)));

@@ -25,6 +25,12 @@ inline double wave(double x, double y) {
   return 0.3 * std::sin(2 * M_PI * x) * std::cos(M_PI * y) + 0.5 * x + 0.2 * y * y;
 }
 
+/// A chirp along x (its wavelength shrinks from left to right): a height field whose (x,y)
+/// parametrization parameter correction improves over several rounds (bench/fit).
+inline double chirp(double x, double y) {
+  return 0.4 * std::sin(3 * M_PI * x * x) * std::cos(2 * y);
+}
+
 /// m points (x, y, franke(x,y)) at uniform random (x,y) in [0,1]^2, fixed seed; with `sigma`,
 /// Gaussian noise is added to z (the clean points go to `clean` if given); `height` replaces
 /// Franke's function (e.g. by `wave`).

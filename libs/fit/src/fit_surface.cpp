@@ -6,6 +6,7 @@
 #include "surfgrid/fit/least_squares_fit.h"
 #include "surfgrid/fit/mesh_parameters.h"
 #include "surfgrid/fit/plane_parameters.h"
+#include "surfgrid/fit/span_finder.h"
 #include "surfgrid/fit/structured_parameters.h"
 #include "surfgrid/fit/surface_parameters.h"
 #include "surfgrid/nurbs/basis.h"
@@ -30,9 +31,10 @@ std::vector<std::uint32_t> cell_order(const nurbs::BSplineSurface& shape,
                                       const PointParameters& par) {
   const int su = shape.poles_u - shape.degree_u, sv = shape.poles_v - shape.degree_v;
   std::vector<std::uint32_t> cell(par.size()), start(size_t(su) * sv + 1, 0), order(par.size());
+  const SpanFinder span_u(shape.degree_u, shape.knots_u, shape.poles_u);
+  const SpanFinder span_v(shape.degree_v, shape.knots_v, shape.poles_v);
   for (size_t k = 0; k < par.size(); ++k) {
-    const int i = nurbs::find_span(shape.degree_u, shape.knots_u, shape.poles_u, par.u[k]);
-    const int j = nurbs::find_span(shape.degree_v, shape.knots_v, shape.poles_v, par.v[k]);
+    const int i = span_u(par.u[k]), j = span_v(par.v[k]);
     cell[k] = std::uint32_t((i - shape.degree_u) + su * (j - shape.degree_v));
     ++start[cell[k] + 1];
   }
@@ -66,19 +68,28 @@ void unpermute(FitResult& r, const std::vector<std::uint32_t>& order) {
 // (noise: the ratio is (m - n/4)/(m - n) or so) or many times larger (a degree-p fit's
 // approximation error falls like h^(p+1), 16x in the sum for a cubic); the split is at 4x. A
 // coarse net that the data cannot determine counts as "not noise" (the raw correction, as before).
-bool noise_dominated(const nurbs::BSplineSurface& shape, const std::vector<Vec3>& points,
-                     const PointParameters& par, const std::vector<double>& weights, double rss,
-                     int threads) {
+bool noise_dominated(const nurbs::BSplineSurface& fitted, const std::vector<Vec3>& points,
+                     const PointParameters& par, const std::vector<double>& weights, int threads) {
   nurbs::BSplineSurface coarse;
-  coarse.degree_u = shape.degree_u, coarse.degree_v = shape.degree_v;
-  coarse.poles_u = std::max(1, (shape.poles_u - shape.degree_u) / 2) + shape.degree_u;
-  coarse.poles_v = std::max(1, (shape.poles_v - shape.degree_v) / 2) + shape.degree_v;
+  coarse.degree_u = fitted.degree_u, coarse.degree_v = fitted.degree_v;
+  coarse.poles_u = std::max(1, (fitted.poles_u - fitted.degree_u) / 2) + fitted.degree_u;
+  coarse.poles_v = std::max(1, (fitted.poles_v - fitted.degree_v) / 2) + fitted.degree_v;
   coarse.knots_u = uniform_knots(coarse.degree_u, coarse.poles_u);
   coarse.knots_v = uniform_knots(coarse.degree_v, coarse.poles_v);
   coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
+  // Every s-th point, at most 64 per pole of the fit (the points are in cell order, so the
+  // sample covers the domain evenly): the test needs m >> n, not all of m.
+  const size_t stride = std::max<size_t>(1, points.size() / (64 * fitted.poles.size()));
+  std::vector<Vec3> sample;
+  PointParameters sample_par;
+  std::vector<double> sample_w;
+  for (size_t k = 0; k < points.size(); k += stride) {
+    sample.push_back(points[k]), sample_par.u.push_back(par.u[k]), sample_par.v.push_back(par.v[k]);
+    if (!weights.empty()) sample_w.push_back(weights[k]);
+  }
   try {
-    LeastSquaresFit lsq(coarse, points, par, weights, threads);
-    return lsq.weighted_residual_sum(lsq.solve(0)) < 4 * rss;
+    LeastSquaresFit lsq(coarse, sample, sample_par, sample_w, threads);
+    return lsq.weighted_residual_sum(lsq.solve(0)) < 4 * lsq.weighted_residual_sum(fitted);
   } catch (const Error& error) {
     if (error.kind() != ErrorKind::Numerical) throw;
     return false;
@@ -96,23 +107,29 @@ struct Fitter {
   PointParameters par_;
   std::vector<double> weights_;
   std::unique_ptr<LeastSquaresFit> lsq_;
+  nurbs::BSplineSurface last_; // the last fit
   bool smooth_correction = false;
 
+  // A refit of the same shape after a correction round is warm-started from the last fit
+  // (solve_near: conjugate gradients preconditioned by the last factorization).
   nurbs::BSplineSurface fit(const nurbs::BSplineSurface& shape, const PointParameters& par,
                             const std::vector<double>& weights) {
-    lsq_.reset();
     par_ = par, weights_ = weights;
-    lsq_ = std::make_unique<LeastSquaresFit>(shape, points, par_, weights_, options.threads);
+    auto lsq = std::make_unique<LeastSquaresFit>(shape, points, par_, weights_, options.threads);
     nurbs::BSplineSurface s;
     if (options.fair_auto && !lambda_chosen) {
-      FairingChoice choice = choose_fairing(*lsq_);
+      FairingChoice choice = choose_fairing(*lsq);
       result.lambda = choice.lambda;
       result.gcv = choice.gcv;
       lambda_chosen = true;
       s = std::move(choice.surface);
+    } else if (lsq_ && last_.poles_u == shape.poles_u && last_.poles_v == shape.poles_v) {
+      s = lsq->solve_near(result.lambda, *lsq_, last_);
     } else {
-      s = lsq_->solve(result.lambda);
+      s = lsq->solve(result.lambda);
     }
+    lsq_ = std::move(lsq);
+    last_ = s;
     result.pivot_ratio = lsq_->pivot_ratio();
     return s;
   }
@@ -305,7 +322,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   par.u = permuted(par.u, perm), par.v = permuted(par.v, perm);
   result.lambda = options.fair_auto ? 0.0 : options.fair;
   result.lambda_auto = options.fair_auto;
-  Fitter fitter{ordered, options, result, false, {}, {}, {}};
+  Fitter fitter{ordered, options, result, false, {}, {}, {}, {}};
   const int max_u = options.max_ctrl_u > 0
                         ? options.max_ctrl_u
                         : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
@@ -343,8 +360,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     auto choose_correction = [&](const nurbs::BSplineSurface& fitted) {
       if (smooth_map && options.iterations > 0)
         fitter.smooth_correction =
-            noise_dominated(shape, ordered, fitter.par_, fitter.weights_,
-                            fitter.lsq_->weighted_residual_sum(fitted), options.threads);
+            noise_dominated(fitted, ordered, fitter.par_, fitter.weights_, options.threads);
       result.smooth_correction = fitter.smooth_correction;
     };
     if (first_fit) result.before = stats;

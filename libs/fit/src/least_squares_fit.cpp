@@ -2,6 +2,7 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/fit/parallel_blocks.h"
+#include "surfgrid/fit/span_finder.h"
 #include "surfgrid/fit/thin_plate_energy.h"
 #include "surfgrid/nurbs/basis.h"
 
@@ -67,10 +68,11 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
   // colour: every band entry receives its contributions in the same order for any thread count.
   const int spans_u = nu - p, spans_v = nv - q, lu = p + 1, lv = q + 1, local = lu * lv;
   std::vector<std::uint32_t> cell_of(m), start(size_t(spans_u) * spans_v + 1, 0), order(m);
+  const SpanFinder span_u(p, shape.knots_u, nu), span_v(q, shape.knots_v, nv);
   parallel_blocks(m, 65536, threads, [&](size_t, size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
-      const int su = nurbs::find_span(p, shape.knots_u, nu, parameters.u[k]) - p;
-      const int sv = nurbs::find_span(q, shape.knots_v, nv, parameters.v[k]) - q;
+      const int su = span_u(parameters.u[k]) - p;
+      const int sv = span_v(parameters.v[k]) - q;
       cell_of[k] = std::uint32_t(su + spans_u * sv);
     }
   });
@@ -146,18 +148,33 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
 
 LeastSquaresFit::~LeastSquaresFit() = default;
 
-nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
-  Eigen::SparseMatrix<double> system = normal_;
+void LeastSquaresFit::build_system(double lambda) {
+  lambda_ = lambda;
+  system_ = normal_;
   if (lambda > 0) {
     if (energy_.size() == 0) energy_ = thin_plate_energy_matrix(shape_);
-    system += (lambda * weight_sum_) * energy_;
+    system_ += (lambda * weight_sum_) * energy_;
   }
-  if (!factor_) {
-    factor_ = std::make_unique<Factor>();
-    factor_->ldlt.analyzePattern(system);
+}
+
+nurbs::BSplineSurface LeastSquaresFit::surface_from(const Eigen::MatrixX3d& poles) const {
+  nurbs::BSplineSurface out = shape_;
+  out.weights.clear();
+  out.poles.resize(size_t(n_));
+  for (int a = 0; a < n_; ++a)
+    out.poles[a] = Vec3{poles(a, 0), poles(a, 1), poles(a, 2)} + centroid_;
+  return out;
+}
+
+void LeastSquaresFit::factorize(double lambda) {
+  build_system(lambda);
+  if (!factor_ || !own_factor_) {
+    factor_ = std::make_shared<Factor>();
+    factor_->ldlt.analyzePattern(system_);
+    own_factor_ = true;
   }
-  factor_->ldlt.factorize(system);
-  const double largest = system.diagonal().cwiseAbs().maxCoeff();
+  factor_->ldlt.factorize(system_);
+  const double largest = system_.diagonal().cwiseAbs().maxCoeff();
   double smallest = INFINITY;
   if (factor_->ldlt.info() == Eigen::Success) {
     const Eigen::VectorXd d = factor_->ldlt.vectorD();
@@ -176,18 +193,66 @@ nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
                         "): add fairing (--fair auto or --fair 1e-6), use fewer poles (--ctrl), "
                         "or --knots data");
   }
-  Eigen::MatrixX3d poles = factor_->ldlt.solve(rhs_);
-  nurbs::BSplineSurface out = shape_;
-  out.weights.clear();
-  out.poles.resize(size_t(n_));
-  for (int a = 0; a < n_; ++a)
-    out.poles[a] = Vec3{poles(a, 0), poles(a, 1), poles(a, 2)} + centroid_;
-  return out;
+}
+
+nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
+  factorize(lambda);
+  return surface_from(factor_->ldlt.solve(rhs_));
+}
+
+bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+  // Preconditioned CG per column; the preconditioner is the factorization at hand (this system's
+  // own, or a nearby one's). Converged at a residual of 1e-13 of the right-hand side.
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    const double target = 1e-13 * b.col(c).norm();
+    Eigen::VectorXd xc = x.col(c);
+    Eigen::VectorXd r = b.col(c) - system_ * xc;
+    if (r.norm() <= target) continue;
+    Eigen::VectorXd z = factor_->ldlt.solve(r), d = z;
+    double rz = r.dot(z);
+    bool done = false;
+    for (int it = 0; it < 30 && !done; ++it) {
+      const Eigen::VectorXd ad = system_ * d;
+      const double dad = d.dot(ad);
+      if (!(dad > 0)) return false;
+      const double alpha = rz / dad;
+      xc += alpha * d;
+      r -= alpha * ad;
+      done = r.norm() <= target;
+      if (done) break;
+      z = factor_->ldlt.solve(r);
+      const double rz_next = r.dot(z);
+      d = z + (rz_next / rz) * d;
+      rz = rz_next;
+    }
+    if (!done) return false;
+    x.col(c) = xc;
+  }
+  return true;
+}
+
+nurbs::BSplineSurface LeastSquaresFit::solve_near(double lambda, const LeastSquaresFit& previous,
+                                                  const nurbs::BSplineSurface& start) {
+  const bool same_shape =
+      previous.factor_ && previous.n_ == n_ && previous.shape_.knots_u == shape_.knots_u &&
+      previous.shape_.knots_v == shape_.knots_v && int(start.poles.size()) == n_;
+  build_system(lambda);
+  // A pole without data has a zero diagonal without fairing: the factorization reports it.
+  if (!same_shape || !(lambda > 0 || normal_.diagonal().minCoeff() > 0)) return solve(lambda);
+  factor_ = previous.factor_, own_factor_ = false, pivot_ratio_ = previous.pivot_ratio_;
+  Eigen::MatrixXd x(n_, 3);
+  for (int a = 0; a < n_; ++a) {
+    const Vec3 q = start.poles[size_t(a)] - centroid_;
+    x(a, 0) = q.x, x(a, 1) = q.y, x(a, 2) = q.z;
+  }
+  if (!conjugate_gradients(rhs_, x)) return solve(lambda);
+  return surface_from(x);
 }
 
 double LeastSquaresFit::hat_trace() {
   // tr(A M^-1 A^T W) = tr(M^-1 N), M the factored system.
   if (!factor_) return NAN;
+  if (!own_factor_) factorize(lambda_);
   if (n_ <= 1500) {
     Eigen::MatrixXd dense = Eigen::MatrixXd(normal_);
     Eigen::MatrixXd x = factor_->ldlt.solve(dense);
@@ -205,7 +270,7 @@ double LeastSquaresFit::hat_trace() {
   return sum / probes;
 }
 
-void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) const {
+void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) {
   const size_t m = points_.size();
   const int lu = shape_.degree_u + 1, lv = shape_.degree_v + 1, nu = shape_.poles_u;
   const size_t block = 65536, blocks = (m + block - 1) / block;
@@ -229,7 +294,11 @@ void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) con
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(n_, 2);
   for (const std::vector<double>& rb : partial)
     for (int i = 0; i < n_; ++i) rhs(i, 0) += rb[2 * size_t(i)], rhs(i, 1) += rb[2 * size_t(i) + 1];
-  const Eigen::MatrixX2d x = factor_->ldlt.solve(rhs);
+  Eigen::MatrixXd x = factor_->ldlt.solve(Eigen::MatrixXd(rhs));
+  if (!own_factor_ && !conjugate_gradients(rhs, x)) {
+    factorize(lambda_);
+    x = factor_->ldlt.solve(Eigen::MatrixXd(rhs));
+  }
   parallel_blocks(m, block, threads_, [&](size_t, size_t first, size_t last) {
     PointBasis pb;
     for (size_t k = first; k < last; ++k) {

@@ -30,8 +30,40 @@ double cross2(P2 o, P2 a, P2 b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
+// Akl-Toussaint: the points strictly inside the polygon of the extreme points in 8 directions
+// cannot be on the hull; dropping them first leaves the sort a few thousand boundary points
+// instead of all m (1e6 scattered points: the sort was most of plane_parameters).
+std::vector<P2> hull_candidates(const std::vector<P2>& p) {
+  if (p.size() < 64) return p;
+  const double dx[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+  P2 ext[8];
+  double best[8];
+  for (int d = 0; d < 8; ++d) best[d] = -INFINITY;
+  for (const P2& q : p)
+    for (int d = 0; d < 8; ++d) {
+      const double s = dx[d] * q.x + dy[d] * q.y;
+      if (s > best[d]) best[d] = s, ext[d] = q;
+    }
+  std::vector<P2> poly; // counter-clockwise (increasing direction angle), repeats dropped
+  for (int d = 0; d < 8; ++d)
+    if (poly.empty() || poly.back().x != ext[d].x || poly.back().y != ext[d].y)
+      poly.push_back(ext[d]);
+  while (poly.size() > 1 && poly.back().x == poly[0].x && poly.back().y == poly[0].y)
+    poly.pop_back();
+  if (poly.size() < 3) return p;
+  std::vector<P2> out;
+  for (const P2& q : p) {
+    bool inside = true;
+    for (size_t e = 0; e < poly.size() && inside; ++e)
+      inside = cross2(poly[e], poly[(e + 1) % poly.size()], q) > 0;
+    if (!inside) out.push_back(q);
+  }
+  return out;
+}
+
 // Andrew's monotone chain; counter-clockwise, no repeated end point.
 std::vector<P2> convex_hull(std::vector<P2> p) {
+  p = hull_candidates(p);
   std::sort(p.begin(), p.end(), [](P2 a, P2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   if (p.size() < 3) return p;
   std::vector<P2> h(2 * p.size());

@@ -41,6 +41,14 @@ public:
   /// Factor N + lambda W K and solve. Throws Numerical when ill-conditioned (see above).
   nurbs::BSplineSurface solve(double lambda);
 
+  /// solve(lambda) warm-started for a system close to `previous`'s (same shape, the points moved
+  /// a little: the next round of parameter correction): conjugate gradients preconditioned by
+  /// `previous`'s factorization, from the poles `start`, to a residual of 1e-13 of the
+  /// right-hand side; solve(lambda) when that takes over 30 iterations, the shapes differ or a
+  /// pole lost its data. No factorization of its own (~2 triangular solves per iteration).
+  nurbs::BSplineSurface solve_near(double lambda, const LeastSquaresFit& previous,
+                                   const nurbs::BSplineSurface& start);
+
   /// tr(H) of the hat matrix H = A (N + lambda W K)^-1 A^T W at the last solve(): the effective
   /// number of parameters per coordinate (GCV). Exact for n <= 1500 poles, else a Hutchinson
   /// estimate with 32 fixed-seed Rademacher probes.
@@ -49,9 +57,10 @@ public:
   /// The least-squares fit of two scalars per point (e.g. parameter shifts) in the same spline
   /// space with the last factorization (same parameters, weights and fairing), evaluated at the
   /// points and returned in place. Cost: two basis evaluations per point and one solve.
-  void smooth(std::vector<double>& a, std::vector<double>& b) const;
+  void smooth(std::vector<double>& a, std::vector<double>& b);
 
-  /// sum_k w_k |S(u_k,v_k) - p_k|^2 of a surface of this shape (parametric residuals).
+  /// sum_k w_k |S(u_k,v_k) - p_k|^2 of any surface at these points' parameters (parametric
+  /// residuals).
   double weighted_residual_sum(const nurbs::BSplineSurface& surface) const;
 
   double weight_sum() const { return weight_sum_; }
@@ -72,9 +81,17 @@ private:
   Eigen::SparseMatrix<double> normal_; // N (lower and upper)
   Eigen::MatrixX3d rhs_;               // A^T W (p - centroid)
   Eigen::SparseMatrix<double> energy_; // K, built on first use with lambda > 0
+  Eigen::SparseMatrix<double> system_; // N + lambda W K of the last solve
+  double lambda_ = 0;
   struct Factor;
-  std::unique_ptr<Factor> factor_;
+  std::shared_ptr<Factor> factor_; // own, or borrowed from a nearby system (solve_near)
+  bool own_factor_ = false;
   double pivot_ratio_ = 0;
+
+  void build_system(double lambda);
+  void factorize(double lambda);
+  bool conjugate_gradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
+  nurbs::BSplineSurface surface_from(const Eigen::MatrixX3d& poles) const;
 };
 
 /// Which poles' supports contain no data point (the cause of an ill-conditioned fit).
