@@ -162,6 +162,12 @@ ChildResult run_child(const std::string& self, const std::string& args) {
   return r;
 }
 
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
 std::string self_path() {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -211,8 +217,8 @@ int tolerance_run(size_t m, int ctrl, double tol, int threads) {
               m, ctrl, ctrl, tol, threads);
   print_load();
   const ChildResult c =
-      run_child(self_path(), std::to_string(m) + " " + std::to_string(ctrl) + " 3 " +
-                                 std::to_string(threads) + " " + std::to_string(tol));
+      run_child(self_path(), "franke " + std::to_string(m) + " " + std::to_string(ctrl) + " 3 " +
+                                 std::to_string(threads) + " " + number(tol));
   if (!c.ok) {
     std::printf("  the fit failed\n");
     return 1;

@@ -1,6 +1,7 @@
 // sg-fit: scattered or structured points -> a least-squares B-spline patch.
 // Entry: surfgrid/fit/fit_surface.h (steps listed there); output: fit/fit_report.h.
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/progress.h"
 #include "surfgrid/core/tool_main.h"
 #include "surfgrid/fit/fit_report.h"
 #include "surfgrid/fit/fit_surface.h"
@@ -154,7 +155,20 @@ int main(int argc, char** argv) {
               fit::FitBase{patch->surface, patch->u_min, patch->u_max, patch->v_min, patch->v_max};
         }
         const fit::PointCloud cloud = fit::read_points(path, read);
+        // A progress line on stderr (only when it is a terminal) for fits longer than a second.
+        Progress progress("sg-fit");
+        options.on_progress = [&](const fit::FitProgress& f) {
+          if (f.seconds < 1) return;
+          char line[160];
+          std::snprintf(line, sizeof line,
+                        "fit %d (%dx%d), %d correction(s), %d IRLS, %d refinement(s): rms %.3g "
+                        "max %.3g, %.1f s",
+                        f.fits, f.poles_u, f.poles_v, f.corrections, f.robust_rounds, f.refinements,
+                        f.rms, f.max, f.seconds);
+          progress.update(line);
+        };
         const fit::FitResult result = fit::fit_surface(cloud, options, base ? &*base : nullptr);
+        progress.done();
 
         io::write_patch_file(fit::fit_patch_file(result, path, vm["units"].as<std::string>()),
                              vm["output"].as<std::string>());

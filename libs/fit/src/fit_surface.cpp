@@ -12,6 +12,7 @@
 #include "surfgrid/nurbs/basis.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -220,7 +221,19 @@ int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointPara
 FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const FitBase* base) {
   const std::vector<Vec3>& points = cloud.points;
   const std::string& src = options.source;
+  const auto started = std::chrono::steady_clock::now();
   FitResult result;
+  int fits = 0;
+  auto progress = [&](const nurbs::BSplineSurface& s, const ErrorStats& e) {
+    ++fits;
+    if (!options.on_progress) return;
+    FitProgress f;
+    f.fits = fits, f.corrections = result.corrections, f.robust_rounds = result.robust_rounds;
+    f.refinements = result.refinements, f.poles_u = s.poles_u, f.poles_v = s.poles_v;
+    f.rms = e.rms, f.max = e.max;
+    f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    options.on_progress(f);
+  };
   // ---- checks of user input
   if (options.degree_u < 1 || options.degree_v < 1 || options.degree_u > nurbs::kMaxDegree ||
       options.degree_v > nurbs::kMaxDegree)
@@ -352,6 +365,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     ClosestPoints cp =
         project_points(surface, ordered, par, options.signed_distances, options.threads);
     ErrorStats stats = error_stats(cp.distance);
+    progress(surface, stats);
     // Plane and grid-line parameters are smooth maps of the points, so what the feet move beyond
     // a smooth field is noise when the residuals are; mesh and surface parameters come from
     // per-point projections and carry per-point errors that only the raw feet remove. Decided on
@@ -395,6 +409,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       ClosestPoints trial_cp =
           project_points(trial, ordered, trial_par, options.signed_distances, options.threads);
       ErrorStats trial_stats = error_stats(trial_cp.distance);
+      progress(trial, trial_stats);
       if (robust) {
         // IRLS: accept every round; stop when the weights settle.
         RobustWeights next = robust_weights(trial_cp.distance, options.robust);

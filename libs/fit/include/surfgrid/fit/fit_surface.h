@@ -40,6 +40,7 @@
 #include "surfgrid/nurbs/bspline.h"
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,17 @@ namespace sg::fit {
 
 enum class Parametrization { Auto, Plane, Surface, Mesh, Chord, Centripetal, Uniform };
 enum class KnotPlacement { Uniform, Data, Base };
+
+/// What fit_surface reports after every fit (FitOptions::on_progress), e.g. for a progress line.
+struct FitProgress {
+  int fits = 0;                 // least-squares fits done so far
+  int corrections = 0;          // parameter corrections accepted so far
+  int robust_rounds = 0;        // IRLS rounds so far
+  int refinements = 0;          // knot-insertion rounds so far
+  int poles_u = 0, poles_v = 0; // the current net
+  double rms = 0, max = 0;      // closest-point distances of the last fit (model units)
+  double seconds = 0;           // since fit_surface began
+};
 
 struct FitOptions {
   int degree_u = 3, degree_v = 3;                // --degree 3x3
@@ -63,6 +75,7 @@ struct FitOptions {
   bool signed_distances = false;        // also compute signed distances (for --residuals)
   int threads = 0;                      // --threads; 0 = all cores
   std::string source;                   // the input's name in messages
+  std::function<void(const FitProgress&)> on_progress; // called after every fit; may be empty
 };
 
 struct FitBase {
