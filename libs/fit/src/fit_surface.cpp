@@ -333,6 +333,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   const std::vector<std::uint32_t> perm = cell_order(shape, par);
   const std::vector<Vec3> ordered = permuted(points, perm);
   par.u = permuted(par.u, perm), par.v = permuted(par.v, perm);
+  const PointParameters initial_par = par;
   result.lambda = options.fair_auto ? 0.0 : options.fair;
   result.lambda_auto = options.fair_auto;
   Fitter fitter{ordered, options, result, false, {}, {}, {}, {}};
@@ -352,11 +353,22 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       surface = fitter.fit(shape, par, weights);
     } else {
       // Knots inserted where the error is largest may leave a span that the data no longer
-      // determine; that ends the refinement (with the last good fit), it is not a failure.
-      try {
-        surface = fitter.fit(shape, par, weights);
-      } catch (const Error& error) {
-        if (error.kind() != ErrorKind::Numerical) throw;
+      // determine. The feet of the last net may have drifted away from a sharp feature that net
+      // could not follow (1e6 Franke points from 8x8 stalled at 21x21, 2 poles without data,
+      // max 2x the tolerance): the refined net is retried from the initial parameters (then the
+      // tolerance is met at 25x25). If that fails too, the refinement ends with the last good
+      // fit; it is not a failure.
+      bool fitted = false;
+      for (int attempt = 0; attempt < 2 && !fitted; ++attempt) {
+        try {
+          if (attempt == 1) par = initial_par;
+          surface = fitter.fit(shape, par, weights);
+          fitted = true;
+        } catch (const Error& error) {
+          if (error.kind() != ErrorKind::Numerical) throw;
+        }
+      }
+      if (!fitted) {
         previous.refinements = result.refinements - 1;
         result = std::move(previous);
         break;
