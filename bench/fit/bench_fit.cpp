@@ -8,7 +8,9 @@
 //
 //   bench_fit stages [points=1000000] [ctrl=64] [repeats=3] [threads=0]
 //       the stages one by one: plane parametrization, assembly of the normal equations, factor +
-//       solve, one projection pass (closest points hinted by the previous parameters).
+//       solve, the warm-started solve of the next round, a converged projection pass (closest
+//       points from the fit's parameters: a correction round) and one Newton step per point (the
+//       cost of a tangential step).
 //   bench_fit table [field=chirp|franke] [ctrl=64] [repeats=3] [threads=0]
 //                   [points...=100000 1000000 4000000]
 //       whole fit_surface calls, each in a child process (so that its peak resident memory is its
@@ -95,9 +97,14 @@ int stages(size_t m, int ctrl, int repeats, int threads) {
   std::stable_sort(points.begin(), points.end(),
                    [&](const Vec3& a, const Vec3& b) { return cell(a) < cell(b); });
   const nurbs::BSplineSurface shape = bicubic_shape(ctrl);
-  const char* names[] = {"plane parametrization", "normal equations (assembly)",
-                         "factor + solve (3 rhs)", "closest points (one pass, hinted)"};
-  Timing t[4];
+  const char* names[] = {"plane parametrization",
+                         "normal equations (assembly)",
+                         "factor + solve (3 rhs)",
+                         "warm solve (CG, previous factor)",
+                         "closest points, converged (a round)",
+                         "one Newton step per point (~tangential)"};
+  const int stages = 6;
+  Timing t[stages];
   for (int r = 0; r < repeats; ++r) {
     PlaneParameters plane;
     timed(t[0], [&] { plane = plane_parameters(points); });
@@ -108,13 +115,19 @@ int stages(size_t m, int ctrl, int repeats, int threads) {
     });
     nurbs::BSplineSurface s;
     timed(t[2], [&] { s = lsq->solve(0); });
-    ClosestPoints cp = project_points(s, points, plane.parameters, false, threads);
-    // The pass of a correction round: hinted by the previous round's feet.
-    timed(t[3], [&] { cp = project_points(s, points, cp.parameters, false, threads); });
+    // The pass of a correction round: from the parameters the fit used to the converged feet.
+    ClosestPoints cp;
+    timed(t[4], [&] { cp = project_points(s, points, plane.parameters, false, threads); });
+    // Hinted by the feet themselves, Newton takes one step per point: what Hoschek's tangential
+    // step (one first-order update) would cost, without the distance it leaves unconverged.
+    timed(t[5], [&] { (void)project_points(s, points, cp.parameters, false, threads); });
+    // The refit with the corrected parameters, warm-started from this fit's factor and poles.
+    LeastSquaresFit next(shape, points, cp.parameters, {}, threads);
+    timed(t[3], [&] { (void)next.solve_near(0, *lsq, s); });
   }
-  std::printf("  %-36s %9s %9s %12s\n", "stage", "wall s", "cpu s", "cpu us/point");
-  for (int i = 0; i < 4; ++i)
-    std::printf("  %-36s %9.3f %9.3f %12.3f\n", names[i], t[i].wall, t[i].cpu,
+  std::printf("  %-40s %9s %9s %12s\n", "stage", "wall s", "cpu s", "cpu us/point");
+  for (int i = 0; i < stages; ++i)
+    std::printf("  %-40s %9.3f %9.3f %12.3f\n", names[i], t[i].wall, t[i].cpu,
                 1e6 * t[i].cpu / double(m));
   std::printf("  peak resident memory %.1f MB\n", peak_mb());
   print_load();
@@ -174,39 +187,50 @@ std::string self_path() {
   return n > 0 ? std::string(buf, size_t(n)) : std::string("bench_fit");
 }
 
+// With BENCH_FIT_BASELINE=EXE (a bench_fit built from another commit), every configuration also
+// runs that executable's "one" mode, interleaved with this one's: a before/after table under the
+// same load.
 int table(const std::string& field, int ctrl, int repeats, int threads, std::vector<size_t> sizes) {
   std::printf("bench_fit table: %s points, %dx%d bicubic, plane, threads %d (hardware %u), "
               "fit_surface in a child process, min of %d interleaved runs\n",
               field.c_str(), ctrl, ctrl, threads, std::thread::hardware_concurrency(), repeats);
   print_load();
-  const std::string self = self_path();
+  std::vector<std::pair<std::string, std::string>> codes{{"this", self_path()}};
+  if (const char* baseline = std::getenv("BENCH_FIT_BASELINE"))
+    codes.insert(codes.begin(), {"baseline", baseline});
   struct Cell {
     Timing t;
     ChildResult last;
     double mb = 0;
   };
-  std::vector<Cell> cells(sizes.size() * 2);
+  const int iterations[2] = {0, 3};
+  auto index = [&](size_t code, size_t s, int it) { return (code * sizes.size() + s) * 2 + it; };
+  std::vector<Cell> cells(codes.size() * sizes.size() * 2);
   for (int r = 0; r < repeats; ++r)
     for (size_t s = 0; s < sizes.size(); ++s)
-      for (int it : {0, 3}) {
-        const ChildResult c =
-            run_child(self, field + " " + std::to_string(sizes[s]) + " " + std::to_string(ctrl) +
-                                " " + std::to_string(it) + " " + std::to_string(threads));
-        Cell& cell = cells[2 * s + (it ? 1 : 0)];
-        if (!c.ok) continue;
-        cell.t.add(c.wall, c.cpu);
-        cell.mb = std::max(cell.mb, c.mb);
-        cell.last = c;
-      }
-  std::printf("  %9s %11s %8s %8s %11s %11s %9s %5s %10s\n", "points", "iterations", "wall s",
-              "cpu s", "wall us/pt", "cpu us/pt", "peak MB", "corr", "rms");
+      for (int it = 0; it < 2; ++it)
+        for (size_t code = 0; code < codes.size(); ++code) {
+          const ChildResult c =
+              run_child(codes[code].second,
+                        field + " " + std::to_string(sizes[s]) + " " + std::to_string(ctrl) + " " +
+                            std::to_string(iterations[it]) + " " + std::to_string(threads));
+          Cell& cell = cells[index(code, s, it)];
+          if (!c.ok) continue;
+          cell.t.add(c.wall, c.cpu);
+          cell.mb = std::max(cell.mb, c.mb);
+          cell.last = c;
+        }
+  std::printf("  %-9s %9s %11s %8s %8s %11s %11s %9s %5s %10s\n", "code", "points", "iterations",
+              "wall s", "cpu s", "wall us/pt", "cpu us/pt", "peak MB", "corr", "rms");
   for (size_t s = 0; s < sizes.size(); ++s)
-    for (int it : {0, 3}) {
-      const Cell& c = cells[2 * s + (it ? 1 : 0)];
-      std::printf("  %9zu %11d %8.3f %8.3f %11.3f %11.3f %9.1f %5d %10.3g\n", sizes[s], it,
-                  c.t.wall, c.t.cpu, 1e6 * c.t.wall / double(sizes[s]),
-                  1e6 * c.t.cpu / double(sizes[s]), c.mb, c.last.corrections, c.last.rms);
-    }
+    for (int it = 0; it < 2; ++it)
+      for (size_t code = 0; code < codes.size(); ++code) {
+        const Cell& c = cells[index(code, s, it)];
+        std::printf("  %-9s %9zu %11d %8.3f %8.3f %11.3f %11.3f %9.1f %5d %10.3g\n",
+                    codes[code].first.c_str(), sizes[s], iterations[it], c.t.wall, c.t.cpu,
+                    1e6 * c.t.wall / double(sizes[s]), 1e6 * c.t.cpu / double(sizes[s]), c.mb,
+                    c.last.corrections, c.last.rms);
+      }
   print_load();
   return 0;
 }

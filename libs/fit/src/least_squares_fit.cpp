@@ -88,13 +88,23 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
     const size_t rows = size_t((spans_v - colour + lv - 1) / lv);
     parallel_blocks(rows, 1, threads, [&](size_t row, size_t, size_t) {
       const int sv = colour + int(row) * lv;
-      std::vector<double> gram(size_t(local) * local), rl(size_t(local) * 3);
-      double bu[nurbs::kMaxDegree + 1], bv[nurbs::kMaxDegree + 1],
-          b[(nurbs::kMaxDegree + 1) * (nurbs::kMaxDegree + 1)];
+      // The Gram block is a sum of Kronecker products: G[(r,c),(r2,c2)] = sum w U[r,r2] V[c,c2]
+      // with U = bu bu^T, V = bv bv^T symmetric, so (p+1)(p+2)/2 x (q+1)(q+2)/2 sums (100 for a
+      // bicubic) hold it all, not (p+1)^2 (q+1)^2 (256).
+      const int pu = lu * (lu + 1) / 2, pv = lv * (lv + 1) / 2;
+      std::vector<double> acc(size_t(pu) * pv), rl(size_t(local) * 3);
+      int pair_u[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
+      int pair_v[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
+      for (int r = 0, e = 0; r < lu; ++r)
+        for (int r2 = r; r2 < lu; ++r2, ++e) pair_u[r][r2] = pair_u[r2][r] = e;
+      for (int c = 0, e = 0; c < lv; ++c)
+        for (int c2 = c; c2 < lv; ++c2, ++e) pair_v[c][c2] = pair_v[c2][c] = e;
+      double bu[nurbs::kMaxDegree + 1], bv[nurbs::kMaxDegree + 1];
+      std::vector<double> uu(static_cast<size_t>(pu)), vv(static_cast<size_t>(pv));
       for (int su = 0; su < spans_u; ++su) {
         const size_t cell = size_t(su) + size_t(spans_u) * sv;
         if (start[cell] == start[cell + 1]) continue;
-        std::fill(gram.begin(), gram.end(), 0.0);
+        std::fill(acc.begin(), acc.end(), 0.0);
         std::fill(rl.begin(), rl.end(), 0.0);
         for (std::uint32_t o = start[cell]; o < start[cell + 1]; ++o) {
           const size_t k = order[o];
@@ -102,16 +112,21 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
           if (w == 0) continue;
           nurbs::basis_derivatives(p, shape.knots_u, su + p, parameters.u[k], 0, bu);
           nurbs::basis_derivatives(q, shape.knots_v, sv + q, parameters.v[k], 0, bv);
-          for (int c = 0; c < lv; ++c)
-            for (int r = 0; r < lu; ++r) b[r + lu * c] = bu[r] * bv[c];
-          const Vec3 d = points[k] - centroid_;
-          for (int i = 0; i < local; ++i) {
-            const double wb = w * b[i];
-            double* row_i = gram.data() + size_t(i) * local;
-            for (int j = 0; j < local; ++j) row_i[j] += wb * b[j];
-            rl[3 * size_t(i)] += wb * d.x, rl[3 * size_t(i) + 1] += wb * d.y;
-            rl[3 * size_t(i) + 2] += wb * d.z;
+          for (int r = 0, e = 0; r < lu; ++r)
+            for (int r2 = r; r2 < lu; ++r2, ++e) uu[size_t(e)] = w * bu[r] * bu[r2];
+          for (int c = 0, e = 0; c < lv; ++c)
+            for (int c2 = c; c2 < lv; ++c2, ++e) vv[size_t(e)] = bv[c] * bv[c2];
+          for (int e = 0; e < pu; ++e) {
+            double* row = acc.data() + size_t(e) * pv;
+            for (int f = 0; f < pv; ++f) row[f] += uu[size_t(e)] * vv[size_t(f)];
           }
+          const Vec3 d = points[k] - centroid_;
+          for (int c = 0; c < lv; ++c)
+            for (int r = 0; r < lu; ++r) {
+              const double wb = w * bu[r] * bv[c];
+              double* rr = rl.data() + 3 * size_t(r + lu * c);
+              rr[0] += wb * d.x, rr[1] += wb * d.y, rr[2] += wb * d.z;
+            }
         }
         for (int c = 0; c < lv; ++c)
           for (int r = 0; r < lu; ++r) {
@@ -120,7 +135,7 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
             for (int c2 = 0; c2 < lv; ++c2)
               for (int r2 = 0; r2 < lu; ++r2)
                 band_row[(c2 - c + q) * bw_u + (r2 - r + p)] +=
-                    gram[size_t(i) * local + r2 + lu * c2];
+                    acc[size_t(pair_u[r][r2]) * pv + size_t(pair_v[c][c2])];
             for (int x = 0; x < 3; ++x) rhs_band[3 * size_t(a) + x] += rl[3 * size_t(i) + x];
           }
       }
@@ -129,21 +144,24 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
   rhs_.setZero(n_, 3);
   for (int a = 0; a < n_; ++a)
     for (int c = 0; c < 3; ++c) rhs_(a, c) = rhs_band[3 * size_t(a) + c];
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(total.size());
+  // Column a of N (compressed, rows ascending) from band row a: N is exactly symmetric (the
+  // cell sums above are shared by (a, a2) and (a2, a)), and the band offsets in (dj, di) order
+  // give increasing rows a2 = a + di + nu dj, |di| <= p < nu.
+  normal_.resize(n_, n_);
+  normal_.reserve(Eigen::Index(total.size()));
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const int a = i + nu * j;
+      normal_.startVec(a);
       for (int dj = -q; dj <= q; ++dj)
         for (int di = -p; di <= p; ++di) {
           const int i2 = i + di, j2 = j + dj;
           if (i2 < 0 || i2 >= nu || j2 < 0 || j2 >= nv) continue;
-          const double value = total[size_t(a) * width + (dj + q) * bw_u + (di + p)];
-          entries.emplace_back(a, i2 + nu * j2, value);
+          normal_.insertBack(i2 + nu * j2, a) =
+              total[size_t(a) * width + (dj + q) * bw_u + (di + p)];
         }
     }
-  normal_.resize(n_, n_);
-  normal_.setFromTriplets(entries.begin(), entries.end());
+  normal_.finalize();
 }
 
 LeastSquaresFit::~LeastSquaresFit() = default;

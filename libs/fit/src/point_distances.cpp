@@ -134,10 +134,19 @@ bool newton_foot(const PowerForm<P, Q>& form, Vec3 p, double& u, double& v, doub
       dv = -gv / hvv;
     }
     const double nu = std::clamp(u + du, lo_u, hi_u), nv = std::clamp(v + dv, lo_v, hi_v);
-    const bool small = std::abs(nu - u) <= tol && std::abs(nv - v) <= tol;
-    if (small) {
+    const double step = std::max(std::abs(nu - u), std::abs(nv - v));
+    if (step <= tol) {
       distance = std::sqrt(f);
       return f <= start * (1 + 1e-12);
+    }
+    // Quadratic convergence: after a step below 1e-7 the next would be ~1e-14. Take it and the
+    // distance of the linear model r + S_u du + S_v dv (its error, |S_uu| du^2 / 2 ~ 1e-14, is far
+    // below any fit's distances) instead of another evaluation: a third fewer per point.
+    if (step <= 1e-7 * (hi_u - lo_u)) {
+      const Vec3 rn = r + (nu - u) * d.s_u + (nv - v) * d.s_v;
+      const double fn = dot(rn, rn);
+      u = nu, v = nv, distance = std::sqrt(fn);
+      return fn <= start * (1 + 1e-12);
     }
     u = nu, v = nv;
   }

@@ -30,7 +30,11 @@
 // degrees or net sizes; --param surface without a base. Numerical (exit 4): an ill-conditioned
 // system without fairing (the message advises --fair, fewer poles, --knots data).
 // Cost: dominated by steps 3-4, O(m (p+1)^2 (q+1)^2) per fit and a few surface evaluations per
-// point per projection, both parallel over `threads`.
+// point per projection, both parallel over `threads`; the points are processed in the order of
+// their initial knot-span cells (sorted once, results returned in input order). A correction
+// round = one assembly, a warm-started solve (least_squares_fit.h solve_near) and a converged
+// closest-point projection (needed anyway for the distances it reports).
+// Progress: options.on_progress is called after every fit (FitProgress).
 // See also: fit_report.h (patch file, residuals, JSON summary), docs/tools/sg-fit.md.
 #pragma once
 

@@ -5,11 +5,16 @@
 // hints). Out: ClosestPoints, per point the projected (u,v) (the corrected parameters: Newton
 // closest-point parameter correction, Hoschek & Lasser 1993 §4.4 / Piegl & Tiller §6.1), the
 // distance (model units, >= 0) and, with `signed_distance`, the distance signed by the side of
-// S_u x S_v the point lies on. Projection: nurbs::project_point hinted by the current parameters
-// (the robust start is its own fallback).
+// S_u x S_v the point lies on. Projection: for a bicubic non-rational surface (every default
+// fit) Newton from the hint on the surface's power form per knot-span cell (S and its first and
+// second derivatives by two Horner passes), to a step of 1e-12; nurbs::project_point hinted by
+// the current parameters (its robust start the fallback) where that does not converge or ends
+// farther than the hint, and for other degrees.
 // error_stats: RMS, max, mean and 95th percentile (nearest-rank) of distances.
 // noexcept apart from allocation. Cost: a few surface evaluations per point, parallel over fixed
-// blocks (`threads`, 0 = all cores); the result does not depend on the thread count.
+// blocks (`threads`, 0 = all cores); the result does not depend on the thread count. Measured
+// (bench_fit stages, 1e6 points, 64x64): 0.13 s CPU from the fit's parameters to the converged
+// feet, 0.07 s for one Newton step per point (hinted by the feet).
 // See also: nurbs/project.h, fit_surface.h.
 #pragma once
 
