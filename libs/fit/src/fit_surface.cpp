@@ -78,9 +78,9 @@ bool noise_dominated(const nurbs::BSplineSurface& fitted, const std::vector<Vec3
   coarse.knots_u = uniform_knots(coarse.degree_u, coarse.poles_u);
   coarse.knots_v = uniform_knots(coarse.degree_v, coarse.poles_v);
   coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
-  // Every s-th point, at most 64 per pole of the fit (the points are in cell order, so the
-  // sample covers the domain evenly): the test needs m >> n, not all of m.
-  const size_t stride = std::max<size_t>(1, points.size() / (64 * fitted.poles.size()));
+  // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
+  // the sample covers the domain evenly): the test needs m >> n, not all of m.
+  const size_t stride = std::max<size_t>(1, points.size() / (32 * coarse.poles.size()));
   std::vector<Vec3> sample;
   PointParameters sample_par;
   std::vector<double> sample_w;

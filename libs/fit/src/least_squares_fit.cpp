@@ -69,6 +69,7 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
   const int spans_u = nu - p, spans_v = nv - q, lu = p + 1, lv = q + 1, local = lu * lv;
   std::vector<std::uint32_t> cell_of(m), start(size_t(spans_u) * spans_v + 1, 0), order(m);
   const SpanFinder span_u(p, shape.knots_u, nu), span_v(q, shape.knots_v, nv);
+  const SpanBasis basis_u(p, shape.knots_u, nu), basis_v(q, shape.knots_v, nv);
   parallel_blocks(m, 65536, threads, [&](size_t, size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
       const int su = span_u(parameters.u[k]) - p;
@@ -110,8 +111,8 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
           const size_t k = order[o];
           const double w = weights.empty() ? 1.0 : weights[k];
           if (w == 0) continue;
-          nurbs::basis_derivatives(p, shape.knots_u, su + p, parameters.u[k], 0, bu);
-          nurbs::basis_derivatives(q, shape.knots_v, sv + q, parameters.v[k], 0, bv);
+          basis_u.values(su, parameters.u[k], bu);
+          basis_v.values(sv, parameters.v[k], bv);
           for (int r = 0, e = 0; r < lu; ++r)
             for (int r2 = r; r2 < lu; ++r2, ++e) uu[size_t(e)] = w * bu[r] * bu[r2];
           for (int c = 0, e = 0; c < lv; ++c)
@@ -219,34 +220,40 @@ nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
 }
 
 bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
-  // Preconditioned CG per column; the preconditioner is the factorization at hand (this system's
-  // own, or a nearby one's). Converged at a residual of 1e-13 of the right-hand side.
-  for (Eigen::Index c = 0; c < b.cols(); ++c) {
-    const double target = 1e-13 * b.col(c).norm();
-    Eigen::VectorXd xc = x.col(c);
-    Eigen::VectorXd r = b.col(c) - system_ * xc;
-    if (r.norm() <= target) continue;
-    Eigen::VectorXd z = factor_->ldlt.solve(r), d = z;
-    double rz = r.dot(z);
-    bool done = false;
-    for (int it = 0; it < 30 && !done; ++it) {
-      const Eigen::VectorXd ad = system_ * d;
-      const double dad = d.dot(ad);
+  // Preconditioned CG on all columns at once (one triangular solve pair serves them all); the
+  // preconditioner is the factorization at hand (this system's own, or a nearby one's).
+  // Converged at a residual of 1e-13 of the right-hand side, column by column.
+  const Eigen::Index cols = b.cols();
+  Eigen::ArrayXd target = 1e-13 * b.colwise().norm().transpose().array();
+  Eigen::MatrixXd r = b - system_ * x;
+  auto converged = [&]() {
+    for (Eigen::Index c = 0; c < cols; ++c)
+      if (r.col(c).norm() > target(c)) return false;
+    return true;
+  };
+  if (converged()) return true;
+  Eigen::MatrixXd z = factor_->ldlt.solve(r), d = z;
+  Eigen::ArrayXd rz(cols);
+  for (Eigen::Index c = 0; c < cols; ++c) rz(c) = r.col(c).dot(z.col(c));
+  for (int it = 0; it < 30; ++it) {
+    const Eigen::MatrixXd ad = system_ * d;
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const double dad = d.col(c).dot(ad.col(c));
+      if (r.col(c).norm() <= target(c)) continue; // this column is done: leave it
       if (!(dad > 0)) return false;
-      const double alpha = rz / dad;
-      xc += alpha * d;
-      r -= alpha * ad;
-      done = r.norm() <= target;
-      if (done) break;
-      z = factor_->ldlt.solve(r);
-      const double rz_next = r.dot(z);
-      d = z + (rz_next / rz) * d;
-      rz = rz_next;
+      const double alpha = rz(c) / dad;
+      x.col(c) += alpha * d.col(c);
+      r.col(c) -= alpha * ad.col(c);
     }
-    if (!done) return false;
-    x.col(c) = xc;
+    if (converged()) return true;
+    z = factor_->ldlt.solve(r);
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const double next = r.col(c).dot(z.col(c));
+      d.col(c) = z.col(c) + (rz(c) > 0 ? next / rz(c) : 0.0) * d.col(c);
+      rz(c) = next;
+    }
   }
-  return true;
+  return false;
 }
 
 nurbs::BSplineSurface LeastSquaresFit::solve_near(double lambda, const LeastSquaresFit& previous,

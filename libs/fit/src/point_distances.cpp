@@ -23,9 +23,7 @@ public:
   explicit PowerForm(const nurbs::BSplineSurface& s)
       : s_(s), span_u_(P, s.knots_u, s.poles_u), span_v_(Q, s.knots_v, s.poles_v) {
     su_ = s.poles_u - P, sv_ = s.poles_v - Q;
-    std::vector<double> tu(size_t(su_) * (P + 1) * (P + 1)), tv(size_t(sv_) * (Q + 1) * (Q + 1));
-    taylor<P>(s.knots_u, su_, tu);
-    taylor<Q>(s.knots_v, sv_, tv);
+    const SpanBasis tu(P, s.knots_u, s.poles_u), tv(Q, s.knots_v, s.poles_v);
     coef_.assign(size_t(su_) * sv_ * (P + 1) * (Q + 1), Vec3{});
     for (int j = 0; j < sv_; ++j)
       for (int i = 0; i < su_; ++i) {
@@ -35,9 +33,7 @@ public:
             Vec3 sum;
             for (int cc = 0; cc <= Q; ++cc)
               for (int r = 0; r <= P; ++r)
-                sum += (tu[(size_t(i) * (P + 1) + r) * (P + 1) + a] *
-                        tv[(size_t(j) * (Q + 1) + cc) * (Q + 1) + b]) *
-                       s.pole(i + r, j + cc);
+                sum += (tu.coefficient(i, r, a) * tv.coefficient(j, cc, b)) * s.pole(i + r, j + cc);
             c[a + (P + 1) * b] = sum;
           }
       }
@@ -74,25 +70,6 @@ public:
   }
 
 private:
-  // tay[(span * (D+1) + r) * (D+1) + a] = N_{span+r}^(a)(knot[span + D]) / a!, the right-sided
-  // derivatives at the start of span (the first of its D+1 basis functions is N_span).
-  template <int D>
-  static void taylor(const std::vector<double>& knots, int spans, std::vector<double>& tay) {
-    double ders[(D + 1) * (D + 1)];
-    const int poles = spans + D;
-    for (int i = 0; i < spans; ++i) {
-      const double a = knots[size_t(i) + D];
-      nurbs::basis_derivatives(D, knots, i + D, a, D, ders);
-      double factorial = 1;
-      for (int k = 0; k <= D; ++k) {
-        if (k > 0) factorial *= k;
-        for (int r = 0; r <= D; ++r)
-          tay[(size_t(i) * (D + 1) + r) * (D + 1) + k] = ders[k * (D + 1) + r] / factorial;
-      }
-    }
-    (void)poles;
-  }
-
   const nurbs::BSplineSurface& s_;
   SpanFinder span_u_, span_v_;
   int su_ = 0, sv_ = 0;
