@@ -6,12 +6,16 @@
 #include "surfgrid/fit/least_squares_fit.h"
 #include "surfgrid/fit/mesh_parameters.h"
 #include "surfgrid/fit/plane_parameters.h"
+#include "surfgrid/fit/span_finder.h"
 #include "surfgrid/fit/structured_parameters.h"
 #include "surfgrid/fit/surface_parameters.h"
 #include "surfgrid/nurbs/basis.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 
 namespace sg::fit {
 namespace {
@@ -22,28 +26,166 @@ std::vector<double> normalized_knots(const std::vector<double>& k, double first,
   return out;
 }
 
+// The order of the points by the knot-span cell of their parameters (a stable counting sort).
+// Point counts are far below 2^32 (4e9 points would be ~100 GB of coordinates).
+std::vector<std::uint32_t> cell_order(const nurbs::BSplineSurface& shape,
+                                      const PointParameters& par) {
+  const int su = shape.poles_u - shape.degree_u, sv = shape.poles_v - shape.degree_v;
+  std::vector<std::uint32_t> cell(par.size()), start(size_t(su) * sv + 1, 0), order(par.size());
+  const SpanFinder span_u(shape.degree_u, shape.knots_u, shape.poles_u);
+  const SpanFinder span_v(shape.degree_v, shape.knots_v, shape.poles_v);
+  for (size_t k = 0; k < par.size(); ++k) {
+    const int i = span_u(par.u[k]), j = span_v(par.v[k]);
+    cell[k] = std::uint32_t((i - shape.degree_u) + su * (j - shape.degree_v));
+    ++start[cell[k] + 1];
+  }
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  for (size_t k = 0; k < par.size(); ++k) order[start[cell[k]]++] = std::uint32_t(k);
+  return order;
+}
+
+template <class T>
+std::vector<T> permuted(const std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(order.size());
+  for (size_t k = 0; k < order.size(); ++k) out[k] = values[order[k]];
+  return out;
+}
+
+// Back to the input order: out[order[k]] = in[k] for every per-point vector of the result.
+void unpermute(FitResult& r, const std::vector<std::uint32_t>& order) {
+  auto back = [&](std::vector<double>& values) {
+    if (values.size() != order.size()) return;
+    std::vector<double> out(values.size());
+    for (size_t k = 0; k < order.size(); ++k) out[order[k]] = values[k];
+    values.swap(out);
+  };
+  back(r.parameters.u), back(r.parameters.v), back(r.closest.parameters.u);
+  back(r.closest.parameters.v), back(r.closest.distance), back(r.closest.signed_distance);
+  back(r.weights);
+}
+
+// Whether the residuals of a fit are mostly noise rather than approximation error: the same data
+// fitted with half the spans per direction (uniform knots) leave a residual sum hardly larger
+// (noise: the ratio is (m - n/4)/(m - n) or so) or many times larger (a degree-p fit's
+// approximation error falls like h^(p+1), 16x in the sum for a cubic); the split is at 4x. A
+// coarse net that the data cannot determine counts as "not noise" (the raw correction, as before).
+bool noise_dominated(const nurbs::BSplineSurface& fitted, const std::vector<Vec3>& points,
+                     const PointParameters& par, const std::vector<double>& weights, int threads) {
+  nurbs::BSplineSurface coarse;
+  coarse.degree_u = fitted.degree_u, coarse.degree_v = fitted.degree_v;
+  coarse.poles_u = std::max(1, (fitted.poles_u - fitted.degree_u) / 2) + fitted.degree_u;
+  coarse.poles_v = std::max(1, (fitted.poles_v - fitted.degree_v) / 2) + fitted.degree_v;
+  coarse.knots_u = uniform_knots(coarse.degree_u, coarse.poles_u);
+  coarse.knots_v = uniform_knots(coarse.degree_v, coarse.poles_v);
+  coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
+  // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
+  // the sample covers the domain evenly): the test needs m >> n, not all of m.
+  const size_t stride = std::max<size_t>(1, points.size() / (32 * coarse.poles.size()));
+  std::vector<Vec3> sample;
+  PointParameters sample_par;
+  std::vector<double> sample_w;
+  for (size_t k = 0; k < points.size(); k += stride) {
+    sample.push_back(points[k]), sample_par.u.push_back(par.u[k]), sample_par.v.push_back(par.v[k]);
+    if (!weights.empty()) sample_w.push_back(weights[k]);
+  }
+  try {
+    LeastSquaresFit lsq(coarse, sample, sample_par, sample_w, threads);
+    return lsq.weighted_residual_sum(lsq.solve(0)) < 4 * lsq.weighted_residual_sum(fitted);
+  } catch (const Error& error) {
+    if (error.kind() != ErrorKind::Numerical) throw;
+    return false;
+  }
+}
+
 // The fit of one shape with the given parameters and weights; lambda chosen by GCV on first use.
+// Keeps the last fit's normal equations (and its own copy of the parameters and weights they
+// refer to) for the parameter correction.
 struct Fitter {
   const std::vector<Vec3>& points;
   const FitOptions& options;
   FitResult& result;
   bool lambda_chosen = false;
+  PointParameters par_;
+  std::vector<double> weights_;
+  std::unique_ptr<LeastSquaresFit> lsq_;
+  nurbs::BSplineSurface last_; // the last fit
+  bool smooth_correction = false;
 
+  // A refit of the same shape after a correction round is warm-started from the last fit
+  // (solve_near: conjugate gradients preconditioned by the last factorization).
   nurbs::BSplineSurface fit(const nurbs::BSplineSurface& shape, const PointParameters& par,
                             const std::vector<double>& weights) {
-    LeastSquaresFit lsq(shape, points, par, weights, options.threads);
+    par_ = par, weights_ = weights;
+    auto lsq = std::make_unique<LeastSquaresFit>(shape, points, par_, weights_, options.threads);
     nurbs::BSplineSurface s;
     if (options.fair_auto && !lambda_chosen) {
-      FairingChoice choice = choose_fairing(lsq);
+      FairingChoice choice = choose_fairing(*lsq);
       result.lambda = choice.lambda;
       result.gcv = choice.gcv;
       lambda_chosen = true;
       s = std::move(choice.surface);
+    } else if (lsq_ && last_.poles_u == shape.poles_u && last_.poles_v == shape.poles_v) {
+      s = lsq->solve_near(result.lambda, *lsq_, last_);
     } else {
-      s = lsq.solve(result.lambda);
+      s = lsq->solve(result.lambda);
     }
-    result.pivot_ratio = lsq.pivot_ratio();
+    lsq_ = std::move(lsq);
+    last_ = s;
+    result.pivot_ratio = lsq_->pivot_ratio();
     return s;
+  }
+
+  // Parameter correction of the last fit (Hoschek & Lasser 1993 §4.4): every point moves to its
+  // closest-point foot, or, with `smooth_correction`, by the smoothed shift to its foot (see
+  // noise_dominated). On noisy data the raw feet chase the noise: every residual becomes
+  // orthogonal, and orthogonal fitting of noisy points is biased towards the convex side (20,000
+  // noisy Franke points came out 1.6x farther from the true surface after 3 corrections than with
+  // none, bench_fit_noise). The shift smoothed by a least-squares fit in the fit's own spline
+  // space and shrunk by its signal share (shrinkage) keeps what a systematic parametrization
+  // error contributes and averages the noise away. An outlier (robust weight below 0.5) keeps its
+  // parameters or, smoothed, gives no shift of its own and follows the field.
+  PointParameters corrected(const PointParameters& feet, const std::vector<double>& robust_w) {
+    auto outlier = [&](size_t k) { return !robust_w.empty() && robust_w[k] < 0.5; };
+    if (!smooth_correction) {
+      PointParameters out = feet;
+      for (size_t k = 0; k < feet.size(); ++k)
+        if (outlier(k)) out.u[k] = par_.u[k], out.v[k] = par_.v[k];
+      return out;
+    }
+    const size_t m = feet.size();
+    std::vector<double> du(m), dv(m);
+    for (size_t k = 0; k < m; ++k) {
+      du[k] = outlier(k) ? 0.0 : feet.u[k] - par_.u[k];
+      dv[k] = outlier(k) ? 0.0 : feet.v[k] - par_.v[k];
+    }
+    const std::vector<double> raw_u = du, raw_v = dv;
+    lsq_->smooth(du, dv);
+    const double gain_u = shrinkage(raw_u, du), gain_v = shrinkage(raw_v, dv);
+    PointParameters out = par_;
+    for (size_t k = 0; k < m; ++k) {
+      out.u[k] = std::clamp(par_.u[k] + gain_u * du[k], 0.0, 1.0);
+      out.v[k] = std::clamp(par_.v[k] + gain_v * dv[k], 0.0, 1.0);
+    }
+    return out;
+  }
+
+  // The share of a smoothed shift field that is signal, not noise (a Wiener / James-Stein factor):
+  // with s^2 the variance of the raw shifts about the smoothed field (m - n degrees of freedom),
+  // noise alone gives the smoothed field an energy of about n s^2 (n poles); the factor is
+  // max(0, 1 - n s^2 / |smoothed|^2). On a height field with its own (x,y) as parameters the
+  // shifts are noise and the correction vanishes; a systematic parametrization error keeps ~1.
+  double shrinkage(const std::vector<double>& raw, const std::vector<double>& smoothed) const {
+    double signal = 0, residual = 0, weight = 0;
+    for (size_t k = 0; k < raw.size(); ++k) {
+      const double w = weights_.empty() ? 1.0 : weights_[k];
+      signal += w * smoothed[k] * smoothed[k];
+      residual += w * (raw[k] - smoothed[k]) * (raw[k] - smoothed[k]);
+      weight += w;
+    }
+    const double n = double(lsq_->pole_count()), m = double(raw.size());
+    if (!(signal > 0) || !(m > n)) return 0.0;
+    const double noise = n * residual / (m - n);
+    return std::max(0.0, 1.0 - noise / signal);
   }
 };
 
@@ -79,7 +221,19 @@ int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointPara
 FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const FitBase* base) {
   const std::vector<Vec3>& points = cloud.points;
   const std::string& src = options.source;
+  const auto started = std::chrono::steady_clock::now();
   FitResult result;
+  int fits = 0;
+  auto progress = [&](const nurbs::BSplineSurface& s, const ErrorStats& e) {
+    ++fits;
+    if (!options.on_progress) return;
+    FitProgress f;
+    f.fits = fits, f.corrections = result.corrections, f.robust_rounds = result.robust_rounds;
+    f.refinements = result.refinements, f.poles_u = s.poles_u, f.poles_v = s.poles_v;
+    f.rms = e.rms, f.max = e.max;
+    f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    options.on_progress(f);
+  };
   // ---- checks of user input
   if (options.degree_u < 1 || options.degree_v < 1 || options.degree_u > nurbs::kMaxDegree ||
       options.degree_v > nurbs::kMaxDegree)
@@ -173,10 +327,16 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   shape.poles.assign(poles, Vec3{});
   nurbs::validate(shape, "fit shape");
 
-  // ---- 3-6. fit, correct, reweight, refine
+  // ---- 3-6. fit, correct, reweight, refine, on the points in the order of their knot-span
+  // cells (the assembly groups them by cell, and reading them in random order costs a few cache
+  // misses per point: 1e6 scattered points assembled 4x slower). Undone on return.
+  const std::vector<std::uint32_t> perm = cell_order(shape, par);
+  const std::vector<Vec3> ordered = permuted(points, perm);
+  par.u = permuted(par.u, perm), par.v = permuted(par.v, perm);
+  const PointParameters initial_par = par;
   result.lambda = options.fair_auto ? 0.0 : options.fair;
   result.lambda_auto = options.fair_auto;
-  Fitter fitter{points, options, result};
+  Fitter fitter{ordered, options, result, false, {}, {}, {}, {}};
   const int max_u = options.max_ctrl_u > 0
                         ? options.max_ctrl_u
                         : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
@@ -193,20 +353,44 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       surface = fitter.fit(shape, par, weights);
     } else {
       // Knots inserted where the error is largest may leave a span that the data no longer
-      // determine; that ends the refinement (with the last good fit), it is not a failure.
-      try {
-        surface = fitter.fit(shape, par, weights);
-      } catch (const Error& error) {
-        if (error.kind() != ErrorKind::Numerical) throw;
+      // determine. The feet of the last net may have drifted away from a sharp feature that net
+      // could not follow (1e6 Franke points from 8x8 stalled at 21x21, 2 poles without data,
+      // max 2x the tolerance): the refined net is retried from the initial parameters (then the
+      // tolerance is met at 25x25). If that fails too, the refinement ends with the last good
+      // fit; it is not a failure.
+      bool fitted = false;
+      for (int attempt = 0; attempt < 2 && !fitted; ++attempt) {
+        try {
+          if (attempt == 1) par = initial_par;
+          surface = fitter.fit(shape, par, weights);
+          fitted = true;
+        } catch (const Error& error) {
+          if (error.kind() != ErrorKind::Numerical) throw;
+        }
+      }
+      if (!fitted) {
         previous.refinements = result.refinements - 1;
         result = std::move(previous);
         break;
       }
     }
     ClosestPoints cp =
-        project_points(surface, points, par, options.signed_distances, options.threads);
+        project_points(surface, ordered, par, options.signed_distances, options.threads);
     ErrorStats stats = error_stats(cp.distance);
+    progress(surface, stats);
+    // Plane and grid-line parameters are smooth maps of the points, so what the feet move beyond
+    // a smooth field is noise when the residuals are; mesh and surface parameters come from
+    // per-point projections and carry per-point errors that only the raw feet remove. Decided on
+    // the first fit of each net, or with --robust when the weights first settle (on the inliers).
+    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
+    auto choose_correction = [&](const nurbs::BSplineSurface& fitted) {
+      if (smooth_map && options.iterations > 0)
+        fitter.smooth_correction =
+            noise_dominated(fitted, ordered, fitter.par_, fitter.weights_, options.threads);
+      result.smooth_correction = fitter.smooth_correction;
+    };
     if (first_fit) result.before = stats;
+    if (!robust) choose_correction(surface);
     first_fit = false;
     result.history.push_back(stats);
     // With --robust, IRLS first runs with the parameters fixed until the weights settle: a
@@ -226,19 +410,18 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     for (;;) {
       const bool correct = corrections_left > 0 && weights_settled;
       if (!correct && !(robust && rounds_left > 0)) break;
-      // An outlier's foot point says nothing about where it belongs: it keeps its parameters
+      // An outlier's foot point says nothing about where it belongs: it gives no shift of its own
       // (with Huber, whose weights never reach 0, moving outliers sideways along a slope shrinks
-      // their residuals and so raises their weights). cp is replaced by this round's projection
-      // below, so its feet can be edited in place.
-      if (correct && robust)
-        for (size_t k = 0; k < cp.parameters.size(); ++k)
-          if (rw.weights[k] < 0.5) cp.parameters.u[k] = par.u[k], cp.parameters.v[k] = par.v[k];
-      const PointParameters& trial_par = correct ? cp.parameters : par;
+      // their residuals and so raises their weights).
+      PointParameters next;
+      if (correct) next = fitter.corrected(cp.parameters, robust ? rw.weights : weights);
+      const PointParameters& trial_par = correct ? next : par;
       const std::vector<double>& trial_w = robust ? rw.weights : weights;
       nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
       ClosestPoints trial_cp =
-          project_points(trial, points, trial_par, options.signed_distances, options.threads);
+          project_points(trial, ordered, trial_par, options.signed_distances, options.threads);
       ErrorStats trial_stats = error_stats(trial_cp.distance);
+      progress(trial, trial_stats);
       if (robust) {
         // IRLS: accept every round; stop when the weights settle.
         RobustWeights next = robust_weights(trial_cp.distance, options.robust);
@@ -255,6 +438,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
         --rounds_left;
         if (change < 1e-3 && !weights_settled) {
           weights_settled = true;
+          choose_correction(surface);
           if (corrections_left > 0 && rounds_left > 0) continue;
         }
         if (change < 1e-3 && corrections_left == 0) break;
@@ -293,6 +477,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     ++result.refinements;
   }
   if (robust) result.weights = weights;
+  unpermute(result, perm);
   return result;
 }
 

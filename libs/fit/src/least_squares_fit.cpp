@@ -2,6 +2,7 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/fit/parallel_blocks.h"
+#include "surfgrid/fit/span_finder.h"
 #include "surfgrid/fit/thin_plate_energy.h"
 #include "surfgrid/nurbs/basis.h"
 
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace sg::fit {
@@ -59,77 +61,139 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
   weight_sum_ = ws;
   centroid_ = ws > 0 ? Vec3{cx / ws, cy / ws, cz / ws} : Vec3{};
 
-  // ---- band assembly per block of points
-  const size_t block = std::max<size_t>(32768, m / 32 + 1);
-  const size_t blocks = (m + block - 1) / block;
-  std::vector<std::vector<double>> band(blocks), rhs(blocks);
-  parallel_blocks(m, block, threads, [&](size_t b, size_t first, size_t last) {
-    std::vector<double>& nb = band[b];
-    std::vector<double>& rb = rhs[b];
-    nb.assign(size_t(n_) * width, 0.0);
-    rb.assign(size_t(n_) * 3, 0.0);
-    PointBasis pb;
-    const int lu = p + 1, lv = q + 1;
+  // ---- band assembly per knot-span cell. The points are grouped by cell (a stable counting
+  // sort); each cell's (p+1)(q+1) x (p+1)(q+1) Gram block and right-hand side are summed in a
+  // small dense buffer (cache-resident, vectorizable) and scattered into the band once per cell.
+  // Cell rows j = c mod (q+1) touch disjoint pole rows, so they run in parallel, colour by
+  // colour: every band entry receives its contributions in the same order for any thread count.
+  const int spans_u = nu - p, spans_v = nv - q, lu = p + 1, lv = q + 1, local = lu * lv;
+  std::vector<std::uint32_t> cell_of(m), start(size_t(spans_u) * spans_v + 1, 0), order(m);
+  const SpanFinder span_u(p, shape.knots_u, nu), span_v(q, shape.knots_v, nv);
+  const SpanBasis basis_u(p, shape.knots_u, nu), basis_v(q, shape.knots_v, nv);
+  parallel_blocks(m, 65536, threads, [&](size_t, size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
-      const double w = weights.empty() ? 1.0 : weights[k];
-      if (w == 0) continue;
-      point_basis(shape, parameters.u[k], parameters.v[k], pb);
-      const Vec3 d = points[k] - centroid_;
-      for (int c = 0; c < lv; ++c)
-        for (int r = 0; r < lu; ++r) {
-          const double wb = w * pb.value[r + lu * c];
-          const int a = (pb.i0 + r) + nu * (pb.j0 + c);
-          rb[3 * size_t(a)] += wb * d.x;
-          rb[3 * size_t(a) + 1] += wb * d.y;
-          rb[3 * size_t(a) + 2] += wb * d.z;
-          double* row = nb.data() + size_t(a) * width;
-          for (int c2 = 0; c2 < lv; ++c2) {
-            double* diag = row + (c2 - c + q) * bw_u + (p - r);
-            const double* bv = pb.value + lu * c2;
-            for (int r2 = 0; r2 < lu; ++r2) diag[r2] += wb * bv[r2];
-          }
-        }
+      const int su = span_u(parameters.u[k]) - p;
+      const int sv = span_v(parameters.v[k]) - q;
+      cell_of[k] = std::uint32_t(su + spans_u * sv);
     }
   });
-  std::vector<double> total(size_t(n_) * width, 0.0);
-  rhs_.setZero(n_, 3);
-  for (size_t b = 0; b < blocks; ++b) {
-    for (size_t e = 0; e < total.size(); ++e) total[e] += band[b][e];
-    for (int a = 0; a < n_; ++a)
-      for (int c = 0; c < 3; ++c) rhs_(a, c) += rhs[b][3 * size_t(a) + c];
-    std::vector<double>().swap(band[b]);
+  for (size_t k = 0; k < m; ++k) ++start[cell_of[k] + 1];
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t k = 0; k < m; ++k) order[fill[cell_of[k]]++] = std::uint32_t(k);
   }
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(total.size());
+  std::vector<double> total(size_t(n_) * width, 0.0);
+  std::vector<double> rhs_band(size_t(n_) * 3, 0.0);
+  for (int colour = 0; colour < lv; ++colour) {
+    const size_t rows = size_t((spans_v - colour + lv - 1) / lv);
+    parallel_blocks(rows, 1, threads, [&](size_t row, size_t, size_t) {
+      const int sv = colour + int(row) * lv;
+      // The Gram block is a sum of Kronecker products: G[(r,c),(r2,c2)] = sum w U[r,r2] V[c,c2]
+      // with U = bu bu^T, V = bv bv^T symmetric, so (p+1)(p+2)/2 x (q+1)(q+2)/2 sums (100 for a
+      // bicubic) hold it all, not (p+1)^2 (q+1)^2 (256).
+      const int pu = lu * (lu + 1) / 2, pv = lv * (lv + 1) / 2;
+      std::vector<double> acc(size_t(pu) * pv), rl(size_t(local) * 3);
+      int pair_u[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
+      int pair_v[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
+      for (int r = 0, e = 0; r < lu; ++r)
+        for (int r2 = r; r2 < lu; ++r2, ++e) pair_u[r][r2] = pair_u[r2][r] = e;
+      for (int c = 0, e = 0; c < lv; ++c)
+        for (int c2 = c; c2 < lv; ++c2, ++e) pair_v[c][c2] = pair_v[c2][c] = e;
+      double bu[nurbs::kMaxDegree + 1], bv[nurbs::kMaxDegree + 1];
+      std::vector<double> uu(static_cast<size_t>(pu)), vv(static_cast<size_t>(pv));
+      for (int su = 0; su < spans_u; ++su) {
+        const size_t cell = size_t(su) + size_t(spans_u) * sv;
+        if (start[cell] == start[cell + 1]) continue;
+        std::fill(acc.begin(), acc.end(), 0.0);
+        std::fill(rl.begin(), rl.end(), 0.0);
+        for (std::uint32_t o = start[cell]; o < start[cell + 1]; ++o) {
+          const size_t k = order[o];
+          const double w = weights.empty() ? 1.0 : weights[k];
+          if (w == 0) continue;
+          basis_u.values(su, parameters.u[k], bu);
+          basis_v.values(sv, parameters.v[k], bv);
+          for (int r = 0, e = 0; r < lu; ++r)
+            for (int r2 = r; r2 < lu; ++r2, ++e) uu[size_t(e)] = w * bu[r] * bu[r2];
+          for (int c = 0, e = 0; c < lv; ++c)
+            for (int c2 = c; c2 < lv; ++c2, ++e) vv[size_t(e)] = bv[c] * bv[c2];
+          for (int e = 0; e < pu; ++e) {
+            double* row = acc.data() + size_t(e) * pv;
+            for (int f = 0; f < pv; ++f) row[f] += uu[size_t(e)] * vv[size_t(f)];
+          }
+          const Vec3 d = points[k] - centroid_;
+          for (int c = 0; c < lv; ++c)
+            for (int r = 0; r < lu; ++r) {
+              const double wb = w * bu[r] * bv[c];
+              double* rr = rl.data() + 3 * size_t(r + lu * c);
+              rr[0] += wb * d.x, rr[1] += wb * d.y, rr[2] += wb * d.z;
+            }
+        }
+        for (int c = 0; c < lv; ++c)
+          for (int r = 0; r < lu; ++r) {
+            const int i = r + lu * c, a = (su + r) + nu * (sv + c);
+            double* band_row = total.data() + size_t(a) * width;
+            for (int c2 = 0; c2 < lv; ++c2)
+              for (int r2 = 0; r2 < lu; ++r2)
+                band_row[(c2 - c + q) * bw_u + (r2 - r + p)] +=
+                    acc[size_t(pair_u[r][r2]) * pv + size_t(pair_v[c][c2])];
+            for (int x = 0; x < 3; ++x) rhs_band[3 * size_t(a) + x] += rl[3 * size_t(i) + x];
+          }
+      }
+    });
+  }
+  rhs_.setZero(n_, 3);
+  for (int a = 0; a < n_; ++a)
+    for (int c = 0; c < 3; ++c) rhs_(a, c) = rhs_band[3 * size_t(a) + c];
+  // Column a of N (compressed, rows ascending) from band row a: N is exactly symmetric (the
+  // cell sums above are shared by (a, a2) and (a2, a)), and the band offsets in (dj, di) order
+  // give increasing rows a2 = a + di + nu dj, |di| <= p < nu.
+  normal_.resize(n_, n_);
+  normal_.reserve(Eigen::Index(total.size()));
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const int a = i + nu * j;
+      normal_.startVec(a);
       for (int dj = -q; dj <= q; ++dj)
         for (int di = -p; di <= p; ++di) {
           const int i2 = i + di, j2 = j + dj;
           if (i2 < 0 || i2 >= nu || j2 < 0 || j2 >= nv) continue;
-          const double value = total[size_t(a) * width + (dj + q) * bw_u + (di + p)];
-          entries.emplace_back(a, i2 + nu * j2, value);
+          normal_.insertBack(i2 + nu * j2, a) =
+              total[size_t(a) * width + (dj + q) * bw_u + (di + p)];
         }
     }
-  normal_.resize(n_, n_);
-  normal_.setFromTriplets(entries.begin(), entries.end());
+  normal_.finalize();
 }
 
 LeastSquaresFit::~LeastSquaresFit() = default;
 
-nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
-  Eigen::SparseMatrix<double> system = normal_;
+void LeastSquaresFit::build_system(double lambda) {
+  lambda_ = lambda;
+  system_ = normal_;
   if (lambda > 0) {
     if (energy_.size() == 0) energy_ = thin_plate_energy_matrix(shape_);
-    system += (lambda * weight_sum_) * energy_;
+    system_ += (lambda * weight_sum_) * energy_;
   }
-  if (!factor_) {
-    factor_ = std::make_unique<Factor>();
-    factor_->ldlt.analyzePattern(system);
+}
+
+nurbs::BSplineSurface LeastSquaresFit::surface_from(const Eigen::MatrixX3d& poles) const {
+  nurbs::BSplineSurface out = shape_;
+  out.weights.clear();
+  out.poles.resize(size_t(n_));
+  for (int a = 0; a < n_; ++a)
+    out.poles[a] = Vec3{poles(a, 0), poles(a, 1), poles(a, 2)} + centroid_;
+  return out;
+}
+
+void LeastSquaresFit::factorize(double lambda) {
+  build_system(lambda);
+  if (!factor_ || !own_factor_) {
+    factor_ = std::make_shared<Factor>();
+    factor_->ldlt.analyzePattern(system_);
+    own_factor_ = true;
   }
-  factor_->ldlt.factorize(system);
-  const double largest = system.diagonal().cwiseAbs().maxCoeff();
+  factor_->ldlt.factorize(system_);
+  const double largest = system_.diagonal().cwiseAbs().maxCoeff();
   double smallest = INFINITY;
   if (factor_->ldlt.info() == Eigen::Success) {
     const Eigen::VectorXd d = factor_->ldlt.vectorD();
@@ -148,18 +212,72 @@ nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
                         "): add fairing (--fair auto or --fair 1e-6), use fewer poles (--ctrl), "
                         "or --knots data");
   }
-  Eigen::MatrixX3d poles = factor_->ldlt.solve(rhs_);
-  nurbs::BSplineSurface out = shape_;
-  out.weights.clear();
-  out.poles.resize(size_t(n_));
-  for (int a = 0; a < n_; ++a)
-    out.poles[a] = Vec3{poles(a, 0), poles(a, 1), poles(a, 2)} + centroid_;
-  return out;
+}
+
+nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
+  factorize(lambda);
+  return surface_from(factor_->ldlt.solve(rhs_));
+}
+
+bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+  // Preconditioned CG on all columns at once (one triangular solve pair serves them all); the
+  // preconditioner is the factorization at hand (this system's own, or a nearby one's).
+  // Converged at a residual of 1e-13 of the right-hand side, column by column.
+  const Eigen::Index cols = b.cols();
+  Eigen::ArrayXd target = 1e-13 * b.colwise().norm().transpose().array();
+  Eigen::MatrixXd r = b - system_ * x;
+  auto converged = [&]() {
+    for (Eigen::Index c = 0; c < cols; ++c)
+      if (r.col(c).norm() > target(c)) return false;
+    return true;
+  };
+  if (converged()) return true;
+  Eigen::MatrixXd z = factor_->ldlt.solve(r), d = z;
+  Eigen::ArrayXd rz(cols);
+  for (Eigen::Index c = 0; c < cols; ++c) rz(c) = r.col(c).dot(z.col(c));
+  for (int it = 0; it < 30; ++it) {
+    const Eigen::MatrixXd ad = system_ * d;
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const double dad = d.col(c).dot(ad.col(c));
+      if (r.col(c).norm() <= target(c)) continue; // this column is done: leave it
+      if (!(dad > 0)) return false;
+      const double alpha = rz(c) / dad;
+      x.col(c) += alpha * d.col(c);
+      r.col(c) -= alpha * ad.col(c);
+    }
+    if (converged()) return true;
+    z = factor_->ldlt.solve(r);
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const double next = r.col(c).dot(z.col(c));
+      d.col(c) = z.col(c) + (rz(c) > 0 ? next / rz(c) : 0.0) * d.col(c);
+      rz(c) = next;
+    }
+  }
+  return false;
+}
+
+nurbs::BSplineSurface LeastSquaresFit::solve_near(double lambda, const LeastSquaresFit& previous,
+                                                  const nurbs::BSplineSurface& start) {
+  const bool same_shape =
+      previous.factor_ && previous.n_ == n_ && previous.shape_.knots_u == shape_.knots_u &&
+      previous.shape_.knots_v == shape_.knots_v && int(start.poles.size()) == n_;
+  build_system(lambda);
+  // A pole without data has a zero diagonal without fairing: the factorization reports it.
+  if (!same_shape || !(lambda > 0 || normal_.diagonal().minCoeff() > 0)) return solve(lambda);
+  factor_ = previous.factor_, own_factor_ = false, pivot_ratio_ = previous.pivot_ratio_;
+  Eigen::MatrixXd x(n_, 3);
+  for (int a = 0; a < n_; ++a) {
+    const Vec3 q = start.poles[size_t(a)] - centroid_;
+    x(a, 0) = q.x, x(a, 1) = q.y, x(a, 2) = q.z;
+  }
+  if (!conjugate_gradients(rhs_, x)) return solve(lambda);
+  return surface_from(x);
 }
 
 double LeastSquaresFit::hat_trace() {
   // tr(A M^-1 A^T W) = tr(M^-1 N), M the factored system.
   if (!factor_) return NAN;
+  if (!own_factor_) factorize(lambda_);
   if (n_ <= 1500) {
     Eigen::MatrixXd dense = Eigen::MatrixXd(normal_);
     Eigen::MatrixXd x = factor_->ldlt.solve(dense);
@@ -175,6 +293,50 @@ double LeastSquaresFit::hat_trace() {
     sum += z.dot(factor_->ldlt.solve(nz));
   }
   return sum / probes;
+}
+
+void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) {
+  const size_t m = points_.size();
+  const int lu = shape_.degree_u + 1, lv = shape_.degree_v + 1, nu = shape_.poles_u;
+  const size_t block = 65536, blocks = (m + block - 1) / block;
+  std::vector<std::vector<double>> partial(blocks);
+  parallel_blocks(m, block, threads_, [&](size_t blk, size_t first, size_t last) {
+    std::vector<double>& rb = partial[blk];
+    rb.assign(2 * size_t(n_), 0.0);
+    PointBasis pb;
+    for (size_t k = first; k < last; ++k) {
+      const double w = weights_.empty() ? 1.0 : weights_[k];
+      if (w == 0) continue;
+      point_basis(shape_, parameters_.u[k], parameters_.v[k], pb);
+      for (int c = 0; c < lv; ++c)
+        for (int r = 0; r < lu; ++r) {
+          const size_t i = 2 * size_t((pb.i0 + r) + nu * (pb.j0 + c));
+          const double wb = w * pb.value[r + lu * c];
+          rb[i] += wb * a[k], rb[i + 1] += wb * b[k];
+        }
+    }
+  });
+  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(n_, 2);
+  for (const std::vector<double>& rb : partial)
+    for (int i = 0; i < n_; ++i) rhs(i, 0) += rb[2 * size_t(i)], rhs(i, 1) += rb[2 * size_t(i) + 1];
+  Eigen::MatrixXd x = factor_->ldlt.solve(Eigen::MatrixXd(rhs));
+  if (!own_factor_ && !conjugate_gradients(rhs, x)) {
+    factorize(lambda_);
+    x = factor_->ldlt.solve(Eigen::MatrixXd(rhs));
+  }
+  parallel_blocks(m, block, threads_, [&](size_t, size_t first, size_t last) {
+    PointBasis pb;
+    for (size_t k = first; k < last; ++k) {
+      point_basis(shape_, parameters_.u[k], parameters_.v[k], pb);
+      double sa = 0, sb = 0;
+      for (int c = 0; c < lv; ++c)
+        for (int r = 0; r < lu; ++r) {
+          const int i = (pb.i0 + r) + nu * (pb.j0 + c);
+          sa += pb.value[r + lu * c] * x(i, 0), sb += pb.value[r + lu * c] * x(i, 1);
+        }
+      a[k] = sa, b[k] = sb;
+    }
+  });
 }
 
 double LeastSquaresFit::weighted_residual_sum(const nurbs::BSplineSurface& surface) const {

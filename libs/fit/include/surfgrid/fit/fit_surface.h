@@ -15,8 +15,11 @@
 // 3. least squares with thin-plate fairing: least_squares_fit.h, thin_plate_energy.h, lambda
 //    given or by GCV (choose_fairing.h);
 // 4. parameter correction: the parameters are replaced by the closest-point parameters on the
-//    last fit (point_distances.h, Newton) and the fit repeated, at most `iterations` times, until
-//    the RMS distance improves by less than 1e-4 relative (a worse fit is never kept);
+//    last fit (point_distances.h, Newton), or, for plane and grid-line parameters when the
+//    residuals are mostly noise, moved by the smoothed and shrunk shift to them (the raw feet
+//    chase the noise; fit_surface.cpp, docs/tools/sg-fit.md), and the fit repeated, at most
+//    `iterations` times, until the RMS distance improves by less than 1e-4 relative (a worse fit
+//    is never kept);
 // 5. --robust: iteratively reweighted least squares (robust_weights.h) interleaved with step 4,
 //    until the weights change by less than 1e-3 or `robust_iterations` rounds; the parameters
 //    are corrected in every round (unless iterations = 0);
@@ -27,7 +30,11 @@
 // degrees or net sizes; --param surface without a base. Numerical (exit 4): an ill-conditioned
 // system without fairing (the message advises --fair, fewer poles, --knots data).
 // Cost: dominated by steps 3-4, O(m (p+1)^2 (q+1)^2) per fit and a few surface evaluations per
-// point per projection, both parallel over `threads`.
+// point per projection, both parallel over `threads`; the points are processed in the order of
+// their initial knot-span cells (sorted once, results returned in input order). A correction
+// round = one assembly, a warm-started solve (least_squares_fit.h solve_near) and a converged
+// closest-point projection (needed anyway for the distances it reports).
+// Progress: options.on_progress is called after every fit (FitProgress).
 // See also: fit_report.h (patch file, residuals, JSON summary), docs/tools/sg-fit.md.
 #pragma once
 
@@ -37,6 +44,7 @@
 #include "surfgrid/nurbs/bspline.h"
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,6 +52,17 @@ namespace sg::fit {
 
 enum class Parametrization { Auto, Plane, Surface, Mesh, Chord, Centripetal, Uniform };
 enum class KnotPlacement { Uniform, Data, Base };
+
+/// What fit_surface reports after every fit (FitOptions::on_progress), e.g. for a progress line.
+struct FitProgress {
+  int fits = 0;                 // least-squares fits done so far
+  int corrections = 0;          // parameter corrections accepted so far
+  int robust_rounds = 0;        // IRLS rounds so far
+  int refinements = 0;          // knot-insertion rounds so far
+  int poles_u = 0, poles_v = 0; // the current net
+  double rms = 0, max = 0;      // closest-point distances of the last fit (model units)
+  double seconds = 0;           // since fit_surface began
+};
 
 struct FitOptions {
   int degree_u = 3, degree_v = 3;                // --degree 3x3
@@ -60,6 +79,7 @@ struct FitOptions {
   bool signed_distances = false;        // also compute signed distances (for --residuals)
   int threads = 0;                      // --threads; 0 = all cores
   std::string source;                   // the input's name in messages
+  std::function<void(const FitProgress&)> on_progress; // called after every fit; may be empty
 };
 
 struct FitBase {
@@ -77,15 +97,16 @@ struct FitResult {
   std::vector<ErrorStats> history; // after each accepted fit
   double lambda = 0;               // fairing weight used
   bool lambda_auto = false;
-  double gcv = NAN;            // GCV value at lambda (auto only)
-  int corrections = 0;         // parameter corrections accepted
-  int robust_rounds = 0;       // IRLS rounds done
-  double robust_scale = 0;     // last robust scale (model units)
-  int refinements = 0;         // knot-insertion rounds
-  std::string parametrization; // "plane", "surface", "mesh", "chord", "centripetal", "uniform"
-  std::string knot_placement;  // "uniform", "data", "base"
-  double size = 0;             // diagonal of the points' bounding box (model units)
-  double pivot_ratio = 0;      // conditioning indicator of the last factorization
+  double gcv = NAN;               // GCV value at lambda (auto only)
+  int corrections = 0;            // parameter corrections accepted
+  bool smooth_correction = false; // corrections by the smoothed shift (noisy data), not the feet
+  int robust_rounds = 0;          // IRLS rounds done
+  double robust_scale = 0;        // last robust scale (model units)
+  int refinements = 0;            // knot-insertion rounds
+  std::string parametrization;    // "plane", "surface", "mesh", "chord", "centripetal", "uniform"
+  std::string knot_placement;     // "uniform", "data", "base"
+  double size = 0;                // diagonal of the points' bounding box (model units)
+  double pivot_ratio = 0;         // conditioning indicator of the last factorization
 };
 
 FitResult fit_surface(const PointCloud& cloud, const FitOptions& options,
