@@ -515,3 +515,52 @@ TEST_CASE("sg-block: --max-turn refines curved edges, --min-cells short ones", "
   CHECK(check_watertight(m) > 100);
   check_blocks(m, true);
 }
+
+TEST_CASE("sg-block and sg-tfi --blocks: bad input and usage, one line, documented codes",
+          "[block][cli]") {
+  const std::string step = work().file("cylinder4.step");
+  {
+    STEPControl_Writer w;
+    w.Transfer(BRepPrimAPI_MakeCylinder(10, 30).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "cyl-bad", 5);
+  const std::string block = test::tool_path("sg-block") + " " + m.patches + " ";
+  const std::string tfi = test::tool_path("sg-tfi") + " ";
+  struct Case {
+    std::string command;
+    int code;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {block + "-o " + work().file("b.json"), 1, "spacing"},
+      {block + "--spacing 0 -o " + work().file("b.json"), 1, "--spacing must be a positive"},
+      {block + "--spacing 5 --dist 999=arc -o " + work().file("b.json"), 1,
+       "--dist 999=...: no block uses edge 999"},
+      {block + "--spacing 5 --hole-blocks ring -o " + work().file("b.json"), 1,
+       "--hole-blocks: four or o-grid"},
+      {block + "--spacing 5 --patches 77 -o " + work().file("b.json"), 2, "--patches: no patch 77"},
+      {tfi + m.patches + " --blocks " + m.blocks + " --block 99 -o " + work().file("g.sgrid"), 2,
+       "--block 99: no such block"},
+      {tfi + m.patches + " --blocks " + m.blocks + " --all --size 9x9 -o " + work().file("d"), 1,
+       "--size does not apply with --blocks"},
+      {tfi + m.patches + " --blocks " + m.patches + " --all -o " + work().file("d"), 2,
+       "/format: format \"surfgrid-nurbs\" is not \"surfgrid-blocks\""},
+  };
+  for (const Case& c : cases) {
+    const test::ToolRun r = test::run_command(c.command);
+    INFO(c.command << "\n" << r.err);
+    CHECK(r.exit_code == c.code);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  CHECK_FALSE(test::file_exists(work().file("b.json")));
+  CHECK_FALSE(test::file_exists(work().file("g.sgrid")));
+  // A blocks file made from another patch file is refused by sg-tfi (here: one more byte).
+  const std::string other = work().file("cyl-other.nurbs.json");
+  test::write_file(other, test::read_file(m.patches) + "\n");
+  const test::ToolRun r =
+      test::run_command(tfi + other + " --blocks " + m.blocks + " --all -o " + work().file("d2"));
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("made from another patch file") != std::string::npos);
+}
