@@ -80,7 +80,9 @@ int main(int argc, char** argv) {
   info.description =
       "Block a whole CAD model: every face becomes a logical four-sided block (corners by turning "
       "angle, the rule sg-tfi uses; a three-sided face gets a collapsed side, a face with a seam "
-      "one periodic block), every CAD edge gets one node distribution shared by all blocks on it, "
+      "one periodic block; a face with more corners is submapped from its reflex corners, a face "
+      "with one hole becomes four blocks around it, a disk a butterfly of five), every CAD edge "
+      "gets one node distribution shared by all blocks on it, "
       "and the node counts of all edges are chosen at once by an integer program (GLPK) so that "
       "opposite sides of every block agree and each edge is close to length / H. Writes the "
       "blocks file (blocks, edges with their node parameters, interfaces, free sides); grid it "
