@@ -3,7 +3,7 @@
 // Every check reads the grid files' coordinates: shared nodes must be bit-identical between any
 // two grids whose sides hold the same CAD edge. SKIPPED (exit 77) when the shared data is missing.
 #include "surfgrid/grid/boundary_distribution.h"
-#include "surfgrid/grid/param_folded_cells.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/blocks.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
@@ -175,7 +175,7 @@ void check_blocks(const Model& m, bool unfolded) {
         CHECK(b.sides[s].nodes() == (s < 2 ? b.nj : b.ni));
     CHECK(g.block_id == b.id);
     if (!unfolded) continue;
-    CHECK(grid::param_folded_cells(g) == 0);
+    CHECK(io::grid_folds(g).folded.empty());
     // In space: each cell's normal agrees in sign with S_u x S_v at its centre (collapsed
     // cells, with no area, are left out).
     const io::Patch& p = *m.pf.find_patch(g.patch_id);

@@ -3,6 +3,7 @@
 // onto the surface by OpenCASCADE, onto the edges' 3D curves by libs/nurbs). Skipped with a WARN if
 // sg-import is not built.
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/project.h"
@@ -259,4 +260,25 @@ TEST_CASE("sg-tfi exit codes: holes 2, missing patch 2, usage 1", "[grid][cli]")
             .exit_code == 1);
   CHECK(test::run_command(tfi_command(out.file("missing.json"), "--patch 1 --size 9x9" + o))
             .exit_code == 2);
+}
+
+TEST_CASE("sg-tfi judges folds as sg-quality does: in space and in (u,v)", "[grid][cli]") {
+  // panel_catia.igs patch 1 with 60-degree corners folds in space (364 cells by sg-quality's
+  // count), where the old (u,v)-only check saw 38; the warning now gives the same count and the
+  // first cell, and the grid is still written.
+  const std::string panel = imported("panel_catia.igs");
+  if (panel.empty()) return;
+  test::TempDir dir;
+  const std::string out = dir.file("p.sgrid");
+  const test::ToolRun run =
+      test::run_command(test::tool_path("sg-tfi") + " " + panel +
+                        " --patch 1 --size 61x41 --corner-angle 60 -o " + out);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const io::Grid g = io::read_grid(out);
+  const io::GridFolds folds = io::grid_folds(g);
+  CHECK(folds.folded.size() > 300);
+  CHECK(run.err.find(std::to_string(folds.folded.size()) + " of 2400 cells folded") !=
+        std::string::npos);
+  CHECK(run.err.find("the first at cell") != std::string::npos);
 }

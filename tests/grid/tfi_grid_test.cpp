@@ -1,5 +1,5 @@
 #include "surfgrid/core/error.h"
-#include "surfgrid/grid/param_folded_cells.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/nurbs/evaluate.h"
 
@@ -232,16 +232,18 @@ TEST_CASE("tfi_grid results scale with the model (1e-6 and 1e6)", "[grid]") {
   }
 }
 
-TEST_CASE("param_folded_cells counts cells inverted in (u,v)", "[grid]") {
+TEST_CASE("grid_folds finds cells turned over in (u,v) against the rest", "[grid]") {
   io::Grid g = grid_on(test::cubic_plane(), 6, 5);
-  CHECK(param_folded_cells(g) == 0);
-  // Swap two interior nodes' (u,v): the cells around them turn over.
+  CHECK(io::grid_folds(g).folded.empty());
+  CHECK(io::describe_folds(io::grid_folds(g), g).empty());
+  // Swap two interior nodes' (u,v): the cells around them turn over against the others.
   std::swap(g.u[g.index(2, 2)], g.u[g.index(3, 2)]);
-  const int folded = param_folded_cells(g);
-  CHECK(folded >= 2);
-  CHECK(folded <= 4);
-  // Mirror in u: every cell is inverted.
+  const auto folds = io::grid_folds(g);
+  CHECK(folds.folded.size() >= 2);
+  CHECK(folds.folded.size() <= 4);
+  CHECK(io::describe_folds(folds, g).find("of 20 cells folded") != std::string::npos);
+  // Mirrored in u, every cell alike: consistently oriented, not folded.
   io::Grid m = grid_on(test::cubic_plane(), 6, 5);
   for (double& u : m.u) u = 1.0 - u;
-  CHECK(param_folded_cells(m) == 20);
+  CHECK(io::grid_folds(m).folded.empty());
 }

@@ -5,7 +5,7 @@
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 #include "surfgrid/core/tool_main.h"
-#include "surfgrid/grid/param_folded_cells.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
@@ -85,10 +85,9 @@ int grid_blocks(const std::string& input, const std::string& blocks_path, bool a
     }
   };
   auto warn_folded = [&](const sg::block::BlockGrid& r) {
-    if (r.folded_cells)
+    if (!r.folds.empty())
       std::cerr << "sg-tfi: " << blocks_path << ": block " << r.grid.block_id
-                << ": warning: " << r.folded_cells << " of " << (r.grid.ni - 1) * (r.grid.nj - 1)
-                << " cells folded in (u,v)\n";
+                << ": warning: " << r.folds << "\n";
   };
   if (!all) {
     const sg::io::Block* b = blocks.find_block(block_id);
@@ -218,10 +217,10 @@ int main(int argc, char** argv) {
                                     std::to_string(file.patches.size()) + " patches)");
           const sg::io::Grid grid = sg::grid::tfi_grid(file, *patch, options, input);
           sg::io::write_grid(grid, output, encoding);
-          if (const int folded = sg::grid::param_folded_cells(grid))
-            std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": warning: " << folded
-                      << " of " << (grid.ni - 1) * (grid.nj - 1)
-                      << " cells folded in (u,v); smooth or choose other corners\n";
+          const std::string folds = sg::io::describe_folds(sg::io::grid_folds(grid), grid);
+          if (!folds.empty())
+            std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": warning: " << folds
+                      << "; smooth or choose other corners\n";
           return 0;
         }
         make_directory(output);
@@ -234,7 +233,7 @@ int main(int argc, char** argv) {
             ++gridded;
             std::cout << "patch " << r.patch_id << ": gridded " << r.grid.ni << "x" << r.grid.nj
                       << " (" << r.region << ")";
-            if (r.folded_cells) std::cout << ", " << r.folded_cells << " cells folded in (u,v)";
+            if (!r.folds.empty()) std::cout << ", " << r.folds;
             std::cout << " -> " << path << "\n";
           } else {
             std::cout << "patch " << r.patch_id << ": skipped: " << r.reason << "\n";

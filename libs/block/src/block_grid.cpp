@@ -2,7 +2,7 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/distribution_grid.h"
-#include "surfgrid/grid/param_folded_cells.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
@@ -171,7 +171,7 @@ BlockGrid block_grid(const io::PatchFile& patches, const io::BlocksFile& blocks,
   g.block_name = b.name;
   g.blocks_file = blocks_name;
   g.blocks_hash = blocks_hash;
-  out.folded_cells = grid::param_folded_cells(g);
+  out.folds = io::describe_folds(io::grid_folds(g), g);
   return out;
 }
 

@@ -2,7 +2,7 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/distribution_grid.h"
-#include "surfgrid/grid/param_folded_cells.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
@@ -130,7 +130,7 @@ std::vector<TfiBatchResult> tfi_grid_all(const io::PatchFile& file, const TfiOpt
       r.patch_id = patch.id;
       try {
         r.grid = build_named(file, patch, options, path_for_messages, &r.region);
-        r.folded_cells = param_folded_cells(r.grid);
+        r.folds = io::describe_folds(io::grid_folds(r.grid), r.grid);
         r.gridded = true;
       } catch (const Error& e) { // a batch skips the patch and says why
         r.reason = e.reason();

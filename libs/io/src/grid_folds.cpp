@@ -113,4 +113,13 @@ GridFolds grid_folds(const Grid& g, double degenerate_tolerance) {
   return out;
 }
 
+std::string describe_folds(const GridFolds& folds, const Grid& grid) {
+  if (folds.folded.empty()) return "";
+  const CellIndex& first = folds.folded.front();
+  return std::to_string(folds.folded.size()) + " of " +
+         std::to_string(size_t(grid.ni - 1) * size_t(grid.nj - 1)) +
+         " cells folded (in space or in (u,v)), the first at cell (" + std::to_string(first.i) +
+         "," + std::to_string(first.j) + ")";
+}
+
 } // namespace sg::io

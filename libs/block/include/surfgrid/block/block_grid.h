@@ -26,7 +26,7 @@ namespace sg::block {
 struct BlockGrid {
   io::Grid grid;
   double max_edge_gap = 0; // max |S(u,v) - edge point| on the boundary, model units
-  int folded_cells = 0;    // grid::param_folded_cells
+  std::string folds;       // io::describe_folds of the grid, "" when none
 };
 
 BlockGrid block_grid(const io::PatchFile& patches, const io::BlocksFile& blocks,

@@ -21,7 +21,7 @@
 // Cost: O(ni + nj) arc-length inversions, one distribution-grid and TFI pass (~30 flops/node), one
 //      surface evaluation per node.
 // See also: face_region.h, boundary_distribution.h, distribution_grid.h, tfi.h, side_curve.h,
-// param_folded_cells.h (TFI of a strongly concave region can fold: counted, not refused).
+// io/grid_folds.h (TFI of a strongly concave region can fold: counted, not refused).
 #pragma once
 
 #include "surfgrid/grid/boundary_distribution.h"
@@ -51,7 +51,7 @@ struct TfiBatchResult {
   bool gridded = false;
   io::Grid grid;        // when gridded
   std::string region;   // FaceRegion::description, when gridded
-  int folded_cells = 0; // param_folded_cells(grid), when gridded
+  std::string folds;    // io::describe_folds of the grid, "" when none (or not gridded)
   std::string reason;   // when skipped: the error's reason
   int exit_code = 0;    // when skipped: the exit code the error maps to
 };

@@ -22,6 +22,7 @@
 #include "surfgrid/io/grid.h"
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace sg::io {
@@ -38,6 +39,9 @@ struct GridFolds {
 };
 
 GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = 1e-10);
+
+/// "12 of 600 cells folded (in space or in (u,v)), the first at cell (3,4)", or "" when none.
+std::string describe_folds(const GridFolds& folds, const Grid& grid);
 
 /// Verdict's signed corner areas of a quad (vtkMeshQuality): each corner's edge cross product
 /// projected on the unit normal at the centre (from the diagonals' cross product), corner k
