@@ -1,4 +1,5 @@
 #include "surfgrid/block/blocking.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/block/interval_assignment.h"
 #include "surfgrid/core/error.h"
@@ -176,7 +177,7 @@ double turn_degrees(const nurbs::BSplineCurve& c, double a, double b) {
     const Vec3 d = nurbs::evaluate_curve(c, a + (b - a) * k / kTurnSamples).c_t;
     const double na = norm(previous), nb = norm(d);
     if (na > 0 && nb > 0)
-      total += std::acos(std::clamp(dot(previous, d) / (na * nb), -1.0, 1.0)) * 180.0 / M_PI;
+      total += std::acos(std::clamp(dot(previous, d) / (na * nb), -1.0, 1.0)) * 180.0 / kPi;
     previous = d;
   }
   return total;

@@ -6,6 +6,7 @@
 #include "face_blocks.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/numbers.h"
 #include "surfgrid/grid/face_region.h"
 #include "surfgrid/nurbs/evaluate.h"
 
@@ -86,7 +87,7 @@ double signed_turn(const Face& f, const std::vector<Run>& runs, int p) {
   const Vec3 a = tangent_3d(f, in, in.t_to), b = tangent_3d(f, out, out.t_from);
   const double na = norm(a), nb = norm(b);
   if (na <= 0 || nb <= 0) return 180.0;
-  const double angle = std::acos(std::clamp(dot(a, b) / (na * nb), -1.0, 1.0)) * 180.0 / M_PI;
+  const double angle = std::acos(std::clamp(dot(a, b) / (na * nb), -1.0, 1.0)) * 180.0 / kPi;
   const grid::UV uv = run_uv(f, out, out.t_from);
   const nurbs::SurfaceDerivatives s = nurbs::evaluate_surface(f.patch.surface, uv.u, uv.v);
   return dot(cross(a, b), cross(s.s_u, s.s_v)) < 0 ? -angle : angle;
