@@ -545,7 +545,7 @@ TEST_CASE("sg-block and sg-tfi --blocks: bad input and usage, one line, document
       {tfi + m.patches + " --blocks " + m.blocks + " --all --size 9x9 -o " + work().file("d"), 1,
        "--size does not apply with --blocks"},
       {tfi + m.patches + " --blocks " + m.patches + " --all -o " + work().file("d"), 2,
-       "/format: format \"surfgrid-nurbs\" is not \"surfgrid-blocks\""},
+       "is a patch file (.nurbs.json), where a blocks file (.blocks.json) is expected"},
   };
   for (const Case& c : cases) {
     const test::ToolRun r = test::run_command(c.command);

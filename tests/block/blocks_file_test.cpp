@@ -87,7 +87,9 @@ TEST_CASE("blocks file: written and read back identically", "[block][io]") {
 
 TEST_CASE("blocks file: the reader refuses what does not match the format", "[block][io]") {
   const std::string text = io::format_blocks_file(two_blocks());
-  refused(replaced(text, "\"surfgrid-blocks\"", "\"surfgrid-grid\""), "/format: format");
+  refused(replaced(text, "\"surfgrid-blocks\"", "\"surfgrid-grid\""),
+          "x.blocks.json: is a grid file \\(.sgrid\\), where a blocks file");
+  refused(replaced(text, "\"surfgrid-blocks\"", "\"surfgrid-block\""), "/format: format");
   refused(replaced(text, "\"version\": 1", "\"version\": 2"), "/version: unsupported version 2");
   refused(replaced(text, "\"edge\": 5", "\"edge\": 9"), "dangling edge id 9");
   refused(replaced(text, "\"vertex\": 5", "\"vertex\": 99"), "/vertex: dangling vertex id");

@@ -1,5 +1,6 @@
 sg_test(io_test
-  SOURCES patch_file_test.cpp grid_file_test.cpp formats_test.cpp corrupt_files_test.cpp io_fixtures.cpp
+  SOURCES patch_file_test.cpp grid_file_test.cpp formats_test.cpp corrupt_files_test.cpp
+          file_kind_test.cpp io_fixtures.cpp
   DEPS sg::io nlohmann_json::nlohmann_json
   LABELS io TIMEOUT 120)
 if(TARGET sg-info)

@@ -226,7 +226,9 @@ TEST_CASE("read_grid rejects a wrong format name or version", "[io]") {
   const std::string b = good_bytes(sg::io::GridEncoding::binary);
   const std::string data = data_of(b);
   json h = json::parse(header_of(b));
-  h["format"] = "surfgrid-nurbs";
+  h["format"] = "surfgrid-nurbs"; // recognised: the message says what the file is
+  require_rejected(with_header(h, data), "", "is a patch file (.nurbs.json), where a grid file");
+  h["format"] = "surfgrid-grd";
   require_rejected(with_header(h, data), "header /format", "is not \"surfgrid-grid\"");
   h = json::parse(header_of(b));
   h["version"] = 2;
@@ -235,7 +237,8 @@ TEST_CASE("read_grid rejects a wrong format name or version", "[io]") {
   h.erase("version");
   require_rejected(with_header(h, data), "header", "missing member \"version\"");
   require_rejected("{\"format\": \n" + data, "header", "not a JSON header");
-  require_rejected("P3D\n" + data, "header", "not a JSON header");
+  require_rejected("P3D\n" + data, "", "is binary data, where a grid file (.sgrid) is expected");
+  require_rejected("P3D\n1 2 3\n", "header", "not a JSON header");
 }
 
 TEST_CASE("read_grid rejects bad and absurd sizes", "[io]") {

@@ -265,7 +265,9 @@ TEST_CASE("read_patch_file rejects what is not JSON", "[io]") {
 
 TEST_CASE("read_patch_file rejects a wrong format name or version", "[io]") {
   json j = sample_json();
-  j["format"] = "surfgrid-grid";
+  j["format"] = "surfgrid-grid"; // recognised: the message says what the file is
+  require_rejected(j, "", "is a grid file (.sgrid), where a patch file (.nurbs.json) is expected");
+  j["format"] = "surfgrid-nurb";
   require_rejected(j, "/format", "is not \"surfgrid-nurbs\"");
   j = sample_json();
   j.erase("format");

@@ -1,5 +1,7 @@
 #include "file_info.h"
 
+#include "surfgrid/io/file_kind.h"
+
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/io/grid.h"
@@ -16,14 +18,12 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 FileKind kind_of(const std::string& bytes, const std::string& path) {
-  const std::string line = bytes.substr(0, bytes.find('\n'));
-  if (line.find("\"surfgrid-grid\"") != std::string::npos) return FileKind::grid;
-  const size_t start = bytes.find_first_not_of(" \t\r\n");
-  if (start != std::string::npos && bytes[start] == '{') return FileKind::patch;
+  const io::FileKind kind = io::sniff_file_kind(bytes.substr(0, 4096));
+  if (kind == io::FileKind::grid) return FileKind::grid;
+  if (kind == io::FileKind::patch || kind == io::FileKind::other_json) return FileKind::patch;
   throw_bad_input(path, "",
-                  bytes.empty() ? "empty file"
-                                : "not a surfgrid patch file (JSON) or grid file (first line a "
-                                  "JSON header naming \"surfgrid-grid\")");
+                  std::string("is ") + io::describe(kind) +
+                      ", where a patch file (.nurbs.json) or a grid file (.sgrid) is expected");
 }
 
 Json patch_info(const io::Patch& p, const io::PatchFile& file) {

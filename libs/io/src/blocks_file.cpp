@@ -4,6 +4,8 @@
 // printed, doubles printed to round-trip exactly), read with the same typed accessors.
 #include "surfgrid/io/blocks.h"
 
+#include "surfgrid/io/file_kind.h"
+
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/read_bytes.h"
@@ -372,6 +374,7 @@ const BlockVertex* BlocksFile::find_vertex(int id) const {
 }
 
 BlocksFile parse_blocks_file(const std::string& text, const std::string& path_for_messages) {
+  expect_file_kind(path_for_messages, text, FileKind::blocks);
   Json root;
   try {
     root = Json::parse(text);

@@ -6,6 +6,8 @@
 // memcpy per field and one finiteness pass (bench/io prints the measured figures).
 #include "surfgrid/io/grid.h"
 
+#include "surfgrid/io/file_kind.h"
+
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/read_bytes.h"
@@ -444,6 +446,7 @@ void Grid::resize(int ni_, int nj_) {
 
 Grid parse_grid(const std::string& bytes, const std::string& path_for_messages) {
   const std::string& file = path_for_messages;
+  expect_file_kind(file, bytes, FileKind::grid);
   const size_t newline = bytes.find('\n');
   if (newline == std::string::npos)
     throw_bad_input(file, "header",
@@ -486,6 +489,11 @@ Grid read_grid(const std::string& path) {
       count -= size_t(got);
     }
   };
+  {
+    std::string head(std::min<size_t>(4096, file_size), '\0');
+    copy(0, head.data(), head.size());
+    expect_file_kind(path, head, FileKind::grid);
+  }
   // The header line: read growing prefixes until its newline shows up.
   std::string prefix;
   size_t newline = std::string::npos;

@@ -6,6 +6,8 @@
 // reads back to the same bits (Grisu2 + strtod), which is what makes the round trip exact.
 #include "surfgrid/io/patch.h"
 
+#include "surfgrid/io/file_kind.h"
+
 #include "json_support.h"
 
 #include "surfgrid/core/atomic_file.h"
@@ -370,6 +372,7 @@ const Edge* PatchFile::find_edge(int id) const {
 }
 
 PatchFile parse_patch_file(const std::string& text, const std::string& path_for_messages) {
+  expect_file_kind(path_for_messages, text, FileKind::patch);
   Json root;
   try {
     root = Json::parse(text);
