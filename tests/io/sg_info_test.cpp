@@ -6,7 +6,9 @@
 #include "test_support.h"
 
 #include <catch2/catch.hpp>
+
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include <algorithm>
 #include <filesystem>
@@ -164,4 +166,38 @@ TEST_CASE("sg-info reads from a pipe and names directories and empty files", "[i
   const auto empty = run_command(quoted(tool_path("sg-info")) + " " + quoted(dir.file("empty")));
   CHECK(empty.exit_code == 2);
   CHECK_THAT(empty.err, Contains("empty file"));
+}
+
+TEST_CASE("sg-info --loops lists the junctions a user names with --corners", "[io][cli]") {
+  // k1_alias_nurbs.stp patch 1: 20 edge uses turning by 90 degrees each way, which sg-tfi refuses
+  // without --corners; the table's corner indices are the ones --corners takes.
+  if (!sg::test::have_tools({"sg-import", "sg-tfi"}) ||
+      !sg::test::have_shared({"cad/k1_alias_nurbs.stp"}))
+    return;
+  sg::test::TempDir dir;
+  const std::string patches = dir.file("k1.nurbs.json");
+  REQUIRE(sg::test::run_command(sg::test::tool_path("sg-import") + " " +
+                                sg::test::shared_path("cad/k1_alias_nurbs.stp") + " -o " + patches)
+              .exit_code == 0);
+  const auto r =
+      sg::test::run_command(sg::test::tool_path("sg-info") + " " + patches + " --loops --patch 1");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("patch 1 loop 0 (outer): 20 edge uses"));
+  int rows = 0, convex = 0, reflex = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("+90.00") != std::string::npos) ++convex, ++rows;
+    if (line.find("-90.00") != std::string::npos) ++reflex, ++rows;
+  }
+  CHECK(rows == 20);
+  CHECK(convex - reflex == 4); // a simple rectilinear loop turns once round
+  // sg-tfi's refusal names the candidates, and takes the table's indices.
+  const auto refused = sg::test::run_command(sg::test::tool_path("sg-tfi") + " " + patches +
+                                             " --patch 1 --size 11x11 -o " + dir.file("g.sgrid"));
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.err, Contains("sharpest first: ") && Contains("sg-info --loops"));
+  CHECK(sg::test::run_command(sg::test::tool_path("sg-tfi") + " " + patches +
+                              " --patch 1 --corners 0,2,3,4 --size 11x11 -o " + dir.file("g.sgrid"))
+            .exit_code == 0);
 }

@@ -491,7 +491,12 @@ Corners find_corners(const io::Patch& patch, const CcwLoop& L, const std::vector
       why.precision(3);
       why << "the outer loop (" << m << " edge uses) has " << count
           << " corners turning by more than " << options.corner_angle
-          << " degrees; a structured block needs 3 or 4: name them with --corners";
+          << " degrees; a structured block needs 3 or 4: name them with --corners (edge use: "
+             "turn at its start, sharpest first:";
+      for (int k = 0; k < std::min(count, 12); ++k)
+        why << (k ? "," : "") << " " << L.position_of_vertex(order[k]) << ": "
+            << turn[order[k]] << " deg";
+      why << (count > 12 ? ", ..." : "") << "; sg-info --loops lists every junction)";
       throw_bad_input("", place, why.str());
     }
     c.at.assign(order.begin(), order.begin() + count);
