@@ -2,19 +2,18 @@
 // Entry header: libs/grid/include/surfgrid/grid/tfi_grid.h. Options: docs/tools/sg-tfi.md.
 #include "surfgrid/block/block_grid.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/core/read_bytes.h"
 #include "surfgrid/core/sha256.h"
 #include "surfgrid/core/tool_main.h"
-#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/patch.h"
 
-#include <atomic>
 #include <filesystem> // create_directories
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 namespace {
 
@@ -103,23 +102,9 @@ int grid_blocks(const std::string& input, const std::string& blocks_path, bool a
   make_directory(output);
   const int count = int(blocks.blocks.size());
   std::vector<sg::block::BlockGrid> results(static_cast<size_t>(count));
-  std::vector<std::exception_ptr> errors(static_cast<size_t>(count));
-  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, count));
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int k = next++; k < count; k = next++) try {
-        results[size_t(k)] = grid_one(blocks.blocks[size_t(k)]);
-      } catch (...) {
-        errors[size_t(k)] = std::current_exception();
-      }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) // a watertight model needs every block
-    if (e) std::rethrow_exception(e);
+  // A watertight model needs every block: the first block's error (by index) stops the run.
+  sg::parallel_for(results.size(), threads,
+                   [&](size_t k) { results[k] = grid_one(blocks.blocks[k]); });
   double gap = 0;
   for (const sg::block::BlockGrid& r : results) {
     const std::string path = output + "/" + r.grid.block_name + ".tfi.sgrid";

@@ -6,6 +6,7 @@
 #include "occt_nurbs.h"
 #include "read_cad_model.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/core/tool_main.h"
 #include "surfgrid/io/loop_closure.h"
 
@@ -35,14 +36,12 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 namespace sg::cad {
 
@@ -55,6 +54,10 @@ double millimetres_per_unit(const std::string& unit) {
 }
 
 namespace {
+
+// Up to two threads, as the import has always run (its figures in docs/tools/sg-import.md were
+// measured so); results go to per-index slots, the same for any count.
+constexpr int kImportThreads = 2;
 
 std::string place(int face_id) {
   return "face " + std::to_string(face_id);
@@ -309,23 +312,6 @@ void convert_with_nurbs_convert(const std::string& path, double scale, const Top
                   converted_surface(path, walked, face_id, r.warnings), face_id, pcurve_of, id_of);
 }
 
-// Runs fn(i) for i in [0, n) on up to two threads (the machine's cores); results go to
-// per-index slots, so the output does not depend on the scheduling.
-void parallel_for(size_t n, const std::function<void(size_t)>& fn) {
-  const unsigned threads = std::min<unsigned>(2, std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i = next++; i < n; i = next++) fn(i);
-  };
-  if (threads < 2 || n < 2) {
-    work();
-    return;
-  }
-  std::thread helper(work);
-  work();
-  helper.join();
-}
-
 // Loops that do not close (io::loop_gaps, the rule sg-tfi and sg-block refuse them by): one line
 // per face with its widest gap. A gap far above the tolerance is a missing edge, not rounding.
 void warn_open_loops(const io::PatchFile& file, bool healed, std::vector<std::string>& warnings) {
@@ -393,7 +379,7 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndAncestors(model.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
   std::vector<EdgeCurve> curves(used.size());
-  parallel_for(used.size() - 1, [&](size_t k) {
+  parallel_for(used.size() - 1, kImportThreads, [&](size_t k) {
     if (used[k + 1]) {
       const TopoDS_Edge edge = TopoDS::Edge(edges(int(k) + 1));
       try {
@@ -420,7 +406,7 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
       faces[k].error = std::current_exception();
     }
   };
-  parallel_for(ids.size(), [&](size_t k) {
+  parallel_for(ids.size(), kImportThreads, [&](size_t k) {
     const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
     guarded(k, [&] { convert_direct(path, scale, original, ids[k], edges, curves, faces[k]); });
   });

@@ -1,16 +1,15 @@
 #include "surfgrid/grid/tfi_grid.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/grid/distribution_grid.h"
-#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 namespace sg::grid {
 
@@ -118,30 +117,20 @@ io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOp
 
 std::vector<TfiBatchResult> tfi_grid_all(const io::PatchFile& file, const TfiOptions& options,
                                          int threads, const std::string& path_for_messages) {
-  const int count = int(file.patches.size());
-  std::vector<TfiBatchResult> results(count);
-  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, count));
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int k = next++; k < count; k = next++) {
-      TfiBatchResult& r = results[k];
-      const io::Patch& patch = file.patches[k];
-      r.patch_id = patch.id;
-      try {
-        r.grid = build_named(file, patch, options, path_for_messages, &r.region);
-        r.folds = io::describe_folds(io::grid_folds(r.grid), r.grid);
-        r.gridded = true;
-      } catch (const Error& e) { // a batch skips the patch and says why
-        r.reason = e.reason();
-        r.exit_code = exit_code(e.kind());
-      }
+  std::vector<TfiBatchResult> results(file.patches.size());
+  parallel_for(results.size(), threads, [&](size_t k) {
+    TfiBatchResult& r = results[k];
+    const io::Patch& patch = file.patches[k];
+    r.patch_id = patch.id;
+    try {
+      r.grid = build_named(file, patch, options, path_for_messages, &r.region);
+      r.folds = io::describe_folds(io::grid_folds(r.grid), r.grid);
+      r.gridded = true;
+    } catch (const Error& e) { // a batch skips the patch and says why
+      r.reason = e.reason();
+      r.exit_code = exit_code(e.kind());
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  });
   return results;
 }
 
