@@ -375,19 +375,7 @@ const BlockVertex* BlocksFile::find_vertex(int id) const {
 
 BlocksFile parse_blocks_file(const std::string& text, const std::string& path_for_messages) {
   expect_file_kind(path_for_messages, text, FileKind::blocks);
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    const bool truncated = e.byte >= text.size();
-    throw_bad_input(path_for_messages,
-                    json_support::line_column(text, e.byte == 0 ? 0 : e.byte - 1),
-                    (truncated ? "truncated (unexpected end of input): " : "not valid JSON: ") +
-                        json_support::short_json_message(e.what()));
-  } catch (const Json::exception& e) {
-    throw_bad_input(path_for_messages, "",
-                    "not valid JSON: " + json_support::short_json_message(e.what()));
-  }
+  const Json root = json_support::parse_document(text, path_for_messages);
   return Reader(path_for_messages).file(root);
 }
 

@@ -34,7 +34,9 @@ double param_jacobian(const Grid& g, int i, int j) {
   return u_xi * v_eta - u_eta * v_xi;
 }
 
-double mean_edge(const Grid& g) {
+} // namespace
+
+double mean_edge_length(const Grid& g) {
   double sum = 0;
   size_t count = 0;
   for (int j = 0; j < g.nj; ++j)
@@ -45,12 +47,10 @@ double mean_edge(const Grid& g) {
   return count ? sum / double(count) : 0.0;
 }
 
-} // namespace
-
 GridFolds grid_folds(const Grid& g, double degenerate_tolerance) {
   const int ci = g.ni - 1, cj = g.nj - 1;
   const size_t n = size_t(ci) * size_t(cj);
-  const double tiny_length = degenerate_tolerance * mean_edge(g),
+  const double tiny_length = degenerate_tolerance * mean_edge_length(g),
                tiny_area = tiny_length * tiny_length;
   const auto [u_lo, u_hi] = std::minmax_element(g.u.begin(), g.u.end());
   const auto [v_lo, v_hi] = std::minmax_element(g.v.begin(), g.v.end());

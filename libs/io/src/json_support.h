@@ -152,6 +152,21 @@ inline std::string short_json_message(const std::string& what) {
   return bracket == std::string::npos ? what : what.substr(bracket + 2);
 }
 
+// The JSON document of a file's text; a syntax error or a number too large for a double (it would
+// be Inf) is sg::Error(BadInput) naming the file and the line and column.
+inline Json parse_document(const std::string& text, const std::string& path) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    const bool truncated = e.byte >= text.size();
+    throw_bad_input(path, line_column(text, e.byte == 0 ? 0 : e.byte - 1),
+                    (truncated ? "truncated (unexpected end of input): " : "not valid JSON: ") +
+                        short_json_message(e.what()));
+  } catch (const Json::exception& e) {
+    throw_bad_input(path, "", "not valid JSON: " + short_json_message(e.what()));
+  }
+}
+
 inline std::string dump_one_line(const Json& j) {
   // Names from CAD files may not be valid UTF-8: replace bad bytes rather than fail.
   return j.dump(-1, ' ', false, Json::error_handler_t::replace);

@@ -373,18 +373,7 @@ const Edge* PatchFile::find_edge(int id) const {
 
 PatchFile parse_patch_file(const std::string& text, const std::string& path_for_messages) {
   expect_file_kind(path_for_messages, text, FileKind::patch);
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    const bool truncated = e.byte >= text.size();
-    throw_bad_input(path_for_messages, line_column(text, e.byte == 0 ? 0 : e.byte - 1),
-                    (truncated ? "truncated (unexpected end of input): " : "not valid JSON: ") +
-                        short_json_message(e.what()));
-  } catch (const Json::exception& e) {
-    // out_of_range 406: a number too large for a double (it would be Inf).
-    throw_bad_input(path_for_messages, "", "not valid JSON: " + short_json_message(e.what()));
-  }
+  const Json root = json_support::parse_document(text, path_for_messages);
   return Reader(path_for_messages).file(root);
 }
 

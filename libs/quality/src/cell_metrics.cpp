@@ -128,15 +128,7 @@ CellMetrics cell_metrics(const io::Grid& g, const CellMetricsOptions& options) {
   const bool has_parameters = *u_lo != *u_hi || *v_lo != *v_hi;
   if (has_parameters) m.param_jacobian.assign(n, kNaN);
 
-  // Mean edge length: the scale of "degenerate".
-  double edge_sum = 0;
-  size_t edge_count = 0;
-  for (int j = 0; j < g.nj; ++j)
-    for (int i = 0; i < g.ni; ++i) {
-      if (i + 1 < g.ni) edge_sum += distance(g.point(i, j), g.point(i + 1, j)), ++edge_count;
-      if (j + 1 < g.nj) edge_sum += distance(g.point(i, j), g.point(i, j + 1)), ++edge_count;
-    }
-  const double tiny_length = options.degenerate_tolerance * edge_sum / double(edge_count);
+  const double tiny_length = options.degenerate_tolerance * io::mean_edge_length(g);
   const io::GridFolds folds = io::grid_folds(g, options.degenerate_tolerance);
   m.folded_cells = folds.folded;
   m.degenerate_cells = folds.degenerate;

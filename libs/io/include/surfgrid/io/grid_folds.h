@@ -40,6 +40,9 @@ struct GridFolds {
 
 GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = 1e-10);
 
+/// The mean length of the grid's edges (both directions): the scale "degenerate" is relative to.
+double mean_edge_length(const Grid& grid);
+
 /// "12 of 600 cells folded (in space or in (u,v)), the first at cell (3,4)", or "" when none.
 std::string describe_folds(const GridFolds& folds, const Grid& grid);
 
