@@ -4,6 +4,7 @@
 // printed, doubles printed to round-trip exactly), read with the same typed accessors.
 #include "surfgrid/io/blocks.h"
 
+#include "find_by_id.h"
 #include "surfgrid/io/file_kind.h"
 
 #include "surfgrid/core/atomic_file.h"
@@ -358,19 +359,13 @@ int BlockSide::nodes() const {
 }
 
 const Block* BlocksFile::find_block(int id) const {
-  for (const Block& b : blocks)
-    if (b.id == id) return &b;
-  return nullptr;
+  return find_by_id(blocks, id);
 }
 const BlockEdge* BlocksFile::find_edge(int id) const {
-  for (const BlockEdge& e : edges)
-    if (e.id == id) return &e;
-  return nullptr;
+  return find_by_id(edges, id);
 }
 const BlockVertex* BlocksFile::find_vertex(int id) const {
-  for (const BlockVertex& v : vertices)
-    if (v.id == id) return &v;
-  return nullptr;
+  return find_by_id(vertices, id);
 }
 
 BlocksFile parse_blocks_file(const std::string& text, const std::string& path_for_messages) {

@@ -6,6 +6,7 @@
 // reads back to the same bits (Grisu2 + strtod), which is what makes the round trip exact.
 #include "surfgrid/io/patch.h"
 
+#include "find_by_id.h"
 #include "surfgrid/io/file_kind.h"
 
 #include "json_support.h"
@@ -360,15 +361,10 @@ private:
 } // namespace
 
 const Patch* PatchFile::find_patch(int id) const {
-  for (const Patch& p : patches)
-    if (p.id == id) return &p;
-  return nullptr;
+  return find_by_id(patches, id);
 }
-
 const Edge* PatchFile::find_edge(int id) const {
-  for (const Edge& e : edges)
-    if (e.id == id) return &e;
-  return nullptr;
+  return find_by_id(edges, id);
 }
 
 PatchFile parse_patch_file(const std::string& text, const std::string& path_for_messages) {
