@@ -36,7 +36,9 @@ def quality(bin_dir, blocks, grids):
         raise RuntimeError(r.stderr)
     j = json.loads(r.stdout)
     m = j["model"]
-    sjac = min(g["metrics"]["scaled_jacobian"]["min"] for g in j["grids"])
+    # Grids whose cells are all degenerate (a pole's fan) have no finite value: left out.
+    sjac = min(g["metrics"]["scaled_jacobian"]["min"] for g in j["grids"]
+               if g["metrics"]["scaled_jacobian"]["min"] is not None)
     skew = max(g["metrics"]["equiangle_skew"]["max"] for g in j["grids"]
                if g["metrics"]["equiangle_skew"]["max"] is not None)
     nodes = sum(g["ni"] * g["nj"] for g in j["grids"])
