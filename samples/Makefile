@@ -107,11 +107,13 @@ $(OUT)/real/%.done: $(OUT)/real/%.nurbs.json $(BIN)/sg-tfi $(BIN)/sg-smooth $(BI
 	touch $@
 
 # Whole models as one watertight multi-block grid each (model.mk): the sample rocket (its nose,
-# body and skirt sewn into one model) and exhaust.stp from ../../shared/cad.
+# body and skirt sewn into one model), exhaust.stp and cone_sphere_catia.stp from ../../shared/cad.
 model: $(OUT)/rocket.step
 	$(MAKE) -f model.mk MODEL=rocket STEP=$(OUT)/rocket.step SPACING=4 BIN=$(BIN) OUT=$(OUT)
 	$(MAKE) -f model.mk MODEL=exhaust STEP=$(SHARED)/cad/exhaust.stp SPACING=8 BIN=$(BIN) \
 	  OUT=$(OUT)
+	$(MAKE) -f model.mk MODEL=cone_sphere_catia STEP=$(SHARED)/cad/cone_sphere_catia.stp \
+	  SPACING=10 BIN=$(BIN) OUT=$(OUT)
 
 clean:
 	rm -rf $(OUT)

@@ -69,11 +69,11 @@ TEST_CASE("samples Makefile runs the whole chain and the elliptic grids win", "[
   CHECK(ell_orth < 0.2 * tfi_orth);
 }
 
-TEST_CASE("make model: the sewn rocket and exhaust.stp as watertight multi-block CGNS",
+TEST_CASE("make model: the sewn rocket and two real models as watertight multi-block CGNS",
           "[samples][model]") {
   // The Makefile gates each model on model.unmatched==0, no undeclared hole and no fold before it
   // writes the CGNS; the test then reads each model's quality JSON and checks what it says.
-  if (!sg::test::have_shared({"cad/exhaust.stp"})) return;
+  if (!sg::test::have_shared({"cad/exhaust.stp", "cad/cone_sphere_catia.stp"})) return;
   sg::test::TempDir dir;
   const std::string make = "make -C " + std::string(SG_SOURCE_DIR) +
                            "/samples model BIN=" + std::string(SG_TOOL_DIR) + " OUT=" + dir.path() +
@@ -81,7 +81,7 @@ TEST_CASE("make model: the sewn rocket and exhaust.stp as watertight multi-block
   const auto run = run_command(make);
   INFO(run.out << run.err);
   REQUIRE(run.exit_code == 0);
-  for (const std::string model : {"rocket", "exhaust"}) {
+  for (const std::string model : {"rocket", "exhaust", "cone_sphere_catia"}) {
     INFO(model);
     const std::string d = dir.file("model/" + model + "/");
     CHECK(file_exists(d + model + ".cgns"));
