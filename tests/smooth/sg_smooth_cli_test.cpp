@@ -125,11 +125,9 @@ TEST_CASE("sg-smooth: orthogonal sides on a real B-spline face (blade)", "[smoot
                                        " --control none --bc all=orthogonal --max-iterations "
                                        "2000 --keep-failed");
   INFO(r.err);
-  // The sides reach their orthogonality, but the cycles stall at 1.8e-2 (as before issue 16,
-  // when this was written with exit 0 and a warning): not converged is a numerical failure, the
-  // grid is written only because of --keep-failed.
-  REQUIRE(r.exit_code == 4);
-  CHECK(r.err.find("not converged: stagnated after 2000 iterations") != std::string::npos);
+  // Before issue 17 the cycles stalled at 1.8e-2 (exit 4 after 2000 iterations): the side nodes
+  // slid apart from their lines. With them unknowns of the line solve it converges (170 cycles).
+  REQUIRE(r.exit_code == 0);
   const io::Grid q = io::read_grid(dir.file("o.sgrid"));
   const int ni = q.ni, nj = q.nj;
   auto deviation = [](Vec3 along, Vec3 across) {

@@ -157,3 +157,46 @@ TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collaps
   CHECK(h.iterations > 0);
   CHECK(h_after < 0.5 * mean_deviation_i(uniform, 0, 1));
 }
+
+TEST_CASE("sliding: a 1:60 strip with sliding long sides converges to its exact grid", "[smooth]") {
+  // A plane strip 1 wide (u) and 60 long (v), 21x21 nodes: cells 60x longer along the sliding
+  // sides (imin, imax) than across them, the lines along i crossing the strip. The start shears
+  // the lines by up to 2 cells along v, side nodes included; jmin and jmax are held uniform. The
+  // exact grid is the uniform one (harmonic, and its lines along i meet the long sides at right
+  // angles). Sliding the side nodes apart from their lines, each cycle moved the ends by O(h/L)
+  // of what they had to go (exhaust.stp face 4: 20000 iterations, stagnated at 3.8e-3); with the
+  // end nodes unknowns of the line solve, tens of cycles.
+  nurbs::BSplineSurface s;
+  s.degree_u = s.degree_v = 1;
+  s.poles_u = s.poles_v = 2;
+  s.knots_u = s.knots_v = {0, 0, 1, 1};
+  s.poles = {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 60, 0}, Vec3{1, 60, 0}};
+  const io::Patch patch = smooth::test::make_patch(s);
+  const int n = 21;
+  io::Grid g = smooth::test::grid_from_uv(patch, n, n, [&](int i, int j) {
+    const double u = double(i) / (n - 1), v = double(j) / (n - 1);
+    return smooth::test::UV{u, v + 2.0 / (n - 1) * std::sin(kPi * v) * (0.3 + 0.7 * u)};
+  });
+  for (auto& side : g.sides) side.kind = io::SideKind::line;
+  EllipticOptions o;
+  o.control = ControlMode::none;
+  o.threads = 2;
+  o.boundary = parse_boundary_conditions("imin=orthogonal,imax=orthogonal");
+  const EllipticResult r = elliptic_smooth(patch, g, o);
+  double worst = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int k = r.grid.index(i, j);
+      worst = std::max({worst, std::fabs(r.grid.u[k] - double(i) / (n - 1)),
+                        std::fabs(r.grid.v[k] - double(j) / (n - 1))});
+    }
+  std::printf("strip 1:60, 21x21, imin/imax orthogonal: %s after %d iterations, residual %.2e, "
+              "%zu warnings; max |(u,v) - exact| = %.2e of the domain (a cell: %.2e)\n",
+              stop_reason_name(r.stop), r.iterations, r.relative_residual, r.warnings.size(), worst,
+              1.0 / (n - 1));
+  CHECK(r.ok());
+  CHECK(r.warnings.empty());
+  CHECK_FALSE(r.sor_fallback);
+  CHECK(r.iterations <= 400);
+  CHECK(worst < 1e-6 / (n - 1));
+}

@@ -3,12 +3,14 @@
 // sg-smooth live in elliptic_level.cpp.
 #pragma once
 
+#include "surfgrid/grid/side_curve.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/nurbs/bspline.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
 #include "surfgrid/smooth/elliptic_residual.h"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -152,13 +154,46 @@ struct SweepSettings {
 /// Per active node: one surface evaluation with second derivatives, ~100 flops.
 void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings);
 
+/// A sliding (orthogonal) side of a level as the line sweep sees it: the curve parameter s of
+/// each side node (its (u,v) is curve.at(s)), the FAS right-hand side f of the orthogonality
+/// condition and the smallest gap allowed between nodes k and k+1 (bounded_slide()).
+struct SlidingEnd {
+  const grid::SideCurve* curve = nullptr;
+  std::vector<double>* s = nullptr;
+  const std::vector<double>* f = nullptr;
+  const std::vector<double>* gap = nullptr;
+};
+/// The sliding sides of a level by io::Side (curve null: not sliding there).
+using SlidingEnds = std::array<SlidingEnd, 4>;
+
+/// The orthogonality condition at a side node at curve parameter s whose interior neighbour is
+/// at (u1, v1), in units of s: the component of x_b - x_1 along the side's tangent x_s over
+/// |x_s|^2 (0 where the grid line meets the side at a right angle; dR/ds ~ 1), with its
+/// derivatives by (u1, v1) and the curve point. Scales as the index step (2x per coarser level).
+struct Orthogonality {
+  double r = 0, dr_du1 = 0, dr_dv1 = 0;
+  grid::SideCurve::Point p;
+};
+Orthogonality side_orthogonality(const grid::SideCurve& curve, const SurfaceSampler& sampler,
+                                 double s, double u1, double v1);
+
+/// s_new for side node k, bounded: within the middle 60% of the gaps to its neighbours (one step
+/// never passes a neighbour) and with both gaps >= their minimum `gap` (over many steps no gap
+/// collapses). The interval always holds s[k] itself (the bounds hold before the step), so a node
+/// whose gaps are at their minimum just stays.
+double bounded_slide(const std::vector<double>& s, const std::vector<double>& gap, int k,
+                     double s_new);
+
 /// One zebra line Gauss-Seidel sweep: every line along i (along_i) or along j solved as a whole
 /// (tridiagonal in the index along the line, cyclic on a closed line; Newton for the coupling
 /// along the line, the rest lagged), even lines then odd lines. Robust where cells are strongly
 /// anisotropic (beside a pole or apex): alternate both directions. Bit-identical for any thread
 /// count. Per active node: one surface evaluation, ~150 flops.
+/// `ends`: the sliding sides at the two ends of the lines (null: none); their nodes are
+/// unknowns of the line solve with their orthogonality condition (a strip whose lines cross it
+/// couples the end nodes strongly to the line: slid apart from it, they converge at 1 - O(h)).
 void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings,
-                bool along_i);
+                bool along_i, const SlidingEnds* ends = nullptr);
 
 /// One lexicographic SOR sweep (j outer, i inner), single-threaded. Returns the weighted squared
 /// residual seen at the nodes before their update (the on-the-fly residual) and the weighted

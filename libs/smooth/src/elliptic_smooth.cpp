@@ -106,7 +106,7 @@ struct SlidingSide {
   // one above): curve parameters and the FAS right-hand side of the orthogonality condition.
   std::vector<std::vector<double>> level_s, level_f;
   // The smallest gap (in s) allowed between nodes k and k+1 on every level: kMinGap x the gap of
-  // the initial grid (see bounded()).
+  // the initial grid (see detail::bounded_slide()).
   std::vector<std::vector<double>> level_gap;
 };
 
@@ -117,17 +117,6 @@ struct SlidingSide {
 // each slide took 80% of the remaining gap, and after 20000 sweeps the 40 nodes had merged.
 constexpr double kMinGap = 0.25;
 
-// s_new for side node k, bounded: within the middle 60% of the gaps to its neighbours (one step
-// never passes a neighbour) and with both gaps >= their minimum `gap` (over many steps no gap
-// collapses). The interval always holds s[k] itself (the bounds hold before the step), so a node
-// whose gaps are at their minimum just stays.
-double bounded(const std::vector<double>& s, const std::vector<double>& gap, int k, double s_new) {
-  double lo = std::max(s[k - 1] + 0.2 * (s[k] - s[k - 1]), s[k - 1] + gap[k - 1]);
-  double hi = std::min(s[k + 1] - 0.2 * (s[k + 1] - s[k]), s[k + 1] - gap[k]);
-  lo = std::min(lo, s[k]), hi = std::max(hi, s[k]);
-  return std::min(std::max(s_new, lo), hi);
-}
-
 // The orthogonality condition at side node k of level `level` in units of s: the component of
 // x_b - x_1 (the side node minus its interior neighbour, on the surface) along the side's
 // tangent x_s, over |x_s|^2. It is 0 where the grid line from the interior meets the side at a
@@ -135,16 +124,11 @@ double bounded(const std::vector<double>& s, const std::vector<double>& gap, int
 // 2x on the next coarser level for the same smooth grid.
 double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level& level,
                      const SurfaceSampler& sampler, double s_k, int k) {
-  const grid::SideCurve::Point p = side.curve.at(s_k);
-  const nurbs::SurfaceDerivatives d = sampler.derivatives(p.u, p.v);
   const auto [ii, jj] = walk.node(k, 1);
   const int ki = level.index(ii, jj);
-  const nurbs::SurfaceDerivatives d1 =
-      sampler.derivatives(double(level.u[ki]), double(level.v[ki]));
-  const Vec3 x_s = p.u_s * d.s_u + p.v_s * d.s_v;
-  const double t2 = dot(x_s, x_s);
-  if (!(t2 > 0)) return 0.0;
-  return dot(d.s - d1.s, x_s) / t2;
+  return detail::side_orthogonality(side.curve, sampler, s_k, double(level.u[ki]),
+                                    double(level.v[ki]))
+      .r;
 }
 
 // Hold the ring of nodes beside each degenerate side of `level` (the row one step inside it), on
@@ -204,9 +188,9 @@ void slide(SlidingSide& side, Level& fine) {
     const auto [ib, jb] = side.walk.node(k, 0);
     const auto [ii, jj] = side.walk.node(k, 1);
     const int kb = fine.index(ib, jb), ki = fine.index(ii, jj);
-    const double s_new =
-        bounded(side.s, side.level_gap[0], k,
-                side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]));
+    const double s_new = detail::bounded_slide(
+        side.s, side.level_gap[0], k,
+        side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]));
     side.s[k] = s_new;
     const grid::SideCurve::Point p = side.curve.at(s_new);
     fine.u[kb] = p.u, fine.v[kb] = p.v;
@@ -623,9 +607,9 @@ void Solver::v_cycle(int l) {
       std::vector<double> moved = sf;
       for (int k = 1; k + 1 < n; ++k)
         moved[k] = sf[k] + (k % 2 == 0 ? e[k / 2] : 0.5 * (e[k / 2] + e[k / 2 + 1]));
-      // Keep the order of the nodes and their minimum gaps (bounded(), node after node).
+      // Keep the order of the nodes and their minimum gaps (bounded_slide(), node after node).
       for (int k = 1; k + 1 < n; ++k) {
-        sf[k] = bounded(sf, side.level_gap[l], k, moved[k]);
+        sf[k] = detail::bounded_slide(sf, side.level_gap[l], k, moved[k]);
         const grid::SideCurve::Point p = side.curve.at(sf[k]);
         const auto [i, j] = wf.node(k);
         level.set(i, j, p.u, p.v);
@@ -660,7 +644,7 @@ void Solver::relax_sliding(int l) {
     for (int k = 1; k + 1 < w.count(); ++k) {
       const double r = orthogonality(side, w, level, samplers_[l], sl[k], k) - fl[k];
       if (!std::isfinite(r)) continue;
-      sl[k] = bounded(sl, side.level_gap[l], k, sl[k] - r);
+      sl[k] = detail::bounded_slide(sl, side.level_gap[l], k, sl[k] - r);
       const grid::SideCurve::Point p = side.curve.at(sl[k]);
       const auto [i, j] = w.node(k);
       level.set(i, j, p.u, p.v);
@@ -672,14 +656,20 @@ void Solver::relax_sliding(int l) {
 // odd ones (cells beside a pole are thin across the meridians, on a long face along it: one of
 // the two families is the strong one), or one four-colour point sweep.
 void Solver::smooth(int l, int step) {
+  // Sliding sides are relaxed on every level; after a stagnation or divergence of those cycles,
+  // on every level but the coarsest, where they are then held (see run()).
+  const bool slides = mg_sliding() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held_);
   if (opt_.line_relaxation) {
-    detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0);
+    detail::SlidingEnds ends{};
+    if (slides)
+      for (SlidingSide& side : sliding_)
+        ends[int(side.walk.side)] = {&side.curve, &side.level_s[l], &side.level_f[l],
+                                     &side.level_gap[l]};
+    detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0, slides ? &ends : nullptr);
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
-  // Sliding sides are relaxed on every level; after a stagnation or divergence of those cycles,
-  // on every level but the coarsest, where they are then held (see run()).
-  if (mg_sliding() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held_)) relax_sliding(l);
+  if (slides) relax_sliding(l);
 }
 
 void Solver::boundary_update(int iteration) {
