@@ -72,11 +72,14 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
   o.control = ControlMode::none;
   o.threads = 2;
   o.boundary = parse_boundary_conditions("all=orthogonal");
-  o.max_iterations = 60; // enough for the decision and the long sides' slide; no SOR fallback
+  o.max_iterations = 60; // converged in 25 cycles; no SOR fallback
   const EllipticResult r = elliptic_smooth(*patch, g, o);
   for (const std::string& w : r.warnings) std::printf("exhaust face 4: warning: %s\n", w.c_str());
   std::printf("exhaust face 4, 61x41, all=orthogonal: %s after %d cycles, residual %.2e\n",
               stop_reason_name(r.stop), r.iterations, r.relative_residual);
+  // Before issue 17 this ran the 60 cycles unconverged (20000 iterations: stagnated at 3.8e-3):
+  // the long sides' nodes are now unknowns of the lines across the strip (25 cycles).
+  CHECK(r.ok());
   REQUIRE(r.warnings.size() == 2);
   CHECK(r.warnings[0].find("side jmin") != std::string::npos);
   CHECK(r.warnings[1].find("side jmax") != std::string::npos);
