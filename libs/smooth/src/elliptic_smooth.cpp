@@ -386,6 +386,7 @@ private:
   // SOR fallback finishes it).
   bool sliding_legacy_ = false;
   bool coarsest_held_ = false; // sliding sides held on the coarsest level (first fallback)
+  bool ends_in_lines_ = true;  // sliding side nodes are unknowns of the line solve (line_sweep)
   bool oscillated_ = false;    // a cycle with sliding sides more than doubled the residual
   double previous_rel_ = 0;
   int slide_iteration_ = 0; // the cycle at which the sides started sliding
@@ -664,7 +665,8 @@ void Solver::smooth(int l, int step) {
       for (SlidingSide& side : sliding_)
         ends[int(side.walk.side)] = {&side.curve, &side.level_s[l], &side.level_f[l],
                                      &side.level_gap[l]};
-    detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0, slides ? &ends : nullptr);
+    detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0,
+                       slides && ends_in_lines_ ? &ends : nullptr);
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
@@ -880,10 +882,15 @@ EllipticResult Solver::run() {
         // Only after an oscillation (a cycle that more than doubled the residual): a slow
         // monotone stagnation (rocket patch 2, 61x41: 0.96 per cycle) goes to the second
         // fallback directly.
-        if (coarsest_held_ || !oscillated_ || levels_.size() < 2)
-          sliding_legacy_ = true;
-        else
+        // Before the second fallback, the side nodes leave the line solve (the point step of
+        // the sides alone, as before issue 17): on wing_c172 faces 5 and 6 (41x31) the cycles
+        // with them in it stood still at 2.6e-4 from cycle 20, without it they converge at 0.89.
+        if (!coarsest_held_ && oscillated_ && levels_.size() >= 2)
           coarsest_held_ = true;
+        else if (ends_in_lines_)
+          ends_in_lines_ = false;
+        else
+          sliding_legacy_ = true;
         // Back to where the sides started sliding only after an oscillation or a divergence; a
         // monotone stagnation goes on from its grid, the best so far. Restarted, rocket patch 2
         // 61x41 took 9460 iterations to stagnate at 1.6e-6 (3.9 s), exhaust.stp face 4 21x401
