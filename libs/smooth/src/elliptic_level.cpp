@@ -153,13 +153,6 @@ void Level::set(int i, int j, Real u_new, Real v_new) noexcept {
   }
 }
 
-void Level::sync_all_mirrors() noexcept {
-  if (periodic_i)
-    for (int j = 0; j < nj; ++j) set(0, j, u[index(0, j)], v[index(0, j)]);
-  if (periodic_j)
-    for (int i = 0; i < ni; ++i) set(i, 0, u[index(i, 0)], v[index(i, 0)]);
-}
-
 Level fine_level(const io::Grid& g) {
   Level l;
   l.ni = g.ni, l.nj = g.nj;
@@ -191,7 +184,6 @@ Level fine_level(const io::Grid& g) {
 
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells) {
   SurfaceSampler s;
-  s.surface = &patch.surface;
   s.evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
   const bool has_domain = patch.u_max > patch.u_min && patch.v_max > patch.v_min;
   s.u_min = has_domain ? patch.u_min : patch.surface.u_first();

@@ -22,7 +22,6 @@ namespace sg::smooth::detail {
 /// Evaluates the surface metric at (u,v), bringing parameters that crossed a seam of a periodic
 /// grid back into the domain by the seam offset, and clamping the rest to the domain.
 struct SurfaceSampler {
-  const nurbs::BSplineSurface* surface = nullptr;
   std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator; // span-cached, shared by threads
   double u_min = 0, u_max = 1, v_min = 0, v_max = 1;
   bool wrap_i = false, wrap_j = false;
@@ -127,7 +126,6 @@ struct Level {
   void gather_cross(int i, int j, double* du, double* dv) const noexcept;
   /// Set (u,v) of an owner node and copy it (with the seam offsets) to its mirrors.
   void set(int i, int j, Real u_new, Real v_new) noexcept;
-  void sync_all_mirrors() noexcept;
 };
 
 /// The finest level of a grid: (u,v) copied, seam offsets from the first row/column, nodes on
