@@ -176,6 +176,10 @@ TEST_CASE("sg-fit refuses bad point files and sizes", "[cli]") {
   expect_refusal("sg-fit", q(in.empty) + " -o OUT", {2}, base(in.empty));
   expect_refusal("sg-fit", pts + " --degree 3xq -o OUT", {1}, "degree");
   expect_refusal("sg-fit", pts + " --param bogus -o OUT", {1}, "bogus");
+  expect_refusal("sg-fit", pts + " --units furlong -o OUT", {1}, "furlong"); // before any work
+  if (sg::test::have_shared({"points/autzen_thin_pdal.las"}))
+    expect_refusal("sg-fit", q(sg::test::shared_path("points/autzen_thin_pdal.las")) + " -o OUT",
+                   {2}, "is a LAS point cloud");
   expect_refusal("sg-fit", pts + " --ordered 7x7 -o OUT", {2}, base(in.points));
   expect_quick_refusal("sg-fit", pts + " --ctrl 1x1 -o OUT", {1, 2}, "ctrl");
   expect_quick_refusal("sg-fit", pts + " --ctrl 100000x100000 -o OUT", {1, 2}, "ctrl");

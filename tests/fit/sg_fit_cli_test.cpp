@@ -156,3 +156,25 @@ TEST_CASE("sg-fit Plot3D grid of a known B-spline refitted with its knots", "[fi
   CHECK(summary["parametrization"] == "chord");
   CHECK(summary["after"]["max_relative"].get<double>() < 5e-3); // an 8x8 net, 31x23 points
 }
+
+TEST_CASE("sg-fit --robust says what it did: outliers taken out and the fit of the rest",
+          "[fit][cli]") {
+  // Autzen (lidar with buildings and trees over the ground): the RMS over all points rises as
+  // the fit stops chasing the non-ground points, so the tool reports the points it took as
+  // outliers and the RMS of the others, which is far below the plain fit's.
+  if (!test::have_shared({"points/autzen_thin_all.txt"})) return;
+  test::TempDir dir;
+  const auto run =
+      test::run_command(sg_fit() + " " + test::shared_path("points/autzen_thin_all.txt") +
+                        " --robust --ctrl 24x24 -o " + dir.file("a.nurbs.json"));
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const size_t at = run.err.find("taken as outliers); rms of the other points ");
+  REQUIRE(at != std::string::npos);
+  const double rest = std::stod(run.err.substr(at + 44));
+  const size_t plain = run.err.find("before correction: rms ");
+  REQUIRE(plain != std::string::npos);
+  CHECK(rest < 0.25 * std::stod(run.err.substr(plain + 23)));
+  CHECK(test::run_command(sg_fit() + " --help").out.find("Exit codes") ==
+        test::run_command(sg_fit() + " --help").out.rfind("Exit codes")); // listed once
+}

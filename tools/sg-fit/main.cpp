@@ -3,11 +3,14 @@
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/progress.h"
 #include "surfgrid/core/tool_main.h"
+#include "surfgrid/core/units.h"
 #include "surfgrid/fit/fit_report.h"
 #include "surfgrid/fit/fit_surface.h"
+#include "surfgrid/io/file_kind.h"
 #include "surfgrid/io/patch.h"
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -49,6 +52,42 @@ void print_stats(const char* label, const fit::ErrorStats& s, double size) {
                s.max, s.p95, size > 0 ? s.max / size : 0.0);
 }
 
+// A file that is recognisably not points (a LAS cloud, CAD, a patch or grid file) is refused
+// saying what it is, before the text reader reports its first line.
+void check_points_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(&head[0], std::streamsize(head.size()));
+  head.resize(size_t(in.gcount()));
+  const io::FileKind kind = io::sniff_file_kind(head);
+  if (kind != io::FileKind::text && kind != io::FileKind::binary && kind != io::FileKind::empty &&
+      kind != io::FileKind::other_json)
+    throw_bad_input(path, "",
+                    std::string("is ") + io::describe(kind) +
+                        ", where points (x y z text, .ply, .off or Plot3D) are expected");
+}
+
+// What --robust did: the points it took as outliers (weight below 1/2) and how close the
+// surface is to the others. The RMS over all points can rise (the fit stops chasing outliers),
+// which alone reads as worse.
+void print_robust(const fit::FitResult& r) {
+  if (r.weights.empty()) return;
+  size_t outliers = 0, kept = 0;
+  double sum = 0;
+  for (size_t k = 0; k < r.weights.size(); ++k) {
+    if (r.weights[k] < 0.5) {
+      ++outliers;
+      continue;
+    }
+    ++kept;
+    sum += r.closest.distance[k] * r.closest.distance[k];
+  }
+  std::fprintf(stderr,
+               "  robust (%d rounds):  %zu of %zu points weighted below 1/2 (taken as outliers); "
+               "rms of the other points %.6g\n",
+               r.robust_rounds, outliers, r.weights.size(), kept ? std::sqrt(sum / kept) : 0.0);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -60,8 +99,8 @@ int main(int argc, char** argv) {
       "ordered point grid by least squares with thin-plate fairing, parameter correction, "
       "optional robust reweighting and knot refinement. Writes a patch file with one patch on "
       "the domain [0,1]^2.";
-  info.epilog = "Exit codes: 0 ok, 1 usage, 2 bad input (non-numeric line, NaN/Inf, too few or "
-                "collinear points), 4 ill-conditioned fit (add --fair), 5 cannot write output.\n"
+  info.epilog = "Bad input (exit 2): a non-numeric line, NaN/Inf, too few or collinear points; "
+                "numerical failure (exit 4): an ill-conditioned fit (add --fair).\n"
                 "Details: docs/tools/sg-fit.md";
   return run_tool(
       info, argc, argv,
@@ -93,6 +132,7 @@ int main(int argc, char** argv) {
       },
       [](const po::variables_map& vm) {
         const std::string path = vm["points"].as<std::string>();
+        millimetres_per_unit(vm["units"].as<std::string>()); // refused before any work
         fit::ReadPointsOptions read;
         if (vm.count("columns")) read.columns = parse_columns(vm["columns"].as<std::string>());
         const std::string format = vm["format"].as<std::string>();
@@ -154,6 +194,7 @@ int main(int argc, char** argv) {
           base =
               fit::FitBase{patch->surface, patch->u_min, patch->u_max, patch->v_min, patch->v_max};
         }
+        check_points_file(path);
         const fit::PointCloud cloud = fit::read_points(path, read);
         // A progress line on stderr (only when it is a terminal) for fits longer than a second.
         Progress progress("sg-fit");
@@ -181,6 +222,7 @@ int main(int argc, char** argv) {
                      result.lambda, result.lambda_auto ? " (GCV)" : "", result.corrections);
         print_stats("before correction:", result.before, result.size);
         print_stats("after correction:", result.after, result.size);
+        print_robust(result);
         return 0;
       });
 }

@@ -47,6 +47,8 @@
 // list_faces.h, export_step_iges.h.
 #pragma once
 
+#include "surfgrid/core/units.h"
+
 #include "surfgrid/io/patch.h"
 
 #include <string>
@@ -70,8 +72,7 @@ struct ImportResult {
 
 ImportResult import_step_iges(const std::string& path, const ImportOptions& options = {});
 
-/// Millimetres per `unit` (mm 1, cm 10, m 1000, in 25.4, ft 304.8, um 0.001); throws
-/// sg::Error(Usage) for an unknown unit name.
-double millimetres_per_unit(const std::string& unit);
+/// Millimetres per unit: one list for every tool (core/units.h).
+using sg::millimetres_per_unit;
 
 } // namespace sg::cad
