@@ -6,7 +6,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
+#include <memory>
 #include <random>
 
 using namespace sg;
@@ -85,4 +87,39 @@ TEST_CASE("fit_surface --param mesh on a noisy cylinder segment: correction brin
   std::cout << "Noisy cylinder segment, --param mesh, 16x16: distance to the true surface "
             << e_default << " with the default correction, " << e_none << " without\n";
   CHECK(e_default < 0.85 * e_none);
+}
+
+TEST_CASE("fit_surface --param mesh is bit-identical from call to call, whatever the threads",
+          "[fit]") {
+  // CGAL's advancing front and its triangulation ordered ties by memory address, so the mesh (and
+  // so the patch) changed with the heap's layout: the same cloud gave different patches in one
+  // process. Between the calls the heap is churned (blocks allocated, every other one freed).
+  PointCloud cloud;
+  cloud.points = test::cylinder_points(4000, 1, nullptr, 0.01);
+  FitOptions o;
+  o.param = Parametrization::Mesh;
+  o.ctrl_u = o.ctrl_v = 16;
+  std::vector<std::unique_ptr<char[]>> churn;
+  std::mt19937 random(3);
+  auto same = [](const FitResult& a, const FitResult& b) {
+    if (a.surface.poles.size() != b.surface.poles.size()) return false;
+    for (size_t i = 0; i < a.surface.poles.size(); ++i) {
+      const Vec3 &p = a.surface.poles[i], &q = b.surface.poles[i];
+      if (std::memcmp(&p, &q, sizeof p) != 0) return false;
+    }
+    return a.parameters.u == b.parameters.u && a.parameters.v == b.parameters.v &&
+           a.surface.knots_u == b.surface.knots_u && a.surface.knots_v == b.surface.knots_v;
+  };
+  o.threads = 1;
+  const FitResult first = fit_surface(cloud, o);
+  int identical = 0;
+  for (int run = 0; run < 3; ++run) {
+    for (int i = 0; i < 20000; ++i) churn.emplace_back(new char[16 + random() % 200]);
+    for (size_t i = 0; i < churn.size(); i += 2) churn[i].reset();
+    o.threads = 1 + run % 2;
+    identical += same(first, fit_surface(cloud, o));
+  }
+  std::cout << "Noisy cylinder segment, --param mesh: " << identical
+            << " of 3 repeated fits bit-identical to the first\n";
+  CHECK(identical == 3);
 }

@@ -156,3 +156,23 @@ TEST_CASE("sg-fit Plot3D grid of a known B-spline refitted with its knots", "[fi
   CHECK(summary["parametrization"] == "chord");
   CHECK(summary["after"]["max_relative"].get<double>() < 5e-3); // an 8x8 net, 31x23 points
 }
+
+TEST_CASE("sg-fit --param mesh writes the same bytes in two processes and thread counts",
+          "[fit][cli]") {
+  // The noisy 200-degree cylinder segment (radial sigma 1% of the radius) of fit_test: a patch
+  // file is a function of the input alone (CGAL used to order ties by memory address).
+  test::TempDir dir;
+  write_xyz(dir.file("cyl.xyz"), test::cylinder_points(4000, 1, nullptr, 0.01));
+  std::string digest[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = dir.file("cyl" + std::to_string(run) + ".json");
+    const auto r =
+        test::run_command(sg_fit() + " " + dir.file("cyl.xyz") + " -o " + out +
+                          " --param mesh --ctrl 16x16 --threads " + std::to_string(run + 1));
+    REQUIRE(r.exit_code == 0);
+    digest[run] = sha256_file(out);
+  }
+  std::cout << "sg-fit --param mesh, two processes (1 and 2 threads): " << digest[0].substr(0, 16)
+            << " " << digest[1].substr(0, 16) << "\n";
+  CHECK(digest[0] == digest[1]);
+}

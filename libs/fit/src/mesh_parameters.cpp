@@ -31,6 +31,59 @@ namespace sg::fit {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// Time stamps on the triangulation's vertices and cells: CGAL then orders handles by creation
+// (Compact_container's Time_stamper) instead of by address, e.g. which of a facet's two cells the
+// facet iterator reports it from. The base is ours, so std::less may be specialized below.
+template <class Base> struct TimeStamped : Base {
+  template <class Tds2> struct Rebind_TDS {
+    using Other = TimeStamped<typename Base::template Rebind_TDS<Tds2>::Other>;
+  };
+  using Base::Base;
+  using Has_timestamp = CGAL::Tag_true;
+  std::size_t time_stamp() const { return time_stamp_; }
+  void set_time_stamp(const std::size_t& ts) { time_stamp_ = ts; }
+  std::size_t time_stamp_ = std::size_t(-1);
+};
+using FrontVertex = CGAL::Advancing_front_surface_reconstruction_vertex_base_3<
+    Kernel, TimeStamped<CGAL::Triangulation_vertex_base_3<Kernel>>>;
+using FrontCell = CGAL::Advancing_front_surface_reconstruction_cell_base_3<
+    Kernel, TimeStamped<CGAL::Triangulation_cell_base_3<Kernel>>>;
+using FrontTriangulation =
+    CGAL::Delaunay_triangulation_3<Kernel,
+                                   CGAL::Triangulation_data_structure_3<FrontVertex, FrontCell>>;
+using FrontEntry = FrontTriangulation::Vertex::Radius_ptr_type; // (priority, border edge*)
+
+} // namespace
+} // namespace sg::fit
+
+// CGAL's advancing front keeps its border edges in a std::set of (priority, pointer to the edge
+// record) and so breaks ties by memory address: many edges share a priority (the standby and
+// not-valid constants, the two edges of an ear), and which is taken first changed the mesh from
+// one call to the next in the same process (heap layout). Ties are broken here by the edge's
+// point indices instead (the input order), then, for two records of one edge, by address.
+template <> struct std::less<sg::fit::FrontEntry> {
+  bool operator()(const sg::fit::FrontEntry& a, const sg::fit::FrontEntry& b) const {
+    if (a.first < b.first) return true;
+    if (b.first < a.first) return false;
+    const auto ka = key(*a.second), kb = key(*b.second);
+    if (ka != kb) return ka < kb;
+    return std::less<const void*>()(a.second, b.second);
+  }
+  // The edge (i1, i2) of a cell and the vertex opposite it in the facet: the same three point
+  // indices from whichever of the facet's two cells the record refers to.
+  template <class Edge> static std::array<std::size_t, 3> key(const Edge& e) {
+    const auto& [edge, facet] = e.first; // ((cell, i1, i2), index of the facet in the cell)
+    const std::size_t p = edge.first->vertex(edge.second)->id();
+    const std::size_t q = edge.first->vertex(edge.third)->id();
+    const std::size_t r = edge.first->vertex(6 - facet - edge.second - edge.third)->id();
+    return {std::min(p, q), std::max(p, q), r};
+  }
+};
+
+namespace sg::fit {
+namespace {
+
 using Point3 = Kernel::Point_3;
 using Point2 = Kernel::Point_2;
 using Mesh = CGAL::Surface_mesh<Point3>;
@@ -64,8 +117,18 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
   cgal_points.reserve(points.size());
   for (const Vec3& p : points) cgal_points.emplace_back(p.x, p.y, p.z);
   std::vector<std::array<std::size_t, 3>> facets;
-  CGAL::advancing_front_surface_reconstruction(cgal_points.begin(), cgal_points.end(),
-                                               std::back_inserter(facets));
+  {
+    // CGAL::advancing_front_surface_reconstruction's own body, on FrontTriangulation (its
+    // vertices carry the point indices, assigned in input order).
+    auto indexed = [&](std::size_t k) { return std::make_pair(cgal_points[k], k); };
+    std::vector<std::pair<Point3, std::size_t>> input;
+    input.reserve(cgal_points.size());
+    for (std::size_t k = 0; k < cgal_points.size(); ++k) input.push_back(indexed(k));
+    FrontTriangulation dt(input.begin(), input.end());
+    CGAL::Advancing_front_surface_reconstruction<FrontTriangulation> front(dt);
+    front.run(5, 0.52); // CGAL's defaults: radius ratio bound, beta
+    CGAL::write_triple_indices(std::back_inserter(facets), front);
+  }
   if (facets.empty())
     throw_bad_input(source, "--param mesh", "the surface reconstruction gave no triangle");
 
