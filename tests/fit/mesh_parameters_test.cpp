@@ -123,3 +123,19 @@ TEST_CASE("fit_surface --param mesh is bit-identical from call to call, whatever
             << " of 3 repeated fits bit-identical to the first\n";
   CHECK(identical == 3);
 }
+
+TEST_CASE("fit_surface --param mesh on 20,000 noisy cylinder points", "[fit]") {
+  // Noise near the point spacing made the front reconstruction leave holes and ragged borders
+  // (no disk in 8 of 10 such clouds); the mesh is now built on a jet-smoothed subsample.
+  std::vector<Vec3> clean;
+  PointCloud cloud;
+  cloud.points = test::cylinder_points(20000, 5, nullptr, 0.01, &clean);
+  FitOptions o;
+  o.param = Parametrization::Mesh;
+  o.ctrl_u = o.ctrl_v = 16;
+  const FitResult r = fit_surface(cloud, o);
+  const double to_truth = error_stats(project_points(r.surface, clean, r.parameters).distance).rms;
+  std::cout << "20,000 noisy cylinder points (sigma 0.01), --param mesh, 16x16: rms distance "
+            << r.after.rms << " to the points, " << to_truth << " to the true surface\n";
+  CHECK(to_truth < 0.3 * 0.01);
+}

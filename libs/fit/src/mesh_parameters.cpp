@@ -10,6 +10,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Advancing_front_surface_reconstruction.h>
+#include <CGAL/Eigen_svd.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/read_points.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
@@ -20,6 +21,7 @@
 #include <CGAL/Surface_mesh_parameterization/Discrete_conformal_map_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/Square_border_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
+#include <CGAL/jet_smooth_point_set.h>
 
 #include <algorithm>
 #include <array>
@@ -92,6 +94,9 @@ using HalfedgeIndex = Mesh::Halfedge_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
 namespace SMP = CGAL::Surface_mesh_parameterization;
 
+constexpr std::size_t kMeshPoints = 4000; // points the mesh is built on, at most
+constexpr unsigned kJetNeighbours = 24;   // neighbours of each local jet fit (CGAL's example)
+
 } // namespace
 
 std::vector<Vec3> read_points_cgal(const std::string& path) {
@@ -116,14 +121,26 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
   std::vector<Point3> cgal_points;
   cgal_points.reserve(points.size());
   for (const Vec3& p : points) cgal_points.emplace_back(p.x, p.y, p.z);
+  // The mesh is built on every s-th point (at most kMeshPoints), smoothed by local quadric jets:
+  // where the noise is a fair part of the point spacing the front reconstruction leaves holes and
+  // ragged borders (20,000 points of the 200-degree cylinder with 1% radial noise: no disk in 8 of
+  // 10 clouds). The parameters are initial values for the correction; every point gets its own
+  // from its closest point on this mesh.
+  const std::size_t stride = (points.size() + kMeshPoints - 1) / kMeshPoints;
+  std::vector<Point3> sample;
+  std::vector<std::size_t> sample_point; // the index in `points` of each sample point
+  for (std::size_t k = 0; k < points.size(); k += stride)
+    sample.push_back(cgal_points[k]), sample_point.push_back(k);
+  if (sample.size() > kJetNeighbours)
+    CGAL::jet_smooth_point_set<CGAL::Sequential_tag>(
+        sample, kJetNeighbours, CGAL::parameters::svd_traits(CGAL::Eigen_svd()));
   std::vector<std::array<std::size_t, 3>> facets;
   {
     // CGAL::advancing_front_surface_reconstruction's own body, on FrontTriangulation (its
-    // vertices carry the point indices, assigned in input order).
-    auto indexed = [&](std::size_t k) { return std::make_pair(cgal_points[k], k); };
+    // vertices carry the sample indices, assigned in input order).
     std::vector<std::pair<Point3, std::size_t>> input;
-    input.reserve(cgal_points.size());
-    for (std::size_t k = 0; k < cgal_points.size(); ++k) input.push_back(indexed(k));
+    input.reserve(sample.size());
+    for (std::size_t k = 0; k < sample.size(); ++k) input.emplace_back(sample[k], k);
     FrontTriangulation dt(input.begin(), input.end());
     CGAL::Advancing_front_surface_reconstruction<FrontTriangulation> front(dt);
     front.run(5, 0.52); // CGAL's defaults: radius ratio bound, beta
@@ -136,7 +153,7 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
   // a tube across its open side): drop facets with an edge longer than 6 times the median edge.
   {
     auto length = [&](std::size_t a, std::size_t b) {
-      return std::sqrt(CGAL::squared_distance(cgal_points[a], cgal_points[b]));
+      return std::sqrt(CGAL::squared_distance(sample[a], sample[b]));
     };
     std::vector<double> longest(facets.size());
     for (std::size_t f = 0; f < facets.size(); ++f) {
@@ -158,8 +175,8 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
   auto vertex = [&](std::size_t k) {
     auto it = vertex_of.find(k);
     if (it != vertex_of.end()) return it->second;
-    VertexIndex v = mesh.add_vertex(cgal_points[k]);
-    point_index[v] = k;
+    VertexIndex v = mesh.add_vertex(sample[k]);
+    point_index[v] = sample_point[k];
     vertex_of.emplace(k, v);
     return v;
   };
