@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 namespace sg::fit {
@@ -216,25 +217,8 @@ int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointPara
   return count;
 }
 
-} // namespace
-
-FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const FitBase* base) {
-  const std::vector<Vec3>& points = cloud.points;
-  const std::string& src = options.source;
-  const auto started = std::chrono::steady_clock::now();
-  FitResult result;
-  int fits = 0;
-  auto progress = [&](const nurbs::BSplineSurface& s, const ErrorStats& e) {
-    ++fits;
-    if (!options.on_progress) return;
-    FitProgress f;
-    f.fits = fits, f.corrections = result.corrections, f.robust_rounds = result.robust_rounds;
-    f.refinements = result.refinements, f.poles_u = s.poles_u, f.poles_v = s.poles_v;
-    f.rms = e.rms, f.max = e.max;
-    f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    options.on_progress(f);
-  };
-  // ---- checks of user input
+// Step 0: the checks of user input that hold for every parametrization.
+void check_input(const PointCloud& cloud, const FitOptions& options, const FitBase* base) {
   if (options.degree_u < 1 || options.degree_v < 1 || options.degree_u > nurbs::kMaxDegree ||
       options.degree_v > nurbs::kMaxDegree)
     throw_usage("--degree: each degree must be 1.." + std::to_string(nurbs::kMaxDegree));
@@ -248,14 +232,15 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
                                 options.param == Parametrization::Uniform;
   if (structured_param && !cloud.structured())
     throw_usage("--param chord|centripetal|uniform need structured input (--ordered NIxNJ)");
-  for (size_t k = 0; k < points.size(); ++k)
-    if (!is_finite(points[k]))
-      throw_bad_input(src, "point " + std::to_string(k + 1), "NaN or Inf coordinate");
-  // Rejects coincident and collinear points for every parametrization.
-  PlaneParameters plane = plane_parameters(points, src);
-  result.size = nurbs::bounding_box_diagonal(points);
+  for (size_t k = 0; k < cloud.points.size(); ++k)
+    if (!is_finite(cloud.points[k]))
+      throw_bad_input(options.source, "point " + std::to_string(k + 1), "NaN or Inf coordinate");
+}
 
-  // ---- 2. the shape: degrees, knots, pole counts
+// Step 2a: degrees and pole counts (and with --knots base the base's knots on [0,1]); no poles
+// yet. Throws BadInput for a rational base or fewer points than poles.
+nurbs::BSplineSurface net_shape(const FitOptions& options, const FitBase* base, size_t points) {
+  const std::string& src = options.source;
   nurbs::BSplineSurface shape;
   if (options.knots == KnotPlacement::Base) {
     const nurbs::BSplineSurface& b = base->surface;
@@ -272,13 +257,19 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     shape.poles_u = options.ctrl_u, shape.poles_v = options.ctrl_v;
   }
   const size_t poles = size_t(shape.poles_u) * shape.poles_v;
-  if (points.size() < poles)
+  if (points < poles)
     throw_bad_input(src, "",
-                    "fewer points (" + std::to_string(points.size()) + ") than control points (" +
+                    "fewer points (" + std::to_string(points) + ") than control points (" +
                         std::to_string(poles) + "): use a smaller --ctrl");
+  return shape;
+}
 
-  // ---- 1. parametrization
-  PointParameters par;
+// Step 1: each point's (u,v) by the chosen parametrization (Auto resolved); the plane
+// parameters are moved from `plane` when used. Returns the method used; names it in `result`.
+Parametrization initial_parameters(const PointCloud& cloud, const FitOptions& options,
+                                   const FitBase* base, PlaneParameters& plane,
+                                   PointParameters& par, FitResult& result) {
+  const std::vector<Vec3>& points = cloud.points;
   Parametrization method = options.param;
   if (method == Parametrization::Auto)
     method = cloud.structured() ? Parametrization::Chord : Parametrization::Plane;
@@ -295,7 +286,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     break;
   }
   case Parametrization::Mesh:
-    par = mesh_parameters(points, MeshMap::Authalic, src).parameters;
+    par = mesh_parameters(points, MeshMap::Authalic, options.source).parameters;
     result.parametrization = "mesh";
     break;
   case Parametrization::Chord:
@@ -304,7 +295,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     const GridSpacing spacing = method == Parametrization::Chord         ? GridSpacing::Chord
                                 : method == Parametrization::Centripetal ? GridSpacing::Centripetal
                                                                          : GridSpacing::Uniform;
-    par = structured_parameters(points, cloud.ni, cloud.nj, spacing, src);
+    par = structured_parameters(points, cloud.ni, cloud.nj, spacing, options.source);
     result.parametrization = method == Parametrization::Chord         ? "chord"
                              : method == Parametrization::Centripetal ? "centripetal"
                                                                       : "uniform";
@@ -313,6 +304,13 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   case Parametrization::Auto:
     break;
   }
+  return method;
+}
+
+// Step 2b: the knots (uniform, or data quantiles of the initial parameters; base knots are set
+// already) and zero poles; the shape is validated.
+void place_knots(nurbs::BSplineSurface& shape, const FitOptions& options,
+                 const PointParameters& par, FitResult& result) {
   if (options.knots == KnotPlacement::Uniform) {
     shape.knots_u = uniform_knots(shape.degree_u, shape.poles_u);
     shape.knots_v = uniform_knots(shape.degree_v, shape.poles_v);
@@ -324,75 +322,108 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   } else {
     result.knot_placement = "base";
   }
-  shape.poles.assign(poles, Vec3{});
+  shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
   nurbs::validate(shape, "fit shape");
+}
 
-  // ---- 3-6. fit, correct, reweight, refine, on the points in the order of their knot-span
-  // cells (the assembly groups them by cell, and reading them in random order costs a few cache
-  // misses per point: 1e6 scattered points assembled 4x slower). Undone on return.
-  const std::vector<std::uint32_t> perm = cell_order(shape, par);
-  const std::vector<Vec3> ordered = permuted(points, perm);
-  par.u = permuted(par.u, perm), par.v = permuted(par.v, perm);
-  const PointParameters initial_par = par;
-  result.lambda = options.fair_auto ? 0.0 : options.fair;
-  result.lambda_auto = options.fair_auto;
-  Fitter fitter{ordered, options, result, false, {}, {}, {}, {}};
-  const int max_u = options.max_ctrl_u > 0
-                        ? options.max_ctrl_u
-                        : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
-  const int max_v = options.max_ctrl_v > 0
-                        ? options.max_ctrl_v
-                        : std::min(256, std::max(4 * shape.poles_v, shape.poles_v));
-  const bool robust = options.robust != RobustLoss::None;
-  std::vector<double> weights;
+// Steps 3-6 on the points in the order of their knot-span cells: fit, correct, reweight, refine.
+// Holds what these steps share; run() leaves the result in `result` (still in cell order).
+struct FitLoop {
+  const std::vector<Vec3>& points; // in cell order
+  const FitOptions& options;
+  FitResult& result;
+  Parametrization method;
+  nurbs::BSplineSurface shape;
+  PointParameters par;               // the current parameters
+  const PointParameters initial_par; // the first ones (a refined net may restart there)
+  std::vector<double> weights;       // robust weights of the accepted fits (empty: none)
+  std::function<void(const nurbs::BSplineSurface&, const ErrorStats&)> progress;
+  Fitter fitter{points, options, result, false, {}, {}, {}, {}};
   bool first_fit = true;
-  FitResult previous; // the last complete result, restored if a refinement cannot be fitted
-  for (;;) {
+
+  // The surface, its closest points and their statistics after the last accepted fit.
+  struct Net {
     nurbs::BSplineSurface surface;
-    if (result.refinements == 0) {
-      surface = fitter.fit(shape, par, weights);
-    } else {
-      // Knots inserted where the error is largest may leave a span that the data no longer
-      // determine. The feet of the last net may have drifted away from a sharp feature that net
-      // could not follow (1e6 Franke points from 8x8 stalled at 21x21, 2 poles without data,
-      // max 2x the tolerance): the refined net is retried from the initial parameters (then the
-      // tolerance is met at 25x25). If that fails too, the refinement ends with the last good
-      // fit; it is not a failure.
-      bool fitted = false;
-      for (int attempt = 0; attempt < 2 && !fitted; ++attempt) {
-        try {
-          if (attempt == 1) par = initial_par;
-          surface = fitter.fit(shape, par, weights);
-          fitted = true;
-        } catch (const Error& error) {
-          if (error.kind() != ErrorKind::Numerical) throw;
-        }
-      }
-      if (!fitted) {
+    ClosestPoints cp;
+    ErrorStats stats;
+  };
+
+  void run() {
+    const int max_u = options.max_ctrl_u > 0
+                          ? options.max_ctrl_u
+                          : std::min(256, std::max(4 * shape.poles_u, shape.poles_u));
+    const int max_v = options.max_ctrl_v > 0
+                          ? options.max_ctrl_v
+                          : std::min(256, std::max(4 * shape.poles_v, shape.poles_v));
+    FitResult previous; // the last complete result, restored if a refinement cannot be fitted
+    for (;;) {
+      Net net;
+      if (result.refinements == 0) {
+        net.surface = fitter.fit(shape, par, weights);
+      } else if (!fit_refined(net.surface)) {
         previous.refinements = result.refinements - 1;
         result = std::move(previous);
         break;
       }
+      net.cp = project_points(net.surface, points, par, options.signed_distances, options.threads);
+      net.stats = error_stats(net.cp.distance);
+      progress(net.surface, net.stats);
+      settle(net);
+      // ---- 6. refinement
+      if (!(options.tolerance > 0) || net.stats.max <= options.tolerance) break;
+      int added = refine_direction(shape, true, result.parameters, result.closest.distance,
+                                   options.tolerance, max_u);
+      added += refine_direction(shape, false, result.parameters, result.closest.distance,
+                                options.tolerance, max_v);
+      if (added == 0) break;
+      if (points.size() < size_t(shape.poles_u) * shape.poles_v) break;
+      previous = result;
+      shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
+      par = result.parameters;
+      ++result.refinements;
     }
-    ClosestPoints cp =
-        project_points(surface, ordered, par, options.signed_distances, options.threads);
-    ErrorStats stats = error_stats(cp.distance);
-    progress(surface, stats);
-    // Plane and grid-line parameters are smooth maps of the points, so what the feet move beyond
-    // a smooth field is noise when the residuals are; mesh and surface parameters come from
-    // per-point projections and carry per-point errors that only the raw feet remove. Decided on
-    // the first fit of each net, or with --robust when the weights first settle (on the inliers).
+    if (options.robust != RobustLoss::None) result.weights = weights;
+  }
+
+  // Knots inserted where the error is largest may leave a span that the data no longer
+  // determine. The feet of the last net may have drifted away from a sharp feature that net
+  // could not follow (1e6 Franke points from 8x8 stalled at 21x21, 2 poles without data, max 2x
+  // the tolerance): the refined net is retried from the initial parameters (then the tolerance
+  // is met at 25x25). False if that fails too: the refinement ends with the last good fit; it is
+  // not a failure.
+  bool fit_refined(nurbs::BSplineSurface& surface) {
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      try {
+        if (attempt == 1) par = initial_par;
+        surface = fitter.fit(shape, par, weights);
+        return true;
+      } catch (const Error& error) {
+        if (error.kind() != ErrorKind::Numerical) throw;
+      }
+    }
+    return false;
+  }
+
+  // Plane and grid-line parameters are smooth maps of the points, so what the feet move beyond a
+  // smooth field is noise when the residuals are; mesh and surface parameters come from
+  // per-point projections and carry per-point errors that only the raw feet remove. Decided on
+  // the first fit of each net, or with --robust when the weights first settle (on the inliers).
+  void choose_correction(const nurbs::BSplineSurface& fitted) {
     const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
-    auto choose_correction = [&](const nurbs::BSplineSurface& fitted) {
-      if (smooth_map && options.iterations > 0)
-        fitter.smooth_correction =
-            noise_dominated(fitted, ordered, fitter.par_, fitter.weights_, options.threads);
-      result.smooth_correction = fitter.smooth_correction;
-    };
-    if (first_fit) result.before = stats;
-    if (!robust) choose_correction(surface);
+    if (smooth_map && options.iterations > 0)
+      fitter.smooth_correction =
+          noise_dominated(fitted, points, fitter.par_, fitter.weights_, options.threads);
+    result.smooth_correction = fitter.smooth_correction;
+  }
+
+  // Steps 4-5 on one net, from its first fit `net`: parameter correction and, with --robust,
+  // IRLS, until they settle; leaves the last accepted fit in `net` and in `result`.
+  void settle(Net& net) {
+    const bool robust = options.robust != RobustLoss::None;
+    if (first_fit) result.before = net.stats;
+    if (!robust) choose_correction(net.surface);
     first_fit = false;
-    result.history.push_back(stats);
+    result.history.push_back(net.stats);
     // With --robust, IRLS first runs with the parameters fixed until the weights settle: a
     // correction on the plain, outlier-pulled surface moves the feet of inliers and outliers
     // sideways, and the fit never recovers (10% outliers on Franke: 0.2 vs 0.0005 RMS to the
@@ -403,7 +434,7 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     int rounds_left = robust ? std::max(options.robust_iterations, options.iterations) : 0;
     RobustWeights rw;
     if (robust) {
-      rw = robust_weights(cp.distance, options.robust);
+      rw = robust_weights(net.cp.distance, options.robust);
       result.robust_scale = rw.scale;
     }
     bool weights_settled = !robust;
@@ -414,31 +445,31 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
       // (with Huber, whose weights never reach 0, moving outliers sideways along a slope shrinks
       // their residuals and so raises their weights).
       PointParameters next;
-      if (correct) next = fitter.corrected(cp.parameters, robust ? rw.weights : weights);
+      if (correct) next = fitter.corrected(net.cp.parameters, robust ? rw.weights : weights);
       const PointParameters& trial_par = correct ? next : par;
-      const std::vector<double>& trial_w = robust ? rw.weights : weights;
-      nurbs::BSplineSurface trial = fitter.fit(shape, trial_par, trial_w);
-      ClosestPoints trial_cp =
-          project_points(trial, ordered, trial_par, options.signed_distances, options.threads);
-      ErrorStats trial_stats = error_stats(trial_cp.distance);
-      progress(trial, trial_stats);
+      Net trial;
+      trial.surface = fitter.fit(shape, trial_par, robust ? rw.weights : weights);
+      trial.cp = project_points(trial.surface, points, trial_par, options.signed_distances,
+                                options.threads);
+      trial.stats = error_stats(trial.cp.distance);
+      progress(trial.surface, trial.stats);
       if (robust) {
         // IRLS: accept every round; stop when the weights settle.
-        RobustWeights next = robust_weights(trial_cp.distance, options.robust);
+        RobustWeights next_w = robust_weights(trial.cp.distance, options.robust);
         double change = 0;
-        for (size_t k = 0; k < next.weights.size(); ++k)
-          change = std::max(change, std::abs(next.weights[k] - rw.weights[k]));
+        for (size_t k = 0; k < next_w.weights.size(); ++k)
+          change = std::max(change, std::abs(next_w.weights[k] - rw.weights[k]));
         weights = rw.weights;
         if (correct) par = trial_par, ++result.corrections, --corrections_left;
-        surface = std::move(trial), cp = std::move(trial_cp), stats = trial_stats;
-        rw = std::move(next);
+        net = std::move(trial);
+        rw = std::move(next_w);
         result.robust_scale = rw.scale;
-        result.history.push_back(stats);
+        result.history.push_back(net.stats);
         ++result.robust_rounds;
         --rounds_left;
         if (change < 1e-3 && !weights_settled) {
           weights_settled = true;
-          choose_correction(surface);
+          choose_correction(net.surface);
           if (corrections_left > 0 && rounds_left > 0) continue;
         }
         if (change < 1e-3 && corrections_left == 0) break;
@@ -446,37 +477,61 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
         continue;
       }
       // Plain correction: keep the new parameters only if the RMS distance improves.
-      if (!(trial_stats.rms < stats.rms * (1 - 1e-4))) {
-        if (trial_stats.rms < stats.rms) {
-          par = trial_par, surface = std::move(trial), cp = std::move(trial_cp);
-          stats = trial_stats, ++result.corrections, result.history.push_back(stats);
+      if (!(trial.stats.rms < net.stats.rms * (1 - 1e-4))) {
+        if (trial.stats.rms < net.stats.rms) {
+          par = trial_par, net = std::move(trial);
+          ++result.corrections, result.history.push_back(net.stats);
         }
         break;
       }
-      par = trial_par, surface = std::move(trial), cp = std::move(trial_cp), stats = trial_stats;
+      par = trial_par, net = std::move(trial);
       ++result.corrections;
       --corrections_left;
-      result.history.push_back(stats);
+      result.history.push_back(net.stats);
     }
     if (robust) weights = rw.weights;
-    result.surface = std::move(surface);
-    result.closest = std::move(cp);
-    result.after = stats;
+    result.surface = net.surface;
+    result.closest = net.cp;
+    result.after = net.stats;
     result.parameters = result.closest.parameters;
-    // ---- 6. refinement
-    if (!(options.tolerance > 0) || stats.max <= options.tolerance) break;
-    int added = refine_direction(shape, true, result.parameters, result.closest.distance,
-                                 options.tolerance, max_u);
-    added += refine_direction(shape, false, result.parameters, result.closest.distance,
-                              options.tolerance, max_v);
-    if (added == 0) break;
-    if (points.size() < size_t(shape.poles_u) * shape.poles_v) break;
-    previous = result;
-    shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
-    par = result.parameters;
-    ++result.refinements;
   }
-  if (robust) result.weights = weights;
+};
+
+} // namespace
+
+FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const FitBase* base) {
+  const auto started = std::chrono::steady_clock::now();
+  check_input(cloud, options, base);
+  FitResult result;
+  // Rejects coincident and collinear points for every parametrization.
+  PlaneParameters plane = plane_parameters(cloud.points, options.source);
+  result.size = nurbs::bounding_box_diagonal(cloud.points);
+  nurbs::BSplineSurface shape = net_shape(options, base, cloud.points.size());
+  PointParameters par;
+  const Parametrization method = initial_parameters(cloud, options, base, plane, par, result);
+  place_knots(shape, options, par, result);
+
+  // The points in the order of their knot-span cells (the assembly groups them by cell, and
+  // reading them in random order costs a few cache misses per point: 1e6 scattered points
+  // assembled 4x slower). Undone on return.
+  const std::vector<std::uint32_t> perm = cell_order(shape, par);
+  const std::vector<Vec3> ordered = permuted(cloud.points, perm);
+  par.u = permuted(par.u, perm), par.v = permuted(par.v, perm);
+  result.lambda = options.fair_auto ? 0.0 : options.fair;
+  result.lambda_auto = options.fair_auto;
+  int fits = 0;
+  auto progress = [&](const nurbs::BSplineSurface& s, const ErrorStats& e) {
+    ++fits;
+    if (!options.on_progress) return;
+    FitProgress f;
+    f.fits = fits, f.corrections = result.corrections, f.robust_rounds = result.robust_rounds;
+    f.refinements = result.refinements, f.poles_u = s.poles_u, f.poles_v = s.poles_v;
+    f.rms = e.rms, f.max = e.max;
+    f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    options.on_progress(f);
+  };
+  FitLoop loop{ordered, options, result, method, std::move(shape), par, par, {}, progress};
+  loop.run();
   unpermute(result, perm);
   return result;
 }
