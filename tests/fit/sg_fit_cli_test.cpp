@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -175,4 +176,15 @@ TEST_CASE("sg-fit --param mesh writes the same bytes in two processes and thread
   std::cout << "sg-fit --param mesh, two processes (1 and 2 threads): " << digest[0].substr(0, 16)
             << " " << digest[1].substr(0, 16) << "\n";
   CHECK(digest[0] == digest[1]);
+
+  // Poles without data (here forced by a net too fine for 4000 points): exit 4, one line naming
+  // the file and the mesh map as the likely cause, no output.
+  const std::string out = dir.file("fine.json");
+  const auto r = test::run_command(sg_fit() + " " + dir.file("cyl.xyz") + " -o " + out +
+                                   " --param mesh --ctrl 60x60");
+  CHECK(r.exit_code == 4);
+  CHECK(r.err.find("cyl.xyz: least-squares fit:") != std::string::npos);
+  CHECK(r.err.find("--param mesh") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(test::file_exists(out));
 }

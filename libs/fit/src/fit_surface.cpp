@@ -531,7 +531,17 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
     options.on_progress(f);
   };
   FitLoop loop{ordered, options, result, method, std::move(shape), par, par, {}, progress};
-  loop.run();
+  try {
+    loop.run();
+  } catch (const Error& error) {
+    // The least-squares system knows no file: name it (and, for a mesh map, the likely cause).
+    if (error.kind() != ErrorKind::Numerical || !error.file().empty()) throw;
+    const std::string cause = method == Parametrization::Mesh
+                                  ? " (--param mesh: the map of the reconstructed mesh left parts "
+                                    "of the square without points)"
+                                  : "";
+    throw_numerical(options.source, error.place(), error.reason() + cause);
+  }
   unpermute(result, perm);
   return result;
 }
