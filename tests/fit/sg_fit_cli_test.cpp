@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -177,4 +178,35 @@ TEST_CASE("sg-fit --robust says what it did: outliers taken out and the fit of t
   CHECK(rest < 0.25 * std::stod(run.err.substr(plain + 23)));
   CHECK(test::run_command(sg_fit() + " --help").out.find("Exit codes") ==
         test::run_command(sg_fit() + " --help").out.rfind("Exit codes")); // listed once
+}
+
+TEST_CASE("sg-fit --param mesh writes the same bytes in two processes and thread counts",
+          "[fit][cli]") {
+  // The noisy 200-degree cylinder segment (radial sigma 1% of the radius) of fit_test: a patch
+  // file is a function of the input alone (CGAL used to order ties by memory address).
+  test::TempDir dir;
+  write_xyz(dir.file("cyl.xyz"), test::cylinder_points(4000, 1, nullptr, 0.01));
+  std::string digest[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = dir.file("cyl" + std::to_string(run) + ".json");
+    const auto r =
+        test::run_command(sg_fit() + " " + dir.file("cyl.xyz") + " -o " + out +
+                          " --param mesh --ctrl 16x16 --threads " + std::to_string(run + 1));
+    REQUIRE(r.exit_code == 0);
+    digest[run] = sha256_file(out);
+  }
+  std::cout << "sg-fit --param mesh, two processes (1 and 2 threads): " << digest[0].substr(0, 16)
+            << " " << digest[1].substr(0, 16) << "\n";
+  CHECK(digest[0] == digest[1]);
+
+  // Poles without data (here forced by a net too fine for 4000 points): exit 4, one line naming
+  // the file and the mesh map as the likely cause, no output.
+  const std::string out = dir.file("fine.json");
+  const auto r = test::run_command(sg_fit() + " " + dir.file("cyl.xyz") + " -o " + out +
+                                   " --param mesh --ctrl 60x60");
+  CHECK(r.exit_code == 4);
+  CHECK(r.err.find("cyl.xyz: least-squares fit:") != std::string::npos);
+  CHECK(r.err.find("--param mesh") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(test::file_exists(out));
 }
