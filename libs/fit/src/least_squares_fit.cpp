@@ -1,7 +1,7 @@
 #include "surfgrid/fit/least_squares_fit.h"
 
 #include "surfgrid/core/error.h"
-#include "surfgrid/fit/parallel_blocks.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/fit/span_finder.h"
 #include "surfgrid/fit/thin_plate_energy.h"
 #include "surfgrid/nurbs/basis.h"

@@ -1,6 +1,6 @@
 #include "surfgrid/fit/point_distances.h"
 
-#include "surfgrid/fit/parallel_blocks.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/fit/span_finder.h"
 #include "surfgrid/nurbs/basis.h"
 #include "surfgrid/nurbs/evaluate.h"

@@ -1,6 +1,6 @@
 #include "surfgrid/fit/surface_parameters.h"
 
-#include "surfgrid/fit/parallel_blocks.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/nurbs/project.h"
 
 namespace sg::fit {
