@@ -1,4 +1,5 @@
 #include "surfgrid/fit/plane_parameters.h"
+#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/core/error.h"
 
@@ -123,7 +124,7 @@ Rectangle enclosing_rectangle(const std::vector<Vec3>& points, const Eigen::Vect
   r.axis_u = a, r.axis_v = b;
   double best_x = -INFINITY;
   for (int quarter = 0; quarter < 4; ++quarter) {
-    const double angle = best_angle + quarter * M_PI / 2;
+    const double angle = best_angle + quarter * kPi / 2;
     Eigen::Vector3d du = std::cos(angle) * a + std::sin(angle) * b;
     if (du.x() > best_x + 1e-12) best_x = du.x(), r.axis_u = du, r.axis_v = n.cross(du);
   }
@@ -176,7 +177,7 @@ PlaneParameters plane_parameters(const std::vector<Vec3>& points, const std::str
   // its minimum-area rectangle best wins; the PCA normal unless another fills 1% more.
   std::vector<Eigen::Vector3d> directions{pca_normal};
   for (int axis = 0; axis < 3; ++axis)
-    if (std::abs(pca_normal(axis)) > std::cos(M_PI / 3) && std::abs(pca_normal(axis)) < 1 - 1e-12)
+    if (std::abs(pca_normal(axis)) > std::cos(kPi / 3) && std::abs(pca_normal(axis)) < 1 - 1e-12)
       directions.push_back(Eigen::Vector3d::Unit(axis));
   Rectangle best_rect;
   for (size_t d = 0; d < directions.size(); ++d) {

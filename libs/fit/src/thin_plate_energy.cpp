@@ -1,42 +1,18 @@
 #include "surfgrid/fit/thin_plate_energy.h"
 
 #include "surfgrid/nurbs/basis.h"
+#include "surfgrid/nurbs/gauss_legendre.h"
 
 #include <cmath>
 
 namespace sg::fit {
-namespace {
-
-// Gauss-Legendre nodes and weights on [-1,1] by Newton on the Legendre polynomial (Golub-Welsch
-// would need an eigensolver; Newton from the Chebyshev guess converges in a few steps for n <= 16).
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.resize(n);
-  w.resize(n);
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1, p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-16) break;
-    }
-    x[i] = z;
-    w[i] = 2 / ((1 - z * z) * dp * dp);
-  }
-}
-
-} // namespace
+namespace {} // namespace
 
 std::vector<double> basis_gram_matrix(int p, const std::vector<double>& knots, int r, int s) {
   const int n = int(knots.size()) - p - 1;
   std::vector<double> g(size_t(n) * n, 0.0);
-  std::vector<double> gx, gw;
-  gauss_legendre(p + 1, gx, gw);
+  const nurbs::GaussLegendreRule rule = nurbs::gauss_legendre(p + 1);
+  const std::vector<double>&gx = rule.x, &gw = rule.w;
   std::vector<double> ders(size_t(3) * (p + 1));
   for (int span = p; span < n; ++span) {
     const double a = knots[span], b = knots[span + 1];

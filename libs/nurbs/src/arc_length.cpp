@@ -1,7 +1,7 @@
 #include "surfgrid/nurbs/arc_length.h"
-#include "surfgrid/core/numbers.h"
 
 #include "surfgrid/nurbs/evaluate.h"
+#include "surfgrid/nurbs/gauss_legendre.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,32 +9,9 @@
 namespace sg::nurbs {
 namespace {
 
-// Gauss-Legendre nodes and weights on [-1, 1], computed once by Newton on the Legendre
-// polynomial (accurate to rounding; avoids a table of 30 hand-typed constants).
-struct GaussLegendre {
-  static constexpr int kPoints = 15;
-  double x[kPoints], w[kPoints];
-  GaussLegendre() {
-    for (int i = 0; i < kPoints; ++i) {
-      double z = std::cos(kPi * (i + 0.75) / (kPoints + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1, p1 = z; // P_0, P_1, then the recurrence up to P_n
-        for (int k = 2; k <= kPoints; ++k) {
-          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1, p1 = p2;
-        }
-        dp = kPoints * (z * p1 - p0) / (z * z - 1);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-17) break;
-      }
-      x[i] = z, w[i] = 2 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
-
-const GaussLegendre& rule() {
-  static const GaussLegendre g;
+// The 15-point rule, computed once (exact for degree 29: a span of a curve's speed is smooth).
+const GaussLegendreRule& rule() {
+  static const GaussLegendreRule g = gauss_legendre(15);
   return g;
 }
 
@@ -43,10 +20,10 @@ double speed(const BSplineCurve& c, double t) noexcept {
 }
 
 double gauss(const BSplineCurve& c, double a, double b) noexcept {
-  const GaussLegendre& g = rule();
+  const GaussLegendreRule& g = rule();
   const double h = 0.5 * (b - a), m = 0.5 * (a + b);
   double sum = 0;
-  for (int i = 0; i < GaussLegendre::kPoints; ++i) sum += g.w[i] * speed(c, m + h * g.x[i]);
+  for (size_t i = 0; i < g.x.size(); ++i) sum += g.w[i] * speed(c, m + h * g.x[i]);
   return h * sum;
 }
 

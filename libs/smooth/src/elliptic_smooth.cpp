@@ -2,6 +2,8 @@
 // and the two solver loops; the sweeps themselves are in elliptic_level.cpp.
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "surfgrid/core/numbers.h"
+
 #include "elliptic_level.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/side_curve.h"
@@ -922,9 +924,8 @@ EllipticResult Solver::run() {
   if (opt_.solver == SolverKind::sor && !solved && result.stop != StopReason::converged &&
       result.stop != StopReason::diverged) {
     const int n = std::max(grid_.ni, grid_.nj);
-    const double pi = 3.14159265358979323846;
     detail::SweepSettings sor = sweep_;
-    sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(pi / (n - 1))))
+    sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
                                            : opt_.sor_omega;
     const int first = result.iterations + 1;
     // A fallback gets what remains of the cap (it counts against it), and never leaves the
