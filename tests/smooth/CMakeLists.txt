@@ -1,6 +1,6 @@
 sg_test(smooth_test
   SOURCES smooth_test_support.cpp surface_metric_test.cpp elliptic_smooth_test.cpp
-          control_functions_test.cpp boundary_conditions_test.cpp pole_test.cpp
+          control_functions_test.cpp boundary_conditions_test.cpp degenerate_sides_test.cpp
           grid_folding_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 300)
@@ -14,15 +14,15 @@ if(TARGET sg-smooth)
 endif()
 # Accuracy across C1 knot lines and of the boundary controls (a few seconds; also under ASan).
 sg_test(smooth_accuracy_test
-  SOURCES smooth_test_support.cpp accuracy_knot_test.cpp accuracy_boundary_test.cpp
+  SOURCES smooth_test_support.cpp knot_line_order_test.cpp dirichlet_orthogonal_spacing_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
 # The solver: rounding floor, line relaxation beside a pole, sliding sides by multigrid, threads.
 sg_test(smooth_solver_test
-  SOURCES smooth_test_support.cpp solver_test.cpp sliding_test.cpp
+  SOURCES smooth_test_support.cpp multigrid_convergence_test.cpp sliding_sides_test.cpp
   DEPS sg::smooth sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
-# sliding_test.cpp runs sg-import and sg-tfi for its real face.
+# sliding_sides_test.cpp runs sg-import and sg-tfi for its real face.
 foreach(tool sg-import sg-tfi)
   if(TARGET ${tool})
     add_dependencies(smooth_solver_test ${tool})

@@ -4,6 +4,8 @@
 #include "surfgrid/core/error.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,14 +16,15 @@ using namespace sg::smooth;
 
 namespace {
 const double kPi = 3.14159265358979323846;
-const double kLat0 = test::kZoneLat0, kLat1 = test::kZoneLat1, kLon = test::kZoneLon;
-using test::mercator;
+const double kLat0 = smooth::test::kZoneLat0, kLat1 = smooth::test::kZoneLat1,
+             kLon = smooth::test::kZoneLon;
+using smooth::test::mercator;
 // Every node of the grid at the exact point, inverted on the surface.
 io::Grid exact_grid(const io::Patch& patch, int ni, int nj,
                     const std::function<Vec3(int, int)>& exact) {
-  return test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
+  return smooth::test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
     const double s = double(i) / (ni - 1), t = double(j) / (nj - 1);
-    return test::invert(patch.surface, exact(i, j), {s, t});
+    return smooth::test::invert(patch.surface, exact(i, j), {s, t});
   });
 }
 double max_move(const io::Grid& a, const io::Grid& b) {
@@ -33,7 +36,8 @@ double max_move(const io::Grid& a, const io::Grid& b) {
 } // namespace
 
 TEST_CASE("control_functions initial: the conformal (Mercator) grid needs P = Q ~ 0", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  const io::Patch patch =
+      smooth::test::make_patch(smooth::test::sphere_zone(kLat0, kLat1, kLon, 2.0));
   const int n = 33;
   auto exact = [n](int i, int j) {
     const double lon = kLon * i / (n - 1);
@@ -46,7 +50,7 @@ TEST_CASE("control_functions initial: the conformal (Mercator) grid needs P = Q 
   double pmax = 0;
   for (size_t k = 0; k < cf.control_p.size(); ++k)
     pmax = std::max({pmax, std::fabs(cf.control_p[k]), std::fabs(cf.control_q[k])});
-  std::printf("Mercator grid %d: max |P|, |Q| = %.3e per index step\n", n, pmax);
+  WARN(sg::test::formatted("Mercator grid %d: max |P|, |Q| = %.3e per index step", n, pmax));
   // Discretization level only (a Mobius-distorted meridian needs P ~ 0.1 without Beltramians).
   CHECK(pmax < 2e-3);
   EllipticOptions o;
@@ -59,7 +63,7 @@ TEST_CASE("control_functions initial: the conformal (Mercator) grid needs P = Q 
 }
 
 TEST_CASE("elliptic_smooth --control initial keeps a good stretched grid", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
   const int ni = 41, nj = 25;
   // Orthogonal, smoothly stretched: tanh clustering towards x = 0 and y = 1.
   auto exact = [&](int i, int j) {
@@ -76,8 +80,8 @@ TEST_CASE("elliptic_smooth --control initial keeps a good stretched grid", "[smo
   CHECK(r.stop == StopReason::converged);
   CHECK_FALSE(r.fold.folded);
   const double smallest = distance(g.point(0, 0), g.point(1, 0));
-  std::printf("stretched plane grid: max move %.3e (smallest spacing %.3e)\n", max_move(r.grid, g),
-              smallest);
+  WARN(sg::test::formatted("stretched plane grid: max move %.3e (smallest spacing %.3e)",
+                           max_move(r.grid, g), smallest));
   CHECK(max_move(r.grid, g) < 1e-2 * smallest);
   // Without control functions the stretching would be lost.
   o.control = ControlMode::none;
@@ -87,7 +91,7 @@ TEST_CASE("elliptic_smooth --control initial keeps a good stretched grid", "[smo
 
 TEST_CASE("control_functions boundary: P from the side distributions (Thomas-Middlecoff)",
           "[smooth]") {
-  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
   const int n = 21;
   // Geometric spacing ratio r along i on both j sides: P = -s_xixi/s_xi = -2 (r-1)/(r+1).
   const double ratio = 1.1;

@@ -5,6 +5,8 @@
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -33,13 +35,13 @@ EllipticOptions options(double beltrami_scale = 1.0, SolverKind solver = SolverK
 // The boundary nodes at the exact grid's points, the interior by TFI in (u,v).
 io::Grid initial_grid(const io::Patch& patch, int ni, int nj,
                       const std::function<Vec3(int, int)>& exact, bool periodic_i = false) {
-  io::Grid g = test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
+  io::Grid g = smooth::test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
     const double s = double(i) / (ni - 1), t = double(j) / (nj - 1);
     const double u0 = patch.u_min + s * (patch.u_max - patch.u_min);
     const double v0 = patch.v_min + t * (patch.v_max - patch.v_min);
     const bool side = i == 0 || j == 0 || i == ni - 1 || j == nj - 1;
-    if (!side) return test::UV{u0, v0};
-    return test::invert(patch.surface, exact(i, j), {u0, v0});
+    if (!side) return smooth::test::UV{u0, v0};
+    return smooth::test::invert(patch.surface, exact(i, j), {u0, v0});
   });
   g.periodic_i = periodic_i;
   if (periodic_i)
@@ -47,7 +49,7 @@ io::Grid initial_grid(const io::Patch& patch, int ni, int nj,
       g.u[g.index(0, j)] = patch.u_min, g.u[g.index(ni - 1, j)] = patch.u_max;
       g.v[g.index(ni - 1, j)] = g.v[g.index(0, j)];
     }
-  test::tfi_interior(patch, g);
+  smooth::test::tfi_interior(patch, g);
   return g;
 }
 
@@ -55,13 +57,13 @@ Run solve(const io::Patch& patch, const io::Grid& g, const std::function<Vec3(in
           const EllipticOptions& o) {
   Run r;
   r.result = elliptic_smooth(patch, g, o);
-  r.error = test::max_error(r.result.grid, exact);
+  r.error = smooth::test::max_error(r.result.grid, exact);
   return r;
 }
 
 // Plane [0,1]^2, uniform Cartesian exact grid.
 Run plane_run(int n, const EllipticOptions& o) {
-  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
   auto exact = [n](int i, int j) { return Vec3{double(i) / (n - 1), double(j) / (n - 1), 0.0}; };
   return solve(patch, initial_grid(patch, n, n, exact), exact, o);
 }
@@ -69,7 +71,7 @@ Run plane_run(int n, const EllipticOptions& o) {
 // Quarter cylinder, uniform in arc length.
 const double kHeight = 1.5;
 Run cylinder_run(int n, const EllipticOptions& o) {
-  const io::Patch patch = test::make_patch(test::distorted_cylinder(kHeight, 3.0));
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_cylinder(kHeight, 3.0));
   auto exact = [n](int i, int j) {
     const double a = 0.5 * kPi * i / (n - 1);
     return Vec3{std::cos(a), std::sin(a), kHeight * j / (n - 1)};
@@ -89,16 +91,19 @@ Vec3 mercator_point(int i, int j, int ni, int nj) {
   return {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
 }
 Run sphere_run(int ni, int nj, const EllipticOptions& o) {
-  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  const io::Patch patch =
+      smooth::test::make_patch(smooth::test::sphere_zone(kLat0, kLat1, kLon, 2.0));
   auto exact = [ni, nj](int i, int j) { return mercator_point(i, j, ni, nj); };
   return solve(patch, initial_grid(patch, ni, nj, exact), exact, o);
 }
 
 void check_order(const char* what, const std::vector<int>& sizes, const std::vector<double>& e) {
   for (size_t k = 0; k < sizes.size(); ++k) {
-    std::printf("%s %4d: max error %.3e", what, sizes[k], e[k]);
-    if (k > 0) std::printf("  ratio %.2f  order %.2f", e[k - 1] / e[k], std::log2(e[k - 1] / e[k]));
-    std::printf("\n");
+    std::string line = sg::test::formatted("%s %4d: max error %.3e", what, sizes[k], e[k]);
+    if (k > 0)
+      line += sg::test::formatted("  ratio %.2f  order %.2f", e[k - 1] / e[k],
+                                  std::log2(e[k - 1] / e[k]));
+    WARN(line);
   }
   for (size_t k = 1; k < sizes.size(); ++k) {
     INFO(what << ": sizes " << sizes[k - 1] << " -> " << sizes[k] << ", errors " << e[k - 1]
@@ -170,12 +175,13 @@ TEST_CASE("elliptic_smooth: SOR and multigrid reach the same grid", "[smooth]") 
     d = std::max(d, std::hypot(mg.result.grid.x[k] - sor.result.grid.x[k],
                                mg.result.grid.y[k] - sor.result.grid.y[k]));
   CHECK(d < 1e-7);
-  std::printf("sphere 17: multigrid %d cycles, SOR %d sweeps\n", mg.result.iterations,
-              sor.result.iterations);
+  WARN(sg::test::formatted("sphere 17: multigrid %d cycles, SOR %d sweeps", mg.result.iterations,
+                           sor.result.iterations));
 }
 
 TEST_CASE("elliptic_smooth: bit-identical for any thread count", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::sphere_zone(kLat0, kLat1, kLon, 2.0));
+  const io::Patch patch =
+      smooth::test::make_patch(smooth::test::sphere_zone(kLat0, kLat1, kLon, 2.0));
   auto exact = [](int i, int j) { return mercator_point(i, j, 33, 17); };
   const io::Grid g = initial_grid(patch, 33, 17, exact);
   EllipticOptions o = options();
@@ -201,12 +207,12 @@ double second_difference_i(const io::Grid& g, int i, int j) {
 
 TEST_CASE("elliptic_smooth: periodic cylinder is exact and smooth across the seam", "[smooth]") {
   const double height = 1.5;
-  const io::Patch patch = test::make_patch(test::closed_cylinder(height));
+  const io::Patch patch = smooth::test::make_patch(smooth::test::closed_cylinder(height));
   std::vector<double> errors;
   const std::vector<int> sizes = {17, 33};
   auto exact_for = [&](int ni, int nj) {
     return [&patch, ni, nj, height](int i, int j) {
-      const double u = test::closed_cylinder_u_at(patch.surface, double(i) / (ni - 1));
+      const double u = smooth::test::closed_cylinder_u_at(patch.surface, double(i) / (ni - 1));
       const Vec3 p = nurbs::surface_point(patch.surface, u, 0.0);
       return Vec3{p.x, p.y, height * j / (nj - 1)};
     };
@@ -222,7 +228,7 @@ TEST_CASE("elliptic_smooth: periodic cylinder is exact and smooth across the sea
         const double s = double(i) / (ni - 1), t = double(j) / (nj - 1);
         g.u[g.index(i, j)] += 0.03 * std::sin(kPi * t) * (0.5 + std::cos(2 * kPi * s));
       }
-    test::evaluate_points(patch, g);
+    smooth::test::evaluate_points(patch, g);
     const Run r = solve(patch, g, exact, options());
     CHECK(r.result.stop == StopReason::converged);
     CHECK_FALSE(r.result.fold.folded);
@@ -262,20 +268,21 @@ TEST_CASE("elliptic_smooth: sphere cap and cone with a degenerate side converge 
   };
   const double lon = 1.3;
   const Case cases[] = {
-      {"sphere cap (pole at jmax)", test::sphere_zone(0.4, 0.5 * kPi, lon, 2.0), true, 0.4},
-      {"cone (apex at jmin)", test::cone(lon), false, 0.0}};
+      {"sphere cap (pole at jmax)", smooth::test::sphere_zone(0.4, 0.5 * kPi, lon, 2.0), true, 0.4},
+      {"cone (apex at jmin)", smooth::test::cone(lon), false, 0.0}};
   for (const Case& c : cases) {
-    const io::Patch patch = test::make_patch(c.surface);
+    const io::Patch patch = smooth::test::make_patch(c.surface);
     const int n = 33;
     auto run = [&](double beltrami_scale) {
-      io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+      io::Grid g = smooth::test::grid_from_uv(patch, n, n, [&](int i, int j) {
         const double s = double(i) / (n - 1), t = double(j) / (n - 1);
         const int parallel = c.pole_at_jmax ? 0 : n - 1;
         const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
-        if (j != parallel) return test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s, v};
+        if (j != parallel)
+          return smooth::test::UV{patch.u_min + (patch.u_max - patch.u_min) * s * s, v};
         const double a = lon * s;
         const Vec3 p{std::cos(c.lat) * std::cos(a), std::cos(c.lat) * std::sin(a), std::sin(c.lat)};
-        return test::invert(patch.surface, p, {s, v});
+        return smooth::test::invert(patch.surface, p, {s, v});
       });
       return std::make_pair(g, elliptic_smooth(patch, g, options(beltrami_scale)));
     };
@@ -305,15 +312,15 @@ TEST_CASE("elliptic_smooth: sphere cap and cone with a degenerate side converge 
     };
     const double e = longitude_error(r.grid);
     const double e_wrong = longitude_error(run(0.0).second.grid);
-    std::printf("%s %d: max longitude error %.3e rad (without Beltramians %.3e)\n", c.name, n, e,
-                e_wrong);
+    WARN(sg::test::formatted("%s %d: max longitude error %.3e rad (without Beltramians %.3e)",
+                             c.name, n, e, e_wrong));
     CHECK(e < 2e-3);
     CHECK(e_wrong > 10 * e);
   }
 }
 
 TEST_CASE("elliptic_smooth: orthogonal sides meet the interior at right angles", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
   const int n = 33;
   auto exact = [n](int i, int j) {
     // A boundary distribution far from orthogonal to anything: clustered along each side.
@@ -346,12 +353,13 @@ TEST_CASE("elliptic_smooth: orthogonal sides meet the interior at right angles",
   }
   // With every side sliding and the corners fixed, the harmonic grid of the square is the uniform
   // Cartesian one, whatever the initial boundary distribution.
-  const double e = test::max_error(r.grid, [n](int i, int j) {
+  const double e = smooth::test::max_error(r.grid, [n](int i, int j) {
     return Vec3{double(i) / (n - 1), double(j) / (n - 1), 0.0};
   });
-  std::printf("orthogonal plane %d: mean boundary angle deviation %.3f deg, max %.3f deg, "
-              "distance from the uniform grid %.2e\n",
-              n, sum / count, worst, e);
+  WARN(sg::test::formatted(
+      "orthogonal plane %d: mean boundary angle deviation %.3f deg, max %.3f deg, "
+      "distance from the uniform grid %.2e",
+      n, sum / count, worst, e));
   CHECK(sum / count < 1.0);
   CHECK(e < 2e-3);
   // Corners stay.
@@ -360,14 +368,14 @@ TEST_CASE("elliptic_smooth: orthogonal sides meet the interior at right angles",
 }
 
 TEST_CASE("find_folded_cell: reports the folded cell and the Jacobian", "[smooth]") {
-  const io::Patch patch = test::make_patch(test::distorted_plane());
-  io::Grid g = test::grid_from_uv(patch, 9, 7, [](int i, int j) {
-    return test::UV{i / 8.0, j / 6.0};
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
+  io::Grid g = smooth::test::grid_from_uv(patch, 9, 7, [](int i, int j) {
+    return smooth::test::UV{i / 8.0, j / 6.0};
   });
   CHECK_FALSE(find_folded_cell(patch.surface, g).folded);
   // Push node (4,3) across its neighbour (5,3).
   g.u[g.index(4, 3)] = 5.6 / 8.0;
-  test::evaluate_points(patch, g);
+  smooth::test::evaluate_points(patch, g);
   const FoldReport f = find_folded_cell(patch.surface, g);
   CHECK(f.folded);
   CHECK(f.jacobian == "param_jacobian");

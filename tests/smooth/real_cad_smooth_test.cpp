@@ -27,10 +27,11 @@ using namespace sg::smooth;
 
 namespace {
 
+// Every case here needs the data: the binary stops, reported to ctest as skipped.
 void require_or_skip(const std::string& path) {
   if (sg::test::file_exists(path)) return;
-  std::printf("SKIPPED: %s is missing\n", path.c_str());
-  std::exit(77);
+  sg::test::skip(path + " is missing");
+  std::exit(sg::test::kSkipExitCode);
 }
 
 std::string tool(const std::string& name) {
@@ -100,8 +101,9 @@ void check_not_worse(const Model& m, int face, const std::string& size,
   INFO("face " << face << " " << dist << ": " << r.err);
   REQUIRE(r.exit_code == 0);
   const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
-  std::printf("face %d %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f\n", face,
-              dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian);
+  WARN(sg::test::formatted("face %d %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f",
+                           face, dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian,
+                           b.min_scaled_jacobian));
   CHECK_FALSE(worse(a, b));
 }
 
@@ -188,7 +190,8 @@ TEST_CASE("issue 16: a clustered boundary is kept (wing_c172 face 5, first cell 
   for (int i = 1; i + 1 < g.ni; ++i) first.push_back(distance(g.point(i, 1), g.point(i, 0)));
   std::nth_element(first.begin(), first.begin() + first.size() / 2, first.end());
   const double median = first[first.size() / 2];
-  std::printf("wing_c172 face 5: median first cell along jmin %.5f (TFI 0.001)\n", median);
+  WARN(sg::test::formatted("wing_c172 face 5: median first cell along jmin %.5f (TFI 0.001)",
+                           median));
   CHECK(median > 0.0008);
   CHECK(median < 0.0013);
   check_not_worse(m, 5, "81x41", "--dist j=tanh:first=0.001");
@@ -212,8 +215,9 @@ TEST_CASE("issue 16: the badly parametrized sample comes out near-Cartesian by d
     INFO(dist << ": " << r.err);
     REQUIRE(r.exit_code == 0);
     const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
-    std::printf("badly-parametrized %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f\n",
-                dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian);
+    WARN(sg::test::formatted(
+        "badly-parametrized %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f",
+        dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian));
     CHECK(b.min_scaled_jacobian > 0.9);
     CHECK(b.max_skew < 0.2);
   }
@@ -265,8 +269,9 @@ TEST_CASE("issue 16: the default keeps an orthogonal TFI beside a pole (syntheti
     return worst;
   };
   const double before = max_deviation(g), after = max_deviation(r.grid);
-  std::printf("rocket nose 41x31: max orthogonality deviation TFI %.3f deg, default %.3f deg\n",
-              before, after);
+  WARN(sg::test::formatted(
+      "rocket nose 41x31: max orthogonality deviation TFI %.3f deg, default %.3f deg", before,
+      after));
   CHECK(after <= 1.05 * before + 0.05);
   // The sphere cap of the solver tests (pole on jmax, parallels and meridians): the same.
   const io::Patch cap = smooth::test::cap_patch();
@@ -274,8 +279,9 @@ TEST_CASE("issue 16: the default keeps an orthogonal TFI beside a pole (syntheti
   const EllipticResult rc = elliptic_smooth(cap, c, o);
   REQUIRE(rc.ok());
   const double cap_before = max_deviation(c), cap_after = max_deviation(rc.grid);
-  std::printf("sphere cap 33^2: max orthogonality deviation TFI %.4f deg, default %.4f deg\n",
-              cap_before, cap_after);
+  WARN(sg::test::formatted(
+      "sphere cap 33^2: max orthogonality deviation TFI %.4f deg, default %.4f deg", cap_before,
+      cap_after));
   CHECK(cap_after <= 1.05 * cap_before + 0.05);
 }
 

@@ -144,7 +144,7 @@ TEST_CASE("sg-smooth: orthogonal sides on a real B-spline face (blade)", "[smoot
     sum += deviation(q.point(k + 1, 0) - q.point(k - 1, 0), q.point(k, 1) - q.point(k, 0)) +
            deviation(q.point(k + 1, nj - 1) - q.point(k - 1, nj - 1),
                      q.point(k, nj - 2) - q.point(k, nj - 1));
-  std::printf("blade face 1, 65x33, all=orthogonal: mean boundary angle deviation %.3f deg\n",
-              sum / count);
+  WARN(sg::test::formatted(
+      "blade face 1, 65x33, all=orthogonal: mean boundary angle deviation %.3f deg", sum / count));
   CHECK(sum / count < 1.0);
 }

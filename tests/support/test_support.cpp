@@ -1,6 +1,7 @@
 #include "test_support.h"
 
 #include <array>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +21,15 @@ std::string tool_path(const std::string& tool) {
 
 namespace {
 int skips = 0;
+}
+
+std::string formatted(const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  char buffer[1024];
+  std::vsnprintf(buffer, sizeof buffer, format, args);
+  va_end(args);
+  return buffer;
 }
 
 void skip(const std::string& why) {

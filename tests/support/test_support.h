@@ -12,6 +12,10 @@ std::string shared_path(const std::string& relative);
 /// The built tool's path, e.g. tool_path("sg-tfi").
 std::string tool_path(const std::string& tool);
 
+/// printf-style text, for measured figures reported through Catch2 (WARN, INFO) rather than
+/// printed past the test runner.
+std::string formatted(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 /// ctest's SKIP_RETURN_CODE for every test binary (tests/CMakeLists.txt).
 constexpr int kSkipExitCode = 77;
 /// Marks this test binary as skipped: it exits with kSkipExitCode when nothing failed, so ctest

@@ -100,7 +100,7 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
       // else nodes have merged, a degenerate cell that the Jacobian tests below would skip
       // (exhaust.stp face 4 with sliding sides: 40 side nodes slid onto one another). Merged
       // means equal to rounding (1e-12 of the cell); a valid cell may be thinner than the 1e-8
-      // below (the row beside a pole at 1e-7 of a cell, pole_test.cpp).
+      // below (the row beside a pole at 1e-7 of a cell, degenerate_sides_test.cpp).
       const double tp = 1e-8 * longest_p, ts = 1e-8 * longest_s;
       const double merged_p = 1e-12 * longest_p, merged_s = 1e-12 * longest_s;
       for (int e = 0; e < 4; ++e) {

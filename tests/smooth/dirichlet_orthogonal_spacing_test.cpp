@@ -11,6 +11,8 @@
 #include "smooth_test_support.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -62,19 +64,20 @@ TEST_CASE("accuracy: dirichlet-orthogonal reaches its first spacing and angle on
           "[smooth][accuracy]") {
   const int n = 33;
   const double target = 0.5 / (n - 1); // half the uniform spacing
-  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
   // The side nodes clustered towards both ends, x(t) = t - a sin(2 pi t) / (2 pi) with x'(0) =
   // 1 - a: the first interval along each side is the target too. With uniform side nodes the
   // target cannot be met beside a corner: there the first cell across one side is the fixed
   // first interval along the other (2x the target here).
   const double a = 1.0 - target * (n - 1);
   auto x = [&](double t) { return t - a * std::sin(2 * kPi * t) / (2 * kPi); };
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+  io::Grid g = smooth::test::grid_from_uv(patch, n, n, [&](int i, int j) {
     const double s = x(double(i) / (n - 1)), t = x(double(j) / (n - 1));
     const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-    return side ? test::invert(patch.surface, Vec3{s, t, 0}, {s, t}) : test::UV{s, t};
+    return side ? smooth::test::invert(patch.surface, Vec3{s, t, 0}, {s, t})
+                : smooth::test::UV{s, t};
   });
-  test::tfi_interior(patch, g);
+  smooth::test::tfi_interior(patch, g);
   EllipticOptions o;
   o.control = ControlMode::none; // the boundary controls alone
   o.threads = 1;
@@ -83,12 +86,13 @@ TEST_CASE("accuracy: dirichlet-orthogonal reaches its first spacing and angle on
   INFO(stop_reason_name(r.stop) << " after " << r.iterations << "; " << r.fold.describe());
   REQUIRE(r.ok());
   const SideFigures before = side_figures(g, target), after = side_figures(r.grid, target);
-  std::printf("dirichlet-orthogonal plane %dx%d, target %.4f: first spacing / target mean %.3f, "
-              "worst %.3f, worst beside corners %.3f; angle from 90 deg mean %.2f max %.2f "
-              "(TFI: mean %.3f, angle mean %.2f); %s after %d\n",
-              n, n, target, after.mean_ratio, after.worst_ratio, after.worst_corner_ratio,
-              after.mean_angle, after.max_angle, before.mean_ratio, before.mean_angle,
-              stop_reason_name(r.stop), r.iterations);
+  WARN(sg::test::formatted(
+      "dirichlet-orthogonal plane %dx%d, target %.4f: first spacing / target mean %.3f, "
+      "worst %.3f, worst beside corners %.3f; angle from 90 deg mean %.2f max %.2f "
+      "(TFI: mean %.3f, angle mean %.2f); %s after %d",
+      n, n, target, after.mean_ratio, after.worst_ratio, after.worst_corner_ratio, after.mean_angle,
+      after.max_angle, before.mean_ratio, before.mean_angle, stop_reason_name(r.stop),
+      r.iterations));
   CHECK(std::fabs(after.mean_ratio - 1.0) < 0.05);
   CHECK(std::fabs(std::log(after.worst_ratio)) < std::log(1.1));
   CHECK(after.mean_angle < 0.5);

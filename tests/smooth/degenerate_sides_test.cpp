@@ -6,6 +6,8 @@
 #include "surfgrid/sample/sample_geometry.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -191,9 +193,10 @@ TEST_CASE("elliptic_smooth: dirichlet-orthogonal converges unfolded, nearer its 
   CHECK_FALSE(r.fold.folded);
   const auto [angle_plain, spacing_plain] = boundary_orthogonality(plain.grid);
   const auto [angle, spacing] = boundary_orthogonality(r.grid);
-  std::printf("concave-convex 61x41: dirichlet mean angle deviation %.2f deg, first spacing %.3f; "
-              "dirichlet-orthogonal:1.0 %.2f deg, %.3f\n",
-              angle_plain, spacing_plain, angle, spacing);
+  WARN(sg::test::formatted(
+      "concave-convex 61x41: dirichlet mean angle deviation %.2f deg, first spacing %.3f; "
+      "dirichlet-orthogonal:1.0 %.2f deg, %.3f",
+      angle_plain, spacing_plain, angle, spacing));
   CHECK(angle < 0.8 * angle_plain);
   CHECK(std::fabs(spacing - 1.0) < 0.2);
   CHECK(std::fabs(spacing_plain - 1.0) > 0.5); // the target is not met by chance

@@ -8,6 +8,8 @@
 #include "surfgrid/sample/construct.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -51,7 +53,7 @@ TorusCase torus_case() {
   TorusCase c;
   const nurbs::BSplineCurve tube =
       sample::circular_arc({kBend, 0, 0}, {1, 0, 0}, {0, 0, 1}, kTube, -0.4 * kPi, 0.6 * kPi);
-  c.patch = test::make_patch(sample::revolve(tube, kPi));
+  c.patch = smooth::test::make_patch(sample::revolve(tube, kPi));
   c.patch.u_min = 0.07, c.patch.u_max = 0.91;
   c.patch.v_min = 0.04, c.patch.v_max = 0.97;
   auto angles = [&](double u, double v) {
@@ -74,20 +76,20 @@ Vec3 exact_point(const TorusCase& c, int i, int j, int ni, int nj) {
 double torus_error(int n, bool knot_cells, EllipticResult* out = nullptr) {
   const TorusCase c = torus_case();
   auto exact = [&](int i, int j) { return exact_point(c, i, j, n, n); };
-  io::Grid g = test::grid_from_uv(c.patch, n, n, [&](int i, int j) {
+  io::Grid g = smooth::test::grid_from_uv(c.patch, n, n, [&](int i, int j) {
     const double s = double(i) / (n - 1), t = double(j) / (n - 1);
-    const test::UV guess{c.patch.u_min + s * (c.patch.u_max - c.patch.u_min),
-                         c.patch.v_min + t * (c.patch.v_max - c.patch.v_min)};
+    const smooth::test::UV guess{c.patch.u_min + s * (c.patch.u_max - c.patch.u_min),
+                                 c.patch.v_min + t * (c.patch.v_max - c.patch.v_min)};
     const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-    return side ? test::invert(c.patch.surface, exact(i, j), guess) : guess;
+    return side ? smooth::test::invert(c.patch.surface, exact(i, j), guess) : guess;
   });
-  test::tfi_interior(c.patch, g);
+  smooth::test::tfi_interior(c.patch, g);
   EllipticOptions o;
   o.control = ControlMode::none; // the exact harmonic grid
   o.threads = 1;
   o.knot_cells = knot_cells;
   EllipticResult r = elliptic_smooth(c.patch, g, o);
-  const double e = test::max_error(r.grid, exact);
+  const double e = smooth::test::max_error(r.grid, exact);
   if (std::getenv("SG_ACCURACY_VERBOSE")) {
     int wi = 0, wj = 0;
     double w = 0;
@@ -96,10 +98,10 @@ double torus_error(int n, bool knot_cells, EllipticResult* out = nullptr) {
         const double d = distance(r.grid.point(i, j), exact(i, j));
         if (d > w) w = d, wi = i, wj = j;
       }
-    std::printf(
-        "  n=%d knot_cells=%d stop=%s iterations=%d sor=%d rel.res=%.2e worst node (%d,%d)\n", n,
+    WARN(sg::test::formatted(
+        "  n=%d knot_cells=%d stop=%s iterations=%d sor=%d rel.res=%.2e worst node (%d,%d)", n,
         int(knot_cells), stop_reason_name(r.stop), r.iterations, int(r.sor_fallback),
-        r.relative_residual, wi, wj);
+        r.relative_residual, wi, wj));
   }
   if (out) *out = std::move(r);
   return e;
@@ -118,18 +120,21 @@ TEST_CASE("accuracy: torus section across C1 knot lines -> conformal grid at sec
     old_errors.push_back(torus_error(n, false));
   }
   for (size_t k = 0; k < sizes.size(); ++k) {
-    std::printf("torus n=%3d  knot cells: max error %.3e", sizes[k], errors[k]);
-    if (k > 0) std::printf(" order %.2f", std::log2(errors[k - 1] / errors[k]));
-    std::printf("   pointwise: %.3e", old_errors[k]);
-    if (k > 0) std::printf(" order %.2f", std::log2(old_errors[k - 1] / old_errors[k]));
-    std::printf("\n");
+    std::string line =
+        sg::test::formatted("torus n=%3d  knot cells: max error %.3e", sizes[k], errors[k]);
+    if (k > 0) line += sg::test::formatted(" order %.2f", std::log2(errors[k - 1] / errors[k]));
+    line += sg::test::formatted("   pointwise: %.3e", old_errors[k]);
+    if (k > 0)
+      line += sg::test::formatted(" order %.2f", std::log2(old_errors[k - 1] / old_errors[k]));
+    WARN(line);
   }
   // The error constant depends on where the knot lines fall between the nodes, which changes
   // with n, so single steps scatter (1.8 .. 3.4 measured): the order over the 3 refinements must
   // be ~2, every step clearly above first order.
   const double order = std::log2(errors.front() / errors.back()) / (sizes.size() - 1);
   const double old_order = std::log2(old_errors.front() / old_errors.back()) / (sizes.size() - 1);
-  std::printf("torus: order over 3 refinements %.2f (pointwise %.2f)\n", order, old_order);
+  WARN(sg::test::formatted("torus: order over 3 refinements %.2f (pointwise %.2f)", order,
+                           old_order));
   CHECK(order > 1.8);
   for (size_t k = 1; k < sizes.size(); ++k) {
     INFO("sizes " << sizes[k - 1] << " -> " << sizes[k] << ": " << errors[k - 1] << " -> "

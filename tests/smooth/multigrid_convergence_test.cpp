@@ -6,6 +6,8 @@
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -28,22 +30,25 @@ EllipticOptions options() {
 
 TEST_CASE("solver: the residual falls to its true floor, and a stop there is reported",
           "[smooth]") {
-  const io::Patch patch = test::zone_patch();
+  const io::Patch patch = smooth::test::zone_patch();
   // Exact start, 65^2: the residual starts at the truncation level. With (u,v) in double it
   // stagnated at 1.3e-8 of ||R_0|| (quantization of the unknowns) and the rounding estimate
   // stopped it at 1.5e-8; now the floor is ~3e-10.
-  const EllipticResult r = elliptic_smooth(patch, test::zone_start(patch, 65, true), options());
-  std::printf("exact start 65^2: %s after %d cycles, residual %.2e, floor estimate %.2e%s\n",
-              stop_reason_name(r.stop), r.iterations, r.relative_residual, r.rounding_floor,
-              r.at_rounding_floor ? " (at the floor)" : "");
+  const EllipticResult r =
+      elliptic_smooth(patch, smooth::test::zone_start(patch, 65, true), options());
+  WARN(sg::test::formatted(
+      "exact start 65^2: %s after %d cycles, residual %.2e, floor estimate %.2e%s",
+      stop_reason_name(r.stop), r.iterations, r.relative_residual, r.rounding_floor,
+      r.at_rounding_floor ? " (at the floor)" : ""));
   CHECK(r.stop == StopReason::converged);
   CHECK(r.relative_residual < 2e-9);
   // Below the floor the stop says so, and only once the residual has stopped falling.
   EllipticOptions o = options();
   o.tolerance = 1e-15;
-  const EllipticResult f = elliptic_smooth(patch, test::zone_start(patch, 33, false), o);
-  std::printf("tolerance 1e-15 at 33^2: %s after %d cycles, residual %.2e, floor %.2e\n",
-              stop_reason_name(f.stop), f.iterations, f.relative_residual, f.rounding_floor);
+  const EllipticResult f = elliptic_smooth(patch, smooth::test::zone_start(patch, 33, false), o);
+  WARN(sg::test::formatted("tolerance 1e-15 at 33^2: %s after %d cycles, residual %.2e, floor %.2e",
+                           stop_reason_name(f.stop), f.iterations, f.relative_residual,
+                           f.rounding_floor));
   CHECK(f.stop == StopReason::converged);
   CHECK(f.at_rounding_floor);
   CHECK(f.relative_residual > o.tolerance);
@@ -52,18 +57,20 @@ TEST_CASE("solver: the residual falls to its true floor, and a stop there is rep
   const double last = f.history.back().relative_residual;
   CHECK(f.history[f.history.size() - 4].relative_residual < 2.0 * last); // it had stagnated
   // A reachable tolerance is reached without the flag.
-  const EllipticResult g = elliptic_smooth(patch, test::zone_start(patch, 33, false), options());
+  const EllipticResult g =
+      elliptic_smooth(patch, smooth::test::zone_start(patch, 33, false), options());
   CHECK(g.stop == StopReason::converged);
   CHECK_FALSE(g.at_rounding_floor);
   CHECK(g.relative_residual <= 1e-10);
 }
 
 TEST_CASE("solver: line relaxation converges beside a pole without the SOR fallback", "[smooth]") {
-  const io::Patch patch = test::cap_patch();
-  const io::Grid g = test::cap_start(patch, 65);
+  const io::Patch patch = smooth::test::cap_patch();
+  const io::Grid g = smooth::test::cap_start(patch, 65);
   const EllipticResult r = elliptic_smooth(patch, g, options());
-  std::printf("cap 65^2, line relaxation: %s after %d cycles, residual %.2e, fallback %d\n",
-              stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback));
+  WARN(sg::test::formatted(
+      "cap 65^2, line relaxation: %s after %d cycles, residual %.2e, fallback %d",
+      stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback)));
   CHECK(r.stop == StopReason::converged);
   CHECK_FALSE(r.sor_fallback);
   CHECK(r.iterations <= 20);
@@ -77,8 +84,8 @@ TEST_CASE("solver: line relaxation converges beside a pole without the SOR fallb
 }
 
 TEST_CASE("solver: sliding sides converge by multigrid, at right angles", "[smooth]") {
-  const io::Patch patch = test::zone_patch();
-  io::Grid g = test::zone_start(patch, 65, false);
+  const io::Patch patch = smooth::test::zone_patch();
+  io::Grid g = smooth::test::zone_start(patch, 65, false);
   for (auto& side : g.sides) side.kind = io::SideKind::line;
   EllipticOptions o = options();
   o.boundary = parse_boundary_conditions("all=orthogonal");
@@ -106,8 +113,9 @@ TEST_CASE("solver: sliding sides converge by multigrid, at right angles", "[smoo
     angle(0, k, 0, 1, 1, 0);
     angle(n - 1, k, 0, 1, -1, 0);
   }
-  std::printf("sliding 65^2: %d cycles, mean boundary angle deviation %.3f deg, max %.3f\n",
-              r.iterations, sum / count, worst);
+  WARN(sg::test::formatted(
+      "sliding 65^2: %d cycles, mean boundary angle deviation %.3f deg, max %.3f", r.iterations,
+      sum / count, worst));
   CHECK(sum / count < 0.5);
 }
 
@@ -115,21 +123,21 @@ TEST_CASE("solver: line relaxation is bit-identical for any thread count on a cl
           "[smooth]") {
   // Periodic in i with an odd period (ni - 1 = 33): the first and last j-lines are neighbours of
   // one colour; nj - 1 = 16 even.
-  const io::Patch patch = test::make_patch(test::closed_cylinder(1.5));
+  const io::Patch patch = smooth::test::make_patch(smooth::test::closed_cylinder(1.5));
   const int ni = 34, nj = 17;
-  io::Grid g = test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
+  io::Grid g = smooth::test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
     const double s = double(i) / (ni - 1), t = double(j) / (nj - 1);
     const double u = patch.u_min + (patch.u_max - patch.u_min) * s;
     const double v = patch.v_min + (patch.v_max - patch.v_min) * t;
     const double bump = (j == 0 || j == nj - 1) ? 0.0 : 0.03 * std::sin(kPi * t);
-    return test::UV{i == ni - 1 ? u : u + bump * (0.5 + std::cos(2 * kPi * s)), v};
+    return smooth::test::UV{i == ni - 1 ? u : u + bump * (0.5 + std::cos(2 * kPi * s)), v};
   });
   g.periodic_i = true;
   for (int j = 0; j < nj; ++j) {
     g.u[g.index(0, j)] = patch.u_min, g.u[g.index(ni - 1, j)] = patch.u_max;
     g.v[g.index(ni - 1, j)] = g.v[g.index(0, j)];
   }
-  test::evaluate_points(patch, g);
+  smooth::test::evaluate_points(patch, g);
   EllipticOptions o = options();
   o.threads = 1;
   const EllipticResult a = elliptic_smooth(patch, g, o);
@@ -147,19 +155,21 @@ TEST_CASE("solver: dirichlet-orthogonal sides converge in multigrid cycles", "[s
   // The cycles used to stagnate while the boundary controls moved, and SOR finished (33x33:
   // 7850 iterations). Now they go on until the controls settle (0.3 x 0.99^update < 1e-4: 797
   // updates) and converge with them.
-  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
   const int n = 17;
-  io::Grid g = test::grid_from_uv(patch, n, n, [&](int i, int j) {
+  io::Grid g = smooth::test::grid_from_uv(patch, n, n, [&](int i, int j) {
     const double s = double(i) / (n - 1), t = double(j) / (n - 1);
     const bool side = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-    return side ? test::invert(patch.surface, Vec3{s, t, 0}, {s, t}) : test::UV{s, t};
+    return side ? smooth::test::invert(patch.surface, Vec3{s, t, 0}, {s, t})
+                : smooth::test::UV{s, t};
   });
-  test::tfi_interior(patch, g);
+  smooth::test::tfi_interior(patch, g);
   EllipticOptions o = options();
   o.boundary = parse_boundary_conditions("all=dirichlet-orthogonal:0.04");
   const EllipticResult r = elliptic_smooth(patch, g, o);
-  std::printf("dirichlet-orthogonal 17^2: %s after %d cycles, residual %.2e, fallback %d\n",
-              stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback));
+  WARN(sg::test::formatted(
+      "dirichlet-orthogonal 17^2: %s after %d cycles, residual %.2e, fallback %d",
+      stop_reason_name(r.stop), r.iterations, r.relative_residual, int(r.sor_fallback)));
   CHECK(r.stop == StopReason::converged);
   CHECK_FALSE(r.sor_fallback);
   CHECK(r.iterations <= 900);

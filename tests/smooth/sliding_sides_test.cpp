@@ -74,9 +74,11 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
   o.boundary = parse_boundary_conditions("all=orthogonal");
   o.max_iterations = 60; // converged in 25 cycles; no SOR fallback
   const EllipticResult r = elliptic_smooth(*patch, g, o);
-  for (const std::string& w : r.warnings) std::printf("exhaust face 4: warning: %s\n", w.c_str());
-  std::printf("exhaust face 4, 61x41, all=orthogonal: %s after %d cycles, residual %.2e\n",
-              stop_reason_name(r.stop), r.iterations, r.relative_residual);
+  for (const std::string& w : r.warnings)
+    WARN(sg::test::formatted("exhaust face 4: warning: %s", w.c_str()));
+  WARN(sg::test::formatted(
+      "exhaust face 4, 61x41, all=orthogonal: %s after %d cycles, residual %.2e",
+      stop_reason_name(r.stop), r.iterations, r.relative_residual));
   // Before issue 17 this ran the 60 cycles unconverged (20000 iterations: stagnated at 3.8e-3):
   // the long sides' nodes are now unknowns of the lines across the strip (25 cycles).
   CHECK(r.ok());
@@ -96,9 +98,10 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
   const double before = mean_deviation_i(g, 0, 1) + mean_deviation_i(g, g.ni - 1, -1);
   const double after = mean_deviation_i(q, 0, 1) + mean_deviation_i(q, q.ni - 1, -1);
   const double gaps = std::min(smallest_gap_ratio_i(q, g, 0), smallest_gap_ratio_i(q, g, q.ni - 1));
-  std::printf("long sides: mean angle deviation %.2f -> %.2f deg (sum of both), smallest gap "
-              "%.3f of the initial one\n",
-              before, after, gaps);
+  WARN(sg::test::formatted(
+      "long sides: mean angle deviation %.2f -> %.2f deg (sum of both), smallest gap "
+      "%.3f of the initial one",
+      before, after, gaps));
   CHECK(after < 0.5 * before);
   CHECK(gaps >= 0.25 * (1 - 1e-6));
 }
@@ -138,11 +141,12 @@ TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collaps
     smallest = std::min(smallest, smallest_gap_ratio_i(q, g, 0));
   }
   const double before = mean_deviation_i(g, 0, 1), after = mean_deviation_i(q, 0, 1);
-  std::printf("parallelogram 17^2, all=orthogonal: %s after %d, residual %.2e, %zu warnings; "
-              "side imin mean angle deviation %.2f -> %.2f deg; smallest side gap %.3f of the "
-              "initial one; %s\n",
-              stop_reason_name(r.stop), r.iterations, r.relative_residual, r.warnings.size(),
-              before, after, smallest, r.fold.describe().c_str());
+  WARN(sg::test::formatted(
+      "parallelogram 17^2, all=orthogonal: %s after %d, residual %.2e, %zu warnings; "
+      "side imin mean angle deviation %.2f -> %.2f deg; smallest side gap %.3f of the "
+      "initial one; %s",
+      stop_reason_name(r.stop), r.iterations, r.relative_residual, r.warnings.size(), before, after,
+      smallest, r.fold.describe().c_str()));
   CHECK(r.warnings.empty());
   CHECK_FALSE(r.fold.folded);
   CHECK(smallest >= 0.25 * (1 - 1e-6));
@@ -154,8 +158,9 @@ TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collaps
   });
   const EllipticResult h = elliptic_smooth(patch, uniform, o);
   const double h_after = mean_deviation_i(h.grid, 0, 1);
-  std::printf("parallelogram, harmonic start: %s after %d, imin mean angle deviation %.2f deg\n",
-              stop_reason_name(h.stop), h.iterations, h_after);
+  WARN(sg::test::formatted(
+      "parallelogram, harmonic start: %s after %d, imin mean angle deviation %.2f deg",
+      stop_reason_name(h.stop), h.iterations, h_after));
   CHECK_FALSE(h.fold.folded);
   CHECK(h.iterations > 0);
   CHECK(h_after < 0.5 * mean_deviation_i(uniform, 0, 1));
@@ -193,10 +198,11 @@ TEST_CASE("sliding: a 1:60 strip with sliding long sides converges to its exact 
       worst = std::max({worst, std::fabs(r.grid.u[k] - double(i) / (n - 1)),
                         std::fabs(r.grid.v[k] - double(j) / (n - 1))});
     }
-  std::printf("strip 1:60, 21x21, imin/imax orthogonal: %s after %d iterations, residual %.2e, "
-              "%zu warnings; max |(u,v) - exact| = %.2e of the domain (a cell: %.2e)\n",
-              stop_reason_name(r.stop), r.iterations, r.relative_residual, r.warnings.size(), worst,
-              1.0 / (n - 1));
+  WARN(sg::test::formatted(
+      "strip 1:60, 21x21, imin/imax orthogonal: %s after %d iterations, residual %.2e, "
+      "%zu warnings; max |(u,v) - exact| = %.2e of the domain (a cell: %.2e)",
+      stop_reason_name(r.stop), r.iterations, r.relative_residual, r.warnings.size(), worst,
+      1.0 / (n - 1)));
   CHECK(r.ok());
   CHECK(r.warnings.empty());
   CHECK_FALSE(r.sor_fallback);
