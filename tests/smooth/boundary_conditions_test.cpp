@@ -14,6 +14,8 @@ TEST_CASE("parse_boundary_conditions: sides, all, spacing, errors", "[smooth]") 
   CHECK(bc[3].condition == SideCondition::dirichlet_orthogonal);
   CHECK(bc[3].spacing == 0.01);
   CHECK_THROWS_AS(parse_boundary_conditions("imid=dirichlet"), sg::Error);
+  CHECK_THROWS_WITH(parse_boundary_conditions("shared=floating"),
+                    Catch::Contains("shared with another block are held"));
   CHECK_THROWS_AS(parse_boundary_conditions("imin=sliding"), sg::Error);
   CHECK_THROWS_AS(parse_boundary_conditions("imin=dirichlet-orthogonal:"), sg::Error);
   CHECK_THROWS_AS(parse_boundary_conditions("imin=dirichlet-orthogonal:-1"), sg::Error);

@@ -35,6 +35,10 @@ BoundaryConditions parse_boundary_conditions(const std::string& text) {
     if (eq == std::string::npos)
       throw_usage("--bc: '" + item + "' is not SIDE=KIND (sides imin, imax, jmin, jmax, all)");
     const std::string side = item.substr(0, eq), kind = item.substr(eq + 1);
+    if (side == "shared")
+      throw_usage("--bc: '" + item +
+                  "': sides shared with another block are held (their nodes are the CAD edge's); "
+                  "moving them along the edge in one solve of every block on it is not available");
     SideBoundary b;
     if (kind == "dirichlet") {
       b.condition = SideCondition::dirichlet;
