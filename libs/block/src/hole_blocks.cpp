@@ -205,10 +205,10 @@ std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch
   return blocks;
 }
 
-std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
-                                            double corner_angle, int& next_cut_id,
-                                            std::vector<Cut>& cuts) {
-  const std::string place = "patch " + std::to_string(patch.id);
+namespace {
+
+// The outer loop and the one hole of a face; refused (naming `what`) otherwise.
+std::pair<int, int> outer_and_hole(const io::Patch& patch, const std::string& what) {
   int outer = -1, hole = -1, holes = 0;
   for (int k = 0; k < int(patch.loops.size()); ++k)
     if (patch.loops[k].outer && outer < 0)
@@ -216,7 +216,18 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
     else
       hole = k, ++holes;
   if (outer < 0 || holes != 1)
-    throw_bad_input("", place, "four blocks around a hole need one outer loop and one hole");
+    throw_bad_input("", "patch " + std::to_string(patch.id),
+                    what + " needs one outer loop and one hole");
+  return {outer, hole};
+}
+
+} // namespace
+
+std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
+                                            double corner_angle, int& next_cut_id,
+                                            std::vector<Cut>& cuts) {
+  const std::string place = "patch " + std::to_string(patch.id);
+  const auto [outer, hole] = outer_and_hole(patch, "four blocks around a hole");
   const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
   const LoopRuns H{patch, grid::loop_counter_clockwise(patch, hole, &file)};
   std::vector<LoopPoint> corners;
@@ -301,14 +312,7 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
 std::vector<FaceBlock> o_grid_face(const io::PatchFile& file, const io::Patch& patch,
                                    int& next_cut_id, std::vector<Cut>& cuts) {
   const std::string place = "patch " + std::to_string(patch.id);
-  int outer = -1, hole = -1, holes = 0;
-  for (int k = 0; k < int(patch.loops.size()); ++k)
-    if (patch.loops[k].outer && outer < 0)
-      outer = k;
-    else
-      hole = k, ++holes;
-  if (outer < 0 || holes != 1)
-    throw_bad_input("", place, "an O-grid needs one outer loop and one hole");
+  const auto [outer, hole] = outer_and_hole(patch, "an O-grid");
   const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
   const LoopRuns H{patch, grid::loop_counter_clockwise(patch, hole, &file)};
   for (const LoopRuns* L : {&O, &H})

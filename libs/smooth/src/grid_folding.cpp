@@ -1,5 +1,7 @@
 #include "surfgrid/smooth/grid_folding.h"
 
+#include "elliptic_level.h"
+
 #include "surfgrid/nurbs/evaluate.h"
 
 #include <algorithm>
@@ -32,18 +34,8 @@ namespace {
 // A side of the grid collapsed to one point on the surface (pole, apex): declared so, or its
 // nodes within 1e-10 of the grid's extent of each other.
 bool collapsed_side(const io::Grid& g, int side) {
-  if (g.sides[side].kind == io::SideKind::degenerate) return true;
   if ((side < 2 && g.periodic_i) || (side >= 2 && g.periodic_j)) return false;
-  const bool along_i = side >= 2;
-  const int n = along_i ? g.ni : g.nj,
-            fixed = side == 0 || side == 2 ? 0 : (along_i ? g.nj : g.ni) - 1;
-  auto at = [&](int k) { return along_i ? g.point(k, fixed) : g.point(fixed, k); };
-  double longest = 0, extent = 0;
-  for (int k = 0; k < n; ++k) longest = std::max(longest, distance(at(k), at(0)));
-  for (int j = 0; j < g.nj; j += std::max(1, g.nj / 8))
-    for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
-      extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
-  return longest <= 1e-10 * extent;
+  return detail::side_is_degenerate(g, io::Side(side));
 }
 } // namespace
 
