@@ -3,9 +3,9 @@
 // Every check reads the grid files' coordinates: shared nodes must be bit-identical between any
 // two grids whose sides hold the same CAD edge. SKIPPED (exit 77) when the shared data is missing.
 #include "surfgrid/grid/boundary_distribution.h"
-#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/blocks.h"
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/nurbs/evaluate.h"
 

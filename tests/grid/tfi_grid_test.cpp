@@ -1,6 +1,6 @@
 #include "surfgrid/core/error.h"
-#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi_grid.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/evaluate.h"
 
 #include "grid_checks.h"

@@ -168,8 +168,7 @@ TEST_CASE("cell_metrics degenerate side: a cone apex", "[quality]") {
   for (int i = 0; i < 6; ++i) CHECK(m.scaled_jacobian[m.cell_index(i, 0)] > 0.5);
 }
 
-TEST_CASE("cell_metrics pole whose nodes differ by rounding: degenerate, not folded",
-          "[quality]") {
+TEST_CASE("cell_metrics pole whose nodes differ by rounding: degenerate, not folded", "[quality]") {
   // A sphere cap gridded to its pole, the pole's nodes 1e-15 apart (what evaluating a patch at a
   // collapsed edge gives): the pole cells' corner areas there have random signs of 1e-30.
   auto g = test::make_grid(9, 6, [](double s, double t) {

@@ -2,8 +2,8 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/distribution_grid.h"
-#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/grid/tfi.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
 

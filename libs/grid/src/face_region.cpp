@@ -494,8 +494,8 @@ Corners find_corners(const io::Patch& patch, const CcwLoop& L, const std::vector
           << " degrees; a structured block needs 3 or 4: name them with --corners (edge use: "
              "turn at its start, sharpest first:";
       for (int k = 0; k < std::min(count, 12); ++k)
-        why << (k ? "," : "") << " " << L.position_of_vertex(order[k]) << ": "
-            << turn[order[k]] << " deg";
+        why << (k ? "," : "") << " " << L.position_of_vertex(order[k]) << ": " << turn[order[k]]
+            << " deg";
       why << (count > 12 ? ", ..." : "") << "; sg-info --loops lists every junction)";
       throw_bad_input("", place, why.str());
     }

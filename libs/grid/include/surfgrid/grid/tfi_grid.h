@@ -49,11 +49,11 @@ io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOp
 struct TfiBatchResult {
   int patch_id = 0;
   bool gridded = false;
-  io::Grid grid;        // when gridded
-  std::string region;   // FaceRegion::description, when gridded
-  std::string folds;    // io::describe_folds of the grid, "" when none (or not gridded)
-  std::string reason;   // when skipped: the error's reason
-  int exit_code = 0;    // when skipped: the exit code the error maps to
+  io::Grid grid;      // when gridded
+  std::string region; // FaceRegion::description, when gridded
+  std::string folds;  // io::describe_folds of the grid, "" when none (or not gridded)
+  std::string reason; // when skipped: the error's reason
+  int exit_code = 0;  // when skipped: the exit code the error maps to
 };
 
 /// Grid every patch of the file with the same options, on `threads` threads (0: all cores).
