@@ -17,7 +17,8 @@ namespace {
 // there. A bound can be a singular line (the pole of a sphere, the apex of a cone: J̄ = 0, the
 // Beltramians are not finite there), so a node clamped onto it turned the next residual into
 // NaN (rocket nose, 61x41, iteration 5).
-inline Real step_within(const Real& old_x, const Real& new_x, double lo, double hi) noexcept {
+inline DoubleDouble step_within(const DoubleDouble& old_x, const DoubleDouble& new_x, double lo,
+                                double hi) noexcept {
   if (new_x.hi > hi) return old_x.hi < hi ? old_x + 0.5 * (hi - old_x.hi) : old_x;
   if (new_x.hi < lo) return old_x.hi > lo ? old_x + (-0.5 * (old_x.hi - lo)) : old_x;
   return new_x;
@@ -92,7 +93,7 @@ void SurfaceSampler::average_over_cell(SurfaceMetric& m, double u, double v,
 
 void Level::gather(int i, int j, NodeStencil& s) const noexcept {
   const int c = index(i, j);
-  const Real uc = u[c], vc = v[c];
+  const DoubleDouble uc = u[c], vc = v[c];
   if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
     for (int b = 0; b < 3; ++b) {
       const int k = index(i - 1, j + b - 1);
@@ -123,7 +124,7 @@ void Level::gather(int i, int j, NodeStencil& s) const noexcept {
 
 void Level::gather_cross(int i, int j, double* du, double* dv) const noexcept {
   const int c = index(i, j);
-  const Real uc = u[c], vc = v[c];
+  const DoubleDouble uc = u[c], vc = v[c];
   if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
     const int k[4] = {c - ni, c - 1, c + 1, c + ni};
     for (int a = 0; a < 4; ++a) du[a] = difference(u[k[a]], uc), dv[a] = difference(v[k[a]], vc);
@@ -134,7 +135,7 @@ void Level::gather_cross(int i, int j, double* du, double* dv) const noexcept {
   for (int a = 0; a < 4; ++a) du[a] = s.u[2 * a + 1], dv[a] = s.v[2 * a + 1];
 }
 
-void Level::set(int i, int j, Real u_new, Real v_new) noexcept {
+void Level::set(int i, int j, DoubleDouble u_new, DoubleDouble v_new) noexcept {
   const int k = index(i, j);
   u[k] = u_new;
   v[k] = v_new;
@@ -296,8 +297,8 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
     seen->operator_u = res_u, seen->operator_v = res_v;
   }
   if (!(r.diagonal > 0)) return; // a degenerate node: leave it (the fold check reports it)
-  Real u_new = level.u[k] + st.omega * res_u / r.diagonal;
-  Real v_new = level.v[k] + st.omega * res_v / r.diagonal;
+  DoubleDouble u_new = level.u[k] + st.omega * res_u / r.diagonal;
+  DoubleDouble v_new = level.v[k] + st.omega * res_v / r.diagonal;
   if (!finite(u_new) || !finite(v_new)) return; // NaN never enters the grid
   u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
   v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
@@ -557,8 +558,8 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
       const double step = std::hypot(b.rhs_u[t], b.rhs_v[t]) * st.omega;
       scale = step > kLineStep * nearest ? kLineStep * nearest / step : 1.0;
     }
-    Real u_new = level.u[k] + st.omega * scale * b.rhs_u[t];
-    Real v_new = level.v[k] + st.omega * scale * b.rhs_v[t];
+    DoubleDouble u_new = level.u[k] + st.omega * scale * b.rhs_u[t];
+    DoubleDouble v_new = level.v[k] + st.omega * scale * b.rhs_v[t];
     if (!finite(u_new) || !finite(v_new)) continue;
     u_new = step_within(level.u[k], u_new, st.u_min, st.u_max);
     v_new = step_within(level.v[k], v_new, st.v_min, st.v_max);
@@ -756,7 +757,7 @@ void prolong_add(const Level& coarse, const std::vector<double>& e_u,
         const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
         return 0.25 * (c00 + c10 + c01 + c11);
       };
-      Real u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
+      DoubleDouble u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
       if (!finite(u_new) || !finite(v_new)) continue;
       u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
       v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);

@@ -62,45 +62,45 @@ enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
 // 1.3e-8 at 65^2, 2.2e-7 at 129^2, 3.5e-6 at 257^2 (x16 per refinement). Stencils are gathered as
 // differences from the centre (elliptic_residual.h), so the kernel works in double with a
 // rounding of eps x the local differences.
-// Real is an unevaluated sum hi + lo of two doubles (double-double, |lo| <= ulp(hi)/2, ~106 bits),
-// with only the operations the solver needs: + a double (a node's step: Knuth's two-sum), the
-// difference of two values and the conversion to double (hi). It replaced x87 long double
-// (64 bits), whose 80-bit loads and stores made the stencil gathers ~25% of a cycle: sphere zone
-// 257^2, 1 thread, CPU time 606 -> 480 ms (bench/smooth/README.md), the same iterations and
-// rounding floors. SSE2 arithmetic (no excess precision) and no -ffast-math are assumed (the
-// two-sum relies on IEEE rounding).
-struct Real {
+// DoubleDouble is an unevaluated sum hi + lo of two doubles (double-double, |lo| <= ulp(hi)/2, ~106
+// bits), with only the operations the solver needs: + a double (a node's step: Knuth's two-sum),
+// the difference of two values and the conversion to double (hi). It replaced x87 long double (64
+// bits), whose 80-bit loads and stores made the stencil gathers ~25% of a cycle: sphere zone 257^2,
+// 1 thread, CPU time 606 -> 480 ms (bench/smooth/README.md), the same iterations and rounding
+// floors. SSE2 arithmetic (no excess precision) and no -ffast-math are assumed (the two-sum relies
+// on IEEE rounding).
+struct DoubleDouble {
   double hi = 0, lo = 0;
-  Real() = default;
-  Real(double x) noexcept : hi(x) {} // NOLINT: implicit, as a long double was
+  DoubleDouble() = default;
+  DoubleDouble(double x) noexcept : hi(x) {} // NOLINT: implicit, as a long double was
   explicit operator double() const noexcept { return hi; }
 };
 /// a + b exactly rounded to a double-double (two-sum, then renormalised).
-inline Real operator+(const Real& a, double b) noexcept {
+inline DoubleDouble operator+(const DoubleDouble& a, double b) noexcept {
   const double s = a.hi + b, bb = s - a.hi;
   const double err = (a.hi - (s - bb)) + (b - bb) + a.lo;
-  Real r;
+  DoubleDouble r;
   r.hi = s + err;
   r.lo = err - (r.hi - s);
   return r;
 }
-inline Real operator-(const Real& a, const Real& b) noexcept {
+inline DoubleDouble operator-(const DoubleDouble& a, const DoubleDouble& b) noexcept {
   const double s = a.hi - b.hi, bb = s - a.hi;
   const double err = (a.hi - (s - bb)) - (b.hi + bb) + (a.lo - b.lo);
-  Real r;
+  DoubleDouble r;
   r.hi = s + err;
   r.lo = err - (r.hi - s);
   return r;
 }
-inline bool operator==(const Real& a, const Real& b) noexcept {
+inline bool operator==(const DoubleDouble& a, const DoubleDouble& b) noexcept {
   return a.hi == b.hi && a.lo == b.lo;
 }
 /// (a - b) rounded to double: the stencil differences. Nearby values: the difference of the hi
 /// parts is exact (Sterbenz) or rounded to eps x itself, plus that of the lo parts.
-inline double difference(const Real& a, const Real& b) noexcept {
+inline double difference(const DoubleDouble& a, const DoubleDouble& b) noexcept {
   return (a.hi - b.hi) + (a.lo - b.lo);
 }
-inline bool finite(const Real& a) noexcept {
+inline bool finite(const DoubleDouble& a) noexcept {
   return std::isfinite(a.hi) && std::isfinite(a.lo);
 }
 
@@ -108,7 +108,7 @@ struct Level {
   int ni = 0, nj = 0;
   bool periodic_i = false, periodic_j = false;
   double off_i_u = 0, off_i_v = 0, off_j_u = 0, off_j_v = 0; // seam offsets (last - first)
-  std::vector<Real> u, v;                                    // the unknowns
+  std::vector<DoubleDouble> u, v;                            // the unknowns
   std::vector<double> f_u, f_v; // FAS right-hand side (0 on the finest level)
   std::vector<double> p, q;     // control functions, per index step of this level
   std::vector<std::uint8_t> role;
@@ -125,7 +125,7 @@ struct Level {
   /// bit-identical to it.
   void gather_cross(int i, int j, double* du, double* dv) const noexcept;
   /// Set (u,v) of an owner node and copy it (with the seam offsets) to its mirrors.
-  void set(int i, int j, Real u_new, Real v_new) noexcept;
+  void set(int i, int j, DoubleDouble u_new, DoubleDouble v_new) noexcept;
 };
 
 /// The finest level of a grid: (u,v) copied, seam offsets from the first row/column, nodes on

@@ -392,7 +392,7 @@ private:
   bool oscillated_ = false;    // a cycle with sliding sides more than doubled the residual
   double previous_rel_ = 0;
   int slide_iteration_ = 0; // the cycle at which the sides started sliding
-  std::vector<detail::Real> slide_start_u_, slide_start_v_;
+  std::vector<detail::DoubleDouble> slide_start_u_, slide_start_v_;
   std::vector<std::vector<double>> slide_start_s_;
   // The sides start sliding once the interior has converged for the initial sides (below
   // kSlideStart relative, or after kSlideDelay cycles): the side nodes then follow an interior
@@ -406,7 +406,7 @@ private:
   bool record(int iteration, double rel, double floor, EllipticResult& result);
   // The fine level's state and its true residual, to go back to when a fallback ends worse.
   struct Kept {
-    std::vector<detail::Real> u, v;
+    std::vector<detail::DoubleDouble> u, v;
     std::vector<std::vector<double>> s;
     double relative_residual = 0;
   };
@@ -572,7 +572,7 @@ void Solver::v_cycle(int l) {
                          &r_v);
   Level& coarse = levels_[l + 1];
   detail::inject(level, coarse);
-  const std::vector<detail::Real> u0 = coarse.u, v0 = coarse.v;
+  const std::vector<detail::DoubleDouble> u0 = coarse.u, v0 = coarse.v;
   // With knot lines the injected metric holds the fine stencil's knot correction
   // (surface_metric.h), not the coarse one's: evaluate afresh so that N_c(I u) is consistent.
   const bool knotted = !samplers_[l + 1].knots.empty();
@@ -952,7 +952,7 @@ EllipticResult Solver::run() {
     const int first = result.iterations + 1, last = std::min(max_it, result.iterations + 200);
     best_ = HUGE_VAL, best_iteration_ = result.iterations;
     // If the cycles end above where the sweeps left the grid, the sweeps' grid is kept.
-    const std::vector<detail::Real> u_kept = levels_[0].u, v_kept = levels_[0].v;
+    const std::vector<detail::DoubleDouble> u_kept = levels_[0].u, v_kept = levels_[0].v;
     const double rel_kept = fine_residual(true).residual / r0;
     for (int it = first; it <= last; ++it) {
       v_cycle(0);
