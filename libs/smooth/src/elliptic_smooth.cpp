@@ -67,6 +67,14 @@ constexpr double kToleranceFactor = 10.0;
 // cycles, 1000 with sliding sides, the rest SOR sweeps after a stagnation; a two-pole sphere face,
 // cone_sphere_catia.stp face 11 at 41x31, needs ~3000 of them) and SOR alone.
 constexpr int kDefaultCap = 20000, kDefaultSorCap = 100000;
+// A residual this many times the initial one (or not finite) is divergence.
+constexpr double kDivergedGrowth = 1e6;
+// A new best residual: below this fraction of the best so far (multigrid: halved; a healthy cycle
+// divides it by ~10), or for SOR sweeps a 1% gain.
+constexpr double kBestGainMultigrid = 0.5, kBestGainSor = 0.99;
+// Steady progress over a window of cycles: the last residual at most this fraction of the one a
+// window before (0.97 per cycle over 12 cycles).
+constexpr double kSteadyGain = 0.7;
 constexpr double kSlideStart = 1e-3;
 constexpr int kSlideDelay = 10;
 using detail::SurfaceSampler;
@@ -337,6 +345,9 @@ void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
   }
 }
 
+// The boundary controls reach into the grid as exp(-decay depth); below this weight they stop.
+constexpr double kControlReach = 1e-6;
+
 void apply_controls(Level& fine, const std::vector<double>& base_p,
                     const std::vector<double>& base_q,
                     const std::vector<OrthogonalControlSide>& sides, double decay) {
@@ -347,7 +358,7 @@ void apply_controls(Level& fine, const std::vector<double>& base_p,
     for (int k = 1; k + 1 < n; ++k)
       for (int depth = 1; depth < depth_max - 1; ++depth) {
         const double w = std::exp(-decay * depth);
-        if (w < 1e-6) break;
+        if (w < kControlReach) break;
         const auto [i, j] = side.walk.node(k, depth);
         const int kk = fine.index(i, j);
         fine.p[kk] += w * side.p[k];
@@ -702,15 +713,15 @@ void Solver::boundary_update(int iteration) {
   }
 }
 
-// The last record is the lowest of the last `window` + 1 and at most 0.7 x the one `window`
-// before it: a rate of 0.97 per cycle or better, steadily.
+// The last record is the lowest of the last `window` + 1 and at most kSteadyGain x the one
+// `window` before it: a rate of 0.97 per cycle or better, steadily.
 bool steady_progress(const std::vector<IterationRecord>& history, int window) {
   const size_t n = history.size();
   if (n <= size_t(window)) return false;
   const double now = history[n - 1].relative_residual;
   for (size_t k = n - 1 - size_t(window); k + 1 < n; ++k)
     if (!(history[k].relative_residual > now)) return false;
-  return now <= 0.7 * history[n - 1 - size_t(window)].relative_residual;
+  return now <= kSteadyGain * history[n - 1 - size_t(window)].relative_residual;
 }
 
 // Returns true when the solver should stop. `floor` is the rounding level estimate of the
@@ -725,7 +736,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   result.iterations = iteration;
   result.relative_residual = rel;
   if (opt_.on_iteration) opt_.on_iteration(rec);
-  if (!std::isfinite(rel) || rel > 1e6) {
+  if (!std::isfinite(rel) || rel > kDivergedGrowth) {
     result.stop = StopReason::diverged;
     return true;
   }
@@ -740,7 +751,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // estimate alone never stops the solver: it is a bound, the measured floors lie 10-20x below
   // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor now: 2.1e-9).
   const bool multigrid = opt_.solver == SolverKind::multigrid;
-  if (iteration == 1 || rel < (multigrid ? 0.5 : 0.99) * best_)
+  if (iteration == 1 || rel < (multigrid ? kBestGainMultigrid : kBestGainSor) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
   // Near the tolerance: within 10x of it, against ||R_0|| or against the size of the terms,
