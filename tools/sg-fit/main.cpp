@@ -208,20 +208,7 @@ int main(int argc, char** argv) {
                         f.rms, f.max, f.seconds);
           progress.update(line);
         };
-        const fit::FitResult result = [&] {
-          try {
-            return fit::fit_surface(cloud, options, base ? &*base : nullptr);
-          } catch (const Error& e) {
-            // Errors name the points file; the library's advice lists --knots data, which is
-            // no advice to a user who gave it.
-            const std::string knots_advice = ", or --knots data";
-            std::string reason = e.reason();
-            const size_t at = reason.find(knots_advice);
-            if (options.knots == fit::KnotPlacement::Data && at != std::string::npos)
-              reason.erase(at, knots_advice.size());
-            throw Error(e.kind(), e.file().empty() ? path : e.file(), e.place(), reason);
-          }
-        }();
+        const fit::FitResult result = fit::fit_surface(cloud, options, base ? &*base : nullptr);
         progress.done();
 
         io::write_patch_file(fit::fit_patch_file(result, path, vm["units"].as<std::string>()),

@@ -534,13 +534,19 @@ FitResult fit_surface(const PointCloud& cloud, const FitOptions& options, const 
   try {
     loop.run();
   } catch (const Error& error) {
-    // The least-squares system knows no file: name it (and, for a mesh map, the likely cause).
+    // The least-squares system knows no file and no options: name the file, leave out advice the
+    // user already followed (--knots data), and for a mesh map add the likely cause.
     if (error.kind() != ErrorKind::Numerical || !error.file().empty()) throw;
+    std::string reason = error.reason();
+    const std::string knots_advice = ", or --knots data";
+    if (const size_t at = reason.find(knots_advice);
+        options.knots == KnotPlacement::Data && at != std::string::npos)
+      reason.erase(at, knots_advice.size());
     const std::string cause = method == Parametrization::Mesh
                                   ? " (--param mesh: the map of the reconstructed mesh left parts "
                                     "of the square without points)"
                                   : "";
-    throw_numerical(options.source, error.place(), error.reason() + cause);
+    throw_numerical(options.source, error.place(), reason + cause);
   }
   unpermute(result, perm);
   return result;
