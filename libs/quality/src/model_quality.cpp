@@ -66,7 +66,7 @@ bool is_seam(const io::Grid& g, io::Side s) {
          ((s == io::Side::jmin || s == io::Side::jmax) && g.periodic_j);
 }
 
-void count_free_edges(const io::BlocksFile& blocks, const std::vector<const io::Block*>& of,
+void count_free_edges(const io::BlocksFile& blocks, const std::map<int, size_t>& grid_of_block,
                       const std::vector<const io::Grid*>& grids, ModelQuality& m) {
   std::map<EdgeKey, int> count;
   std::vector<std::pair<EdgeKey, BoundaryEdge>> edges;
@@ -85,8 +85,6 @@ void count_free_edges(const io::BlocksFile& blocks, const std::vector<const io::
       }
     }
   // Free sides declared in the blocks file, and interfaces whose donor is not given.
-  std::map<int, size_t> grid_of_block;
-  for (size_t g = 0; g < of.size(); ++g) grid_of_block[of[g]->id] = g;
   using Range = std::tuple<size_t, int, int, int>; // grid, side, begin, end
   std::vector<Range> declared, omitted;
   for (const io::BlockFreeSide& f : blocks.free_sides)
@@ -158,7 +156,7 @@ ModelQuality model_quality(const io::BlocksFile& blocks, const std::vector<const
         check.compare(grid, io::Side::jmin, k, grid, io::Side::jmax, k, where);
   }
   m.max_gap_relative = m.model_size > 0 ? m.max_gap / m.model_size : 0.0;
-  count_free_edges(blocks, of, grids, m);
+  count_free_edges(blocks, grid_of_block, grids, m);
   m.max_growth_ratio = m.max_interface_jump;
   for (double g : grid_max_growth)
     if (std::isfinite(g)) m.max_growth_ratio = std::max(m.max_growth_ratio, g);
