@@ -20,7 +20,7 @@ sg_test(smooth_accuracy_test
 # The solver: rounding floor, line relaxation beside a pole, sliding sides by multigrid, threads.
 sg_test(smooth_solver_test
   SOURCES smooth_test_support.cpp multigrid_convergence_test.cpp sliding_sides_test.cpp
-  DEPS sg::smooth sg::sample sg::nurbs sg::io
+  DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
 # sliding_sides_test.cpp runs sg-import and sg-tfi for its real face.
 foreach(tool sg-import sg-tfi)

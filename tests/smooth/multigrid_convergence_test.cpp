@@ -3,7 +3,9 @@
 // fallback (and the point smoother, the negative control, does not), and line relaxation keeps
 // the bits for any thread count on a closed grid with an odd period.
 #include "smooth_test_support.h"
+#include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/nurbs/evaluate.h"
+#include "surfgrid/sample/sample_geometry.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
 #include "test_support.h"
@@ -62,6 +64,33 @@ TEST_CASE("solver: the residual falls to its true floor, and a stop there is rep
   CHECK(g.stop == StopReason::converged);
   CHECK_FALSE(g.at_rounding_floor);
   CHECK(g.relative_residual <= 1e-10);
+}
+
+TEST_CASE("solver: the cycles converge on the badly-parametrized sample with the defaults",
+          "[smooth]") {
+  // Its speed changes 5x across the face: the 5x5 coarsest level's correction overshot, and
+  // the cycles diverged at every size (65^2: 371 iterations with the averaged-Beltrami retry and
+  // SOR; 257^2: 3985, 134 s). Now the coarsest level is dropped after the first overshoot.
+  const io::PatchFile file = sample::make_sample("badly-parametrized");
+  const io::Patch* patch = file.find_patch(1);
+  REQUIRE(patch);
+  for (const int n : {65, 129}) {
+    grid::TfiOptions t;
+    t.ni = n, t.nj = n;
+    io::Grid g = grid::tfi_grid(file, *patch, t);
+    g.patch_id = 1;
+    EllipticOptions o;
+    o.threads = 2;
+    const EllipticResult r = elliptic_smooth(*patch, g, o);
+    WARN(sg::test::formatted("badly-parametrized %dx%d: %s after %d cycles, %d levels, %.2e", n, n,
+                             stop_reason_name(r.stop), r.iterations, r.levels,
+                             r.relative_residual));
+    CHECK(r.ok());
+    CHECK(r.relative_residual <= o.tolerance);
+    CHECK(r.iterations <= 30);
+    CHECK(r.warnings.empty()); // no retry with averaged Beltramians
+    CHECK_FALSE(r.sor_fallback);
+  }
 }
 
 TEST_CASE("solver: line relaxation converges beside a pole without the SOR fallback", "[smooth]") {

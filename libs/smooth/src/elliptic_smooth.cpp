@@ -69,6 +69,9 @@ constexpr double kToleranceFactor = 10.0;
 constexpr int kDefaultCap = 20000, kDefaultSorCap = 100000;
 // A residual this many times the initial one (or not finite) is divergence.
 constexpr double kDivergedGrowth = 1e6;
+// A multigrid cycle that multiplies the lowest residual so far by more than this drops the
+// coarsest level (coarse_correction_overshot()).
+constexpr double kOvershootGrowth = 2.0;
 // A new best residual: below this fraction of the best so far (multigrid: halved; a healthy cycle
 // divides it by ~10), or for SOR sweeps a 1% gain.
 constexpr double kBestGainMultigrid = 0.5, kBestGainSor = 0.99;
@@ -382,6 +385,8 @@ private:
   void smooth(int l, int step);
   void relax_sliding(int l);
   void hold_unreachable_sides();
+  bool coarse_correction_overshot(double rel, double lowest) const;
+  bool drop_coarsest_level();
   bool controls_settled() const {
     for (const OrthogonalControlSide& side : controlled_)
       if (control_relaxation(side, opt_) >= kControlSettled) return false;
@@ -631,6 +636,24 @@ void Solver::v_cycle(int l) {
   for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
 }
 
+// A cycle that more than doubles the lowest residual so far, before any side slides or any
+// boundary control moves the problem, has a coarse correction that overshoots: the coarsest
+// levels cannot carry the parametrization (the badly-parametrized sample: a speed that changes
+// 5x across the face, on 4 cells at the coarsest level; docs/method.md "Solvers").
+bool Solver::coarse_correction_overshot(double rel, double lowest) const {
+  return rel > kOvershootGrowth * lowest && !sliding_active_ && controlled_.empty() &&
+         levels_.size() > 2;
+}
+
+// The multigrid goes on with one level fewer (its sliding-side state too).
+bool Solver::drop_coarsest_level() {
+  if (levels_.size() <= 2) return false;
+  levels_.pop_back(), samplers_.pop_back();
+  for (SlidingSide& side : sliding_)
+    side.level_s.pop_back(), side.level_f.pop_back(), side.level_gap.pop_back();
+  return true;
+}
+
 // Sliding sides whose orthogonality cannot be reached (unreachable()) are held where they are.
 void Solver::hold_unreachable_sides() {
   sliding_checked_ = true;
@@ -857,6 +880,8 @@ EllipticResult Solver::run() {
     result.relative_residual = 0;
   } else if (opt_.solver == SolverKind::multigrid) {
     result.stop = StopReason::max_iterations;
+    const std::vector<detail::DoubleDouble> start_u = levels_[0].u, start_v = levels_[0].v;
+    double lowest = HUGE_VAL; // the lowest residual since the start or the last level dropped
     for (int it = 1; it <= mg_max; ++it) {
       v_cycle(0);
       boundary_update(it);
@@ -864,6 +889,14 @@ EllipticResult Solver::run() {
       // (u,v) differences, so the cached metric stays valid for them.
       const detail::ResidualNorms norms = checked_residual(r0);
       const bool stop = record(it, norms.residual / r0, norms.rounding / r0, result);
+      if (coarse_correction_overshot(norms.residual / r0, lowest) && drop_coarsest_level()) {
+        levels_[0].u = start_u, levels_[0].v = start_v;
+        lowest = HUGE_VAL, best_ = HUGE_VAL, best_iteration_ = it;
+        result.stop = StopReason::max_iterations;
+        result.levels = int(levels_.size());
+        continue;
+      }
+      lowest = std::min(lowest, norms.residual / r0);
       if (!sliding_active_ && !sliding_.empty() && result.stop != StopReason::diverged) {
         // Never stop before the sides slid.
         if (norms.residual / r0 < kSlideStart || it >= kSlideDelay) {
