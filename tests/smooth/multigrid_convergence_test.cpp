@@ -63,7 +63,7 @@ TEST_CASE("solver: the residual falls to its true floor, and a stop there is rep
       elliptic_smooth(patch, smooth::test::zone_start(patch, 33, false), options());
   CHECK(g.stop == StopReason::converged);
   CHECK_FALSE(g.at_rounding_floor);
-  CHECK(g.relative_residual <= 1e-10);
+  CHECK(g.relative_residual <= options().tolerance);
 }
 
 TEST_CASE("solver: the cycles converge on the badly-parametrized sample with the defaults",

@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
             "boundary conditions, e.g. all=orthogonal or imin=dirichlet,jmax=dirichlet-"
             "orthogonal:0.01 (kinds: dirichlet, orthogonal, dirichlet-orthogonal:SPACING; "
             "default dirichlet; periodic and degenerate sides are automatic)")(
-            "tolerance", sg::po::value<double>()->default_value(1e-10),
+            "tolerance", sg::po::value<double>()->default_value(1e-8),
             "stop at this relative residual")(
             "max-iterations", sg::po::value<int>()->default_value(0),
             "at most this many iterations in all, multigrid cycles and any fallback sweeps "

@@ -70,7 +70,7 @@ struct EllipticOptions {
   int control_smoothing_passes = 2;          // 1-2-1 passes for --control initial
   BoundaryConditions boundary{};             // --bc; periodic and degenerate sides are automatic
   SolverKind solver = SolverKind::multigrid; // --solver
-  double tolerance = 1e-10;                  // --tolerance: relative residual
+  double tolerance = 1e-8;                   // --tolerance: relative residual
   // --max-iterations: iterations in all, cycles and fallback sweeps; 0: 20000 (of which at most
   // 200 multigrid cycles, 1000 with sliding sides) / 100000 SOR sweeps
   int max_iterations = 0;
