@@ -15,7 +15,8 @@
 //     growth_ratio = the largest of max(h,h_n)/min(h,h_n) over the cell's neighbours n, with
 //     h = |s_xi| towards the i neighbours and |s_eta| towards the j neighbours: how fast cells
 //     grow along a grid line (CFD guidelines ask for <= 1.25-1.3; Verdict's stretch measures one
-//     cell's shape, not this); length_ratio = |s_xi| / |s_eta|.
+//     cell's shape, not this); length_ratio = |s_xi| / |s_eta|. Across a model's interfaces
+//     model_quality.h interface_growth adds the neighbours in the other blocks.
 //   Paper (Khamayseh & Mastin 1996, Eqs. (2.2)-(2.3), docs/method.md): conformality_angle =
 //     s_xi.s_eta / (|s_xi||s_eta|) (0 for an orthogonal cell, signed); conformality_length =
 //     |F|s_xi| - |s_eta|| / |s_eta| with F = mean_aspect_ratio, the mean over non-degenerate
@@ -78,5 +79,11 @@ struct CellMetrics {
 };
 
 CellMetrics cell_metrics(const io::Grid& grid, const CellMetricsOptions& options = {});
+
+/// The size h of cell (i,j) that growth_ratio compares: |s_xi| (along = 0) or |s_eta| (along = 1).
+double cell_size(const io::Grid& grid, int i, int j, int along);
+/// max(|a|,|b|) / min(|a|,|b|), as the area and growth ratios compare two cells: 1 when both are
+/// 0, +inf when one is.
+double larger_over_smaller(double a, double b);
 
 } // namespace sg::quality
