@@ -1,6 +1,7 @@
 #include "surfgrid/quality/model_quality.h"
 
 #include "surfgrid/io/block_grids.h"
+#include "surfgrid/quality/cell_metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -66,7 +67,7 @@ bool is_seam(const io::Grid& g, io::Side s) {
          ((s == io::Side::jmin || s == io::Side::jmax) && g.periodic_j);
 }
 
-void count_free_edges(const io::BlocksFile& blocks, const std::map<int, size_t>& grid_of_block,
+void count_free_edges(const io::BlocksFile& blocks, const std::map<int, size_t>& grid_of,
                       const std::vector<const io::Grid*>& grids, ModelQuality& m) {
   std::map<EdgeKey, int> count;
   std::vector<std::pair<EdgeKey, BoundaryEdge>> edges;
@@ -88,13 +89,13 @@ void count_free_edges(const io::BlocksFile& blocks, const std::map<int, size_t>&
   using Range = std::tuple<size_t, int, int, int>; // grid, side, begin, end
   std::vector<Range> declared, omitted;
   for (const io::BlockFreeSide& f : blocks.free_sides)
-    if (auto it = grid_of_block.find(f.block); it != grid_of_block.end())
+    if (auto it = grid_of.find(f.block); it != grid_of.end())
       declared.push_back({it->second, f.side, f.begin, f.end});
   for (const io::BlockInterface& f : blocks.interfaces) {
-    const auto me = grid_of_block.find(f.block), donor = grid_of_block.find(f.donor);
-    if (me != grid_of_block.end() && donor == grid_of_block.end())
+    const auto me = grid_of.find(f.block), donor = grid_of.find(f.donor);
+    if (me != grid_of.end() && donor == grid_of.end())
       omitted.push_back({me->second, f.side, f.begin, f.end});
-    if (donor != grid_of_block.end() && me == grid_of_block.end())
+    if (donor != grid_of.end() && me == grid_of.end())
       omitted.push_back({donor->second, f.donor_side, std::min(f.donor_begin, f.donor_end),
                          std::max(f.donor_begin, f.donor_end)});
   }
@@ -122,7 +123,51 @@ double bounding_diagonal(const std::vector<const io::Grid*>& grids) {
   return grids.empty() ? 0.0 : distance(lo, hi);
 }
 
+std::map<int, size_t> grid_of_block(const std::vector<const io::Block*>& of) {
+  std::map<int, size_t> out;
+  for (size_t g = 0; g < of.size(); ++g) out[of[g]->id] = g;
+  return out;
+}
+
+// The cell beside side node k..k+1 of a side, and its direction (0: i, 1: j) across the side.
+struct SideCell {
+  int i, j, along;
+};
+SideCell side_cell(const io::Grid& g, io::Side side, int k) {
+  const auto ij = io::side_node(g, side, k);
+  const int along = side == io::Side::imin || side == io::Side::imax ? 0 : 1;
+  return {std::min(ij[0], g.ni - 2), std::min(ij[1], g.nj - 2), along};
+}
+
 } // namespace
+
+std::vector<std::vector<double>> interface_growth(const io::BlocksFile& blocks,
+                                                  const std::vector<const io::Block*>& of,
+                                                  const std::vector<const io::Grid*>& grids) {
+  std::vector<std::vector<double>> growth(grids.size());
+  for (size_t g = 0; g < grids.size(); ++g)
+    growth[g].assign(size_t(grids[g]->ni - 1) * size_t(grids[g]->nj - 1), 1.0);
+  const std::map<int, size_t> grid_of = grid_of_block(of);
+  for (const io::BlockInterface& f : blocks.interfaces) {
+    const auto me = grid_of.find(f.block), donor = grid_of.find(f.donor);
+    if (me == grid_of.end() || donor == grid_of.end()) continue;
+    const io::Grid &a = *grids[me->second], &b = *grids[donor->second];
+    const int step = f.donor_end >= f.donor_begin ? 1 : -1;
+    // Cell k of the range lies between nodes begin+k and begin+k+1, matched to the donor's
+    // nodes donor_begin+step*k and the next one: the donor cell starts at the lower of the two.
+    for (int k = 0; k < f.end - f.begin; ++k) {
+      const int kb = f.donor_begin + step * k;
+      const SideCell ca = side_cell(a, io::Side(f.side), f.begin + k),
+                     cb = side_cell(b, io::Side(f.donor_side), std::min(kb, kb + step));
+      const double ratio = larger_over_smaller(cell_size(a, ca.i, ca.j, ca.along),
+                                               cell_size(b, cb.i, cb.j, cb.along));
+      double &ra = growth[me->second][size_t(ca.i + (a.ni - 1) * ca.j)],
+             &rb = growth[donor->second][size_t(cb.i + (b.ni - 1) * cb.j)];
+      ra = std::max(ra, ratio), rb = std::max(rb, ratio);
+    }
+  }
+  return growth;
+}
 
 ModelQuality model_quality(const io::BlocksFile& blocks, const std::vector<const io::Block*>& of,
                            const std::vector<const io::Grid*>& grids,
@@ -131,12 +176,11 @@ ModelQuality model_quality(const io::BlocksFile& blocks, const std::vector<const
   m.blocks = int(grids.size());
   m.skipped_faces = int(blocks.skipped.size());
   m.model_size = bounding_diagonal(grids);
-  std::map<int, size_t> grid_of_block;
-  for (size_t g = 0; g < of.size(); ++g) grid_of_block[of[g]->id] = g;
+  const std::map<int, size_t> grid_of = grid_of_block(of);
   PairChecker check{m};
   for (const io::BlockInterface& f : blocks.interfaces) {
-    const auto me = grid_of_block.find(f.block), donor = grid_of_block.find(f.donor);
-    if (me == grid_of_block.end() || donor == grid_of_block.end()) continue;
+    const auto me = grid_of.find(f.block), donor = grid_of.find(f.donor);
+    if (me == grid_of.end() || donor == grid_of.end()) continue;
     const io::Grid &a = *grids[me->second], &b = *grids[donor->second];
     const int step = f.donor_end >= f.donor_begin ? 1 : -1;
     const std::string where = "block " + std::to_string(f.block) + " side " +
@@ -156,8 +200,8 @@ ModelQuality model_quality(const io::BlocksFile& blocks, const std::vector<const
         check.compare(grid, io::Side::jmin, k, grid, io::Side::jmax, k, where);
   }
   m.max_gap_relative = m.model_size > 0 ? m.max_gap / m.model_size : 0.0;
-  count_free_edges(blocks, grid_of_block, grids, m);
-  m.max_growth_ratio = m.max_interface_jump;
+  count_free_edges(blocks, grid_of, grids, m);
+  m.max_growth_ratio = 1;
   for (double g : grid_max_growth)
     if (std::isfinite(g)) m.max_growth_ratio = std::max(m.max_growth_ratio, g);
   return m;

@@ -14,6 +14,7 @@
 #include "surfgrid/quality/report_json.h"
 #include "surfgrid/quality/report_text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -62,18 +63,30 @@ GridQuality grid_quality(const io::Grid& grid, const std::string& name,
 
 namespace {
 
-ModelQuality model_of(const QualityReport& report, const std::string& blocks_path) {
+// Raises a grid's per-cell growth_ratio to its growth across the model's interfaces (across[c]),
+// and its statistics with it, so that every report and max.growth_ratio gate sees both.
+void include_interface_growth(GridQuality& q, const std::vector<double>& across, int worst) {
+  std::vector<double>& growth = q.cells.growth_ratio;
+  for (size_t c = 0; c < growth.size(); ++c) growth[c] = std::max(growth[c], across[c]);
+  for (MetricStatistics& s : q.metrics)
+    if (s.name == "growth_ratio")
+      s = metric_statistics(growth, *find_metric("growth_ratio"), q.cells.cells_i, worst);
+}
+
+ModelQuality model_of(QualityReport& report, const std::string& blocks_path, int worst) {
   const std::string bytes = read_file_bytes(blocks_path);
   const io::BlocksFile blocks = io::parse_blocks_file(bytes, blocks_path);
   std::vector<const io::Grid*> grids;
   std::vector<std::string> names;
+  for (const GridQuality& q : report.grids) grids.push_back(&q.grid), names.push_back(q.name);
+  const auto of = io::blocks_of_grids(blocks, blocks_path, sha256_hex(bytes), grids, names);
+  const auto across = interface_growth(blocks, of, grids);
   std::vector<double> growth;
-  for (const GridQuality& q : report.grids) {
-    grids.push_back(&q.grid), names.push_back(q.name);
-    const MetricStatistics* s = q.find("growth_ratio");
+  for (size_t k = 0; k < report.grids.size(); ++k) {
+    include_interface_growth(report.grids[k], across[k], worst);
+    const MetricStatistics* s = report.grids[k].find("growth_ratio");
     growth.push_back(s ? s->max : NAN);
   }
-  const auto of = io::blocks_of_grids(blocks, blocks_path, sha256_hex(bytes), grids, names);
   ModelQuality model = model_quality(blocks, of, grids, growth);
   model.blocks_file = blocks_path;
   return model;
@@ -102,7 +115,7 @@ QualityReport run_quality_report(const QualityOptions& options, std::ostream& ou
     report.grids.push_back(grid_quality(grid, path, surface, options.worst));
   }
   if (!options.blocks_path.empty()) {
-    report.model = model_of(report, options.blocks_path);
+    report.model = model_of(report, options.blocks_path, options.worst);
     report.has_model = true;
   }
   for (const auto& gate : gates) {

@@ -17,8 +17,16 @@
 //   max_interface_jump: the largest ratio max(h, h_d) / min(h, h_d) over the interface pairs,
 //     h and h_d the distances from the node to the next node into each grid (the first cell
 //     sizes across the interface); worst_interface says where;
-//   max_growth_ratio: the larger of every grid's max growth_ratio (cell_metrics.h) and
-//     max_interface_jump (the growth ratio between the two cells that meet across an interface).
+//   max_growth_ratio: the largest of grid_max_growth, every grid's max growth_ratio with the
+//     neighbours across interfaces included (cell_metrics.h raised by interface_growth), so that
+//     it equals the largest max.growth_ratio of the blocks.
+// interface_growth: per grid, per cell (cell_metrics.h order), the largest growth ratio
+//   max(h, h_d) / min(h, h_d) between the cell and the cells it meets across the declared
+//   interfaces its sides lie on (1 for a cell on none), h and h_d the two cells' sizes across the
+//   shared side (cell_metrics.h cell_size: |s_xi| across an i side, |s_eta| across a j side), the
+//   cells paired by the interface's node ranges; an interface of a block with itself pairs its
+//   own cells. The seam of a periodic grid (not listed as an interface) cell_metrics already wraps.
+//   The per-cell growth_ratio of a model is the larger of the two.
 // Preconditions: grids[k] is the grid of blocks_of[k]. Cost: O(boundary nodes log) plus the
 // grids' cell metrics for the growth ratio.
 #pragma once
@@ -47,6 +55,10 @@ ModelQuality model_quality(const io::BlocksFile& blocks,
                            const std::vector<const io::Block*>& blocks_of,
                            const std::vector<const io::Grid*>& grids,
                            const std::vector<double>& grid_max_growth);
+
+std::vector<std::vector<double>> interface_growth(const io::BlocksFile& blocks,
+                                                  const std::vector<const io::Block*>& blocks_of,
+                                                  const std::vector<const io::Grid*>& grids);
 
 /// A model figure by its gate name ("unmatched", "interface_nodes", "max_gap",
 /// "max_gap_relative", "undeclared_free_edges", "open_by_omission", "skipped_faces",
