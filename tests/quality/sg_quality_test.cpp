@@ -1,7 +1,10 @@
 // sg-quality end to end: grids written with io::write_grid into a temporary folder, the built
 // tool run on them; its table, JSON, CSV and HTML checked against the library's numbers, gates
 // and their exit codes, --surface distances against the exact sagitta of a NURBS cylinder, and
-// the HTML page loaded in headless Chromium without console errors.
+// the HTML page loaded in headless Chromium without console errors; with --blocks, the growth
+// ratio across an interface of two hand-made planar blocks in every report and gate.
+#include "surfgrid/core/sha256.h"
+#include "surfgrid/io/blocks.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -13,6 +16,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -57,6 +61,53 @@ io::Grid grid_on(const io::Patch& patch, int ni, int nj) {
   g.patch_id = patch.id;
   g.patch_hash = io::patch_hash(patch);
   return g;
+}
+
+// Two planar blocks side by side, 3 x 2 nodes each: A on [0,2] x [0,1] (cells 1 wide), B on
+// [2,8] x [0,1] (cells 3 wide), A's imax the interface with B's imin along edge 2. Writes
+// two.blocks.json and a.sgrid, b.sgrid (made from it, as sg-tfi --blocks makes them) into dir.
+void write_two_blocks(const test::TempDir& dir) {
+  io::BlocksFile f;
+  f.patch_file = "two.nurbs.json";
+  f.patch_sha256 = std::string(64, 'a');
+  f.spacing = 1;
+  const Vec3 corners[] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}, {8, 0, 0}, {8, 1, 0}};
+  for (int k = 1; k <= 6; ++k) f.vertices.push_back({k, corners[k - 1]});
+  auto edge = [](int id, int a, int b, int cells) {
+    io::BlockEdge e;
+    e.id = id, e.start_vertex = a, e.end_vertex = b, e.length = 1;
+    for (int k = 0; k <= cells; ++k) e.t.push_back(k / double(cells));
+    e.breaks = {0, cells};
+    return e;
+  };
+  f.edges = {edge(1, 1, 2, 2), edge(2, 2, 3, 1), edge(3, 4, 3, 2), edge(4, 1, 4, 1),
+             edge(5, 2, 5, 2), edge(6, 3, 6, 2), edge(7, 5, 6, 1)};
+  auto seg = [](int edge, int from, int to) { return io::BlockSegment{0, 0, edge, from, to}; };
+  io::Block a;
+  a.id = 1, a.name = "a", a.patch = 1, a.ni = 3, a.nj = 2;
+  a.sides[0].segments = {seg(4, 0, 1)};
+  a.sides[1].segments = {seg(2, 0, 1)};
+  a.sides[2].segments = {seg(1, 0, 2)};
+  a.sides[3].segments = {seg(3, 0, 2)};
+  io::Block b = a;
+  b.id = 2, b.name = "b", b.patch = 2;
+  b.sides[0].segments = {seg(2, 0, 1)};
+  b.sides[1].segments = {seg(7, 0, 1)};
+  b.sides[2].segments = {seg(5, 0, 2)};
+  b.sides[3].segments = {seg(6, 0, 2)};
+  f.blocks = {a, b};
+  f.interfaces.push_back({1, int(io::Side::imax), 0, 1, 2, int(io::Side::imin), 0, 1, false, 2});
+  f.free_sides = {{1, 0, 0, 1, 4}, {1, 2, 0, 2, 1}, {1, 3, 0, 2, 3},
+                  {2, 1, 0, 1, 7}, {2, 2, 0, 2, 5}, {2, 3, 0, 2, 6}};
+  const std::string text = io::format_blocks_file(f);
+  test::write_file(dir.file("two.blocks.json"), text);
+  for (const io::Block& block : f.blocks) {
+    const double x0 = block.id == 1 ? 0 : 2, w = block.id == 1 ? 2 : 6;
+    io::Grid g = test::make_grid(3, 2, [&](double s, double t) { return Vec3{x0 + w * s, t, 0}; });
+    g.block_id = block.id, g.block_name = block.name;
+    g.blocks_file = "two.blocks.json", g.blocks_hash = sha256_hex(text);
+    io::write_grid(g, dir.file(block.name + ".sgrid"));
+  }
 }
 
 } // namespace
@@ -305,4 +356,66 @@ TEST_CASE("sg-quality --html: self-contained, loads in headless Chromium", "[qua
   REQUIRE(browser.exit_code == 0);
   CHECK_THAT(browser.out, Catch::Contains("<svg class=\"view\""));
   CHECK(browser.err.find(":CONSOLE") == std::string::npos); // any console message of the page
+}
+
+TEST_CASE("sg-quality --blocks: the growth ratio across an interface in every report and gate",
+          "[quality][cli]") {
+  test::TempDir dir;
+  write_two_blocks(dir);
+  const std::string args = " --blocks " + dir.file("two.blocks.json") + " " + dir.file("a.sgrid") +
+                           " " + dir.file("b.sgrid");
+  // Alone, each grid is uniform: growth 1 and the gate passes.
+  auto alone = test::run_command(tool() + " " + dir.file("a.sgrid") + " --json - " +
+                                 "--require 'max.growth_ratio<=1.3'");
+  INFO(alone.err);
+  REQUIRE(alone.exit_code == 0);
+  CHECK(nlohmann::json::parse(alone.out)["grids"][0]["metrics"]["growth_ratio"]["max"] == 1.0);
+
+  auto run = test::run_command(tool() + args + " --json " + dir.file("q.json") + " --csv " +
+                               dir.file("q.csv") + " --html " + dir.file("q.html") +
+                               " --color-by growth_ratio --require 'max.growth_ratio<=1.3'");
+  INFO(run.err);
+  CHECK(run.exit_code == 3); // the cells beside the interface grow 1 -> 3
+  CHECK_THAT(run.err, Catch::Contains("max.growth_ratio = 3, missed by 1.7"));
+  CHECK_THAT(run.out, Catch::Contains("max growth ratio 3"));
+  const auto j = nlohmann::json::parse(slurp(dir.file("q.json")));
+  CHECK(j["model"]["max_growth_ratio"].get<double>() == Approx(3));
+  CHECK(j["model"]["max_interface_jump"].get<double>() == Approx(3));
+  for (int g = 0; g < 2; ++g) {
+    const auto& m = j["grids"][g]["metrics"]["growth_ratio"];
+    CHECK(m["max"].get<double>() == Approx(3));
+    CHECK(m["min"].get<double>() == Approx(1));
+    CHECK(m["worst"][0]["i"] == (g == 0 ? 1 : 0)); // A's last cell, B's first
+    CHECK(m["worst"][0]["j"] == 0);
+  }
+  // CSV: one row per cell, growth_ratio 3 beside the interface, 1 away from it.
+  std::istringstream csv(slurp(dir.file("q.csv")));
+  std::string header, line;
+  std::getline(csv, header);
+  std::vector<std::string> columns;
+  for (std::istringstream h(header); std::getline(h, line, ',');) columns.push_back(line);
+  const size_t at =
+      size_t(std::find(columns.begin(), columns.end(), "growth_ratio") - columns.begin());
+  REQUIRE(at < columns.size());
+  std::vector<std::pair<std::string, double>> rows; // "grid i j", growth
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::istringstream r(line); std::getline(r, header, ',');) cells.push_back(header);
+    REQUIRE(cells.size() > at);
+    const std::string grid = cells[0].substr(cells[0].size() - 7);
+    rows.push_back({grid + " " + cells[1] + " " + cells[2], std::stod(cells[at])});
+  }
+  REQUIRE(rows.size() == 4);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"a.sgrid 0 0", 1}, {"a.sgrid 1 0", 3}, {"b.sgrid 0 0", 3}, {"b.sgrid 1 0", 1}};
+  for (size_t k = 0; k < 4; ++k) {
+    CHECK(rows[k].first == expected[k].first);
+    CHECK(rows[k].second == Approx(expected[k].second));
+  }
+  CHECK(test::file_exists(dir.file("q.html")));
+  // The model gate and the grid gate agree.
+  auto model_gate = test::run_command(tool() + args + " --require 'model.max_growth_ratio<=3.01'" +
+                                      " --require 'max.growth_ratio<=3.01'");
+  INFO(model_gate.err);
+  CHECK(model_gate.exit_code == 0);
 }
