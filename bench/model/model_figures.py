@@ -3,12 +3,16 @@
 sg-smooth, sg-quality --blocks and sg-export --blocks, timed stage by stage, with the model
 figures of sg-quality's JSON before and after smoothing and what cgnscheck says of the CGNS.
 
-  bench/model/model_figures.py [--bin build/bin] [--shared ../shared] [--jobs 2]
+  bench/model/model_figures.py [--bin build/bin] [--shared ../shared] [--jobs 2] [--causes]
 
-Prints one table row per model. Run by hand (not a test): it grids whole real models.
+Prints one table row per model. With --causes, then where each model's spacing jumps come from
+(jump_causes.py on its TFI grids). Run by hand (not a test): it grids whole real models.
 """
-import argparse, json, os, subprocess, sys, tempfile, time
+import argparse, csv, io, json, os, subprocess, sys, tempfile, time
 from concurrent.futures import ThreadPoolExecutor
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import jump_causes  # noqa: E402
 
 MODELS = [  # name, STEP source (None: the sample), spacing H (mm)
     ("rocket", None, 4.0),
@@ -31,10 +35,15 @@ def timed(fn):
 
 
 def quality(bin_dir, blocks, grids):
-    r = run([f"{bin_dir}/sg-quality", "--blocks", blocks, *grids, "--json", "-"], check=False)
-    if r.returncode not in (0, 3):
-        raise RuntimeError(r.stderr)
+    with tempfile.NamedTemporaryFile(suffix=".csv") as csv_file:
+        r = run([f"{bin_dir}/sg-quality", "--blocks", blocks, *grids, "--json", "-",
+                 "--csv", csv_file.name], check=False)
+        if r.returncode not in (0, 3):
+            raise RuntimeError(r.stderr)
+        growth = [float(row["growth_ratio"]) for row in csv.DictReader(open(csv_file.name))]
     j = json.loads(r.stdout)
+    # How many cells grow by more than 1.3 and 2 (the neighbours across interfaces included).
+    m_growth = {"above 1.3": sum(g > 1.3 for g in growth), "above 2": sum(g > 2 for g in growth)}
     m = j["model"]
     # Grids whose cells are all degenerate (a pole's fan) have no finite value: left out.
     sjac = min(g["metrics"]["scaled_jacobian"]["min"] for g in j["grids"]
@@ -43,6 +52,7 @@ def quality(bin_dir, blocks, grids):
                if g["metrics"]["equiangle_skew"]["max"] is not None)
     nodes = sum(g["ni"] * g["nj"] for g in j["grids"])
     folded = sum(g["folded"]["count"] for g in j["grids"])
+    m.update({"growth " + k: v for k, v in m_growth.items()})
     return m, sjac, skew, nodes, folded
 
 
@@ -63,6 +73,10 @@ def model_row(args, name, source, spacing, work):
     _, t_tfi = timed(lambda: run([f"{b}/sg-tfi", patches, "--blocks", blocks, "--all", "-o", grids]))
     tfi = sorted(os.path.join(grids, f) for f in os.listdir(grids) if f.endswith(".tfi.sgrid"))
     before = quality(b, blocks, tfi)
+    if args.causes:
+        text = io.StringIO()
+        jump_causes.causes(blocks, grids, out=text)
+        args.cause_text.append(f"{name} (TFI):\n" + text.getvalue())
 
     def smooth(g):
         out = g.replace(".tfi.sgrid", ".ell.sgrid")
@@ -90,6 +104,8 @@ def model_row(args, name, source, spacing, work):
         "max skew TFI": before[2], "max skew smoothed": after[2], "folded smoothed": after[4],
         "smooth refused": failed,
         "max growth": after[0]["max_growth_ratio"], "max jump": after[0]["max_interface_jump"],
+        "cells growth > 1.3": after[0]["growth above 1.3"],
+        "cells growth > 2": after[0]["growth above 2"],
         "t import": t_import, "t block": t_block, "t tfi": t_tfi, "t smooth": t_smooth,
         "t quality": t_quality, "t export": t_export, "cgnscheck": "; ".join(said) or "silent",
     }
@@ -100,7 +116,9 @@ def main():
     ap.add_argument("--bin", default="build/bin")
     ap.add_argument("--shared", default="../shared")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--causes", action="store_true", help="where the spacing jumps come from")
     args = ap.parse_args()
+    args.cause_text = []
     args.bin = os.path.abspath(args.bin)
     args.shared = os.path.abspath(args.shared)
     rows = []
@@ -120,6 +138,8 @@ def main():
             cells.append(f"{v:.3g}" if isinstance(v, float) else str(v))
         print(f"| {k} | " + " | ".join(cells) + " |")
     print(f"(load: {os.getloadavg()[0]:.2f})")
+    for text in args.cause_text:
+        print(text, end="")
     return 0
 
 
