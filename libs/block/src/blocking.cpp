@@ -10,7 +10,6 @@
 
 #include "edge_parameters.h"
 #include "face_blocks.h"
-#include "vertex_grading.h"
 
 #include <algorithm>
 #include <cmath>
@@ -515,44 +514,8 @@ private:
                         "one out (--patches)");
   }
 
-  // 5a. Edges of one piece graded towards much shorter spacings at their vertices
-  // (vertex_grading.h); the user's --dist and edges of several pieces keep theirs.
-  std::map<int, grid::Distribution> vertex_graded() {
-    std::vector<GradingEdge> edges;
-    for (const auto& [id, es] : edges_) {
-      const int pieces = int(es.breaks.size()) - 1;
-      if (!arcs_[id].has_length() || !(es.length > 0)) continue;
-      GradingEdge g;
-      g.id = id, g.start_vertex = es.start_vertex, g.end_vertex = es.end_vertex;
-      g.length = es.length;
-      const int first = solution_.cells[size_t(es.first_piece)],
-                last = solution_.cells[size_t(es.first_piece + pieces - 1)];
-      g.cells = pieces == 1 ? first : 0;
-      g.start_spacing = arcs_[id].length(es.breaks[0], es.breaks[1]) / first;
-      g.end_spacing = arcs_[id].length(es.breaks[size_t(pieces - 1)], es.breaks.back()) / last;
-      g.gradable = pieces == 1 && !options_.distributions.count(id);
-      edges.push_back(g);
-    }
-    std::vector<OppositeEdges> opposite;
-    std::set<int> blocked;
-    for (const FaceBlock& fb : faces_)
-      for (int side : {0, 2}) {
-        const std::vector<SideRun>&a = fb.runs[size_t(side)], &b = fb.runs[size_t(side + 1)];
-        if (a.empty() || b.empty()) continue; // a point side takes any distribution
-        if (a.size() == 1 && b.size() == 1 && edges_[a[0].edge].breaks.size() == 2 &&
-            edges_[b[0].edge].breaks.size() == 2) {
-          opposite.push_back({a[0].edge, b[0].edge, (a[0].a < a[0].b) != (b[0].a < b[0].b)});
-          continue;
-        }
-        for (const auto* runs : {&a, &b})
-          for (const SideRun& r : *runs) blocked.insert(r.edge);
-      }
-    return vertex_gradings(edges, opposite, blocked);
-  }
-
   // 5. One distribution per edge.
   void write_edges() {
-    const std::map<int, grid::Distribution> graded = vertex_graded();
     for (auto& [id, es] : edges_) {
       io::BlockEdge be;
       be.id = id;
@@ -562,8 +525,6 @@ private:
       grid::Distribution d;
       if (auto it = options_.distributions.find(id); it != options_.distributions.end())
         d = it->second;
-      else if (auto g = graded.find(id); g != graded.end())
-        d = g->second;
       be.distribution = grid::to_string(d);
       const int pieces = int(es.breaks.size()) - 1;
       be.t = {es.breaks.front()};
