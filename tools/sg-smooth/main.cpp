@@ -14,6 +14,81 @@
 #include <iostream>
 #include <sstream>
 
+namespace {
+
+sg::smooth::EllipticOptions options_from(const sg::po::variables_map& vm) {
+  sg::smooth::EllipticOptions opt;
+  opt.control = sg::smooth::parse_control_mode(vm["control"].as<std::string>());
+  opt.control_weight = vm["control-weight"].as<double>();
+  opt.boundary = sg::smooth::parse_boundary_conditions(vm["bc"].as<std::string>());
+  opt.tolerance = vm["tolerance"].as<double>();
+  opt.max_iterations = vm["max-iterations"].as<int>();
+  opt.solver = sg::smooth::parse_solver_kind(vm["solver"].as<std::string>());
+  if (vm.count("sor-omega")) opt.sor_omega = vm["sor-omega"].as<double>();
+  opt.threads = vm["threads"].as<int>();
+  opt.validate();
+  return opt;
+}
+
+void write_history(const std::string& path, const sg::smooth::EllipticResult& result) {
+  sg::write_file_atomically(
+      path,
+      [&](std::ostream& o) {
+        o << "iteration,relative_residual,rounding_floor,seconds\n";
+        char line[128];
+        for (const auto& r : result.history) {
+          std::snprintf(line, sizeof line, "%d,%.6e,%.3e,%.6f\n", r.iteration, r.relative_residual,
+                        r.rounding_floor, r.seconds);
+          o << line;
+        }
+      },
+      false);
+}
+
+void print_summary(const sg::io::Grid& grid, const sg::io::Patch& patch,
+                   const sg::smooth::EllipticOptions& opt,
+                   const sg::smooth::EllipticResult& result) {
+  const double seconds = result.history.empty() ? 0.0 : result.history.back().seconds;
+  std::fprintf(stderr,
+               "sg-smooth: %dx%d nodes, patch %d, %s solver (%d levels): %s after %d "
+               "iterations, relative residual %.3e%s, %.3f s; %s\n",
+               grid.ni, grid.nj, patch.id,
+               opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid", result.levels,
+               sg::smooth::stop_reason_name(result.stop), result.iterations,
+               result.relative_residual,
+               result.at_rounding_floor ? " (stagnated at its rounding floor)"
+               : result.near_tolerance
+                   ? " (stalled within 10x of the tolerance, against ||R0|| or the terms' size)"
+                   : "",
+               seconds, result.fold.describe().c_str());
+}
+
+// A result that is not ok() is exit 4 with the reason: the fold, or what the solver did.
+void refuse_failed(const sg::smooth::EllipticResult& result, const std::string& grid_path,
+                   double tolerance, bool keep_failed) {
+  const std::string kept = keep_failed ? "; written anyway (--keep-failed)" : "; no output written";
+  const std::string where = "iteration " + std::to_string(result.iterations);
+  if (result.fold.folded && result.fold.jacobian == "not_finite")
+    sg::throw_numerical(grid_path, where, "numerical failure: " + result.fold.describe() + kept);
+  if (result.fold.folded) sg::throw_numerical(grid_path, where, result.fold.describe() + kept);
+  if (result.stop == sg::smooth::StopReason::diverged)
+    sg::throw_numerical(grid_path, where,
+                        "the solver diverged (relative residual " +
+                            std::to_string(result.relative_residual) + " of the initial residual)" +
+                            kept);
+  if (result.stop != sg::smooth::StopReason::converged) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "not converged: %s after %d iterations at relative residual %.3e "
+                  "(tolerance %.1e)",
+                  sg::smooth::stop_reason_name(result.stop), result.iterations,
+                  result.relative_residual, tolerance);
+    sg::throw_numerical(grid_path, where, text + kept);
+  }
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
   sg::ToolInfo info;
   info.name = "sg-smooth";
@@ -70,17 +145,7 @@ int main(int argc, char** argv) {
         const std::string out_path = vm["output"].as<std::string>();
         const bool verbose = vm.count("verbose") > 0;
 
-        sg::smooth::EllipticOptions opt;
-        opt.control = sg::smooth::parse_control_mode(vm["control"].as<std::string>());
-        opt.control_weight = vm["control-weight"].as<double>();
-        opt.boundary = sg::smooth::parse_boundary_conditions(vm["bc"].as<std::string>());
-        opt.tolerance = vm["tolerance"].as<double>();
-        opt.max_iterations = vm["max-iterations"].as<int>();
-        opt.solver = sg::smooth::parse_solver_kind(vm["solver"].as<std::string>());
-        if (vm.count("sor-omega")) opt.sor_omega = vm["sor-omega"].as<double>();
-        opt.threads = vm["threads"].as<int>();
-        opt.validate();
-
+        sg::smooth::EllipticOptions opt = options_from(vm);
         const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
         const sg::io::Grid grid = sg::io::read_grid(grid_path);
         const sg::io::Patch* patch = &sg::io::patch_of_grid(patches, grid, grid_path, patch_path);
@@ -120,36 +185,8 @@ int main(int argc, char** argv) {
         progress.done();
         sg::smooth::keep_shared_nodes(grid, result.grid);
 
-        if (vm.count("history")) {
-          sg::write_file_atomically(
-              vm["history"].as<std::string>(),
-              [&](std::ostream& o) {
-                o << "iteration,relative_residual,rounding_floor,seconds\n";
-                char line[128];
-                for (const auto& r : result.history) {
-                  std::snprintf(line, sizeof line, "%d,%.6e,%.3e,%.6f\n", r.iteration,
-                                r.relative_residual, r.rounding_floor, r.seconds);
-                  o << line;
-                }
-              },
-              false);
-        }
-        if (verbose) {
-          const double seconds = result.history.empty() ? 0.0 : result.history.back().seconds;
-          std::fprintf(
-              stderr,
-              "sg-smooth: %dx%d nodes, patch %d, %s solver (%d levels): %s after %d "
-              "iterations, relative residual %.3e%s, %.3f s; %s\n",
-              grid.ni, grid.nj, patch->id,
-              opt.solver == sg::smooth::SolverKind::sor ? "sor" : "multigrid", result.levels,
-              sg::smooth::stop_reason_name(result.stop), result.iterations,
-              result.relative_residual,
-              result.at_rounding_floor ? " (stagnated at its rounding floor)"
-              : result.near_tolerance
-                  ? " (stalled within 10x of the tolerance, against ||R0|| or the terms' size)"
-                  : "",
-              seconds, result.fold.describe().c_str());
-        }
+        if (vm.count("history")) write_history(vm["history"].as<std::string>(), result);
+        if (verbose) print_summary(grid, *patch, opt, result);
         for (const std::string& w : result.warnings)
           std::fprintf(stderr, "sg-smooth: warning: %s: %s\n", grid_path.c_str(), w.c_str());
         const bool failed = !result.ok();
@@ -158,31 +195,7 @@ int main(int argc, char** argv) {
           result.grid.patch_hash = sg::io::patch_hash(*patch);
           sg::io::write_grid(result.grid, out_path);
         }
-        const char* kept =
-            vm.count("keep-failed") ? "; written anyway (--keep-failed)" : "; no output written";
-        if (result.fold.folded && result.fold.jacobian == "not_finite")
-          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
-                              "numerical failure: " + result.fold.describe() + kept);
-        if (result.fold.folded)
-          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
-                              result.fold.describe() + (vm.count("keep-failed")
-                                                            ? "; written anyway (--keep-failed)"
-                                                            : "; no output written"));
-        if (result.stop == sg::smooth::StopReason::diverged)
-          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
-                              "the solver diverged (relative residual " +
-                                  std::to_string(result.relative_residual) +
-                                  " of the initial residual)" + kept);
-        if (result.stop != sg::smooth::StopReason::converged) {
-          char text[200];
-          std::snprintf(text, sizeof text,
-                        "not converged: %s after %d iterations at relative residual %.3e "
-                        "(tolerance %.1e)",
-                        sg::smooth::stop_reason_name(result.stop), result.iterations,
-                        result.relative_residual, opt.tolerance);
-          sg::throw_numerical(grid_path, "iteration " + std::to_string(result.iterations),
-                              text + std::string(kept));
-        }
+        refuse_failed(result, grid_path, opt.tolerance, vm.count("keep-failed") > 0);
         return 0;
       });
 }
