@@ -2,6 +2,9 @@
 // backed by bench/smooth.
 #include "elliptic_level.h"
 
+#include "node_kernel.h"
+#include "tridiagonal.h"
+
 #include "surfgrid/nurbs/evaluate.h"
 
 #include <algorithm>
@@ -11,19 +14,6 @@
 #include <thread>
 
 namespace sg::smooth::detail {
-
-namespace {
-// An active node never steps onto or past the parameter domain's bound: it goes at most half way
-// there. A bound can be a singular line (the pole of a sphere, the apex of a cone: J̄ = 0, the
-// Beltramians are not finite there), so a node clamped onto it turned the next residual into
-// NaN (rocket nose, 61x41, iteration 5).
-inline DoubleDouble step_within(const DoubleDouble& old_x, const DoubleDouble& new_x, double lo,
-                                double hi) noexcept {
-  if (new_x.hi > hi) return old_x.hi < hi ? old_x + 0.5 * (hi - old_x.hi) : old_x;
-  if (new_x.hi < lo) return old_x.hi > lo ? old_x + (-0.5 * (old_x.hi - lo)) : old_x;
-  return new_x;
-}
-} // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Surface sampler
@@ -206,10 +196,9 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
 }
 
 namespace {
-// Worker threads kept between calls: starting a std::thread per chunk cost ~20-50 us, ~28 starts
-// per multigrid cycle with 2 threads (two parities per line sweep and the residual passes on every
-// level of 33^2 and up): ~10-20% of a 65^2 solve. One pool per calling thread (thread_local), so
-// that solvers on different threads never share one; joined when that thread ends.
+// Worker threads kept between calls (starting threads per chunk was 10-20% of a small solve). One
+// pool per calling thread (thread_local), so that solvers on different threads never share one;
+// joined when that thread ends.
 class ChunkPool {
 public:
   ~ChunkPool() {
@@ -286,11 +275,7 @@ namespace {
 inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, int i,
                        int j, nurbs::SpanHint& hint, NodeResidual* seen = nullptr) {
   const int k = level.index(i, j);
-  NodeStencil s;
-  level.gather(i, j, s);
-  const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-  level.metric[k] = m;
-  const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], st.beltrami_scale);
+  const NodeResidual r = node_residual(level, sampler, st.beltrami_scale, i, j, true, hint);
   const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
   if (seen) {
     *seen = r;
@@ -305,14 +290,6 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   level.set(i, j, u_new, v_new);
 }
 
-// Rows that are updated: the mirror row of a grid periodic in j is not.
-int last_row(const Level& level) {
-  return level.periodic_j ? level.nj - 2 : level.nj - 1;
-}
-int last_column(const Level& level) {
-  return level.periodic_i ? level.ni - 2 : level.ni - 1;
-}
-
 } // namespace
 
 void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st) {
@@ -322,12 +299,12 @@ void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettin
   const int threads = odd_period_j ? 1 : st.threads;
   for (int colour = 0; colour < 4; ++colour) {
     const int ci = colour % 2, cj = colour / 2;
-    const int rows = (last_row(level) - cj) / 2 + 1;
+    const int rows = (level.last_row() - cj) / 2 + 1;
     for_chunks(rows, threads, [&](int rb, int re) {
       for (int r = rb; r < re; ++r) {
         const int j = cj + 2 * r;
         nurbs::SpanHint hint;
-        for (int i = ci; i <= last_column(level); i += 2)
+        for (int i = ci; i <= level.last_column(); i += 2)
           if (level.role[level.index(i, j)] == active) relax_node(level, sampler, st, i, j, hint);
       }
     });
@@ -361,57 +338,6 @@ namespace {
 
 constexpr double kLineStep = 0.5;
 
-// Per-thread work arrays of a line solve.
-struct LineBuffers {
-  std::vector<double> lower, diag, upper, rhs_u, rhs_v, w, z_u, z_v;
-  std::vector<char> moves; // the node is active and regular: it takes part in the solve
-  // Sizes only: relax_line sets every entry it reads (thomas writes w before reading it,
-  // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
-  void resize(int m) {
-    if (int(diag.size()) == m) return;
-    for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v}) a->assign(m, 0.0);
-    moves.assign(m, 0);
-  }
-};
-
-// Thomas algorithm for lower[t] x[t-1] + diag[t] x[t] + upper[t] x[t+1] = rhs[t], two right-hand
-// sides, in place (rhs becomes x; w is scratch). lower[0] and upper[m-1] are ignored.
-void thomas(int m, const std::vector<double>& lower, const std::vector<double>& diag,
-            const std::vector<double>& upper, std::vector<double>& x_u, std::vector<double>& x_v,
-            std::vector<double>& w) {
-  double beta = diag[0];
-  x_u[0] /= beta, x_v[0] /= beta;
-  for (int t = 1; t < m; ++t) {
-    w[t] = upper[t - 1] / beta;
-    beta = diag[t] - lower[t] * w[t];
-    x_u[t] = (x_u[t] - lower[t] * x_u[t - 1]) / beta;
-    x_v[t] = (x_v[t] - lower[t] * x_v[t - 1]) / beta;
-  }
-  for (int t = m - 2; t >= 0; --t) {
-    x_u[t] -= w[t + 1] * x_u[t + 1];
-    x_v[t] -= w[t + 1] * x_v[t + 1];
-  }
-}
-
-// The same with the corner couplings lower[0] (row 0 to x[m-1]) and upper[m-1] (row m-1 to x[0])
-// of a closed line, by Sherman-Morrison (m >= 3).
-void cyclic_thomas(int m, LineBuffers& b) {
-  const double alpha = b.lower[0], beta = b.upper[m - 1], gamma = -b.diag[0];
-  std::vector<double>& d = b.diag;
-  const double d0 = d[0], dm = d[m - 1];
-  d[0] = d0 - gamma, d[m - 1] = dm - alpha * beta / gamma;
-  thomas(m, b.lower, d, b.upper, b.rhs_u, b.rhs_v, b.w);
-  std::fill(b.z_u.begin(), b.z_u.begin() + m, 0.0);
-  b.z_u[0] = gamma, b.z_u[m - 1] = beta;
-  b.z_v = b.z_u;
-  thomas(m, b.lower, d, b.upper, b.z_u, b.z_v, b.w);
-  const double denom = 1.0 + b.z_u[0] + alpha * b.z_u[m - 1] / gamma;
-  const double fu = (b.rhs_u[0] + alpha * b.rhs_u[m - 1] / gamma) / denom;
-  const double fv = (b.rhs_v[0] + alpha * b.rhs_v[m - 1] / gamma) / denom;
-  for (int t = 0; t < m; ++t) b.rhs_u[t] -= fu * b.z_u[t], b.rhs_v[t] -= fv * b.z_u[t];
-  d[0] = d0, d[m - 1] = dm;
-}
-
 // One line of a line sweep: the Newton step of the nodes of the line together, with the
 // coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
 // on the line's own nodes) and the rest lagged as in relax_node.
@@ -423,7 +349,7 @@ void cyclic_thomas(int m, LineBuffers& b) {
 // next to the ends, give (ds0, ds1) (a 2x2 solve). Returns the bounded end steps applied to the
 // curve parameters, {0, 0} when no end slides; moves the end nodes and adds the end terms to y.
 void slide_line_ends(Level& level, const SurfaceSampler& sampler, const SlidingEnds& ends,
-                     bool along_i, int line, int m, double a0, double a1, LineBuffers& b) {
+                     bool along_i, int line, int m, double a0, double a1, LineSystem& b) {
   const SlidingEnd& e0 = ends[along_i ? int(io::Side::imin) : int(io::Side::jmin)];
   const SlidingEnd& e1 = ends[along_i ? int(io::Side::imax) : int(io::Side::jmax)];
   const int count = along_i ? level.nj : level.ni;
@@ -488,8 +414,8 @@ void slide_line_ends(Level& level, const SurfaceSampler& sampler, const SlidingE
 }
 
 void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                int line, LineBuffers& b, const SlidingEnds* ends) {
-  const int m = along_i ? last_column(level) + 1 : last_row(level) + 1;
+                int line, LineSystem& b, const SlidingEnds* ends) {
+  const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
   const bool closed = along_i ? level.periodic_i : level.periodic_j;
   b.resize(m);
   nurbs::SpanHint hint;
@@ -500,11 +426,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
     b.moves[t] = 0;
     if (level.role[k] != active) continue;
-    NodeStencil s;
-    level.gather(i, j, s);
-    const SurfaceMetric m_k = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-    level.metric[k] = m_k;
-    const NodeResidual r = elliptic_residual(s, m_k, level.p[k], level.q[k], st.beltrami_scale);
+    const NodeResidual r = node_residual(level, sampler, st.beltrami_scale, i, j, true, hint);
     if (!(r.diagonal > 0)) continue;
     const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
     const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
@@ -535,15 +457,10 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     const int i = along_i ? t : line, j = along_i ? line : t;
     const int k = level.index(i, j);
     if (!b.moves[t]) continue;
-    // A step of the whole line can be large where the line hardly couples to its neighbours
-    // (a ring beside an apex: its shift is set by g11, which vanishes there; rocket nose, coarse
-    // level 16x11: steps of 100x the ring spacing, then divergence). A node moves at most
-    // kLineStep of the distance to its nearest neighbour in (u,v); at convergence the steps are
-    // far below that and the line solve is unchanged.
-    // The neighbours as they are now (the previous node of the line has moved). The limit is
-    // almost never active: a test on squares with a 0.81 margin decides that without hypot
-    // (~10% of a cycle), and only a step near or past it (or a non-finite or tiny one) takes the
-    // exact comparison, so the result is the same to the bit.
+    // A node moves at most kLineStep of the distance to its nearest neighbour in (u,v): a line
+    // that hardly couples to its neighbours (a ring beside an apex) can take a step many times
+    // its spacing. The limit almost never acts; a test on squares with a 0.81 margin decides that
+    // without hypot, and only a step near it (or a non-finite or tiny one) takes the exact test.
     double nu[4], nv[4];
     level.gather_cross(i, j, nu, nv);
     const double du = b.rhs_u[t] * st.omega, dv = b.rhs_v[t] * st.omega;
@@ -575,7 +492,7 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
   // reaches one line either side), so they are solved in parallel without changing a bit. A
   // closed direction across the lines with an odd count pairs the first and last line: one
   // thread then.
-  const int lines = along_i ? last_row(level) + 1 : last_column(level) + 1;
+  const int lines = along_i ? level.last_row() + 1 : level.last_column() + 1;
   const bool closed_across = along_i ? level.periodic_j : level.periodic_i;
   const bool odd = closed_across && lines % 2 == 1;
   const int threads = odd ? 1 : st.threads;
@@ -583,7 +500,7 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
     if (lines <= parity) break;
     const int count = (lines - 1 - parity) / 2 + 1;
     for_chunks(count, threads, [&](int rb, int re) {
-      LineBuffers b;
+      LineSystem b;
       for (int r = rb; r < re; ++r)
         relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends);
     });
@@ -594,8 +511,8 @@ std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
                                     const SweepSettings& st, double weight_u, double weight_v) {
   double sum = 0, rounding = 0;
   nurbs::SpanHint hint;
-  for (int j = 0; j <= last_row(level); ++j)
-    for (int i = 0; i <= last_column(level); ++i) {
+  for (int j = 0; j <= level.last_row(); ++j)
+    for (int i = 0; i <= level.last_column(); ++i) {
       if (level.role[level.index(i, j)] != active) continue;
       NodeResidual r;
       relax_node(level, sampler, st, i, j, hint, &r);
@@ -615,20 +532,15 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
   if (r_u) r_u->assign(nodes, 0.0), r_v->assign(nodes, 0.0);
   if (n_u) n_u->assign(nodes, 0.0), n_v->assign(nodes, 0.0);
   std::vector<double> row_res(level.nj, 0.0), row_scale(level.nj, 0.0), row_round(level.nj, 0.0);
-  const int rows = last_row(level) + 1;
+  const int rows = level.last_row() + 1;
   for_chunks(rows, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j) {
       double sr = 0, ss = 0, so = 0;
       nurbs::SpanHint hint;
-      for (int i = 0; i <= last_column(level); ++i) {
+      for (int i = 0; i <= level.last_column(); ++i) {
         const int k = level.index(i, j);
         if (level.role[k] != active) continue;
-        NodeStencil s;
-        level.gather(i, j, s);
-        if (fresh)
-          level.metric[k] = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-        const NodeResidual r =
-            elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
+        const NodeResidual r = node_residual(level, sampler, beltrami_scale, i, j, fresh, hint);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
         if (r_u) (*r_u)[k] = ru, (*r_v)[k] = rv;
         if (n_u) (*n_u)[k] = r.operator_u, (*n_v)[k] = r.operator_v;
@@ -661,9 +573,6 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
   return norms;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Multigrid transfers
-
 bool side_is_degenerate(const io::Grid& g, io::Side side) {
   if (g.sides[int(side)].kind == io::SideKind::degenerate) return true;
   const bool along_i = side == io::Side::jmin || side == io::Side::jmax;
@@ -677,92 +586,6 @@ bool side_is_degenerate(const io::Grid& g, io::Side side) {
     for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
       extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
   return longest <= 1e-10 * extent;
-}
-
-bool can_coarsen(const Level& fine) {
-  return (fine.ni - 1) % 2 == 0 && (fine.nj - 1) % 2 == 0 && (fine.ni - 1) / 2 + 1 >= 5 &&
-         (fine.nj - 1) / 2 + 1 >= 5;
-}
-
-Level coarsen_structure(const Level& fine) {
-  Level c;
-  c.ni = (fine.ni - 1) / 2 + 1;
-  c.nj = (fine.nj - 1) / 2 + 1;
-  c.periodic_i = fine.periodic_i, c.periodic_j = fine.periodic_j;
-  c.off_i_u = fine.off_i_u, c.off_i_v = fine.off_i_v;
-  c.off_j_u = fine.off_j_u, c.off_j_v = fine.off_j_v;
-  const int n = c.ni * c.nj;
-  c.u.resize(n), c.v.resize(n), c.f_u.assign(n, 0.0), c.f_v.assign(n, 0.0);
-  c.p.resize(n), c.q.resize(n), c.role.resize(n), c.metric.resize(n);
-  for (int j = 0; j < c.nj; ++j)
-    for (int i = 0; i < c.ni; ++i) {
-      const int k = c.index(i, j), kf = fine.index(2 * i, 2 * j);
-      c.role[k] = fine.role[kf];
-      // P, Q are per index step: one coarse step is two fine steps.
-      c.p[k] = 2.0 * fine.p[kf];
-      c.q[k] = 2.0 * fine.q[kf];
-    }
-  inject(fine, c);
-  return c;
-}
-
-void inject(const Level& fine, Level& coarse) {
-  for (int j = 0; j < coarse.nj; ++j)
-    for (int i = 0; i < coarse.ni; ++i) {
-      const int k = coarse.index(i, j), kf = fine.index(2 * i, 2 * j);
-      coarse.u[k] = fine.u[kf];
-      coarse.v[k] = fine.v[kf];
-      coarse.metric[k] = fine.metric[kf];
-    }
-}
-
-void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
-                             std::vector<double>& out) {
-  out.assign(coarse.ni * coarse.nj, 0.0);
-  auto at = [&](int i, int j) {
-    if (fine.periodic_i) i = (i + fine.ni - 1) % (fine.ni - 1);
-    if (fine.periodic_j) j = (j + fine.nj - 1) % (fine.nj - 1);
-    i = std::min(std::max(i, 0), fine.ni - 1);
-    j = std::min(std::max(j, 0), fine.nj - 1);
-    return r[fine.index(i, j)];
-  };
-  for (int J = 0; J < coarse.nj; ++J)
-    for (int I = 0; I < coarse.ni; ++I) {
-      const int k = coarse.index(I, J);
-      if (coarse.role[k] != active) continue;
-      const int i = 2 * I, j = 2 * J;
-      out[k] = (4.0 * at(i, j) + 2.0 * (at(i - 1, j) + at(i + 1, j) + at(i, j - 1) + at(i, j + 1)) +
-                at(i - 1, j - 1) + at(i + 1, j - 1) + at(i - 1, j + 1) + at(i + 1, j + 1)) /
-               16.0;
-    }
-  if (coarse.periodic_i)
-    for (int J = 0; J < coarse.nj; ++J)
-      out[coarse.index(coarse.ni - 1, J)] = out[coarse.index(0, J)];
-  if (coarse.periodic_j)
-    for (int I = 0; I < coarse.ni; ++I)
-      out[coarse.index(I, coarse.nj - 1)] = out[coarse.index(I, 0)];
-}
-
-void prolong_add(const Level& coarse, const std::vector<double>& e_u,
-                 const std::vector<double>& e_v, Level& fine, const SweepSettings& st) {
-  for (int j = 0; j <= last_row(fine); ++j)
-    for (int i = 0; i <= last_column(fine); ++i) {
-      const int k = fine.index(i, j);
-      if (fine.role[k] != active) continue;
-      const int I = i / 2, J = j / 2, di = i % 2, dj = j % 2;
-      auto e = [&](const std::vector<double>& a) {
-        const double c00 = a[coarse.index(I, J)];
-        const double c10 = di ? a[coarse.index(I + 1, J)] : c00;
-        const double c01 = dj ? a[coarse.index(I, J + 1)] : c00;
-        const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
-        return 0.25 * (c00 + c10 + c01 + c11);
-      };
-      DoubleDouble u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
-      if (!finite(u_new) || !finite(v_new)) continue;
-      u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
-      v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);
-      fine.set(i, j, u_new, v_new);
-    }
 }
 
 } // namespace sg::smooth::detail

@@ -10,6 +10,8 @@
 #include "surfgrid/nurbs/evaluate_batch.h"
 #include "surfgrid/smooth/elliptic_residual.h"
 
+#include "double_double.h"
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -55,55 +57,6 @@ struct SurfaceSampler {
 
 enum NodeRole : std::uint8_t { active = 0, fixed = 1, mirror = 2 };
 
-// The unknowns are stored in more than double precision: in double, the nearest representable
-// (u,v) to the discrete solution moves each node by eps |u|/2, which puts a floor of
-// ~eps |u| (g11 + g22) per node under the residual, while the residual itself falls as h^4 per
-// node; measured on the sphere zone from its exact-boundary TFI start, the relative floor was
-// 1.3e-8 at 65^2, 2.2e-7 at 129^2, 3.5e-6 at 257^2 (x16 per refinement). Stencils are gathered as
-// differences from the centre (elliptic_residual.h), so the kernel works in double with a
-// rounding of eps x the local differences.
-// DoubleDouble is an unevaluated sum hi + lo of two doubles (double-double, |lo| <= ulp(hi)/2, ~106
-// bits), with only the operations the solver needs: + a double (a node's step: Knuth's two-sum),
-// the difference of two values and the conversion to double (hi). It replaced x87 long double (64
-// bits), whose 80-bit loads and stores made the stencil gathers ~25% of a cycle: sphere zone 257^2,
-// 1 thread, CPU time 606 -> 480 ms (bench/smooth/README.md), the same iterations and rounding
-// floors. SSE2 arithmetic (no excess precision) and no -ffast-math are assumed (the two-sum relies
-// on IEEE rounding).
-struct DoubleDouble {
-  double hi = 0, lo = 0;
-  DoubleDouble() = default;
-  DoubleDouble(double x) noexcept : hi(x) {} // NOLINT: implicit, as a long double was
-  explicit operator double() const noexcept { return hi; }
-};
-/// a + b exactly rounded to a double-double (two-sum, then renormalised).
-inline DoubleDouble operator+(const DoubleDouble& a, double b) noexcept {
-  const double s = a.hi + b, bb = s - a.hi;
-  const double err = (a.hi - (s - bb)) + (b - bb) + a.lo;
-  DoubleDouble r;
-  r.hi = s + err;
-  r.lo = err - (r.hi - s);
-  return r;
-}
-inline DoubleDouble operator-(const DoubleDouble& a, const DoubleDouble& b) noexcept {
-  const double s = a.hi - b.hi, bb = s - a.hi;
-  const double err = (a.hi - (s - bb)) - (b.hi + bb) + (a.lo - b.lo);
-  DoubleDouble r;
-  r.hi = s + err;
-  r.lo = err - (r.hi - s);
-  return r;
-}
-inline bool operator==(const DoubleDouble& a, const DoubleDouble& b) noexcept {
-  return a.hi == b.hi && a.lo == b.lo;
-}
-/// (a - b) rounded to double: the stencil differences. Nearby values: the difference of the hi
-/// parts is exact (Sterbenz) or rounded to eps x itself, plus that of the lo parts.
-inline double difference(const DoubleDouble& a, const DoubleDouble& b) noexcept {
-  return (a.hi - b.hi) + (a.lo - b.lo);
-}
-inline bool finite(const DoubleDouble& a) noexcept {
-  return std::isfinite(a.hi) && std::isfinite(a.lo);
-}
-
 struct Level {
   int ni = 0, nj = 0;
   bool periodic_i = false, periodic_j = false;
@@ -118,6 +71,9 @@ struct Level {
   std::vector<SurfaceMetric> metric;
 
   int index(int i, int j) const { return i + ni * j; }
+  // The last row (column) that is updated: the mirror row of a grid periodic in j is not.
+  int last_row() const { return periodic_j ? nj - 2 : nj - 1; }
+  int last_column() const { return periodic_i ? ni - 2 : ni - 1; }
   /// The 3x3 stencil around (i,j) as differences from the centre (s.u[4] = s.v[4] = 0), taken in
   /// extended precision; neighbours across a seam shifted by the seam offset.
   void gather(int i, int j, NodeStencil& s) const noexcept;
@@ -218,16 +174,5 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
 /// Whether a side of the grid is collapsed to one point (pole, apex): declared degenerate, or its
 /// nodes within 1e-10 of the grid's extent of each other.
 bool side_is_degenerate(const io::Grid& g, io::Side side);
-
-/// The next coarser level (every other node), or false if the level cannot be coarsened.
-bool can_coarsen(const Level& fine);
-Level coarsen_structure(const Level& fine); // sizes, roles, offsets, P and Q (x2); u,v injected
-void inject(const Level& fine, Level& coarse);
-/// Full weighting of a fine field onto the coarse level's active nodes (0 elsewhere).
-void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
-                             std::vector<double>& out);
-/// fine += bilinear interpolation of the coarse correction, at active fine nodes.
-void prolong_add(const Level& coarse, const std::vector<double>& e_u,
-                 const std::vector<double>& e_v, Level& fine, const SweepSettings& settings);
 
 } // namespace sg::smooth::detail

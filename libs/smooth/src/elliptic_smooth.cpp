@@ -5,6 +5,7 @@
 #include "surfgrid/core/numbers.h"
 
 #include "elliptic_level.h"
+#include "multigrid_transfer.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/side_curve.h"
 #include "surfgrid/nurbs/evaluate.h"

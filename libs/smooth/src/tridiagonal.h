@@ -1,0 +1,33 @@
+// Private to libs/smooth: the tridiagonal solves of the line relaxation (elliptic_level.cpp), two
+// right-hand sides at once (the u and v corrections of a line), cyclic for a closed line.
+#pragma once
+
+#include <vector>
+
+namespace sg::smooth::detail {
+
+/// The system of one grid line and the work arrays of its solve (per thread, reused from line to
+/// line). Row t: lower[t] x[t-1] + diag[t] x[t] + upper[t] x[t+1] = rhs[t].
+struct LineSystem {
+  std::vector<double> lower, diag, upper, rhs_u, rhs_v, w, z_u, z_v;
+  std::vector<char> moves; // the node is active and regular: it takes part in the solve
+  // Sizes only: the line relaxation sets every entry it reads (thomas writes w before reading it,
+  // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
+  void resize(int m) {
+    if (int(diag.size()) == m) return;
+    for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v}) a->assign(m, 0.0);
+    moves.assign(m, 0);
+  }
+};
+
+/// Thomas algorithm for rows 0..m-1, two right-hand sides, in place (x_u, x_v hold the right-hand
+/// sides and become the solution; w is scratch). lower[0] and upper[m-1] are ignored.
+void thomas(int m, const std::vector<double>& lower, const std::vector<double>& diag,
+            const std::vector<double>& upper, std::vector<double>& x_u, std::vector<double>& x_v,
+            std::vector<double>& w);
+
+/// The same for a closed line: lower[0] couples row 0 to x[m-1] and upper[m-1] row m-1 to x[0]
+/// (Sherman-Morrison, m >= 3). Solves for b.rhs_u, b.rhs_v in place; b.z_u, b.z_v, b.w scratch.
+void cyclic_thomas(int m, LineSystem& b);
+
+} // namespace sg::smooth::detail
