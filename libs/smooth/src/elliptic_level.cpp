@@ -3,6 +3,7 @@
 #include "elliptic_level.h"
 
 #include "node_kernel.h"
+#include "sliding_sides.h"
 #include "tridiagonal.h"
 
 #include "surfgrid/nurbs/evaluate.h"
@@ -311,108 +312,14 @@ void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettin
   }
 }
 
-Orthogonality side_orthogonality(const grid::SideCurve& curve, const SurfaceSampler& sampler,
-                                 double s, double u1, double v1) {
-  Orthogonality o;
-  o.p = curve.at(s);
-  const nurbs::SurfaceDerivatives d = sampler.derivatives(o.p.u, o.p.v);
-  const nurbs::SurfaceDerivatives d1 = sampler.derivatives(u1, v1);
-  const Vec3 x_s = o.p.u_s * d.s_u + o.p.v_s * d.s_v;
-  const double t2 = dot(x_s, x_s);
-  if (!(t2 > 0)) return o;
-  o.r = dot(d.s - d1.s, x_s) / t2;
-  o.dr_du1 = -dot(d1.s_u, x_s) / t2;
-  o.dr_dv1 = -dot(d1.s_v, x_s) / t2;
-  return o;
-}
-
-double bounded_slide(const std::vector<double>& s, const std::vector<double>& gap, int k,
-                     double s_new) {
-  double lo = std::max(s[k - 1] + 0.2 * (s[k] - s[k - 1]), s[k - 1] + gap[k - 1]);
-  double hi = std::min(s[k + 1] - 0.2 * (s[k + 1] - s[k]), s[k + 1] - gap[k]);
-  lo = std::min(lo, s[k]), hi = std::max(hi, s[k]);
-  return std::min(std::max(s_new, lo), hi);
-}
-
 namespace {
 
 constexpr double kLineStep = 0.5;
 
 // One line of a line sweep: the Newton step of the nodes of the line together, with the
 // coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
-// on the line's own nodes) and the rest lagged as in relax_node.
-// The sliding end nodes of a line (line_sweep's `ends`) as unknowns of its solve. y = the line's
-// correction with the ends held (b.rhs_u, b.rhs_v). The correction with end steps ds0, ds1 is
-// y + ds0 a0 z0 (u_s, v_s)_0 + ds1 a1 z1 (u_s, v_s)_1, z0 and z1 the line's responses to a unit
-// load on its second and last-but-one rows, a0 and a1 the couplings of those rows to the ends;
-// the two orthogonality conditions, linear in (ds0, ds1) and in the corrections of the nodes
-// next to the ends, give (ds0, ds1) (a 2x2 solve). Returns the bounded end steps applied to the
-// curve parameters, {0, 0} when no end slides; moves the end nodes and adds the end terms to y.
-void slide_line_ends(Level& level, const SurfaceSampler& sampler, const SlidingEnds& ends,
-                     bool along_i, int line, int m, double a0, double a1, LineSystem& b) {
-  const SlidingEnd& e0 = ends[along_i ? int(io::Side::imin) : int(io::Side::jmin)];
-  const SlidingEnd& e1 = ends[along_i ? int(io::Side::imax) : int(io::Side::jmax)];
-  const int count = along_i ? level.nj : level.ni;
-  if (m < 3 || line <= 0 || line >= count - 1) return;
-  const bool on0 = e0.curve && b.moves[1] && a0 > 0, on1 = e1.curve && b.moves[m - 2] && a1 > 0;
-  if (!on0 && !on1) return;
-  auto node = [&](int t) { return along_i ? level.index(t, line) : level.index(line, t); };
-  std::fill(b.z_u.begin(), b.z_u.begin() + m, 0.0);
-  std::fill(b.z_v.begin(), b.z_v.begin() + m, 0.0);
-  b.z_u[1] = 1.0, b.z_v[m - 2] = 1.0;
-  thomas(m, b.lower, b.diag, b.upper, b.z_u, b.z_v, b.w);
-  Orthogonality o0, o1;
-  double rho0 = 0, rho1 = 0;
-  if (on0) {
-    const int k1 = node(1);
-    o0 = side_orthogonality(*e0.curve, sampler, (*e0.s)[line], double(level.u[k1]),
-                            double(level.v[k1]));
-    rho0 = o0.r - (*e0.f)[line];
-  }
-  if (on1) {
-    const int k1 = node(m - 2);
-    o1 = side_orthogonality(*e1.curve, sampler, (*e1.s)[line], double(level.u[k1]),
-                            double(level.v[k1]));
-    rho1 = o1.r - (*e1.f)[line];
-  }
-  // Directions of the line's correction per unit end step, at the node next to each end.
-  const double c00 = a0 * b.z_u[1] * (o0.dr_du1 * o0.p.u_s + o0.dr_dv1 * o0.p.v_s);
-  const double c01 = a1 * b.z_v[1] * (o0.dr_du1 * o1.p.u_s + o0.dr_dv1 * o1.p.v_s);
-  const double c10 = a0 * b.z_u[m - 2] * (o1.dr_du1 * o0.p.u_s + o1.dr_dv1 * o0.p.v_s);
-  const double c11 = a1 * b.z_v[m - 2] * (o1.dr_du1 * o1.p.u_s + o1.dr_dv1 * o1.p.v_s);
-  const double r0 = -rho0 - o0.dr_du1 * b.rhs_u[1] - o0.dr_dv1 * b.rhs_v[1];
-  const double r1 = -rho1 - o1.dr_du1 * b.rhs_u[m - 2] - o1.dr_dv1 * b.rhs_v[m - 2];
-  double ds0 = 0, ds1 = 0;
-  if (on0 && on1) {
-    const double m00 = 1 + c00, m11 = 1 + c11, det = m00 * m11 - c01 * c10;
-    if (!(std::fabs(det) > 1e-12 * (std::fabs(m00 * m11) + std::fabs(c01 * c10)))) return;
-    ds0 = (r0 * m11 - c01 * r1) / det, ds1 = (m00 * r1 - c10 * r0) / det;
-  } else if (on0) {
-    if (!(std::fabs(1 + c00) > 1e-12)) return;
-    ds0 = r0 / (1 + c00);
-  } else {
-    if (!(std::fabs(1 + c11) > 1e-12)) return;
-    ds1 = r1 / (1 + c11);
-  }
-  if (!std::isfinite(ds0) || !std::isfinite(ds1)) return;
-  auto apply = [&](const SlidingEnd& e, int t, double ds) {
-    std::vector<double>& s = *e.s;
-    const double s_new = bounded_slide(s, *e.gap, line, s[line] + ds);
-    const double step = s_new - s[line];
-    s[line] = s_new;
-    const grid::SideCurve::Point p = e.curve->at(s_new);
-    level.set(along_i ? t : line, along_i ? line : t, p.u, p.v);
-    return step;
-  };
-  if (on0) ds0 = apply(e0, 0, ds0);
-  if (on1) ds1 = apply(e1, m - 1, ds1);
-  for (int t = 0; t < m; ++t) {
-    if (!b.moves[t]) continue;
-    b.rhs_u[t] += ds0 * a0 * b.z_u[t] * o0.p.u_s + ds1 * a1 * b.z_v[t] * o1.p.u_s;
-    b.rhs_v[t] += ds0 * a0 * b.z_u[t] * o0.p.v_s + ds1 * a1 * b.z_v[t] * o1.p.v_s;
-  }
-}
-
+// on the line's own nodes) and the rest lagged as in relax_node; sliding end nodes are unknowns of
+// it too (slide_line_ends()).
 void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
                 int line, LineSystem& b, const SlidingEnds* ends) {
   const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;

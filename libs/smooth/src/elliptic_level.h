@@ -120,24 +120,6 @@ struct SlidingEnd {
 /// The sliding sides of a level by io::Side (curve null: not sliding there).
 using SlidingEnds = std::array<SlidingEnd, 4>;
 
-/// The orthogonality condition at a side node at curve parameter s whose interior neighbour is
-/// at (u1, v1), in units of s: the component of x_b - x_1 along the side's tangent x_s over
-/// |x_s|^2 (0 where the grid line meets the side at a right angle; dR/ds ~ 1), with its
-/// derivatives by (u1, v1) and the curve point. Scales as the index step (2x per coarser level).
-struct Orthogonality {
-  double r = 0, dr_du1 = 0, dr_dv1 = 0;
-  grid::SideCurve::Point p;
-};
-Orthogonality side_orthogonality(const grid::SideCurve& curve, const SurfaceSampler& sampler,
-                                 double s, double u1, double v1);
-
-/// s_new for side node k, bounded: within the middle 60% of the gaps to its neighbours (one step
-/// never passes a neighbour) and with both gaps >= their minimum `gap` (over many steps no gap
-/// collapses). The interval always holds s[k] itself (the bounds hold before the step), so a node
-/// whose gaps are at their minimum just stays.
-double bounded_slide(const std::vector<double>& s, const std::vector<double>& gap, int k,
-                     double s_new);
-
 /// One zebra line Gauss-Seidel sweep: every line along i (along_i) or along j solved as a whole
 /// (tridiagonal in the index along the line, cyclic on a closed line; Newton for the coupling
 /// along the line, the rest lagged), even lines then odd lines. Robust where cells are strongly

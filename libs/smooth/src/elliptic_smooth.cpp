@@ -6,6 +6,9 @@
 
 #include "elliptic_level.h"
 #include "multigrid_transfer.h"
+#include "orthogonal_controls.h"
+#include "side_walk.h"
+#include "sliding_sides.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/side_curve.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -81,68 +84,12 @@ constexpr double kBestGainMultigrid = 0.5, kBestGainSor = 0.99;
 constexpr double kSteadyGain = 0.7;
 constexpr double kSlideStart = 1e-3;
 constexpr int kSlideDelay = 10;
+using detail::kControlDecay;
+using detail::kControlSettled;
+using detail::OrthogonalControlSide;
+using detail::SideWalk;
+using detail::SlidingSide;
 using detail::SurfaceSampler;
-
-// Node k (0..count-1) of a side, and the node `depth` steps inside the grid from it.
-struct SideWalk {
-  io::Side side;
-  int ni, nj;
-  int count() const { return side == io::Side::imin || side == io::Side::imax ? nj : ni; }
-  std::pair<int, int> node(int k, int depth = 0) const {
-    switch (side) {
-    case io::Side::imin:
-      return {depth, k};
-    case io::Side::imax:
-      return {ni - 1 - depth, k};
-    case io::Side::jmin:
-      return {k, depth};
-    case io::Side::jmax:
-      return {k, nj - 1 - depth};
-    }
-    return {0, 0};
-  }
-  bool along_i() const { return side == io::Side::jmin || side == io::Side::jmax; }
-  double inward_sign() const { // +1 when the index grows into the grid
-    return side == io::Side::imin || side == io::Side::jmin ? 1.0 : -1.0;
-  }
-};
-
-// --------------------------------------------------------------------------------------------
-// Orthogonal (Neumann) sides: nodes slide along the side curve to the foot of the perpendicular
-// from their interior neighbour (the discrete form of s_xi . s_eta = 0 at the side).
-
-struct SlidingSide {
-  SideWalk walk;
-  grid::SideCurve curve;
-  std::vector<double> s; // curve parameter of each side node
-  // The multigrid's copy of the side on every level (index 0: the fine level, whose s is the
-  // one above): curve parameters and the FAS right-hand side of the orthogonality condition.
-  std::vector<std::vector<double>> level_s, level_f;
-  // The smallest gap (in s) allowed between nodes k and k+1 on every level: kMinGap x the gap of
-  // the initial grid (see detail::bounded_slide()).
-  std::vector<std::vector<double>> level_gap;
-};
-
-// No gap between two side nodes shrinks below this fraction of its initial size. The clamp to the
-// middle 60% of the current gaps alone keeps the order for one step but not over many: on
-// exhaust.stp face 4 (61x41, cells 66x longer across the side than along it, grid lines at up to
-// 49 deg) the perpendiculars from the interior fell beyond the side's end for 40 of its nodes,
-// each slide took 80% of the remaining gap, and after 20000 sweeps the 40 nodes had merged.
-constexpr double kMinGap = 0.25;
-
-// The orthogonality condition at side node k of level `level` in units of s: the component of
-// x_b - x_1 (the side node minus its interior neighbour, on the surface) along the side's
-// tangent x_s, over |x_s|^2. It is 0 where the grid line from the interior meets the side at a
-// right angle, and d/ds of it is ~1, so s - (R - f) is a Newton step. Scales as the index step:
-// 2x on the next coarser level for the same smooth grid.
-double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level& level,
-                     const SurfaceSampler& sampler, double s_k, int k) {
-  const auto [ii, jj] = walk.node(k, 1);
-  const int ki = level.index(ii, jj);
-  return detail::side_orthogonality(side.curve, sampler, s_k, double(level.u[ki]),
-                                    double(level.v[ki]))
-      .r;
-}
 
 // Hold the ring of nodes beside each degenerate side of `level` (the row one step inside it), on
 // a level at least 4 nodes across that side (why: at the two calls, fine and coarse levels).
@@ -159,218 +106,6 @@ void hold_rings_beside_poles(Level& level, const std::array<SideCondition, 4>& c
   }
 }
 
-const char* side_name(io::Side side) {
-  static const char* names[] = {"imin", "imax", "jmin", "jmax"};
-  return names[int(side)];
-}
-
-// Whether the orthogonality of a sliding side can be reached: the feet of the perpendiculars from
-// the interior neighbours (one Newton step of orthogonality(), from the grid as it is) must lie on
-// the side. When they fall beyond its ends at more than a tenth of its nodes (at least 3), the
-// grid lines lean by more than the side is long (exhaust.stp face 4, 61x41: cells 66x longer
-// across the side than along it, lines at 30-49 deg; the feet at s = 0.71..1.70, 42 of 59 beyond
-// the end): no sliding of the side nodes alone makes them orthogonal, and sliding bunched them
-// at the end. Such a side is held (Dirichlet) and the result says so. Returns "" when reachable,
-// else the reason.
-std::string unreachable(const SlidingSide& side, const Level& fine, const SurfaceSampler& sampler) {
-  const SideWalk w{side.walk.side, fine.ni, fine.nj};
-  const int n = w.count();
-  int beyond = 0;
-  double first = HUGE_VAL, last = -HUGE_VAL;
-  for (int k = 1; k + 1 < n; ++k) {
-    const double r = orthogonality(side, w, fine, sampler, side.s[k], k);
-    if (!std::isfinite(r)) continue;
-    const double foot = side.s[k] - r;
-    first = std::min(first, foot), last = std::max(last, foot);
-    if (foot < 0.0 || foot > 1.0) ++beyond;
-  }
-  if (beyond < 3 || 10 * beyond <= n - 2) return "";
-  char text[320];
-  std::snprintf(text, sizeof text,
-                "side %s: orthogonality cannot be reached by sliding: the perpendiculars from the "
-                "interior fall beyond the side's ends at %d of its %d inner nodes (at s = "
-                "%.2f..%.2f of [0,1]: the grid lines lean by more than the side is long); the "
-                "side is held fixed (dirichlet)",
-                side_name(side.walk.side), beyond, n - 2, first, last);
-  return text;
-}
-
-void slide(SlidingSide& side, Level& fine) {
-  const int n = side.walk.count();
-  for (int k = 1; k + 1 < n; ++k) {
-    const auto [ib, jb] = side.walk.node(k, 0);
-    const auto [ii, jj] = side.walk.node(k, 1);
-    const int kb = fine.index(ib, jb), ki = fine.index(ii, jj);
-    const double s_new = detail::bounded_slide(
-        side.s, side.level_gap[0], k,
-        side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]));
-    side.s[k] = s_new;
-    const grid::SideCurve::Point p = side.curve.at(s_new);
-    fine.u[kb] = p.u, fine.v[kb] = p.v;
-  }
-}
-
-// --------------------------------------------------------------------------------------------
-// Dirichlet-orthogonal sides: boundary control functions. At each side node the system (3.20)-
-// (3.21) is solved for (P,Q) with the derivatives the grid should have there: along the side as
-// it is, across it s_n = spacing x the inward unit normal in the tangent plane, second derivative
-// across from the one-sided formula of Sorenson (GRAPE, 1980), u_nn = (-7u0 + 8u1 - u2)/2 - 3u_n.
-// The values are relaxed and decay into the interior as exp(-decay x index distance).
-
-struct OrthogonalControlSide {
-  SideWalk walk;
-  double spacing = 0;
-  std::vector<double> p, q;     // relaxed boundary values per side node
-  std::vector<double> feedback; // integral of the first-spacing error, per side node
-  int updates = 0;              // how many updates so far (the relaxation decays with it)
-  // The integral of the first cell's tangential lean (its angle error), per side node.
-  std::vector<double> feedback_along;
-};
-
-// Stability of the boundary controls. The direct solution of (3.20)-(3.21) for (P,Q) with the
-// target derivatives jumps with the interior it is computed from, and full updates fed back into
-// a grid that has not settled (concave-convex 61x41, spacing 1.0: residual x1000, then a fold).
-// So: |P|, |Q| <= kControlLimit per index step (a first spacing halved within ~2 cells needs
-// ~0.35), each update moves them by at most kControlStep, and the relaxation decays as
-// kControlDecay^updates, so that the controls settle (sum of the relaxations ~ 0.3/0.01 = 30
-// full updates) and the grid then converges for fixed P, Q.
-constexpr double kControlLimit = 0.5, kControlStep = 0.05, kControlDecay = 0.99;
-
-constexpr double kControlSettled = 1e-4;
-double control_relaxation(const OrthogonalControlSide& side, const EllipticOptions& opt) {
-  return opt.boundary_relaxation * std::pow(kControlDecay, side.updates);
-}
-
-void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
-                               const SurfaceSampler& sampler, const EllipticOptions& opt) {
-  const double relaxation = control_relaxation(side, opt);
-  ++side.updates;
-  if (relaxation < kControlSettled) return; // settled
-  const int n = side.walk.count();
-  const double sg = side.walk.inward_sign();
-  std::vector<double> un(n), vn(n);
-  std::vector<SurfaceMetric> metric(n);
-  std::vector<double> ut(n), vt(n), utt(n), vtt(n);
-  auto uv = [&](int k, int depth) {
-    const auto [i, j] = side.walk.node(k, depth);
-    const int kk = fine.index(i, j);
-    return std::pair<double, double>(double(fine.u[kk]), double(fine.v[kk]));
-  };
-  for (int k = 0; k < n; ++k) {
-    const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
-    const auto [u0, v0] = uv(k, 0);
-    const auto [um, vm] = uv(km, 0);
-    const auto [up, vp] = uv(kp, 0);
-    const double span = double(kp - km);
-    ut[k] = (up - um) / span, vt[k] = (vp - vm) / span;
-    utt[k] = (k > 0 && k < n - 1) ? up - 2 * u0 + um : 0.0;
-    vtt[k] = (k > 0 && k < n - 1) ? vp - 2 * v0 + vm : 0.0;
-    const nurbs::SurfaceDerivatives d = sampler.derivatives(u0, v0);
-    metric[k] = surface_metric(d);
-    const Vec3 tangent = ut[k] * d.s_u + vt[k] * d.s_v;
-    Vec3 normal = cross(cross(d.s_u, d.s_v), tangent);
-    const double nn = norm(normal);
-    un[k] = vn[k] = 0;
-    if (!(nn > 0)) continue;
-    normal = normal / nn;
-    // Orient towards the interior.
-    const auto [u1, v1] = uv(k, 1);
-    const nurbs::SurfaceDerivatives d1 = sampler.derivatives(u1, v1);
-    if (dot(normal, d1.s - d.s) < 0) normal = -1.0 * normal;
-    const Vec3 target = sg * side.spacing * normal; // d s / d(index across), index growing
-    const double a = metric[k].surface_g11, b = metric[k].surface_g12, c = metric[k].surface_g22;
-    const double ru = dot(d.s_u, target), rv = dot(d.s_v, target), det = a * c - b * b;
-    un[k] = (c * ru - b * rv) / det;
-    vn[k] = (a * rv - b * ru) / det;
-  }
-  for (int k = 1; k + 1 < n; ++k) {
-    const auto [u0, v0] = uv(k, 0);
-    const auto [u1, v1] = uv(k, 1);
-    const auto [u2, v2] = uv(k, 2);
-    // One-sided across, in the index direction that grows (sign sg flips the inward steps).
-    const double unn = 0.5 * (-7 * u0 + 8 * u1 - u2) - 3.0 * sg * un[k];
-    const double vnn = 0.5 * (-7 * v0 + 8 * v1 - v2) - 3.0 * sg * vn[k];
-    const double utn = 0.5 * (un[k + 1] - un[k - 1]), vtn = 0.5 * (vn[k + 1] - vn[k - 1]);
-    // Synthesize the stencil whose central differences are these derivatives.
-    const bool t_is_xi = side.walk.along_i();
-    const double u_xi = t_is_xi ? ut[k] : un[k], u_eta = t_is_xi ? un[k] : ut[k];
-    const double v_xi = t_is_xi ? vt[k] : vn[k], v_eta = t_is_xi ? vn[k] : vt[k];
-    const double u_xixi = t_is_xi ? utt[k] : unn, u_etaeta = t_is_xi ? unn : utt[k];
-    const double v_xixi = t_is_xi ? vtt[k] : vnn, v_etaeta = t_is_xi ? vnn : vtt[k];
-    NodeStencil s;
-    for (int b = 0; b < 3; ++b)
-      for (int a = 0; a < 3; ++a) {
-        const double x = a - 1, y = b - 1;
-        s.u[a + 3 * b] =
-            u0 + x * u_xi + y * u_eta + 0.5 * x * x * u_xixi + 0.5 * y * y * u_etaeta + x * y * utn;
-        s.v[a + 3 * b] =
-            v0 + x * v_xi + y * v_eta + 0.5 * x * x * v_xixi + 0.5 * y * y * v_etaeta + x * y * vtn;
-      }
-    if (!(metric[k].surface_jacobian > 0)) continue;
-    const NodeResidual r = elliptic_residual(s, metric[k], 0.0, 0.0, opt.beltrami_scale);
-    const double jac = r.metric.param_jacobian, g11 = r.metric.grid_g11, g22 = r.metric.grid_g22;
-    double p = (-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac);
-    double q = (-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac);
-    if (!std::isfinite(p) || !std::isfinite(q)) continue;
-    // The formula alone settles short of the target (the controls decay into the interior and
-    // act from the first row on: concave-convex, spacing 1.0 -> 1.12..1.9): the control across
-    // the side also integrates the relative first-spacing error. In 1D, x_nn + Q x_n = 0 gives
-    // x_n ~ exp(-Q n): a negative control across shrinks the first spacing of a side at index 0
-    // (sign sg flips it for the side at the last index).
-    {
-      const Vec3 x0 = sampler.derivatives(u0, v0).s, x1 = sampler.derivatives(u1, v1).s;
-      const double error = distance(x1, x0) / side.spacing - 1.0;
-      side.feedback[k] -= sg * relaxation * std::min(std::max(error, -1.0), 1.0);
-      side.feedback[k] = std::min(std::max(side.feedback[k], -kControlLimit), kControlLimit);
-      (t_is_xi ? q : p) += side.feedback[k];
-      // The same for the angle: the first cell's lean along the side (its tangential component
-      // over the target spacing) is integrated into the control along the side. x_tt + P x_t = 0
-      // gives x_t ~ exp(-P t): a larger control along draws the lines towards growing index, so a
-      // lean towards growing index lowers it.
-      const nurbs::SurfaceDerivatives d0 = sampler.derivatives(u0, v0);
-      const Vec3 tangent = ut[k] * d0.s_u + vt[k] * d0.s_v;
-      const double tn = norm(tangent);
-      if (tn > 0) {
-        const double lean = dot(x1 - x0, tangent) / (tn * side.spacing);
-        side.feedback_along[k] -= relaxation * std::min(std::max(lean, -1.0), 1.0);
-        side.feedback_along[k] =
-            std::min(std::max(side.feedback_along[k], -kControlLimit), kControlLimit);
-        (t_is_xi ? p : q) += side.feedback_along[k];
-      }
-    }
-    p = std::min(std::max(p, -kControlLimit), kControlLimit);
-    q = std::min(std::max(q, -kControlLimit), kControlLimit);
-    auto step = [&](double target, double now) {
-      const double d = relaxation * (target - now);
-      return std::min(std::max(d, -kControlStep), kControlStep);
-    };
-    side.p[k] += step(p, side.p[k]);
-    side.q[k] += step(q, side.q[k]);
-  }
-}
-
-// The boundary controls reach into the grid as exp(-decay depth); below this weight they stop.
-constexpr double kControlReach = 1e-6;
-
-void apply_controls(Level& fine, const std::vector<double>& base_p,
-                    const std::vector<double>& base_q,
-                    const std::vector<OrthogonalControlSide>& sides, double decay) {
-  fine.p = base_p, fine.q = base_q;
-  for (const OrthogonalControlSide& side : sides) {
-    const int n = side.walk.count();
-    const int depth_max = side.walk.along_i() ? fine.nj : fine.ni;
-    for (int k = 1; k + 1 < n; ++k)
-      for (int depth = 1; depth < depth_max - 1; ++depth) {
-        const double w = std::exp(-decay * depth);
-        if (w < kControlReach) break;
-        const auto [i, j] = side.walk.node(k, depth);
-        const int kk = fine.index(i, j);
-        fine.p[kk] += w * side.p[k];
-        fine.q[kk] += w * side.q[k];
-      }
-  }
-}
-
 // --------------------------------------------------------------------------------------------
 // The solver
 
@@ -384,13 +119,12 @@ private:
   void setup();
   void v_cycle(int l);
   void smooth(int l, int step);
-  void relax_sliding(int l);
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
   bool drop_coarsest_level();
   bool controls_settled() const {
     for (const OrthogonalControlSide& side : controlled_)
-      if (control_relaxation(side, opt_) >= kControlSettled) return false;
+      if (detail::control_relaxation(side, opt_) >= kControlSettled) return false;
     return true;
   }
   bool sliding_checked_ = false;
@@ -510,37 +244,12 @@ void Solver::setup() {
   for (int s = 0; s < 4; ++s) {
     const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
     if (cond[s] == SideCondition::orthogonal) {
-      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}, {}, {}, {}};
-      if (!side.curve.slidable()) continue;
-      side.s.resize(walk.count());
-      for (int k = 0; k < walk.count(); ++k) {
-        const auto [i, j] = walk.node(k);
-        const int kk = grid_.index(i, j);
-        side.s[k] = side.curve.project(grid_.u[kk], grid_.v[kk], double(k) / (walk.count() - 1));
-      }
-      side.s.front() = 0.0, side.s.back() = 1.0;
-      for (const Level& l : levels_) {
-        const SideWalk w{io::Side(s), l.ni, l.nj};
-        side.level_s.emplace_back(w.count(), 0.0);
-        side.level_f.emplace_back(w.count(), 0.0);
-      }
-      side.level_s[0] = side.s;
-      for (size_t l = 1; l < levels_.size(); ++l)
-        for (size_t k = 0; k < side.level_s[l].size(); ++k)
-          side.level_s[l][k] = side.level_s[l - 1][2 * k];
-      for (const std::vector<double>& sl : side.level_s) {
-        side.level_gap.emplace_back(sl.size(), 0.0);
-        for (size_t k = 0; k + 1 < sl.size(); ++k)
-          side.level_gap.back()[k] = kMinGap * std::max(0.0, sl[k + 1] - sl[k]);
-      }
-      sliding_.push_back(std::move(side));
+      grid::SideCurve curve(patch_, grid_, io::Side(s));
+      if (!curve.slidable()) continue;
+      sliding_.push_back(detail::make_sliding_side(walk, std::move(curve), grid_, levels_));
     } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
                (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
-      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}, {}, 0, {}};
-      side.p.assign(walk.count(), 0.0), side.q.assign(walk.count(), 0.0);
-      side.feedback.assign(walk.count(), 0.0);
-      side.feedback_along.assign(walk.count(), 0.0);
-      controlled_.push_back(std::move(side));
+      controlled_.push_back(detail::make_control_side(walk, opt_.boundary[s].spacing));
     }
   }
 }
@@ -566,24 +275,6 @@ void Solver::v_cycle(int l) {
     return;
   }
   for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
-  // Sliding sides: the FAS of the orthogonality condition, s on the side nodes at even indices
-  // injected, the residual restricted by injection (x2, see orthogonality()).
-  std::vector<std::vector<double>> s0(sliding_.size());
-  if (mg_sliding())
-    for (size_t q = 0; q < sliding_.size(); ++q) {
-      SlidingSide& side = sliding_[q];
-      const SideWalk wf{side.walk.side, level.ni, level.nj};
-      const SideWalk wc{side.walk.side, levels_[l + 1].ni, levels_[l + 1].nj};
-      std::vector<double>& sc = side.level_s[l + 1];
-      std::vector<double>& fc = side.level_f[l + 1];
-      for (int k = 0; k < wc.count(); ++k) sc[k] = side.level_s[l][2 * k];
-      s0[q] = sc;
-      for (int k = 1; k + 1 < wc.count(); ++k) {
-        const double r_f = side.level_f[l][2 * k] -
-                           orthogonality(side, wf, level, sampler, side.level_s[l][2 * k], 2 * k);
-        fc[k] = 2.0 * r_f; // + N_c(I s), added below once the coarse interior is injected
-      }
-    }
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
                          &r_v);
@@ -597,13 +288,10 @@ void Solver::v_cycle(int l) {
                          1.0, 1.0, nullptr, nullptr, &n_u, &n_v);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
+  // Sliding sides: the FAS of the orthogonality condition.
+  std::vector<std::vector<double>> s0;
   if (mg_sliding())
-    for (SlidingSide& side : sliding_) {
-      const SideWalk wc{side.walk.side, coarse.ni, coarse.nj};
-      for (int k = 1; k + 1 < wc.count(); ++k)
-        side.level_f[l + 1][k] +=
-            orthogonality(side, wc, coarse, samplers_[l + 1], side.level_s[l + 1][k], k);
-    }
+    s0 = detail::restrict_sliding(sliding_, level, sampler, coarse, samplers_[l + 1], l);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
   // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
   for (size_t k = 0; k < coarse.u.size(); ++k) {
@@ -615,25 +303,7 @@ void Solver::v_cycle(int l) {
   for (size_t k = 0; k < coarse.u.size(); ++k)
     e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
-  if (mg_sliding())
-    for (size_t q = 0; q < sliding_.size(); ++q) {
-      SlidingSide& side = sliding_[q];
-      const SideWalk wf{side.walk.side, level.ni, level.nj};
-      std::vector<double> e(s0[q].size());
-      for (size_t k = 0; k < e.size(); ++k) e[k] = side.level_s[l + 1][k] - s0[q][k];
-      std::vector<double>& sf = side.level_s[l];
-      const int n = wf.count();
-      std::vector<double> moved = sf;
-      for (int k = 1; k + 1 < n; ++k)
-        moved[k] = sf[k] + (k % 2 == 0 ? e[k / 2] : 0.5 * (e[k / 2] + e[k / 2 + 1]));
-      // Keep the order of the nodes and their minimum gaps (bounded_slide(), node after node).
-      for (int k = 1; k + 1 < n; ++k) {
-        sf[k] = detail::bounded_slide(sf, side.level_gap[l], k, moved[k]);
-        const grid::SideCurve::Point p = side.curve.at(sf[k]);
-        const auto [i, j] = wf.node(k);
-        level.set(i, j, p.u, p.v);
-      }
-    }
+  if (mg_sliding()) detail::prolong_sliding(sliding_, s0, level, l);
   for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
 }
 
@@ -660,33 +330,13 @@ void Solver::hold_unreachable_sides() {
   sliding_checked_ = true;
   std::vector<SlidingSide> kept;
   for (SlidingSide& side : sliding_) {
-    const std::string why = unreachable(side, levels_[0], samplers_[0]);
+    const std::string why = detail::unreachable(side, levels_[0], samplers_[0]);
     if (why.empty())
       kept.push_back(std::move(side));
     else
       warnings_.push_back(why);
   }
   sliding_ = std::move(kept);
-}
-
-// One Newton step of the orthogonality condition at every node of the sliding sides of level l
-// (Gauss-Seidel along the side, each node kept within the middle 60% of the gaps to its
-// neighbours as in slide()).
-void Solver::relax_sliding(int l) {
-  Level& level = levels_[l];
-  for (SlidingSide& side : sliding_) {
-    const SideWalk w{side.walk.side, level.ni, level.nj};
-    std::vector<double>& sl = side.level_s[l];
-    const std::vector<double>& fl = side.level_f[l];
-    for (int k = 1; k + 1 < w.count(); ++k) {
-      const double r = orthogonality(side, w, level, samplers_[l], sl[k], k) - fl[k];
-      if (!std::isfinite(r)) continue;
-      sl[k] = detail::bounded_slide(sl, side.level_gap[l], k, sl[k] - r);
-      const grid::SideCurve::Point p = side.curve.at(sl[k]);
-      const auto [i, j] = w.node(k);
-      level.set(i, j, p.u, p.v);
-    }
-  }
 }
 
 // One smoothing step of the multigrid: a zebra line sweep, along i on even steps and along j on
@@ -707,7 +357,7 @@ void Solver::smooth(int l, int step) {
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
-  if (slides) relax_sliding(l);
+  if (slides) detail::relax_sliding(sliding_, levels_[l], samplers_[l], l);
 }
 
 void Solver::boundary_update(int iteration) {
@@ -719,21 +369,12 @@ void Solver::boundary_update(int iteration) {
   const bool legacy = opt_.solver == SolverKind::multigrid && sliding_legacy_;
   if (!sliding_frozen_ && ((opt_.solver == SolverKind::sor && iteration % 10 == 0) || legacy)) {
     if (!sliding_checked_) hold_unreachable_sides();
-    for (SlidingSide& side : sliding_) slide(side, fine);
+    for (SlidingSide& side : sliding_) detail::slide(side, fine);
   }
   if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
-      update_orthogonal_control(side, fine, samplers_[0], opt_);
-    apply_controls(fine, base_p_, base_q_, controlled_, opt_.boundary_decay);
-    for (size_t l = 1; l < levels_.size(); ++l) {
-      Level& c = levels_[l];
-      const Level& f = levels_[l - 1];
-      for (int j = 0; j < c.nj; ++j)
-        for (int i = 0; i < c.ni; ++i) {
-          c.p[c.index(i, j)] = 2.0 * f.p[f.index(2 * i, 2 * j)];
-          c.q[c.index(i, j)] = 2.0 * f.q[f.index(2 * i, 2 * j)];
-        }
-    }
+      detail::update_orthogonal_control(side, fine, samplers_[0], opt_);
+    detail::apply_controls(levels_, base_p_, base_q_, controlled_, opt_.boundary_decay);
   }
 }
 
@@ -840,11 +481,8 @@ EllipticResult Solver::run() {
   if (!sliding_.empty() && !(initial.residual > kRoundingFactor * initial.rounding)) {
     hold_unreachable_sides();
     for (SlidingSide& side : sliding_) {
-      slide(side, levels_[0]);
-      side.level_s[0] = side.s;
-      for (size_t l = 1; l < levels_.size(); ++l)
-        for (size_t k = 0; k < side.level_s[l].size(); ++k)
-          side.level_s[l][k] = side.level_s[l - 1][2 * k];
+      detail::slide(side, levels_[0]);
+      detail::inject_side_parameters(side);
     }
     initial = fine_residual(true);
   }
