@@ -109,16 +109,55 @@ void hold_rings_beside_poles(Level& level, const std::array<SideCondition, 4>& c
 // --------------------------------------------------------------------------------------------
 // The solver
 
+// The phases of a run, in the order they can follow one another; next_phase() holds the
+// transitions. Every phase but sor runs multigrid cycles; the iteration count runs on through them.
+enum class Phase {
+  multigrid,      // cycles, no sliding side
+  interior_first, // cycles, the sliding sides held until the interior has converged for them
+  sliding,        // cycles, the sliding sides unknowns of every level and of the line solves
+  // Fallbacks of the cycles with sliding sides when they stagnate or diverge (docs/method.md
+  // "Solvers"): (1) the sides held on the coarsest level, only after an oscillation; (2) the side
+  // nodes out of the line solves (their own point step only); (1) and (2) together; (3) the sides
+  // slid once per cycle on the fine level only.
+  coarsest_held,
+  ends_out_of_lines,
+  ends_out_coarsest_held,
+  fine_level_sliding,
+  sor,          // SOR sweeps: --solver sor, or the fallback after stagnated cycles
+  frozen_sides, // cycles with the sliding sides frozen where the sweeps left them
+  done
+};
+
+// Why a phase ended.
+enum class PhaseEnd {
+  stopped,         // record() stopped it (converged, stagnated, diverged) or its cap was reached
+  sides_released,  // interior_first: the interior has converged, the sides start sliding
+  sliding_stalled, // cycles with sliding sides stagnated or diverged: the next fallback
+};
+
 class Solver {
 public:
   Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt)
-      : patch_(patch), grid_(grid), opt_(opt) {}
+      : patch_(patch), grid_(grid), opt_(opt), kind_(opt.solver) {}
   EllipticResult run();
 
 private:
   void setup();
+  bool start(EllipticResult& result);
+  void set_caps();
+  Phase run_phase(Phase phase, EllipticResult& result);
+  Phase next_phase(Phase finished, PhaseEnd end, EllipticResult& result);
+  PhaseEnd cycles_before_sliding(EllipticResult& result);
+  PhaseEnd sliding_cycles(EllipticResult& result);
+  PhaseEnd sor_sweeps(EllipticResult& result);
+  PhaseEnd frozen_sides_cycles(EllipticResult& result);
+  void finish(EllipticResult& result, bool solved);
+  void write_grid(EllipticResult& result) const;
+
+  bool cycle(int iteration, EllipticResult& result, double& rel);
   void v_cycle(int l);
   void smooth(int l, int step);
+  void release_sides(int iteration);
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
   bool drop_coarsest_level();
@@ -127,30 +166,16 @@ private:
       if (detail::control_relaxation(side, opt_) >= kControlSettled) return false;
     return true;
   }
-  bool sliding_checked_ = false;
-  std::vector<std::string> warnings_;
-  bool mg_sliding() const {
-    return sliding_active_ && !sliding_legacy_ && !sliding_.empty() && !sliding_frozen_ &&
-           opt_.solver == SolverKind::multigrid;
+  // The sliding sides are unknowns of the cycles (every level, relax_sliding, v_cycle's FAS).
+  bool cycles_slide() const {
+    return !sliding_.empty() &&
+           (phase_ == Phase::sliding || phase_ == Phase::coarsest_held ||
+            phase_ == Phase::ends_out_of_lines || phase_ == Phase::ends_out_coarsest_held);
   }
-  // When the cycles with sliding sides stagnate or diverge (sphere zone 513^2 all=orthogonal: a
-  // two-cycle oscillation at 5..25), the grid goes back to where the sides started sliding and
-  // the sides slide once per cycle on the fine level only (slow, but it converged before: the
-  // SOR fallback finishes it).
-  bool sliding_legacy_ = false;
-  bool coarsest_held_ = false; // sliding sides held on the coarsest level (first fallback)
-  bool ends_in_lines_ = true;  // sliding side nodes are unknowns of the line solve (line_sweep)
-  bool oscillated_ = false;    // a cycle with sliding sides more than doubled the residual
-  double previous_rel_ = 0;
-  int slide_iteration_ = 0; // the cycle at which the sides started sliding
-  std::vector<detail::DoubleDouble> slide_start_u_, slide_start_v_;
-  std::vector<std::vector<double>> slide_start_s_;
-  // The sides start sliding once the interior has converged for the initial sides (below
-  // kSlideStart relative, or after kSlideDelay cycles): the side nodes then follow an interior
-  // that is right, not a TFI one (sphere zone 513^2 all=orthogonal sliding from the first cycle:
-  // the residual oscillated, grew to 6e6, diverged).
-  bool sliding_active_ = false;
-  int pre_sweeps_ = 2, post_sweeps_ = 1;
+  bool coarsest_held() const {
+    return phase_ == Phase::coarsest_held || phase_ == Phase::ends_out_coarsest_held;
+  }
+  bool ends_in_lines() const { return phase_ == Phase::sliding || phase_ == Phase::coarsest_held; }
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
   detail::ResidualNorms checked_residual(double r0);
@@ -166,7 +191,7 @@ private:
 
   const io::Patch& patch_;
   const io::Grid& grid_;
-  EllipticOptions opt_;
+  const EllipticOptions opt_;
   std::vector<Level> levels_;
   std::vector<SurfaceSampler> samplers_;
   detail::SweepSettings sweep_;
@@ -174,11 +199,29 @@ private:
   std::vector<double> base_p_, base_q_;
   std::vector<SlidingSide> sliding_;
   std::vector<OrthogonalControlSide> controlled_;
+  std::vector<std::string> warnings_;
+  bool sliding_checked_ = false; // hold_unreachable_sides() has run
+  int pre_sweeps_ = 2, post_sweeps_ = 1;
+
+  // The state of the run: its phase and the solver that phase runs (after the run: the last).
+  Phase phase_ = Phase::multigrid;
+  SolverKind kind_;
+  double r0_ = 1;            // ||R_0||
+  double scale_over_r0_ = 1; // the size of the initial residual's terms / ||R_0||
+  int max_it_ = 0;           // the cap on all iterations
+  int mg_max_ = 0;           // the cap on the iterations while cycles run
   std::chrono::steady_clock::time_point start_;
   double best_ = 0;
   int best_iteration_ = 0;
-  bool sliding_frozen_ = false; // the sides stopped sliding (after a stagnation, see run())
-  double scale_over_r0_ = 1;    // the size of the initial residual's terms / ||R_0||
+  // Where the sides started sliding (release_sides()), to go back to after an oscillation, and
+  // whether a cycle with sliding sides has more than doubled the residual since.
+  struct SlideStart {
+    int iteration = 0;
+    std::vector<detail::DoubleDouble> u, v;
+    std::vector<std::vector<double>> s;
+    double previous_rel = 0;
+    bool oscillated = false;
+  } slide_start_;
 };
 
 void Solver::setup() {
@@ -290,7 +333,7 @@ void Solver::v_cycle(int l) {
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
   // Sliding sides: the FAS of the orthogonality condition.
   std::vector<std::vector<double>> s0;
-  if (mg_sliding())
+  if (cycles_slide())
     s0 = detail::restrict_sliding(sliding_, level, sampler, coarse, samplers_[l + 1], l);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
   // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
@@ -303,7 +346,7 @@ void Solver::v_cycle(int l) {
   for (size_t k = 0; k < coarse.u.size(); ++k)
     e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
-  if (mg_sliding()) detail::prolong_sliding(sliding_, s0, level, l);
+  if (cycles_slide()) detail::prolong_sliding(sliding_, s0, level, l);
   for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
 }
 
@@ -312,8 +355,7 @@ void Solver::v_cycle(int l) {
 // levels cannot carry the parametrization (the badly-parametrized sample: a speed that changes
 // 5x across the face, on 4 cells at the coarsest level; docs/method.md "Solvers").
 bool Solver::coarse_correction_overshot(double rel, double lowest) const {
-  return rel > kOvershootGrowth * lowest && !sliding_active_ && controlled_.empty() &&
-         levels_.size() > 2;
+  return rel > kOvershootGrowth * lowest && controlled_.empty() && levels_.size() > 2;
 }
 
 // The multigrid goes on with one level fewer (its sliding-side state too).
@@ -345,7 +387,7 @@ void Solver::hold_unreachable_sides() {
 void Solver::smooth(int l, int step) {
   // Sliding sides are relaxed on every level; after a stagnation or divergence of those cycles,
   // on every level but the coarsest, where they are then held (see run()).
-  const bool slides = mg_sliding() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held_);
+  const bool slides = cycles_slide() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held());
   if (opt_.line_relaxation) {
     detail::SlidingEnds ends{};
     if (slides)
@@ -353,7 +395,7 @@ void Solver::smooth(int l, int step) {
         ends[int(side.walk.side)] = {&side.curve, &side.level_s[l], &side.level_f[l],
                                      &side.level_gap[l]};
     detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0,
-                       slides && ends_in_lines_ ? &ends : nullptr);
+                       slides && ends_in_lines() ? &ends : nullptr);
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
@@ -364,14 +406,13 @@ void Solver::boundary_update(int iteration) {
   Level& fine = levels_[0];
   // Sliding costs a curve projection per side node: every cycle, or every 10th SOR sweep.
   // (In multigrid cycles the sides are unknowns of every level: v_cycle, relax_sliding.)
-  if (mg_sliding())
+  if (cycles_slide())
     for (SlidingSide& side : sliding_) side.s = side.level_s[0];
-  const bool legacy = opt_.solver == SolverKind::multigrid && sliding_legacy_;
-  if (!sliding_frozen_ && ((opt_.solver == SolverKind::sor && iteration % 10 == 0) || legacy)) {
+  if ((phase_ == Phase::sor && iteration % 10 == 0) || phase_ == Phase::fine_level_sliding) {
     if (!sliding_checked_) hold_unreachable_sides();
     for (SlidingSide& side : sliding_) detail::slide(side, fine);
   }
-  if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
+  if (!controlled_.empty() && (kind_ == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
       detail::update_orthogonal_control(side, fine, samplers_[0], opt_);
     detail::apply_controls(levels_, base_p_, base_q_, controlled_, opt_.boundary_decay);
@@ -415,7 +456,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // estimate a shorter window applies and the stop is reported as the rounding floor. The
   // estimate alone never stops the solver: it is a bound, the measured floors lie 10-20x below
   // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor now: 2.1e-9).
-  const bool multigrid = opt_.solver == SolverKind::multigrid;
+  const bool multigrid = kind_ == SolverKind::multigrid;
   if (iteration == 1 || rel < (multigrid ? kBestGainMultigrid : kBestGainSor) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
@@ -427,7 +468,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way
   // (sphere zone 257^2 all=orthogonal: 31, 17, 23, 15, 14, 5.9, 6.4, 12.7, 3.1 ...): a longer
   // window there.
-  const int mg_window = mg_sliding() ? 12 : 5;
+  const int mg_window = cycles_slide() ? 12 : 5;
   const bool near = near_floor || near_tolerance;
   const int window = multigrid ? (near ? 3 : mg_window) : (near ? 300 : 3000);
   // The boundary controls (dirichlet-orthogonal) move the target of the cycles until they settle
@@ -442,7 +483,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // low) are converging, not stagnating, even when they do not halve it: exhaust.stp face 4,
   // 21x401 all=orthogonal, 0.945 per cycle from 0.3 to 2.4e-4, was stopped there by the halving
   // rule, restarted from the slide start by the fallbacks and ended at 2e-2 after 5109 sweeps.
-  if (multigrid && mg_sliding() && steady_progress(result.history, mg_window)) return false;
+  if (multigrid && cycles_slide() && steady_progress(result.history, mg_window)) return false;
   if (iteration - best_iteration_ >= window) {
     result.stop = near ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
@@ -473,11 +514,24 @@ EllipticResult Solver::run() {
   EllipticResult result;
   result.levels = int(levels_.size());
   start_ = std::chrono::steady_clock::now();
+  const bool solved = start(result);
+  Phase phase = Phase::done;
+  if (!solved)
+    phase = opt_.solver == SolverKind::sor ? Phase::sor
+            : sliding_.empty()             ? Phase::multigrid
+                                           : Phase::interior_first;
+  while (phase != Phase::done) phase = run_phase(phase, result);
+  finish(result, solved);
+  write_grid(result);
+  return result;
+}
+
+// ||R_0|| and the caps; returns whether the start is solved already (result set).
+bool Solver::start(EllipticResult& result) {
   detail::ResidualNorms initial = fine_residual(true);
-  // A start that is harmonic already (residual at rounding) was "solved" before any side slid:
-  // a uniform (u,v) grid on a 45 deg parallelogram with all=orthogonal came back unchanged,
-  // 45 deg off. Sliding sides first slide once to the feet of the perpendiculars from the
-  // interior; if that moved them, the residual is taken afresh and the solve goes on.
+  // A start that is harmonic already (residual at rounding) would be "solved" before any side
+  // slid: sliding sides first slide once to the feet of the perpendiculars from the interior,
+  // and the residual is taken afresh.
   if (!sliding_.empty() && !(initial.residual > kRoundingFactor * initial.rounding)) {
     hold_unreachable_sides();
     for (SlidingSide& side : sliding_) {
@@ -487,8 +541,23 @@ EllipticResult Solver::run() {
     initial = fine_residual(true);
   }
   result.initial_residual = initial.residual;
-  const double r0 = initial.residual;
-  scale_over_r0_ = initial.scale / r0;
+  r0_ = initial.residual;
+  scale_over_r0_ = initial.scale / r0_;
+  set_caps();
+  // Solved to rounding already, or to the tolerance against the size of the equations' terms
+  // (a start whose ||R_0|| is tiny against its terms is not to be reduced by another tolerance).
+  const bool at_rounding = !(r0_ > kRoundingFactor * initial.rounding);
+  const bool solved = at_rounding || r0_ <= opt_.tolerance * initial.scale;
+  if (solved) {
+    result.stop = StopReason::converged;
+    result.at_rounding_floor = at_rounding;
+    result.rounding_floor = initial.rounding / r0_;
+    result.relative_residual = 0;
+  }
+  return solved;
+}
+
+void Solver::set_caps() {
   // Multigrid with boundary controls: by default enough cycles for the controls to settle
   // (controls_settled()) and 100 more.
   int settle = 0;
@@ -496,175 +565,215 @@ EllipticResult Solver::run() {
     settle = int(
         std::ceil(std::log(kControlSettled / opt_.boundary_relaxation) / std::log(kControlDecay)));
   // With sliding sides, 1000 cycles: those that keep a steady rate go on past 200
-  // (steady_progress; at 0.97 per cycle 1e-10 takes ~800), the others stagnate well before.
+  // (steady_progress()), the others stagnate well before.
   const int mg_cycles = sliding_.empty() ? 200 : 1000;
   // The cap counts every iteration, cycles and fallback sweeps alike (--max-iterations, or
   // kDefaultCap); the multigrid cycles among them are at most mg_cycles by default.
-  const int max_it = opt_.max_iterations > 0                ? opt_.max_iterations
-                     : opt_.solver == SolverKind::multigrid ? kDefaultCap
-                                                            : kDefaultSorCap;
-  const int mg_max =
-      opt_.max_iterations > 0 ? max_it : std::min(max_it, std::max(mg_cycles, settle + 100));
-  // Already solved to rounding (e.g. --control initial on its own grid with no smoothing), or to
-  // the tolerance against the size of the equations' terms: a start that solves the system to
-  // 3e-11 of its terms (--control initial on a two-pole sphere face, cone_sphere_catia.stp face
-  // 11, whose TFI solves it but for the nodes on the equator's knot line) is not to be reduced by
-  // another 1e-10: the sweeps only wandered at that level (x1.2..x6 per cycle, then "diverged").
-  const bool at_rounding = !(r0 > kRoundingFactor * initial.rounding);
-  const bool solved = at_rounding || r0 <= opt_.tolerance * initial.scale;
-  if (solved) {
-    result.stop = StopReason::converged;
-    result.at_rounding_floor = at_rounding;
-    result.rounding_floor = initial.rounding / r0;
-    result.relative_residual = 0;
-  } else if (opt_.solver == SolverKind::multigrid) {
-    result.stop = StopReason::max_iterations;
-    const std::vector<detail::DoubleDouble> start_u = levels_[0].u, start_v = levels_[0].v;
-    double lowest = HUGE_VAL; // the lowest residual since the start or the last level dropped
-    for (int it = 1; it <= mg_max; ++it) {
-      v_cycle(0);
-      boundary_update(it);
-      // Boundary nodes that slid changed the metric of their neighbours' stencils only through
-      // (u,v) differences, so the cached metric stays valid for them.
-      const detail::ResidualNorms norms = checked_residual(r0);
-      const bool stop = record(it, norms.residual / r0, norms.rounding / r0, result);
-      if (coarse_correction_overshot(norms.residual / r0, lowest) && drop_coarsest_level()) {
-        levels_[0].u = start_u, levels_[0].v = start_v;
-        lowest = HUGE_VAL, best_ = HUGE_VAL, best_iteration_ = it;
-        result.stop = StopReason::max_iterations;
-        result.levels = int(levels_.size());
-        continue;
-      }
-      lowest = std::min(lowest, norms.residual / r0);
-      if (!sliding_active_ && !sliding_.empty() && result.stop != StopReason::diverged) {
-        // Never stop before the sides slid.
-        if (norms.residual / r0 < kSlideStart || it >= kSlideDelay) {
-          hold_unreachable_sides();
-          sliding_active_ = true;
-          slide_iteration_ = it;
-          best_ = HUGE_VAL, best_iteration_ = it; // the residual jumps when the sides move
-          slide_start_u_ = levels_[0].u, slide_start_v_ = levels_[0].v;
-          slide_start_s_.clear();
-          for (const SlidingSide& side : sliding_) slide_start_s_.push_back(side.level_s[0]);
-        }
-        result.stop = StopReason::max_iterations;
-        continue;
-      }
-      if (mg_sliding()) {
-        const double rel = norms.residual / r0;
-        if (it > slide_iteration_ + 1 && rel > 2.0 * previous_rel_) oscillated_ = true;
-        previous_rel_ = rel;
-      }
-      if (stop && mg_sliding() &&
-          (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
-        // First fallback: the sides held on the coarsest level (Dirichlet for its correction).
-        // Relaxed there, its hundreds of sweeps solve the coupled side-interior problem of a grid
-        // too coarse for it, and at 513^2 (sphere zone, all=orthogonal) the correction overshot
-        // in a two-cycle oscillation (25, 6.7, 24, 6.2, ...: stagnated); held there, it dies out
-        // in ~30 cycles and the cycles converge at ~0.7 (98 cycles in all). Held from the start
-        // it costs cycles on smaller grids (65^2: 60 instead of 44; 257^2: 78 instead of 69).
-        // Second fallback: fine-level sliding once per cycle (slow, then SOR).
-        // Only after an oscillation (a cycle that more than doubled the residual): a slow
-        // monotone stagnation (rocket patch 2, 61x41: 0.96 per cycle) goes to the second
-        // fallback directly.
-        // Before the second fallback, the side nodes leave the line solve (the point step of
-        // the sides alone, as before issue 17): on wing_c172 faces 5 and 6 (41x31) the cycles
-        // with them in it stood still at 2.6e-4 from cycle 20, without it they converge at 0.89.
-        if (!coarsest_held_ && oscillated_ && levels_.size() >= 2)
-          coarsest_held_ = true;
-        else if (ends_in_lines_)
-          ends_in_lines_ = false;
-        else
-          sliding_legacy_ = true;
-        // Back to where the sides started sliding only after an oscillation or a divergence; a
-        // monotone stagnation goes on from its grid, the best so far. Restarted, rocket patch 2
-        // 61x41 took 9460 iterations to stagnate at 1.6e-6 (3.9 s), exhaust.stp face 4 21x401
-        // threw away 6e-5 and ended at 2.4e-2; going on: converged in 273 (0.6 s), and 2.4e-5.
-        if (oscillated_ || result.stop == StopReason::diverged) {
-          levels_[0].u = slide_start_u_, levels_[0].v = slide_start_v_;
-          for (size_t q = 0; q < sliding_.size(); ++q)
-            sliding_[q].s = sliding_[q].level_s[0] = slide_start_s_[q];
-        }
-        best_ = HUGE_VAL, best_iteration_ = it;
-        result.stop = StopReason::max_iterations;
-        continue;
-      }
-      if (stop) break;
-    }
+  max_it_ = opt_.max_iterations > 0                ? opt_.max_iterations
+            : opt_.solver == SolverKind::multigrid ? kDefaultCap
+                                                   : kDefaultSorCap;
+  mg_max_ =
+      opt_.max_iterations > 0 ? max_it_ : std::min(max_it_, std::max(mg_cycles, settle + 100));
+}
+
+Phase Solver::run_phase(Phase phase, EllipticResult& result) {
+  phase_ = phase;
+  kind_ = phase == Phase::sor ? SolverKind::sor : SolverKind::multigrid;
+  PhaseEnd end = PhaseEnd::stopped;
+  switch (phase) {
+  case Phase::multigrid:
+  case Phase::interior_first:
+    end = cycles_before_sliding(result);
+    break;
+  case Phase::sliding:
+  case Phase::coarsest_held:
+  case Phase::ends_out_of_lines:
+  case Phase::ends_out_coarsest_held:
+  case Phase::fine_level_sliding:
+    end = sliding_cycles(result);
+    break;
+  case Phase::sor:
+    end = sor_sweeps(result);
+    break;
+  case Phase::frozen_sides:
+    end = frozen_sides_cycles(result);
+    break;
+  case Phase::done:
+    break;
   }
-  // Multigrid with a point smoother loses its rate where cells are very anisotropic (beside a
-  // pole or apex, where the circumferential spacing vanishes): when it stagnates, SOR takes over
-  // from where it stopped (measured: sphere cap 33^2, 0.95 per cycle vs 150 SOR sweeps).
-  // Not after cycles that never got the residual below a tenth of its start (turbine.stp face 14,
-  // 41x31: oscillating at 1..18; SOR went on for 3000 sweeps to the same end): no smoother fixes
-  // that, elliptic_smooth's second run with averaged Beltramians does.
-  if (opt_.solver == SolverKind::multigrid && result.stop == StopReason::stagnated &&
+  return next_phase(phase, end, result);
+}
+
+// The transitions between phases, all of them.
+Phase Solver::next_phase(Phase finished, PhaseEnd end, EllipticResult& result) {
+  if (end == PhaseEnd::sides_released) return Phase::sliding;
+  if (end == PhaseEnd::sliding_stalled) {
+    // Fallback (1) only after an oscillation: a monotone stagnation goes to (2) directly.
+    const bool held = coarsest_held(), in_lines = ends_in_lines();
+    if (!held && slide_start_.oscillated && levels_.size() >= 2)
+      return in_lines ? Phase::coarsest_held : Phase::ends_out_coarsest_held;
+    if (in_lines) return held ? Phase::ends_out_coarsest_held : Phase::ends_out_of_lines;
+    return Phase::fine_level_sliding;
+  }
+  // Stagnated cycles: SOR takes over from where they stopped (a point smoother loses its rate
+  // beside a pole). Not after cycles that never got the residual below a tenth of its start with
+  // pointwise Beltramians and no sliding side: no smoother fixes those, elliptic_smooth's second
+  // run with averaged Beltramians does.
+  if (finished != Phase::sor && finished != Phase::frozen_sides &&
+      result.stop == StopReason::stagnated &&
       !(opt_.average_beltramians == false && sliding_.empty() && best_ >= 0.1)) {
     result.sor_fallback = true;
     best_iteration_ = result.iterations;
-    opt_.solver = SolverKind::sor;
+    return Phase::sor;
   }
-  if (opt_.solver == SolverKind::sor && !solved && result.stop != StopReason::converged &&
-      result.stop != StopReason::diverged) {
-    const int n = std::max(grid_.ni, grid_.nj);
-    detail::SweepSettings sor = sweep_;
-    sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
-                                           : opt_.sor_omega;
-    const int first = result.iterations + 1;
-    // A fallback gets what remains of the cap (it counts against it), and never leaves the
-    // residual above where it took over: then the grid it started from is kept.
-    const Kept kept = keep(result, r0);
-    for (int it = first; it <= max_it; ++it) {
-      const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
-      boundary_update(it);
-      if (record(it, std::sqrt(seen.first) / r0, std::sqrt(seen.second) / r0, result)) break;
+  // Sliding sides leave a noise floor (each slide moves the side nodes by the projection's own
+  // tolerance): a stagnation below 1e-6 is finished with the sides frozen. Higher up the grid is
+  // still far from orthogonal sides, and freezing it there would lose orthogonality.
+  if (finished != Phase::frozen_sides && result.stop == StopReason::stagnated &&
+      !sliding_.empty() && result.relative_residual < 1e-6)
+    return Phase::frozen_sides;
+  return Phase::done;
+}
+
+// One multigrid cycle, its boundary update and its record; rel = the relative residual. Returns
+// record()'s verdict. (Boundary nodes that slid changed their neighbours' stencils only through
+// (u,v) differences, so the cached metric stays valid for them.)
+bool Solver::cycle(int iteration, EllipticResult& result, double& rel) {
+  v_cycle(0);
+  boundary_update(iteration);
+  const detail::ResidualNorms norms = checked_residual(r0_);
+  rel = norms.residual / r0_;
+  return record(iteration, norms.residual / r0_, norms.rounding / r0_, result);
+}
+
+// Phases multigrid and interior_first: a cycle whose coarse correction overshoots drops the
+// coarsest level and starts again from the initial grid.
+PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
+  result.stop = StopReason::max_iterations;
+  const std::vector<detail::DoubleDouble> start_u = levels_[0].u, start_v = levels_[0].v;
+  double lowest = HUGE_VAL; // the lowest residual since the start or the last level dropped
+  for (int it = result.iterations + 1; it <= mg_max_; ++it) {
+    double rel = 0;
+    const bool stop = cycle(it, result, rel);
+    if (coarse_correction_overshot(rel, lowest) && drop_coarsest_level()) {
+      levels_[0].u = start_u, levels_[0].v = start_v;
+      lowest = HUGE_VAL, best_ = HUGE_VAL, best_iteration_ = it;
+      result.stop = StopReason::max_iterations;
+      result.levels = int(levels_.size());
+      continue;
     }
-    if (result.sor_fallback) restore_if_worse(kept, result, r0);
+    lowest = std::min(lowest, rel);
+    if (phase_ == Phase::interior_first && result.stop != StopReason::diverged) {
+      // Never stop before the sides slid.
+      result.stop = StopReason::max_iterations;
+      if (rel < kSlideStart || it >= kSlideDelay) {
+        release_sides(it);
+        return PhaseEnd::sides_released;
+      }
+      continue;
+    }
+    if (stop) break;
   }
-  // Sliding sides leave a noise floor: each slide moves the side nodes by the projection's own
-  // tolerance and the residual bounces at ~1e-8 (rocket patch 2, 61x41: 2.5e-9 at sweep 3000,
-  // 1e-8..3e-8 from then on, "stagnated" after 8260). When that happens, the sides stay where
-  // they slid (their orthogonality is that of the stagnated grid) and the interior is solved for
-  // that boundary by multigrid cycles, which converge in tens of cycles on a fixed boundary.
-  // Only at such a floor (below 1e-6): a grid stagnated higher (blade 65x33: 2e-4) is still far
-  // from its orthogonal sides, and finishing it with them frozen loses orthogonality.
-  if (result.stop == StopReason::stagnated && !sliding_.empty() && !solved &&
-      result.relative_residual < 1e-6) {
-    sliding_frozen_ = true;
-    opt_.solver = SolverKind::multigrid;
-    const int first = result.iterations + 1, last = std::min(max_it, result.iterations + 200);
-    best_ = HUGE_VAL, best_iteration_ = result.iterations;
-    // If the cycles end above where the sweeps left the grid, the sweeps' grid is kept.
-    const std::vector<detail::DoubleDouble> u_kept = levels_[0].u, v_kept = levels_[0].v;
-    const double rel_kept = fine_residual(true).residual / r0;
-    for (int it = first; it <= last; ++it) {
-      v_cycle(0);
-      const detail::ResidualNorms norms = checked_residual(r0);
-      if (record(it, norms.residual / r0, norms.rounding / r0, result)) break;
+  return PhaseEnd::stopped;
+}
+
+// The sides start sliding once the interior has converged for the initial sides: the side nodes
+// then follow an interior that is right, not a TFI one.
+void Solver::release_sides(int iteration) {
+  hold_unreachable_sides();
+  best_ = HUGE_VAL, best_iteration_ = iteration; // the residual jumps when the sides move
+  slide_start_.iteration = iteration;
+  slide_start_.u = levels_[0].u, slide_start_.v = levels_[0].v;
+  slide_start_.s.clear();
+  for (const SlidingSide& side : sliding_) slide_start_.s.push_back(side.level_s[0]);
+}
+
+// Phases sliding to fine_level_sliding. A stagnation or divergence of cycles whose sides slide
+// goes to the next fallback: back to where the sides started sliding after an oscillation or a
+// divergence; a monotone stagnation goes on from its grid, the best so far.
+PhaseEnd Solver::sliding_cycles(EllipticResult& result) {
+  for (int it = result.iterations + 1; it <= mg_max_; ++it) {
+    double rel = 0;
+    const bool stop = cycle(it, result, rel);
+    if (!cycles_slide()) {
+      if (stop) break;
+      continue;
     }
-    if (result.stop != StopReason::converged && result.stop != StopReason::diverged)
-      result.stop = StopReason::stagnated;
-    if (result.stop != StopReason::converged && !(fine_residual(true).residual / r0 <= rel_kept)) {
-      levels_[0].u = u_kept, levels_[0].v = v_kept;
-      result.stop = StopReason::stagnated;
+    if (it > slide_start_.iteration + 1 && rel > 2.0 * slide_start_.previous_rel)
+      slide_start_.oscillated = true;
+    slide_start_.previous_rel = rel;
+    if (stop && (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
+      if (slide_start_.oscillated || result.stop == StopReason::diverged) {
+        levels_[0].u = slide_start_.u, levels_[0].v = slide_start_.v;
+        for (size_t q = 0; q < sliding_.size(); ++q)
+          sliding_[q].s = sliding_[q].level_s[0] = slide_start_.s[q];
+      }
+      best_ = HUGE_VAL, best_iteration_ = it;
+      result.stop = StopReason::max_iterations;
+      return PhaseEnd::sliding_stalled;
     }
+    if (stop) break;
   }
+  return PhaseEnd::stopped;
+}
+
+// SOR sweeps, within what remains of the cap. As a fallback it never leaves the residual above
+// where it took over: then the grid it started from is kept.
+PhaseEnd Solver::sor_sweeps(EllipticResult& result) {
+  const int n = std::max(grid_.ni, grid_.nj);
+  detail::SweepSettings sor = sweep_;
+  sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
+                                         : opt_.sor_omega;
+  const int first = result.iterations + 1;
+  const Kept kept = keep(result, r0_);
+  for (int it = first; it <= max_it_; ++it) {
+    const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
+    boundary_update(it);
+    if (record(it, std::sqrt(seen.first) / r0_, std::sqrt(seen.second) / r0_, result)) break;
+  }
+  if (result.sor_fallback) restore_if_worse(kept, result, r0_);
+  return PhaseEnd::stopped;
+}
+
+// Up to 200 cycles for the interior with the sliding sides where they are (they converge in tens
+// on a fixed boundary). If they end above where the sweeps left the grid, that grid is kept.
+PhaseEnd Solver::frozen_sides_cycles(EllipticResult& result) {
+  const int first = result.iterations + 1, last = std::min(max_it_, result.iterations + 200);
+  best_ = HUGE_VAL, best_iteration_ = result.iterations;
+  const std::vector<detail::DoubleDouble> u_kept = levels_[0].u, v_kept = levels_[0].v;
+  const double rel_kept = fine_residual(true).residual / r0_;
+  for (int it = first; it <= last; ++it) {
+    v_cycle(0);
+    const detail::ResidualNorms norms = checked_residual(r0_);
+    if (record(it, norms.residual / r0_, norms.rounding / r0_, result)) break;
+  }
+  if (result.stop != StopReason::converged && result.stop != StopReason::diverged)
+    result.stop = StopReason::stagnated;
+  if (result.stop != StopReason::converged && !(fine_residual(true).residual / r0_ <= rel_kept)) {
+    levels_[0].u = u_kept, levels_[0].v = v_kept;
+    result.stop = StopReason::stagnated;
+  }
+  return PhaseEnd::stopped;
+}
+
+void Solver::finish(EllipticResult& result, bool solved) {
   // The reported residual is the true one (fresh surface evaluations).
   if (!solved && result.stop != StopReason::diverged) {
     const detail::ResidualNorms last = fine_residual(true);
-    result.relative_residual = last.residual / r0;
-    result.rounding_floor = last.rounding / r0;
+    result.relative_residual = last.residual / r0_;
+    result.rounding_floor = last.rounding / r0_;
   }
-  if (result.iterations >= std::min(max_it, opt_.solver == SolverKind::sor ? max_it : mg_max) &&
+  if (result.iterations >= std::min(max_it_, kind_ == SolverKind::sor ? max_it_ : mg_max_) &&
       result.stop != StopReason::converged && result.stop != StopReason::diverged &&
       result.stop != StopReason::stagnated)
     result.stop = StopReason::max_iterations;
-  // A run that ends with the residual above where it started has diverged, whatever stopped it
-  // (fuselage_bare.stp face 1 ended "stagnated" at 1.3e4 x its start).
+  // A run that ends with the residual above where it started has diverged, whatever stopped it.
   if (result.stop != StopReason::converged && !(result.relative_residual < 1.0))
     result.stop = StopReason::diverged;
+}
 
-  // The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+// The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
   result.grid = grid_;
   io::Grid& g = result.grid;
@@ -692,7 +801,6 @@ EllipticResult Solver::run() {
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
   result.fold = find_folded_cell(patch_.surface, g);
-  return result;
 }
 
 } // namespace
