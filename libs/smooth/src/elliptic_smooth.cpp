@@ -63,14 +63,17 @@ using detail::Level;
 // already (the initial check); a stagnation within kFloorFactor x the estimate is reported as
 // the rounding floor (StopReason::rounding_floor).
 constexpr double kRoundingFactor = 0.1, kFloorFactor = 3.0;
-// A stagnation within this factor of the tolerance is convergence (Autzen ground 81x81: the
-// cycles stalled at 1.4e-10 for a tolerance of 1e-10, and the SOR fallback that followed ran 3000
-// sweeps to 6.7e-10).
+// A stagnation within this factor of the tolerance is convergence (a stall just above it is not
+// worth a fallback's thousands of sweeps).
 constexpr double kToleranceFactor = 10.0;
 // Default caps on the iterations of a run, fallbacks included: multigrid (of which at most 200
-// cycles, 1000 with sliding sides, the rest SOR sweeps after a stagnation; a two-pole sphere face,
-// cone_sphere_catia.stp face 11 at 41x31, needs ~3000 of them) and SOR alone.
+// cycles, 1000 with sliding sides, the rest SOR sweeps after a stagnation) and SOR alone.
 constexpr int kDefaultCap = 20000, kDefaultSorCap = 100000;
+int iteration_cap(const EllipticOptions& opt) {
+  return opt.max_iterations > 0                ? opt.max_iterations
+         : opt.solver == SolverKind::multigrid ? kDefaultCap
+                                               : kDefaultSorCap;
+}
 // A residual this many times the initial one (or not finite) is divergence.
 constexpr double kDivergedGrowth = 1e6;
 // A multigrid cycle that multiplies the lowest residual so far by more than this drops the
@@ -82,6 +85,8 @@ constexpr double kBestGainMultigrid = 0.5, kBestGainSor = 0.99;
 // Steady progress over a window of cycles: the last residual at most this fraction of the one a
 // window before (0.97 per cycle over 12 cycles).
 constexpr double kSteadyGain = 0.7;
+// Sliding sides start sliding when the relative residual is below kSlideStart, or after
+// kSlideDelay cycles (release_sides()).
 constexpr double kSlideStart = 1e-3;
 constexpr int kSlideDelay = 10;
 using detail::kControlDecay;
@@ -243,28 +248,23 @@ void Solver::setup() {
                                                 opt_.control_smoothing_passes, averaged);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
-  // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place.
-  // A harmonic coordinate cannot take a value at a single point (a point has zero capacity):
-  // with the pole as the only condition on the index across it, the rows drifted into the pole
-  // without end (sphere octant 61x41: the row next to the pole at v = 2e-8 after 11000 sweeps,
-  // then a "fold" of cells of size 1e-6; rocket nose: diverged). With the ring held, the problem
-  // is well posed (on a sphere the rows then space geometrically towards the ring).
+  // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place: a
+  // harmonic coordinate cannot take a value at a single point (a point has zero capacity), and
+  // with the pole as the only condition across it the rows drift into the pole.
   hold_rings_beside_poles(fine, cond);
   levels_.push_back(std::move(fine));
   if (opt_.solver == SolverKind::multigrid)
     while (detail::can_coarsen(levels_.back()))
       levels_.push_back(detail::coarsen_structure(levels_.back()));
   // The coarse levels hold their ring beside a degenerate side too (their correction there is
-  // 0): the fine ring held is not on them, and their own ring beside the pole drifted into it
-  // (rocket nose 61x41: residual x300 after one cycle with line sweeps).
+  // 0): the fine ring held is not on them, and their own would drift into the pole.
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
   // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
-  // with point sweeps. Measured on the sphere zone 257^2: 13 cycles of 2 line sweeps, 11 of 3
-  // point sweeps, 9 of 4 line sweeps (both directions twice) for the same 1e-10.
+  // with point sweeps: the cheapest to a given residual (docs/method.md "Solvers").
   if (opt_.line_relaxation) pre_sweeps_ = 1, post_sweeps_ = 1;
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
@@ -454,35 +454,29 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // Stagnation: no halving of the best residual in `window` multigrid cycles (a healthy cycle
   // divides it by ~10), or no 1% gain in 3000 SOR sweeps. Within kFloorFactor of the rounding
   // estimate a shorter window applies and the stop is reported as the rounding floor. The
-  // estimate alone never stops the solver: it is a bound, the measured floors lie 10-20x below
-  // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor now: 2.1e-9).
+  // estimate alone never stops the solver: it is a bound, the measured floors lie well below it.
   const bool multigrid = kind_ == SolverKind::multigrid;
   if (iteration == 1 || rel < (multigrid ? kBestGainMultigrid : kBestGainSor) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
   // Near the tolerance: within 10x of it, against ||R_0|| or against the size of the terms,
-  // whichever is larger (a start that nearly solves the system has a small ||R_0||: Autzen ground
-  // 81x81 with the initial grid's controls, ||R_0|| = 0.04 x its terms, stalled at 1.7e-9 of it).
+  // whichever is larger (a start that nearly solves the system has a small ||R_0||, and the
+  // relative residual then measures noise).
   const bool near_tolerance =
       rel <= kToleranceFactor * opt_.tolerance * std::max(1.0, scale_over_r0_);
-  // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way
-  // (sphere zone 257^2 all=orthogonal: 31, 17, 23, 15, 14, 5.9, 6.4, 12.7, 3.1 ...): a longer
-  // window there.
+  // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way:
+  // a longer window there.
   const int mg_window = cycles_slide() ? 12 : 5;
   const bool near = near_floor || near_tolerance;
   const int window = multigrid ? (near ? 3 : mg_window) : (near ? 300 : 3000);
   // The boundary controls (dirichlet-orthogonal) move the target of the cycles until they settle
-  // (~800 updates, one per cycle): the cycles stagnated on that moving problem and SOR finished it
-  // (33x33 plane: 7850 iterations; concave-convex 61x41: 8016, 7.1 s). Now the cycles go on until
-  // the controls have settled, and converge with them (799 and 800 cycles, 3.0 s for the latter).
+  // (~800 updates, one per cycle): no stagnation is called on that moving problem.
   if (multigrid && !controls_settled()) {
     best_ = rel, best_iteration_ = iteration;
     return false;
   }
   // Cycles with sliding sides that keep a steady rate (at least 30% over the window, at a new
-  // low) are converging, not stagnating, even when they do not halve it: exhaust.stp face 4,
-  // 21x401 all=orthogonal, 0.945 per cycle from 0.3 to 2.4e-4, was stopped there by the halving
-  // rule, restarted from the slide start by the fallbacks and ended at 2e-2 after 5109 sweeps.
+  // low) are converging, not stagnating, even when they do not halve it.
   if (multigrid && cycles_slide() && steady_progress(result.history, mg_window)) return false;
   if (iteration - best_iteration_ >= window) {
     result.stop = near ? StopReason::converged : StopReason::stagnated;
@@ -569,9 +563,7 @@ void Solver::set_caps() {
   const int mg_cycles = sliding_.empty() ? 200 : 1000;
   // The cap counts every iteration, cycles and fallback sweeps alike (--max-iterations, or
   // kDefaultCap); the multigrid cycles among them are at most mg_cycles by default.
-  max_it_ = opt_.max_iterations > 0                ? opt_.max_iterations
-            : opt_.solver == SolverKind::multigrid ? kDefaultCap
-                                                   : kDefaultSorCap;
+  max_it_ = iteration_cap(opt_);
   mg_max_ =
       opt_.max_iterations > 0 ? max_it_ : std::min(max_it_, std::max(mg_cycles, settle + 100));
 }
@@ -823,13 +815,10 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                       "u or v is not finite");
   Solver solver(patch, initial, options);
   EllipticResult result = solver.run();
-  // A parametrization that varies at the scale of the cells (turbine.stp face 14 at 41x31: |S_v|
-  // 1.0 -> 2.7 -> 1.5 within 3 cells, the Beltramians changing sign every 1-2 cells) leaves the
-  // lagged iteration without a stable fixed point with pointwise Beltramians: a run that did not
-  // converge is done again with them averaged over the cells. The retry counts against the cap.
-  const int cap = options.max_iterations > 0                ? options.max_iterations
-                  : options.solver == SolverKind::multigrid ? kDefaultCap
-                                                            : kDefaultSorCap;
+  // A parametrization that varies at the scale of the cells leaves the lagged iteration without
+  // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
+  // with them averaged over the cells. The retry counts against the cap.
+  const int cap = iteration_cap(options);
   if (result.stop != StopReason::converged && !options.average_beltramians &&
       result.iterations < cap) {
     EllipticOptions retry = options;
