@@ -9,22 +9,6 @@
 
 namespace sg::smooth {
 
-const char* side_condition_name(SideCondition c) {
-  switch (c) {
-  case SideCondition::dirichlet:
-    return "dirichlet";
-  case SideCondition::orthogonal:
-    return "orthogonal";
-  case SideCondition::dirichlet_orthogonal:
-    return "dirichlet-orthogonal";
-  case SideCondition::periodic:
-    return "periodic";
-  case SideCondition::degenerate:
-    return "degenerate";
-  }
-  return "?";
-}
-
 BoundaryConditions parse_boundary_conditions(const std::string& text) {
   BoundaryConditions bc{};
   std::stringstream items(text);

@@ -53,10 +53,6 @@ nurbs::SurfaceDerivatives SurfaceSampler::derivatives(double u, double v,
   return evaluator->evaluate(u, v, hint);
 }
 
-SurfaceMetric SurfaceSampler::metric(double u, double v, nurbs::SpanHint& hint) const noexcept {
-  return surface_metric(derivatives(u, v, hint));
-}
-
 SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil& s,
                                           nurbs::SpanHint& hint) const noexcept {
   const nurbs::SurfaceDerivatives d = derivatives(u, v, hint);

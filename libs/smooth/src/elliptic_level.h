@@ -30,15 +30,10 @@ struct SurfaceSampler {
   double off_i_u = 0, off_i_v = 0, off_j_u = 0, off_j_v = 0;
 
   void to_domain(double& u, double& v) const noexcept;
-  SurfaceMetric metric(double u, double v, nurbs::SpanHint& hint) const noexcept;
   nurbs::SurfaceDerivatives derivatives(double u, double v, nurbs::SpanHint& hint) const noexcept;
   nurbs::SurfaceDerivatives derivatives(double u, double v) const noexcept {
     nurbs::SpanHint hint;
     return derivatives(u, v, hint);
-  }
-  SurfaceMetric metric(double u, double v) const noexcept {
-    nurbs::SpanHint hint;
-    return metric(u, v, hint);
   }
   // C1 knot lines and seams (surface_metric.h): a node whose stencil straddles one gets its
   // Beltramians corrected by their jump there (empty: pointwise everywhere).

@@ -191,7 +191,7 @@ private:
     std::vector<std::vector<double>> s;
     double relative_residual = 0;
   };
-  Kept keep(const EllipticResult& result, double r0);
+  Kept keep(double r0);
   void restore_if_worse(const Kept& kept, EllipticResult& result, double r0);
 
   const io::Patch& patch_;
@@ -487,7 +487,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   return false;
 }
 
-Solver::Kept Solver::keep(const EllipticResult&, double r0) {
+Solver::Kept Solver::keep(double r0) {
   Kept k{levels_[0].u, levels_[0].v, {}, fine_residual(true).residual / r0};
   for (const SlidingSide& side : sliding_) k.s.push_back(side.s);
   return k;
@@ -717,7 +717,7 @@ PhaseEnd Solver::sor_sweeps(EllipticResult& result) {
   sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
                                          : opt_.sor_omega;
   const int first = result.iterations + 1;
-  const Kept kept = keep(result, r0_);
+  const Kept kept = keep(r0_);
   for (int it = first; it <= max_it_; ++it) {
     const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
     boundary_update(it);

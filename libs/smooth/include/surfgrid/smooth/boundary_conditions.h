@@ -36,7 +36,6 @@ struct SideBoundary {
 using BoundaryConditions = std::array<SideBoundary, 4>; // indexed by io::Side
 
 BoundaryConditions parse_boundary_conditions(const std::string& text);
-const char* side_condition_name(SideCondition condition);
 
 std::vector<io::Side> hold_shared_sides(const io::Grid& grid, BoundaryConditions& conditions);
 void keep_shared_nodes(const io::Grid& input, io::Grid& output);
