@@ -53,9 +53,8 @@ std::vector<double> line_control(const std::vector<Vec3>& pts, bool closed) {
 
 // The nodes whose stencil straddles a C0 knot line of the surface (knot_lines_of_continuity):
 // their controls hold what the pointwise Beltramians miss there (the line's delta functions),
-// a spike that must stay where it is. fuselage_bare.stp face 5 (41x31, tanh sides, |S_u| jumps
-// at u = 1): one 1-2-1 pass that spread the spike to the neighbouring columns took the smoothed
-// grid from max skew 0.17 to 0.90.
+// a spike that must stay where it is (spread to the neighbouring columns by a 1-2-1 pass, it
+// skews the smoothed grid: docs/method.md "Control functions").
 std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch, const detail::Level& l) {
   std::vector<std::uint8_t> mask(size_t(l.ni) * l.nj, 0);
   const detail::SurfaceSampler sampler = detail::make_sampler(patch, l, false);
@@ -223,8 +222,8 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     }
     // Beside a pole the sides' distributions say nothing about the rings' spacing (the harmonic
     // index there goes as log r, Thomas-Middlecoff interpolates between a side and a point): on a
-    // face with a degenerate side the blend is the initial grid's controls alone (measured:
-    // s1_revolutions face 65 with tanh sides, max skew 0.297 -> 0.381 blended, 0.296 initial).
+    // face with a degenerate side the blend is the initial grid's controls alone (docs/method.md
+    // "Control functions: the default").
     bool pole = false;
     for (int side = 0; side < 4; ++side)
       pole = pole || detail::side_is_degenerate(grid, io::Side(side));
