@@ -1,5 +1,6 @@
-// elliptic_smooth: the entry of sg-smooth (see elliptic_smooth.h). Set-up, boundary treatment
-// and the two solver loops; the sweeps themselves are in elliptic_level.cpp.
+// elliptic_smooth: the entry of sg-smooth (see elliptic_smooth.h). Set-up, the multigrid cycle
+// and the phases of a run (Phase, Solver::next_phase); the sweeps are in elliptic_level.cpp, the
+// sliding sides in sliding_sides.cpp, the boundary controls in orthogonal_controls.cpp.
 #include "surfgrid/smooth/elliptic_smooth.h"
 
 #include "surfgrid/core/numbers.h"
