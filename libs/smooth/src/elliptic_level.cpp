@@ -2,6 +2,10 @@
 // backed by bench/smooth.
 #include "elliptic_level.h"
 
+#include "node_kernel.h"
+#include "sliding_sides.h"
+#include "tridiagonal.h"
+
 #include "surfgrid/nurbs/evaluate.h"
 
 #include <algorithm>
@@ -11,19 +15,6 @@
 #include <thread>
 
 namespace sg::smooth::detail {
-
-namespace {
-// An active node never steps onto or past the parameter domain's bound: it goes at most half way
-// there. A bound can be a singular line (the pole of a sphere, the apex of a cone: J̄ = 0, the
-// Beltramians are not finite there), so a node clamped onto it turned the next residual into
-// NaN (rocket nose, 61x41, iteration 5).
-inline DoubleDouble step_within(const DoubleDouble& old_x, const DoubleDouble& new_x, double lo,
-                                double hi) noexcept {
-  if (new_x.hi > hi) return old_x.hi < hi ? old_x + 0.5 * (hi - old_x.hi) : old_x;
-  if (new_x.hi < lo) return old_x.hi > lo ? old_x + (-0.5 * (old_x.hi - lo)) : old_x;
-  return new_x;
-}
-} // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Surface sampler
@@ -60,10 +51,6 @@ nurbs::SurfaceDerivatives SurfaceSampler::derivatives(double u, double v,
                                                       nurbs::SpanHint& hint) const noexcept {
   to_domain(u, v);
   return evaluator->evaluate(u, v, hint);
-}
-
-SurfaceMetric SurfaceSampler::metric(double u, double v, nurbs::SpanHint& hint) const noexcept {
-  return surface_metric(derivatives(u, v, hint));
 }
 
 SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil& s,
@@ -206,10 +193,9 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
 }
 
 namespace {
-// Worker threads kept between calls: starting a std::thread per chunk cost ~20-50 us, ~28 starts
-// per multigrid cycle with 2 threads (two parities per line sweep and the residual passes on every
-// level of 33^2 and up): ~10-20% of a 65^2 solve. One pool per calling thread (thread_local), so
-// that solvers on different threads never share one; joined when that thread ends.
+// Worker threads kept between calls (starting threads per chunk was 10-20% of a small solve). One
+// pool per calling thread (thread_local), so that solvers on different threads never share one;
+// joined when that thread ends.
 class ChunkPool {
 public:
   ~ChunkPool() {
@@ -286,11 +272,7 @@ namespace {
 inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, int i,
                        int j, nurbs::SpanHint& hint, NodeResidual* seen = nullptr) {
   const int k = level.index(i, j);
-  NodeStencil s;
-  level.gather(i, j, s);
-  const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-  level.metric[k] = m;
-  const NodeResidual r = elliptic_residual(s, m, level.p[k], level.q[k], st.beltrami_scale);
+  const NodeResidual r = node_residual(level, sampler, st.beltrami_scale, i, j, true, hint);
   const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
   if (seen) {
     *seen = r;
@@ -305,14 +287,6 @@ inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepS
   level.set(i, j, u_new, v_new);
 }
 
-// Rows that are updated: the mirror row of a grid periodic in j is not.
-int last_row(const Level& level) {
-  return level.periodic_j ? level.nj - 2 : level.nj - 1;
-}
-int last_column(const Level& level) {
-  return level.periodic_i ? level.ni - 2 : level.ni - 1;
-}
-
 } // namespace
 
 void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st) {
@@ -322,174 +296,29 @@ void colour_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettin
   const int threads = odd_period_j ? 1 : st.threads;
   for (int colour = 0; colour < 4; ++colour) {
     const int ci = colour % 2, cj = colour / 2;
-    const int rows = (last_row(level) - cj) / 2 + 1;
+    const int rows = (level.last_row() - cj) / 2 + 1;
     for_chunks(rows, threads, [&](int rb, int re) {
       for (int r = rb; r < re; ++r) {
         const int j = cj + 2 * r;
         nurbs::SpanHint hint;
-        for (int i = ci; i <= last_column(level); i += 2)
+        for (int i = ci; i <= level.last_column(); i += 2)
           if (level.role[level.index(i, j)] == active) relax_node(level, sampler, st, i, j, hint);
       }
     });
   }
 }
 
-Orthogonality side_orthogonality(const grid::SideCurve& curve, const SurfaceSampler& sampler,
-                                 double s, double u1, double v1) {
-  Orthogonality o;
-  o.p = curve.at(s);
-  const nurbs::SurfaceDerivatives d = sampler.derivatives(o.p.u, o.p.v);
-  const nurbs::SurfaceDerivatives d1 = sampler.derivatives(u1, v1);
-  const Vec3 x_s = o.p.u_s * d.s_u + o.p.v_s * d.s_v;
-  const double t2 = dot(x_s, x_s);
-  if (!(t2 > 0)) return o;
-  o.r = dot(d.s - d1.s, x_s) / t2;
-  o.dr_du1 = -dot(d1.s_u, x_s) / t2;
-  o.dr_dv1 = -dot(d1.s_v, x_s) / t2;
-  return o;
-}
-
-double bounded_slide(const std::vector<double>& s, const std::vector<double>& gap, int k,
-                     double s_new) {
-  double lo = std::max(s[k - 1] + 0.2 * (s[k] - s[k - 1]), s[k - 1] + gap[k - 1]);
-  double hi = std::min(s[k + 1] - 0.2 * (s[k + 1] - s[k]), s[k + 1] - gap[k]);
-  lo = std::min(lo, s[k]), hi = std::max(hi, s[k]);
-  return std::min(std::max(s_new, lo), hi);
-}
-
 namespace {
 
 constexpr double kLineStep = 0.5;
 
-// Per-thread work arrays of a line solve.
-struct LineBuffers {
-  std::vector<double> lower, diag, upper, rhs_u, rhs_v, w, z_u, z_v;
-  std::vector<char> moves; // the node is active and regular: it takes part in the solve
-  // Sizes only: relax_line sets every entry it reads (thomas writes w before reading it,
-  // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
-  void resize(int m) {
-    if (int(diag.size()) == m) return;
-    for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v}) a->assign(m, 0.0);
-    moves.assign(m, 0);
-  }
-};
-
-// Thomas algorithm for lower[t] x[t-1] + diag[t] x[t] + upper[t] x[t+1] = rhs[t], two right-hand
-// sides, in place (rhs becomes x; w is scratch). lower[0] and upper[m-1] are ignored.
-void thomas(int m, const std::vector<double>& lower, const std::vector<double>& diag,
-            const std::vector<double>& upper, std::vector<double>& x_u, std::vector<double>& x_v,
-            std::vector<double>& w) {
-  double beta = diag[0];
-  x_u[0] /= beta, x_v[0] /= beta;
-  for (int t = 1; t < m; ++t) {
-    w[t] = upper[t - 1] / beta;
-    beta = diag[t] - lower[t] * w[t];
-    x_u[t] = (x_u[t] - lower[t] * x_u[t - 1]) / beta;
-    x_v[t] = (x_v[t] - lower[t] * x_v[t - 1]) / beta;
-  }
-  for (int t = m - 2; t >= 0; --t) {
-    x_u[t] -= w[t + 1] * x_u[t + 1];
-    x_v[t] -= w[t + 1] * x_v[t + 1];
-  }
-}
-
-// The same with the corner couplings lower[0] (row 0 to x[m-1]) and upper[m-1] (row m-1 to x[0])
-// of a closed line, by Sherman-Morrison (m >= 3).
-void cyclic_thomas(int m, LineBuffers& b) {
-  const double alpha = b.lower[0], beta = b.upper[m - 1], gamma = -b.diag[0];
-  std::vector<double>& d = b.diag;
-  const double d0 = d[0], dm = d[m - 1];
-  d[0] = d0 - gamma, d[m - 1] = dm - alpha * beta / gamma;
-  thomas(m, b.lower, d, b.upper, b.rhs_u, b.rhs_v, b.w);
-  std::fill(b.z_u.begin(), b.z_u.begin() + m, 0.0);
-  b.z_u[0] = gamma, b.z_u[m - 1] = beta;
-  b.z_v = b.z_u;
-  thomas(m, b.lower, d, b.upper, b.z_u, b.z_v, b.w);
-  const double denom = 1.0 + b.z_u[0] + alpha * b.z_u[m - 1] / gamma;
-  const double fu = (b.rhs_u[0] + alpha * b.rhs_u[m - 1] / gamma) / denom;
-  const double fv = (b.rhs_v[0] + alpha * b.rhs_v[m - 1] / gamma) / denom;
-  for (int t = 0; t < m; ++t) b.rhs_u[t] -= fu * b.z_u[t], b.rhs_v[t] -= fv * b.z_u[t];
-  d[0] = d0, d[m - 1] = dm;
-}
-
 // One line of a line sweep: the Newton step of the nodes of the line together, with the
 // coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
-// on the line's own nodes) and the rest lagged as in relax_node.
-// The sliding end nodes of a line (line_sweep's `ends`) as unknowns of its solve. y = the line's
-// correction with the ends held (b.rhs_u, b.rhs_v). The correction with end steps ds0, ds1 is
-// y + ds0 a0 z0 (u_s, v_s)_0 + ds1 a1 z1 (u_s, v_s)_1, z0 and z1 the line's responses to a unit
-// load on its second and last-but-one rows, a0 and a1 the couplings of those rows to the ends;
-// the two orthogonality conditions, linear in (ds0, ds1) and in the corrections of the nodes
-// next to the ends, give (ds0, ds1) (a 2x2 solve). Returns the bounded end steps applied to the
-// curve parameters, {0, 0} when no end slides; moves the end nodes and adds the end terms to y.
-void slide_line_ends(Level& level, const SurfaceSampler& sampler, const SlidingEnds& ends,
-                     bool along_i, int line, int m, double a0, double a1, LineBuffers& b) {
-  const SlidingEnd& e0 = ends[along_i ? int(io::Side::imin) : int(io::Side::jmin)];
-  const SlidingEnd& e1 = ends[along_i ? int(io::Side::imax) : int(io::Side::jmax)];
-  const int count = along_i ? level.nj : level.ni;
-  if (m < 3 || line <= 0 || line >= count - 1) return;
-  const bool on0 = e0.curve && b.moves[1] && a0 > 0, on1 = e1.curve && b.moves[m - 2] && a1 > 0;
-  if (!on0 && !on1) return;
-  auto node = [&](int t) { return along_i ? level.index(t, line) : level.index(line, t); };
-  std::fill(b.z_u.begin(), b.z_u.begin() + m, 0.0);
-  std::fill(b.z_v.begin(), b.z_v.begin() + m, 0.0);
-  b.z_u[1] = 1.0, b.z_v[m - 2] = 1.0;
-  thomas(m, b.lower, b.diag, b.upper, b.z_u, b.z_v, b.w);
-  Orthogonality o0, o1;
-  double rho0 = 0, rho1 = 0;
-  if (on0) {
-    const int k1 = node(1);
-    o0 = side_orthogonality(*e0.curve, sampler, (*e0.s)[line], double(level.u[k1]),
-                            double(level.v[k1]));
-    rho0 = o0.r - (*e0.f)[line];
-  }
-  if (on1) {
-    const int k1 = node(m - 2);
-    o1 = side_orthogonality(*e1.curve, sampler, (*e1.s)[line], double(level.u[k1]),
-                            double(level.v[k1]));
-    rho1 = o1.r - (*e1.f)[line];
-  }
-  // Directions of the line's correction per unit end step, at the node next to each end.
-  const double c00 = a0 * b.z_u[1] * (o0.dr_du1 * o0.p.u_s + o0.dr_dv1 * o0.p.v_s);
-  const double c01 = a1 * b.z_v[1] * (o0.dr_du1 * o1.p.u_s + o0.dr_dv1 * o1.p.v_s);
-  const double c10 = a0 * b.z_u[m - 2] * (o1.dr_du1 * o0.p.u_s + o1.dr_dv1 * o0.p.v_s);
-  const double c11 = a1 * b.z_v[m - 2] * (o1.dr_du1 * o1.p.u_s + o1.dr_dv1 * o1.p.v_s);
-  const double r0 = -rho0 - o0.dr_du1 * b.rhs_u[1] - o0.dr_dv1 * b.rhs_v[1];
-  const double r1 = -rho1 - o1.dr_du1 * b.rhs_u[m - 2] - o1.dr_dv1 * b.rhs_v[m - 2];
-  double ds0 = 0, ds1 = 0;
-  if (on0 && on1) {
-    const double m00 = 1 + c00, m11 = 1 + c11, det = m00 * m11 - c01 * c10;
-    if (!(std::fabs(det) > 1e-12 * (std::fabs(m00 * m11) + std::fabs(c01 * c10)))) return;
-    ds0 = (r0 * m11 - c01 * r1) / det, ds1 = (m00 * r1 - c10 * r0) / det;
-  } else if (on0) {
-    if (!(std::fabs(1 + c00) > 1e-12)) return;
-    ds0 = r0 / (1 + c00);
-  } else {
-    if (!(std::fabs(1 + c11) > 1e-12)) return;
-    ds1 = r1 / (1 + c11);
-  }
-  if (!std::isfinite(ds0) || !std::isfinite(ds1)) return;
-  auto apply = [&](const SlidingEnd& e, int t, double ds) {
-    std::vector<double>& s = *e.s;
-    const double s_new = bounded_slide(s, *e.gap, line, s[line] + ds);
-    const double step = s_new - s[line];
-    s[line] = s_new;
-    const grid::SideCurve::Point p = e.curve->at(s_new);
-    level.set(along_i ? t : line, along_i ? line : t, p.u, p.v);
-    return step;
-  };
-  if (on0) ds0 = apply(e0, 0, ds0);
-  if (on1) ds1 = apply(e1, m - 1, ds1);
-  for (int t = 0; t < m; ++t) {
-    if (!b.moves[t]) continue;
-    b.rhs_u[t] += ds0 * a0 * b.z_u[t] * o0.p.u_s + ds1 * a1 * b.z_v[t] * o1.p.u_s;
-    b.rhs_v[t] += ds0 * a0 * b.z_u[t] * o0.p.v_s + ds1 * a1 * b.z_v[t] * o1.p.v_s;
-  }
-}
-
+// on the line's own nodes) and the rest lagged as in relax_node; sliding end nodes are unknowns of
+// it too (slide_line_ends()).
 void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                int line, LineBuffers& b, const SlidingEnds* ends) {
-  const int m = along_i ? last_column(level) + 1 : last_row(level) + 1;
+                int line, LineSystem& b, const SlidingEnds* ends) {
+  const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
   const bool closed = along_i ? level.periodic_i : level.periodic_j;
   b.resize(m);
   nurbs::SpanHint hint;
@@ -500,11 +329,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
     b.moves[t] = 0;
     if (level.role[k] != active) continue;
-    NodeStencil s;
-    level.gather(i, j, s);
-    const SurfaceMetric m_k = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-    level.metric[k] = m_k;
-    const NodeResidual r = elliptic_residual(s, m_k, level.p[k], level.q[k], st.beltrami_scale);
+    const NodeResidual r = node_residual(level, sampler, st.beltrami_scale, i, j, true, hint);
     if (!(r.diagonal > 0)) continue;
     const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
     const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
@@ -535,15 +360,10 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     const int i = along_i ? t : line, j = along_i ? line : t;
     const int k = level.index(i, j);
     if (!b.moves[t]) continue;
-    // A step of the whole line can be large where the line hardly couples to its neighbours
-    // (a ring beside an apex: its shift is set by g11, which vanishes there; rocket nose, coarse
-    // level 16x11: steps of 100x the ring spacing, then divergence). A node moves at most
-    // kLineStep of the distance to its nearest neighbour in (u,v); at convergence the steps are
-    // far below that and the line solve is unchanged.
-    // The neighbours as they are now (the previous node of the line has moved). The limit is
-    // almost never active: a test on squares with a 0.81 margin decides that without hypot
-    // (~10% of a cycle), and only a step near or past it (or a non-finite or tiny one) takes the
-    // exact comparison, so the result is the same to the bit.
+    // A node moves at most kLineStep of the distance to its nearest neighbour in (u,v): a line
+    // that hardly couples to its neighbours (a ring beside an apex) can take a step many times
+    // its spacing. The limit almost never acts; a test on squares with a 0.81 margin decides that
+    // without hypot, and only a step near it (or a non-finite or tiny one) takes the exact test.
     double nu[4], nv[4];
     level.gather_cross(i, j, nu, nv);
     const double du = b.rhs_u[t] * st.omega, dv = b.rhs_v[t] * st.omega;
@@ -575,7 +395,7 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
   // reaches one line either side), so they are solved in parallel without changing a bit. A
   // closed direction across the lines with an odd count pairs the first and last line: one
   // thread then.
-  const int lines = along_i ? last_row(level) + 1 : last_column(level) + 1;
+  const int lines = along_i ? level.last_row() + 1 : level.last_column() + 1;
   const bool closed_across = along_i ? level.periodic_j : level.periodic_i;
   const bool odd = closed_across && lines % 2 == 1;
   const int threads = odd ? 1 : st.threads;
@@ -583,7 +403,7 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
     if (lines <= parity) break;
     const int count = (lines - 1 - parity) / 2 + 1;
     for_chunks(count, threads, [&](int rb, int re) {
-      LineBuffers b;
+      LineSystem b;
       for (int r = rb; r < re; ++r)
         relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends);
     });
@@ -594,8 +414,8 @@ std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
                                     const SweepSettings& st, double weight_u, double weight_v) {
   double sum = 0, rounding = 0;
   nurbs::SpanHint hint;
-  for (int j = 0; j <= last_row(level); ++j)
-    for (int i = 0; i <= last_column(level); ++i) {
+  for (int j = 0; j <= level.last_row(); ++j)
+    for (int i = 0; i <= level.last_column(); ++i) {
       if (level.role[level.index(i, j)] != active) continue;
       NodeResidual r;
       relax_node(level, sampler, st, i, j, hint, &r);
@@ -615,20 +435,15 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
   if (r_u) r_u->assign(nodes, 0.0), r_v->assign(nodes, 0.0);
   if (n_u) n_u->assign(nodes, 0.0), n_v->assign(nodes, 0.0);
   std::vector<double> row_res(level.nj, 0.0), row_scale(level.nj, 0.0), row_round(level.nj, 0.0);
-  const int rows = last_row(level) + 1;
+  const int rows = level.last_row() + 1;
   for_chunks(rows, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j) {
       double sr = 0, ss = 0, so = 0;
       nurbs::SpanHint hint;
-      for (int i = 0; i <= last_column(level); ++i) {
+      for (int i = 0; i <= level.last_column(); ++i) {
         const int k = level.index(i, j);
         if (level.role[k] != active) continue;
-        NodeStencil s;
-        level.gather(i, j, s);
-        if (fresh)
-          level.metric[k] = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-        const NodeResidual r =
-            elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
+        const NodeResidual r = node_residual(level, sampler, beltrami_scale, i, j, fresh, hint);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
         if (r_u) (*r_u)[k] = ru, (*r_v)[k] = rv;
         if (n_u) (*n_u)[k] = r.operator_u, (*n_v)[k] = r.operator_v;
@@ -661,9 +476,6 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
   return norms;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Multigrid transfers
-
 bool side_is_degenerate(const io::Grid& g, io::Side side) {
   if (g.sides[int(side)].kind == io::SideKind::degenerate) return true;
   const bool along_i = side == io::Side::jmin || side == io::Side::jmax;
@@ -677,92 +489,6 @@ bool side_is_degenerate(const io::Grid& g, io::Side side) {
     for (int i = 0; i < g.ni; i += std::max(1, g.ni / 8))
       extent = std::max(extent, distance(g.point(i, j), g.point(0, 0)));
   return longest <= 1e-10 * extent;
-}
-
-bool can_coarsen(const Level& fine) {
-  return (fine.ni - 1) % 2 == 0 && (fine.nj - 1) % 2 == 0 && (fine.ni - 1) / 2 + 1 >= 5 &&
-         (fine.nj - 1) / 2 + 1 >= 5;
-}
-
-Level coarsen_structure(const Level& fine) {
-  Level c;
-  c.ni = (fine.ni - 1) / 2 + 1;
-  c.nj = (fine.nj - 1) / 2 + 1;
-  c.periodic_i = fine.periodic_i, c.periodic_j = fine.periodic_j;
-  c.off_i_u = fine.off_i_u, c.off_i_v = fine.off_i_v;
-  c.off_j_u = fine.off_j_u, c.off_j_v = fine.off_j_v;
-  const int n = c.ni * c.nj;
-  c.u.resize(n), c.v.resize(n), c.f_u.assign(n, 0.0), c.f_v.assign(n, 0.0);
-  c.p.resize(n), c.q.resize(n), c.role.resize(n), c.metric.resize(n);
-  for (int j = 0; j < c.nj; ++j)
-    for (int i = 0; i < c.ni; ++i) {
-      const int k = c.index(i, j), kf = fine.index(2 * i, 2 * j);
-      c.role[k] = fine.role[kf];
-      // P, Q are per index step: one coarse step is two fine steps.
-      c.p[k] = 2.0 * fine.p[kf];
-      c.q[k] = 2.0 * fine.q[kf];
-    }
-  inject(fine, c);
-  return c;
-}
-
-void inject(const Level& fine, Level& coarse) {
-  for (int j = 0; j < coarse.nj; ++j)
-    for (int i = 0; i < coarse.ni; ++i) {
-      const int k = coarse.index(i, j), kf = fine.index(2 * i, 2 * j);
-      coarse.u[k] = fine.u[kf];
-      coarse.v[k] = fine.v[kf];
-      coarse.metric[k] = fine.metric[kf];
-    }
-}
-
-void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
-                             std::vector<double>& out) {
-  out.assign(coarse.ni * coarse.nj, 0.0);
-  auto at = [&](int i, int j) {
-    if (fine.periodic_i) i = (i + fine.ni - 1) % (fine.ni - 1);
-    if (fine.periodic_j) j = (j + fine.nj - 1) % (fine.nj - 1);
-    i = std::min(std::max(i, 0), fine.ni - 1);
-    j = std::min(std::max(j, 0), fine.nj - 1);
-    return r[fine.index(i, j)];
-  };
-  for (int J = 0; J < coarse.nj; ++J)
-    for (int I = 0; I < coarse.ni; ++I) {
-      const int k = coarse.index(I, J);
-      if (coarse.role[k] != active) continue;
-      const int i = 2 * I, j = 2 * J;
-      out[k] = (4.0 * at(i, j) + 2.0 * (at(i - 1, j) + at(i + 1, j) + at(i, j - 1) + at(i, j + 1)) +
-                at(i - 1, j - 1) + at(i + 1, j - 1) + at(i - 1, j + 1) + at(i + 1, j + 1)) /
-               16.0;
-    }
-  if (coarse.periodic_i)
-    for (int J = 0; J < coarse.nj; ++J)
-      out[coarse.index(coarse.ni - 1, J)] = out[coarse.index(0, J)];
-  if (coarse.periodic_j)
-    for (int I = 0; I < coarse.ni; ++I)
-      out[coarse.index(I, coarse.nj - 1)] = out[coarse.index(I, 0)];
-}
-
-void prolong_add(const Level& coarse, const std::vector<double>& e_u,
-                 const std::vector<double>& e_v, Level& fine, const SweepSettings& st) {
-  for (int j = 0; j <= last_row(fine); ++j)
-    for (int i = 0; i <= last_column(fine); ++i) {
-      const int k = fine.index(i, j);
-      if (fine.role[k] != active) continue;
-      const int I = i / 2, J = j / 2, di = i % 2, dj = j % 2;
-      auto e = [&](const std::vector<double>& a) {
-        const double c00 = a[coarse.index(I, J)];
-        const double c10 = di ? a[coarse.index(I + 1, J)] : c00;
-        const double c01 = dj ? a[coarse.index(I, J + 1)] : c00;
-        const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
-        return 0.25 * (c00 + c10 + c01 + c11);
-      };
-      DoubleDouble u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
-      if (!finite(u_new) || !finite(v_new)) continue;
-      u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
-      v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);
-      fine.set(i, j, u_new, v_new);
-    }
 }
 
 } // namespace sg::smooth::detail

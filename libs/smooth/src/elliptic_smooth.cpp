@@ -1,10 +1,15 @@
-// elliptic_smooth: the entry of sg-smooth (see elliptic_smooth.h). Set-up, boundary treatment
-// and the two solver loops; the sweeps themselves are in elliptic_level.cpp.
+// elliptic_smooth: the entry of sg-smooth (see elliptic_smooth.h). Set-up, the multigrid cycle
+// and the phases of a run (Phase, Solver::next_phase); the sweeps are in elliptic_level.cpp, the
+// sliding sides in sliding_sides.cpp, the boundary controls in orthogonal_controls.cpp.
 #include "surfgrid/smooth/elliptic_smooth.h"
 
 #include "surfgrid/core/numbers.h"
 
 #include "elliptic_level.h"
+#include "multigrid_transfer.h"
+#include "orthogonal_controls.h"
+#include "side_walk.h"
+#include "sliding_sides.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/side_curve.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -59,14 +64,17 @@ using detail::Level;
 // already (the initial check); a stagnation within kFloorFactor x the estimate is reported as
 // the rounding floor (StopReason::rounding_floor).
 constexpr double kRoundingFactor = 0.1, kFloorFactor = 3.0;
-// A stagnation within this factor of the tolerance is convergence (Autzen ground 81x81: the
-// cycles stalled at 1.4e-10 for a tolerance of 1e-10, and the SOR fallback that followed ran 3000
-// sweeps to 6.7e-10).
+// A stagnation within this factor of the tolerance is convergence (a stall just above it is not
+// worth a fallback's thousands of sweeps).
 constexpr double kToleranceFactor = 10.0;
 // Default caps on the iterations of a run, fallbacks included: multigrid (of which at most 200
-// cycles, 1000 with sliding sides, the rest SOR sweeps after a stagnation; a two-pole sphere face,
-// cone_sphere_catia.stp face 11 at 41x31, needs ~3000 of them) and SOR alone.
+// cycles, 1000 with sliding sides, the rest SOR sweeps after a stagnation) and SOR alone.
 constexpr int kDefaultCap = 20000, kDefaultSorCap = 100000;
+int iteration_cap(const EllipticOptions& opt) {
+  return opt.max_iterations > 0                ? opt.max_iterations
+         : opt.solver == SolverKind::multigrid ? kDefaultCap
+                                               : kDefaultSorCap;
+}
 // A residual this many times the initial one (or not finite) is divergence.
 constexpr double kDivergedGrowth = 1e6;
 // A multigrid cycle that multiplies the lowest residual so far by more than this drops the
@@ -78,70 +86,16 @@ constexpr double kBestGainMultigrid = 0.5, kBestGainSor = 0.99;
 // Steady progress over a window of cycles: the last residual at most this fraction of the one a
 // window before (0.97 per cycle over 12 cycles).
 constexpr double kSteadyGain = 0.7;
+// Sliding sides start sliding when the relative residual is below kSlideStart, or after
+// kSlideDelay cycles (release_sides()).
 constexpr double kSlideStart = 1e-3;
 constexpr int kSlideDelay = 10;
+using detail::kControlDecay;
+using detail::kControlSettled;
+using detail::OrthogonalControlSide;
+using detail::SideWalk;
+using detail::SlidingSide;
 using detail::SurfaceSampler;
-
-// Node k (0..count-1) of a side, and the node `depth` steps inside the grid from it.
-struct SideWalk {
-  io::Side side;
-  int ni, nj;
-  int count() const { return side == io::Side::imin || side == io::Side::imax ? nj : ni; }
-  std::pair<int, int> node(int k, int depth = 0) const {
-    switch (side) {
-    case io::Side::imin:
-      return {depth, k};
-    case io::Side::imax:
-      return {ni - 1 - depth, k};
-    case io::Side::jmin:
-      return {k, depth};
-    case io::Side::jmax:
-      return {k, nj - 1 - depth};
-    }
-    return {0, 0};
-  }
-  bool along_i() const { return side == io::Side::jmin || side == io::Side::jmax; }
-  double inward_sign() const { // +1 when the index grows into the grid
-    return side == io::Side::imin || side == io::Side::jmin ? 1.0 : -1.0;
-  }
-};
-
-// --------------------------------------------------------------------------------------------
-// Orthogonal (Neumann) sides: nodes slide along the side curve to the foot of the perpendicular
-// from their interior neighbour (the discrete form of s_xi . s_eta = 0 at the side).
-
-struct SlidingSide {
-  SideWalk walk;
-  grid::SideCurve curve;
-  std::vector<double> s; // curve parameter of each side node
-  // The multigrid's copy of the side on every level (index 0: the fine level, whose s is the
-  // one above): curve parameters and the FAS right-hand side of the orthogonality condition.
-  std::vector<std::vector<double>> level_s, level_f;
-  // The smallest gap (in s) allowed between nodes k and k+1 on every level: kMinGap x the gap of
-  // the initial grid (see detail::bounded_slide()).
-  std::vector<std::vector<double>> level_gap;
-};
-
-// No gap between two side nodes shrinks below this fraction of its initial size. The clamp to the
-// middle 60% of the current gaps alone keeps the order for one step but not over many: on
-// exhaust.stp face 4 (61x41, cells 66x longer across the side than along it, grid lines at up to
-// 49 deg) the perpendiculars from the interior fell beyond the side's end for 40 of its nodes,
-// each slide took 80% of the remaining gap, and after 20000 sweeps the 40 nodes had merged.
-constexpr double kMinGap = 0.25;
-
-// The orthogonality condition at side node k of level `level` in units of s: the component of
-// x_b - x_1 (the side node minus its interior neighbour, on the surface) along the side's
-// tangent x_s, over |x_s|^2. It is 0 where the grid line from the interior meets the side at a
-// right angle, and d/ds of it is ~1, so s - (R - f) is a Newton step. Scales as the index step:
-// 2x on the next coarser level for the same smooth grid.
-double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level& level,
-                     const SurfaceSampler& sampler, double s_k, int k) {
-  const auto [ii, jj] = walk.node(k, 1);
-  const int ki = level.index(ii, jj);
-  return detail::side_orthogonality(side.curve, sampler, s_k, double(level.u[ki]),
-                                    double(level.v[ki]))
-      .r;
-}
 
 // Hold the ring of nodes beside each degenerate side of `level` (the row one step inside it), on
 // a level at least 4 nodes across that side (why: at the two calls, fine and coarse levels).
@@ -158,264 +112,76 @@ void hold_rings_beside_poles(Level& level, const std::array<SideCondition, 4>& c
   }
 }
 
-const char* side_name(io::Side side) {
-  static const char* names[] = {"imin", "imax", "jmin", "jmax"};
-  return names[int(side)];
-}
-
-// Whether the orthogonality of a sliding side can be reached: the feet of the perpendiculars from
-// the interior neighbours (one Newton step of orthogonality(), from the grid as it is) must lie on
-// the side. When they fall beyond its ends at more than a tenth of its nodes (at least 3), the
-// grid lines lean by more than the side is long (exhaust.stp face 4, 61x41: cells 66x longer
-// across the side than along it, lines at 30-49 deg; the feet at s = 0.71..1.70, 42 of 59 beyond
-// the end): no sliding of the side nodes alone makes them orthogonal, and sliding bunched them
-// at the end. Such a side is held (Dirichlet) and the result says so. Returns "" when reachable,
-// else the reason.
-std::string unreachable(const SlidingSide& side, const Level& fine, const SurfaceSampler& sampler) {
-  const SideWalk w{side.walk.side, fine.ni, fine.nj};
-  const int n = w.count();
-  int beyond = 0;
-  double first = HUGE_VAL, last = -HUGE_VAL;
-  for (int k = 1; k + 1 < n; ++k) {
-    const double r = orthogonality(side, w, fine, sampler, side.s[k], k);
-    if (!std::isfinite(r)) continue;
-    const double foot = side.s[k] - r;
-    first = std::min(first, foot), last = std::max(last, foot);
-    if (foot < 0.0 || foot > 1.0) ++beyond;
-  }
-  if (beyond < 3 || 10 * beyond <= n - 2) return "";
-  char text[320];
-  std::snprintf(text, sizeof text,
-                "side %s: orthogonality cannot be reached by sliding: the perpendiculars from the "
-                "interior fall beyond the side's ends at %d of its %d inner nodes (at s = "
-                "%.2f..%.2f of [0,1]: the grid lines lean by more than the side is long); the "
-                "side is held fixed (dirichlet)",
-                side_name(side.walk.side), beyond, n - 2, first, last);
-  return text;
-}
-
-void slide(SlidingSide& side, Level& fine) {
-  const int n = side.walk.count();
-  for (int k = 1; k + 1 < n; ++k) {
-    const auto [ib, jb] = side.walk.node(k, 0);
-    const auto [ii, jj] = side.walk.node(k, 1);
-    const int kb = fine.index(ib, jb), ki = fine.index(ii, jj);
-    const double s_new = detail::bounded_slide(
-        side.s, side.level_gap[0], k,
-        side.curve.project(double(fine.u[ki]), double(fine.v[ki]), side.s[k]));
-    side.s[k] = s_new;
-    const grid::SideCurve::Point p = side.curve.at(s_new);
-    fine.u[kb] = p.u, fine.v[kb] = p.v;
-  }
-}
-
-// --------------------------------------------------------------------------------------------
-// Dirichlet-orthogonal sides: boundary control functions. At each side node the system (3.20)-
-// (3.21) is solved for (P,Q) with the derivatives the grid should have there: along the side as
-// it is, across it s_n = spacing x the inward unit normal in the tangent plane, second derivative
-// across from the one-sided formula of Sorenson (GRAPE, 1980), u_nn = (-7u0 + 8u1 - u2)/2 - 3u_n.
-// The values are relaxed and decay into the interior as exp(-decay x index distance).
-
-struct OrthogonalControlSide {
-  SideWalk walk;
-  double spacing = 0;
-  std::vector<double> p, q;     // relaxed boundary values per side node
-  std::vector<double> feedback; // integral of the first-spacing error, per side node
-  int updates = 0;              // how many updates so far (the relaxation decays with it)
-  // The integral of the first cell's tangential lean (its angle error), per side node.
-  std::vector<double> feedback_along;
-};
-
-// Stability of the boundary controls. The direct solution of (3.20)-(3.21) for (P,Q) with the
-// target derivatives jumps with the interior it is computed from, and full updates fed back into
-// a grid that has not settled (concave-convex 61x41, spacing 1.0: residual x1000, then a fold).
-// So: |P|, |Q| <= kControlLimit per index step (a first spacing halved within ~2 cells needs
-// ~0.35), each update moves them by at most kControlStep, and the relaxation decays as
-// kControlDecay^updates, so that the controls settle (sum of the relaxations ~ 0.3/0.01 = 30
-// full updates) and the grid then converges for fixed P, Q.
-constexpr double kControlLimit = 0.5, kControlStep = 0.05, kControlDecay = 0.99;
-
-constexpr double kControlSettled = 1e-4;
-double control_relaxation(const OrthogonalControlSide& side, const EllipticOptions& opt) {
-  return opt.boundary_relaxation * std::pow(kControlDecay, side.updates);
-}
-
-void update_orthogonal_control(OrthogonalControlSide& side, const Level& fine,
-                               const SurfaceSampler& sampler, const EllipticOptions& opt) {
-  const double relaxation = control_relaxation(side, opt);
-  ++side.updates;
-  if (relaxation < kControlSettled) return; // settled
-  const int n = side.walk.count();
-  const double sg = side.walk.inward_sign();
-  std::vector<double> un(n), vn(n);
-  std::vector<SurfaceMetric> metric(n);
-  std::vector<double> ut(n), vt(n), utt(n), vtt(n);
-  auto uv = [&](int k, int depth) {
-    const auto [i, j] = side.walk.node(k, depth);
-    const int kk = fine.index(i, j);
-    return std::pair<double, double>(double(fine.u[kk]), double(fine.v[kk]));
-  };
-  for (int k = 0; k < n; ++k) {
-    const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
-    const auto [u0, v0] = uv(k, 0);
-    const auto [um, vm] = uv(km, 0);
-    const auto [up, vp] = uv(kp, 0);
-    const double span = double(kp - km);
-    ut[k] = (up - um) / span, vt[k] = (vp - vm) / span;
-    utt[k] = (k > 0 && k < n - 1) ? up - 2 * u0 + um : 0.0;
-    vtt[k] = (k > 0 && k < n - 1) ? vp - 2 * v0 + vm : 0.0;
-    const nurbs::SurfaceDerivatives d = sampler.derivatives(u0, v0);
-    metric[k] = surface_metric(d);
-    const Vec3 tangent = ut[k] * d.s_u + vt[k] * d.s_v;
-    Vec3 normal = cross(cross(d.s_u, d.s_v), tangent);
-    const double nn = norm(normal);
-    un[k] = vn[k] = 0;
-    if (!(nn > 0)) continue;
-    normal = normal / nn;
-    // Orient towards the interior.
-    const auto [u1, v1] = uv(k, 1);
-    const nurbs::SurfaceDerivatives d1 = sampler.derivatives(u1, v1);
-    if (dot(normal, d1.s - d.s) < 0) normal = -1.0 * normal;
-    const Vec3 target = sg * side.spacing * normal; // d s / d(index across), index growing
-    const double a = metric[k].surface_g11, b = metric[k].surface_g12, c = metric[k].surface_g22;
-    const double ru = dot(d.s_u, target), rv = dot(d.s_v, target), det = a * c - b * b;
-    un[k] = (c * ru - b * rv) / det;
-    vn[k] = (a * rv - b * ru) / det;
-  }
-  for (int k = 1; k + 1 < n; ++k) {
-    const auto [u0, v0] = uv(k, 0);
-    const auto [u1, v1] = uv(k, 1);
-    const auto [u2, v2] = uv(k, 2);
-    // One-sided across, in the index direction that grows (sign sg flips the inward steps).
-    const double unn = 0.5 * (-7 * u0 + 8 * u1 - u2) - 3.0 * sg * un[k];
-    const double vnn = 0.5 * (-7 * v0 + 8 * v1 - v2) - 3.0 * sg * vn[k];
-    const double utn = 0.5 * (un[k + 1] - un[k - 1]), vtn = 0.5 * (vn[k + 1] - vn[k - 1]);
-    // Synthesize the stencil whose central differences are these derivatives.
-    const bool t_is_xi = side.walk.along_i();
-    const double u_xi = t_is_xi ? ut[k] : un[k], u_eta = t_is_xi ? un[k] : ut[k];
-    const double v_xi = t_is_xi ? vt[k] : vn[k], v_eta = t_is_xi ? vn[k] : vt[k];
-    const double u_xixi = t_is_xi ? utt[k] : unn, u_etaeta = t_is_xi ? unn : utt[k];
-    const double v_xixi = t_is_xi ? vtt[k] : vnn, v_etaeta = t_is_xi ? vnn : vtt[k];
-    NodeStencil s;
-    for (int b = 0; b < 3; ++b)
-      for (int a = 0; a < 3; ++a) {
-        const double x = a - 1, y = b - 1;
-        s.u[a + 3 * b] =
-            u0 + x * u_xi + y * u_eta + 0.5 * x * x * u_xixi + 0.5 * y * y * u_etaeta + x * y * utn;
-        s.v[a + 3 * b] =
-            v0 + x * v_xi + y * v_eta + 0.5 * x * x * v_xixi + 0.5 * y * y * v_etaeta + x * y * vtn;
-      }
-    if (!(metric[k].surface_jacobian > 0)) continue;
-    const NodeResidual r = elliptic_residual(s, metric[k], 0.0, 0.0, opt.beltrami_scale);
-    const double jac = r.metric.param_jacobian, g11 = r.metric.grid_g11, g22 = r.metric.grid_g22;
-    double p = (-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac);
-    double q = (-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac);
-    if (!std::isfinite(p) || !std::isfinite(q)) continue;
-    // The formula alone settles short of the target (the controls decay into the interior and
-    // act from the first row on: concave-convex, spacing 1.0 -> 1.12..1.9): the control across
-    // the side also integrates the relative first-spacing error. In 1D, x_nn + Q x_n = 0 gives
-    // x_n ~ exp(-Q n): a negative control across shrinks the first spacing of a side at index 0
-    // (sign sg flips it for the side at the last index).
-    {
-      const Vec3 x0 = sampler.derivatives(u0, v0).s, x1 = sampler.derivatives(u1, v1).s;
-      const double error = distance(x1, x0) / side.spacing - 1.0;
-      side.feedback[k] -= sg * relaxation * std::min(std::max(error, -1.0), 1.0);
-      side.feedback[k] = std::min(std::max(side.feedback[k], -kControlLimit), kControlLimit);
-      (t_is_xi ? q : p) += side.feedback[k];
-      // The same for the angle: the first cell's lean along the side (its tangential component
-      // over the target spacing) is integrated into the control along the side. x_tt + P x_t = 0
-      // gives x_t ~ exp(-P t): a larger control along draws the lines towards growing index, so a
-      // lean towards growing index lowers it.
-      const nurbs::SurfaceDerivatives d0 = sampler.derivatives(u0, v0);
-      const Vec3 tangent = ut[k] * d0.s_u + vt[k] * d0.s_v;
-      const double tn = norm(tangent);
-      if (tn > 0) {
-        const double lean = dot(x1 - x0, tangent) / (tn * side.spacing);
-        side.feedback_along[k] -= relaxation * std::min(std::max(lean, -1.0), 1.0);
-        side.feedback_along[k] =
-            std::min(std::max(side.feedback_along[k], -kControlLimit), kControlLimit);
-        (t_is_xi ? p : q) += side.feedback_along[k];
-      }
-    }
-    p = std::min(std::max(p, -kControlLimit), kControlLimit);
-    q = std::min(std::max(q, -kControlLimit), kControlLimit);
-    auto step = [&](double target, double now) {
-      const double d = relaxation * (target - now);
-      return std::min(std::max(d, -kControlStep), kControlStep);
-    };
-    side.p[k] += step(p, side.p[k]);
-    side.q[k] += step(q, side.q[k]);
-  }
-}
-
-// The boundary controls reach into the grid as exp(-decay depth); below this weight they stop.
-constexpr double kControlReach = 1e-6;
-
-void apply_controls(Level& fine, const std::vector<double>& base_p,
-                    const std::vector<double>& base_q,
-                    const std::vector<OrthogonalControlSide>& sides, double decay) {
-  fine.p = base_p, fine.q = base_q;
-  for (const OrthogonalControlSide& side : sides) {
-    const int n = side.walk.count();
-    const int depth_max = side.walk.along_i() ? fine.nj : fine.ni;
-    for (int k = 1; k + 1 < n; ++k)
-      for (int depth = 1; depth < depth_max - 1; ++depth) {
-        const double w = std::exp(-decay * depth);
-        if (w < kControlReach) break;
-        const auto [i, j] = side.walk.node(k, depth);
-        const int kk = fine.index(i, j);
-        fine.p[kk] += w * side.p[k];
-        fine.q[kk] += w * side.q[k];
-      }
-  }
-}
-
 // --------------------------------------------------------------------------------------------
 // The solver
+
+// The phases of a run, in the order they can follow one another; next_phase() holds the
+// transitions. Every phase but sor runs multigrid cycles; the iteration count runs on through them.
+enum class Phase {
+  multigrid,      // cycles, no sliding side
+  interior_first, // cycles, the sliding sides held until the interior has converged for them
+  sliding,        // cycles, the sliding sides unknowns of every level and of the line solves
+  // Fallbacks of the cycles with sliding sides when they stagnate or diverge (docs/method.md
+  // "Solvers"): (1) the sides held on the coarsest level, only after an oscillation; (2) the side
+  // nodes out of the line solves (their own point step only); (1) and (2) together; (3) the sides
+  // slid once per cycle on the fine level only.
+  coarsest_held,
+  ends_out_of_lines,
+  ends_out_coarsest_held,
+  fine_level_sliding,
+  sor,          // SOR sweeps: --solver sor, or the fallback after stagnated cycles
+  frozen_sides, // cycles with the sliding sides frozen where the sweeps left them
+  done
+};
+
+// Why a phase ended.
+enum class PhaseEnd {
+  stopped,         // record() stopped it (converged, stagnated, diverged) or its cap was reached
+  sides_released,  // interior_first: the interior has converged, the sides start sliding
+  sliding_stalled, // cycles with sliding sides stagnated or diverged: the next fallback
+};
 
 class Solver {
 public:
   Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt)
-      : patch_(patch), grid_(grid), opt_(opt) {}
+      : patch_(patch), grid_(grid), opt_(opt), kind_(opt.solver) {}
   EllipticResult run();
 
 private:
   void setup();
+  bool start(EllipticResult& result);
+  void set_caps();
+  Phase run_phase(Phase phase, EllipticResult& result);
+  Phase next_phase(Phase finished, PhaseEnd end, EllipticResult& result);
+  PhaseEnd cycles_before_sliding(EllipticResult& result);
+  PhaseEnd sliding_cycles(EllipticResult& result);
+  PhaseEnd sor_sweeps(EllipticResult& result);
+  PhaseEnd frozen_sides_cycles(EllipticResult& result);
+  void finish(EllipticResult& result, bool solved);
+  void write_grid(EllipticResult& result) const;
+
+  bool cycle(int iteration, EllipticResult& result, double& rel);
   void v_cycle(int l);
   void smooth(int l, int step);
-  void relax_sliding(int l);
+  void release_sides(int iteration);
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
   bool drop_coarsest_level();
   bool controls_settled() const {
     for (const OrthogonalControlSide& side : controlled_)
-      if (control_relaxation(side, opt_) >= kControlSettled) return false;
+      if (detail::control_relaxation(side, opt_) >= kControlSettled) return false;
     return true;
   }
-  bool sliding_checked_ = false;
-  std::vector<std::string> warnings_;
-  bool mg_sliding() const {
-    return sliding_active_ && !sliding_legacy_ && !sliding_.empty() && !sliding_frozen_ &&
-           opt_.solver == SolverKind::multigrid;
+  // The sliding sides are unknowns of the cycles (every level, relax_sliding, v_cycle's FAS).
+  bool cycles_slide() const {
+    return !sliding_.empty() &&
+           (phase_ == Phase::sliding || phase_ == Phase::coarsest_held ||
+            phase_ == Phase::ends_out_of_lines || phase_ == Phase::ends_out_coarsest_held);
   }
-  // When the cycles with sliding sides stagnate or diverge (sphere zone 513^2 all=orthogonal: a
-  // two-cycle oscillation at 5..25), the grid goes back to where the sides started sliding and
-  // the sides slide once per cycle on the fine level only (slow, but it converged before: the
-  // SOR fallback finishes it).
-  bool sliding_legacy_ = false;
-  bool coarsest_held_ = false; // sliding sides held on the coarsest level (first fallback)
-  bool ends_in_lines_ = true;  // sliding side nodes are unknowns of the line solve (line_sweep)
-  bool oscillated_ = false;    // a cycle with sliding sides more than doubled the residual
-  double previous_rel_ = 0;
-  int slide_iteration_ = 0; // the cycle at which the sides started sliding
-  std::vector<detail::DoubleDouble> slide_start_u_, slide_start_v_;
-  std::vector<std::vector<double>> slide_start_s_;
-  // The sides start sliding once the interior has converged for the initial sides (below
-  // kSlideStart relative, or after kSlideDelay cycles): the side nodes then follow an interior
-  // that is right, not a TFI one (sphere zone 513^2 all=orthogonal sliding from the first cycle:
-  // the residual oscillated, grew to 6e6, diverged).
-  bool sliding_active_ = false;
-  int pre_sweeps_ = 2, post_sweeps_ = 1;
+  bool coarsest_held() const {
+    return phase_ == Phase::coarsest_held || phase_ == Phase::ends_out_coarsest_held;
+  }
+  bool ends_in_lines() const { return phase_ == Phase::sliding || phase_ == Phase::coarsest_held; }
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
   detail::ResidualNorms checked_residual(double r0);
@@ -426,12 +192,12 @@ private:
     std::vector<std::vector<double>> s;
     double relative_residual = 0;
   };
-  Kept keep(const EllipticResult& result, double r0);
+  Kept keep(double r0);
   void restore_if_worse(const Kept& kept, EllipticResult& result, double r0);
 
   const io::Patch& patch_;
   const io::Grid& grid_;
-  EllipticOptions opt_;
+  const EllipticOptions opt_;
   std::vector<Level> levels_;
   std::vector<SurfaceSampler> samplers_;
   detail::SweepSettings sweep_;
@@ -439,11 +205,29 @@ private:
   std::vector<double> base_p_, base_q_;
   std::vector<SlidingSide> sliding_;
   std::vector<OrthogonalControlSide> controlled_;
+  std::vector<std::string> warnings_;
+  bool sliding_checked_ = false; // hold_unreachable_sides() has run
+  int pre_sweeps_ = 2, post_sweeps_ = 1;
+
+  // The state of the run: its phase and the solver that phase runs (after the run: the last).
+  Phase phase_ = Phase::multigrid;
+  SolverKind kind_;
+  double r0_ = 1;            // ||R_0||
+  double scale_over_r0_ = 1; // the size of the initial residual's terms / ||R_0||
+  int max_it_ = 0;           // the cap on all iterations
+  int mg_max_ = 0;           // the cap on the iterations while cycles run
   std::chrono::steady_clock::time_point start_;
   double best_ = 0;
   int best_iteration_ = 0;
-  bool sliding_frozen_ = false; // the sides stopped sliding (after a stagnation, see run())
-  double scale_over_r0_ = 1;    // the size of the initial residual's terms / ||R_0||
+  // Where the sides started sliding (release_sides()), to go back to after an oscillation, and
+  // whether a cycle with sliding sides has more than doubled the residual since.
+  struct SlideStart {
+    int iteration = 0;
+    std::vector<detail::DoubleDouble> u, v;
+    std::vector<std::vector<double>> s;
+    double previous_rel = 0;
+    bool oscillated = false;
+  } slide_start_;
 };
 
 void Solver::setup() {
@@ -465,28 +249,23 @@ void Solver::setup() {
                                                 opt_.control_smoothing_passes, averaged);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
-  // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place.
-  // A harmonic coordinate cannot take a value at a single point (a point has zero capacity):
-  // with the pole as the only condition on the index across it, the rows drifted into the pole
-  // without end (sphere octant 61x41: the row next to the pole at v = 2e-8 after 11000 sweeps,
-  // then a "fold" of cells of size 1e-6; rocket nose: diverged). With the ring held, the problem
-  // is well posed (on a sphere the rows then space geometrically towards the ring).
+  // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place: a
+  // harmonic coordinate cannot take a value at a single point (a point has zero capacity), and
+  // with the pole as the only condition across it the rows drift into the pole.
   hold_rings_beside_poles(fine, cond);
   levels_.push_back(std::move(fine));
   if (opt_.solver == SolverKind::multigrid)
     while (detail::can_coarsen(levels_.back()))
       levels_.push_back(detail::coarsen_structure(levels_.back()));
   // The coarse levels hold their ring beside a degenerate side too (their correction there is
-  // 0): the fine ring held is not on them, and their own ring beside the pole drifted into it
-  // (rocket nose 61x41: residual x300 after one cycle with line sweeps).
+  // 0): the fine ring held is not on them, and their own would drift into the pole.
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
   // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
-  // with point sweeps. Measured on the sphere zone 257^2: 13 cycles of 2 line sweeps, 11 of 3
-  // point sweeps, 9 of 4 line sweeps (both directions twice) for the same 1e-10.
+  // with point sweeps: the cheapest to a given residual (docs/method.md "Solvers").
   if (opt_.line_relaxation) pre_sweeps_ = 1, post_sweeps_ = 1;
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
@@ -509,37 +288,12 @@ void Solver::setup() {
   for (int s = 0; s < 4; ++s) {
     const SideWalk walk{io::Side(s), grid_.ni, grid_.nj};
     if (cond[s] == SideCondition::orthogonal) {
-      SlidingSide side{walk, grid::SideCurve(patch_, grid_, io::Side(s)), {}, {}, {}, {}};
-      if (!side.curve.slidable()) continue;
-      side.s.resize(walk.count());
-      for (int k = 0; k < walk.count(); ++k) {
-        const auto [i, j] = walk.node(k);
-        const int kk = grid_.index(i, j);
-        side.s[k] = side.curve.project(grid_.u[kk], grid_.v[kk], double(k) / (walk.count() - 1));
-      }
-      side.s.front() = 0.0, side.s.back() = 1.0;
-      for (const Level& l : levels_) {
-        const SideWalk w{io::Side(s), l.ni, l.nj};
-        side.level_s.emplace_back(w.count(), 0.0);
-        side.level_f.emplace_back(w.count(), 0.0);
-      }
-      side.level_s[0] = side.s;
-      for (size_t l = 1; l < levels_.size(); ++l)
-        for (size_t k = 0; k < side.level_s[l].size(); ++k)
-          side.level_s[l][k] = side.level_s[l - 1][2 * k];
-      for (const std::vector<double>& sl : side.level_s) {
-        side.level_gap.emplace_back(sl.size(), 0.0);
-        for (size_t k = 0; k + 1 < sl.size(); ++k)
-          side.level_gap.back()[k] = kMinGap * std::max(0.0, sl[k + 1] - sl[k]);
-      }
-      sliding_.push_back(std::move(side));
+      grid::SideCurve curve(patch_, grid_, io::Side(s));
+      if (!curve.slidable()) continue;
+      sliding_.push_back(detail::make_sliding_side(walk, std::move(curve), grid_, levels_));
     } else if (cond[s] == SideCondition::dirichlet_orthogonal && walk.count() >= 3 &&
                (walk.along_i() ? grid_.nj : grid_.ni) >= 4) {
-      OrthogonalControlSide side{walk, opt_.boundary[s].spacing, {}, {}, {}, 0, {}};
-      side.p.assign(walk.count(), 0.0), side.q.assign(walk.count(), 0.0);
-      side.feedback.assign(walk.count(), 0.0);
-      side.feedback_along.assign(walk.count(), 0.0);
-      controlled_.push_back(std::move(side));
+      controlled_.push_back(detail::make_control_side(walk, opt_.boundary[s].spacing));
     }
   }
 }
@@ -565,24 +319,6 @@ void Solver::v_cycle(int l) {
     return;
   }
   for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
-  // Sliding sides: the FAS of the orthogonality condition, s on the side nodes at even indices
-  // injected, the residual restricted by injection (x2, see orthogonality()).
-  std::vector<std::vector<double>> s0(sliding_.size());
-  if (mg_sliding())
-    for (size_t q = 0; q < sliding_.size(); ++q) {
-      SlidingSide& side = sliding_[q];
-      const SideWalk wf{side.walk.side, level.ni, level.nj};
-      const SideWalk wc{side.walk.side, levels_[l + 1].ni, levels_[l + 1].nj};
-      std::vector<double>& sc = side.level_s[l + 1];
-      std::vector<double>& fc = side.level_f[l + 1];
-      for (int k = 0; k < wc.count(); ++k) sc[k] = side.level_s[l][2 * k];
-      s0[q] = sc;
-      for (int k = 1; k + 1 < wc.count(); ++k) {
-        const double r_f = side.level_f[l][2 * k] -
-                           orthogonality(side, wf, level, sampler, side.level_s[l][2 * k], 2 * k);
-        fc[k] = 2.0 * r_f; // + N_c(I s), added below once the coarse interior is injected
-      }
-    }
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
                          &r_v);
@@ -596,13 +332,10 @@ void Solver::v_cycle(int l) {
                          1.0, 1.0, nullptr, nullptr, &n_u, &n_v);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
-  if (mg_sliding())
-    for (SlidingSide& side : sliding_) {
-      const SideWalk wc{side.walk.side, coarse.ni, coarse.nj};
-      for (int k = 1; k + 1 < wc.count(); ++k)
-        side.level_f[l + 1][k] +=
-            orthogonality(side, wc, coarse, samplers_[l + 1], side.level_s[l + 1][k], k);
-    }
+  // Sliding sides: the FAS of the orthogonality condition.
+  std::vector<std::vector<double>> s0;
+  if (cycles_slide())
+    s0 = detail::restrict_sliding(sliding_, level, sampler, coarse, samplers_[l + 1], l);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
   // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
   for (size_t k = 0; k < coarse.u.size(); ++k) {
@@ -614,25 +347,7 @@ void Solver::v_cycle(int l) {
   for (size_t k = 0; k < coarse.u.size(); ++k)
     e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
-  if (mg_sliding())
-    for (size_t q = 0; q < sliding_.size(); ++q) {
-      SlidingSide& side = sliding_[q];
-      const SideWalk wf{side.walk.side, level.ni, level.nj};
-      std::vector<double> e(s0[q].size());
-      for (size_t k = 0; k < e.size(); ++k) e[k] = side.level_s[l + 1][k] - s0[q][k];
-      std::vector<double>& sf = side.level_s[l];
-      const int n = wf.count();
-      std::vector<double> moved = sf;
-      for (int k = 1; k + 1 < n; ++k)
-        moved[k] = sf[k] + (k % 2 == 0 ? e[k / 2] : 0.5 * (e[k / 2] + e[k / 2 + 1]));
-      // Keep the order of the nodes and their minimum gaps (bounded_slide(), node after node).
-      for (int k = 1; k + 1 < n; ++k) {
-        sf[k] = detail::bounded_slide(sf, side.level_gap[l], k, moved[k]);
-        const grid::SideCurve::Point p = side.curve.at(sf[k]);
-        const auto [i, j] = wf.node(k);
-        level.set(i, j, p.u, p.v);
-      }
-    }
+  if (cycles_slide()) detail::prolong_sliding(sliding_, s0, level, l);
   for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
 }
 
@@ -641,8 +356,7 @@ void Solver::v_cycle(int l) {
 // levels cannot carry the parametrization (the badly-parametrized sample: a speed that changes
 // 5x across the face, on 4 cells at the coarsest level; docs/method.md "Solvers").
 bool Solver::coarse_correction_overshot(double rel, double lowest) const {
-  return rel > kOvershootGrowth * lowest && !sliding_active_ && controlled_.empty() &&
-         levels_.size() > 2;
+  return rel > kOvershootGrowth * lowest && controlled_.empty() && levels_.size() > 2;
 }
 
 // The multigrid goes on with one level fewer (its sliding-side state too).
@@ -659,7 +373,7 @@ void Solver::hold_unreachable_sides() {
   sliding_checked_ = true;
   std::vector<SlidingSide> kept;
   for (SlidingSide& side : sliding_) {
-    const std::string why = unreachable(side, levels_[0], samplers_[0]);
+    const std::string why = detail::unreachable(side, levels_[0], samplers_[0]);
     if (why.empty())
       kept.push_back(std::move(side));
     else
@@ -668,33 +382,13 @@ void Solver::hold_unreachable_sides() {
   sliding_ = std::move(kept);
 }
 
-// One Newton step of the orthogonality condition at every node of the sliding sides of level l
-// (Gauss-Seidel along the side, each node kept within the middle 60% of the gaps to its
-// neighbours as in slide()).
-void Solver::relax_sliding(int l) {
-  Level& level = levels_[l];
-  for (SlidingSide& side : sliding_) {
-    const SideWalk w{side.walk.side, level.ni, level.nj};
-    std::vector<double>& sl = side.level_s[l];
-    const std::vector<double>& fl = side.level_f[l];
-    for (int k = 1; k + 1 < w.count(); ++k) {
-      const double r = orthogonality(side, w, level, samplers_[l], sl[k], k) - fl[k];
-      if (!std::isfinite(r)) continue;
-      sl[k] = detail::bounded_slide(sl, side.level_gap[l], k, sl[k] - r);
-      const grid::SideCurve::Point p = side.curve.at(sl[k]);
-      const auto [i, j] = w.node(k);
-      level.set(i, j, p.u, p.v);
-    }
-  }
-}
-
 // One smoothing step of the multigrid: a zebra line sweep, along i on even steps and along j on
 // odd ones (cells beside a pole are thin across the meridians, on a long face along it: one of
 // the two families is the strong one), or one four-colour point sweep.
 void Solver::smooth(int l, int step) {
   // Sliding sides are relaxed on every level; after a stagnation or divergence of those cycles,
   // on every level but the coarsest, where they are then held (see run()).
-  const bool slides = mg_sliding() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held_);
+  const bool slides = cycles_slide() && (l == 0 || l + 1 < int(levels_.size()) || !coarsest_held());
   if (opt_.line_relaxation) {
     detail::SlidingEnds ends{};
     if (slides)
@@ -702,37 +396,27 @@ void Solver::smooth(int l, int step) {
         ends[int(side.walk.side)] = {&side.curve, &side.level_s[l], &side.level_f[l],
                                      &side.level_gap[l]};
     detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0,
-                       slides && ends_in_lines_ ? &ends : nullptr);
+                       slides && ends_in_lines() ? &ends : nullptr);
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
-  if (slides) relax_sliding(l);
+  if (slides) detail::relax_sliding(sliding_, levels_[l], samplers_[l], l);
 }
 
 void Solver::boundary_update(int iteration) {
   Level& fine = levels_[0];
   // Sliding costs a curve projection per side node: every cycle, or every 10th SOR sweep.
   // (In multigrid cycles the sides are unknowns of every level: v_cycle, relax_sliding.)
-  if (mg_sliding())
+  if (cycles_slide())
     for (SlidingSide& side : sliding_) side.s = side.level_s[0];
-  const bool legacy = opt_.solver == SolverKind::multigrid && sliding_legacy_;
-  if (!sliding_frozen_ && ((opt_.solver == SolverKind::sor && iteration % 10 == 0) || legacy)) {
+  if ((phase_ == Phase::sor && iteration % 10 == 0) || phase_ == Phase::fine_level_sliding) {
     if (!sliding_checked_) hold_unreachable_sides();
-    for (SlidingSide& side : sliding_) slide(side, fine);
+    for (SlidingSide& side : sliding_) detail::slide(side, fine);
   }
-  if (!controlled_.empty() && (opt_.solver == SolverKind::multigrid || iteration % 10 == 0)) {
+  if (!controlled_.empty() && (kind_ == SolverKind::multigrid || iteration % 10 == 0)) {
     for (OrthogonalControlSide& side : controlled_)
-      update_orthogonal_control(side, fine, samplers_[0], opt_);
-    apply_controls(fine, base_p_, base_q_, controlled_, opt_.boundary_decay);
-    for (size_t l = 1; l < levels_.size(); ++l) {
-      Level& c = levels_[l];
-      const Level& f = levels_[l - 1];
-      for (int j = 0; j < c.nj; ++j)
-        for (int i = 0; i < c.ni; ++i) {
-          c.p[c.index(i, j)] = 2.0 * f.p[f.index(2 * i, 2 * j)];
-          c.q[c.index(i, j)] = 2.0 * f.q[f.index(2 * i, 2 * j)];
-        }
-    }
+      detail::update_orthogonal_control(side, fine, samplers_[0], opt_);
+    detail::apply_controls(levels_, base_p_, base_q_, controlled_, opt_.boundary_decay);
   }
 }
 
@@ -771,36 +455,30 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // Stagnation: no halving of the best residual in `window` multigrid cycles (a healthy cycle
   // divides it by ~10), or no 1% gain in 3000 SOR sweeps. Within kFloorFactor of the rounding
   // estimate a shorter window applies and the stop is reported as the rounding floor. The
-  // estimate alone never stops the solver: it is a bound, the measured floors lie 10-20x below
-  // it, and stopping at it ended the sphere zone 129^2 at 2.4e-7 (floor now: 2.1e-9).
-  const bool multigrid = opt_.solver == SolverKind::multigrid;
+  // estimate alone never stops the solver: it is a bound, the measured floors lie well below it.
+  const bool multigrid = kind_ == SolverKind::multigrid;
   if (iteration == 1 || rel < (multigrid ? kBestGainMultigrid : kBestGainSor) * best_)
     best_ = rel, best_iteration_ = iteration;
   const bool near_floor = rel <= kFloorFactor * floor;
   // Near the tolerance: within 10x of it, against ||R_0|| or against the size of the terms,
-  // whichever is larger (a start that nearly solves the system has a small ||R_0||: Autzen ground
-  // 81x81 with the initial grid's controls, ||R_0|| = 0.04 x its terms, stalled at 1.7e-9 of it).
+  // whichever is larger (a start that nearly solves the system has a small ||R_0||, and the
+  // relative residual then measures noise).
   const bool near_tolerance =
       rel <= kToleranceFactor * opt_.tolerance * std::max(1.0, scale_over_r0_);
-  // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way
-  // (sphere zone 257^2 all=orthogonal: 31, 17, 23, 15, 14, 5.9, 6.4, 12.7, 3.1 ...): a longer
-  // window there.
-  const int mg_window = mg_sliding() ? 12 : 5;
+  // Sliding sides travel far from a TFI start, and the cycles' residual oscillates on the way:
+  // a longer window there.
+  const int mg_window = cycles_slide() ? 12 : 5;
   const bool near = near_floor || near_tolerance;
   const int window = multigrid ? (near ? 3 : mg_window) : (near ? 300 : 3000);
   // The boundary controls (dirichlet-orthogonal) move the target of the cycles until they settle
-  // (~800 updates, one per cycle): the cycles stagnated on that moving problem and SOR finished it
-  // (33x33 plane: 7850 iterations; concave-convex 61x41: 8016, 7.1 s). Now the cycles go on until
-  // the controls have settled, and converge with them (799 and 800 cycles, 3.0 s for the latter).
+  // (~800 updates, one per cycle): no stagnation is called on that moving problem.
   if (multigrid && !controls_settled()) {
     best_ = rel, best_iteration_ = iteration;
     return false;
   }
   // Cycles with sliding sides that keep a steady rate (at least 30% over the window, at a new
-  // low) are converging, not stagnating, even when they do not halve it: exhaust.stp face 4,
-  // 21x401 all=orthogonal, 0.945 per cycle from 0.3 to 2.4e-4, was stopped there by the halving
-  // rule, restarted from the slide start by the fallbacks and ended at 2e-2 after 5109 sweeps.
-  if (multigrid && mg_sliding() && steady_progress(result.history, mg_window)) return false;
+  // low) are converging, not stagnating, even when they do not halve it.
+  if (multigrid && cycles_slide() && steady_progress(result.history, mg_window)) return false;
   if (iteration - best_iteration_ >= window) {
     result.stop = near ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
@@ -810,7 +488,7 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   return false;
 }
 
-Solver::Kept Solver::keep(const EllipticResult&, double r0) {
+Solver::Kept Solver::keep(double r0) {
   Kept k{levels_[0].u, levels_[0].v, {}, fine_residual(true).residual / r0};
   for (const SlidingSide& side : sliding_) k.s.push_back(side.s);
   return k;
@@ -831,25 +509,50 @@ EllipticResult Solver::run() {
   EllipticResult result;
   result.levels = int(levels_.size());
   start_ = std::chrono::steady_clock::now();
+  const bool solved = start(result);
+  Phase phase = Phase::done;
+  if (!solved)
+    phase = opt_.solver == SolverKind::sor ? Phase::sor
+            : sliding_.empty()             ? Phase::multigrid
+                                           : Phase::interior_first;
+  while (phase != Phase::done) phase = run_phase(phase, result);
+  finish(result, solved);
+  write_grid(result);
+  return result;
+}
+
+// ||R_0|| and the caps; returns whether the start is solved already (result set).
+bool Solver::start(EllipticResult& result) {
   detail::ResidualNorms initial = fine_residual(true);
-  // A start that is harmonic already (residual at rounding) was "solved" before any side slid:
-  // a uniform (u,v) grid on a 45 deg parallelogram with all=orthogonal came back unchanged,
-  // 45 deg off. Sliding sides first slide once to the feet of the perpendiculars from the
-  // interior; if that moved them, the residual is taken afresh and the solve goes on.
+  // A start that is harmonic already (residual at rounding) would be "solved" before any side
+  // slid: sliding sides first slide once to the feet of the perpendiculars from the interior,
+  // and the residual is taken afresh.
   if (!sliding_.empty() && !(initial.residual > kRoundingFactor * initial.rounding)) {
     hold_unreachable_sides();
     for (SlidingSide& side : sliding_) {
-      slide(side, levels_[0]);
-      side.level_s[0] = side.s;
-      for (size_t l = 1; l < levels_.size(); ++l)
-        for (size_t k = 0; k < side.level_s[l].size(); ++k)
-          side.level_s[l][k] = side.level_s[l - 1][2 * k];
+      detail::slide(side, levels_[0]);
+      detail::inject_side_parameters(side);
     }
     initial = fine_residual(true);
   }
   result.initial_residual = initial.residual;
-  const double r0 = initial.residual;
-  scale_over_r0_ = initial.scale / r0;
+  r0_ = initial.residual;
+  scale_over_r0_ = initial.scale / r0_;
+  set_caps();
+  // Solved to rounding already, or to the tolerance against the size of the equations' terms
+  // (a start whose ||R_0|| is tiny against its terms is not to be reduced by another tolerance).
+  const bool at_rounding = !(r0_ > kRoundingFactor * initial.rounding);
+  const bool solved = at_rounding || r0_ <= opt_.tolerance * initial.scale;
+  if (solved) {
+    result.stop = StopReason::converged;
+    result.at_rounding_floor = at_rounding;
+    result.rounding_floor = initial.rounding / r0_;
+    result.relative_residual = 0;
+  }
+  return solved;
+}
+
+void Solver::set_caps() {
   // Multigrid with boundary controls: by default enough cycles for the controls to settle
   // (controls_settled()) and 100 more.
   int settle = 0;
@@ -857,175 +560,213 @@ EllipticResult Solver::run() {
     settle = int(
         std::ceil(std::log(kControlSettled / opt_.boundary_relaxation) / std::log(kControlDecay)));
   // With sliding sides, 1000 cycles: those that keep a steady rate go on past 200
-  // (steady_progress; at 0.97 per cycle 1e-10 takes ~800), the others stagnate well before.
+  // (steady_progress()), the others stagnate well before.
   const int mg_cycles = sliding_.empty() ? 200 : 1000;
   // The cap counts every iteration, cycles and fallback sweeps alike (--max-iterations, or
   // kDefaultCap); the multigrid cycles among them are at most mg_cycles by default.
-  const int max_it = opt_.max_iterations > 0                ? opt_.max_iterations
-                     : opt_.solver == SolverKind::multigrid ? kDefaultCap
-                                                            : kDefaultSorCap;
-  const int mg_max =
-      opt_.max_iterations > 0 ? max_it : std::min(max_it, std::max(mg_cycles, settle + 100));
-  // Already solved to rounding (e.g. --control initial on its own grid with no smoothing), or to
-  // the tolerance against the size of the equations' terms: a start that solves the system to
-  // 3e-11 of its terms (--control initial on a two-pole sphere face, cone_sphere_catia.stp face
-  // 11, whose TFI solves it but for the nodes on the equator's knot line) is not to be reduced by
-  // another 1e-10: the sweeps only wandered at that level (x1.2..x6 per cycle, then "diverged").
-  const bool at_rounding = !(r0 > kRoundingFactor * initial.rounding);
-  const bool solved = at_rounding || r0 <= opt_.tolerance * initial.scale;
-  if (solved) {
-    result.stop = StopReason::converged;
-    result.at_rounding_floor = at_rounding;
-    result.rounding_floor = initial.rounding / r0;
-    result.relative_residual = 0;
-  } else if (opt_.solver == SolverKind::multigrid) {
-    result.stop = StopReason::max_iterations;
-    const std::vector<detail::DoubleDouble> start_u = levels_[0].u, start_v = levels_[0].v;
-    double lowest = HUGE_VAL; // the lowest residual since the start or the last level dropped
-    for (int it = 1; it <= mg_max; ++it) {
-      v_cycle(0);
-      boundary_update(it);
-      // Boundary nodes that slid changed the metric of their neighbours' stencils only through
-      // (u,v) differences, so the cached metric stays valid for them.
-      const detail::ResidualNorms norms = checked_residual(r0);
-      const bool stop = record(it, norms.residual / r0, norms.rounding / r0, result);
-      if (coarse_correction_overshot(norms.residual / r0, lowest) && drop_coarsest_level()) {
-        levels_[0].u = start_u, levels_[0].v = start_v;
-        lowest = HUGE_VAL, best_ = HUGE_VAL, best_iteration_ = it;
-        result.stop = StopReason::max_iterations;
-        result.levels = int(levels_.size());
-        continue;
-      }
-      lowest = std::min(lowest, norms.residual / r0);
-      if (!sliding_active_ && !sliding_.empty() && result.stop != StopReason::diverged) {
-        // Never stop before the sides slid.
-        if (norms.residual / r0 < kSlideStart || it >= kSlideDelay) {
-          hold_unreachable_sides();
-          sliding_active_ = true;
-          slide_iteration_ = it;
-          best_ = HUGE_VAL, best_iteration_ = it; // the residual jumps when the sides move
-          slide_start_u_ = levels_[0].u, slide_start_v_ = levels_[0].v;
-          slide_start_s_.clear();
-          for (const SlidingSide& side : sliding_) slide_start_s_.push_back(side.level_s[0]);
-        }
-        result.stop = StopReason::max_iterations;
-        continue;
-      }
-      if (mg_sliding()) {
-        const double rel = norms.residual / r0;
-        if (it > slide_iteration_ + 1 && rel > 2.0 * previous_rel_) oscillated_ = true;
-        previous_rel_ = rel;
-      }
-      if (stop && mg_sliding() &&
-          (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
-        // First fallback: the sides held on the coarsest level (Dirichlet for its correction).
-        // Relaxed there, its hundreds of sweeps solve the coupled side-interior problem of a grid
-        // too coarse for it, and at 513^2 (sphere zone, all=orthogonal) the correction overshot
-        // in a two-cycle oscillation (25, 6.7, 24, 6.2, ...: stagnated); held there, it dies out
-        // in ~30 cycles and the cycles converge at ~0.7 (98 cycles in all). Held from the start
-        // it costs cycles on smaller grids (65^2: 60 instead of 44; 257^2: 78 instead of 69).
-        // Second fallback: fine-level sliding once per cycle (slow, then SOR).
-        // Only after an oscillation (a cycle that more than doubled the residual): a slow
-        // monotone stagnation (rocket patch 2, 61x41: 0.96 per cycle) goes to the second
-        // fallback directly.
-        // Before the second fallback, the side nodes leave the line solve (the point step of
-        // the sides alone, as before issue 17): on wing_c172 faces 5 and 6 (41x31) the cycles
-        // with them in it stood still at 2.6e-4 from cycle 20, without it they converge at 0.89.
-        if (!coarsest_held_ && oscillated_ && levels_.size() >= 2)
-          coarsest_held_ = true;
-        else if (ends_in_lines_)
-          ends_in_lines_ = false;
-        else
-          sliding_legacy_ = true;
-        // Back to where the sides started sliding only after an oscillation or a divergence; a
-        // monotone stagnation goes on from its grid, the best so far. Restarted, rocket patch 2
-        // 61x41 took 9460 iterations to stagnate at 1.6e-6 (3.9 s), exhaust.stp face 4 21x401
-        // threw away 6e-5 and ended at 2.4e-2; going on: converged in 273 (0.6 s), and 2.4e-5.
-        if (oscillated_ || result.stop == StopReason::diverged) {
-          levels_[0].u = slide_start_u_, levels_[0].v = slide_start_v_;
-          for (size_t q = 0; q < sliding_.size(); ++q)
-            sliding_[q].s = sliding_[q].level_s[0] = slide_start_s_[q];
-        }
-        best_ = HUGE_VAL, best_iteration_ = it;
-        result.stop = StopReason::max_iterations;
-        continue;
-      }
-      if (stop) break;
-    }
+  max_it_ = iteration_cap(opt_);
+  mg_max_ =
+      opt_.max_iterations > 0 ? max_it_ : std::min(max_it_, std::max(mg_cycles, settle + 100));
+}
+
+Phase Solver::run_phase(Phase phase, EllipticResult& result) {
+  phase_ = phase;
+  kind_ = phase == Phase::sor ? SolverKind::sor : SolverKind::multigrid;
+  PhaseEnd end = PhaseEnd::stopped;
+  switch (phase) {
+  case Phase::multigrid:
+  case Phase::interior_first:
+    end = cycles_before_sliding(result);
+    break;
+  case Phase::sliding:
+  case Phase::coarsest_held:
+  case Phase::ends_out_of_lines:
+  case Phase::ends_out_coarsest_held:
+  case Phase::fine_level_sliding:
+    end = sliding_cycles(result);
+    break;
+  case Phase::sor:
+    end = sor_sweeps(result);
+    break;
+  case Phase::frozen_sides:
+    end = frozen_sides_cycles(result);
+    break;
+  case Phase::done:
+    break;
   }
-  // Multigrid with a point smoother loses its rate where cells are very anisotropic (beside a
-  // pole or apex, where the circumferential spacing vanishes): when it stagnates, SOR takes over
-  // from where it stopped (measured: sphere cap 33^2, 0.95 per cycle vs 150 SOR sweeps).
-  // Not after cycles that never got the residual below a tenth of its start (turbine.stp face 14,
-  // 41x31: oscillating at 1..18; SOR went on for 3000 sweeps to the same end): no smoother fixes
-  // that, elliptic_smooth's second run with averaged Beltramians does.
-  if (opt_.solver == SolverKind::multigrid && result.stop == StopReason::stagnated &&
+  return next_phase(phase, end, result);
+}
+
+// The transitions between phases, all of them.
+Phase Solver::next_phase(Phase finished, PhaseEnd end, EllipticResult& result) {
+  if (end == PhaseEnd::sides_released) return Phase::sliding;
+  if (end == PhaseEnd::sliding_stalled) {
+    // Fallback (1) only after an oscillation: a monotone stagnation goes to (2) directly.
+    const bool held = coarsest_held(), in_lines = ends_in_lines();
+    if (!held && slide_start_.oscillated && levels_.size() >= 2)
+      return in_lines ? Phase::coarsest_held : Phase::ends_out_coarsest_held;
+    if (in_lines) return held ? Phase::ends_out_coarsest_held : Phase::ends_out_of_lines;
+    return Phase::fine_level_sliding;
+  }
+  // Stagnated cycles: SOR takes over from where they stopped (a point smoother loses its rate
+  // beside a pole). Not after cycles that never got the residual below a tenth of its start with
+  // pointwise Beltramians and no sliding side: no smoother fixes those, elliptic_smooth's second
+  // run with averaged Beltramians does.
+  if (finished != Phase::sor && finished != Phase::frozen_sides &&
+      result.stop == StopReason::stagnated &&
       !(opt_.average_beltramians == false && sliding_.empty() && best_ >= 0.1)) {
     result.sor_fallback = true;
     best_iteration_ = result.iterations;
-    opt_.solver = SolverKind::sor;
+    return Phase::sor;
   }
-  if (opt_.solver == SolverKind::sor && !solved && result.stop != StopReason::converged &&
-      result.stop != StopReason::diverged) {
-    const int n = std::max(grid_.ni, grid_.nj);
-    detail::SweepSettings sor = sweep_;
-    sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
-                                           : opt_.sor_omega;
-    const int first = result.iterations + 1;
-    // A fallback gets what remains of the cap (it counts against it), and never leaves the
-    // residual above where it took over: then the grid it started from is kept.
-    const Kept kept = keep(result, r0);
-    for (int it = first; it <= max_it; ++it) {
-      const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
-      boundary_update(it);
-      if (record(it, std::sqrt(seen.first) / r0, std::sqrt(seen.second) / r0, result)) break;
+  // Sliding sides leave a noise floor (each slide moves the side nodes by the projection's own
+  // tolerance): a stagnation below 1e-6 is finished with the sides frozen. Higher up the grid is
+  // still far from orthogonal sides, and freezing it there would lose orthogonality.
+  if (finished != Phase::frozen_sides && result.stop == StopReason::stagnated &&
+      !sliding_.empty() && result.relative_residual < 1e-6)
+    return Phase::frozen_sides;
+  return Phase::done;
+}
+
+// One multigrid cycle, its boundary update and its record; rel = the relative residual. Returns
+// record()'s verdict. (Boundary nodes that slid changed their neighbours' stencils only through
+// (u,v) differences, so the cached metric stays valid for them.)
+bool Solver::cycle(int iteration, EllipticResult& result, double& rel) {
+  v_cycle(0);
+  boundary_update(iteration);
+  const detail::ResidualNorms norms = checked_residual(r0_);
+  rel = norms.residual / r0_;
+  return record(iteration, norms.residual / r0_, norms.rounding / r0_, result);
+}
+
+// Phases multigrid and interior_first: a cycle whose coarse correction overshoots drops the
+// coarsest level and starts again from the initial grid.
+PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
+  result.stop = StopReason::max_iterations;
+  const std::vector<detail::DoubleDouble> start_u = levels_[0].u, start_v = levels_[0].v;
+  double lowest = HUGE_VAL; // the lowest residual since the start or the last level dropped
+  for (int it = result.iterations + 1; it <= mg_max_; ++it) {
+    double rel = 0;
+    const bool stop = cycle(it, result, rel);
+    if (coarse_correction_overshot(rel, lowest) && drop_coarsest_level()) {
+      levels_[0].u = start_u, levels_[0].v = start_v;
+      lowest = HUGE_VAL, best_ = HUGE_VAL, best_iteration_ = it;
+      result.stop = StopReason::max_iterations;
+      result.levels = int(levels_.size());
+      continue;
     }
-    if (result.sor_fallback) restore_if_worse(kept, result, r0);
+    lowest = std::min(lowest, rel);
+    if (phase_ == Phase::interior_first && result.stop != StopReason::diverged) {
+      // Never stop before the sides slid.
+      result.stop = StopReason::max_iterations;
+      if (rel < kSlideStart || it >= kSlideDelay) {
+        release_sides(it);
+        return PhaseEnd::sides_released;
+      }
+      continue;
+    }
+    if (stop) break;
   }
-  // Sliding sides leave a noise floor: each slide moves the side nodes by the projection's own
-  // tolerance and the residual bounces at ~1e-8 (rocket patch 2, 61x41: 2.5e-9 at sweep 3000,
-  // 1e-8..3e-8 from then on, "stagnated" after 8260). When that happens, the sides stay where
-  // they slid (their orthogonality is that of the stagnated grid) and the interior is solved for
-  // that boundary by multigrid cycles, which converge in tens of cycles on a fixed boundary.
-  // Only at such a floor (below 1e-6): a grid stagnated higher (blade 65x33: 2e-4) is still far
-  // from its orthogonal sides, and finishing it with them frozen loses orthogonality.
-  if (result.stop == StopReason::stagnated && !sliding_.empty() && !solved &&
-      result.relative_residual < 1e-6) {
-    sliding_frozen_ = true;
-    opt_.solver = SolverKind::multigrid;
-    const int first = result.iterations + 1, last = std::min(max_it, result.iterations + 200);
-    best_ = HUGE_VAL, best_iteration_ = result.iterations;
-    // If the cycles end above where the sweeps left the grid, the sweeps' grid is kept.
-    const std::vector<detail::DoubleDouble> u_kept = levels_[0].u, v_kept = levels_[0].v;
-    const double rel_kept = fine_residual(true).residual / r0;
-    for (int it = first; it <= last; ++it) {
-      v_cycle(0);
-      const detail::ResidualNorms norms = checked_residual(r0);
-      if (record(it, norms.residual / r0, norms.rounding / r0, result)) break;
+  return PhaseEnd::stopped;
+}
+
+// The sides start sliding once the interior has converged for the initial sides: the side nodes
+// then follow an interior that is right, not a TFI one.
+void Solver::release_sides(int iteration) {
+  hold_unreachable_sides();
+  best_ = HUGE_VAL, best_iteration_ = iteration; // the residual jumps when the sides move
+  slide_start_.iteration = iteration;
+  slide_start_.u = levels_[0].u, slide_start_.v = levels_[0].v;
+  slide_start_.s.clear();
+  for (const SlidingSide& side : sliding_) slide_start_.s.push_back(side.level_s[0]);
+}
+
+// Phases sliding to fine_level_sliding. A stagnation or divergence of cycles whose sides slide
+// goes to the next fallback: back to where the sides started sliding after an oscillation or a
+// divergence; a monotone stagnation goes on from its grid, the best so far.
+PhaseEnd Solver::sliding_cycles(EllipticResult& result) {
+  for (int it = result.iterations + 1; it <= mg_max_; ++it) {
+    double rel = 0;
+    const bool stop = cycle(it, result, rel);
+    if (!cycles_slide()) {
+      if (stop) break;
+      continue;
     }
-    if (result.stop != StopReason::converged && result.stop != StopReason::diverged)
-      result.stop = StopReason::stagnated;
-    if (result.stop != StopReason::converged && !(fine_residual(true).residual / r0 <= rel_kept)) {
-      levels_[0].u = u_kept, levels_[0].v = v_kept;
-      result.stop = StopReason::stagnated;
+    if (it > slide_start_.iteration + 1 && rel > 2.0 * slide_start_.previous_rel)
+      slide_start_.oscillated = true;
+    slide_start_.previous_rel = rel;
+    if (stop && (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
+      if (slide_start_.oscillated || result.stop == StopReason::diverged) {
+        levels_[0].u = slide_start_.u, levels_[0].v = slide_start_.v;
+        for (size_t q = 0; q < sliding_.size(); ++q)
+          sliding_[q].s = sliding_[q].level_s[0] = slide_start_.s[q];
+      }
+      best_ = HUGE_VAL, best_iteration_ = it;
+      result.stop = StopReason::max_iterations;
+      return PhaseEnd::sliding_stalled;
     }
+    if (stop) break;
   }
+  return PhaseEnd::stopped;
+}
+
+// SOR sweeps, within what remains of the cap. As a fallback it never leaves the residual above
+// where it took over: then the grid it started from is kept.
+PhaseEnd Solver::sor_sweeps(EllipticResult& result) {
+  const int n = std::max(grid_.ni, grid_.nj);
+  detail::SweepSettings sor = sweep_;
+  sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
+                                         : opt_.sor_omega;
+  const int first = result.iterations + 1;
+  const Kept kept = keep(r0_);
+  for (int it = first; it <= max_it_; ++it) {
+    const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
+    boundary_update(it);
+    if (record(it, std::sqrt(seen.first) / r0_, std::sqrt(seen.second) / r0_, result)) break;
+  }
+  if (result.sor_fallback) restore_if_worse(kept, result, r0_);
+  return PhaseEnd::stopped;
+}
+
+// Up to 200 cycles for the interior with the sliding sides where they are (they converge in tens
+// on a fixed boundary). If they end above where the sweeps left the grid, that grid is kept.
+PhaseEnd Solver::frozen_sides_cycles(EllipticResult& result) {
+  const int first = result.iterations + 1, last = std::min(max_it_, result.iterations + 200);
+  best_ = HUGE_VAL, best_iteration_ = result.iterations;
+  const std::vector<detail::DoubleDouble> u_kept = levels_[0].u, v_kept = levels_[0].v;
+  const double rel_kept = fine_residual(true).residual / r0_;
+  for (int it = first; it <= last; ++it) {
+    v_cycle(0);
+    const detail::ResidualNorms norms = checked_residual(r0_);
+    if (record(it, norms.residual / r0_, norms.rounding / r0_, result)) break;
+  }
+  if (result.stop != StopReason::converged && result.stop != StopReason::diverged)
+    result.stop = StopReason::stagnated;
+  if (result.stop != StopReason::converged && !(fine_residual(true).residual / r0_ <= rel_kept)) {
+    levels_[0].u = u_kept, levels_[0].v = v_kept;
+    result.stop = StopReason::stagnated;
+  }
+  return PhaseEnd::stopped;
+}
+
+void Solver::finish(EllipticResult& result, bool solved) {
   // The reported residual is the true one (fresh surface evaluations).
   if (!solved && result.stop != StopReason::diverged) {
     const detail::ResidualNorms last = fine_residual(true);
-    result.relative_residual = last.residual / r0;
-    result.rounding_floor = last.rounding / r0;
+    result.relative_residual = last.residual / r0_;
+    result.rounding_floor = last.rounding / r0_;
   }
-  if (result.iterations >= std::min(max_it, opt_.solver == SolverKind::sor ? max_it : mg_max) &&
+  if (result.iterations >= std::min(max_it_, kind_ == SolverKind::sor ? max_it_ : mg_max_) &&
       result.stop != StopReason::converged && result.stop != StopReason::diverged &&
       result.stop != StopReason::stagnated)
     result.stop = StopReason::max_iterations;
-  // A run that ends with the residual above where it started has diverged, whatever stopped it
-  // (fuselage_bare.stp face 1 ended "stagnated" at 1.3e4 x its start).
+  // A run that ends with the residual above where it started has diverged, whatever stopped it.
   if (result.stop != StopReason::converged && !(result.relative_residual < 1.0))
     result.stop = StopReason::diverged;
+}
 
-  // The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+// The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
   result.grid = grid_;
   io::Grid& g = result.grid;
@@ -1053,7 +794,6 @@ EllipticResult Solver::run() {
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
   result.fold = find_folded_cell(patch_.surface, g);
-  return result;
 }
 
 } // namespace
@@ -1076,13 +816,10 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                       "u or v is not finite");
   Solver solver(patch, initial, options);
   EllipticResult result = solver.run();
-  // A parametrization that varies at the scale of the cells (turbine.stp face 14 at 41x31: |S_v|
-  // 1.0 -> 2.7 -> 1.5 within 3 cells, the Beltramians changing sign every 1-2 cells) leaves the
-  // lagged iteration without a stable fixed point with pointwise Beltramians: a run that did not
-  // converge is done again with them averaged over the cells. The retry counts against the cap.
-  const int cap = options.max_iterations > 0                ? options.max_iterations
-                  : options.solver == SolverKind::multigrid ? kDefaultCap
-                                                            : kDefaultSorCap;
+  // A parametrization that varies at the scale of the cells leaves the lagged iteration without
+  // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
+  // with them averaged over the cells. The retry counts against the cap.
+  const int cap = iteration_cap(options);
   if (result.stop != StopReason::converged && !options.average_beltramians &&
       result.iterations < cap) {
     EllipticOptions retry = options;
