@@ -196,12 +196,14 @@ void check_blocks(const Model& m, bool unfolded) {
 }
 
 // Every edge whose target (length / H) is at least one cell gets a spacing within 2x of H,
-// unless sg-block reported it.
+// unless sg-block reported it or it is within a cell per piece of its target (sg-block reports a
+// piece only when it is more than one cell off).
 void check_spacing(const Model& m) {
   for (const io::BlockEdge& e : m.bf.edges) {
     if (e.length < m.bf.spacing) continue;
     const std::string id = std::to_string(e.id) + ":";
     if (m.block_err.find((e.cut ? "cut " : "edge ") + id) != std::string::npos) continue;
+    if (std::abs(e.cells() - e.length / m.bf.spacing) <= double(e.breaks.size()) - 1) continue;
     const double h = e.length / e.cells();
     INFO("edge " << e.id << ": " << e.cells() << " cells over " << e.length);
     CHECK(h <= 2 * m.bf.spacing);
@@ -241,25 +243,91 @@ TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
   check_spacing(m);
 }
 
+// A 60 x 30 x 4 plate with round holes of radius r through it at the given (x, y).
+std::string holed_plate(const std::string& name, const std::vector<std::pair<double, double>>& at,
+                        double r) {
+  const std::string step = work().file(name + ".step");
+  TopoDS_Shape plate = BRepPrimAPI_MakeBox(60, 30, 4).Shape();
+  for (const auto& [x, y] : at)
+    plate = BRepAlgoAPI_Cut(
+                plate,
+                BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1)), r, 6).Shape())
+                .Shape();
+  STEPControl_Writer w;
+  w.Transfer(plate, STEPControl_AsIs);
+  REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  return step;
+}
+
 TEST_CASE("sg-block: a face it cannot block is refused, naming it", "[block][cli]") {
-  const std::string cad = test::shared_path("cad/cornetta.stp");
-  if (!test::file_exists(cad)) skip(cad + " is missing");
-  const std::string patches = work().file("cornetta-refuse.nurbs.json");
+  // Two holes whose (u,v) boxes overlap along u and along v: no straight cut between them.
+  const std::string step = holed_plate("plate-diagonal", {{24, 11}, {33, 19}}, 5);
+  const std::string patches = work().file("plate-diagonal.nurbs.json");
   REQUIRE(
-      test::run_command(test::tool_path("sg-import") + " " + cad + " -o " + patches).exit_code ==
+      test::run_command(test::tool_path("sg-import") + " " + step + " -o " + patches).exit_code ==
       0);
   const std::string out = work().file("x.blocks.json");
+  const std::regex why("patch [0-9]+: .*several holes: no line of constant u or v passes between");
   const test::ToolRun r =
-      test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 5 -o " + out);
+      test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 2 -o " + out);
   CHECK(r.exit_code == 2);
-  CHECK(std::regex_search(r.err, std::regex("patch 6: the face has 3 holes")));
+  CHECK(std::regex_search(r.err, why));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   CHECK_FALSE(test::file_exists(out));
-  // Left out with --skip-unsupported, and listed.
+  // Left out with --skip-unsupported, and listed: the plate's top and bottom.
   const test::ToolRun s = test::run_command(test::tool_path("sg-block") + " " + patches +
-                                            " --spacing 5 --skip-unsupported -o " + out);
+                                            " --spacing 2 --skip-unsupported -o " + out);
   CHECK(s.exit_code == 0);
-  CHECK(std::regex_search(s.err, std::regex("patch 6: left out: the face has 3 holes")));
-  CHECK_FALSE(io::read_blocks_file(out).skipped.empty());
+  CHECK(std::regex_search(s.err, std::regex("patch [0-9]+: left out: several holes")));
+  CHECK(io::read_blocks_file(out).skipped.size() == 2);
+}
+
+// Every node of the holed faces' grids lies on the plate (z = 0 or 4) and outside every hole.
+void check_on_plate(const Model& m, const std::vector<std::pair<double, double>>& at, double r) {
+  for (const io::Grid& g : m.g) {
+    if (m.pf.find_patch(g.patch_id)->loops.size() < 3) continue;
+    for (size_t n = 0; n < g.node_count(); ++n) {
+      CHECK((std::abs(g.z[n]) < 1e-9 || std::abs(g.z[n] - 4) < 1e-9));
+      for (const auto& [x, y] : at) CHECK(std::hypot(g.x[n] - x, g.y[n] - y) >= r - 1e-6);
+    }
+  }
+}
+
+TEST_CASE("sg-block: plates with two and three round holes", "[block][cli]") {
+  const double r = 4;
+  for (const std::vector<std::pair<double, double>>& at :
+       {std::vector<std::pair<double, double>>{{18, 15}, {42, 15}},
+        std::vector<std::pair<double, double>>{{12, 15}, {30, 15}, {48, 15}}}) {
+    const std::string name = "plate-" + std::to_string(at.size()) + "-holes";
+    const Model m = run_model(holed_plate(name, at, r), name, 2);
+    // Top, bottom, 4 walls, one cylinder per hole; top and bottom cut into one piece per hole,
+    // four blocks around each hole.
+    REQUIRE(m.pf.patches.size() == 6 + at.size());
+    CHECK(m.bf.skipped.empty());
+    CHECK(m.bf.blocks.size() == 4 + at.size() + 2 * 4 * at.size());
+    std::set<int> covered;
+    for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
+    CHECK(covered.size() == m.pf.patches.size());
+    CHECK(check_watertight(m) > 200);
+    check_interfaces(m);
+    check_blocks(m, true);
+    check_spacing(m);
+    check_on_plate(m, at, r);
+  }
+}
+
+TEST_CASE("sg-block: cornetta.stp's faces with two and three holes", "[block][cli]") {
+  // Faces 6 and 8: three slots each; 78 and 91: two round holes.
+  const Model m =
+      run_model(test::shared_path("cad/cornetta.stp"), "cornetta-holes", 5, "--patches 6,8,78,91");
+  std::map<int, int> blocks_of;
+  for (const io::Block& b : m.bf.blocks) ++blocks_of[b.patch];
+  CHECK(m.bf.skipped.empty());
+  CHECK(blocks_of == std::map<int, int>{{6, 12}, {8, 12}, {78, 8}, {91, 8}});
+  CHECK(check_watertight(m) > 50);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
 }
 
 TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {

@@ -127,6 +127,12 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
     for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
     return blocks;
   }
+  if (ro.corners.empty() && patch.loops.size() > 2) { // one outer loop and several holes
+    std::vector<FaceBlock> blocks =
+        multi_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+    for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
+    return blocks;
+  }
   grid::FaceRegion region;
   try {
     region = grid::face_region(patch, ro, &file);

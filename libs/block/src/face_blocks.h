@@ -36,6 +36,19 @@ struct Cut {
   double start_t = 0, end_t = 0;
 };
 
+// A run of a loop for a piece of a face: use `use` of the face's loop `loop` between pcurve
+// parameters t_from -> t_to (direction of travel), or a cut (loop -1, use its index in cuts).
+struct PieceRun {
+  int loop = 0, use = 0;
+  double t_from = 0, t_to = 0;
+};
+
+/// The loop of a piece of `face` (submapping's pieces, a face with several holes cut into pieces
+/// of one hole): each run an edge use of the face on its own pcurve, limited to the run's
+/// parameters; a cut a straight (u,v) pcurve on [0, 1] whose edge id is the cut's.
+io::Loop piece_loop(const io::Patch& face, const std::vector<Cut>& cuts,
+                    const std::vector<PieceRun>& runs);
+
 /// Submapping: the face's outer loop (more than four corners, none named) cut from its reflex
 /// corners into regions of three or four corners, each one block. New cuts are appended to `cuts`
 /// with ids from next_cut_id on. Throws sg::Error(BadInput) naming the patch when the corners do
@@ -64,6 +77,20 @@ namespace sg::block {
 std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
                                             double corner_angle, int& next_cut_id,
                                             std::vector<Cut>& cuts);
+
+} // namespace sg::block
+
+namespace sg::block {
+
+/// A face with two or more holes (docs/blocking.md "Faces with several holes"): cut straight in
+/// (u,v) across the face between consecutive holes (lines of constant u or v, midway between
+/// their (u,v) boxes) into pieces of one hole each, every piece four blocks around its hole.
+/// Throws sg::Error(BadInput) naming the patch when no such cuts exist (holes overlapping in u and
+/// in v, a cut line crossing the outer loop other than twice or meeting it at a sharp angle, a
+/// piece without four corners).
+std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patch& patch,
+                                       double corner_angle, int& next_cut_id,
+                                       std::vector<Cut>& cuts);
 
 } // namespace sg::block
 

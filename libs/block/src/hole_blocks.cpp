@@ -3,6 +3,7 @@
 #include "face_blocks.h"
 
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/numbers.h"
 #include "surfgrid/grid/face_region.h"
 #include "surfgrid/nurbs/evaluate.h"
 
@@ -10,21 +11,48 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
+#include <utility>
 
 namespace sg::block {
 
 namespace {
 
+// A loop counter-clockwise in (u,v). For a piece of a face (a face with several holes cut into
+// pieces), `patch` is the piece and `origin` maps each use of its loop to the face's run it came
+// from (a cut: loop -1); otherwise `patch` is the face itself.
 struct LoopRuns {
+  LoopRuns(const io::Patch& p, grid::OuterLoop l) : patch(p), loop(std::move(l)) {}
+  LoopRuns(const io::Patch& piece, grid::OuterLoop l, const io::Patch& of,
+           std::vector<PieceRun> from, const std::vector<Cut>& all_cuts)
+      : patch(piece), loop(std::move(l)), face(&of), origin(std::move(from)), cuts(&all_cuts) {}
   const io::Patch& patch;
   grid::OuterLoop loop; // uses counter-clockwise in (u,v)
+  const io::Patch* face = nullptr;
+  std::vector<PieceRun> origin;
+  const std::vector<Cut>* cuts = nullptr;
+  const io::Patch& face_patch() const { return face ? *face : patch; }
   grid::UV start_uv(size_t k) const {
     const grid::OuterLoopUse& u = loop.uses[k];
     const Vec3 p = nurbs::curve_point(patch.loops[loop.loop].edges[u.use].pcurve, u.t_from);
     return {p.x, p.y};
   }
 };
+
+// The run of use k (counter-clockwise order) between pcurve parameters t0 and t1, in the face's
+// own loops and edge parameters.
+SideRun run_of(const io::PatchFile& file, const LoopRuns& L, size_t k, double t0, double t1) {
+  int loop = L.loop.loop, use_index = L.loop.uses[k].use;
+  if (!L.origin.empty()) {
+    const PieceRun& o = L.origin[size_t(use_index)];
+    if (o.loop < 0) return {-1, -1, (*L.cuts)[size_t(o.use)].id, t0, t1};
+    loop = o.loop, use_index = o.use;
+  }
+  const io::EdgeUse& use = L.face_patch().loops[size_t(loop)].edges[size_t(use_index)];
+  const io::Edge& e = *file.find_edge(use.edge_id);
+  return {loop, use_index, use.edge_id, pcurve_to_edge(e, use, t0), pcurve_to_edge(e, use, t1)};
+}
 
 // The runs of a loop from vertex `first` on, counter-clockwise (ccw) or clockwise.
 std::vector<SideRun> runs_from(const io::PatchFile& file, const LoopRuns& L, size_t first,
@@ -35,11 +63,7 @@ std::vector<SideRun> runs_from(const io::PatchFile& file, const LoopRuns& L, siz
     // Clockwise from vertex `first`: the use ending there first, each run backwards.
     const size_t k = ccw ? (first + q) % m : (first + m - 1 - q) % m;
     const grid::OuterLoopUse& u = L.loop.uses[k];
-    const io::EdgeUse& use = L.patch.loops[L.loop.loop].edges[u.use];
-    const io::Edge& e = *file.find_edge(use.edge_id);
-    const double a = pcurve_to_edge(e, use, ccw ? u.t_from : u.t_to);
-    const double b = pcurve_to_edge(e, use, ccw ? u.t_to : u.t_from);
-    runs.push_back({L.loop.loop, u.use, use.edge_id, a, b});
+    runs.push_back(run_of(file, L, k, ccw ? u.t_from : u.t_to, ccw ? u.t_to : u.t_from));
   }
   return runs;
 }
@@ -50,30 +74,33 @@ struct LoopPoint {
   double t = 0;
 };
 
-SideRun run_of(const io::PatchFile& file, const LoopRuns& L, size_t k, double t0, double t1) {
-  const io::EdgeUse& use = L.patch.loops[L.loop.loop].edges[L.loop.uses[k].use];
-  const io::Edge& e = *file.find_edge(use.edge_id);
-  return {L.loop.loop, L.loop.uses[k].use, use.edge_id, pcurve_to_edge(e, use, t0),
-          pcurve_to_edge(e, use, t1)};
+// A stretch of use k between pcurve parameters t0 -> t1.
+struct UseStretch {
+  size_t k = 0;
+  double t0 = 0, t1 = 0;
+};
+
+// The stretches from a to b counter-clockwise (a whole loop when a = b).
+std::vector<UseStretch> stretches_ccw(const grid::OuterLoop& loop, LoopPoint a, LoopPoint b) {
+  const size_t m = loop.uses.size();
+  auto along = [&](size_t k, double t) { // position along use k, 0 at its start
+    const grid::OuterLoopUse& u = loop.uses[k];
+    return (t - u.t_from) / (u.t_to - u.t_from);
+  };
+  if (a.k == b.k && along(b.k, b.t) > along(a.k, a.t)) return {{a.k, a.t, b.t}};
+  std::vector<UseStretch> out = {{a.k, a.t, loop.uses[a.k].t_to}};
+  for (size_t k = (a.k + 1) % m; k != b.k; k = (k + 1) % m)
+    out.push_back({k, loop.uses[k].t_from, loop.uses[k].t_to});
+  out.push_back({b.k, loop.uses[b.k].t_from, b.t});
+  return out;
 }
 
 // The runs from a to b counter-clockwise (a whole loop when a = b).
 std::vector<SideRun> walk_ccw(const io::PatchFile& file, const LoopRuns& L, LoopPoint a,
                               LoopPoint b) {
-  const size_t m = L.loop.uses.size();
-  auto along = [&](size_t k, double t) { // position along use k, 0 at its start
-    const grid::OuterLoopUse& u = L.loop.uses[k];
-    return (t - u.t_from) / (u.t_to - u.t_from);
-  };
   std::vector<SideRun> runs;
-  if (a.k == b.k && along(b.k, b.t) > along(a.k, a.t)) {
-    runs.push_back(run_of(file, L, a.k, a.t, b.t));
-    return runs;
-  }
-  runs.push_back(run_of(file, L, a.k, a.t, L.loop.uses[a.k].t_to));
-  for (size_t k = (a.k + 1) % m; k != b.k; k = (k + 1) % m)
-    runs.push_back(run_of(file, L, k, L.loop.uses[k].t_from, L.loop.uses[k].t_to));
-  runs.push_back(run_of(file, L, b.k, L.loop.uses[b.k].t_from, b.t));
+  for (const UseStretch& s : stretches_ccw(L.loop, a, b))
+    runs.push_back(run_of(file, L, s.k, s.t0, s.t1));
   return runs;
 }
 
@@ -223,25 +250,78 @@ std::pair<int, int> outer_and_hole(const io::Patch& patch, const std::string& wh
 
 } // namespace
 
-std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
-                                            double corner_angle, int& next_cut_id,
-                                            std::vector<Cut>& cuts) {
-  const std::string place = "patch " + std::to_string(patch.id);
-  const auto [outer, hole] = outer_and_hole(patch, "four blocks around a hole");
-  const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
-  const LoopRuns H{patch, grid::loop_counter_clockwise(patch, hole, &file)};
-  std::vector<LoopPoint> corners;
-  for (size_t k = 0; k < O.loop.uses.size(); ++k)
-    if (O.loop.turn[k] > corner_angle) corners.push_back({k, O.loop.uses[k].t_from});
-  if (corners.size() != 4 && O.loop.uses.size() == 4) { // four edges: their junctions (face_region)
-    corners.clear();
-    for (size_t k = 0; k < 4; ++k) corners.push_back({k, O.loop.uses[k].t_from});
+namespace {
+
+// 3D length of a loop between two of its vertices, counter-clockwise (kLengthSamples per use).
+constexpr int kLengthSamples = 32;
+double loop_length(const LoopRuns& L, size_t from, size_t to) {
+  double length = 0;
+  for (size_t k = from; k != to; k = (k + 1) % L.loop.uses.size()) {
+    const grid::OuterLoopUse& u = L.loop.uses[k];
+    Vec3 previous = loop_point(L, {k, u.t_from});
+    for (int q = 1; q <= kLengthSamples; ++q) {
+      const Vec3 p = loop_point(L, {k, u.t_from + (u.t_to - u.t_from) * q / kLengthSamples});
+      length += distance(p, previous);
+      previous = p;
+    }
   }
-  if (corners.size() != 4)
-    throw_bad_input("", place,
-                    "four blocks around a hole need an outer loop of 4 corners (it has " +
-                        std::to_string(corners.size()) + ")");
-  // Each corner's nearest hole point (sampled, kRaySamples per use).
+  return length;
+}
+
+// The outer loop's four block corners: its junctions beyond corner_angle (its four junctions
+// when it has four edges). With `fill` (a piece of a face with several holes, whose cut ends are
+// its only sharp corners where the face's corners are rounded), fewer corners are completed by
+// the junctions farthest along the loop from the corners taken. Empty when there are not four.
+std::vector<LoopPoint> outer_corners(const LoopRuns& O, double corner_angle, bool fill) {
+  const size_t m = O.loop.uses.size();
+  std::vector<size_t> taken;
+  for (size_t k = 0; k < m; ++k)
+    if (O.loop.turn[k] > corner_angle) taken.push_back(k);
+  if (taken.size() != 4 && m == 4) taken = {0, 1, 2, 3}; // four edges: their junctions
+  while (fill && !taken.empty() && taken.size() < 4 && taken.size() < m) {
+    size_t best = m;
+    double best_gap = -1;
+    for (size_t k = 0; k < m; ++k) {
+      if (std::count(taken.begin(), taken.end(), k)) continue;
+      double gap = std::numeric_limits<double>::infinity();
+      for (size_t t : taken) gap = std::min({gap, loop_length(O, k, t), loop_length(O, t, k)});
+      if (gap > best_gap) best_gap = gap, best = k;
+    }
+    taken.push_back(best);
+  }
+  std::sort(taken.begin(), taken.end());
+  std::vector<LoopPoint> corners;
+  for (size_t k : taken) corners.push_back({k, O.loop.uses[k].t_from});
+  if (corners.size() != 4) corners.clear();
+  return corners;
+}
+
+// The run at a vertex of a loop, with a CAD edge where one meets there (a corner where a piece's
+// cut starts is the end of the CAD edge before it, the cut's own CAD end point).
+SideRun cad_run_at(const io::PatchFile& file, const LoopRuns& L, LoopPoint p) {
+  const SideRun r = run_of(file, L, p.k, p.t, p.t);
+  const size_t m = L.loop.uses.size();
+  if (r.loop >= 0 || p.t != L.loop.uses[p.k].t_from) return r;
+  const size_t k = (p.k + m - 1) % m;
+  return run_of(file, L, k, L.loop.uses[k].t_to, L.loop.uses[k].t_to);
+}
+
+grid::UV loop_uv(const LoopRuns& L, LoopPoint p) {
+  const Vec3 uv =
+      nurbs::curve_point(L.patch.loops[L.loop.loop].edges[L.loop.uses[p.k].use].pcurve, p.t);
+  return {uv.x, uv.y};
+}
+
+// Four blocks between an outer loop O and a hole H (docs/blocking.md "Faces with a hole").
+std::vector<FaceBlock> four_blocks_around(const io::PatchFile& file, const LoopRuns& O,
+                                          const LoopRuns& H, double corner_angle, bool fill,
+                                          int& next_cut_id, std::vector<Cut>& cuts) {
+  const io::Patch& face = O.face_patch();
+  const std::vector<LoopPoint> corners = outer_corners(O, corner_angle, fill);
+  if (corners.empty())
+    throw_bad_input("", "patch " + std::to_string(face.id),
+                    "four blocks around a hole need an outer loop of 4 corners");
+  // Each corner's nearest hole point (sampled, 256 per use).
   std::vector<LoopPoint> feet;
   for (const LoopPoint& c : corners) {
     const Vec3 p = loop_point(O, c);
@@ -260,15 +340,11 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
   for (size_t q = 0; q < 4; ++q) {
     Cut c;
     c.id = next_cut_id++;
-    c.patch = &patch;
-    const Vec3 a =
-        nurbs::curve_point(patch.loops[hole].edges[H.loop.uses[feet[q].k].use].pcurve, feet[q].t);
-    const Vec3 b = nurbs::curve_point(
-        patch.loops[outer].edges[O.loop.uses[corners[q].k].use].pcurve, corners[q].t);
-    c.from = {a.x, a.y};
-    c.to = {b.x, b.y};
-    const SideRun hr = run_of(file, H, feet[q].k, feet[q].t, feet[q].t);
-    const SideRun orr = run_of(file, O, corners[q].k, corners[q].t, corners[q].t);
+    c.patch = &face;
+    c.from = loop_uv(H, feet[q]);
+    c.to = loop_uv(O, corners[q]);
+    const SideRun hr = cad_run_at(file, H, feet[q]);
+    const SideRun orr = cad_run_at(file, O, corners[q]);
     c.start_edge = hr.edge, c.start_t = hr.a;
     c.end_edge = orr.edge, c.end_t = orr.a;
     made.push_back(c);
@@ -277,12 +353,9 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
   // i counter-clockwise about the hole (both loops are counter-clockwise in (u,v)) or clockwise,
   // whichever gives (d/di) x (d/dj) > 0 in (u,v) with j from the hole out along the cuts.
   const grid::UV di = [&] {
-    const SideRun r = walk_ccw(file, H, feet[0], feet[1]).front();
-    const io::EdgeUse& use = patch.loops[r.loop].edges[r.use];
-    const io::Edge& e = *file.find_edge(use.edge_id);
-    const double t0 = edge_to_pcurve(e, use, r.a), t1 = edge_to_pcurve(e, use, r.b);
-    const Vec3 p = nurbs::curve_point(use.pcurve, t0 + 0.01 * (t1 - t0));
-    return grid::UV{p.x - made[0].from.u, p.y - made[0].from.v};
+    const UseStretch s = stretches_ccw(H.loop, feet[0], feet[1]).front();
+    const grid::UV p = loop_uv(H, {s.k, s.t0 + 0.01 * (s.t1 - s.t0)});
+    return grid::UV{p.u - made[0].from.u, p.v - made[0].from.v};
   }();
   const grid::UV dj{made[0].to.u - made[0].from.u, made[0].to.v - made[0].from.v};
   const bool ccw = di.u * dj.v - di.v * dj.u > 0;
@@ -290,7 +363,7 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
   for (size_t q = 0; q < 4; ++q) {
     const size_t r = (q + 1) % 4;
     FaceBlock fb;
-    fb.patch = &patch;
+    fb.patch = &face;
     std::vector<SideRun> outer_runs = walk_ccw(file, O, corners[q], corners[r]);
     std::vector<SideRun> hole_runs = walk_ccw(file, H, feet[q], feet[r]);
     const Cut* first = &made[q];
@@ -305,6 +378,202 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
     fb.runs[int(io::Side::imin)] = {{-1, -1, first->id, 0.0, 1.0}};
     fb.runs[int(io::Side::imax)] = {{-1, -1, last->id, 0.0, 1.0}};
     blocks.push_back(fb);
+  }
+  return blocks;
+}
+
+} // namespace
+
+std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
+                                            double corner_angle, int& next_cut_id,
+                                            std::vector<Cut>& cuts) {
+  const auto [outer, hole] = outer_and_hole(patch, "four blocks around a hole");
+  const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
+  const LoopRuns H{patch, grid::loop_counter_clockwise(patch, hole, &file)};
+  return four_blocks_around(file, O, H, corner_angle, false, next_cut_id, cuts);
+}
+
+namespace {
+
+// Samples per use for a hole's (u,v) box and for the crossings of a cut line with the outer loop.
+constexpr int kLineSamples = 64;
+// A crossing within this fraction of a use's parameter range from its end is that vertex.
+constexpr double kSnapToVertex = 0.02;
+// A cut between holes must meet the outer loop at between this and 180 minus this degrees in 3D,
+// so that neither piece gets a corner flatter than 135 degrees (nor one sharper than 45).
+constexpr double kMinCutAngle = 45.0;
+
+struct HoleBox {
+  int loop = 0;
+  grid::UV lo{1e300, 1e300}, hi{-1e300, -1e300};
+};
+
+double coordinate(grid::UV p, int axis) {
+  return axis == 0 ? p.u : p.v;
+}
+
+HoleBox hole_box(const io::PatchFile& file, const io::Patch& patch, int loop) {
+  const LoopRuns L{patch, grid::loop_counter_clockwise(patch, loop, &file)};
+  HoleBox b;
+  b.loop = loop;
+  for (size_t k = 0; k < L.loop.uses.size(); ++k)
+    for (int q = 0; q < kLineSamples; ++q) {
+      const grid::OuterLoopUse& u = L.loop.uses[k];
+      const grid::UV p = loop_uv(L, {k, u.t_from + (u.t_to - u.t_from) * q / kLineSamples});
+      b.lo = {std::min(b.lo.u, p.u), std::min(b.lo.v, p.v)};
+      b.hi = {std::max(b.hi.u, p.u), std::max(b.hi.v, p.v)};
+    }
+  return b;
+}
+
+// The holes in order along u (axis 0) or v (axis 1), choosing the axis along which consecutive
+// holes' boxes leave the widest gap relative to the face's extent; empty when they overlap along
+// both.
+std::pair<int, std::vector<HoleBox>> holes_in_order(const io::Patch& patch,
+                                                    std::vector<HoleBox> boxes) {
+  int best_axis = -1;
+  double best_gap = 0;
+  std::vector<HoleBox> best;
+  for (int axis = 0; axis < 2; ++axis) {
+    std::sort(boxes.begin(), boxes.end(), [&](const HoleBox& a, const HoleBox& b) {
+      return coordinate(a.lo, axis) < coordinate(b.lo, axis);
+    });
+    const double extent = axis == 0 ? patch.u_max - patch.u_min : patch.v_max - patch.v_min;
+    double gap = std::numeric_limits<double>::infinity();
+    for (size_t k = 1; k < boxes.size(); ++k)
+      gap = std::min(gap, (coordinate(boxes[k].lo, axis) - coordinate(boxes[k - 1].hi, axis)) /
+                              std::max(extent, 1e-300));
+    if (gap > best_gap) best_gap = gap, best_axis = axis, best = boxes;
+  }
+  return {best_axis, best};
+}
+
+// Where the outer loop crosses the line (axis coordinate) = c: the crossing going towards larger
+// c (counter-clockwise, the side of smaller other coordinate for u, larger for v) and the one
+// going back. Refused unless there are exactly these two.
+std::pair<LoopPoint, LoopPoint> crossings(const LoopRuns& O, int axis, double c,
+                                          const std::string& place) {
+  std::vector<std::pair<LoopPoint, bool>> found; // point, going towards larger c
+  for (size_t k = 0; k < O.loop.uses.size(); ++k) {
+    const grid::OuterLoopUse& u = O.loop.uses[k];
+    auto t_at = [&](int q) { return u.t_from + (u.t_to - u.t_from) * q / kLineSamples; };
+    double x0 = coordinate(loop_uv(O, {k, t_at(0)}), axis) - c;
+    for (int q = 1; q <= kLineSamples; ++q) {
+      const double x1 = coordinate(loop_uv(O, {k, t_at(q)}), axis) - c;
+      // Half-open [x0, x1) so that a crossing at a sample is counted once.
+      if ((x0 <= 0 && x1 > 0) || (x0 >= 0 && x1 < 0)) {
+        double t = t_at(q - 1) + (t_at(q) - t_at(q - 1)) * x0 / (x0 - x1);
+        const double range = u.t_to - u.t_from;
+        LoopPoint p{k, t};
+        if (std::abs(t - u.t_from) <= kSnapToVertex * std::abs(range)) p.t = u.t_from;
+        if (std::abs(u.t_to - t) <= kSnapToVertex * std::abs(range))
+          p = {(k + 1) % O.loop.uses.size(), O.loop.uses[(k + 1) % O.loop.uses.size()].t_from};
+        found.push_back({p, x1 > x0});
+      }
+      x0 = x1;
+    }
+  }
+  if (found.size() != 2 || found[0].second == found[1].second)
+    throw_bad_input("", place,
+                    "several holes: a cut line between two holes crosses the outer loop " +
+                        std::to_string(found.size()) + " times (it must cross it twice)");
+  return found[0].second ? std::pair{found[0].first, found[1].first}
+                         : std::pair{found[1].first, found[0].first};
+}
+
+// The 3D angle between the cut from `from` to `to` and the outer loop at `to`, in degrees.
+double cut_angle(const LoopRuns& O, LoopPoint at, grid::UV from, grid::UV to) {
+  const grid::OuterLoopUse& u = O.loop.uses[at.k];
+  const nurbs::CurveDerivatives d =
+      nurbs::evaluate_curve(O.patch.loops[O.loop.loop].edges[u.use].pcurve, at.t);
+  const nurbs::SurfaceDerivatives s = nurbs::evaluate_surface(O.patch.surface, to.u, to.v);
+  const Vec3 a = (to.u - from.u) * s.s_u + (to.v - from.v) * s.s_v;
+  const Vec3 b = d.c_t.x * s.s_u + d.c_t.y * s.s_v;
+  return std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180.0 / kPi;
+}
+
+// The piece runs counter-clockwise from a to b along the outer loop.
+void append_outer(std::vector<PieceRun>& runs, const LoopRuns& O, LoopPoint a, LoopPoint b) {
+  for (const UseStretch& s : stretches_ccw(O.loop, a, b))
+    if (s.t1 != s.t0) runs.push_back({O.loop.loop, O.loop.uses[s.k].use, s.t0, s.t1});
+}
+
+} // namespace
+
+std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patch& patch,
+                                       double corner_angle, int& next_cut_id,
+                                       std::vector<Cut>& cuts) {
+  const std::string place = "patch " + std::to_string(patch.id);
+  int outer = -1;
+  std::vector<HoleBox> boxes;
+  for (int k = 0; k < int(patch.loops.size()); ++k)
+    if (patch.loops[k].outer && outer < 0)
+      outer = k;
+    else
+      boxes.push_back(hole_box(file, patch, k));
+  if (outer < 0 || boxes.size() < 2)
+    throw_bad_input("", place, "several holes: needs one outer loop and two or more holes");
+  const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
+  for (const grid::OuterLoopUse& u : O.loop.uses)
+    if (u.seam || u.degenerate)
+      throw_bad_input("", place, "several holes: a face with a seam or pole is not blocked");
+  const auto [axis, holes] = holes_in_order(patch, boxes);
+  if (axis < 0)
+    throw_bad_input("", place,
+                    "several holes: no line of constant u or v passes between every two holes");
+  // The cuts: midway between consecutive holes, from the crossing going towards larger
+  // coordinate (lo) to the one going back (hi).
+  std::vector<std::pair<LoopPoint, LoopPoint>> ends;
+  std::vector<size_t> cut_index;
+  for (size_t k = 1; k < holes.size(); ++k) {
+    const double c = 0.5 * (coordinate(holes[k - 1].hi, axis) + coordinate(holes[k].lo, axis));
+    const auto [lo, hi] = crossings(O, axis, c, place);
+    Cut cut;
+    cut.id = next_cut_id++;
+    cut.patch = &patch;
+    cut.from = loop_uv(O, lo), cut.to = loop_uv(O, hi);
+    for (const auto& [at, other] : {std::pair{lo, cut.to}, std::pair{hi, cut.from}}) {
+      const double angle = cut_angle(O, at, other, loop_uv(O, at));
+      if (angle < kMinCutAngle || angle > 180 - kMinCutAngle)
+        throw_bad_input("", place,
+                        "several holes: a cut between two holes would meet the outer loop at " +
+                            std::to_string(int(std::lround(angle))) + " degrees");
+    }
+    const SideRun a = cad_run_at(file, O, lo), b = cad_run_at(file, O, hi);
+    cut.start_edge = a.edge, cut.start_t = a.a;
+    cut.end_edge = b.edge, cut.end_t = b.a;
+    cut_index.push_back(cuts.size());
+    cuts.push_back(cut);
+    ends.push_back({lo, hi});
+  }
+  // Piece k lies between cuts k-1 and k; its loop counter-clockwise: the outer loop from cut
+  // k-1's lo end to cut k's, cut k forwards, the outer loop back to cut k-1's hi end, cut k-1
+  // backwards (the first and last pieces hold one cut).
+  std::vector<FaceBlock> blocks;
+  const size_t n = holes.size();
+  for (size_t k = 0; k < n; ++k) {
+    std::vector<PieceRun> runs;
+    if (k == 0) {
+      append_outer(runs, O, ends[0].second, ends[0].first);
+      runs.push_back({-1, int(cut_index[0]), 0.0, 1.0});
+    } else {
+      append_outer(runs, O, ends[k - 1].first, k + 1 < n ? ends[k].first : ends[k - 1].second);
+      if (k + 1 < n) {
+        runs.push_back({-1, int(cut_index[k]), 0.0, 1.0});
+        append_outer(runs, O, ends[k].second, ends[k - 1].second);
+      }
+      runs.push_back({-1, int(cut_index[k - 1]), 1.0, 0.0});
+    }
+    io::Patch piece = patch;
+    piece.loops = {piece_loop(patch, cuts, runs), patch.loops[size_t(holes[k].loop)]};
+    piece.loops[1].outer = false;
+    const LoopRuns P{piece, grid::loop_counter_clockwise(piece, 0, &file), patch, runs, cuts};
+    std::vector<PieceRun> hole_uses;
+    for (int q = 0; q < int(piece.loops[1].edges.size()); ++q)
+      hole_uses.push_back({holes[k].loop, q, 0, 0});
+    const LoopRuns H{piece, grid::loop_counter_clockwise(piece, 1, &file), patch, hole_uses, cuts};
+    for (FaceBlock& fb : four_blocks_around(file, P, H, corner_angle, true, next_cut_id, cuts))
+      blocks.push_back(fb);
   }
   return blocks;
 }

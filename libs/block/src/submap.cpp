@@ -209,28 +209,16 @@ std::pair<std::vector<Run>, std::vector<Run>> cut_piece(Face& f, const std::vect
 // piece, corners named (for three, the sharpest last: it collapses).
 FaceBlock piece_block(const Face& f, const std::vector<Run>& runs, const std::vector<double>& turn,
                       double corner_angle) {
-  io::Patch piece = f.patch;
-  piece.loops.assign(1, io::Loop{});
+  std::vector<PieceRun> piece_runs;
   std::vector<int> corners;
   for (size_t k = 0; k < runs.size(); ++k) {
     const Run& r = runs[k];
-    io::EdgeUse u;
-    if (r.use >= 0) {
-      u = f.patch.loops[f.loop].edges[size_t(r.use)];
-    } else {
-      const Cut& c = cut_of(f, r);
-      u.edge_id = c.id;
-      u.pcurve.degree = 1;
-      u.pcurve.knots = {0, 0, 1, 1};
-      u.pcurve.poles = {{c.from.u, c.from.v, 0}, {c.to.u, c.to.v, 0}};
-    }
-    u.t_first = std::min(r.t_from, r.t_to);
-    u.t_last = std::max(r.t_from, r.t_to);
-    u.reversed = r.t_from > r.t_to;
-    u.seam = false;
-    piece.loops[0].edges.push_back(u);
+    piece_runs.push_back(
+        {r.use >= 0 ? f.loop : -1, r.use >= 0 ? r.use : -1 - r.use, r.t_from, r.t_to});
     if (turn[k] > corner_angle) corners.push_back(int(k));
   }
+  io::Patch piece = f.patch;
+  piece.loops.assign(1, piece_loop(f.patch, f.cuts, piece_runs));
   if (corners.size() == 3) {
     std::stable_sort(corners.begin(), corners.end(),
                      [&](int a, int b) { return turn[size_t(a)] < turn[size_t(b)]; });
@@ -268,6 +256,30 @@ FaceBlock piece_block(const Face& f, const std::vector<Run>& runs, const std::ve
 }
 
 } // namespace
+
+io::Loop piece_loop(const io::Patch& face, const std::vector<Cut>& cuts,
+                    const std::vector<PieceRun>& runs) {
+  io::Loop loop;
+  loop.outer = true;
+  for (const PieceRun& r : runs) {
+    io::EdgeUse u;
+    if (r.loop >= 0) {
+      u = face.loops[size_t(r.loop)].edges[size_t(r.use)];
+    } else {
+      const Cut& c = cuts[size_t(r.use)];
+      u.edge_id = c.id;
+      u.pcurve.degree = 1;
+      u.pcurve.knots = {0, 0, 1, 1};
+      u.pcurve.poles = {{c.from.u, c.from.v, 0}, {c.to.u, c.to.v, 0}};
+    }
+    u.t_first = std::min(r.t_from, r.t_to);
+    u.t_last = std::max(r.t_from, r.t_to);
+    u.reversed = r.t_from > r.t_to;
+    u.seam = false;
+    loop.edges.push_back(u);
+  }
+  return loop;
+}
 
 std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& patch,
                                    double corner_angle, int& next_cut_id, std::vector<Cut>& cuts) {
