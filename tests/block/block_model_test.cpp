@@ -584,6 +584,48 @@ TEST_CASE("sg-block: --max-turn refines curved edges, --min-cells short ones", "
   check_blocks(m, true);
 }
 
+TEST_CASE("sg-block: --max-turn refines the cuts on a curved face too", "[block][cli]") {
+  // A quarter of a cylinder (R 20, 40 high) with a radial blind hole through its curved face: the
+  // four cuts from the curved face's corners to the hole are straight in (u,v), helices in space.
+  const std::string step = work().file("quarter.step");
+  {
+    const TopoDS_Shape quarter =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 20, 40, M_PI / 2)
+            .Shape();
+    const TopoDS_Shape drill =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(10, 10, 20), gp_Dir(1, 1, 0)), 4, 20).Shape();
+    STEPControl_Writer w;
+    w.Transfer(BRepAlgoAPI_Cut(quarter, drill).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const double max_turn = 2;
+  const Model m = run_model(step, "quarter", 5, "--max-turn 2");
+  int curved_cuts = 0;
+  for (const io::BlockEdge& e : m.bf.edges) {
+    if (!e.cut) continue;
+    const io::Patch& p = *m.pf.find_patch(e.cut_patch);
+    // The angle between consecutive chords of the cut's nodes is the turn of about one cell.
+    std::vector<Vec3> nodes;
+    for (double t : e.t)
+      nodes.push_back(nurbs::surface_point(p.surface,
+                                           e.cut_from.x + t * (e.cut_to.x - e.cut_from.x),
+                                           e.cut_from.y + t * (e.cut_to.y - e.cut_from.y)));
+    double largest = 0;
+    for (size_t k = 1; k + 1 < nodes.size(); ++k) {
+      const Vec3 a = nodes[k] - nodes[k - 1], b = nodes[k + 1] - nodes[k];
+      largest = std::max(
+          largest, std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / M_PI);
+    }
+    INFO("cut " << e.id << " on patch " << e.cut_patch << ": " << e.cells() << " cells");
+    CHECK(largest <= max_turn * 1.05);
+    curved_cuts += largest > 0.1 * max_turn;
+  }
+  CHECK(curved_cuts >= 4);
+  CHECK(check_watertight(m) > 100);
+  check_interfaces(m);
+  check_blocks(m, true);
+}
+
 TEST_CASE("sg-block and sg-tfi --blocks: bad input and usage, one line, documented codes",
           "[block][cli]") {
   const std::string step = work().file("cylinder4.step");

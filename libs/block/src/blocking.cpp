@@ -176,17 +176,36 @@ int break_index(const std::vector<double>& breaks, double t) {
   return best;
 }
 
-double turn_degrees(const nurbs::BSplineCurve& c, double a, double b) {
+// The total angle (degrees) the 3D tangent turns over parameters a..b, from kTurnSamples + 1
+// tangents.
+template <class Tangent> double turn_degrees(const Tangent& tangent, double a, double b) {
   double total = 0;
-  Vec3 previous = nurbs::evaluate_curve(c, a).c_t;
+  Vec3 previous = tangent(a);
   for (int k = 1; k <= kTurnSamples; ++k) {
-    const Vec3 d = nurbs::evaluate_curve(c, a + (b - a) * k / kTurnSamples).c_t;
+    const Vec3 d = tangent(a + (b - a) * k / kTurnSamples);
     const double na = norm(previous), nb = norm(d);
     if (na > 0 && nb > 0)
       total += std::acos(std::clamp(dot(previous, d) / (na * nb), -1.0, 1.0)) * 180.0 / kPi;
     previous = d;
   }
   return total;
+}
+
+// The turn of a piece of a CAD edge's 3D curve, or of a cut (its straight (u,v) line on its
+// face's surface: tangent S_u du + S_v dv); 0 for an edge without a curve.
+double piece_turn(const io::Edge& e, const Cut* cut, double a, double b) {
+  if (cut) {
+    const grid::UV d{cut->to.u - cut->from.u, cut->to.v - cut->from.v};
+    return turn_degrees(
+        [&](double t) {
+          const nurbs::SurfaceDerivatives s = nurbs::evaluate_surface(
+              cut->patch->surface, cut->from.u + t * d.u, cut->from.v + t * d.v);
+          return d.u * s.s_u + d.v * s.s_v;
+        },
+        a, b);
+  }
+  if (!e.curve) return 0;
+  return turn_degrees([&](double t) { return nurbs::evaluate_curve(*e.curve, t).c_t; }, a, b);
 }
 
 // Length along an edge between two of its parameters, and the parameter at a length: the CAD
@@ -491,10 +510,9 @@ private:
         problem_.weight[p] = (es.cut ? kCutWeight : 1.0) / std::max(problem_.target[p], 1.0);
         int lower =
             int(std::ceil(options_.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
-        if (options_.max_turn > 0 && es.edge->curve)
+        if (options_.max_turn > 0)
           lower = std::max(
-              lower,
-              int(std::ceil(turn_degrees(*es.edge->curve, a, b) / options_.max_turn - 1e-9)));
+              lower, int(std::ceil(piece_turn(*es.edge, es.cut, a, b) / options_.max_turn - 1e-9)));
         problem_.lower[p] = std::max(1, lower);
       }
     }
