@@ -12,12 +12,14 @@
 #include "test_support.h"
 
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <Bnd_Box.hxx>
 #include <STEPControl_Writer.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -243,11 +245,23 @@ TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
   check_spacing(m);
 }
 
-// A 60 x 30 x 4 plate with round holes of radius r through it at the given (x, y).
+// A 60 x 30 x 4 plate with round holes of radius r through it at the given (x, y); its four
+// corners rounded with radius `round` if it is positive.
 std::string holed_plate(const std::string& name, const std::vector<std::pair<double, double>>& at,
-                        double r) {
+                        double r, double round = 0) {
   const std::string step = work().file(name + ".step");
   TopoDS_Shape plate = BRepPrimAPI_MakeBox(60, 30, 4).Shape();
+  if (round > 0) {
+    BRepFilletAPI_MakeFillet fillet(plate);
+    for (TopExp_Explorer e(plate, TopAbs_EDGE); e.More(); e.Next()) {
+      Bnd_Box box;
+      BRepBndLib::Add(e.Current(), box);
+      double x0, y0, z0, x1, y1, z1;
+      box.Get(x0, y0, z0, x1, y1, z1);
+      if (z1 - z0 > 1) fillet.Add(round, TopoDS::Edge(e.Current())); // the vertical edges
+    }
+    plate = fillet.Shape();
+  }
   for (const auto& [x, y] : at)
     plate = BRepAlgoAPI_Cut(
                 plate,
@@ -300,11 +314,11 @@ TEST_CASE("sg-block: plates with two and three round holes", "[block][cli]") {
         std::vector<std::pair<double, double>>{{12, 15}, {30, 15}, {48, 15}}}) {
     const std::string name = "plate-" + std::to_string(at.size()) + "-holes";
     const Model m = run_model(holed_plate(name, at, r), name, 2);
-    // Top, bottom, 4 walls, one cylinder per hole; top and bottom cut into one piece per hole,
-    // four blocks around each hole.
+    // Top, bottom, 4 walls, one cylinder per hole. Top and bottom: a box around each hole (four
+    // blocks between it and the hole) and eight blocks around the box.
     REQUIRE(m.pf.patches.size() == 6 + at.size());
     CHECK(m.bf.skipped.empty());
-    CHECK(m.bf.blocks.size() == 4 + at.size() + 2 * 4 * at.size());
+    CHECK(m.bf.blocks.size() == 4 + at.size() + 2 * 12 * at.size());
     std::set<int> covered;
     for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
     CHECK(covered.size() == m.pf.patches.size());
@@ -313,17 +327,36 @@ TEST_CASE("sg-block: plates with two and three round holes", "[block][cli]") {
     check_blocks(m, true);
     check_spacing(m);
     check_on_plate(m, at, r);
+    // The boxes keep the holes' counts off the plate's long edges: none off target.
+    CHECK(m.block_err.find("warning") == std::string::npos);
   }
 }
 
+TEST_CASE("sg-block: a plate with rounded corners and two holes, one piece per hole",
+          "[block][cli]") {
+  // The end boxes' corner pieces would hold a rounded corner (three corners): the face is cut
+  // between the holes instead, four blocks around each hole.
+  const std::vector<std::pair<double, double>> at = {{18, 15}, {42, 15}};
+  const Model m = run_model(holed_plate("plate-rounded", at, 4, 5), "plate-rounded", 2);
+  REQUIRE(m.pf.patches.size() == 6 + 4 + 2);
+  CHECK(m.bf.skipped.empty());
+  CHECK(m.bf.blocks.size() == 8 + 2 + 2 * 2 * 4);
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
+  check_on_plate(m, at, 4);
+}
+
 TEST_CASE("sg-block: cornetta.stp's faces with two and three holes", "[block][cli]") {
-  // Faces 6 and 8: three slots each; 78 and 91: two round holes.
+  // Faces 6 and 8: three slots each, 91 two round holes: boxes around the holes. 78, two holes in
+  // a plate with rounded ends: one piece per hole.
   const Model m =
       run_model(test::shared_path("cad/cornetta.stp"), "cornetta-holes", 5, "--patches 6,8,78,91");
   std::map<int, int> blocks_of;
   for (const io::Block& b : m.bf.blocks) ++blocks_of[b.patch];
   CHECK(m.bf.skipped.empty());
-  CHECK(blocks_of == std::map<int, int>{{6, 12}, {8, 12}, {78, 8}, {91, 8}});
+  CHECK(blocks_of == std::map<int, int>{{6, 36}, {8, 36}, {78, 8}, {91, 24}});
   CHECK(check_watertight(m) > 50);
   check_interfaces(m);
   check_blocks(m, true);

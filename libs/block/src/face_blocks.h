@@ -49,6 +49,14 @@ struct PieceRun {
 io::Loop piece_loop(const io::Patch& face, const std::vector<Cut>& cuts,
                     const std::vector<PieceRun>& runs);
 
+/// A piece of `face` (its loop `runs`, counter-clockwise in (u,v), no hole) as one block:
+/// grid::face_region on a patch whose loop is the piece, with the named corners (indices into
+/// runs; three: the last collapses). Throws sg::Error(BadInput) naming the face when the block's
+/// opposite sides would differ by more than 4x in 3D length, or face_region refuses the piece.
+FaceBlock piece_region_block(const io::PatchFile& file, const io::Patch& face,
+                             const std::vector<Cut>& cuts, const std::vector<PieceRun>& runs,
+                             const std::vector<int>& corners, double corner_angle);
+
 /// Submapping: the face's outer loop (more than four corners, none named) cut from its reflex
 /// corners into regions of three or four corners, each one block. New cuts are appended to `cuts`
 /// with ids from next_cut_id on. Throws sg::Error(BadInput) naming the patch when the corners do

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 namespace sg::block {
@@ -312,10 +313,38 @@ grid::UV loop_uv(const LoopRuns& L, LoopPoint p) {
   return {uv.x, uv.y};
 }
 
+// A hole of four edges (a slot: two lines, two half circles): the cuts from the four corners
+// end at its vertices, each corner's nearest, when those are four and in the corners' order;
+// otherwise the nearest points `feet` stay. (Nearest points put the slot's half circles in the
+// blocks along its sides, whose TFI then folds with one cell across.)
+std::vector<LoopPoint> vertex_feet_of(const LoopRuns& O, const LoopRuns& H,
+                                      const std::vector<LoopPoint>& corners,
+                                      const std::vector<LoopPoint>& feet) {
+  std::vector<size_t> k_of;
+  for (const LoopPoint& c : corners) {
+    size_t best = 0;
+    for (size_t k = 1; k < 4; ++k)
+      if (distance(loop_point(H, {k, H.loop.uses[k].t_from}), loop_point(O, c)) <
+          distance(loop_point(H, {best, H.loop.uses[best].t_from}), loop_point(O, c)))
+        best = k;
+    k_of.push_back(best);
+  }
+  for (const size_t step : {size_t(1), size_t(3)}) {
+    bool cyclic = true;
+    for (size_t q = 1; q < 4; ++q) cyclic = cyclic && k_of[q] == (k_of[q - 1] + step) % 4;
+    if (!cyclic) continue;
+    std::vector<LoopPoint> out;
+    for (size_t k : k_of) out.push_back({k, H.loop.uses[k].t_from});
+    return out;
+  }
+  return feet;
+}
+
 // Four blocks between an outer loop O and a hole H (docs/blocking.md "Faces with a hole").
 std::vector<FaceBlock> four_blocks_around(const io::PatchFile& file, const LoopRuns& O,
                                           const LoopRuns& H, double corner_angle, bool fill,
-                                          int& next_cut_id, std::vector<Cut>& cuts) {
+                                          bool vertex_feet, int& next_cut_id,
+                                          std::vector<Cut>& cuts) {
   const io::Patch& face = O.face_patch();
   const std::vector<LoopPoint> corners = outer_corners(O, corner_angle, fill);
   if (corners.empty())
@@ -336,6 +365,7 @@ std::vector<FaceBlock> four_blocks_around(const io::PatchFile& file, const LoopR
       }
     feet.push_back(best);
   }
+  if (vertex_feet && H.loop.uses.size() == 4) feet = vertex_feet_of(O, H, corners, feet);
   std::vector<Cut> made;
   for (size_t q = 0; q < 4; ++q) {
     Cut c;
@@ -390,7 +420,7 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
   const auto [outer, hole] = outer_and_hole(patch, "four blocks around a hole");
   const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
   const LoopRuns H{patch, grid::loop_counter_clockwise(patch, hole, &file)};
-  return four_blocks_around(file, O, H, corner_angle, false, next_cut_id, cuts);
+  return four_blocks_around(file, O, H, corner_angle, false, false, next_cut_id, cuts);
 }
 
 namespace {
@@ -448,18 +478,18 @@ std::pair<int, std::vector<HoleBox>> holes_in_order(const io::Patch& patch,
   return {best_axis, best};
 }
 
-// Where the outer loop crosses the line (axis coordinate) = c: the crossing going towards larger
-// c (counter-clockwise, the side of smaller other coordinate for u, larger for v) and the one
-// going back. Refused unless there are exactly these two.
-std::pair<LoopPoint, LoopPoint> crossings(const LoopRuns& O, int axis, double c,
+// Where the outer loop crosses the line coordinate(u,v) = c: the crossing going towards larger c
+// and the one going back. Refused unless there are exactly these two.
+template <class Coordinate>
+std::pair<LoopPoint, LoopPoint> crossings(const LoopRuns& O, const Coordinate& coordinate, double c,
                                           const std::string& place) {
   std::vector<std::pair<LoopPoint, bool>> found; // point, going towards larger c
   for (size_t k = 0; k < O.loop.uses.size(); ++k) {
     const grid::OuterLoopUse& u = O.loop.uses[k];
     auto t_at = [&](int q) { return u.t_from + (u.t_to - u.t_from) * q / kLineSamples; };
-    double x0 = coordinate(loop_uv(O, {k, t_at(0)}), axis) - c;
+    double x0 = coordinate(loop_uv(O, {k, t_at(0)})) - c;
     for (int q = 1; q <= kLineSamples; ++q) {
-      const double x1 = coordinate(loop_uv(O, {k, t_at(q)}), axis) - c;
+      const double x1 = coordinate(loop_uv(O, {k, t_at(q)})) - c;
       // Half-open [x0, x1) so that a crossing at a sample is counted once.
       if ((x0 <= 0 && x1 > 0) || (x0 >= 0 && x1 < 0)) {
         double t = t_at(q - 1) + (t_at(q) - t_at(q - 1)) * x0 / (x0 - x1);
@@ -475,7 +505,7 @@ std::pair<LoopPoint, LoopPoint> crossings(const LoopRuns& O, int axis, double c,
   }
   if (found.size() != 2 || found[0].second == found[1].second)
     throw_bad_input("", place,
-                    "several holes: a cut line between two holes crosses the outer loop " +
+                    "several holes: a cut line crosses the outer loop " +
                         std::to_string(found.size()) + " times (it must cross it twice)");
   return found[0].second ? std::pair{found[0].first, found[1].first}
                          : std::pair{found[1].first, found[0].first};
@@ -500,34 +530,321 @@ void append_outer(std::vector<PieceRun>& runs, const LoopRuns& O, LoopPoint a, L
 
 } // namespace
 
-std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patch& patch,
-                                       double corner_angle, int& next_cut_id,
-                                       std::vector<Cut>& cuts) {
+namespace {
+
+// A box around a hole reaches this fraction of the hole's smaller 3D extent beyond it, and at
+// most this fraction of the way to the neighbouring hole along the frame's x.
+constexpr double kBoxMargin = 0.3;
+constexpr double kBoxReach = 0.25;
+
+// The face's (u,v) in a frame whose x runs along the axis the holes are ordered on (x = u, y = v;
+// or x = v, y = -u), which keeps (u,v)'s orientation: counter-clockwise stays counter-clockwise.
+struct Frame {
+  int axis = 0;
+  double x(grid::UV p) const { return axis == 0 ? p.u : p.v; }
+  double y(grid::UV p) const { return axis == 0 ? p.v : -p.u; }
+  grid::UV uv(double x, double y) const { return axis == 0 ? grid::UV{x, y} : grid::UV{-y, x}; }
+};
+
+// A hole's box in the frame: [x0, x1] x [y0, y1], the hole's (u,v) box widened by the margin.
+struct HoleFrame {
+  int loop = 0;
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+};
+
+std::vector<HoleFrame> hole_frames(const io::Patch& patch, const Frame& F,
+                                   const std::vector<HoleBox>& holes) {
+  std::vector<HoleFrame> raw, out;
+  for (const HoleBox& h : holes)
+    raw.push_back({h.loop, std::min(F.x(h.lo), F.x(h.hi)), std::max(F.x(h.lo), F.x(h.hi)),
+                   std::min(F.y(h.lo), F.y(h.hi)), std::max(F.y(h.lo), F.y(h.hi))});
+  std::vector<double> margin_y;
+  for (size_t k = 0; k < raw.size(); ++k) {
+    HoleFrame f = raw[k];
+    // The margin in 3D, turned into (u,v) along x and y by the 3D lengths across the box.
+    const double xm = 0.5 * (f.x0 + f.x1), ym = 0.5 * (f.y0 + f.y1);
+    auto S = [&](double x, double y) {
+      const grid::UV p = F.uv(x, y);
+      return nurbs::surface_point(patch.surface, p.u, p.v);
+    };
+    const double lx = distance(S(f.x0, ym), S(f.x1, ym)), ly = distance(S(xm, f.y0), S(xm, f.y1));
+    if (!(lx > 0 && ly > 0))
+      throw_bad_input("", "patch " + std::to_string(patch.id), "a hole without extent");
+    const double margin = kBoxMargin * std::min(lx, ly);
+    double mx = margin * (f.x1 - f.x0) / lx;
+    const double my = margin * (f.y1 - f.y0) / ly;
+    if (k > 0) mx = std::min(mx, kBoxReach * (f.x0 - raw[k - 1].x1));
+    if (k + 1 < raw.size()) mx = std::min(mx, kBoxReach * (raw[k + 1].x0 - f.x1));
+    f.x0 -= mx, f.x1 += mx, f.y0 -= my, f.y1 += my;
+    // Boxes of neighbours at nearly the same height share their lines (no sliver between).
+    if (k > 0) {
+      const double snap = 0.5 * std::min(my, margin_y.back());
+      if (std::abs(f.y0 - out.back().y0) < snap) f.y0 = out.back().y0;
+      if (std::abs(f.y1 - out.back().y1) < snap) f.y1 = out.back().y1;
+    }
+    margin_y.push_back(my);
+    out.push_back(f);
+  }
+  return out;
+}
+
+// A cut's end: inside the face (edge 0) or on a CAD edge of the outer loop.
+struct CutEnd {
+  grid::UV uv;
+  int edge = 0;
+  double t = 0;
+};
+
+CutEnd outer_end(const io::PatchFile& file, const LoopRuns& O, LoopPoint p) {
+  const SideRun r = cad_run_at(file, O, p);
+  return {loop_uv(O, p), r.edge, r.a};
+}
+
+size_t add_cut(const io::Patch& patch, CutEnd from, CutEnd to, int& next_cut_id,
+               std::vector<Cut>& cuts) {
+  Cut c;
+  c.id = next_cut_id++;
+  c.patch = &patch;
+  c.from = from.uv, c.to = to.uv;
+  c.start_edge = from.edge, c.start_t = from.t;
+  c.end_edge = to.edge, c.end_t = to.t;
+  cuts.push_back(c);
+  return cuts.size() - 1;
+}
+
+// A ray's end on the outer loop must meet it at kMinCutAngle..180 - kMinCutAngle degrees.
+void check_angle(const LoopRuns& O, LoopPoint at, grid::UV from) {
+  const double angle = cut_angle(O, at, from, loop_uv(O, at));
+  if (angle < kMinCutAngle || angle > 180 - kMinCutAngle)
+    throw_bad_input("", "patch " + std::to_string(O.patch.id),
+                    "several holes: a cut would meet the outer loop at " +
+                        std::to_string(int(std::lround(angle))) + " degrees");
+}
+
+// A line of constant x across the face between two holes, cut into segments at the heights where
+// the rays of the boxes on either side end on it: nodes lo, (x, ys)..., hi.
+struct XLine {
+  double x = 0;
+  LoopPoint lo, hi;
+  std::vector<double> ys;
+  std::vector<size_t> segments; // cut indices, node k to node k + 1
+  size_t node(double y) const {
+    return size_t(std::find(ys.begin(), ys.end(), y) - ys.begin()) + 1;
+  }
+  size_t top() const { return ys.size() + 1; }
+};
+
+XLine make_x_line(const io::PatchFile& file, const LoopRuns& O, const Frame& F, double x,
+                  std::vector<double> ys, int& next_cut_id, std::vector<Cut>& cuts) {
+  const std::string place = "patch " + std::to_string(O.patch.id);
+  XLine L;
+  L.x = x;
+  std::tie(L.lo, L.hi) = crossings(
+      O, [&](grid::UV p) { return F.x(p); }, x, place);
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  if (!(F.y(loop_uv(O, L.lo)) < ys.front() && ys.back() < F.y(loop_uv(O, L.hi))))
+    throw_bad_input("", place, "several holes: a box around a hole leaves the face");
+  L.ys = ys;
+  std::vector<CutEnd> nodes = {outer_end(file, O, L.lo)};
+  for (double y : ys) nodes.push_back({F.uv(x, y)});
+  nodes.push_back(outer_end(file, O, L.hi));
+  check_angle(O, L.lo, nodes[1].uv);
+  check_angle(O, L.hi, nodes[nodes.size() - 2].uv);
+  for (size_t k = 0; k + 1 < nodes.size(); ++k)
+    L.segments.push_back(add_cut(O.patch, nodes[k], nodes[k + 1], next_cut_id, cuts));
+  return L;
+}
+
+// A piece's loop, counter-clockwise, run by run.
+struct PieceLoop {
+  const LoopRuns& O;
+  std::vector<PieceRun> runs;
+  void cut(size_t index, bool forward) {
+    runs.push_back({-1, int(index), forward ? 0.0 : 1.0, forward ? 1.0 : 0.0});
+  }
+  void outer(LoopPoint a, LoopPoint b) { append_outer(runs, O, a, b); }
+  void line(const XLine& L, size_t from, size_t to) {
+    for (size_t k = from; k < to; ++k) cut(L.segments[k], true);
+    for (size_t k = from; k > to; --k) cut(L.segments[k - 1], false);
+  }
+};
+
+// One block of a piece without a hole: its corners are the vertices turning beyond
+// corner_angle, exactly four of them.
+FaceBlock four_sided_piece(const io::PatchFile& file, const io::Patch& face,
+                           const std::vector<Cut>& cuts, const std::vector<PieceRun>& runs,
+                           double corner_angle) {
+  io::Patch piece = face;
+  piece.loops = {piece_loop(face, cuts, runs)};
+  const grid::OuterLoop loop = grid::loop_counter_clockwise(piece, 0, &file);
+  std::vector<int> corners;
+  for (size_t p = 0; p < loop.uses.size(); ++p) {
+    if (loop.uses[p].use != int(p))
+      throw_bad_input("", "patch " + std::to_string(face.id), "a piece is not counter-clockwise");
+    if (loop.turn[p] > corner_angle) corners.push_back(int(p));
+  }
+  if (corners.size() != 4)
+    throw_bad_input("", "patch " + std::to_string(face.id),
+                    "several holes: a piece around a box has " + std::to_string(corners.size()) +
+                        " corners");
+  return piece_region_block(file, face, cuts, runs, corners, corner_angle);
+}
+
+} // namespace
+
+namespace {
+
+// Where a hole's box and its rays meet the face: the box corners b0..b3 (counter-clockwise from
+// the lower left), the rays down (d0 from b0, d1 from b1), up (u1 from b2, u0 from b3), left (l0
+// from b0, l3 from b3) and right (r1 from b1, r2 from b2), each a cut; a ray ends on the outer
+// loop (its LoopPoint kept) or on the x-line on that side.
+struct Column {
+  const XLine* left = nullptr;
+  const XLine* right = nullptr;
+  LoopPoint down0, down1, up1, up0, left0, left3, right1, right2; // on the outer loop
+  size_t b01 = 0, b12 = 0, b23 = 0, b30 = 0;                      // the box's sides
+  size_t d0 = 0, d1 = 0, u1 = 0, u0 = 0, l0 = 0, l3 = 0, r1 = 0, r2 = 0;
+};
+
+Column make_column(const io::PatchFile& file, const LoopRuns& O, const Frame& F, const HoleFrame& b,
+                   const XLine* left, const XLine* right, int& next_cut_id,
+                   std::vector<Cut>& cuts) {
+  const std::string place = "patch " + std::to_string(O.patch.id);
+  const auto X = [&](grid::UV p) { return F.x(p); };
+  const auto Y = [&](grid::UV p) { return F.y(p); };
+  Column c;
+  c.left = left, c.right = right;
+  std::tie(c.down0, c.up0) = crossings(O, X, b.x0, place);
+  std::tie(c.down1, c.up1) = crossings(O, X, b.x1, place);
+  if (!left) c.left0 = crossings(O, Y, b.y0, place).second;
+  if (!left) c.left3 = crossings(O, Y, b.y1, place).second;
+  if (!right) c.right1 = crossings(O, Y, b.y0, place).first;
+  if (!right) c.right2 = crossings(O, Y, b.y1, place).first;
+  auto at = [&](LoopPoint p) { return loop_uv(O, p); };
+  const bool inside = Y(at(c.down0)) < b.y0 && Y(at(c.down1)) < b.y0 && Y(at(c.up0)) > b.y1 &&
+                      Y(at(c.up1)) > b.y1 &&
+                      (left || (X(at(c.left0)) < b.x0 && X(at(c.left3)) < b.x0)) &&
+                      (right || (X(at(c.right1)) > b.x1 && X(at(c.right2)) > b.x1));
+  if (!inside) throw_bad_input("", place, "several holes: a box around a hole leaves the face");
+  const CutEnd b0{F.uv(b.x0, b.y0)}, b1{F.uv(b.x1, b.y0)}, b2{F.uv(b.x1, b.y1)},
+      b3{F.uv(b.x0, b.y1)};
+  auto cut = [&](CutEnd from, CutEnd to) { return add_cut(O.patch, from, to, next_cut_id, cuts); };
+  c.b01 = cut(b0, b1), c.b12 = cut(b1, b2), c.b23 = cut(b2, b3), c.b30 = cut(b3, b0);
+  auto ray = [&](CutEnd from, LoopPoint to) {
+    check_angle(O, to, from.uv);
+    return cut(from, outer_end(file, O, to));
+  };
+  c.d0 = ray(b0, c.down0), c.d1 = ray(b1, c.down1), c.u1 = ray(b2, c.up1), c.u0 = ray(b3, c.up0);
+  c.l0 = left ? cut(b0, {F.uv(left->x, b.y0)}) : ray(b0, c.left0);
+  c.l3 = left ? cut(b3, {F.uv(left->x, b.y1)}) : ray(b3, c.left3);
+  c.r1 = right ? cut(b1, {F.uv(right->x, b.y0)}) : ray(b1, c.right1);
+  c.r2 = right ? cut(b2, {F.uv(right->x, b.y1)}) : ray(b2, c.right2);
+  return c;
+}
+
+// The nine pieces of a column: the box (four blocks around its hole) and the eight around it,
+// one block each.
+std::vector<FaceBlock> column_blocks(const io::PatchFile& file, const io::Patch& patch,
+                                     const LoopRuns& O, const HoleFrame& b, const Column& c,
+                                     double corner_angle, int& next_cut_id,
+                                     std::vector<Cut>& cuts) {
+  const XLine *L = c.left, *R = c.right;
+  std::vector<PieceLoop> ring(8, PieceLoop{O, {}});
+  PieceLoop &s = ring[0], &e = ring[1], &n = ring[2], &w = ring[3];
+  PieceLoop &sw = ring[4], &se = ring[5], &ne = ring[6], &nw = ring[7];
+  s.outer(c.down0, c.down1), s.cut(c.d1, false), s.cut(c.b01, false), s.cut(c.d0, true);
+  e.cut(c.r1, true);
+  R ? e.line(*R, R->node(b.y0), R->node(b.y1)) : e.outer(c.right1, c.right2);
+  e.cut(c.r2, false), e.cut(c.b12, false);
+  n.outer(c.up1, c.up0), n.cut(c.u0, false), n.cut(c.b23, false), n.cut(c.u1, true);
+  L ? w.line(*L, L->node(b.y1), L->node(b.y0)) : w.outer(c.left3, c.left0);
+  w.cut(c.l0, false), w.cut(c.b30, false), w.cut(c.l3, true);
+  if (L)
+    sw.line(*L, L->node(b.y0), 0), sw.outer(L->lo, c.down0);
+  else
+    sw.outer(c.left0, c.down0);
+  sw.cut(c.d0, false), sw.cut(c.l0, true);
+  if (R)
+    se.outer(c.down1, R->lo), se.line(*R, 0, R->node(b.y0));
+  else
+    se.outer(c.down1, c.right1);
+  se.cut(c.r1, false), se.cut(c.d1, true);
+  if (R)
+    ne.line(*R, R->node(b.y1), R->top()), ne.outer(R->hi, c.up1);
+  else
+    ne.outer(c.right2, c.up1);
+  ne.cut(c.u1, false), ne.cut(c.r2, true);
+  if (L)
+    nw.outer(c.up0, L->hi), nw.line(*L, L->top(), L->node(b.y1));
+  else
+    nw.outer(c.up0, c.left3);
+  nw.cut(c.l3, false), nw.cut(c.u0, true);
+  std::vector<FaceBlock> blocks;
+  for (const PieceLoop& p : ring)
+    blocks.push_back(four_sided_piece(file, patch, cuts, p.runs, corner_angle));
+  // The box and its hole.
+  PieceLoop box{O, {}};
+  box.cut(c.b01, true), box.cut(c.b12, true), box.cut(c.b23, true), box.cut(c.b30, true);
+  io::Patch piece = patch;
+  piece.loops = {piece_loop(patch, cuts, box.runs), patch.loops[size_t(b.loop)]};
+  piece.loops[1].outer = false;
+  const LoopRuns P{piece, grid::loop_counter_clockwise(piece, 0, &file), patch, box.runs, cuts};
+  std::vector<PieceRun> hole_uses;
+  for (int q = 0; q < int(piece.loops[1].edges.size()); ++q) hole_uses.push_back({b.loop, q, 0, 0});
+  const LoopRuns H{piece, grid::loop_counter_clockwise(piece, 1, &file), patch, hole_uses, cuts};
+  for (FaceBlock& fb : four_blocks_around(file, P, H, corner_angle, false, true, next_cut_id, cuts))
+    blocks.push_back(fb);
+  return blocks;
+}
+
+// Boxes around the holes (docs/blocking.md "Faces with several holes"): x-lines midway between
+// neighbours, each hole's box with rays from its corners to the outer loop or the x-lines.
+std::vector<FaceBlock> boxed_holes(const io::PatchFile& file, const io::Patch& patch,
+                                   const LoopRuns& O, int axis, const std::vector<HoleBox>& holes,
+                                   double corner_angle, int& next_cut_id, std::vector<Cut>& cuts) {
+  const Frame F{axis};
+  const std::vector<HoleFrame> boxes = hole_frames(patch, F, holes);
+  std::vector<XLine> lines;
+  lines.reserve(boxes.size());
+  for (size_t k = 1; k < boxes.size(); ++k) {
+    const double x = 0.5 * (std::max(F.x(holes[k - 1].lo), F.x(holes[k - 1].hi)) +
+                            std::min(F.x(holes[k].lo), F.x(holes[k].hi)));
+    lines.push_back(make_x_line(file, O, F, x,
+                                {boxes[k - 1].y0, boxes[k - 1].y1, boxes[k].y0, boxes[k].y1},
+                                next_cut_id, cuts));
+  }
+  std::vector<FaceBlock> blocks;
+  for (size_t k = 0; k < boxes.size(); ++k) {
+    const XLine* left = k > 0 ? &lines[k - 1] : nullptr;
+    const XLine* right = k + 1 < boxes.size() ? &lines[k] : nullptr;
+    const Column c = make_column(file, O, F, boxes[k], left, right, next_cut_id, cuts);
+    for (FaceBlock& fb :
+         column_blocks(file, patch, O, boxes[k], c, corner_angle, next_cut_id, cuts))
+      blocks.push_back(fb);
+  }
+  return blocks;
+}
+
+} // namespace
+
+namespace {
+
+// One piece per hole between the x-lines midway between neighbours, four blocks around each hole
+// (docs/blocking.md "Faces with several holes").
+std::vector<FaceBlock> holes_in_pieces(const io::PatchFile& file, const io::Patch& patch,
+                                       const LoopRuns& O, int axis,
+                                       const std::vector<HoleBox>& holes, double corner_angle,
+                                       int& next_cut_id, std::vector<Cut>& cuts) {
   const std::string place = "patch " + std::to_string(patch.id);
-  int outer = -1;
-  std::vector<HoleBox> boxes;
-  for (int k = 0; k < int(patch.loops.size()); ++k)
-    if (patch.loops[k].outer && outer < 0)
-      outer = k;
-    else
-      boxes.push_back(hole_box(file, patch, k));
-  if (outer < 0 || boxes.size() < 2)
-    throw_bad_input("", place, "several holes: needs one outer loop and two or more holes");
-  const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
-  for (const grid::OuterLoopUse& u : O.loop.uses)
-    if (u.seam || u.degenerate)
-      throw_bad_input("", place, "several holes: a face with a seam or pole is not blocked");
-  const auto [axis, holes] = holes_in_order(patch, boxes);
-  if (axis < 0)
-    throw_bad_input("", place,
-                    "several holes: no line of constant u or v passes between every two holes");
   // The cuts: midway between consecutive holes, from the crossing going towards larger
   // coordinate (lo) to the one going back (hi).
   std::vector<std::pair<LoopPoint, LoopPoint>> ends;
   std::vector<size_t> cut_index;
   for (size_t k = 1; k < holes.size(); ++k) {
     const double c = 0.5 * (coordinate(holes[k - 1].hi, axis) + coordinate(holes[k].lo, axis));
-    const auto [lo, hi] = crossings(O, axis, c, place);
+    const auto [lo, hi] = crossings(
+        O, [&](grid::UV p) { return coordinate(p, axis); }, c, place);
     Cut cut;
     cut.id = next_cut_id++;
     cut.patch = &patch;
@@ -572,10 +889,48 @@ std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patc
     for (int q = 0; q < int(piece.loops[1].edges.size()); ++q)
       hole_uses.push_back({holes[k].loop, q, 0, 0});
     const LoopRuns H{piece, grid::loop_counter_clockwise(piece, 1, &file), patch, hole_uses, cuts};
-    for (FaceBlock& fb : four_blocks_around(file, P, H, corner_angle, true, next_cut_id, cuts))
+    for (FaceBlock& fb :
+         four_blocks_around(file, P, H, corner_angle, true, false, next_cut_id, cuts))
       blocks.push_back(fb);
   }
   return blocks;
+}
+
+} // namespace
+
+std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patch& patch,
+                                       double corner_angle, int& next_cut_id,
+                                       std::vector<Cut>& cuts) {
+  const std::string place = "patch " + std::to_string(patch.id);
+  int outer = -1;
+  std::vector<HoleBox> boxes;
+  for (int k = 0; k < int(patch.loops.size()); ++k)
+    if (patch.loops[k].outer && outer < 0)
+      outer = k;
+    else
+      boxes.push_back(hole_box(file, patch, k));
+  if (outer < 0 || boxes.size() < 2)
+    throw_bad_input("", place, "several holes: needs one outer loop and two or more holes");
+  const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
+  for (const grid::OuterLoopUse& u : O.loop.uses)
+    if (u.seam || u.degenerate)
+      throw_bad_input("", place, "several holes: a face with a seam or pole is not blocked");
+  const auto [axis, holes] = holes_in_order(patch, boxes);
+  if (axis < 0)
+    throw_bad_input("", place,
+                    "several holes: no line of constant u or v passes between every two holes");
+  // Boxes around the holes where the face allows them (every piece four corners), else pieces
+  // of one hole between the x-lines.
+  const size_t first_cut = cuts.size();
+  const int first_id = next_cut_id;
+  try {
+    return boxed_holes(file, patch, O, axis, holes, corner_angle, next_cut_id, cuts);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput) throw;
+    cuts.resize(first_cut);
+    next_cut_id = first_id;
+  }
+  return holes_in_pieces(file, patch, O, axis, holes, corner_angle, next_cut_id, cuts);
 }
 
 std::vector<FaceBlock> o_grid_face(const io::PatchFile& file, const io::Patch& patch,

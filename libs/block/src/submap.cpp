@@ -217,42 +217,11 @@ FaceBlock piece_block(const Face& f, const std::vector<Run>& runs, const std::ve
         {r.use >= 0 ? f.loop : -1, r.use >= 0 ? r.use : -1 - r.use, r.t_from, r.t_to});
     if (turn[k] > corner_angle) corners.push_back(int(k));
   }
-  io::Patch piece = f.patch;
-  piece.loops.assign(1, piece_loop(f.patch, f.cuts, piece_runs));
   if (corners.size() == 3) {
     std::stable_sort(corners.begin(), corners.end(),
                      [&](int a, int b) { return turn[size_t(a)] < turn[size_t(b)]; });
   }
-  grid::FaceRegionOptions o;
-  o.corner_angle = corner_angle;
-  o.corners = corners;
-  const grid::FaceRegion region = grid::face_region(piece, o, &f.file);
-  for (const auto& [a, b] :
-       {std::pair{io::Side::imin, io::Side::imax}, std::pair{io::Side::jmin, io::Side::jmax}}) {
-    const double la = region.sides[int(a)].path.length(), lb = region.sides[int(b)].path.length();
-    if (la > 0 && lb > 0 && std::max(la, lb) > kMaxOppositeRatio * std::min(la, lb)) {
-      std::ostringstream why;
-      why.precision(3);
-      why << "submapping would make a block whose opposite sides are " << la << " and " << lb
-          << " long (more than " << kMaxOppositeRatio << "x apart): name 4 corners with --corners";
-      throw_bad_input("", "patch " + std::to_string(f.patch.id), why.str());
-    }
-  }
-  FaceBlock fb;
-  fb.patch = &f.patch;
-  for (int s = 0; s < 4; ++s)
-    for (const io::SideSegment& g : region.sides[s].side.segments) {
-      const Run& r = runs[size_t(g.use)];
-      if (r.use < 0) {
-        fb.runs[s].push_back({-1, -1, cut_of(f, r).id, g.t_from, g.t_to});
-        continue;
-      }
-      const io::EdgeUse& use = f.patch.loops[f.loop].edges[size_t(r.use)];
-      const io::Edge& e = *f.file.find_edge(use.edge_id);
-      fb.runs[s].push_back({f.loop, r.use, use.edge_id, pcurve_to_edge(e, use, g.t_from),
-                            pcurve_to_edge(e, use, g.t_to)});
-    }
-  return fb;
+  return piece_region_block(f.file, f.patch, f.cuts, piece_runs, corners, corner_angle);
 }
 
 } // namespace
@@ -279,6 +248,44 @@ io::Loop piece_loop(const io::Patch& face, const std::vector<Cut>& cuts,
     loop.edges.push_back(u);
   }
   return loop;
+}
+
+FaceBlock piece_region_block(const io::PatchFile& file, const io::Patch& face,
+                             const std::vector<Cut>& cuts, const std::vector<PieceRun>& runs,
+                             const std::vector<int>& corners, double corner_angle) {
+  io::Patch piece = face;
+  piece.loops.assign(1, piece_loop(face, cuts, runs));
+  grid::FaceRegionOptions o;
+  o.corner_angle = corner_angle;
+  o.corners = corners;
+  const grid::FaceRegion region = grid::face_region(piece, o, &file);
+  for (const auto& [a, b] :
+       {std::pair{io::Side::imin, io::Side::imax}, std::pair{io::Side::jmin, io::Side::jmax}}) {
+    const double la = region.sides[int(a)].path.length(), lb = region.sides[int(b)].path.length();
+    if (la > 0 && lb > 0 && std::max(la, lb) > kMaxOppositeRatio * std::min(la, lb)) {
+      std::ostringstream why;
+      why.precision(3);
+      why << "a piece of the face would make a block whose opposite sides are " << la << " and "
+          << lb << " long (more than " << kMaxOppositeRatio
+          << "x apart): name 4 corners with --corners";
+      throw_bad_input("", "patch " + std::to_string(face.id), why.str());
+    }
+  }
+  FaceBlock fb;
+  fb.patch = &face;
+  for (int s = 0; s < 4; ++s)
+    for (const io::SideSegment& g : region.sides[s].side.segments) {
+      const PieceRun& r = runs[size_t(g.use)];
+      if (r.loop < 0) {
+        fb.runs[s].push_back({-1, -1, cuts[size_t(r.use)].id, g.t_from, g.t_to});
+        continue;
+      }
+      const io::EdgeUse& use = face.loops[size_t(r.loop)].edges[size_t(r.use)];
+      const io::Edge& e = *file.find_edge(use.edge_id);
+      fb.runs[s].push_back({r.loop, r.use, use.edge_id, pcurve_to_edge(e, use, g.t_from),
+                            pcurve_to_edge(e, use, g.t_to)});
+    }
+  return fb;
 }
 
 std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& patch,
