@@ -269,26 +269,40 @@ double loop_length(const LoopRuns& L, size_t from, size_t to) {
   return length;
 }
 
+// The shortest of the sides between consecutive corners (vertex indices, sorted) in 3D.
+double shortest_side(const LoopRuns& O, const std::vector<size_t>& corners) {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (size_t q = 0; q < corners.size(); ++q)
+    shortest = std::min(shortest, loop_length(O, corners[q], corners[(q + 1) % corners.size()]));
+  return shortest;
+}
+
 // The outer loop's four block corners: its junctions beyond corner_angle (its four junctions
 // when it has four edges). With `fill` (a piece of a face with several holes, whose cut ends are
 // its only sharp corners where the face's corners are rounded), fewer corners are completed by
-// the junctions farthest along the loop from the corners taken. Empty when there are not four.
+// the junctions that make the shortest side longest (a rounded plate's end: the ends of its
+// arcs on the long sides). Empty when there are not four.
 std::vector<LoopPoint> outer_corners(const LoopRuns& O, double corner_angle, bool fill) {
   const size_t m = O.loop.uses.size();
   std::vector<size_t> taken;
   for (size_t k = 0; k < m; ++k)
     if (O.loop.turn[k] > corner_angle) taken.push_back(k);
   if (taken.size() != 4 && m == 4) taken = {0, 1, 2, 3}; // four edges: their junctions
-  while (fill && !taken.empty() && taken.size() < 4 && taken.size() < m) {
-    size_t best = m;
-    double best_gap = -1;
-    for (size_t k = 0; k < m; ++k) {
-      if (std::count(taken.begin(), taken.end(), k)) continue;
-      double gap = std::numeric_limits<double>::infinity();
-      for (size_t t : taken) gap = std::min({gap, loop_length(O, k, t), loop_length(O, t, k)});
-      if (gap > best_gap) best_gap = gap, best = k;
+  if (fill && !taken.empty() && taken.size() < 4 && m >= 4) {
+    // Every choice of the missing corners among the other junctions (m is small).
+    std::vector<size_t> best = taken;
+    double best_side = -1;
+    for (unsigned mask = 0; mask < (1u << m); ++mask) {
+      std::vector<size_t> c;
+      for (size_t k = 0; k < m; ++k)
+        if ((mask >> k & 1u) || std::count(taken.begin(), taken.end(), k)) c.push_back(k);
+      if (c.size() != 4 ||
+          std::any_of(taken.begin(), taken.end(), [&](size_t t) { return mask >> t & 1u; }))
+        continue;
+      const double side = shortest_side(O, c);
+      if (side > best_side) best_side = side, best = c;
     }
-    taken.push_back(best);
+    taken = best;
   }
   std::sort(taken.begin(), taken.end());
   std::vector<LoopPoint> corners;
