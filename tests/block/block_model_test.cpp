@@ -332,15 +332,29 @@ TEST_CASE("sg-block: plates with two and three round holes", "[block][cli]") {
   }
 }
 
-TEST_CASE("sg-block: a plate with rounded corners and two holes, one piece per hole",
-          "[block][cli]") {
-  // The end boxes' corner pieces would hold a rounded corner (three corners): the face is cut
-  // between the holes instead, four blocks around each hole.
+TEST_CASE("sg-block: a plate with rounded corners and two holes", "[block][cli]") {
+  // The end of each box faces a rounded end of the plate: one block from its ray down to its ray
+  // up there (corners at the arcs' ends), instead of three whose corner pieces would hold an arc.
   const std::vector<std::pair<double, double>> at = {{18, 15}, {42, 15}};
   const Model m = run_model(holed_plate("plate-rounded", at, 4, 5), "plate-rounded", 2);
   REQUIRE(m.pf.patches.size() == 6 + 4 + 2);
   CHECK(m.bf.skipped.empty());
-  CHECK(m.bf.blocks.size() == 8 + 2 + 2 * 2 * 4);
+  // Per hole: the box's four, below, above, one at the plate's end, three towards the other.
+  CHECK(m.bf.blocks.size() == 8 + 2 + 2 * 2 * (4 + 2 + 1 + 3));
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
+  check_on_plate(m, at, 4);
+}
+
+TEST_CASE("sg-block: holes too near the plate's edge for a box, one piece per hole",
+          "[block][cli]") {
+  const std::vector<std::pair<double, double>> at = {{18, 6}, {42, 6}};
+  const Model m = run_model(holed_plate("plate-near-edge", at, 4), "plate-near-edge", 2);
+  REQUIRE(m.pf.patches.size() == 6 + 2);
+  CHECK(m.bf.skipped.empty());
+  CHECK(m.bf.blocks.size() == 4 + 2 + 2 * 2 * 4);
   CHECK(check_watertight(m) > 200);
   check_interfaces(m);
   check_blocks(m, true);
@@ -349,14 +363,14 @@ TEST_CASE("sg-block: a plate with rounded corners and two holes, one piece per h
 }
 
 TEST_CASE("sg-block: cornetta.stp's faces with two and three holes", "[block][cli]") {
-  // Faces 6 and 8: three slots each, 91 two round holes: boxes around the holes. 78, two holes in
-  // a plate with rounded ends: one piece per hole.
+  // Faces 6 and 8: three slots each (boxes on the lines between them: 9 + 6 + 9 blocks), 91 and
+  // 78 two round holes (78 with rounded ends: one block at each end of its boxes).
   const Model m =
       run_model(test::shared_path("cad/cornetta.stp"), "cornetta-holes", 5, "--patches 6,8,78,91");
   std::map<int, int> blocks_of;
   for (const io::Block& b : m.bf.blocks) ++blocks_of[b.patch];
   CHECK(m.bf.skipped.empty());
-  CHECK(blocks_of == std::map<int, int>{{6, 36}, {8, 36}, {78, 8}, {91, 24}});
+  CHECK(blocks_of == std::map<int, int>{{6, 24}, {8, 24}, {78, 20}, {91, 24}});
   CHECK(check_watertight(m) > 50);
   check_interfaces(m);
   check_blocks(m, true);

@@ -546,10 +546,10 @@ void append_outer(std::vector<PieceRun>& runs, const LoopRuns& O, LoopPoint a, L
 
 namespace {
 
-// A box around a hole reaches this fraction of the hole's smaller 3D extent beyond it, and at
-// most this fraction of the way to the neighbouring hole along the frame's x.
+// A box around a hole reaches this fraction of the hole's smaller 3D extent beyond it; where
+// that is more than half the way to the x-line between it and its neighbour, the box reaches the
+// line (no thin strip of blocks between them).
 constexpr double kBoxMargin = 0.3;
-constexpr double kBoxReach = 0.25;
 
 // The face's (u,v) in a frame whose x runs along the axis the holes are ordered on (x = u, y = v;
 // or x = v, y = -u), which keeps (u,v)'s orientation: counter-clockwise stays counter-clockwise.
@@ -560,19 +560,28 @@ struct Frame {
   grid::UV uv(double x, double y) const { return axis == 0 ? grid::UV{x, y} : grid::UV{-y, x}; }
 };
 
-// A hole's box in the frame: [x0, x1] x [y0, y1], the hole's (u,v) box widened by the margin.
+// A hole's box in the frame: [x0, x1] x [y0, y1], the hole's (u,v) box widened by the margin;
+// on_left / on_right: its side is the x-line there (x0 or x1 its x).
 struct HoleFrame {
   int loop = 0;
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  bool on_left = false, on_right = false;
 };
 
-std::vector<HoleFrame> hole_frames(const io::Patch& patch, const Frame& F,
-                                   const std::vector<HoleBox>& holes) {
-  std::vector<HoleFrame> raw, out;
+// The boxes and, between neighbours, the x-lines midway between the holes.
+struct BoxLayout {
+  std::vector<HoleFrame> boxes;
+  std::vector<double> line_x; // line k between boxes k and k + 1
+};
+
+BoxLayout box_layout(const io::Patch& patch, const Frame& F, const std::vector<HoleBox>& holes) {
+  BoxLayout out;
+  std::vector<HoleFrame> raw;
   for (const HoleBox& h : holes)
     raw.push_back({h.loop, std::min(F.x(h.lo), F.x(h.hi)), std::max(F.x(h.lo), F.x(h.hi)),
                    std::min(F.y(h.lo), F.y(h.hi)), std::max(F.y(h.lo), F.y(h.hi))});
-  std::vector<double> margin_y;
+  for (size_t k = 1; k < raw.size(); ++k) out.line_x.push_back(0.5 * (raw[k - 1].x1 + raw[k].x0));
+  double previous_my = 0;
   for (size_t k = 0; k < raw.size(); ++k) {
     HoleFrame f = raw[k];
     // The margin in 3D, turned into (u,v) along x and y by the 3D lengths across the box.
@@ -585,19 +594,20 @@ std::vector<HoleFrame> hole_frames(const io::Patch& patch, const Frame& F,
     if (!(lx > 0 && ly > 0))
       throw_bad_input("", "patch " + std::to_string(patch.id), "a hole without extent");
     const double margin = kBoxMargin * std::min(lx, ly);
-    double mx = margin * (f.x1 - f.x0) / lx;
-    const double my = margin * (f.y1 - f.y0) / ly;
-    if (k > 0) mx = std::min(mx, kBoxReach * (f.x0 - raw[k - 1].x1));
-    if (k + 1 < raw.size()) mx = std::min(mx, kBoxReach * (raw[k + 1].x0 - f.x1));
-    f.x0 -= mx, f.x1 += mx, f.y0 -= my, f.y1 += my;
+    const double mx = margin * (f.x1 - f.x0) / lx, my = margin * (f.y1 - f.y0) / ly;
+    f.on_left = k > 0 && mx > 0.5 * (f.x0 - out.line_x[k - 1]);
+    f.on_right = k + 1 < raw.size() && mx > 0.5 * (out.line_x[k] - f.x1);
+    f.x0 = f.on_left ? out.line_x[k - 1] : f.x0 - mx;
+    f.x1 = f.on_right ? out.line_x[k] : f.x1 + mx;
+    f.y0 -= my, f.y1 += my;
     // Boxes of neighbours at nearly the same height share their lines (no sliver between).
     if (k > 0) {
-      const double snap = 0.5 * std::min(my, margin_y.back());
-      if (std::abs(f.y0 - out.back().y0) < snap) f.y0 = out.back().y0;
-      if (std::abs(f.y1 - out.back().y1) < snap) f.y1 = out.back().y1;
+      const double snap = 0.5 * std::min(my, previous_my);
+      if (std::abs(f.y0 - out.boxes.back().y0) < snap) f.y0 = out.boxes.back().y0;
+      if (std::abs(f.y1 - out.boxes.back().y1) < snap) f.y1 = out.boxes.back().y1;
     }
-    margin_y.push_back(my);
-    out.push_back(f);
+    previous_my = my;
+    out.boxes.push_back(f);
   }
   return out;
 }
@@ -672,12 +682,12 @@ XLine make_x_line(const io::PatchFile& file, const LoopRuns& O, const Frame& F, 
 
 // A piece's loop, counter-clockwise, run by run.
 struct PieceLoop {
-  const LoopRuns& O;
+  const LoopRuns* O = nullptr;
   std::vector<PieceRun> runs;
   void cut(size_t index, bool forward) {
     runs.push_back({-1, int(index), forward ? 0.0 : 1.0, forward ? 1.0 : 0.0});
   }
-  void outer(LoopPoint a, LoopPoint b) { append_outer(runs, O, a, b); }
+  void outer(LoopPoint a, LoopPoint b) { append_outer(runs, *O, a, b); }
   void line(const XLine& L, size_t from, size_t to) {
     for (size_t k = from; k < to; ++k) cut(L.segments[k], true);
     for (size_t k = from; k > to; --k) cut(L.segments[k - 1], false);
@@ -685,18 +695,23 @@ struct PieceLoop {
 };
 
 // One block of a piece without a hole: its corners are the vertices turning beyond
-// corner_angle, exactly four of them.
+// corner_angle, exactly four of them, or with `fill` two or three completed as outer_corners
+// does.
 FaceBlock four_sided_piece(const io::PatchFile& file, const io::Patch& face,
                            const std::vector<Cut>& cuts, const std::vector<PieceRun>& runs,
-                           double corner_angle) {
+                           double corner_angle, bool fill) {
   io::Patch piece = face;
   piece.loops = {piece_loop(face, cuts, runs)};
-  const grid::OuterLoop loop = grid::loop_counter_clockwise(piece, 0, &file);
+  const LoopRuns P{piece, grid::loop_counter_clockwise(piece, 0, &file), face, runs, cuts};
   std::vector<int> corners;
-  for (size_t p = 0; p < loop.uses.size(); ++p) {
-    if (loop.uses[p].use != int(p))
+  for (size_t p = 0; p < P.loop.uses.size(); ++p) {
+    if (P.loop.uses[p].use != int(p))
       throw_bad_input("", "patch " + std::to_string(face.id), "a piece is not counter-clockwise");
-    if (loop.turn[p] > corner_angle) corners.push_back(int(p));
+    if (P.loop.turn[p] > corner_angle) corners.push_back(int(p));
+  }
+  if (fill && corners.size() != 4) {
+    corners.clear();
+    for (const LoopPoint& c : outer_corners(P, corner_angle, true)) corners.push_back(int(c.k));
   }
   if (corners.size() != 4)
     throw_bad_input("", "patch " + std::to_string(face.id),
@@ -709,15 +724,18 @@ FaceBlock four_sided_piece(const io::PatchFile& file, const io::Patch& face,
 
 namespace {
 
-// Where a hole's box and its rays meet the face: the box corners b0..b3 (counter-clockwise from
-// the lower left), the rays down (d0 from b0, d1 from b1), up (u1 from b2, u0 from b3), left (l0
-// from b0, l3 from b3) and right (r1 from b1, r2 from b2), each a cut; a ray ends on the outer
-// loop (its LoopPoint kept) or on the x-line on that side.
+// Where a hole's box and its rays meet the face: the box's sides (b01 bottom ... b30 left, its
+// corners counter-clockwise from the lower left; a side on an x-line is that line's segments),
+// the rays down (d0 from corner 0, d1 from 1), up (u1 from 2, u0 from 3), left (l0, l3) and right
+// (r1, r2), each a cut ending on the outer loop (the LoopPoint kept) or on the x-line on that
+// side. A box on the x-line to its left has no d0, u0, l0, l3 (and on the right no d1, u1, r1,
+// r2): the line's segments are its side and its rays.
 struct Column {
+  const HoleFrame* box = nullptr;
   const XLine* left = nullptr;
   const XLine* right = nullptr;
   LoopPoint down0, down1, up1, up0, left0, left3, right1, right2; // on the outer loop
-  size_t b01 = 0, b12 = 0, b23 = 0, b30 = 0;                      // the box's sides
+  size_t b01 = 0, b12 = 0, b23 = 0, b30 = 0;
   size_t d0 = 0, d1 = 0, u1 = 0, u0 = 0, l0 = 0, l3 = 0, r1 = 0, r2 = 0;
 };
 
@@ -727,51 +745,54 @@ Column make_column(const io::PatchFile& file, const LoopRuns& O, const Frame& F,
   const std::string place = "patch " + std::to_string(O.patch.id);
   const auto X = [&](grid::UV p) { return F.x(p); };
   const auto Y = [&](grid::UV p) { return F.y(p); };
-  Column c;
-  c.left = left, c.right = right;
-  std::tie(c.down0, c.up0) = crossings(O, X, b.x0, place);
-  std::tie(c.down1, c.up1) = crossings(O, X, b.x1, place);
-  if (!left) c.left0 = crossings(O, Y, b.y0, place).second;
-  if (!left) c.left3 = crossings(O, Y, b.y1, place).second;
-  if (!right) c.right1 = crossings(O, Y, b.y0, place).first;
-  if (!right) c.right2 = crossings(O, Y, b.y1, place).first;
   auto at = [&](LoopPoint p) { return loop_uv(O, p); };
-  const bool inside = Y(at(c.down0)) < b.y0 && Y(at(c.down1)) < b.y0 && Y(at(c.up0)) > b.y1 &&
-                      Y(at(c.up1)) > b.y1 &&
-                      (left || (X(at(c.left0)) < b.x0 && X(at(c.left3)) < b.x0)) &&
-                      (right || (X(at(c.right1)) > b.x1 && X(at(c.right2)) > b.x1));
+  Column c;
+  c.box = &b, c.left = left, c.right = right;
+  bool inside = true;
+  if (!b.on_left) {
+    std::tie(c.down0, c.up0) = crossings(O, X, b.x0, place);
+    inside = inside && Y(at(c.down0)) < b.y0 && Y(at(c.up0)) > b.y1;
+  }
+  if (!b.on_right) {
+    std::tie(c.down1, c.up1) = crossings(O, X, b.x1, place);
+    inside = inside && Y(at(c.down1)) < b.y0 && Y(at(c.up1)) > b.y1;
+  }
+  if (!left) {
+    c.left0 = crossings(O, Y, b.y0, place).second, c.left3 = crossings(O, Y, b.y1, place).second;
+    inside = inside && X(at(c.left0)) < b.x0 && X(at(c.left3)) < b.x0;
+  }
+  if (!right) {
+    c.right1 = crossings(O, Y, b.y0, place).first, c.right2 = crossings(O, Y, b.y1, place).first;
+    inside = inside && X(at(c.right1)) > b.x1 && X(at(c.right2)) > b.x1;
+  }
   if (!inside) throw_bad_input("", place, "several holes: a box around a hole leaves the face");
   const CutEnd b0{F.uv(b.x0, b.y0)}, b1{F.uv(b.x1, b.y0)}, b2{F.uv(b.x1, b.y1)},
       b3{F.uv(b.x0, b.y1)};
   auto cut = [&](CutEnd from, CutEnd to) { return add_cut(O.patch, from, to, next_cut_id, cuts); };
-  c.b01 = cut(b0, b1), c.b12 = cut(b1, b2), c.b23 = cut(b2, b3), c.b30 = cut(b3, b0);
   auto ray = [&](CutEnd from, LoopPoint to) {
     check_angle(O, to, from.uv);
     return cut(from, outer_end(file, O, to));
   };
-  c.d0 = ray(b0, c.down0), c.d1 = ray(b1, c.down1), c.u1 = ray(b2, c.up1), c.u0 = ray(b3, c.up0);
-  c.l0 = left ? cut(b0, {F.uv(left->x, b.y0)}) : ray(b0, c.left0);
-  c.l3 = left ? cut(b3, {F.uv(left->x, b.y1)}) : ray(b3, c.left3);
-  c.r1 = right ? cut(b1, {F.uv(right->x, b.y0)}) : ray(b1, c.right1);
-  c.r2 = right ? cut(b2, {F.uv(right->x, b.y1)}) : ray(b2, c.right2);
+  c.b01 = cut(b0, b1), c.b23 = cut(b2, b3);
+  if (!b.on_right) {
+    c.b12 = cut(b1, b2), c.d1 = ray(b1, c.down1), c.u1 = ray(b2, c.up1);
+    c.r1 = right ? cut(b1, {F.uv(right->x, b.y0)}) : ray(b1, c.right1);
+    c.r2 = right ? cut(b2, {F.uv(right->x, b.y1)}) : ray(b2, c.right2);
+  }
+  if (!b.on_left) {
+    c.b30 = cut(b3, b0), c.d0 = ray(b0, c.down0), c.u0 = ray(b3, c.up0);
+    c.l0 = left ? cut(b0, {F.uv(left->x, b.y0)}) : ray(b0, c.left0);
+    c.l3 = left ? cut(b3, {F.uv(left->x, b.y1)}) : ray(b3, c.left3);
+  }
   return c;
 }
 
-// The nine pieces of a column: the box (four blocks around its hole) and the eight around it,
-// one block each.
-std::vector<FaceBlock> column_blocks(const io::PatchFile& file, const io::Patch& patch,
-                                     const LoopRuns& O, const HoleFrame& b, const Column& c,
-                                     double corner_angle, int& next_cut_id,
-                                     std::vector<Cut>& cuts) {
-  const XLine *L = c.left, *R = c.right;
-  std::vector<PieceLoop> ring(8, PieceLoop{O, {}});
-  PieceLoop &s = ring[0], &e = ring[1], &n = ring[2], &w = ring[3];
-  PieceLoop &sw = ring[4], &se = ring[5], &ne = ring[6], &nw = ring[7];
-  s.outer(c.down0, c.down1), s.cut(c.d1, false), s.cut(c.b01, false), s.cut(c.d0, true);
-  e.cut(c.r1, true);
-  R ? e.line(*R, R->node(b.y0), R->node(b.y1)) : e.outer(c.right1, c.right2);
-  e.cut(c.r2, false), e.cut(c.b12, false);
-  n.outer(c.up1, c.up0), n.cut(c.u0, false), n.cut(c.b23, false), n.cut(c.u1, true);
+// The pieces of a column on the box's left (W, SW, NW) or right (E, SE, NE), when the box is
+// not on the x-line there.
+void left_pieces(const Column& c, std::vector<PieceLoop>& out, const LoopRuns& O) {
+  const XLine* L = c.left;
+  const HoleFrame& b = *c.box;
+  PieceLoop w{&O, {}}, sw{&O, {}}, nw{&O, {}};
   L ? w.line(*L, L->node(b.y1), L->node(b.y0)) : w.outer(c.left3, c.left0);
   w.cut(c.l0, false), w.cut(c.b30, false), w.cut(c.l3, true);
   if (L)
@@ -779,6 +800,21 @@ std::vector<FaceBlock> column_blocks(const io::PatchFile& file, const io::Patch&
   else
     sw.outer(c.left0, c.down0);
   sw.cut(c.d0, false), sw.cut(c.l0, true);
+  if (L)
+    nw.outer(c.up0, L->hi), nw.line(*L, L->top(), L->node(b.y1));
+  else
+    nw.outer(c.up0, c.left3);
+  nw.cut(c.l3, false), nw.cut(c.u0, true);
+  out.insert(out.end(), {w, sw, nw});
+}
+
+void right_pieces(const Column& c, std::vector<PieceLoop>& out, const LoopRuns& O) {
+  const XLine* R = c.right;
+  const HoleFrame& b = *c.box;
+  PieceLoop e{&O, {}}, se{&O, {}}, ne{&O, {}};
+  e.cut(c.r1, true);
+  R ? e.line(*R, R->node(b.y0), R->node(b.y1)) : e.outer(c.right1, c.right2);
+  e.cut(c.r2, false), e.cut(c.b12, false);
   if (R)
     se.outer(c.down1, R->lo), se.line(*R, 0, R->node(b.y0));
   else
@@ -789,17 +825,65 @@ std::vector<FaceBlock> column_blocks(const io::PatchFile& file, const io::Patch&
   else
     ne.outer(c.right2, c.up1);
   ne.cut(c.u1, false), ne.cut(c.r2, true);
-  if (L)
-    nw.outer(c.up0, L->hi), nw.line(*L, L->top(), L->node(b.y1));
-  else
-    nw.outer(c.up0, c.left3);
-  nw.cut(c.l3, false), nw.cut(c.u0, true);
+  out.insert(out.end(), {e, se, ne});
+}
+
+// The blocks of three pieces on one side of a box, or where one would not have four corners and
+// `merged` is given, the one block of `merged` (its corners completed as outer_corners does).
+void side_blocks(const io::PatchFile& file, const io::Patch& patch, const std::vector<Cut>& cuts,
+                 double corner_angle, const std::vector<PieceLoop>& three, const PieceLoop* merged,
+                 std::vector<FaceBlock>& blocks) {
+  std::vector<FaceBlock> made;
+  try {
+    for (const PieceLoop& p : three)
+      made.push_back(four_sided_piece(file, patch, cuts, p.runs, corner_angle, false));
+  } catch (const Error& e) {
+    if (!merged || e.kind() != ErrorKind::BadInput) throw;
+    made = {four_sided_piece(file, patch, cuts, merged->runs, corner_angle, true)};
+  }
+  blocks.insert(blocks.end(), made.begin(), made.end());
+}
+
+// The pieces of a column: the box (four blocks around its hole), the ones below and above it
+// and those on its left and right; one block each.
+std::vector<FaceBlock> column_blocks(const io::PatchFile& file, const io::Patch& patch,
+                                     const LoopRuns& O, const Column& c, double corner_angle,
+                                     int& next_cut_id, std::vector<Cut>& cuts) {
+  const XLine *L = c.left, *R = c.right;
+  const HoleFrame& b = *c.box;
+  PieceLoop s{&O, {}}, n{&O, {}}, box{&O, {}};
+  s.outer(b.on_left ? L->lo : c.down0, b.on_right ? R->lo : c.down1);
+  b.on_right ? s.line(*R, 0, R->node(b.y0)) : s.cut(c.d1, false);
+  s.cut(c.b01, false);
+  b.on_left ? s.line(*L, L->node(b.y0), 0) : s.cut(c.d0, true);
+  n.outer(b.on_right ? R->hi : c.up1, b.on_left ? L->hi : c.up0);
+  b.on_left ? n.line(*L, L->top(), L->node(b.y1)) : n.cut(c.u0, false);
+  n.cut(c.b23, false);
+  b.on_right ? n.line(*R, R->node(b.y1), R->top()) : n.cut(c.u1, true);
   std::vector<FaceBlock> blocks;
-  for (const PieceLoop& p : ring)
-    blocks.push_back(four_sided_piece(file, patch, cuts, p.runs, corner_angle));
+  for (const PieceLoop* p : {&s, &n})
+    blocks.push_back(four_sided_piece(file, patch, cuts, p->runs, corner_angle, false));
+  // At an end of the face the side of the box may have one piece from its ray down to its ray
+  // up instead of three, where a corner piece would hold a rounded corner of the face.
+  PieceLoop end{&O, {}};
+  if (!b.on_left) {
+    std::vector<PieceLoop> three;
+    left_pieces(c, three, O);
+    end.outer(c.up0, c.down0), end.cut(c.d0, false), end.cut(c.b30, false), end.cut(c.u0, true);
+    side_blocks(file, patch, cuts, corner_angle, three, L ? nullptr : &end, blocks);
+  }
+  if (!b.on_right) {
+    std::vector<PieceLoop> three;
+    right_pieces(c, three, O);
+    end.runs.clear();
+    end.outer(c.down1, c.up1), end.cut(c.u1, false), end.cut(c.b12, false), end.cut(c.d1, true);
+    side_blocks(file, patch, cuts, corner_angle, three, R ? nullptr : &end, blocks);
+  }
   // The box and its hole.
-  PieceLoop box{O, {}};
-  box.cut(c.b01, true), box.cut(c.b12, true), box.cut(c.b23, true), box.cut(c.b30, true);
+  box.cut(c.b01, true);
+  b.on_right ? box.line(*R, R->node(b.y0), R->node(b.y1)) : box.cut(c.b12, true);
+  box.cut(c.b23, true);
+  b.on_left ? box.line(*L, L->node(b.y1), L->node(b.y0)) : box.cut(c.b30, true);
   io::Patch piece = patch;
   piece.loops = {piece_loop(patch, cuts, box.runs), patch.loops[size_t(b.loop)]};
   piece.loops[1].outer = false;
@@ -818,23 +902,19 @@ std::vector<FaceBlock> boxed_holes(const io::PatchFile& file, const io::Patch& p
                                    const LoopRuns& O, int axis, const std::vector<HoleBox>& holes,
                                    double corner_angle, int& next_cut_id, std::vector<Cut>& cuts) {
   const Frame F{axis};
-  const std::vector<HoleFrame> boxes = hole_frames(patch, F, holes);
+  const BoxLayout layout = box_layout(patch, F, holes);
+  const std::vector<HoleFrame>& boxes = layout.boxes;
   std::vector<XLine> lines;
-  lines.reserve(boxes.size());
-  for (size_t k = 1; k < boxes.size(); ++k) {
-    const double x = 0.5 * (std::max(F.x(holes[k - 1].lo), F.x(holes[k - 1].hi)) +
-                            std::min(F.x(holes[k].lo), F.x(holes[k].hi)));
-    lines.push_back(make_x_line(file, O, F, x,
+  for (size_t k = 1; k < boxes.size(); ++k)
+    lines.push_back(make_x_line(file, O, F, layout.line_x[k - 1],
                                 {boxes[k - 1].y0, boxes[k - 1].y1, boxes[k].y0, boxes[k].y1},
                                 next_cut_id, cuts));
-  }
   std::vector<FaceBlock> blocks;
   for (size_t k = 0; k < boxes.size(); ++k) {
     const XLine* left = k > 0 ? &lines[k - 1] : nullptr;
     const XLine* right = k + 1 < boxes.size() ? &lines[k] : nullptr;
     const Column c = make_column(file, O, F, boxes[k], left, right, next_cut_id, cuts);
-    for (FaceBlock& fb :
-         column_blocks(file, patch, O, boxes[k], c, corner_angle, next_cut_id, cuts))
+    for (FaceBlock& fb : column_blocks(file, patch, O, c, corner_angle, next_cut_id, cuts))
       blocks.push_back(fb);
   }
   return blocks;
