@@ -571,8 +571,7 @@ TEST_CASE("sg-block: an L-shaped bracket is submapped, its cut shared", "[block]
   check_spacing(m);
 }
 
-TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-grid",
-          "[block][cli]") {
+TEST_CASE("sg-block: a plate with a round hole, a box around it or an O-grid", "[block][cli]") {
   const std::string step = work().file("plate.step");
   {
     const TopoDS_Shape plate = BRepPrimAPI_MakeBox(40, 40, 4).Shape();
@@ -582,10 +581,12 @@ TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-gr
     w.Transfer(BRepAlgoAPI_Cut(plate, pin).Shape(), STEPControl_AsIs);
     REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
   }
-  // Default: four blocks around each hole face (top, bottom), every cell unfolded.
+  // Default: a box around the hole with four blocks between them and eight around the box, on
+  // each hole face (top, bottom), every cell unfolded and every edge on target.
   const Model four = run_model(step, "plate-four", 2);
   REQUIRE(four.pf.patches.size() == 7); // top, bottom, 4 walls, the hole's cylinder
-  CHECK(four.bf.blocks.size() == 5 + 2 * 4);
+  CHECK(four.bf.blocks.size() == 5 + 2 * 12);
+  CHECK(four.block_err.find("warning") == std::string::npos);
   CHECK(check_watertight(four) > 200);
   check_interfaces(four);
   check_blocks(four, true);

@@ -129,7 +129,7 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
   }
   if (ro.corners.empty() && patch.loops.size() > 2) { // one outer loop and several holes
     std::vector<FaceBlock> blocks =
-        multi_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+        holes_face(file, patch, options.corner_angle, next_cut_id, cuts);
     for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
     return blocks;
   }
@@ -141,7 +141,7 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
       if (options.hole_blocks == "o-grid") return o_grid_face(file, patch, next_cut_id, cuts);
       std::vector<FaceBlock> blocks;
       try {
-        blocks = four_block_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+        blocks = holes_face(file, patch, options.corner_angle, next_cut_id, cuts);
       } catch (const Error& four) { // no four corners to cut to: the O-grid
         if (four.reason().find("need an outer loop of 4 corners") == std::string::npos) throw;
         return o_grid_face(file, patch, next_cut_id, cuts);

@@ -90,15 +90,16 @@ std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io:
 
 namespace sg::block {
 
-/// A face with two or more holes (docs/blocking.md "Faces with several holes"): cut straight in
-/// (u,v) across the face between consecutive holes (lines of constant u or v, midway between
-/// their (u,v) boxes) into pieces of one hole each, every piece four blocks around its hole.
-/// Throws sg::Error(BadInput) naming the patch when no such cuts exist (holes overlapping in u and
-/// in v, a cut line crossing the outer loop other than twice or meeting it at a sharp angle, a
-/// piece without four corners).
-std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patch& patch,
-                                       double corner_angle, int& next_cut_id,
-                                       std::vector<Cut>& cuts);
+/// A face with holes (docs/blocking.md "Faces with holes"): a box in (u,v) around each hole,
+/// four blocks between it and the hole, and blocks between the boxes and the outer loop (with
+/// several holes: the x-lines midway between them, of constant u or v, along which the holes lie
+/// apart); where a box or a piece does not fit (a piece without four corners, a box leaving the
+/// face), one hole: four_block_hole_face; several: the face cut along the x-lines into pieces of
+/// one hole, four blocks around each. Throws sg::Error(BadInput) naming the patch when neither
+/// fits (holes overlapping in u and in v, a line crossing the outer loop other than twice or at
+/// a sharp angle, no four corners).
+std::vector<FaceBlock> holes_face(const io::PatchFile& file, const io::Patch& patch,
+                                  double corner_angle, int& next_cut_id, std::vector<Cut>& cuts);
 
 } // namespace sg::block
 

@@ -992,9 +992,8 @@ std::vector<FaceBlock> holes_in_pieces(const io::PatchFile& file, const io::Patc
 
 } // namespace
 
-std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patch& patch,
-                                       double corner_angle, int& next_cut_id,
-                                       std::vector<Cut>& cuts) {
+std::vector<FaceBlock> holes_face(const io::PatchFile& file, const io::Patch& patch,
+                                  double corner_angle, int& next_cut_id, std::vector<Cut>& cuts) {
   const std::string place = "patch " + std::to_string(patch.id);
   int outer = -1;
   std::vector<HoleBox> boxes;
@@ -1003,18 +1002,21 @@ std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patc
       outer = k;
     else
       boxes.push_back(hole_box(file, patch, k));
-  if (outer < 0 || boxes.size() < 2)
-    throw_bad_input("", place, "several holes: needs one outer loop and two or more holes");
+  if (outer < 0 || boxes.empty())
+    throw_bad_input("", place, "holes: needs one outer loop and at least one hole");
   const LoopRuns O{patch, grid::loop_counter_clockwise(patch, outer, &file)};
   for (const grid::OuterLoopUse& u : O.loop.uses)
-    if (u.seam || u.degenerate)
+    if (u.seam || u.degenerate) {
+      if (boxes.size() == 1)
+        return four_block_hole_face(file, patch, corner_angle, next_cut_id, cuts);
       throw_bad_input("", place, "several holes: a face with a seam or pole is not blocked");
+    }
   const auto [axis, holes] = holes_in_order(patch, boxes);
   if (axis < 0)
     throw_bad_input("", place,
                     "several holes: no line of constant u or v passes between every two holes");
-  // Boxes around the holes where the face allows them (every piece four corners), else pieces
-  // of one hole between the x-lines.
+  // Boxes around the holes where the face allows them (every piece four corners), else four
+  // blocks around the one hole or pieces of one hole between the x-lines.
   const size_t first_cut = cuts.size();
   const int first_id = next_cut_id;
   try {
@@ -1024,6 +1026,7 @@ std::vector<FaceBlock> multi_hole_face(const io::PatchFile& file, const io::Patc
     cuts.resize(first_cut);
     next_cut_id = first_id;
   }
+  if (holes.size() == 1) return four_block_hole_face(file, patch, corner_angle, next_cut_id, cuts);
   return holes_in_pieces(file, patch, O, axis, holes, corner_angle, next_cut_id, cuts);
 }
 
