@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
       "Block a whole CAD model: every face becomes a logical four-sided block (corners by turning "
       "angle, the rule sg-tfi uses; a three-sided face gets a collapsed side, a face with a seam "
       "one periodic block; a face with more corners is submapped from its reflex corners, a face "
-      "with one hole becomes four blocks around it, a disk a butterfly of five), every CAD edge "
+      "with holes a box around each hole and blocks around it, a disk a butterfly of five), every CAD edge "
       "gets one node distribution shared by all blocks on it, "
       "and the node counts of all edges are chosen at once by an integer program (GLPK) so that "
       "opposite sides of every block agree and each edge is close to length / H. Writes the "
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
             "also write a make fragment, one rule per block")(
             "skip-unsupported", "leave out faces that cannot be blocked (listed in the file)")(
             "hole-blocks", sg::po::value(&options.hole_blocks)->default_value("four"),
-            "a face with one hole: four (blocks around it) or o-grid")(
+            "faces with holes: four (a box and blocks around each hole) or o-grid (one hole)")(
             "verbose,v", "print a summary of the blocking on stdout");
         t.positional.add("input", 1);
       },

@@ -68,7 +68,7 @@ std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& p
 
 namespace sg::block {
 
-/// A face with one hole as one O-grid block (docs/blocking.md "Faces with a hole"): periodic in
+/// A face with one hole as one O-grid block (docs/blocking.md "Faces with holes"): periodic in
 /// i around the hole, jmin the hole, jmax the outer loop, imin = imax a cut in (u,v) from the hole
 /// vertex to the outer vertex nearest to it in 3D (the branch cut). Throws sg::Error(BadInput)
 /// naming the patch for other faces (more holes, seams, poles, a cut that leaves the face).
@@ -80,7 +80,7 @@ std::vector<FaceBlock> o_grid_face(const io::PatchFile& file, const io::Patch& p
 namespace sg::block {
 
 /// A face with one hole as four blocks around it: cuts from the outer loop's four corners to the
-/// nearest points of the hole (docs/blocking.md "Faces with a hole"). Throws sg::Error(BadInput)
+/// nearest points of the hole (docs/blocking.md "Faces with holes"). Throws sg::Error(BadInput)
 /// naming the patch when the outer loop has not exactly four corners beyond corner_angle.
 std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
                                             double corner_angle, int& next_cut_id,

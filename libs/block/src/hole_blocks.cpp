@@ -1,5 +1,6 @@
-// Faces with one hole (docs/blocking.md "Faces with a hole"): four blocks around the hole or the
-// O-grid; and disks (docs/blocking.md "Disks"): the butterfly.
+// Faces with holes (docs/blocking.md "Faces with holes"): a box around each hole and blocks
+// around the boxes, or pieces of one hole with four blocks around it, or the O-grid; and disks
+// (docs/blocking.md "Disks"): the butterfly.
 #include "face_blocks.h"
 
 #include "surfgrid/core/error.h"
@@ -354,7 +355,7 @@ std::vector<LoopPoint> vertex_feet_of(const LoopRuns& O, const LoopRuns& H,
   return feet;
 }
 
-// Four blocks between an outer loop O and a hole H (docs/blocking.md "Faces with a hole").
+// Four blocks between an outer loop O and a hole H (docs/blocking.md "Faces with holes").
 std::vector<FaceBlock> four_blocks_around(const io::PatchFile& file, const LoopRuns& O,
                                           const LoopRuns& H, double corner_angle, bool fill,
                                           bool vertex_feet, int& next_cut_id,
