@@ -459,6 +459,36 @@ TEST_CASE("sg-block: a tanh edge is stretched the same in both faces", "[block][
   check_watertight(m);
 }
 
+TEST_CASE("sg-block: a tanh edge cut into pieces by a box's rays keeps its end spacings",
+          "[block][cli]") {
+  const std::string step = holed_plate("plate-tanh", {{30, 15}}, 4);
+  // An edge of the plate's outline that the box around the hole cuts into pieces.
+  const Model plain = run_model(step, "plate-tanh-plain", 2);
+  int cut_edge = 0;
+  for (const io::BlockEdge& e : plain.bf.edges)
+    if (!e.cut && e.breaks.size() > 2 && std::abs(e.length - 60) < 1e-9) cut_edge = e.id;
+  REQUIRE(cut_edge > 0);
+  const Model m = run_model(step, "plate-tanh", 2,
+                            "--dist " + std::to_string(cut_edge) + "=tanh:first=0.2,last=0.4");
+  const io::BlockEdge& e = *m.bf.find_edge(cut_edge);
+  REQUIRE(e.breaks.size() > 2);
+  const nurbs::BSplineCurve& curve = *m.pf.find_edge(cut_edge)->curve;
+  std::vector<double> h; // spacing of every cell along the edge, from its t_first end
+  for (size_t k = 0; k + 1 < e.t.size(); ++k)
+    h.push_back(distance(nurbs::curve_point(curve, e.t[k]), nurbs::curve_point(curve, e.t[k + 1])));
+  CHECK(h.front() == Approx(0.2).epsilon(1e-6));
+  CHECK(h.back() == Approx(0.4).epsilon(1e-6));
+  // The pieces between are equal arc length; the end pieces meet them with their spacing.
+  const size_t first = size_t(e.breaks[1]), last = size_t(e.breaks[e.breaks.size() - 2]);
+  for (size_t k = first + 1; k < last; ++k) CHECK(h[k] == Approx(h[first]).epsilon(1e-6));
+  CHECK(h[first - 1] == Approx(h[first]).epsilon(1e-6));
+  CHECK(h[last] == Approx(h[last - 1]).epsilon(1e-6));
+  CHECK(h[1] > h[0]);
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+}
+
 TEST_CASE("sg-block: a box with filleted edges (three-sided sphere corners)", "[block][cli]") {
   const double a = 20, r = 3;
   const std::string step = work().file("fillet-box.step");

@@ -293,24 +293,19 @@ void match_vertices(std::map<int, EdgeState>& edges,
   }
 }
 
-// Node parameters of one piece [a, b] with n cells.
+// Node parameters of one piece [a, b] with n cells: at the arc-length fractions `fractions`
+// (n + 1 of them, 0 to 1) of the piece, or equal arc length; along the parameter for
+// `param` or an edge without length.
 std::vector<double> piece_nodes(const io::Edge& e, const EdgeMeasure& arc, double a, double b,
-                                int n, const grid::Distribution& d, bool whole_edge) {
+                                int n, const grid::Distribution& d,
+                                const std::vector<double>& fractions) {
   std::vector<double> t(size_t(n) + 1);
   if (!arc.has_length() || d.kind == grid::Distribution::Kind::parameter) {
     for (int k = 0; k <= n; ++k) t[k] = a + (b - a) * k / n;
   } else {
     const double length = arc.length(a, b);
-    std::vector<double> f(size_t(n) + 1);
-    if (d.kind == grid::Distribution::Kind::tanh) {
-      if (!whole_edge)
-        throw_usage("--dist " + std::to_string(e.id) +
-                    "=tanh: the edge is cut into pieces by a block side; stretch it whole");
-      f = grid::distribution_fractions(d, n + 1, length);
-    } else {
-      for (int k = 0; k <= n; ++k) f[k] = double(k) / n;
-    }
-    for (int k = 1; k < n; ++k) t[k] = arc.parameter_at(a, f[k] * length);
+    for (int k = 1; k < n; ++k)
+      t[k] = arc.parameter_at(a, (fractions.empty() ? double(k) / n : fractions[k]) * length);
   }
   t.front() = a, t.back() = b;
   for (int k = 1; k <= n; ++k)
@@ -318,6 +313,35 @@ std::vector<double> piece_nodes(const io::Edge& e, const EdgeMeasure& arc, doubl
       throw_numerical("", "edge " + std::to_string(e.id),
                       "node parameters do not increase (a piece too short for its cells)");
   return t;
+}
+
+// The arc-length fractions of each piece of a tanh edge (docs/blocking.md "One distribution per
+// edge"): one piece, the stretching over the whole edge; cut into pieces, the piece at its
+// t_first end stretched from `first` to the mean spacing of the piece after it, the one at its
+// t_last end from the mean spacing of the piece before it to `last` (where given), the others
+// equal arc length (empty).
+std::vector<std::vector<double>> stretched_pieces(const grid::Distribution& d,
+                                                  const EdgeMeasure& arc,
+                                                  const std::vector<double>& breaks,
+                                                  const std::vector<int>& cells) {
+  const size_t m = cells.size();
+  std::vector<double> length(m);
+  for (size_t p = 0; p < m; ++p) length[p] = arc.length(breaks[p], breaks[p + 1]);
+  std::vector<std::vector<double>> out(m);
+  if (m == 1) {
+    out[0] = grid::distribution_fractions(d, cells[0] + 1, length[0]);
+    return out;
+  }
+  auto mean = [&](size_t p) { return length[p] / cells[p]; };
+  if (!std::isnan(d.first)) {
+    const grid::Distribution head{grid::Distribution::Kind::tanh, d.first, mean(1)};
+    out[0] = grid::distribution_fractions(head, cells[0] + 1, length[0]);
+  }
+  if (!std::isnan(d.last)) {
+    const grid::Distribution tail{grid::Distribution::Kind::tanh, mean(m - 2), d.last};
+    out[m - 1] = grid::distribution_fractions(tail, cells[m - 1] + 1, length[m - 1]);
+  }
+  return out;
 }
 
 std::string join_ids(const std::set<int>& ids) {
@@ -551,12 +575,18 @@ private:
         d = it->second;
       be.distribution = grid::to_string(d);
       const int pieces = int(es.breaks.size()) - 1;
+      std::vector<int> cells;
+      for (int k = 0; k < pieces; ++k) cells.push_back(solution_.cells[size_t(es.first_piece + k)]);
+      const bool stretched = d.kind == grid::Distribution::Kind::tanh && arcs_[id].has_length();
+      const std::vector<std::vector<double>> fractions =
+          stretched ? stretched_pieces(d, arcs_[id], es.breaks, cells)
+                    : std::vector<std::vector<double>>(size_t(pieces));
       be.t = {es.breaks.front()};
       be.breaks = {0};
       for (int k = 0; k < pieces; ++k) {
-        const int n = solution_.cells[size_t(es.first_piece + k)];
-        const std::vector<double> t =
-            piece_nodes(*es.edge, arcs_[id], es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
+        const int n = cells[size_t(k)];
+        const std::vector<double> t = piece_nodes(*es.edge, arcs_[id], es.breaks[k],
+                                                  es.breaks[k + 1], n, d, fractions[size_t(k)]);
         be.t.insert(be.t.end(), t.begin() + 1, t.end());
         be.breaks.push_back(be.cells());
       }
