@@ -4,8 +4,10 @@
 // Steps:
 // 1. Logical blocks per face: grid::face_region (the corner rule sg-tfi uses: --corner-angle,
 //    --corners) gives the four sides of each face as chains of edge uses, a collapsed side for a
-//    three-sided face, a periodic block for a face with a seam. Faces it refuses (holes, more than
-//    four corners) are refused here too, naming the face (or left out with skip_unsupported).
+//    three-sided face, a periodic block for a face with a seam. Faces with more than four corners
+//    are submapped, faces with holes cut into a box around each hole and blocks around it
+//    (docs/blocking.md "Faces with holes"), disks become butterflies; a face none of these rules
+//    can block is refused, naming the face (or left out with skip_unsupported).
 // 2. Vertices: edge ends that meet within the CAD tolerance are one vertex, placed at the end of
 //    the lowest edge id (the one point every grid uses there).
 // 3. Pieces: an edge is cut where a block side ends inside it (a side split at an arc-length
@@ -42,7 +44,7 @@ struct BlockOptions {
   std::map<int, std::vector<int>> corners; // per patch id (--corners ID=LIST)
   std::map<int, grid::Distribution> distributions; // per edge id (--dist EDGE=SPEC)
   bool skip_unsupported = false;    // leave out faces that cannot be blocked (else refuse)
-  std::string hole_blocks = "four"; // a face with one hole: four blocks around it, or o-grid
+  std::string hole_blocks = "four"; // faces with holes: boxes and blocks around them, or o-grid
 };
 
 struct BlockingReport {
