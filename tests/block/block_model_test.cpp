@@ -332,6 +332,52 @@ TEST_CASE("sg-block: plates with two and three round holes", "[block][cli]") {
   }
 }
 
+TEST_CASE("sg-block: a plate with two slots, the cuts to each slot at its vertices",
+          "[block][cli]") {
+  // Slots 30 long, 4 wide (two lines, two half circles) at y = 9 and 21 through a 60 x 30 plate.
+  const std::string step = work().file("plate-slots.step");
+  {
+    TopoDS_Shape plate = BRepPrimAPI_MakeBox(60, 30, 4).Shape();
+    for (const double y : {9.0, 21.0}) {
+      plate = BRepAlgoAPI_Cut(plate, BRepPrimAPI_MakeBox(gp_Pnt(15, y - 2, -1), 30, 4, 6).Shape())
+                  .Shape();
+      // Each cylinder's seam (its x direction) inside the box cut away, off the slot's outline.
+      for (const auto& [x, dx] : {std::pair{15.0, 1.0}, std::pair{45.0, -1.0}})
+        plate = BRepAlgoAPI_Cut(
+                    plate, BRepPrimAPI_MakeCylinder(
+                               gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1), gp_Dir(dx, 0, 0)), 2, 6)
+                               .Shape())
+                    .Shape();
+    }
+    STEPControl_Writer w;
+    w.Transfer(plate, STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "plate-slots", 1);
+  CHECK(m.bf.skipped.empty());
+  std::set<int> covered;
+  for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
+  CHECK(covered.size() == m.pf.patches.size());
+  // The slots' outlines: four edges each, and no cut ends inside one (its vertices are the
+  // four blocks' corners), so none of their edges is cut into pieces.
+  int slot_edges = 0;
+  for (const io::Patch& p : m.pf.patches)
+    for (const io::Loop& loop : p.loops) {
+      if (loop.outer) continue;
+      CHECK(loop.edges.size() == 4);
+      for (const io::EdgeUse& u : loop.edges) {
+        INFO("edge " << u.edge_id << " of a slot of patch " << p.id);
+        CHECK(m.bf.find_edge(u.edge_id)->breaks.size() == 2);
+        ++slot_edges;
+      }
+    }
+  CHECK(slot_edges == 2 * 2 * 4); // top and bottom, two slots each
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
+}
+
 TEST_CASE("sg-block: a plate with rounded corners and two holes", "[block][cli]") {
   // The end of each box faces a rounded end of the plate: one block from its ray down to its ray
   // up there (corners at the arcs' ends), instead of three whose corner pieces would hold an arc.
