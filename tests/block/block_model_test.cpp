@@ -12,12 +12,14 @@
 #include "test_support.h"
 
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <Bnd_Box.hxx>
 #include <STEPControl_Writer.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -196,12 +198,14 @@ void check_blocks(const Model& m, bool unfolded) {
 }
 
 // Every edge whose target (length / H) is at least one cell gets a spacing within 2x of H,
-// unless sg-block reported it.
+// unless sg-block reported it or it is within a cell per piece of its target (sg-block reports a
+// piece only when it is more than one cell off).
 void check_spacing(const Model& m) {
   for (const io::BlockEdge& e : m.bf.edges) {
     if (e.length < m.bf.spacing) continue;
     const std::string id = std::to_string(e.id) + ":";
     if (m.block_err.find((e.cut ? "cut " : "edge ") + id) != std::string::npos) continue;
+    if (std::abs(e.cells() - e.length / m.bf.spacing) <= double(e.breaks.size()) - 1) continue;
     const double h = e.length / e.cells();
     INFO("edge " << e.id << ": " << e.cells() << " cells over " << e.length);
     CHECK(h <= 2 * m.bf.spacing);
@@ -241,25 +245,182 @@ TEST_CASE("sg-block: k1_alias_nurbs.stp", "[block][cli]") {
   check_spacing(m);
 }
 
+// A 60 x 30 x 4 plate with round holes of radius r through it at the given (x, y); its four
+// corners rounded with radius `round` if it is positive.
+std::string holed_plate(const std::string& name, const std::vector<std::pair<double, double>>& at,
+                        double r, double round = 0) {
+  const std::string step = work().file(name + ".step");
+  TopoDS_Shape plate = BRepPrimAPI_MakeBox(60, 30, 4).Shape();
+  if (round > 0) {
+    BRepFilletAPI_MakeFillet fillet(plate);
+    for (TopExp_Explorer e(plate, TopAbs_EDGE); e.More(); e.Next()) {
+      Bnd_Box box;
+      BRepBndLib::Add(e.Current(), box);
+      double x0, y0, z0, x1, y1, z1;
+      box.Get(x0, y0, z0, x1, y1, z1);
+      if (z1 - z0 > 1) fillet.Add(round, TopoDS::Edge(e.Current())); // the vertical edges
+    }
+    plate = fillet.Shape();
+  }
+  for (const auto& [x, y] : at)
+    plate = BRepAlgoAPI_Cut(
+                plate,
+                BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1)), r, 6).Shape())
+                .Shape();
+  STEPControl_Writer w;
+  w.Transfer(plate, STEPControl_AsIs);
+  REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  return step;
+}
+
 TEST_CASE("sg-block: a face it cannot block is refused, naming it", "[block][cli]") {
-  const std::string cad = test::shared_path("cad/cornetta.stp");
-  if (!test::file_exists(cad)) skip(cad + " is missing");
-  const std::string patches = work().file("cornetta-refuse.nurbs.json");
+  // Two holes whose (u,v) boxes overlap along u and along v: no straight cut between them.
+  const std::string step = holed_plate("plate-diagonal", {{24, 11}, {33, 19}}, 5);
+  const std::string patches = work().file("plate-diagonal.nurbs.json");
   REQUIRE(
-      test::run_command(test::tool_path("sg-import") + " " + cad + " -o " + patches).exit_code ==
+      test::run_command(test::tool_path("sg-import") + " " + step + " -o " + patches).exit_code ==
       0);
   const std::string out = work().file("x.blocks.json");
+  const std::regex why("patch [0-9]+: .*several holes: no line of constant u or v passes between");
   const test::ToolRun r =
-      test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 5 -o " + out);
+      test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 2 -o " + out);
   CHECK(r.exit_code == 2);
-  CHECK(std::regex_search(r.err, std::regex("patch 6: the face has 3 holes")));
+  CHECK(std::regex_search(r.err, why));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   CHECK_FALSE(test::file_exists(out));
-  // Left out with --skip-unsupported, and listed.
+  // Left out with --skip-unsupported, and listed: the plate's top and bottom.
   const test::ToolRun s = test::run_command(test::tool_path("sg-block") + " " + patches +
-                                            " --spacing 5 --skip-unsupported -o " + out);
+                                            " --spacing 2 --skip-unsupported -o " + out);
   CHECK(s.exit_code == 0);
-  CHECK(std::regex_search(s.err, std::regex("patch 6: left out: the face has 3 holes")));
-  CHECK_FALSE(io::read_blocks_file(out).skipped.empty());
+  CHECK(std::regex_search(s.err, std::regex("patch [0-9]+: left out: several holes")));
+  CHECK(io::read_blocks_file(out).skipped.size() == 2);
+}
+
+// Every node of the holed faces' grids lies on the plate (z = 0 or 4) and outside every hole.
+void check_on_plate(const Model& m, const std::vector<std::pair<double, double>>& at, double r) {
+  for (const io::Grid& g : m.g) {
+    if (m.pf.find_patch(g.patch_id)->loops.size() < 3) continue;
+    for (size_t n = 0; n < g.node_count(); ++n) {
+      CHECK((std::abs(g.z[n]) < 1e-9 || std::abs(g.z[n] - 4) < 1e-9));
+      for (const auto& [x, y] : at) CHECK(std::hypot(g.x[n] - x, g.y[n] - y) >= r - 1e-6);
+    }
+  }
+}
+
+TEST_CASE("sg-block: plates with two and three round holes", "[block][cli]") {
+  const double r = 4;
+  for (const std::vector<std::pair<double, double>>& at :
+       {std::vector<std::pair<double, double>>{{18, 15}, {42, 15}},
+        std::vector<std::pair<double, double>>{{12, 15}, {30, 15}, {48, 15}}}) {
+    const std::string name = "plate-" + std::to_string(at.size()) + "-holes";
+    const Model m = run_model(holed_plate(name, at, r), name, 2);
+    // Top, bottom, 4 walls, one cylinder per hole. Top and bottom: a box around each hole (four
+    // blocks between it and the hole) and eight blocks around the box.
+    REQUIRE(m.pf.patches.size() == 6 + at.size());
+    CHECK(m.bf.skipped.empty());
+    CHECK(m.bf.blocks.size() == 4 + at.size() + 2 * 12 * at.size());
+    std::set<int> covered;
+    for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
+    CHECK(covered.size() == m.pf.patches.size());
+    CHECK(check_watertight(m) > 200);
+    check_interfaces(m);
+    check_blocks(m, true);
+    check_spacing(m);
+    check_on_plate(m, at, r);
+    // The boxes keep the holes' counts off the plate's long edges: none off target.
+    CHECK(m.block_err.find("warning") == std::string::npos);
+  }
+}
+
+TEST_CASE("sg-block: a plate with two slots, the cuts to each slot at its vertices",
+          "[block][cli]") {
+  // Slots 30 long, 4 wide (two lines, two half circles) at y = 9 and 21 through a 60 x 30 plate.
+  const std::string step = work().file("plate-slots.step");
+  {
+    TopoDS_Shape plate = BRepPrimAPI_MakeBox(60, 30, 4).Shape();
+    for (const double y : {9.0, 21.0}) {
+      plate = BRepAlgoAPI_Cut(plate, BRepPrimAPI_MakeBox(gp_Pnt(15, y - 2, -1), 30, 4, 6).Shape())
+                  .Shape();
+      // Each cylinder's seam (its x direction) inside the box cut away, off the slot's outline.
+      for (const auto& [x, dx] : {std::pair{15.0, 1.0}, std::pair{45.0, -1.0}})
+        plate = BRepAlgoAPI_Cut(
+                    plate, BRepPrimAPI_MakeCylinder(
+                               gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1), gp_Dir(dx, 0, 0)), 2, 6)
+                               .Shape())
+                    .Shape();
+    }
+    STEPControl_Writer w;
+    w.Transfer(plate, STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "plate-slots", 1);
+  CHECK(m.bf.skipped.empty());
+  std::set<int> covered;
+  for (const io::Block& b : m.bf.blocks) covered.insert(b.patch);
+  CHECK(covered.size() == m.pf.patches.size());
+  // The slots' outlines: four edges each, and no cut ends inside one (its vertices are the
+  // four blocks' corners), so none of their edges is cut into pieces.
+  int slot_edges = 0;
+  for (const io::Patch& p : m.pf.patches)
+    for (const io::Loop& loop : p.loops) {
+      if (loop.outer) continue;
+      CHECK(loop.edges.size() == 4);
+      for (const io::EdgeUse& u : loop.edges) {
+        INFO("edge " << u.edge_id << " of a slot of patch " << p.id);
+        CHECK(m.bf.find_edge(u.edge_id)->breaks.size() == 2);
+        ++slot_edges;
+      }
+    }
+  CHECK(slot_edges == 2 * 2 * 4); // top and bottom, two slots each
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
+}
+
+TEST_CASE("sg-block: a plate with rounded corners and two holes", "[block][cli]") {
+  // The end of each box faces a rounded end of the plate: one block from its ray down to its ray
+  // up there (corners at the arcs' ends), instead of three whose corner pieces would hold an arc.
+  const std::vector<std::pair<double, double>> at = {{18, 15}, {42, 15}};
+  const Model m = run_model(holed_plate("plate-rounded", at, 4, 5), "plate-rounded", 2);
+  REQUIRE(m.pf.patches.size() == 6 + 4 + 2);
+  CHECK(m.bf.skipped.empty());
+  // Per hole: the box's four, below, above, one at the plate's end, three towards the other.
+  CHECK(m.bf.blocks.size() == 8 + 2 + 2 * 2 * (4 + 2 + 1 + 3));
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
+  check_on_plate(m, at, 4);
+}
+
+TEST_CASE("sg-block: holes too near the plate's edge for a box, one piece per hole",
+          "[block][cli]") {
+  const std::vector<std::pair<double, double>> at = {{18, 6}, {42, 6}};
+  const Model m = run_model(holed_plate("plate-near-edge", at, 4), "plate-near-edge", 2);
+  REQUIRE(m.pf.patches.size() == 6 + 2);
+  CHECK(m.bf.skipped.empty());
+  CHECK(m.bf.blocks.size() == 4 + 2 + 2 * 2 * 4);
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
+  check_on_plate(m, at, 4);
+}
+
+TEST_CASE("sg-block: cornetta.stp's faces with two and three holes", "[block][cli]") {
+  // Faces 6 and 8: three slots each (boxes on the lines between them: 9 + 6 + 9 blocks), 91 and
+  // 78 two round holes (78 with rounded ends: one block at each end of its boxes).
+  const Model m =
+      run_model(test::shared_path("cad/cornetta.stp"), "cornetta-holes", 5, "--patches 6,8,78,91");
+  std::map<int, int> blocks_of;
+  for (const io::Block& b : m.bf.blocks) ++blocks_of[b.patch];
+  CHECK(m.bf.skipped.empty());
+  CHECK(blocks_of == std::map<int, int>{{6, 24}, {8, 24}, {78, 20}, {91, 24}});
+  CHECK(check_watertight(m) > 50);
+  check_interfaces(m);
+  check_blocks(m, true);
+  check_spacing(m);
 }
 
 TEST_CASE("sg-block: a cylinder with its caps", "[block][cli]") {
@@ -342,6 +503,36 @@ TEST_CASE("sg-block: a tanh edge is stretched the same in both faces", "[block][
       CHECK(first == Approx(0.1).epsilon(1e-6));
     }
   check_watertight(m);
+}
+
+TEST_CASE("sg-block: a tanh edge cut into pieces by a box's rays keeps its end spacings",
+          "[block][cli]") {
+  const std::string step = holed_plate("plate-tanh", {{30, 15}}, 4);
+  // An edge of the plate's outline that the box around the hole cuts into pieces.
+  const Model plain = run_model(step, "plate-tanh-plain", 2);
+  int cut_edge = 0;
+  for (const io::BlockEdge& e : plain.bf.edges)
+    if (!e.cut && e.breaks.size() > 2 && std::abs(e.length - 60) < 1e-9) cut_edge = e.id;
+  REQUIRE(cut_edge > 0);
+  const Model m = run_model(step, "plate-tanh", 2,
+                            "--dist " + std::to_string(cut_edge) + "=tanh:first=0.2,last=0.4");
+  const io::BlockEdge& e = *m.bf.find_edge(cut_edge);
+  REQUIRE(e.breaks.size() > 2);
+  const nurbs::BSplineCurve& curve = *m.pf.find_edge(cut_edge)->curve;
+  std::vector<double> h; // spacing of every cell along the edge, from its t_first end
+  for (size_t k = 0; k + 1 < e.t.size(); ++k)
+    h.push_back(distance(nurbs::curve_point(curve, e.t[k]), nurbs::curve_point(curve, e.t[k + 1])));
+  CHECK(h.front() == Approx(0.2).epsilon(1e-6));
+  CHECK(h.back() == Approx(0.4).epsilon(1e-6));
+  // The pieces between are equal arc length; the end pieces meet them with their spacing.
+  const size_t first = size_t(e.breaks[1]), last = size_t(e.breaks[e.breaks.size() - 2]);
+  for (size_t k = first + 1; k < last; ++k) CHECK(h[k] == Approx(h[first]).epsilon(1e-6));
+  CHECK(h[first - 1] == Approx(h[first]).epsilon(1e-6));
+  CHECK(h[last] == Approx(h[last - 1]).epsilon(1e-6));
+  CHECK(h[1] > h[0]);
+  CHECK(check_watertight(m) > 200);
+  check_interfaces(m);
+  check_blocks(m, true);
 }
 
 TEST_CASE("sg-block: a box with filleted edges (three-sided sphere corners)", "[block][cli]") {
@@ -456,8 +647,7 @@ TEST_CASE("sg-block: an L-shaped bracket is submapped, its cut shared", "[block]
   check_spacing(m);
 }
 
-TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-grid",
-          "[block][cli]") {
+TEST_CASE("sg-block: a plate with a round hole, a box around it or an O-grid", "[block][cli]") {
   const std::string step = work().file("plate.step");
   {
     const TopoDS_Shape plate = BRepPrimAPI_MakeBox(40, 40, 4).Shape();
@@ -467,10 +657,12 @@ TEST_CASE("sg-block: a plate with a round hole, four blocks around it or an O-gr
     w.Transfer(BRepAlgoAPI_Cut(plate, pin).Shape(), STEPControl_AsIs);
     REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
   }
-  // Default: four blocks around each hole face (top, bottom), every cell unfolded.
+  // Default: a box around the hole with four blocks between them and eight around the box, on
+  // each hole face (top, bottom), every cell unfolded and every edge on target.
   const Model four = run_model(step, "plate-four", 2);
   REQUIRE(four.pf.patches.size() == 7); // top, bottom, 4 walls, the hole's cylinder
-  CHECK(four.bf.blocks.size() == 5 + 2 * 4);
+  CHECK(four.bf.blocks.size() == 5 + 2 * 12);
+  CHECK(four.block_err.find("warning") == std::string::npos);
   CHECK(check_watertight(four) > 200);
   check_interfaces(four);
   check_blocks(four, true);
@@ -513,6 +705,48 @@ TEST_CASE("sg-block: --max-turn refines curved edges, --min-cells short ones", "
     if (std::abs(e.length - 2 * M_PI * 10) < 1e-6) CHECK(e.cells() >= 72);
   }
   CHECK(check_watertight(m) > 100);
+  check_blocks(m, true);
+}
+
+TEST_CASE("sg-block: --max-turn refines the cuts on a curved face too", "[block][cli]") {
+  // A quarter of a cylinder (R 20, 40 high) with a radial blind hole through its curved face: the
+  // four cuts from the curved face's corners to the hole are straight in (u,v), helices in space.
+  const std::string step = work().file("quarter.step");
+  {
+    const TopoDS_Shape quarter =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 20, 40, M_PI / 2)
+            .Shape();
+    const TopoDS_Shape drill =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(10, 10, 20), gp_Dir(1, 1, 0)), 4, 20).Shape();
+    STEPControl_Writer w;
+    w.Transfer(BRepAlgoAPI_Cut(quarter, drill).Shape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const double max_turn = 2;
+  const Model m = run_model(step, "quarter", 5, "--max-turn 2");
+  int curved_cuts = 0;
+  for (const io::BlockEdge& e : m.bf.edges) {
+    if (!e.cut) continue;
+    const io::Patch& p = *m.pf.find_patch(e.cut_patch);
+    // The angle between consecutive chords of the cut's nodes is the turn of about one cell.
+    std::vector<Vec3> nodes;
+    for (double t : e.t)
+      nodes.push_back(nurbs::surface_point(p.surface,
+                                           e.cut_from.x + t * (e.cut_to.x - e.cut_from.x),
+                                           e.cut_from.y + t * (e.cut_to.y - e.cut_from.y)));
+    double largest = 0;
+    for (size_t k = 1; k + 1 < nodes.size(); ++k) {
+      const Vec3 a = nodes[k] - nodes[k - 1], b = nodes[k + 1] - nodes[k];
+      largest = std::max(
+          largest, std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / M_PI);
+    }
+    INFO("cut " << e.id << " on patch " << e.cut_patch << ": " << e.cells() << " cells");
+    CHECK(largest <= max_turn * 1.05);
+    curved_cuts += largest > 0.1 * max_turn;
+  }
+  CHECK(curved_cuts >= 4);
+  CHECK(check_watertight(m) > 100);
+  check_interfaces(m);
   check_blocks(m, true);
 }
 

@@ -127,6 +127,12 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
     for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
     return blocks;
   }
+  if (ro.corners.empty() && patch.loops.size() > 2) { // one outer loop and several holes
+    std::vector<FaceBlock> blocks =
+        holes_face(file, patch, options.corner_angle, next_cut_id, cuts);
+    for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
+    return blocks;
+  }
   grid::FaceRegion region;
   try {
     region = grid::face_region(patch, ro, &file);
@@ -135,7 +141,7 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
       if (options.hole_blocks == "o-grid") return o_grid_face(file, patch, next_cut_id, cuts);
       std::vector<FaceBlock> blocks;
       try {
-        blocks = four_block_hole_face(file, patch, options.corner_angle, next_cut_id, cuts);
+        blocks = holes_face(file, patch, options.corner_angle, next_cut_id, cuts);
       } catch (const Error& four) { // no four corners to cut to: the O-grid
         if (four.reason().find("need an outer loop of 4 corners") == std::string::npos) throw;
         return o_grid_face(file, patch, next_cut_id, cuts);
@@ -170,17 +176,36 @@ int break_index(const std::vector<double>& breaks, double t) {
   return best;
 }
 
-double turn_degrees(const nurbs::BSplineCurve& c, double a, double b) {
+// The total angle (degrees) the 3D tangent turns over parameters a..b, from kTurnSamples + 1
+// tangents.
+template <class Tangent> double turn_degrees(const Tangent& tangent, double a, double b) {
   double total = 0;
-  Vec3 previous = nurbs::evaluate_curve(c, a).c_t;
+  Vec3 previous = tangent(a);
   for (int k = 1; k <= kTurnSamples; ++k) {
-    const Vec3 d = nurbs::evaluate_curve(c, a + (b - a) * k / kTurnSamples).c_t;
+    const Vec3 d = tangent(a + (b - a) * k / kTurnSamples);
     const double na = norm(previous), nb = norm(d);
     if (na > 0 && nb > 0)
       total += std::acos(std::clamp(dot(previous, d) / (na * nb), -1.0, 1.0)) * 180.0 / kPi;
     previous = d;
   }
   return total;
+}
+
+// The turn of a piece of a CAD edge's 3D curve, or of a cut (its straight (u,v) line on its
+// face's surface: tangent S_u du + S_v dv); 0 for an edge without a curve.
+double piece_turn(const io::Edge& e, const Cut* cut, double a, double b) {
+  if (cut) {
+    const grid::UV d{cut->to.u - cut->from.u, cut->to.v - cut->from.v};
+    return turn_degrees(
+        [&](double t) {
+          const nurbs::SurfaceDerivatives s = nurbs::evaluate_surface(
+              cut->patch->surface, cut->from.u + t * d.u, cut->from.v + t * d.v);
+          return d.u * s.s_u + d.v * s.s_v;
+        },
+        a, b);
+  }
+  if (!e.curve) return 0;
+  return turn_degrees([&](double t) { return nurbs::evaluate_curve(*e.curve, t).c_t; }, a, b);
 }
 
 // Length along an edge between two of its parameters, and the parameter at a length: the CAD
@@ -268,24 +293,19 @@ void match_vertices(std::map<int, EdgeState>& edges,
   }
 }
 
-// Node parameters of one piece [a, b] with n cells.
+// Node parameters of one piece [a, b] with n cells: at the arc-length fractions `fractions`
+// (n + 1 of them, 0 to 1) of the piece, or equal arc length; along the parameter for
+// `param` or an edge without length.
 std::vector<double> piece_nodes(const io::Edge& e, const EdgeMeasure& arc, double a, double b,
-                                int n, const grid::Distribution& d, bool whole_edge) {
+                                int n, const grid::Distribution& d,
+                                const std::vector<double>& fractions) {
   std::vector<double> t(size_t(n) + 1);
   if (!arc.has_length() || d.kind == grid::Distribution::Kind::parameter) {
     for (int k = 0; k <= n; ++k) t[k] = a + (b - a) * k / n;
   } else {
     const double length = arc.length(a, b);
-    std::vector<double> f(size_t(n) + 1);
-    if (d.kind == grid::Distribution::Kind::tanh) {
-      if (!whole_edge)
-        throw_usage("--dist " + std::to_string(e.id) +
-                    "=tanh: the edge is cut into pieces by a block side; stretch it whole");
-      f = grid::distribution_fractions(d, n + 1, length);
-    } else {
-      for (int k = 0; k <= n; ++k) f[k] = double(k) / n;
-    }
-    for (int k = 1; k < n; ++k) t[k] = arc.parameter_at(a, f[k] * length);
+    for (int k = 1; k < n; ++k)
+      t[k] = arc.parameter_at(a, (fractions.empty() ? double(k) / n : fractions[k]) * length);
   }
   t.front() = a, t.back() = b;
   for (int k = 1; k <= n; ++k)
@@ -293,6 +313,35 @@ std::vector<double> piece_nodes(const io::Edge& e, const EdgeMeasure& arc, doubl
       throw_numerical("", "edge " + std::to_string(e.id),
                       "node parameters do not increase (a piece too short for its cells)");
   return t;
+}
+
+// The arc-length fractions of each piece of a tanh edge (docs/blocking.md "One distribution per
+// edge"): one piece, the stretching over the whole edge; cut into pieces, the piece at its
+// t_first end stretched from `first` to the mean spacing of the piece after it, the one at its
+// t_last end from the mean spacing of the piece before it to `last` (where given), the others
+// equal arc length (empty).
+std::vector<std::vector<double>> stretched_pieces(const grid::Distribution& d,
+                                                  const EdgeMeasure& arc,
+                                                  const std::vector<double>& breaks,
+                                                  const std::vector<int>& cells) {
+  const size_t m = cells.size();
+  std::vector<double> length(m);
+  for (size_t p = 0; p < m; ++p) length[p] = arc.length(breaks[p], breaks[p + 1]);
+  std::vector<std::vector<double>> out(m);
+  if (m == 1) {
+    out[0] = grid::distribution_fractions(d, cells[0] + 1, length[0]);
+    return out;
+  }
+  auto mean = [&](size_t p) { return length[p] / cells[p]; };
+  if (!std::isnan(d.first)) {
+    const grid::Distribution head{grid::Distribution::Kind::tanh, d.first, mean(1)};
+    out[0] = grid::distribution_fractions(head, cells[0] + 1, length[0]);
+  }
+  if (!std::isnan(d.last)) {
+    const grid::Distribution tail{grid::Distribution::Kind::tanh, mean(m - 2), d.last};
+    out[m - 1] = grid::distribution_fractions(tail, cells[m - 1] + 1, length[m - 1]);
+  }
+  return out;
 }
 
 std::string join_ids(const std::set<int>& ids) {
@@ -485,10 +534,9 @@ private:
         problem_.weight[p] = (es.cut ? kCutWeight : 1.0) / std::max(problem_.target[p], 1.0);
         int lower =
             int(std::ceil(options_.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
-        if (options_.max_turn > 0 && es.edge->curve)
+        if (options_.max_turn > 0)
           lower = std::max(
-              lower,
-              int(std::ceil(turn_degrees(*es.edge->curve, a, b) / options_.max_turn - 1e-9)));
+              lower, int(std::ceil(piece_turn(*es.edge, es.cut, a, b) / options_.max_turn - 1e-9)));
         problem_.lower[p] = std::max(1, lower);
       }
     }
@@ -527,12 +575,18 @@ private:
         d = it->second;
       be.distribution = grid::to_string(d);
       const int pieces = int(es.breaks.size()) - 1;
+      std::vector<int> cells;
+      for (int k = 0; k < pieces; ++k) cells.push_back(solution_.cells[size_t(es.first_piece + k)]);
+      const bool stretched = d.kind == grid::Distribution::Kind::tanh && arcs_[id].has_length();
+      const std::vector<std::vector<double>> fractions =
+          stretched ? stretched_pieces(d, arcs_[id], es.breaks, cells)
+                    : std::vector<std::vector<double>>(size_t(pieces));
       be.t = {es.breaks.front()};
       be.breaks = {0};
       for (int k = 0; k < pieces; ++k) {
-        const int n = solution_.cells[size_t(es.first_piece + k)];
-        const std::vector<double> t =
-            piece_nodes(*es.edge, arcs_[id], es.breaks[k], es.breaks[k + 1], n, d, pieces == 1);
+        const int n = cells[size_t(k)];
+        const std::vector<double> t = piece_nodes(*es.edge, arcs_[id], es.breaks[k],
+                                                  es.breaks[k + 1], n, d, fractions[size_t(k)]);
         be.t.insert(be.t.end(), t.begin() + 1, t.end());
         be.breaks.push_back(be.cells());
       }

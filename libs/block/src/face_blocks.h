@@ -36,6 +36,27 @@ struct Cut {
   double start_t = 0, end_t = 0;
 };
 
+// A run of a loop for a piece of a face: use `use` of the face's loop `loop` between pcurve
+// parameters t_from -> t_to (direction of travel), or a cut (loop -1, use its index in cuts).
+struct PieceRun {
+  int loop = 0, use = 0;
+  double t_from = 0, t_to = 0;
+};
+
+/// The loop of a piece of `face` (submapping's pieces, a face with several holes cut into pieces
+/// of one hole): each run an edge use of the face on its own pcurve, limited to the run's
+/// parameters; a cut a straight (u,v) pcurve on [0, 1] whose edge id is the cut's.
+io::Loop piece_loop(const io::Patch& face, const std::vector<Cut>& cuts,
+                    const std::vector<PieceRun>& runs);
+
+/// A piece of `face` (its loop `runs`, counter-clockwise in (u,v), no hole) as one block:
+/// grid::face_region on a patch whose loop is the piece, with the named corners (indices into
+/// runs; three: the last collapses). Throws sg::Error(BadInput) naming the face when the block's
+/// opposite sides would differ by more than 4x in 3D length, or face_region refuses the piece.
+FaceBlock piece_region_block(const io::PatchFile& file, const io::Patch& face,
+                             const std::vector<Cut>& cuts, const std::vector<PieceRun>& runs,
+                             const std::vector<int>& corners, double corner_angle);
+
 /// Submapping: the face's outer loop (more than four corners, none named) cut from its reflex
 /// corners into regions of three or four corners, each one block. New cuts are appended to `cuts`
 /// with ids from next_cut_id on. Throws sg::Error(BadInput) naming the patch when the corners do
@@ -47,7 +68,7 @@ std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& p
 
 namespace sg::block {
 
-/// A face with one hole as one O-grid block (docs/blocking.md "Faces with a hole"): periodic in
+/// A face with one hole as one O-grid block (docs/blocking.md "Faces with holes"): periodic in
 /// i around the hole, jmin the hole, jmax the outer loop, imin = imax a cut in (u,v) from the hole
 /// vertex to the outer vertex nearest to it in 3D (the branch cut). Throws sg::Error(BadInput)
 /// naming the patch for other faces (more holes, seams, poles, a cut that leaves the face).
@@ -59,11 +80,26 @@ std::vector<FaceBlock> o_grid_face(const io::PatchFile& file, const io::Patch& p
 namespace sg::block {
 
 /// A face with one hole as four blocks around it: cuts from the outer loop's four corners to the
-/// nearest points of the hole (docs/blocking.md "Faces with a hole"). Throws sg::Error(BadInput)
+/// nearest points of the hole (docs/blocking.md "Faces with holes"). Throws sg::Error(BadInput)
 /// naming the patch when the outer loop has not exactly four corners beyond corner_angle.
 std::vector<FaceBlock> four_block_hole_face(const io::PatchFile& file, const io::Patch& patch,
                                             double corner_angle, int& next_cut_id,
                                             std::vector<Cut>& cuts);
+
+} // namespace sg::block
+
+namespace sg::block {
+
+/// A face with holes (docs/blocking.md "Faces with holes"): a box in (u,v) around each hole,
+/// four blocks between it and the hole, and blocks between the boxes and the outer loop (with
+/// several holes: the x-lines midway between them, of constant u or v, along which the holes lie
+/// apart); where a box or a piece does not fit (a piece without four corners, a box leaving the
+/// face), one hole: four_block_hole_face; several: the face cut along the x-lines into pieces of
+/// one hole, four blocks around each. Throws sg::Error(BadInput) naming the patch when neither
+/// fits (holes overlapping in u and in v, a line crossing the outer loop other than twice or at
+/// a sharp angle, no four corners).
+std::vector<FaceBlock> holes_face(const io::PatchFile& file, const io::Patch& patch,
+                                  double corner_angle, int& next_cut_id, std::vector<Cut>& cuts);
 
 } // namespace sg::block
 
