@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 using namespace sg;
 using namespace sg::smooth;
@@ -203,4 +204,28 @@ TEST_CASE("solver: dirichlet-orthogonal sides converge in multigrid cycles", "[s
   CHECK_FALSE(r.sor_fallback);
   CHECK(r.iterations <= 900);
   CHECK_FALSE(r.fold.folded);
+}
+
+TEST_CASE("solver: SOR sweeps too slow for the cap stop early and say how many more they needed",
+          "[smooth]") {
+  const io::Patch patch = smooth::test::zone_patch();
+  const io::Grid start = smooth::test::zone_start(patch, 65, false);
+  EllipticOptions o = options();
+  o.solver = SolverKind::sor;
+  o.sor_omega = 1.0; // Gauss-Seidel: ~1e4 sweeps at 65^2
+  o.max_iterations = 3000;
+  const EllipticResult r = elliptic_smooth(patch, start, o);
+  WARN(sg::test::formatted("Gauss-Seidel 65^2, cap 3000: %s after %d sweeps at %.2e, needed %.3g",
+                           stop_reason_name(r.stop), r.iterations, r.relative_residual,
+                           r.iterations_needed));
+  CHECK(r.stop == StopReason::stagnated);
+  CHECK(r.iterations < 1100); // decided after the first 1000 sweeps, not at the cap
+  CHECK(r.iterations_needed > 2.0 * (o.max_iterations - r.iterations));
+  CHECK_FALSE(r.ok());
+  // Sweeps that reach the tolerance within the cap are not stopped.
+  o.sor_omega = std::numeric_limits<double>::quiet_NaN();
+  o.max_iterations = 0;
+  const EllipticResult s = elliptic_smooth(patch, smooth::test::zone_start(patch, 33, false), o);
+  CHECK(s.ok());
+  CHECK(s.iterations_needed == 0);
 }

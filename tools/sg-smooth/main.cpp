@@ -11,6 +11,7 @@
 #include "surfgrid/smooth/elliptic_smooth.h"
 
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
@@ -77,12 +78,18 @@ void refuse_failed(const sg::smooth::EllipticResult& result, const std::string& 
                             std::to_string(result.relative_residual) + " of the initial residual)" +
                             kept);
   if (result.stop != sg::smooth::StopReason::converged) {
-    char text[200];
+    char text[300];
     std::snprintf(text, sizeof text,
                   "not converged: %s after %d iterations at relative residual %.3e "
                   "(tolerance %.1e)",
                   sg::smooth::stop_reason_name(result.stop), result.iterations,
                   result.relative_residual, tolerance);
+    if (result.iterations_needed > 0) {
+      const size_t used = std::strlen(text);
+      std::snprintf(text + used, sizeof text - used,
+                    "; at the rate of its last sweeps it needed ~%.2g more, beyond the cap",
+                    result.iterations_needed);
+    }
     sg::throw_numerical(grid_path, where, text + kept);
   }
 }

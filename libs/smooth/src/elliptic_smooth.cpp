@@ -86,6 +86,12 @@ constexpr double kBestGainMultigrid = 0.5, kBestGainSor = 0.99;
 // Steady progress over a window of cycles: the last residual at most this fraction of the one a
 // window before (0.97 per cycle over 12 cycles).
 constexpr double kSteadyGain = 0.7;
+// SOR sweeps that fall steadily but too slowly stop once, at the rate of the last kReachWindow
+// sweeps, the tolerance lies beyond kReachMargin x what remains of the cap: the cap would be
+// reached unconverged (exit 4) anyway, only later (turbine.stp face 30 all=orthogonal: ~4e5
+// more sweeps needed at 1e-2; 20000 sweeps, 41 s, before it said so).
+constexpr int kReachWindow = 1000;
+constexpr double kReachMargin = 2.0;
 // Sliding sides start sliding when the relative residual is below kSlideStart, or after
 // kSlideDelay cycles (release_sides()).
 constexpr double kSlideStart = 1e-3;
@@ -186,6 +192,8 @@ private:
   detail::ResidualNorms fine_residual(bool fresh);
   detail::ResidualNorms checked_residual(double r0);
   bool record(int iteration, double rel, double floor, EllipticResult& result);
+  bool out_of_reach(int iteration, double rel, EllipticResult& result) const;
+  int sor_first_ = 0; // the first SOR sweep of the run
   // The fine level's state and its true residual, to go back to when a fallback ends worse.
   struct Kept {
     std::vector<detail::DoubleDouble> u, v;
@@ -479,6 +487,10 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
   // Cycles with sliding sides that keep a steady rate (at least 30% over the window, at a new
   // low) are converging, not stagnating, even when they do not halve it.
   if (multigrid && cycles_slide() && steady_progress(result.history, mg_window)) return false;
+  if (!multigrid && !near && out_of_reach(iteration, rel, result)) {
+    result.stop = StopReason::stagnated;
+    return true;
+  }
   if (iteration - best_iteration_ >= window) {
     result.stop = near ? StopReason::converged : StopReason::stagnated;
     result.at_rounding_floor = near_floor;
@@ -486,6 +498,20 @@ bool Solver::record(int iteration, double rel, double floor, EllipticResult& res
     return true;
   }
   return false;
+}
+
+// Whether the tolerance is out of reach of the SOR sweeps within the cap, at their rate over the
+// last kReachWindow sweeps (result.iterations_needed set then).
+bool Solver::out_of_reach(int iteration, double rel, EllipticResult& result) const {
+  const size_t n = result.history.size();
+  if (iteration - sor_first_ < kReachWindow || n <= size_t(kReachWindow)) return false;
+  const double before = result.history[n - 1 - kReachWindow].relative_residual;
+  if (!(before > rel) || !(rel > opt_.tolerance)) return false;
+  const double rate = std::log(rel / before) / kReachWindow; // < 0
+  const double needed = std::log(opt_.tolerance / rel) / rate;
+  if (!(needed > kReachMargin * (max_it_ - iteration))) return false;
+  result.iterations_needed = needed;
+  return true;
 }
 
 Solver::Kept Solver::keep(double r0) {
@@ -718,6 +744,7 @@ PhaseEnd Solver::sor_sweeps(EllipticResult& result) {
   sor.omega = std::isnan(opt_.sor_omega) ? std::min(1.95, 2.0 / (1.0 + std::sin(kPi / (n - 1))))
                                          : opt_.sor_omega;
   const int first = result.iterations + 1;
+  sor_first_ = first;
   const Kept kept = keep(r0_);
   for (int it = first; it <= max_it_; ++it) {
     const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);

@@ -112,6 +112,9 @@ struct EllipticResult {
   bool at_rounding_floor = false;
   // converged, stalled within 10x of the tolerance (relative_residual > tolerance).
   bool near_tolerance = false;
+  // stagnated early: at the rate of its last sweeps the tolerance lay beyond twice what was left
+  // of the cap (the number of further iterations that rate needed, else 0).
+  double iterations_needed = 0;
   double rounding_floor = 0; // the final residual's rounding level estimate / ||R_0||
   // What the solver could not do as asked, one sentence each (e.g. a sliding side held fixed
   // because its orthogonality cannot be reached); sg-smooth prints them as warnings.
