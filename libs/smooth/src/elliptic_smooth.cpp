@@ -666,21 +666,23 @@ bool Solver::cycle(int iteration, EllipticResult& result, double& rel) {
 }
 
 // Phases multigrid and interior_first: a cycle whose coarse correction overshoots drops the
-// coarsest level and starts again from the initial grid.
+// coarsest level and goes on from the lowest-residual grid so far (the start if none was lower).
 PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
   result.stop = StopReason::max_iterations;
-  const std::vector<detail::DoubleDouble> start_u = levels_[0].u, start_v = levels_[0].v;
+  std::vector<detail::DoubleDouble> best_u = levels_[0].u, best_v = levels_[0].v;
   double lowest = HUGE_VAL; // the lowest residual since the start or the last level dropped
   for (int it = result.iterations + 1; it <= mg_max_; ++it) {
     double rel = 0;
     const bool stop = cycle(it, result, rel);
     if (coarse_correction_overshot(rel, lowest) && drop_coarsest_level()) {
-      levels_[0].u = start_u, levels_[0].v = start_v;
-      lowest = HUGE_VAL, best_ = HUGE_VAL, best_iteration_ = it;
+      levels_[0].u = best_u, levels_[0].v = best_v;
+      best_ = HUGE_VAL, best_iteration_ = it;
       result.stop = StopReason::max_iterations;
       result.levels = int(levels_.size());
       continue;
     }
+    if (rel < lowest && levels_.size() > 2) // a level could still be dropped
+      best_u = levels_[0].u, best_v = levels_[0].v;
     lowest = std::min(lowest, rel);
     if (phase_ == Phase::interior_first && result.stop != StopReason::diverged) {
       // Never stop before the sides slid.
