@@ -4,7 +4,7 @@
 sg_library(fit
   SOURCES src/read_points.cpp src/plane_parameters.cpp src/surface_parameters.cpp
           src/structured_parameters.cpp src/mesh_parameters.cpp src/fit_knots.cpp
-          src/thin_plate_energy.cpp src/least_squares_fit.cpp src/choose_fairing.cpp
+          src/thin_plate_energy.cpp src/band_cholesky.cpp src/least_squares_fit.cpp src/choose_fairing.cpp
           src/point_distances.cpp src/robust_weights.cpp src/fit_surface.cpp src/fit_report.cpp
   DEPS sg::nurbs sg::io Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json)

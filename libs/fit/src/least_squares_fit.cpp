@@ -2,11 +2,10 @@
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/parallel.h"
+#include "surfgrid/fit/band_cholesky.h"
 #include "surfgrid/fit/span_finder.h"
 #include "surfgrid/fit/thin_plate_energy.h"
 #include "surfgrid/nurbs/basis.h"
-
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +15,12 @@
 namespace sg::fit {
 
 struct LeastSquaresFit::Factor {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  BandCholesky cholesky;
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const {
+    Eigen::MatrixXd x = b;
+    cholesky.solve_in_place(x);
+    return x;
+  }
 };
 
 namespace {
@@ -189,18 +193,20 @@ void LeastSquaresFit::factorize(double lambda) {
   build_system(lambda);
   if (!factor_ || !own_factor_) {
     factor_ = std::make_shared<Factor>();
-    factor_->ldlt.analyzePattern(system_);
     own_factor_ = true;
   }
-  factor_->ldlt.factorize(system_);
-  const double largest = system_.diagonal().cwiseAbs().maxCoeff();
-  double smallest = INFINITY;
-  if (factor_->ldlt.info() == Eigen::Success) {
-    const Eigen::VectorXd d = factor_->ldlt.vectorD();
-    smallest = d.minCoeff();
-  } else {
-    smallest = 0;
+  // Poles numbered along the shorter direction first: the half-bandwidth is p + q*poles_u, or
+  // q + p*poles_v when that is smaller.
+  std::vector<int> permutation;
+  const int nu = shape_.poles_u, nv = shape_.poles_v;
+  if (shape_.degree_v + shape_.degree_u * nv < shape_.degree_u + shape_.degree_v * nu) {
+    permutation.resize(size_t(n_));
+    for (int j = 0; j < nv; ++j)
+      for (int i = 0; i < nu; ++i) permutation[size_t(i + nu * j)] = j + nv * i;
   }
+  const double largest = system_.diagonal().cwiseAbs().maxCoeff();
+  const double smallest =
+      factor_->cholesky.factorize(system_, permutation) ? factor_->cholesky.min_pivot() : 0.0;
   pivot_ratio_ = largest > 0 ? smallest / largest : 0;
   if (!(pivot_ratio_ > 1e-12)) {
     const int empty = poles_without_data(shape_, parameters_);
@@ -216,7 +222,7 @@ void LeastSquaresFit::factorize(double lambda) {
 
 nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
   factorize(lambda);
-  return surface_from(factor_->ldlt.solve(rhs_));
+  return surface_from(factor_->solve(rhs_));
 }
 
 bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
@@ -232,7 +238,7 @@ bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::Matri
     return true;
   };
   if (converged()) return true;
-  Eigen::MatrixXd z = factor_->ldlt.solve(r), d = z;
+  Eigen::MatrixXd z = factor_->solve(r), d = z;
   Eigen::ArrayXd rz(cols);
   for (Eigen::Index c = 0; c < cols; ++c) rz(c) = r.col(c).dot(z.col(c));
   for (int it = 0; it < 30; ++it) {
@@ -246,7 +252,7 @@ bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::Matri
       r.col(c) -= alpha * ad.col(c);
     }
     if (converged()) return true;
-    z = factor_->ldlt.solve(r);
+    z = factor_->solve(r);
     for (Eigen::Index c = 0; c < cols; ++c) {
       const double next = r.col(c).dot(z.col(c));
       d.col(c) = z.col(c) + (rz(c) > 0 ? next / rz(c) : 0.0) * d.col(c);
@@ -280,18 +286,17 @@ double LeastSquaresFit::hat_trace() {
   if (!own_factor_) factorize(lambda_);
   if (n_ <= 1500) {
     Eigen::MatrixXd dense = Eigen::MatrixXd(normal_);
-    Eigen::MatrixXd x = factor_->ldlt.solve(dense);
+    Eigen::MatrixXd x = factor_->solve(dense);
     return x.trace();
   }
   std::mt19937_64 random(12345);
   const int probes = 32;
+  Eigen::MatrixXd z(n_, probes);
+  for (int t = 0; t < probes; ++t)
+    for (int a = 0; a < n_; ++a) z(a, t) = (random() & 1) ? 1.0 : -1.0;
+  const Eigen::MatrixXd x = factor_->solve(normal_ * z);
   double sum = 0;
-  Eigen::VectorXd z(n_);
-  for (int t = 0; t < probes; ++t) {
-    for (int a = 0; a < n_; ++a) z(a) = (random() & 1) ? 1.0 : -1.0;
-    Eigen::VectorXd nz = normal_ * z;
-    sum += z.dot(factor_->ldlt.solve(nz));
-  }
+  for (int t = 0; t < probes; ++t) sum += z.col(t).dot(x.col(t));
   return sum / probes;
 }
 
@@ -319,10 +324,10 @@ void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) {
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(n_, 2);
   for (const std::vector<double>& rb : partial)
     for (int i = 0; i < n_; ++i) rhs(i, 0) += rb[2 * size_t(i)], rhs(i, 1) += rb[2 * size_t(i) + 1];
-  Eigen::MatrixXd x = factor_->ldlt.solve(Eigen::MatrixXd(rhs));
+  Eigen::MatrixXd x = factor_->solve(Eigen::MatrixXd(rhs));
   if (!own_factor_ && !conjugate_gradients(rhs, x)) {
     factorize(lambda_);
-    x = factor_->ldlt.solve(Eigen::MatrixXd(rhs));
+    x = factor_->solve(Eigen::MatrixXd(rhs));
   }
   parallel_blocks(m, block, threads_, [&](size_t, size_t first, size_t last) {
     PointBasis pb;

@@ -12,15 +12,16 @@
 // shifted by their centroid before assembly (coordinates of 10^6 ft do not lose digits in the
 // residual sums). Points in cell order (fit_surface sorts them) assemble ~4x faster than in
 // random order (cache misses).
-// Solve: Eigen SimplicialLDLT (AMD ordering), one factorization, three right-hand sides;
-// solve_near reuses a nearby system's factorization as the preconditioner of conjugate gradients.
+// Solve: a dense-band Cholesky factorization (band_cholesky.h; poles numbered along the shorter
+// direction), one factorization, three right-hand sides; solve_near reuses a nearby system's
+// factorization as the preconditioner of conjugate gradients.
 // Ill-conditioned: a pivot of the factorization at or below 1e-12 times the largest (a pole with
 // no data in its support and no fairing to hold it) -> sg::Error Numerical (exit 4) with advice.
 // In: the shape (degrees, knots on [0,1], pole counts; its poles are ignored), m points, their
 // PointParameters in [0,1]^2, optional weights (m, >= 0). Out: the surface with fitted poles.
 // Cost: assembly O(m (p+1)^2(q+1)^2), factorization O(n b^2) with b ~ (p+1)*poles_u; measured
-// (bench_fit stages, 1e6 points, 64x64 bicubic): assembly 0.12 s CPU, factor + solve 0.04 s,
-// solve_near 0.005 s (2 CG iterations per coordinate).
+// (bench_fit stages, 64x64 bicubic): factor + solve 0.020 s CPU (SimplicialLDLT: 0.067 s), at
+// 1e6 points assembly 0.10 s, solve_near 0.005 s (2 CG iterations per coordinate).
 // See also: choose_fairing.h (lambda by GCV), fit_surface.h.
 #pragma once
 
