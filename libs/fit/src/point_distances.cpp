@@ -20,23 +20,28 @@ namespace {
 // passes (~200 multiply-adds for a bicubic) instead of two basis recurrences and the pole sums.
 template <int P, int Q> class PowerForm {
 public:
-  explicit PowerForm(const nurbs::BSplineSurface& s)
+  // Cell rows in parallel (each cell is its own sum): 4,096 poles took as long to convert as
+  // 30,000 points to project, on one core.
+  PowerForm(const nurbs::BSplineSurface& s, int threads)
       : s_(s), span_u_(P, s.knots_u, s.poles_u), span_v_(Q, s.knots_v, s.poles_v) {
     su_ = s.poles_u - P, sv_ = s.poles_v - Q;
     const SpanBasis tu(P, s.knots_u, s.poles_u), tv(Q, s.knots_v, s.poles_v);
     coef_.assign(size_t(su_) * sv_ * (P + 1) * (Q + 1), Vec3{});
-    for (int j = 0; j < sv_; ++j)
-      for (int i = 0; i < su_; ++i) {
-        Vec3* c = coef_.data() + (size_t(i) + size_t(su_) * j) * (P + 1) * (Q + 1);
-        for (int b = 0; b <= Q; ++b)
-          for (int a = 0; a <= P; ++a) {
-            Vec3 sum;
-            for (int cc = 0; cc <= Q; ++cc)
-              for (int r = 0; r <= P; ++r)
-                sum += (tu.coefficient(i, r, a) * tv.coefficient(j, cc, b)) * s.pole(i + r, j + cc);
-            c[a + (P + 1) * b] = sum;
-          }
-      }
+    parallel_blocks(size_t(sv_), 8, threads, [&](size_t, size_t first, size_t last) {
+      for (int j = int(first); j < int(last); ++j)
+        for (int i = 0; i < su_; ++i) {
+          Vec3* c = coef_.data() + (size_t(i) + size_t(su_) * j) * (P + 1) * (Q + 1);
+          for (int b = 0; b <= Q; ++b)
+            for (int a = 0; a <= P; ++a) {
+              Vec3 sum;
+              for (int cc = 0; cc <= Q; ++cc)
+                for (int r = 0; r <= P; ++r)
+                  sum +=
+                      (tu.coefficient(i, r, a) * tv.coefficient(j, cc, b)) * s.pole(i + r, j + cc);
+              c[a + (P + 1) * b] = sum;
+            }
+        }
+    });
   }
 
   // S, S_u, S_v, S_uu, S_uv, S_vv at (u,v) in the domain.
@@ -147,7 +152,7 @@ ClosestPoints project_points(const nurbs::BSplineSurface& surface, const std::ve
   // projection where that does not converge. Other degrees: the general projection.
   std::unique_ptr<PowerForm<3, 3>> form;
   if (surface.degree_u == 3 && surface.degree_v == 3 && !surface.rational())
-    form = std::make_unique<PowerForm<3, 3>>(surface);
+    form = std::make_unique<PowerForm<3, 3>>(surface, threads);
   const double lo_u = surface.knots_u[3], hi_u = surface.knots_u[size_t(surface.poles_u)];
   const double lo_v = surface.knots_v[3], hi_v = surface.knots_v[size_t(surface.poles_v)];
   parallel_blocks(m, 8192, threads, [&](size_t, size_t first, size_t last) {
