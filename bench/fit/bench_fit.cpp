@@ -148,6 +148,15 @@ int one(const std::string& field, size_t m, int ctrl, int iterations, int thread
   o.iterations = iterations;
   o.threads = threads;
   if (tolerance > 0) o.tolerance = tolerance * nurbs::bounding_box_diagonal(cloud.points);
+  // The refinement's course on stderr (the parent reads only stdout): one line per fit.
+  if (tolerance > 0)
+    o.on_progress = [&](const FitProgress& f) {
+      std::fprintf(stderr,
+                   "  fit %d: %dx%d after %d refinements, max %.3g (%.2fx the tolerance), "
+                   "rms %.3g, %.1f s\n",
+                   f.fits, f.poles_u, f.poles_v, f.refinements, f.max, f.max / o.tolerance, f.rms,
+                   f.seconds);
+    };
   const double w = wall_now(), c = cpu_now();
   const FitResult r = fit_surface(cloud, o);
   const double wall = wall_now() - w, cpu = cpu_now() - c;

@@ -190,7 +190,11 @@ struct Fitter {
   }
 };
 
-// Insert knots at the middle of the spans (in one direction) with the largest errors above tol.
+// Insert a knot at the middle of every span (in one direction) whose largest error exceeds tol,
+// the worst first while the net is below max_poles. Halving a cubic's span divides its error by
+// ~16, so a span that misses the tolerance is split at once: at most a quarter of the spans per
+// round (as before) took 1e6 Franke points from 8x8 through 10 rounds of 4 fits each to the 32x32
+// cap without meeting 1e-3 of the diagonal; every offending span takes 2 rounds to 20x18.
 int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointParameters& par,
                      const std::vector<double>& distance, double tol, int max_poles) {
   const int p = along_u ? shape.degree_u : shape.degree_v;
@@ -208,7 +212,7 @@ int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointPara
     if (worst[size_t(s)] > tol) order.push_back(s);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return worst[a] > worst[b]; });
   const int room = max_poles - poles;
-  const int count = std::min<int>({int(order.size()), std::max(1, spans / 4), room});
+  const int count = std::min<int>(int(order.size()), room);
   std::vector<double> inserted;
   for (int i = 0; i < count; ++i)
     inserted.push_back(0.5 * (knots[p + order[i]] + knots[p + order[i] + 1]));
@@ -379,10 +383,21 @@ struct FitLoop {
       if (points.size() < size_t(shape.poles_u) * shape.poles_v) break;
       previous = result;
       shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
-      par = result.parameters;
+      par = refined_start();
       ++result.refinements;
     }
     if (options.robust != RobustLoss::None) result.weights = weights;
+  }
+
+  // The parameters a refined net starts from. Plane and grid-line parameters are a smooth map of
+  // the points, and the feet on a coarser net are only worse: near a feature the coarse net does
+  // not follow (Franke's narrow dip) they slide sideways, and the finer net inherited that
+  // (1e6 points from 8x8: 21x23 after 2 rounds with the max still 3.7x the tolerance, where the
+  // initial parameters give 20x18 within it). Mesh and surface parameters carry per-point errors
+  // that the last feet have removed.
+  const PointParameters& refined_start() const {
+    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
+    return smooth_map ? initial_par : result.parameters;
   }
 
   // Knots inserted where the error is largest may leave a span that the data no longer

@@ -23,9 +23,9 @@
 // 5. --robust: iteratively reweighted least squares (robust_weights.h) interleaved with step 4,
 //    until the weights change by less than 1e-3 or `robust_iterations` rounds; the parameters
 //    are corrected in every round (unless iterations = 0);
-// 6. --tolerance: while the max distance exceeds it and the net is below max_ctrl, knots are
-//    inserted at the middle of the spans holding the largest errors (up to a quarter of the spans
-//    per direction per round), and steps 3-5 repeat.
+// 6. --tolerance: while the max distance exceeds it and the net is below max_ctrl, a knot is
+//    inserted at the middle of every span (per direction) holding a distance above it, and steps
+//    3-5 repeat (from the initial parameters when they are a smooth map: plane, grid lines).
 // Errors: BadInput (exit 2): fewer points than poles; all points coincident or collinear; bad
 // degrees or net sizes; --param surface without a base. Numerical (exit 4): an ill-conditioned
 // system without fairing (the message advises --fair, fewer poles, --knots data).
