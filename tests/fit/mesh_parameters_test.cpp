@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -87,6 +88,37 @@ TEST_CASE("fit_surface --param mesh on a noisy cylinder segment: correction brin
   std::cout << "Noisy cylinder segment, --param mesh, 16x16: distance to the true surface "
             << e_default << " with the default correction, " << e_none << " without\n";
   CHECK(e_default < 0.85 * e_none);
+}
+
+TEST_CASE("mesh_parameters: a vertex the authalic map puts outside the square squeezes no others",
+          "[fit]") {
+  // Issue 20: 4,000 noisy cylinder points (sigma 0.01), seed 9: the discrete authalic weights
+  // can be negative, and one interior vertex landed at u = 1.12; normalizing by the bounding box
+  // then left every other point below u = 0.92 and the 16x16 fit with poles without data (exit
+  // 4). Every strip of the square as wide as a span of that net must hold points.
+  std::vector<Vec3> clean;
+  PointCloud cloud;
+  cloud.points = test::cylinder_points(4000, 9, nullptr, 0.01, &clean);
+  const MeshParameters mp = mesh_parameters(cloud.points);
+  const int spans = 13;
+  std::vector<int> in_u(spans, 0), in_v(spans, 0);
+  for (size_t k = 0; k < cloud.points.size(); ++k) {
+    ++in_u[size_t(std::min(spans - 1, int(mp.parameters.u[k] * spans)))];
+    ++in_v[size_t(std::min(spans - 1, int(mp.parameters.v[k] * spans)))];
+  }
+  const int fewest = std::min(*std::min_element(in_u.begin(), in_u.end()),
+                              *std::min_element(in_v.begin(), in_v.end()));
+  std::cout << "Noisy cylinder seed 9, --param mesh: fewest points in a strip 1/13 wide " << fewest
+            << "\n";
+  CHECK(fewest > 100);
+  FitOptions o;
+  o.param = Parametrization::Mesh;
+  o.ctrl_u = o.ctrl_v = 16;
+  const FitResult r = fit_surface(cloud, o);
+  const double to_truth = error_stats(project_points(r.surface, clean, r.parameters).distance).rms;
+  std::cout << "Noisy cylinder seed 9, --param mesh, 16x16: distance to the true surface "
+            << to_truth << "\n";
+  CHECK(to_truth < 5e-3);
 }
 
 TEST_CASE("fit_surface --param mesh is bit-identical from call to call, whatever the threads",

@@ -283,8 +283,12 @@ MeshParameters mesh_parameters(const std::vector<Vec3>& points, MeshMap map,
     double lc = det > 0 ? (d00 * dp1 - d01 * dp0) / det : 0;
     lb = std::clamp(lb, 0.0, 1.0), lc = std::clamp(lc, 0.0, 1.0 - lb);
     const double la = 1 - lb - lc;
-    par.u[k] = la * uv[a].x() + lb * uv[b].x() + lc * uv[c].x();
-    par.v[k] = la * uv[a].y() + lb * uv[b].y() + lc * uv[c].y();
+    // The border is the unit square, but the discrete authalic (and conformal) weights can be
+    // negative and put an interior vertex outside it: one vertex at u = 1.12 in a cloud of
+    // 4,000 noisy cylinder points (seed 9), whose bounding box then squeezed every other point
+    // below u = 0.92 and left a row of poles without data (exit 4). Clamped to the square.
+    par.u[k] = std::clamp(la * uv[a].x() + lb * uv[b].x() + lc * uv[c].x(), 0.0, 1.0);
+    par.v[k] = std::clamp(la * uv[a].y() + lb * uv[b].y() + lc * uv[c].y(), 0.0, 1.0);
   }
   // The border runs either way round: make (u,v) agree in orientation with the plane
   // parametrization (swap u and v if the map is mirrored), so the normal keeps its side.
