@@ -81,7 +81,9 @@ bool noise_dominated(const nurbs::BSplineSurface& fitted, const std::vector<Vec3
   coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
   // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
   // the sample covers the domain evenly): the test needs m >> n, not all of m.
-  const size_t stride = std::max<size_t>(1, points.size() / (32 * coarse.poles.size()));
+  // (Rounded up: rounded down, 1e5 points on 64x64 sampled 50,000, 64 per pole.)
+  const size_t per_sample = 32 * coarse.poles.size();
+  const size_t stride = std::max<size_t>(1, (points.size() + per_sample - 1) / per_sample);
   std::vector<Vec3> sample;
   PointParameters sample_par;
   std::vector<double> sample_w;
