@@ -16,7 +16,8 @@
 //       whole fit_surface calls, each in a child process (so that its peak resident memory is its
 //       own), with correction off (--iterations 0) and on (--iterations 3), per point count.
 //   bench_fit tolerance [points=1000000] [ctrl=16] [tolerance=1e-3] [threads=0]
-//       --tolerance refinement to tolerance x the bounding-box diagonal: time and net size.
+//       --tolerance refinement to tolerance x the bounding-box diagonal: time and net size, and
+//       on stderr one line per fit (net, refinements, max against the tolerance).
 //   bench_fit one FIELD POINTS CTRL ITERATIONS THREADS [TOLERANCE]: one fit, one result line
 //       (internal).
 #include "surfgrid/fit/fit_knots.h"
