@@ -1,5 +1,6 @@
 sg_test(fit_test
   SOURCES read_points_test.cpp plane_parameters_test.cpp thin_plate_energy_test.cpp
+          band_cholesky_test.cpp
           fit_surface_test.cpp structured_fit_test.cpp mesh_parameters_test.cpp
           autzen_fit_test.cpp
   DEPS sg::fit sg::io
