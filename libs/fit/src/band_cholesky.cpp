@@ -7,7 +7,6 @@ namespace sg::fit {
 
 namespace {
 using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 } // namespace
 
 // With column c stored from row c at band_[c * ld_], entry (r, c) sits at c * (ld_ - 1) + r:
@@ -24,6 +23,7 @@ bool BandCholesky::factorize(const Eigen::SparseMatrix<double>& a,
   kd_ = std::min(kd_, std::max(0, n_ - 1));
   ld_ = kd_ + kPanel;
   band_.assign(size_t(n_) * size_t(ld_), 0.0);
+  band_single_.clear();
   for (int k = 0; k < a.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it) {
       const int r = new_index(int(it.row())), c = new_index(int(it.col()));
@@ -62,29 +62,53 @@ bool BandCholesky::factorize(const Eigen::SparseMatrix<double>& a,
     band_.clear();
     return false;
   }
+  band_single_.assign(band_.begin(), band_.end());
   return true;
 }
+
+namespace {
+
+// L y = b, then L^T x = y, panel by panel; x in the band's numbering.
+template <class T>
+void substitute(const std::vector<T>& band, int n, int kd, int ld,
+                Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& x) {
+  using Map =
+      Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>, 0, Eigen::OuterStride<>>;
+  const Eigen::OuterStride<> stride(ld - 1);
+  const int panel = ld - kd;
+  auto diagonal = [&](int k, int w) { return Map(&band[size_t(k) * ld], w, w, stride); };
+  auto below = [&](int k, int w, int t) {
+    return Map(&band[size_t(k) * ld + size_t(w)], t, w, stride);
+  };
+  for (int k = 0; k < n; k += panel) { // L y = b
+    const int w = std::min(panel, n - k), t = std::min(w + kd, n - k) - w;
+    diagonal(k, w).template triangularView<Eigen::Lower>().solveInPlace(x.middleRows(k, w));
+    if (t > 0) x.middleRows(k + w, t).noalias() -= below(k, w, t) * x.middleRows(k, w);
+  }
+  for (int k = (n - 1) / panel * panel; k >= 0; k -= panel) { // L^T x = y
+    const int w = std::min(panel, n - k), t = std::min(w + kd, n - k) - w;
+    if (t > 0) x.middleRows(k, w).noalias() -= below(k, w, t).transpose() * x.middleRows(k + w, t);
+    diagonal(k, w).transpose().template triangularView<Eigen::Upper>().solveInPlace(
+        x.middleRows(k, w));
+  }
+}
+
+} // namespace
 
 void BandCholesky::solve_in_place(Eigen::MatrixXd& b) const {
   if (n_ == 0) return;
   Eigen::MatrixXd x(b.rows(), b.cols());
   for (int i = 0; i < n_; ++i) x.row(new_index(i)) = b.row(i);
-  const Eigen::OuterStride<> stride(ld_ - 1);
-  auto diagonal = [&](int k, int w) { return ConstStrided(&band_[size_t(k) * ld_], w, w, stride); };
-  auto below = [&](int k, int w, int t) {
-    return ConstStrided(&band_[size_t(k) * ld_ + size_t(w)], t, w, stride);
-  };
-  for (int k = 0; k < n_; k += kPanel) { // L y = b
-    const int w = std::min(kPanel, n_ - k), t = std::min(w + kd_, n_ - k) - w;
-    diagonal(k, w).triangularView<Eigen::Lower>().solveInPlace(x.middleRows(k, w));
-    if (t > 0) x.middleRows(k + w, t).noalias() -= below(k, w, t) * x.middleRows(k, w);
-  }
-  for (int k = (n_ - 1) / kPanel * kPanel; k >= 0; k -= kPanel) { // L^T x = y
-    const int w = std::min(kPanel, n_ - k), t = std::min(w + kd_, n_ - k) - w;
-    if (t > 0) x.middleRows(k, w).noalias() -= below(k, w, t).transpose() * x.middleRows(k + w, t);
-    diagonal(k, w).transpose().triangularView<Eigen::Upper>().solveInPlace(x.middleRows(k, w));
-  }
+  substitute(band_, n_, kd_, ld_, x);
   for (int i = 0; i < n_; ++i) b.row(i) = x.row(new_index(i));
+}
+
+void BandCholesky::solve_in_place_single(Eigen::MatrixXd& b) const {
+  if (n_ == 0) return;
+  Eigen::MatrixXf x(b.rows(), b.cols());
+  for (int i = 0; i < n_; ++i) x.row(new_index(i)) = b.row(i).cast<float>();
+  substitute(band_single_, n_, kd_, ld_, x);
+  for (int i = 0; i < n_; ++i) b.row(i) = x.row(new_index(i)).cast<double>();
 }
 
 } // namespace sg::fit

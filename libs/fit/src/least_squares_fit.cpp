@@ -21,6 +21,11 @@ struct LeastSquaresFit::Factor {
     cholesky.solve_in_place(x);
     return x;
   }
+  Eigen::MatrixXd precondition(const Eigen::MatrixXd& b) const {
+    Eigen::MatrixXd x = b;
+    cholesky.solve_in_place_single(x);
+    return x;
+  }
 };
 
 namespace {
@@ -227,7 +232,8 @@ nurbs::BSplineSurface LeastSquaresFit::solve(double lambda) {
 
 bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
   // Preconditioned CG on all columns at once (one triangular solve pair serves them all); the
-  // preconditioner is the factorization at hand (this system's own, or a nearby one's).
+  // preconditioner is the factorization at hand (this system's own, or a nearby one's), applied in
+  // single precision: it only steers the iterations, and its solves cost half the memory traffic.
   // Converged at a residual of 1e-13 of the right-hand side, column by column.
   const Eigen::Index cols = b.cols();
   Eigen::ArrayXd target = 1e-13 * b.colwise().norm().transpose().array();
@@ -238,7 +244,7 @@ bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::Matri
     return true;
   };
   if (converged()) return true;
-  Eigen::MatrixXd z = factor_->solve(r), d = z;
+  Eigen::MatrixXd z = factor_->precondition(r), d = z;
   Eigen::ArrayXd rz(cols);
   for (Eigen::Index c = 0; c < cols; ++c) rz(c) = r.col(c).dot(z.col(c));
   for (int it = 0; it < 30; ++it) {
@@ -252,7 +258,7 @@ bool LeastSquaresFit::conjugate_gradients(const Eigen::MatrixXd& b, Eigen::Matri
       r.col(c) -= alpha * ad.col(c);
     }
     if (converged()) return true;
-    z = factor_->solve(r);
+    z = factor_->precondition(r);
     for (Eigen::Index c = 0; c < cols; ++c) {
       const double next = r.col(c).dot(z.col(c));
       d.col(c) = z.col(c) + (rz(c) > 0 ? next / rz(c) : 0.0) * d.col(c);

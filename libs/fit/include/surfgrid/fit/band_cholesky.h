@@ -12,7 +12,7 @@
 // Deterministic: the same matrix gives the same bits (one thread; Eigen's blocking depends on the
 // cache sizes of the machine only).
 // Cost: n kd^2 / 2 multiply-adds to factor, 2 n kd per right-hand side to solve; memory
-// n (kd + 32) doubles.
+// n (kd + 32) doubles and as many floats.
 #pragma once
 
 #include <Eigen/Dense>
@@ -26,6 +26,9 @@ class BandCholesky {
 public:
   bool factorize(const Eigen::SparseMatrix<double>& a, const std::vector<int>& permutation);
   void solve_in_place(Eigen::MatrixXd& b) const;
+  /// The same in single precision (relative error ~1e-7 times the condition number): half the
+  /// memory traffic of solve_in_place, for preconditioning (conjugate gradients).
+  void solve_in_place_single(Eigen::MatrixXd& b) const;
   /// The smallest and largest pivot (L_ii^2) of the last successful factorization.
   double min_pivot() const { return min_pivot_; }
   double max_pivot() const { return max_pivot_; }
@@ -36,6 +39,7 @@ private:
   int n_ = 0, kd_ = 0, ld_ = 0; // column c holds rows c .. c + ld_ - 1 (band, then zeros)
   std::vector<int> permutation_;
   std::vector<double> band_;
+  std::vector<float> band_single_;
   double min_pivot_ = 0, max_pivot_ = 0;
   int new_index(int i) const { return permutation_.empty() ? i : permutation_[size_t(i)]; }
 };

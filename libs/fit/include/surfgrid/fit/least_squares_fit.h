@@ -14,14 +14,15 @@
 // random order (cache misses).
 // Solve: a dense-band Cholesky factorization (band_cholesky.h; poles numbered along the shorter
 // direction), one factorization, three right-hand sides; solve_near reuses a nearby system's
-// factorization as the preconditioner of conjugate gradients.
+// factorization (in single precision) as the preconditioner of conjugate gradients.
 // Ill-conditioned: a pivot of the factorization at or below 1e-12 times the largest (a pole with
 // no data in its support and no fairing to hold it) -> sg::Error Numerical (exit 4) with advice.
 // In: the shape (degrees, knots on [0,1], pole counts; its poles are ignored), m points, their
 // PointParameters in [0,1]^2, optional weights (m, >= 0). Out: the surface with fitted poles.
 // Cost: assembly O(m (p+1)^2(q+1)^2), factorization O(n b^2) with b ~ (p+1)*poles_u; measured
 // (bench_fit stages, 64x64 bicubic): factor + solve 0.020 s CPU (SimplicialLDLT: 0.067 s), at
-// 1e6 points assembly 0.10 s, solve_near 0.005 s (2 CG iterations per coordinate).
+// 1e6 points assembly 0.10 s, solve_near 0.005 s (2 CG iterations per coordinate; 1e5 points:
+// 0.007 s with the double-precision preconditioner, 0.005 s in single).
 // See also: choose_fairing.h (lambda by GCV), fit_surface.h.
 #pragma once
 
