@@ -352,7 +352,9 @@ void LeastSquaresFit::smooth(std::vector<double>& a, std::vector<double>& b) {
 
 double LeastSquaresFit::weighted_residual_sum(const nurbs::BSplineSurface& surface) const {
   const size_t m = points_.size();
-  const size_t block = 65536;
+  // Blocks of 8192 (fixed, so the sum does not depend on the thread count): the noise test's
+  // two sums over ~35,000 sample points ran on one core with blocks of 65536.
+  const size_t block = 8192;
   std::vector<double> partial((m + block - 1) / block, 0.0);
   const int lu = surface.degree_u + 1, lv = surface.degree_v + 1;
   parallel_blocks(m, block, threads_, [&](size_t b, size_t first, size_t last) {
