@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <thread>
 
 namespace sg::fit {
 namespace {
@@ -70,35 +71,58 @@ void unpermute(FitResult& r, const std::vector<std::uint32_t>& order) {
 // (noise: the ratio is (m - n/4)/(m - n) or so) or many times larger (a degree-p fit's
 // approximation error falls like h^(p+1), 16x in the sum for a cubic); the split is at 4x. A
 // coarse net that the data cannot determine counts as "not noise" (the raw correction, as before).
-bool noise_dominated(const nurbs::BSplineSurface& fitted, const std::vector<Vec3>& points,
-                     const PointParameters& par, const std::vector<double>& weights, int threads) {
-  nurbs::BSplineSurface coarse;
-  coarse.degree_u = fitted.degree_u, coarse.degree_v = fitted.degree_v;
-  coarse.poles_u = std::max(1, (fitted.poles_u - fitted.degree_u) / 2) + fitted.degree_u;
-  coarse.poles_v = std::max(1, (fitted.poles_v - fitted.degree_v) / 2) + fitted.degree_v;
-  coarse.knots_u = uniform_knots(coarse.degree_u, coarse.poles_u);
-  coarse.knots_v = uniform_knots(coarse.degree_v, coarse.poles_v);
-  coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
-  // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
-  // the sample covers the domain evenly): the test needs m >> n, not all of m.
-  // (Rounded up: rounded down, 1e5 points on 64x64 sampled 50,000, 64 per pole.)
-  const size_t per_sample = 32 * coarse.poles.size();
-  const size_t stride = std::max<size_t>(1, (points.size() + per_sample - 1) / per_sample);
-  std::vector<Vec3> sample;
-  PointParameters sample_par;
-  std::vector<double> sample_w;
-  for (size_t k = 0; k < points.size(); k += stride) {
-    sample.push_back(points[k]), sample_par.u.push_back(par.u[k]), sample_par.v.push_back(par.v[k]);
-    if (!weights.empty()) sample_w.push_back(weights[k]);
+// The coarse fit needs only the shape, parameters and weights of the fit it judges, so it can run
+// while that fit is factored (FitLoop::run); judge() then compares with the fit.
+class NoiseTest {
+public:
+  NoiseTest(const nurbs::BSplineSurface& shape, const std::vector<Vec3>& points,
+            const PointParameters& par, const std::vector<double>& weights) {
+    coarse_.degree_u = shape.degree_u, coarse_.degree_v = shape.degree_v;
+    coarse_.poles_u = std::max(1, (shape.poles_u - shape.degree_u) / 2) + shape.degree_u;
+    coarse_.poles_v = std::max(1, (shape.poles_v - shape.degree_v) / 2) + shape.degree_v;
+    coarse_.knots_u = uniform_knots(coarse_.degree_u, coarse_.poles_u);
+    coarse_.knots_v = uniform_knots(coarse_.degree_v, coarse_.poles_v);
+    coarse_.poles.assign(size_t(coarse_.poles_u) * coarse_.poles_v, Vec3{});
+    // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
+    // the sample covers the domain evenly): the test needs m >> n, not all of m.
+    // (Rounded up: rounded down, 1e5 points on 64x64 sampled 50,000, 64 per pole.)
+    const size_t per_sample = 32 * coarse_.poles.size();
+    const size_t stride = std::max<size_t>(1, (points.size() + per_sample - 1) / per_sample);
+    for (size_t k = 0; k < points.size(); k += stride) {
+      sample_.push_back(points[k]);
+      sample_par_.u.push_back(par.u[k]), sample_par_.v.push_back(par.v[k]);
+      if (!weights.empty()) sample_w_.push_back(weights[k]);
+    }
   }
-  try {
-    LeastSquaresFit lsq(coarse, sample, sample_par, sample_w, threads);
-    return lsq.weighted_residual_sum(lsq.solve(0)) < 4 * lsq.weighted_residual_sum(fitted);
-  } catch (const Error& error) {
-    if (error.kind() != ErrorKind::Numerical) throw;
-    return false;
+
+  // The coarse fit's residual sum; any exception is kept for judge() (this may run on a thread).
+  void fit_coarse(int threads) noexcept {
+    try {
+      lsq_ = std::make_unique<LeastSquaresFit>(coarse_, sample_, sample_par_, sample_w_, threads);
+      coarse_sum_ = lsq_->weighted_residual_sum(lsq_->solve(0));
+    } catch (const Error& error) {
+      if (error.kind() != ErrorKind::Numerical) failure_ = std::current_exception();
+      determined_ = false;
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
   }
-}
+
+  bool judge(const nurbs::BSplineSurface& fitted) const {
+    if (failure_) std::rethrow_exception(failure_);
+    return determined_ && coarse_sum_ < 4 * lsq_->weighted_residual_sum(fitted);
+  }
+
+private:
+  nurbs::BSplineSurface coarse_;
+  std::vector<Vec3> sample_;
+  PointParameters sample_par_;
+  std::vector<double> sample_w_;
+  std::unique_ptr<LeastSquaresFit> lsq_;
+  double coarse_sum_ = 0;
+  bool determined_ = true;
+  std::exception_ptr failure_;
+};
 
 // The fit of one shape with the given parameters and weights; lambda chosen by GCV on first use.
 // Keeps the last fit's normal equations (and its own copy of the parameters and weights they
@@ -346,6 +370,8 @@ struct FitLoop {
   std::function<void(const nurbs::BSplineSurface&, const ErrorStats&)> progress;
   Fitter fitter{points, options, result, false, {}, {}, {}, {}};
   bool first_fit = true;
+  // The noise test of the first net, started with its first fit (first_fit_of_run).
+  std::unique_ptr<NoiseTest> early_noise_test = nullptr;
 
   // The surface, its closest points and their statistics after the last accepted fit.
   struct Net {
@@ -365,7 +391,7 @@ struct FitLoop {
     for (;;) {
       Net net;
       if (result.refinements == 0) {
-        net.surface = fitter.fit(shape, par, weights);
+        net.surface = first_fit_of_run();
       } else if (!fit_refined(net.surface)) {
         previous.refinements = result.refinements - 1;
         result = std::move(previous);
@@ -426,11 +452,36 @@ struct FitLoop {
   // per-point projections and carry per-point errors that only the raw feet remove. Decided on
   // the first fit of each net, or with --robust when the weights first settle (on the inliers).
   void choose_correction(const nurbs::BSplineSurface& fitted) {
-    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
-    if (smooth_map && options.iterations > 0)
-      fitter.smooth_correction =
-          noise_dominated(fitted, points, fitter.par_, fitter.weights_, options.threads);
+    if (needs_noise_test()) {
+      if (!early_noise_test) {
+        early_noise_test =
+            std::make_unique<NoiseTest>(fitted, points, fitter.par_, fitter.weights_);
+        early_noise_test->fit_coarse(options.threads);
+      }
+      fitter.smooth_correction = early_noise_test->judge(fitted);
+      early_noise_test.reset();
+    }
     result.smooth_correction = fitter.smooth_correction;
+  }
+  bool needs_noise_test() const {
+    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
+    return smooth_map && options.iterations > 0;
+  }
+
+  // The first fit, and without --robust the coarse fit of the noise test on a second thread
+  // meanwhile (it needs only the shape and the parameters): the fit's band factorization runs on
+  // one core, and a 1e5-point fit on 64x64 spent 12 ms of its 150 on the coarse fit after it. The
+  // coarse fit runs on one thread, so that no more than --threads run at once; the same bits.
+  nurbs::BSplineSurface first_fit_of_run() {
+    if (options.robust != RobustLoss::None || !needs_noise_test() || options.threads == 1)
+      return fitter.fit(shape, par, weights);
+    early_noise_test = std::make_unique<NoiseTest>(shape, points, par, weights);
+    std::thread coarse([test = early_noise_test.get()] { test->fit_coarse(1); });
+    struct Join {
+      std::thread& t;
+      ~Join() { t.join(); }
+    } join{coarse};
+    return fitter.fit(shape, par, weights);
   }
 
   // Steps 4-5 on one net, from its first fit `net`: parameter correction and, with --robust,
