@@ -164,7 +164,7 @@ struct Fitter {
 
   // Parameter correction of the last fit (Hoschek & Lasser 1993 §4.4): every point moves to its
   // closest-point foot, or, with `smooth_correction`, by the smoothed shift to its foot (see
-  // noise_dominated). On noisy data the raw feet chase the noise: every residual becomes
+  // NoiseTest). On noisy data the raw feet chase the noise: every residual becomes
   // orthogonal, and orthogonal fitting of noisy points is biased towards the convex side (20,000
   // noisy Franke points came out 1.6x farther from the true surface after 3 corrections than with
   // none, bench_fit_noise). The shift smoothed by a least-squares fit in the fit's own spline
