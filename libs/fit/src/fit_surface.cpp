@@ -471,7 +471,8 @@ struct FitLoop {
   // The first fit, and without --robust the coarse fit of the noise test on a second thread
   // meanwhile (it needs only the shape and the parameters): the fit's band factorization runs on
   // one core, and a 1e5-point fit on 64x64 spent 12 ms of its 150 on the coarse fit after it. The
-  // coarse fit runs on one thread, so that no more than --threads run at once; the same bits.
+  // coarse fit is one extra thread (none with --threads 1: then it runs after the fit, as
+  // before); the bits are the same either way.
   nurbs::BSplineSurface first_fit_of_run() {
     if (options.robust != RobustLoss::None || !needs_noise_test() || options.threads == 1)
       return fitter.fit(shape, par, weights);
