@@ -16,7 +16,8 @@
 //       whole fit_surface calls, each in a child process (so that its peak resident memory is its
 //       own), with correction off (--iterations 0) and on (--iterations 3), per point count.
 //   bench_fit tolerance [points=1000000] [ctrl=16] [tolerance=1e-3] [threads=0]
-//       --tolerance refinement to tolerance x the bounding-box diagonal: time and net size.
+//       --tolerance refinement to tolerance x the bounding-box diagonal: time and net size, and
+//       on stderr one line per fit (net, refinements, max against the tolerance).
 //   bench_fit one FIELD POINTS CTRL ITERATIONS THREADS [TOLERANCE]: one fit, one result line
 //       (internal).
 #include "surfgrid/fit/fit_knots.h"
@@ -148,6 +149,15 @@ int one(const std::string& field, size_t m, int ctrl, int iterations, int thread
   o.iterations = iterations;
   o.threads = threads;
   if (tolerance > 0) o.tolerance = tolerance * nurbs::bounding_box_diagonal(cloud.points);
+  // The refinement's course on stderr (the parent reads only stdout): one line per fit.
+  if (tolerance > 0)
+    o.on_progress = [&](const FitProgress& f) {
+      std::fprintf(stderr,
+                   "  fit %d: %dx%d after %d refinements, max %.3g (%.2fx the tolerance), "
+                   "rms %.3g, %.1f s\n",
+                   f.fits, f.poles_u, f.poles_v, f.refinements, f.max, f.max / o.tolerance, f.rms,
+                   f.seconds);
+    };
   const double w = wall_now(), c = cpu_now();
   const FitResult r = fit_surface(cloud, o);
   const double wall = wall_now() - w, cpu = cpu_now() - c;

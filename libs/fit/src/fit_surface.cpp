@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <thread>
 
 namespace sg::fit {
 namespace {
@@ -70,33 +71,58 @@ void unpermute(FitResult& r, const std::vector<std::uint32_t>& order) {
 // (noise: the ratio is (m - n/4)/(m - n) or so) or many times larger (a degree-p fit's
 // approximation error falls like h^(p+1), 16x in the sum for a cubic); the split is at 4x. A
 // coarse net that the data cannot determine counts as "not noise" (the raw correction, as before).
-bool noise_dominated(const nurbs::BSplineSurface& fitted, const std::vector<Vec3>& points,
-                     const PointParameters& par, const std::vector<double>& weights, int threads) {
-  nurbs::BSplineSurface coarse;
-  coarse.degree_u = fitted.degree_u, coarse.degree_v = fitted.degree_v;
-  coarse.poles_u = std::max(1, (fitted.poles_u - fitted.degree_u) / 2) + fitted.degree_u;
-  coarse.poles_v = std::max(1, (fitted.poles_v - fitted.degree_v) / 2) + fitted.degree_v;
-  coarse.knots_u = uniform_knots(coarse.degree_u, coarse.poles_u);
-  coarse.knots_v = uniform_knots(coarse.degree_v, coarse.poles_v);
-  coarse.poles.assign(size_t(coarse.poles_u) * coarse.poles_v, Vec3{});
-  // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
-  // the sample covers the domain evenly): the test needs m >> n, not all of m.
-  const size_t stride = std::max<size_t>(1, points.size() / (32 * coarse.poles.size()));
-  std::vector<Vec3> sample;
-  PointParameters sample_par;
-  std::vector<double> sample_w;
-  for (size_t k = 0; k < points.size(); k += stride) {
-    sample.push_back(points[k]), sample_par.u.push_back(par.u[k]), sample_par.v.push_back(par.v[k]);
-    if (!weights.empty()) sample_w.push_back(weights[k]);
+// The coarse fit needs only the shape, parameters and weights of the fit it judges, so it can run
+// while that fit is factored (FitLoop::run); judge() then compares with the fit.
+class NoiseTest {
+public:
+  NoiseTest(const nurbs::BSplineSurface& shape, const std::vector<Vec3>& points,
+            const PointParameters& par, const std::vector<double>& weights) {
+    coarse_.degree_u = shape.degree_u, coarse_.degree_v = shape.degree_v;
+    coarse_.poles_u = std::max(1, (shape.poles_u - shape.degree_u) / 2) + shape.degree_u;
+    coarse_.poles_v = std::max(1, (shape.poles_v - shape.degree_v) / 2) + shape.degree_v;
+    coarse_.knots_u = uniform_knots(coarse_.degree_u, coarse_.poles_u);
+    coarse_.knots_v = uniform_knots(coarse_.degree_v, coarse_.poles_v);
+    coarse_.poles.assign(size_t(coarse_.poles_u) * coarse_.poles_v, Vec3{});
+    // Every s-th point, at most 32 per pole of the coarse net (the points are in cell order, so
+    // the sample covers the domain evenly): the test needs m >> n, not all of m.
+    // (Rounded up: rounded down, 1e5 points on 64x64 sampled 50,000, 64 per pole.)
+    const size_t per_sample = 32 * coarse_.poles.size();
+    const size_t stride = std::max<size_t>(1, (points.size() + per_sample - 1) / per_sample);
+    for (size_t k = 0; k < points.size(); k += stride) {
+      sample_.push_back(points[k]);
+      sample_par_.u.push_back(par.u[k]), sample_par_.v.push_back(par.v[k]);
+      if (!weights.empty()) sample_w_.push_back(weights[k]);
+    }
   }
-  try {
-    LeastSquaresFit lsq(coarse, sample, sample_par, sample_w, threads);
-    return lsq.weighted_residual_sum(lsq.solve(0)) < 4 * lsq.weighted_residual_sum(fitted);
-  } catch (const Error& error) {
-    if (error.kind() != ErrorKind::Numerical) throw;
-    return false;
+
+  // The coarse fit's residual sum; any exception is kept for judge() (this may run on a thread).
+  void fit_coarse(int threads) noexcept {
+    try {
+      lsq_ = std::make_unique<LeastSquaresFit>(coarse_, sample_, sample_par_, sample_w_, threads);
+      coarse_sum_ = lsq_->weighted_residual_sum(lsq_->solve(0));
+    } catch (const Error& error) {
+      if (error.kind() != ErrorKind::Numerical) failure_ = std::current_exception();
+      determined_ = false;
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
   }
-}
+
+  bool judge(const nurbs::BSplineSurface& fitted) const {
+    if (failure_) std::rethrow_exception(failure_);
+    return determined_ && coarse_sum_ < 4 * lsq_->weighted_residual_sum(fitted);
+  }
+
+private:
+  nurbs::BSplineSurface coarse_;
+  std::vector<Vec3> sample_;
+  PointParameters sample_par_;
+  std::vector<double> sample_w_;
+  std::unique_ptr<LeastSquaresFit> lsq_;
+  double coarse_sum_ = 0;
+  bool determined_ = true;
+  std::exception_ptr failure_;
+};
 
 // The fit of one shape with the given parameters and weights; lambda chosen by GCV on first use.
 // Keeps the last fit's normal equations (and its own copy of the parameters and weights they
@@ -138,7 +164,7 @@ struct Fitter {
 
   // Parameter correction of the last fit (Hoschek & Lasser 1993 §4.4): every point moves to its
   // closest-point foot, or, with `smooth_correction`, by the smoothed shift to its foot (see
-  // noise_dominated). On noisy data the raw feet chase the noise: every residual becomes
+  // NoiseTest). On noisy data the raw feet chase the noise: every residual becomes
   // orthogonal, and orthogonal fitting of noisy points is biased towards the convex side (20,000
   // noisy Franke points came out 1.6x farther from the true surface after 3 corrections than with
   // none, bench_fit_noise). The shift smoothed by a least-squares fit in the fit's own spline
@@ -190,7 +216,11 @@ struct Fitter {
   }
 };
 
-// Insert knots at the middle of the spans (in one direction) with the largest errors above tol.
+// Insert a knot at the middle of every span (in one direction) whose largest error exceeds tol,
+// the worst first while the net is below max_poles. Halving a cubic's span divides its error by
+// ~16, so a span that misses the tolerance is split at once: at most a quarter of the spans per
+// round (as before) took 1e6 Franke points from 8x8 through 10 rounds of 4 fits each to the 32x32
+// cap without meeting 1e-3 of the diagonal; every offending span takes 2 rounds to 20x18.
 int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointParameters& par,
                      const std::vector<double>& distance, double tol, int max_poles) {
   const int p = along_u ? shape.degree_u : shape.degree_v;
@@ -208,7 +238,7 @@ int refine_direction(nurbs::BSplineSurface& shape, bool along_u, const PointPara
     if (worst[size_t(s)] > tol) order.push_back(s);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return worst[a] > worst[b]; });
   const int room = max_poles - poles;
-  const int count = std::min<int>({int(order.size()), std::max(1, spans / 4), room});
+  const int count = std::min<int>(int(order.size()), room);
   std::vector<double> inserted;
   for (int i = 0; i < count; ++i)
     inserted.push_back(0.5 * (knots[p + order[i]] + knots[p + order[i] + 1]));
@@ -340,6 +370,8 @@ struct FitLoop {
   std::function<void(const nurbs::BSplineSurface&, const ErrorStats&)> progress;
   Fitter fitter{points, options, result, false, {}, {}, {}, {}};
   bool first_fit = true;
+  // The noise test of the first net, started with its first fit (first_fit_of_run).
+  std::unique_ptr<NoiseTest> early_noise_test = nullptr;
 
   // The surface, its closest points and their statistics after the last accepted fit.
   struct Net {
@@ -359,7 +391,7 @@ struct FitLoop {
     for (;;) {
       Net net;
       if (result.refinements == 0) {
-        net.surface = fitter.fit(shape, par, weights);
+        net.surface = first_fit_of_run();
       } else if (!fit_refined(net.surface)) {
         previous.refinements = result.refinements - 1;
         result = std::move(previous);
@@ -379,10 +411,21 @@ struct FitLoop {
       if (points.size() < size_t(shape.poles_u) * shape.poles_v) break;
       previous = result;
       shape.poles.assign(size_t(shape.poles_u) * shape.poles_v, Vec3{});
-      par = result.parameters;
+      par = refined_start();
       ++result.refinements;
     }
     if (options.robust != RobustLoss::None) result.weights = weights;
+  }
+
+  // The parameters a refined net starts from. Plane and grid-line parameters are a smooth map of
+  // the points, and the feet on a coarser net are only worse: near a feature the coarse net does
+  // not follow (Franke's narrow dip) they slide sideways, and the finer net inherited that
+  // (1e6 points from 8x8: 21x23 after 2 rounds with the max still 3.7x the tolerance, where the
+  // initial parameters give 20x18 within it). Mesh and surface parameters carry per-point errors
+  // that the last feet have removed.
+  const PointParameters& refined_start() const {
+    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
+    return smooth_map ? initial_par : result.parameters;
   }
 
   // Knots inserted where the error is largest may leave a span that the data no longer
@@ -409,11 +452,37 @@ struct FitLoop {
   // per-point projections and carry per-point errors that only the raw feet remove. Decided on
   // the first fit of each net, or with --robust when the weights first settle (on the inliers).
   void choose_correction(const nurbs::BSplineSurface& fitted) {
-    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
-    if (smooth_map && options.iterations > 0)
-      fitter.smooth_correction =
-          noise_dominated(fitted, points, fitter.par_, fitter.weights_, options.threads);
+    if (needs_noise_test()) {
+      if (!early_noise_test) {
+        early_noise_test =
+            std::make_unique<NoiseTest>(fitted, points, fitter.par_, fitter.weights_);
+        early_noise_test->fit_coarse(options.threads);
+      }
+      fitter.smooth_correction = early_noise_test->judge(fitted);
+      early_noise_test.reset();
+    }
     result.smooth_correction = fitter.smooth_correction;
+  }
+  bool needs_noise_test() const {
+    const bool smooth_map = method != Parametrization::Mesh && method != Parametrization::Surface;
+    return smooth_map && options.iterations > 0;
+  }
+
+  // The first fit, and without --robust the coarse fit of the noise test on a second thread
+  // meanwhile (it needs only the shape and the parameters): the fit's band factorization runs on
+  // one core, and a 1e5-point fit on 64x64 spent 12 ms of its 150 on the coarse fit after it. The
+  // coarse fit is one extra thread (none with --threads 1: then it runs after the fit, as
+  // before); the bits are the same either way.
+  nurbs::BSplineSurface first_fit_of_run() {
+    if (options.robust != RobustLoss::None || !needs_noise_test() || options.threads == 1)
+      return fitter.fit(shape, par, weights);
+    early_noise_test = std::make_unique<NoiseTest>(shape, points, par, weights);
+    std::thread coarse([test = early_noise_test.get()] { test->fit_coarse(1); });
+    struct Join {
+      std::thread& t;
+      ~Join() { t.join(); }
+    } join{coarse};
+    return fitter.fit(shape, par, weights);
   }
 
   // Steps 4-5 on one net, from its first fit `net`: parameter correction and, with --robust,
