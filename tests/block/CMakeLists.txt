@@ -2,8 +2,9 @@
 # file round trip and its refusals); block_model_test runs sg-import, sg-block and sg-tfi --blocks
 # on ../shared/cad models and on a capped cylinder made here with OpenCASCADE, and checks the grid
 # files' coordinates. It is SKIPPED (exit 77) when a tool or the shared data is missing.
-sg_test(block_test SOURCES interval_assignment_test.cpp blocks_file_test.cpp
+sg_test(block_test SOURCES interval_assignment_test.cpp blocks_file_test.cpp vertex_grading_test.cpp
         DEPS sg::block sg::io LABELS block TIMEOUT 60)
+target_include_directories(block_test PRIVATE ${CMAKE_SOURCE_DIR}/libs/block/src) # vertex_grading.h
 if(TARGET sg-block AND TARGET sg-tfi AND TARGET sg-import)
   # TKFillet only for the filleted box the test makes.
   sg_test(block_model_test SOURCES block_model_test.cpp DEPS sg::block sg::grid sg::io ${SG_OCCT_LIBS} TKFillet

@@ -15,6 +15,7 @@
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
@@ -211,6 +212,51 @@ void check_spacing(const Model& m) {
     CHECK(h <= 2 * m.bf.spacing);
     CHECK(h >= 0.5 * m.bf.spacing);
   }
+}
+
+// The node next to side node k inside the grid (one step off the side).
+Vec3 inward_node(const io::Grid& g, int side, int k) {
+  switch (side) {
+  case 0:
+    return g.point(1, k);
+  case 1:
+    return g.point(g.ni - 2, k);
+  case 2:
+    return g.point(k, 1);
+  default:
+    return g.point(k, g.nj - 2);
+  }
+}
+
+// The largest growth ratio, from the grids' coordinates: consecutive cell lengths along every
+// grid line of every block, and the first cell lengths off both sides of every interface node
+// (the growth across the interface, across the vertices at its ends too).
+double max_growth(const Model& m) {
+  auto ratio = [](double a, double b) { return std::max(a, b) / std::min(a, b); };
+  double worst = 1;
+  for (const io::Grid& g : m.g) {
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i + 2 < g.ni; ++i)
+        worst = std::max(worst, ratio(distance(g.point(i, j), g.point(i + 1, j)),
+                                      distance(g.point(i + 1, j), g.point(i + 2, j))));
+    for (int i = 0; i < g.ni; ++i)
+      for (int j = 0; j + 2 < g.nj; ++j)
+        worst = std::max(worst, ratio(distance(g.point(i, j), g.point(i, j + 1)),
+                                      distance(g.point(i, j + 1), g.point(i, j + 2))));
+  }
+  std::map<int, const io::Grid*> grid_of;
+  for (size_t k = 0; k < m.g.size(); ++k) grid_of[m.bf.blocks[k].id] = &m.g[k];
+  for (const io::BlockInterface& f : m.bf.interfaces) {
+    const io::Grid &a = *grid_of.at(f.block), &d = *grid_of.at(f.donor);
+    const int step = f.reversed ? -1 : 1;
+    for (int k = 0; k <= f.end - f.begin; ++k) {
+      const int ka = f.begin + k, kd = f.donor_begin + step * k;
+      worst = std::max(
+          worst, ratio(distance(side_node(a, f.side, ka), inward_node(a, f.side, ka)),
+                       distance(side_node(d, f.donor_side, kd), inward_node(d, f.donor_side, kd))));
+    }
+  }
+  return worst;
 }
 
 } // namespace
@@ -577,6 +623,50 @@ TEST_CASE("sg-block: a box with filleted edges (three-sided sphere corners)", "[
   CHECK(check_watertight(m) > 500);
   check_blocks(m, true);
   check_spacing(m);
+}
+
+TEST_CASE("sg-block: a 10 x 10 face beside a 0.1 wide strip, graded to the strip's spacing",
+          "[block][cli]") {
+  // Faces A = [0,10] x [0,10] and B = [0,10] x [-0.1,0], sewn along y = 0. At H = 1 equal arc
+  // length puts 1-long cells on A's sides x = 0 and x = 10 next to B's 0.1 ones there (growth 10
+  // across y = 0): the lower bound gives those two sides the cells of a growth <= 1.3 from 0.1,
+  // the grading puts about 0.1 at y = 0. The other edges only meet the short ones at block
+  // corners (no grid line runs from one into the other): they keep their 10 cells.
+  const std::string step = work().file("strip.step");
+  {
+    auto rectangle = [](double y0, double y1) {
+      BRepBuilderAPI_MakePolygon p(gp_Pnt(0, y0, 0), gp_Pnt(10, y0, 0), gp_Pnt(10, y1, 0),
+                                   gp_Pnt(0, y1, 0), true);
+      return BRepBuilderAPI_MakeFace(p.Wire()).Face();
+    };
+    BRepBuilderAPI_Sewing sewing;
+    sewing.Add(rectangle(0, 10));
+    sewing.Add(rectangle(-0.1, 0));
+    sewing.Perform();
+    STEPControl_Writer w;
+    w.Transfer(sewing.SewedShape(), STEPControl_AsIs);
+    REQUIRE(w.Write(step.c_str()) == IFSelect_RetDone);
+  }
+  const Model m = run_model(step, "strip", 1);
+  REQUIRE(m.bf.blocks.size() == 2);
+  REQUIRE(m.bf.interfaces.size() == 1); // the sewn edge y = 0
+  int graded = 0;
+  for (const io::BlockEdge& e : m.bf.edges)
+    if (e.length > 5) {
+      INFO("edge " << e.id << ": " << e.cells() << " cells, " << e.distribution);
+      if (e.distribution == "arc") {
+        CHECK(e.cells() == 10);
+        continue;
+      }
+      ++graded;
+      // 9 cells of 0.1 * 1.3^k cover 3.2 of 10, 7 of 1 the rest: 16, and one more.
+      CHECK(e.cells() == 17);
+    }
+  CHECK(graded == 2);
+  CHECK(max_growth(m) <= 1.3);
+  CHECK(check_watertight(m) > 20);
+  check_interfaces(m);
+  check_blocks(m, true);
 }
 
 TEST_CASE("sg-block: a triangular prism (three-sided faces collapse a corner)", "[block][cli]") {

@@ -10,6 +10,7 @@
 
 #include "edge_parameters.h"
 #include "face_blocks.h"
+#include "vertex_grading.h"
 
 #include <algorithm>
 #include <cmath>
@@ -37,6 +38,8 @@ constexpr int kTurnSamples = 64;
 constexpr double kCutWeight = 0.1;
 // A piece deviates when its cells are off the target by this factor (and by more than a cell).
 constexpr double kDeviationFactor = 2.0;
+// A piece of a block side this much longer than the opposite side gets no grading bound.
+constexpr double kMaxTaper = 2.0;
 
 const io::Edge& edge_of(const io::PatchFile& f, int id) {
   const io::Edge* e = f.find_edge(id);
@@ -123,7 +126,7 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
   if (auto it = options.corners.find(patch.id); it != options.corners.end())
     ro.corners = it->second;
   if (ro.corners.empty() && patch.loops.size() == 1 && disk_like(file, patch, options)) {
-    std::vector<FaceBlock> blocks = butterfly_face(file, patch, next_cut_id, cuts);
+    std::vector<FaceBlock> blocks = butterfly_face(file, patch, options.spacing, next_cut_id, cuts);
     for (FaceBlock& fb : blocks) drop_slivers(patch, fb);
     return blocks;
   }
@@ -519,6 +522,7 @@ private:
     problem_.target.assign(size_t(piece_count_), 0.0);
     problem_.lower.assign(size_t(piece_count_), 1);
     problem_.weight.assign(size_t(piece_count_), 0.0);
+    turn_.assign(size_t(piece_count_), 0.0);
     for (auto& [id, es] : edges_) {
       if (es.cut)
         arcs_[id] =
@@ -534,12 +538,14 @@ private:
         problem_.weight[p] = (es.cut ? kCutWeight : 1.0) / std::max(problem_.target[p], 1.0);
         int lower =
             int(std::ceil(options_.min_cells * length / std::max(es.length, 1e-300) - 1e-9));
-        if (options_.max_turn > 0)
-          lower = std::max(
-              lower, int(std::ceil(piece_turn(*es.edge, es.cut, a, b) / options_.max_turn - 1e-9)));
+        if (options_.max_turn > 0) {
+          turn_[size_t(p)] = piece_turn(*es.edge, es.cut, a, b);
+          lower = std::max(lower, int(std::ceil(turn_[size_t(p)] / options_.max_turn - 1e-9)));
+        }
         problem_.lower[p] = std::max(1, lower);
       }
     }
+    grading_bounds();
     for (const FaceBlock& fb : faces_)
       for (int pair = 0; pair < 2; ++pair) {
         const auto &A = fb.runs[2 * pair], &B = fb.runs[2 * pair + 1];
@@ -547,6 +553,91 @@ private:
         for (int p : side_pieces(B)) faces_of_piece_[p].insert(fb.patch->id);
         if (A.empty() || B.empty()) continue; // a point side takes the opposite's count
         problem_.equalities.push_back({side_pieces(A), side_pieces(B), fb.patch->id});
+      }
+  }
+
+  // The piece ends of a side in order along it: each piece's near and far end.
+  std::vector<std::pair<PieceEnd, PieceEnd>> side_piece_ends(const std::vector<SideRun>& runs) {
+    std::vector<std::pair<PieceEnd, PieceEnd>> out;
+    for (const SideRun& r : runs) {
+      const EdgeState& es = edges_[r.edge];
+      const int i = break_index(es.breaks, r.a), j = break_index(es.breaks, r.b);
+      for (int k = i; k < j; ++k) out.push_back({{es.first_piece + k, 0}, {es.first_piece + k, 1}});
+      for (int k = i - 1; k >= j; --k)
+        out.push_back({{es.first_piece + k, 1}, {es.first_piece + k, 0}});
+    }
+    return out;
+  }
+
+  // Neighbouring piece ends (vertex_grading.h): consecutive pieces of a side, and at a block
+  // corner on an interface the sides across it (the other sides at that corner of both blocks).
+  Neighbours piece_neighbours() {
+    Neighbours out;
+    std::map<std::pair<int, int>, std::vector<PieceEnd>> across; // corner end -> the other side's
+    for (const FaceBlock& fb : faces_) {
+      std::array<std::vector<std::pair<PieceEnd, PieceEnd>>, 4> ends;
+      for (size_t k = 0; k < 4; ++k) {
+        ends[k] = side_piece_ends(fb.runs[k]);
+        for (size_t q = 1; q < ends[k].size(); ++q)
+          out.push_back({ends[k][q - 1].second, ends[k][q].first});
+      }
+      auto corner = [&](io::Side a, bool a_last, io::Side b, bool b_last) {
+        const auto &ea = ends[size_t(a)], &eb = ends[size_t(b)];
+        if (ea.empty() || eb.empty()) return; // a point side
+        const PieceEnd x = a_last ? ea.back().second : ea.front().first;
+        const PieceEnd y = b_last ? eb.back().second : eb.front().first;
+        across[{x.piece, x.end}].push_back(y);
+        across[{y.piece, y.end}].push_back(x);
+      };
+      corner(io::Side::jmin, false, io::Side::imin, false);
+      corner(io::Side::jmin, true, io::Side::imax, false);
+      corner(io::Side::jmax, false, io::Side::imin, true);
+      corner(io::Side::jmax, true, io::Side::imax, true);
+    }
+    for (const auto& [at, others] : across)
+      for (size_t a = 0; a < others.size(); ++a)
+        for (size_t b = a + 1; b < others.size(); ++b) out.push_back({others[a], others[b]});
+    return out;
+  }
+
+  // Per piece, the largest ratio of the length of a block side that holds it to the opposite side's
+  // (point sides left out).
+  std::vector<double> side_tapers() {
+    std::vector<double> taper(problem_.target.size(), 1.0);
+    for (const FaceBlock& fb : faces_)
+      for (int pair = 0; pair < 2; ++pair) {
+        const std::vector<int> a = side_pieces(fb.runs[size_t(2 * pair)]),
+                               b = side_pieces(fb.runs[size_t(2 * pair + 1)]);
+        if (a.empty() || b.empty()) continue;
+        auto length = [&](const std::vector<int>& side) {
+          double l = 0;
+          for (int p : side) l += problem_.target[size_t(p)];
+          return l;
+        };
+        const double la = length(a), lb = length(b);
+        for (int p : a) taper[size_t(p)] = std::max(taper[size_t(p)], la / lb);
+        for (int p : b) taper[size_t(p)] = std::max(taper[size_t(p)], lb / la);
+      }
+    return taper;
+  }
+
+  // 4a. Lower bounds for pieces next to much shorter spacings (vertex_grading.h). A piece of a
+  // side more than kMaxTaper times longer than its opposite side keeps its count: the opposite
+  // side would take the raised count and leave much finer cells beside its own neighbours.
+  void grading_bounds() {
+    neighbours_ = piece_neighbours();
+    const std::vector<double> taper = side_tapers();
+    std::vector<BoundPiece> pieces(problem_.target.size());
+    for (size_t p = 0; p < pieces.size(); ++p)
+      if (problem_.weight[p] > 0) // it has a length
+        pieces[p] = {problem_.target[p] * options_.spacing,
+                     std::max(problem_.lower[p], int(std::lround(problem_.target[p]))),
+                     taper[p] <= kMaxTaper};
+    const std::vector<int> bounds = grading_lower_bounds(pieces, neighbours_, options_.spacing);
+    for (size_t p = 0; p < bounds.size(); ++p)
+      if (pieces[p].length > 0 && bounds[p] > pieces[p].cells) { // raised by the grading
+        problem_.lower[p] = bounds[p];
+        graded_bound_.insert(int(p));
       }
   }
 
@@ -562,8 +653,51 @@ private:
                         "one out (--patches)");
   }
 
+  // 5a. Edges of one piece graded towards much shorter spacings at their vertices
+  // (vertex_grading.h); the user's --dist and edges of several pieces keep theirs.
+  std::map<int, grid::Distribution> vertex_graded() {
+    std::vector<std::array<double, 2>> uniform(solution_.cells.size());
+    for (size_t p = 0; p < uniform.size(); ++p) {
+      const double h = problem_.target[p] * options_.spacing / solution_.cells[p];
+      uniform[p] = {h, h};
+    }
+    const std::vector<std::array<double, 2>> near = neighbour_spacings(uniform, neighbours_);
+    std::vector<GradingEdge> edges;
+    for (const auto& [id, es] : edges_) {
+      const int pieces = int(es.breaks.size()) - 1;
+      if (!arcs_[id].has_length() || !(es.length > 0)) continue;
+      GradingEdge g;
+      g.id = id, g.length = es.length;
+      g.cells = pieces == 1 ? solution_.cells[size_t(es.first_piece)] : 0;
+      g.start_neighbour = near[size_t(es.first_piece)][0];
+      g.end_neighbour = near[size_t(es.first_piece + pieces - 1)][1];
+      // Grading makes cells up to kCoarsestEnd times the uniform ones: keep --max-turn's per cell.
+      const bool turn_kept =
+          options_.max_turn <= 0 ||
+          kCoarsestEnd * turn_[size_t(es.first_piece)] <= options_.max_turn * std::max(g.cells, 1);
+      g.gradable = pieces == 1 && !options_.distributions.count(id) && turn_kept;
+      edges.push_back(g);
+    }
+    std::vector<OppositeEdges> opposite;
+    std::set<int> blocked;
+    for (const FaceBlock& fb : faces_)
+      for (int side : {0, 2}) {
+        const std::vector<SideRun>&a = fb.runs[size_t(side)], &b = fb.runs[size_t(side + 1)];
+        if (a.empty() || b.empty()) continue; // a point side takes any distribution
+        if (a.size() == 1 && b.size() == 1 && edges_[a[0].edge].breaks.size() == 2 &&
+            edges_[b[0].edge].breaks.size() == 2) {
+          opposite.push_back({a[0].edge, b[0].edge, (a[0].a < a[0].b) != (b[0].a < b[0].b)});
+          continue;
+        }
+        for (const auto* runs : {&a, &b})
+          for (const SideRun& r : *runs) blocked.insert(r.edge);
+      }
+    return vertex_gradings(edges, opposite, blocked);
+  }
+
   // 5. One distribution per edge.
   void write_edges() {
+    const std::map<int, grid::Distribution> graded = vertex_graded();
     for (auto& [id, es] : edges_) {
       io::BlockEdge be;
       be.id = id;
@@ -573,6 +707,8 @@ private:
       grid::Distribution d;
       if (auto it = options_.distributions.find(id); it != options_.distributions.end())
         d = it->second;
+      else if (auto g = graded.find(id); g != graded.end())
+        d = g->second;
       be.distribution = grid::to_string(d);
       const int pieces = int(es.breaks.size()) - 1;
       std::vector<int> cells;
@@ -691,7 +827,8 @@ private:
     line << (edges_[edge].cut ? "cut " : "edge ") << edge << ": " << n << " cells for a target of "
          << target << " (length / spacing), forced by ";
     if (n == problem_.lower[size_t(piece)] && n > target)
-      line << "--min-cells / --max-turn";
+      line << (graded_bound_.count(piece) ? "the grading towards shorter spacings at its ends"
+                                          : "--min-cells / --max-turn");
     else
       line << "the blocks of faces " << join_ids(faces_of_piece_[piece]);
     deviations_.push_back(line.str());
@@ -710,6 +847,9 @@ private:
   IntervalProblem problem_;
   IntervalSolution solution_;
   std::map<int, std::set<int>> faces_of_piece_;
+  std::set<int> graded_bound_; // pieces whose lower bound the grading raised
+  Neighbours neighbours_;
+  std::vector<double> turn_; // per piece: the degrees its tangent turns (with --max-turn)
   std::map<int, std::vector<int>> break_node_; // per edge: node index of each break
   std::map<int, std::vector<PieceUse>> uses_of_piece_;
   std::vector<std::string> deviations_;

@@ -106,9 +106,11 @@ std::vector<FaceBlock> holes_face(const io::PatchFile& file, const io::Patch& pa
 namespace sg::block {
 
 /// A face whose outer loop has fewer than three corners and no hole (a disk, a cap) as a
-/// butterfly: a centre block and four around it (docs/blocking.md "Disks"). Throws
-/// sg::Error(BadInput) naming the patch for other faces.
+/// butterfly: a centre block and four around it (docs/blocking.md "Disks"). A quarter point
+/// within `snap` (3D length along the loop, at most a sixteenth of it) of a vertex moves to that
+/// vertex, so that no edge piece shorter than a cell is left. Throws sg::Error(BadInput) naming
+/// the patch for other faces.
 std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch& patch,
-                                      int& next_cut_id, std::vector<Cut>& cuts);
+                                      double snap, int& next_cut_id, std::vector<Cut>& cuts);
 
 } // namespace sg::block

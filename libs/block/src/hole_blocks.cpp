@@ -21,6 +21,9 @@ namespace sg::block {
 
 namespace {
 
+// Samples per use of a butterfly's loop for its arc-length quarter points.
+constexpr size_t kLoopSamples = 256;
+
 // A loop counter-clockwise in (u,v). For a piece of a face (a face with several holes cut into
 // pieces), `patch` is the piece and `origin` maps each use of its loop to the face's run it came
 // from (a cut: loop -1); otherwise `patch` is the face itself.
@@ -147,10 +150,23 @@ void orient(const io::PatchFile& file, const io::Patch& patch, const std::vector
   std::swap(fb.runs[int(io::Side::imin)], fb.runs[int(io::Side::imax)]);
 }
 
+// Sample q of a loop, or the vertex sample (the first of a use) within `snap` of it along the
+// loop (a quarter point 0.046 mm from a vertex left a piece of one 0.046 mm cell beside 11.6 mm
+// ones on exhaust.stp's face 3). `along`: arc length at each sample, kLoopSamples per use.
+size_t snapped_to_vertex(const std::vector<double>& along, double total, size_t q, double snap) {
+  const size_t n = along.size();
+  const size_t before = q - q % kLoopSamples, after = (before + kLoopSamples) % n;
+  const double to_before = along[q] - along[before],
+               to_after = (after == 0 ? total : along[after]) - along[q];
+  if (to_before <= to_after && to_before < snap && before != 0) return before;
+  if (to_after < snap && after != 0) return after;
+  return q;
+}
+
 } // namespace
 
 std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch& patch,
-                                      int& next_cut_id, std::vector<Cut>& cuts) {
+                                      double snap, int& next_cut_id, std::vector<Cut>& cuts) {
   const std::string place = "patch " + std::to_string(patch.id);
   if (patch.loops.size() != 1) throw_bad_input("", place, "a butterfly needs one loop");
   const LoopRuns O{patch, grid::loop_counter_clockwise(patch, 0, &file)};
@@ -159,7 +175,7 @@ std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch
       throw_bad_input("", place, "a disk with a seam or pole is not a butterfly");
   // Quarter points by 3D arc length along the loop (the first at its first vertex), and the
   // (u,v) centre of the loop's samples.
-  constexpr int kSamples = 256;
+  constexpr int kSamples = int(kLoopSamples);
   std::vector<LoopPoint> samples;
   std::vector<double> along = {0};
   grid::UV centre{0, 0};
@@ -182,7 +198,7 @@ std::vector<FaceBlock> butterfly_face(const io::PatchFile& file, const io::Patch
   for (int k = 1; k < 4; ++k) {
     size_t q = 0;
     while (q + 1 < samples.size() && along[q + 1] < k * total / 4) ++q;
-    quarter.push_back(samples[q]);
+    quarter.push_back(samples[snapped_to_vertex(along, total, q, std::min(snap, total / 16))]);
   }
   auto loop_uv = [&](const LoopPoint& p) {
     const Vec3 uv =
