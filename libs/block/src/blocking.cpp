@@ -157,7 +157,7 @@ std::vector<FaceBlock> face_blocks(const io::PatchFile& file, const io::Patch& p
       throw;
     std::vector<FaceBlock> blocks;
     try {
-      blocks = submap_face(file, patch, options.corner_angle, next_cut_id, cuts);
+      blocks = submap_face(file, patch, options.corner_angle, options.spacing, next_cut_id, cuts);
     } catch (const Error& sub) {
       if (sub.reason().find("convex minus reflex") == std::string::npos) throw;
       // Not rectilinear: the four sharpest convex corners, the others on the sides.

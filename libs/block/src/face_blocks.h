@@ -59,10 +59,13 @@ FaceBlock piece_region_block(const io::PatchFile& file, const io::Patch& face,
 
 /// Submapping: the face's outer loop (more than four corners, none named) cut from its reflex
 /// corners into regions of three or four corners, each one block. New cuts are appended to `cuts`
-/// with ids from next_cut_id on. Throws sg::Error(BadInput) naming the patch when the corners do
-/// not allow it (convex minus reflex corners other than 4, a cut that finds no boundary).
+/// with ids from next_cut_id on. A cut that would end within `snap` (3D, at most a quarter of
+/// the run it meets) of a vertex ends at that vertex. Throws sg::Error(BadInput) naming the patch
+/// when the corners do not allow it (convex minus reflex corners other than 4, a cut that finds
+/// no boundary).
 std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& patch,
-                                   double corner_angle, int& next_cut_id, std::vector<Cut>& cuts);
+                                   double corner_angle, double snap, int& next_cut_id,
+                                   std::vector<Cut>& cuts);
 
 } // namespace sg::block
 

@@ -46,6 +46,7 @@ struct Face {
   int loop = 0;
   std::vector<Cut>& cuts;
   size_t first_cut = 0; // cuts of this face start here
+  double snap = 0;      // 3D: a cut ending this near a vertex ends at it
 };
 
 const Cut& cut_of(const Face& f, const Run& r) {
@@ -160,6 +161,18 @@ std::pair<std::vector<Run>, std::vector<Run>> cut_piece(Face& f, const std::vect
   int split_at = -1; // the cut ends at the start of runs[split_at] (a vertex)
   if (std::abs(hit.t - h.t_from) <= kSnapToVertex * std::abs(range)) split_at = hit.run;
   if (std::abs(h.t_to - hit.t) <= kSnapToVertex * std::abs(range)) split_at = (hit.run + 1) % m;
+  {
+    // Within a cell (f.snap) of a vertex in 3D: a piece that short would get one cell beside
+    // cells of H (exhaust.stp: a 0.046 mm piece of an 11.7 mm edge).
+    auto point = [&](double t) {
+      const grid::UV uv = run_uv(f, h, t);
+      return nurbs::surface_point(f.patch.surface, uv.u, uv.v);
+    };
+    const Vec3 at = point(hit.t), a = point(h.t_from), b = point(h.t_to);
+    const double snap = std::min(f.snap, 0.25 * distance(a, b));
+    if (split_at < 0 && distance(at, a) < snap) split_at = hit.run;
+    if (split_at < 0 && distance(at, b) < snap) split_at = (hit.run + 1) % m;
+  }
   Cut c;
   c.id = next_cut_id++;
   c.patch = &f.patch;
@@ -289,10 +302,11 @@ FaceBlock piece_region_block(const io::PatchFile& file, const io::Patch& face,
 }
 
 std::vector<FaceBlock> submap_face(const io::PatchFile& file, const io::Patch& patch,
-                                   double corner_angle, int& next_cut_id, std::vector<Cut>& cuts) {
+                                   double corner_angle, double snap, int& next_cut_id,
+                                   std::vector<Cut>& cuts) {
   const std::string place = "patch " + std::to_string(patch.id);
   const grid::OuterLoop outer = grid::outer_loop(patch, &file);
-  Face f{file, patch, outer.loop, cuts, cuts.size()};
+  Face f{file, patch, outer.loop, cuts, cuts.size(), snap};
   std::vector<Run> first;
   int convex = 0, reflex = 0;
   for (size_t k = 0; k < outer.uses.size(); ++k) {
