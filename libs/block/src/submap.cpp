@@ -170,8 +170,15 @@ std::pair<std::vector<Run>, std::vector<Run>> cut_piece(Face& f, const std::vect
     };
     const Vec3 at = point(hit.t), a = point(h.t_from), b = point(h.t_to);
     const double snap = std::min(f.snap, 0.25 * distance(a, b));
-    if (split_at < 0 && distance(at, a) < snap) split_at = hit.run;
-    if (split_at < 0 && distance(at, b) < snap) split_at = (hit.run + 1) % m;
+    // Only between two CAD edge uses (a vertex where a cut starts is no CAD point to end at),
+    // and not at the corner the cut starts from or at its neighbours (a piece of no area).
+    const int next = (hit.run + 1) % m;
+    auto allowed = [&](int k) {
+      return h.use >= 0 && runs[size_t(k)].use >= 0 && k != p && k != (p + 1) % m &&
+             k != (p + m - 1) % m;
+    };
+    if (split_at < 0 && allowed(hit.run) && distance(at, a) < snap) split_at = hit.run;
+    if (split_at < 0 && allowed(next) && distance(at, b) < snap) split_at = next;
   }
   Cut c;
   c.id = next_cut_id++;
