@@ -274,6 +274,20 @@ TEST_CASE("sg-block: exhaust.stp, every shared node bit-identical", "[block][cli
   check_interfaces(m);
   check_blocks(m, true);
   check_spacing(m);
+  // No piece of a CAD edge cut by a block side is shorter than a cell: a butterfly's quarter point
+  // 0.046 mm from a vertex of face 3 left one on edge 3 (11.7 mm) before it moved to the vertex.
+  for (const io::BlockEdge& e : m.bf.edges) {
+    if (e.cut || e.breaks.size() <= 2) continue;
+    const nurbs::BSplineCurve& curve = *m.pf.find_edge(e.id)->curve;
+    for (size_t k = 0; k + 1 < e.breaks.size(); ++k) {
+      double length = 0;
+      for (int q = e.breaks[k]; q < e.breaks[k + 1]; ++q)
+        length += distance(nurbs::curve_point(curve, e.t[size_t(q)]),
+                           nurbs::curve_point(curve, e.t[size_t(q + 1)]));
+      INFO("edge " << e.id << " piece " << k);
+      CHECK(length >= std::min(5.0, e.length / 4));
+    }
+  }
   // Interfaces name both sides with ranges of equal length; free sides name their edge.
   CHECK(m.bf.interfaces.size() > 40);
   for (const io::BlockFreeSide& f : m.bf.free_sides) CHECK(m.pf.find_edge(f.edge));
