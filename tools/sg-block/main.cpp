@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
       "CAD edge "
       "gets one node distribution shared by all blocks on it, "
       "and the node counts of all edges are chosen at once by an integer program (GLPK) so that "
-      "opposite sides of every block agree and each edge is close to length / H. Writes the "
+      "opposite sides of every block agree and each edge is close to length / H (more, graded "
+      "with tanh, where a grid line runs into it from a much shorter spacing). Writes the "
       "blocks file (blocks, edges with their node parameters, interfaces, free sides); grid it "
       "with sg-tfi --blocks.";
   info.epilog = "Edges deviating from length / H by more than 2x are reported on stderr with the "

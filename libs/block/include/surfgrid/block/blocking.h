@@ -14,10 +14,12 @@
 //    point); each piece has a node count.
 // 4. Interval assignment over the whole model (interval_assignment.h, GLPK): opposite sides of
 //    every block equal, each piece close to length / spacing, at least min_cells per edge and
-//    enough cells that no cell turns by more than max_turn degrees.
-// 5. One node distribution per edge (arc length, or --dist EDGE=SPEC with SPEC as in sg-tfi; a
-//    tanh's first and last spacings are at the edge's t_first and t_last ends), shared by every
-//    block on it; the blocks, interfaces and free sides.
+//    enough cells that no cell turns by more than max_turn degrees, and enough for a growth of
+//    1.3 from a much shorter neighbour (docs/blocking.md section 3, grading bounds).
+// 5. One node distribution per edge (arc length, tanh graded towards much shorter neighbours, or
+//    --dist EDGE=SPEC with SPEC as in sg-tfi; a tanh's first and last spacings are at the edge's
+//    t_first and t_last ends), shared by every block on it; the blocks, interfaces and free
+//    sides.
 // In:  the patch file (and its path, for the name and hash recorded), BlockOptions.
 // Out: io::BlocksFile, and a BlockingReport (deviations beyond 2x of the target with the faces
 //      that forced them, faces left out).
