@@ -129,6 +129,7 @@ void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail
       NodeStencil s;
       level.gather(i, j, s);
       nurbs::SpanHint hint;
+      sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
       const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
       if (!(m.surface_jacobian > 0)) continue;
       // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
@@ -215,7 +216,12 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     initial_controls(patch, grid, level, average_beltramians, cf,
                      mode == ControlMode::blend ? &angle_error : nullptr);
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
-    const std::vector<std::uint8_t> held = beside_c0_lines(patch, level);
+    // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the
+    // controls there are the spacing like anywhere else; where it does not (a face with a pole),
+    // the controls beside the lines hold them and are not smoothed.
+    const bool unfolded = !detail::make_sampler(patch, level).c0_lines.empty();
+    const std::vector<std::uint8_t> held =
+        unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, level);
     for (int pass = 0; pass < smoothing_passes; ++pass) {
       smooth_pass(level, cf.control_p, false, held);
       smooth_pass(level, cf.control_q, true, held);

@@ -56,13 +56,20 @@ nurbs::SurfaceDerivatives SurfaceSampler::derivatives(double u, double v,
 SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil& s,
                                           nurbs::SpanHint& hint) const noexcept {
   const nurbs::SurfaceDerivatives d = derivatives(u, v, hint);
-  SurfaceMetric m =
-      knots.empty() ? surface_metric(d)
-                    : surface_metric_in_cell(d, u, v, s.u, s.v, knots, [this](double a, double b) {
-                        return derivatives(a, b);
-                      });
+  SurfaceMetric m = knots.empty() && c0_lines.empty()
+                        ? surface_metric(d)
+                        : surface_metric_in_cell(
+                              d, u, v, s.u, s.v, knots,
+                              [this](double a, double b) { return derivatives(a, b); }, c0_lines);
   if (average_beltramians) average_over_cell(m, u, v, s);
   return m;
+}
+
+void SurfaceSampler::unfold(double u, double v, NodeStencil& s,
+                            nurbs::SpanHint& hint) const noexcept {
+  if (c0_lines.empty()) return;
+  unfold_across_c0_lines(derivatives(u, v, hint), u, v, s.u, s.v, c0_lines,
+                         [this](double a, double b) { return derivatives(a, b); });
 }
 
 void SurfaceSampler::average_over_cell(SurfaceMetric& m, double u, double v,
@@ -170,6 +177,28 @@ Level fine_level(const io::Grid& g) {
   return l;
 }
 
+namespace {
+// Whether one of the level's sides is degenerate (its nodes at one surface point: a pole, an
+// apex), by the surface points of the side's first, middle and last node against the extent of
+// the corners.
+bool level_has_pole(const SurfaceSampler& s, const Level& l) {
+  auto at = [&](int i, int j) {
+    const int k = l.index(i, j);
+    return s.derivatives(double(l.u[k]), double(l.v[k])).s;
+  };
+  const Vec3 c[4] = {at(0, 0), at(l.ni - 1, 0), at(0, l.nj - 1), at(l.ni - 1, l.nj - 1)};
+  double extent = 0;
+  for (const Vec3& a : c)
+    for (const Vec3& b : c) extent = std::max(extent, distance(a, b));
+  auto collapsed = [&](int i0, int j0, int i1, int j1) {
+    const Vec3 a = at(i0, j0), m = at((i0 + i1) / 2, (j0 + j1) / 2), b = at(i1, j1);
+    return std::max(distance(a, m), distance(a, b)) <= 1e-10 * extent;
+  };
+  return collapsed(0, 0, l.ni - 1, 0) || collapsed(0, l.nj - 1, l.ni - 1, l.nj - 1) ||
+         collapsed(0, 0, 0, l.nj - 1) || collapsed(l.ni - 1, 0, l.ni - 1, l.nj - 1);
+}
+} // namespace
+
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells) {
   SurfaceSampler s;
   s.evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
@@ -188,6 +217,19 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
     const bool seam_v = (s.wrap_i && std::fabs(s.off_i_v) > std::fabs(s.off_i_u)) ||
                         (s.wrap_j && std::fabs(s.off_j_v) > std::fabs(s.off_j_u));
     s.knots = c1_knot_lines(patch.surface, s.u_min, s.u_max, s.v_min, s.v_max, seam_u, seam_v);
+    // C0 lines: unfolded (surface_metric.h), except on a face with a pole, where the
+    // initial grid's controls hold them (docs/method.md "Knot lines: C0 lines").
+    if (!level_has_pole(s, level))
+      s.c0_lines =
+          knot_lines_of_continuity(patch.surface, s.u_min, s.u_max, s.v_min, s.v_max, true);
+    auto ends = [](const std::vector<double>& knots, double lo, double hi) {
+      std::vector<double> out{lo, hi};
+      for (double k : knots)
+        if (k > lo && k < hi) out.push_back(k); // repeated knots are harmless
+      return out;
+    };
+    s.c0_lines.ends_u = ends(patch.surface.knots_u, s.u_min, s.u_max);
+    s.c0_lines.ends_v = ends(patch.surface.knots_v, s.v_min, s.v_max);
   }
   return s;
 }

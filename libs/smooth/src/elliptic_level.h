@@ -38,6 +38,11 @@ struct SurfaceSampler {
   // C1 knot lines and seams (surface_metric.h): a node whose stencil straddles one gets its
   // Beltramians corrected by their jump there (empty: pointwise everywhere).
   KnotLines knots;
+  // C0 knot lines (surface_metric.h unfold_across_c0_lines): the neighbours of a node beyond one
+  // are re-expressed in the parametrization of the node's side (empty: none).
+  KnotLines c0_lines;
+  /// unfold_across_c0_lines on the stencil s of the node (u,v); a no-op without C0 lines.
+  void unfold(double u, double v, NodeStencil& s, nurbs::SpanHint& hint) const noexcept;
   /// The metric at the node (u,v) whose 3x3 stencil is s (only differences from s.u[4], s.v[4]
   /// are used, so absolute and centre-relative stencils both work).
   SurfaceMetric node_metric(double u, double v, const NodeStencil& s,

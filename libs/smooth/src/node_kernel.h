@@ -17,6 +17,7 @@ inline NodeResidual node_residual(Level& level, const SurfaceSampler& sampler,
   const int k = level.index(i, j);
   NodeStencil s;
   level.gather(i, j, s);
+  sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
   if (fresh) level.metric[k] = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
   return elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
 }

@@ -60,7 +60,7 @@ inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric&
   const double c_v = g11 * (v_etaeta + control_q * v_eta), d_v = jj * m.beltrami_v;
   r.operator_u = a_u - b_u + c_u - d_u; // (3.20)
   r.operator_v = a_v - b_v + c_v - d_v; // (3.21)
-  r.diagonal = 2.0 * (g11 + g22);
+  r.diagonal = 2.0 * (g11 + g22) + jj * m.beltrami_stiffness;
   r.scale_u = std::fabs(a_u) + std::fabs(b_u) + std::fabs(c_u) + std::fabs(d_u);
   r.scale_v = std::fabs(a_v) + std::fabs(b_v) + std::fabs(c_v) + std::fabs(d_v);
   // The rounding level: the kernel's own (eps x the terms, eps x the coefficients times the

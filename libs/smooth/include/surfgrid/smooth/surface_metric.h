@@ -43,6 +43,10 @@ struct SurfaceMetric {
   double surface_g11 = 0, surface_g12 = 0, surface_g22 = 0; // ḡ11, ḡ12, ḡ22
   double surface_jacobian = 0;                              // J̄ = sqrt(ḡ11 ḡ22 - ḡ12^2)
   double beltrami_u = 0, beltrami_v = 0;                    // Δ2u, Δ2v of (3.14)-(3.15)
+  // How fast a knot line's correction of the Beltramians grows as the node moves towards the
+  // line (d(share x jump)/dx0 where positive; surface_metric_in_cell): added to the node's
+  // Newton diagonal (elliptic_residual.h), which the lagged Beltramians otherwise leave out.
+  double beltrami_stiffness = 0;
 };
 
 inline SurfaceMetric surface_metric(const nurbs::SurfaceDerivatives& d) noexcept {
@@ -75,8 +79,31 @@ inline SurfaceMetric surface_metric(const nurbs::SurfaceDerivatives& d) noexcept
 /// discretization).
 struct KnotLines {
   std::vector<double> u, v;
+  // For C0 lines (unfold_across_c0_lines): the ends of the knot spans, i.e. the distinct knots in
+  // the domain and the domain's ends, per direction.
+  std::vector<double> ends_u, ends_v;
   bool empty() const { return u.empty() && v.empty(); }
 };
+
+/// Whether the grid resolves the knot span on the node's side of the C0 line `line`: the node's
+/// stencil [x0 + lo, x0 + hi] does not reach the span's other end. A span that lies within one
+/// cell (fuselage_bare.stp faces 1-4: the nose cap's span [2, 3] between the first two rows) is
+/// not resolved, and the C0 treatment is not used there: the pointwise operator and the initial
+/// grid's controls hold it.
+inline bool own_span_resolved(const std::vector<double>& ends, double line, double x0,
+                              bool node_below, double lo, double hi) noexcept {
+  const double tol = 1e-12 * std::max(1.0, std::fabs(line));
+  if (node_below) {
+    double end = -HUGE_VAL;
+    for (double e : ends)
+      if (e < line - tol) end = std::max(end, e);
+    return !(x0 + lo <= end + tol);
+  }
+  double end = HUGE_VAL;
+  for (double e : ends)
+    if (e > line + tol) end = std::min(end, e);
+  return !(x0 + hi >= end - tol);
+}
 
 inline std::vector<double> c1_knots(const std::vector<double>& knots, int degree, double lo,
                                     double hi) {
@@ -156,6 +183,23 @@ inline double beyond_weight(double k, double d) noexcept {
   return 0.5 * (1 - t) * (1 - t);
 }
 
+/// Across a C0 line x = const (dir 0: x = u, y = v; dir 1: x = v, y = u): the far side's
+/// derivative across the line in the near side's terms, S_x(far) ~ a S_x(near) + b S_y (S_y, along
+/// the line, is continuous across it), by least squares in the near side's metric. False if
+/// degenerate.
+inline bool c0_unfolding(const nurbs::SurfaceDerivatives& near_d,
+                         const nurbs::SurfaceDerivatives& far_d, int dir, double& a,
+                         double& b) noexcept {
+  const Vec3 near = dir == 0 ? near_d.s_u : near_d.s_v, far = dir == 0 ? far_d.s_u : far_d.s_v;
+  const Vec3 along = dir == 0 ? near_d.s_v : near_d.s_u;
+  const double nn = dot(near, near), na = dot(near, along), aa = dot(along, along);
+  const double det = nn * aa - na * na;
+  if (!(det > 0)) return false;
+  const double nf = dot(near, far), af = dot(along, far);
+  a = (aa * nf - na * af) / det, b = (nn * af - na * nf) / det;
+  return std::isfinite(a) && std::isfinite(b) && a > 0;
+}
+
 /// The surface metric at the node (u,v) with derivatives d, corrected for the knot lines its
 /// stencil straddles (see the top of this file). u9, v9: the node's 3x3 stencil stored [a + 3 b]
 /// (elliptic_residual.h's NodeStencil layout), absolute or relative to the centre (only
@@ -164,9 +208,9 @@ inline double beyond_weight(double k, double d) noexcept {
 template <class Eval>
 SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double u, double v,
                                      const double* u9, const double* v9, const KnotLines& knots,
-                                     Eval&& eval) {
+                                     Eval&& eval, const KnotLines& c0 = KnotLines{}) {
   SurfaceMetric m = surface_metric(d);
-  if (knots.empty() || !(m.surface_jacobian > 0)) return m;
+  if ((knots.empty() && c0.empty()) || !(m.surface_jacobian > 0)) return m;
   const double u_xi = 0.5 * (u9[5] - u9[3]), u_eta = 0.5 * (u9[7] - u9[1]);
   const double v_xi = 0.5 * (v9[5] - v9[3]), v_eta = 0.5 * (v9[7] - v9[1]);
   // Grid metric (3.18) of the node.
@@ -184,15 +228,19 @@ SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double 
     const double dm_eta = x9[1] - x9[4], dp_eta = x9[7] - x9[4];
     const double lo = std::min({dm_xi, dp_xi, dm_eta, dp_eta, 0.0});
     const double hi = std::max({dm_xi, dp_xi, dm_eta, dp_eta, 0.0});
-    for (double line : lines) {
+    const std::vector<double>& c0_lines = dir == 0 ? c0.u : c0.v;
+    for (size_t n = 0; n < lines.size() + c0_lines.size(); ++n) {
+      const bool is_c0 = n >= lines.size();
+      const double line = is_c0 ? c0_lines[n - lines.size()] : lines[n];
       const double k = line - x0;
       if (!(k > lo && k < hi)) continue; // the stencil does not reach the line
       // The one-sided limits of the Beltramians on the line, at the node's other parameter.
       const double eps = width * std::max(1.0, std::fabs(line));
-      const SurfaceMetric below =
-          surface_metric(dir == 0 ? eval(line - eps, v) : eval(u, line - eps));
-      const SurfaceMetric above =
-          surface_metric(dir == 0 ? eval(line + eps, v) : eval(u, line + eps));
+      const nurbs::SurfaceDerivatives d_below =
+          dir == 0 ? eval(line - eps, v) : eval(u, line - eps);
+      const nurbs::SurfaceDerivatives d_above =
+          dir == 0 ? eval(line + eps, v) : eval(u, line + eps);
+      SurfaceMetric below = surface_metric(d_below), above = surface_metric(d_above);
       // Which side the node's own (pointwise) value belongs to: the sign of k, but for a node on
       // the line (or within rounding of it) the evaluator's span choice, which may be either.
       const double to_below =
@@ -200,8 +248,24 @@ SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double 
       const double to_above =
           std::fabs(m.beltrami_u - above.beltrami_u) + std::fabs(m.beltrami_v - above.beltrami_v);
       const bool node_below = std::fabs(k) > 1e-6 * (hi - lo) ? k > 0 : to_below <= to_above;
+      if (is_c0 &&
+          !own_span_resolved(dir == 0 ? c0.ends_u : c0.ends_v, line, x0, node_below, lo, hi))
+        continue;
       const SurfaceMetric& near_m = node_below ? below : above;
-      const SurfaceMetric& far_m = node_below ? above : below;
+      SurfaceMetric far_m = node_below ? above : below;
+      // Across a C0 line the far side's Beltramians are in its own parameters: in those of the
+      // node's side (x' = k + a (x - k), y' = y + b (x - k), unfold_across_c0_lines) they are
+      // B_x / a and (B_y + b B_x) / a^2 (J̄_near^2 Δx', J̄_near^2 Δy', with J̄_far = a J̄_near).
+      if (is_c0) {
+        double a, b;
+        if (!c0_unfolding(node_below ? d_below : d_above, node_below ? d_above : d_below, dir, a,
+                          b))
+          continue;
+        double& bx = dir == 0 ? far_m.beltrami_u : far_m.beltrami_v;
+        double& by = dir == 0 ? far_m.beltrami_v : far_m.beltrami_u;
+        const double nx = bx / a, ny = (by + b * bx) / (a * a);
+        bx = nx, by = ny;
+      }
       // The neighbours beyond the line: on the far side, per index direction.
       auto far_weight = [&](double dm, double dp) {
         const double d = node_below ? std::max(dm, dp) : std::min(dm, dp);
@@ -222,9 +286,76 @@ SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double 
       if (!std::isfinite(jump_u) || !std::isfinite(jump_v)) continue;
       m.beltrami_u += share * jump_u;
       m.beltrami_v += share * jump_v;
+      // d(hat weight beyond)/dx0 = (1 - t)^2 / d per direction (t = k / d, both move with x0).
+      auto weight_rate = [&](double dm, double dp) {
+        const double dd = node_below ? std::max(dm, dp) : std::min(dm, dp);
+        if (node_below ? !(dd > 0) : !(dd < 0)) return 0.0;
+        const double w = beyond_weight(k, dd);
+        return w > 0 ? 2.0 * w / dd : 0.0;
+      };
+      const double r_xi = weight_rate(dm_xi, dp_xi), r_eta = weight_rate(dm_eta, dp_eta);
+      const double rate = (g22 * x_xi * x_xi * r_xi + g11 * x_eta * x_eta * r_eta -
+                           2 * g12 * x_xi * x_eta * 0.5 * (r_xi + r_eta)) /
+                          full;
+      const double stiff = rate * (dir == 0 ? jump_u : jump_v);
+      if (is_c0 && std::isfinite(stiff)) m.beltrami_stiffness += std::fabs(stiff);
     }
   }
   return m;
+}
+
+/// C0 knot lines (knot_lines_of_continuity with c0 = true): S_u jumps across a line u = k (S_v
+/// across v = k), so a central difference that straddles it mixes two parametrizations: the exact
+/// map of a smooth 3D grid has a kink there, and the Beltramians a line of delta functions that no
+/// pointwise value holds. unfold_across_c0_lines re-expresses each stencil neighbour beyond such a
+/// line in the parametrization of the node's own side, keeping its 3D offset to first order: the
+/// part beyond the line, (x_nb - k) S_x(far), becomes (x_nb - k)(a S_x(near) + b S_y) (S_y, along
+/// the line, is continuous across it; a, b by least squares in the near side's metric), i.e.
+/// dx += (a - 1)(x_nb - k), dy += b (x_nb - k). The discrete operator then sees the surface's own
+/// (smooth) 3D spacing at the line, and it stays continuous as a node crosses the line (the
+/// roles of near and far swap, the 3D offsets are the same). Exact for a surface that is
+/// piecewise linear in the parameters on either side. u9, v9 as for surface_metric_in_cell; d:
+/// the derivatives at the node (which side a node on the line belongs to). Cost: 2 evaluations
+/// per straddled line, only at nodes beside C0 lines.
+template <class Eval>
+void unfold_across_c0_lines(const nurbs::SurfaceDerivatives& d, double u, double v, double* u9,
+                            double* v9, const KnotLines& c0, Eval&& eval) {
+  for (int dir = 0; dir < 2; ++dir) {
+    const std::vector<double>& lines = dir == 0 ? c0.u : c0.v;
+    double* x9 = dir == 0 ? u9 : v9; // across the line
+    double* y9 = dir == 0 ? v9 : u9; // along it
+    const double x0 = dir == 0 ? u : v;
+    double lo = 0, hi = 0;
+    for (int e = 0; e < 9; ++e) lo = std::min(lo, x9[e] - x9[4]), hi = std::max(hi, x9[e] - x9[4]);
+    for (double line : lines) {
+      const double k = line - x0;
+      if (!(k >= lo && k <= hi) || lo == hi) continue; // the stencil does not reach the line
+      const double eps = 1e-9 * std::max(1.0, std::fabs(line));
+      const nurbs::SurfaceDerivatives below = dir == 0 ? eval(line - eps, v) : eval(u, line - eps);
+      const nurbs::SurfaceDerivatives above = dir == 0 ? eval(line + eps, v) : eval(u, line + eps);
+      const Vec3 across_node = dir == 0 ? d.s_u : d.s_v;
+      const Vec3 across_below = dir == 0 ? below.s_u : below.s_v;
+      const Vec3 across_above = dir == 0 ? above.s_u : above.s_v;
+      // The node's side: the sign of k, but for a node on the line (within rounding) the side
+      // the evaluator took its derivatives from.
+      const bool node_below =
+          std::fabs(k) > 1e-9 * (hi - lo)
+              ? k > 0
+              : norm(across_node - across_below) <= norm(across_node - across_above);
+      if (!own_span_resolved(dir == 0 ? c0.ends_u : c0.ends_v, line, x0, node_below, lo, hi))
+        continue;
+      double a, b;
+      if (!c0_unfolding(node_below ? below : above, node_below ? above : below, dir, a, b))
+        continue;
+      for (int e = 0; e < 9; ++e) {
+        if (e == 4) continue;
+        const double beyond = (x9[e] - x9[4]) - k; // signed offset of the neighbour past the line
+        if (node_below ? !(beyond > 0) : !(beyond < 0)) continue;
+        x9[e] += (a - 1.0) * beyond;
+        y9[e] += b * beyond;
+      }
+    }
+  }
 }
 
 } // namespace sg::smooth
