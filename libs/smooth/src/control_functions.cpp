@@ -112,6 +112,26 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
     }
 }
 
+// The cosine of the angle between the grid lines that the face's corners impose, interpolated
+// bilinearly in index space from the four corners' angles between their sides (0 at a corner
+// whose angle is not defined): a Dirichlet corner keeps its angle whatever the controls, and a
+// TFI carries it inwards (fuselage_bare.stp face 5: 75 degrees at (40,30)).
+double corner_cos(const io::Grid& g, int i, int j) {
+  auto at = [&](int ci, int cj) {
+    const int di = ci == 0 ? 1 : -1, dj = cj == 0 ? 1 : -1;
+    const Vec3 c = g.point(ci, cj), a = g.point(ci + di, cj) - c, b = g.point(ci, cj + dj) - c;
+    const double la = norm(a), lb = norm(b);
+    // Signed as g12 is: along +xi and +eta.
+    const double cosine = la > 0 && lb > 0 ? di * dj * dot(a, b) / (la * lb) : 0.0;
+    return std::isfinite(cosine) ? cosine : 0.0;
+  };
+  const double s = double(i) / (g.ni - 1), t = double(j) / (g.nj - 1);
+  const int ie = g.ni - 1, je = g.nj - 1;
+  if (g.periodic_i || g.periodic_j) return 0.0;
+  return (1 - s) * (1 - t) * at(0, 0) + s * (1 - t) * at(ie, 0) + (1 - s) * t * at(0, je) +
+         s * t * at(ie, je);
+}
+
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate).
@@ -141,7 +161,8 @@ void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail
       const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
       cf.control_p[k] = clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
       cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
-      if (angle_error && g11 * g22 > 0) (*angle_error)[k] = std::fabs(g12) / std::sqrt(g11 * g22);
+      if (angle_error && g11 * g22 > 0)
+        (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
     }
 }
 
