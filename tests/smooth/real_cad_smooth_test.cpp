@@ -156,6 +156,15 @@ TEST_CASE("issue 16: poles of real CAD smooth with the defaults", "[smooth][data
   }
 }
 
+TEST_CASE("issue 16: a C0 knot line beside clustered cells (fuselage_bare face 5, tanh sides)",
+          "[smooth][data]") {
+  // |S_u| halves across the triple knot u = 1; with tanh sides (first = last = 1/50 of the mean
+  // edge of the arc-length TFI) the node beside the line sits 0.04 of a cell from it. Before (the
+  // controls holding the line): max skew 0.166 -> 0.782, min scaled Jacobian 0.966 -> 0.334.
+  const Model m("fuselage_bare.stp");
+  check_not_worse(m, 5, "41x31", "--dist tanh:first=5.28388,last=5.28388");
+}
+
 TEST_CASE("issue 16: the sample rocket's nose smooths with the defaults and all=orthogonal",
           "[smooth][data]") {
   sg::test::TempDir dir;

@@ -116,6 +116,7 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
 // bilinearly in index space from the four corners' angles between their sides (0 at a corner
 // whose angle is not defined): a Dirichlet corner keeps its angle whatever the controls, and a
 // TFI carries it inwards (fuselage_bare.stp face 5: 75 degrees at (40,30)).
+constexpr int kCornerReach = 12; // index steps
 double corner_cos(const io::Grid& g, int i, int j) {
   auto at = [&](int ci, int cj) {
     const int di = ci == 0 ? 1 : -1, dj = cj == 0 ? 1 : -1;
@@ -125,11 +126,11 @@ double corner_cos(const io::Grid& g, int i, int j) {
     const double cosine = la > 0 && lb > 0 ? di * dj * dot(a, b) / (la * lb) : 0.0;
     return std::isfinite(cosine) ? cosine : 0.0;
   };
-  const double s = double(i) / (g.ni - 1), t = double(j) / (g.nj - 1);
-  const int ie = g.ni - 1, je = g.nj - 1;
   if (g.periodic_i || g.periodic_j) return 0.0;
-  return (1 - s) * (1 - t) * at(0, 0) + s * (1 - t) * at(ie, 0) + (1 - s) * t * at(0, je) +
-         s * t * at(ie, je);
+  const int ie = g.ni - 1, je = g.nj - 1;
+  auto reach = [](int d) { return std::max(0.0, 1.0 - d / double(kCornerReach)); };
+  return reach(i) * reach(j) * at(0, 0) + reach(ie - i) * reach(j) * at(ie, 0) +
+         reach(i) * reach(je - j) * at(0, je) + reach(ie - i) * reach(je - j) * at(ie, je);
 }
 
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
