@@ -8,8 +8,9 @@
 // Modes (Khamayseh & Mastin 1996 §4):
 // - blend (the default): those of `initial` where the initial grid's lines cross at nearly right
 //   angles, those of `boundary` where they do not, blended node by node: weight w of `initial`
-//   1 where |cos| of the grid-line angle (g12 / sqrt(g11 g22)) is <= 0.1 (~6 deg off a right
-//   angle), 0 where it is >= 0.3 (~17 deg), linear in between, then two 1-2-1 passes of w in
+//   1 where |cos| of the grid-line angle (g12 / sqrt(g11 g22), less the angle the face's corners
+//   impose within 12 index steps of them) is <= 0.1 (~6 deg off a right angle), 0 where it is >=
+//   0.3 (~17 deg), linear in between, then two 1-2-1 passes of w in
 //   each direction. Keeps the spacing (clustering) and orthogonality of a good algebraic grid,
 //   and replaces what a poor parametrization put into a skewed one by the sides' distributions.
 //   Why, with the measurements: docs/method.md "Control functions: the default".
@@ -19,9 +20,10 @@
 //   + 2 g12 u_xieta - g11 u_etaeta; the same with v], so the initial grid solves the system; then
 //   P is smoothed along eta lines and Q along xi lines (passes of the 1-2-1 filter), which keeps
 //   the relative spacing of the initial grid on a smoother grid. |P|, |Q| are clamped to 2.
-//   Nodes whose stencil straddles a C0 knot line (knot_lines_of_continuity) are not smoothed
-//   and do not take part in their neighbours' smoothing: their controls hold what the pointwise
-//   Beltramians miss there.
+//   On a face with a pole, nodes whose stencil straddles a C0 knot line (knot_lines_of_continuity)
+//   are not smoothed and do not take part in their neighbours' smoothing: their controls hold
+//   what the pointwise operator misses there. Elsewhere the operator unfolds the C0 lines
+//   (surface_metric.h unfold_across_c0_lines) and their controls are smoothed like any other.
 // - boundary (Thomas & Middlecoff 1980): P from the arc-length distribution of the jmin and jmax
 //   sides (P = -s_xixi / s_xi), interpolated linearly in eta; Q likewise from imin/imax in xi.
 //   For grids whose initial cells have near-zero area (paper Fig. 4). A degenerate side gives no

@@ -30,7 +30,7 @@ struct NodeStencil {
 
 struct NodeResidual {
   double operator_u = 0, operator_v = 0; // N_u, N_v
-  double diagonal = 0;                   // 2 (g11 + g22) > 0
+  double diagonal = 0;                   // 2 (g11 + g22) (+ J^2 beltrami_stiffness) > 0
   double scale_u = 0, scale_v = 0;       // sums of |terms|
   double rounding_u = 0, rounding_v = 0; // the rounding level of operator_u, operator_v
   GridMetric metric;                     // g_ij and J at the node
@@ -60,6 +60,7 @@ inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric&
   const double c_v = g11 * (v_etaeta + control_q * v_eta), d_v = jj * m.beltrami_v;
   r.operator_u = a_u - b_u + c_u - d_u; // (3.20)
   r.operator_v = a_v - b_v + c_v - d_v; // (3.21)
+  // Beside a C0 knot line the node's Beltramians move with it (SurfaceMetric::beltrami_stiffness).
   r.diagonal = 2.0 * (g11 + g22) + jj * m.beltrami_stiffness;
   r.scale_u = std::fabs(a_u) + std::fabs(b_u) + std::fabs(c_u) + std::fabs(d_u);
   r.scale_v = std::fabs(a_v) + std::fabs(b_v) + std::fabs(c_v) + std::fabs(d_v);
@@ -74,8 +75,9 @@ inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric&
   for (int k = 0; k < 9; ++k) du_max = std::fabs(du[k]) > du_max ? std::fabs(du[k]) : du_max;
   for (int k = 0; k < 9; ++k) dv_max = std::fabs(dv[k]) > dv_max ? std::fabs(dv[k]) : dv_max;
   const double eps = 2.220446049250313e-16, coef = 4.0 * (g11 + g22 + std::fabs(g12));
-  r.rounding_u = eps * (r.scale_u + coef * du_max + 0.5 * r.diagonal * std::fabs(s.u[4]));
-  r.rounding_v = eps * (r.scale_v + coef * dv_max + 0.5 * r.diagonal * std::fabs(s.v[4]));
+  const double plain = 2.0 * (g11 + g22);
+  r.rounding_u = eps * (r.scale_u + coef * du_max + 0.5 * plain * std::fabs(s.u[4]));
+  r.rounding_v = eps * (r.scale_v + coef * dv_max + 0.5 * plain * std::fabs(s.v[4]));
   return r;
 }
 

@@ -124,9 +124,10 @@ inline std::vector<double> c1_knots(const std::vector<double>& knots, int degree
 /// else v), sampled at 9 points along it: a knot of multiplicity = degree is C1 on a rational
 /// circle (equal weights either side) but only C0 where the parametric speed jumps
 /// (fuselage_bare.stp faces 1-4: |S_u| halves across u = 2). The correction of
-/// surface_metric_in_cell is for jumps of the second derivatives; across a C0 line the
-/// Beltramians hold a line of delta functions that it does not represent, and it made the
-/// solver diverge there (residual x1e4, then a fold of the row beside the line).
+/// surface_metric_in_cell's C1 correction is for jumps of the second derivatives; across a C0
+/// line the Beltramians hold a line of delta functions that it does not represent, and alone it
+/// made the solver diverge there (residual x1e4, then a fold of the row beside the line). C0 lines
+/// are unfolded first (unfold_across_c0_lines) and then take the same correction.
 inline bool first_derivatives_continuous(const nurbs::BSplineSurface& s, double line, bool along_u,
                                          double lo, double hi) {
   const double eps = 1e-9 * std::max(1.0, std::fabs(line));
@@ -165,7 +166,7 @@ inline KnotLines knot_lines_of_continuity(const nurbs::BSplineSurface& s, double
 
 inline KnotLines c1_knot_lines(const nurbs::BSplineSurface& s, double u_min, double u_max,
                                double v_min, double v_max, bool seam_u, bool seam_v) {
-  // C0 lines keep the pointwise Beltramians (see first_derivatives_continuous).
+  // C0 lines are not here: they are unfolded first and passed separately (surface_metric_in_cell).
   KnotLines k = knot_lines_of_continuity(s, u_min, u_max, v_min, v_max, false);
   if (seam_u) k.u.push_back(u_min), k.u.push_back(u_max);
   if (seam_v) k.v.push_back(v_min), k.v.push_back(v_max);
@@ -204,7 +205,11 @@ inline bool c0_unfolding(const nurbs::SurfaceDerivatives& near_d,
 /// stencil straddles (see the top of this file). u9, v9: the node's 3x3 stencil stored [a + 3 b]
 /// (elliptic_residual.h's NodeStencil layout), absolute or relative to the centre (only
 /// differences from index 4 are used). `eval(u, v)` returns the surface derivatives at any
-/// parameter (wrapping seams as the caller's sampler does).
+/// parameter (wrapping seams as the caller's sampler does). c0: C0 lines (with the stencil
+/// already unfolded across them): the far side's Beltramians are converted to the node's side's
+/// parameters, and the rate at which the share grows as the node moves towards the line goes to
+/// beltrami_stiffness (the lagged Beltramians leave it out of the Newton step: fuselage_bare face
+/// 5 with t200 tanh sides diverged under SOR's omega 1.85 without it, converged with omega 1.5).
 template <class Eval>
 SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double u, double v,
                                      const double* u9, const double* v9, const KnotLines& knots,
