@@ -116,7 +116,7 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
 // bilinearly in index space from the four corners' angles between their sides (0 at a corner
 // whose angle is not defined): a Dirichlet corner keeps its angle whatever the controls, and a
 // TFI carries it inwards (fuselage_bare.stp face 5: 75 degrees at (40,30)).
-constexpr int kCornerReach = 12; // index steps
+constexpr int kCornerReach = 16; // index steps
 double corner_cos(const io::Grid& g, int i, int j) {
   auto at = [&](int ci, int cj) {
     const int di = ci == 0 ? 1 : -1, dj = cj == 0 ? 1 : -1;
