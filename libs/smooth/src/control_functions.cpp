@@ -112,6 +112,27 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
     }
 }
 
+// The cosine of the angle between the grid lines that the face's corners impose, interpolated
+// bilinearly in index space from the four corners' angles between their sides (0 at a corner
+// whose angle is not defined): a Dirichlet corner keeps its angle whatever the controls, and a
+// TFI carries it inwards (fuselage_bare.stp face 5: 75 degrees at (40,30)).
+constexpr int kCornerReach = 16; // index steps
+double corner_cos(const io::Grid& g, int i, int j) {
+  auto at = [&](int ci, int cj) {
+    const int di = ci == 0 ? 1 : -1, dj = cj == 0 ? 1 : -1;
+    const Vec3 c = g.point(ci, cj), a = g.point(ci + di, cj) - c, b = g.point(ci, cj + dj) - c;
+    const double la = norm(a), lb = norm(b);
+    // Signed as g12 is: along +xi and +eta.
+    const double cosine = la > 0 && lb > 0 ? di * dj * dot(a, b) / (la * lb) : 0.0;
+    return std::isfinite(cosine) ? cosine : 0.0;
+  };
+  if (g.periodic_i || g.periodic_j) return 0.0;
+  const int ie = g.ni - 1, je = g.nj - 1;
+  auto reach = [](int d) { return std::max(0.0, 1.0 - d / double(kCornerReach)); };
+  return reach(i) * reach(j) * at(0, 0) + reach(ie - i) * reach(j) * at(ie, 0) +
+         reach(i) * reach(je - j) * at(0, je) + reach(ie - i) * reach(je - j) * at(ie, je);
+}
+
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate).
@@ -129,6 +150,7 @@ void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail
       NodeStencil s;
       level.gather(i, j, s);
       nurbs::SpanHint hint;
+      sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
       const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
       if (!(m.surface_jacobian > 0)) continue;
       // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
@@ -140,7 +162,8 @@ void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail
       const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
       cf.control_p[k] = clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
       cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
-      if (angle_error && g11 * g22 > 0) (*angle_error)[k] = std::fabs(g12) / std::sqrt(g11 * g22);
+      if (angle_error && g11 * g22 > 0)
+        (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
     }
 }
 
@@ -215,7 +238,12 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     initial_controls(patch, grid, level, average_beltramians, cf,
                      mode == ControlMode::blend ? &angle_error : nullptr);
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
-    const std::vector<std::uint8_t> held = beside_c0_lines(patch, level);
+    // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the
+    // controls there are the spacing like anywhere else; where it does not (a face with a pole),
+    // the controls beside the lines hold them and are not smoothed.
+    const bool unfolded = !detail::make_sampler(patch, level).c0_lines.empty();
+    const std::vector<std::uint8_t> held =
+        unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, level);
     for (int pass = 0; pass < smoothing_passes; ++pass) {
       smooth_pass(level, cf.control_p, false, held);
       smooth_pass(level, cf.control_q, true, held);
