@@ -16,6 +16,13 @@ TEST_CASE("parse_boundary_conditions: sides, all, spacing, errors", "[smooth]") 
   CHECK_THROWS_AS(parse_boundary_conditions("imid=dirichlet"), sg::Error);
   CHECK_THROWS_WITH(parse_boundary_conditions("shared=floating"),
                     Catch::Contains("shared with another block are held"));
+  std::string text = "all=orthogonal,shared=floating,imin=dirichlet";
+  CHECK(take_shared_floating(text));
+  CHECK(text == "all=orthogonal,imin=dirichlet");
+  CHECK_FALSE(take_shared_floating(text));
+  CHECK(text == "all=orthogonal,imin=dirichlet");
+  CHECK_THROWS_WITH(parse_boundary_conditions("shared=orthogonal"),
+                    Catch::Contains("shared=floating and --blocks"));
   CHECK_THROWS_AS(parse_boundary_conditions("imin=sliding"), sg::Error);
   CHECK_THROWS_AS(parse_boundary_conditions("imin=dirichlet-orthogonal:"), sg::Error);
   CHECK_THROWS_AS(parse_boundary_conditions("imin=dirichlet-orthogonal:-1"), sg::Error);

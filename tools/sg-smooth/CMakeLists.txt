@@ -1,1 +1,1 @@
-sg_tool(sg-smooth SOURCES main.cpp DEPS sg::smooth sg::io)
+sg_tool(sg-smooth SOURCES main.cpp model_run.cpp DEPS sg::smooth sg::io)

@@ -10,6 +10,8 @@
 #include "surfgrid/io/patch.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include "model_run.h"
+
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -17,11 +19,11 @@
 
 namespace {
 
-sg::smooth::EllipticOptions options_from(const sg::po::variables_map& vm) {
+sg::smooth::EllipticOptions options_from(const sg::po::variables_map& vm, const std::string& bc) {
   sg::smooth::EllipticOptions opt;
   opt.control = sg::smooth::parse_control_mode(vm["control"].as<std::string>());
   opt.control_weight = vm["control-weight"].as<double>();
-  opt.boundary = sg::smooth::parse_boundary_conditions(vm["bc"].as<std::string>());
+  opt.boundary = sg::smooth::parse_boundary_conditions(bc);
   opt.tolerance = vm["tolerance"].as<double>();
   opt.max_iterations = vm["max-iterations"].as<int>();
   opt.solver = sg::smooth::parse_solver_kind(vm["solver"].as<std::string>());
@@ -64,34 +66,35 @@ void print_summary(const sg::io::Grid& grid, const sg::io::Patch& patch,
                seconds, result.fold.describe().c_str());
 }
 
-// A result that is not ok() is exit 4 with the reason: the fold, or what the solver did.
-void refuse_failed(const sg::smooth::EllipticResult& result, const std::string& grid_path,
-                   double tolerance, bool keep_failed) {
-  const std::string kept = keep_failed ? "; written anyway (--keep-failed)" : "; no output written";
-  const std::string where = "iteration " + std::to_string(result.iterations);
-  if (result.fold.folded && result.fold.jacobian == "not_finite")
-    sg::throw_numerical(grid_path, where, "numerical failure: " + result.fold.describe() + kept);
-  if (result.fold.folded) sg::throw_numerical(grid_path, where, result.fold.describe() + kept);
-  if (result.stop == sg::smooth::StopReason::diverged)
-    sg::throw_numerical(grid_path, where,
-                        "the solver diverged (relative residual " +
-                            std::to_string(result.relative_residual) + " of the initial residual)" +
-                            kept);
-  if (result.stop != sg::smooth::StopReason::converged) {
-    char text[300];
-    std::snprintf(text, sizeof text,
-                  "not converged: %s after %d iterations at relative residual %.3e "
-                  "(tolerance %.1e)",
-                  sg::smooth::stop_reason_name(result.stop), result.iterations,
-                  result.relative_residual, tolerance);
-    if (result.iterations_needed > 0) {
-      const size_t used = std::strlen(text);
-      std::snprintf(text + used, sizeof text - used,
-                    "; at the rate of its last sweeps it needed ~%.2g more, beyond the cap",
-                    result.iterations_needed);
-    }
-    sg::throw_numerical(grid_path, where, text + kept);
-  }
+// sg-smooth --blocks MODEL.blocks.json GRIDS... -o OUTDIR (model_run.h).
+ModelRun model_run_of(const sg::po::variables_map& vm, const sg::smooth::EllipticOptions& opt,
+                      bool floating) {
+  if (vm.count("history")) sg::throw_usage("--history is for one grid, not with --blocks");
+  ModelRun run;
+  run.patch_path = vm["patches"].as<std::string>();
+  run.blocks_path = vm["blocks"].as<std::string>();
+  run.out_dir = vm["output"].as<std::string>();
+  run.grid_paths = vm["grid"].as<std::vector<std::string>>();
+  run.options = opt;
+  run.floating = floating;
+  run.verbose = vm.count("verbose") > 0;
+  run.keep_failed = vm.count("keep-failed") > 0;
+  run.move_tolerance = vm["move-tolerance"].as<double>();
+  run.max_outer = vm["max-outer"].as<int>();
+  if (!(run.move_tolerance > 0) || run.max_outer < 1)
+    sg::throw_usage("--move-tolerance must be > 0 and --max-outer >= 1");
+  return run;
+}
+
+// Without --blocks: exactly one grid, and no floating shared sides.
+std::string one_grid(const sg::po::variables_map& vm, bool floating) {
+  if (floating)
+    sg::throw_usage("--bc shared=floating needs --blocks MODEL.blocks.json and the grids of the "
+                    "blocks on the shared edges, smoothed in one run");
+  const auto grids = vm["grid"].as<std::vector<std::string>>();
+  if (grids.size() != 1)
+    sg::throw_usage("one grid, or --blocks MODEL.blocks.json with several grids of a model");
+  return grids[0];
 }
 
 } // namespace
@@ -99,7 +102,9 @@ void refuse_failed(const sg::smooth::EllipticResult& result, const std::string& 
 int main(int argc, char** argv) {
   sg::ToolInfo info;
   info.name = "sg-smooth";
-  info.usage = "sg-smooth PATCHES.nurbs.json GRID.sgrid -o OUT.sgrid [options]";
+  info.usage = "sg-smooth PATCHES.nurbs.json GRID.sgrid -o OUT.sgrid [options]\n"
+               "       sg-smooth PATCHES.nurbs.json --blocks MODEL.blocks.json GRIDS... -o OUTDIR "
+               "[--bc shared=floating] [options]";
   info.description =
       "Smooths a structured surface grid with the elliptic system of Khamayseh & Mastin (1996),\n"
       "Eqs. (3.20)-(3.21), solved for the parameters (u,v) so that the nodes stay on the NURBS\n"
@@ -110,6 +115,8 @@ int main(int argc, char** argv) {
       "  sg-smooth model.nurbs.json f3.tfi.sgrid -o f3.ell.sgrid --bc all=orthogonal\n"
       "  sg-smooth m.nurbs.json g.sgrid -o h.sgrid --control initial --bc "
       "jmin=dirichlet-orthogonal:0.01\n"
+      "  sg-smooth m.nurbs.json --blocks m.blocks.json grids/*.tfi.sgrid -o ell --bc "
+      "shared=floating\n"
       "Exit code 4 (and no output unless --keep-failed) if the solver diverges, does not\n"
       "converge (a stall within 10x of the tolerance or at the rounding floor counts as\n"
       "converged) or the grid folds.";
@@ -118,10 +125,20 @@ int main(int argc, char** argv) {
       [](sg::ToolOptions& t) {
         t.options.add_options()("patches", sg::po::value<std::string>()->required(),
                                 "patch file (.nurbs.json)")(
-            "grid", sg::po::value<std::string>()->required(), "initial grid (.sgrid)")(
+            "grid", sg::po::value<std::vector<std::string>>()->required()->multitoken(),
+            "initial grid (.sgrid); with --blocks: every grid of the run")(
             "output,o", sg::po::value<std::string>()->required(),
-            "output grid (.sgrid)")("control", sg::po::value<std::string>()->default_value("blend"),
-                                    "control functions: blend | none | initial | boundary")(
+            "output grid (.sgrid); with --blocks: the directory of the outputs")(
+            "blocks", sg::po::value<std::string>(),
+            "the model's blocks file: smooth all the grids given, blocks of it, in one run "
+            "(--bc shared=floating: shared CAD edges' nodes move along the edge)")(
+            "move-tolerance", sg::po::value<double>()->default_value(1e-6),
+            "--bc shared=floating: stop when the edge nodes move less than this times the "
+            "local edge spacing")(
+            "max-outer", sg::po::value<int>()->default_value(200),
+            "--bc shared=floating: at most this many outer iterations (exit 4 beyond)")(
+            "control", sg::po::value<std::string>()->default_value("blend"),
+            "control functions: blend | none | initial | boundary")(
             "control-weight", sg::po::value<double>()->default_value(1.0),
             "multiply the control functions by this weight in [0,1]")(
             "bc", sg::po::value<std::string>()->default_value(""),
@@ -144,15 +161,20 @@ int main(int argc, char** argv) {
             "(iteration,relative_residual,rounding_floor,seconds)")(
             "keep-failed", "write the output even if the grid folded or the solver diverged")(
             "verbose,v", "print a summary on stderr");
-        t.positional.add("patches", 1).add("grid", 1);
+        t.positional.add("patches", 1).add("grid", -1);
       },
       [](const sg::po::variables_map& vm) {
         const std::string patch_path = vm["patches"].as<std::string>();
-        const std::string grid_path = vm["grid"].as<std::string>();
         const std::string out_path = vm["output"].as<std::string>();
         const bool verbose = vm.count("verbose") > 0;
-
-        sg::smooth::EllipticOptions opt = options_from(vm);
+        std::string bc = vm["bc"].as<std::string>();
+        const bool floating = sg::smooth::take_shared_floating(bc);
+        sg::smooth::EllipticOptions opt = options_from(vm, bc);
+        if (vm.count("blocks")) {
+          run_model(model_run_of(vm, opt, floating));
+          return 0;
+        }
+        const std::string grid_path = one_grid(vm, floating);
         const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
         const sg::io::Grid grid = sg::io::read_grid(grid_path);
         const sg::io::Patch* patch = &sg::io::patch_of_grid(patches, grid, grid_path, patch_path);
@@ -202,7 +224,9 @@ int main(int argc, char** argv) {
           result.grid.patch_hash = sg::io::patch_hash(*patch);
           sg::io::write_grid(result.grid, out_path);
         }
-        refuse_failed(result, grid_path, opt.tolerance, vm.count("keep-failed") > 0);
+        refuse_failed(result, grid_path, opt.tolerance,
+                      vm.count("keep-failed") ? "; written anyway (--keep-failed)"
+                                              : "; no output written");
         return 0;
       });
 }

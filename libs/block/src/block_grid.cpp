@@ -1,4 +1,5 @@
 #include "surfgrid/block/block_grid.h"
+#include "surfgrid/block/edge_node.h"
 
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/distribution_grid.h"
@@ -64,14 +65,12 @@ SideNodes edge_side(const io::PatchFile& patches, const io::BlocksFile& blocks,
     const Vec3 end = blocks.find_vertex(be->end_vertex)->point;
     for (int k = g.from + (q > 0 ? step : 0); k != g.to + step; k += step) {
       const double t = be->t[size_t(k)];
-      const Vec3 uv = nurbs::curve_point(use.pcurve, edge_to_pcurve(*e, use, t));
+      const Vec3 uv = edge_node_uv(*e, use, t);
       out.uv.push_back({uv.x, uv.y});
-      if (e->degenerate || !e->curve)
-        out.xyz.push_back(start);
-      else
-        out.xyz.push_back(k == 0             ? start
-                          : k == be->cells() ? end
-                                             : nurbs::curve_point(*e->curve, t));
+      out.xyz.push_back(e->degenerate || !e->curve ? start
+                        : k == 0                   ? start
+                        : k == be->cells()         ? end
+                                                   : edge_node_point(*e, t, start));
     }
     out.side.segments.push_back({g.loop, g.use, edge_to_pcurve(*e, use, be->t[size_t(g.from)]),
                                  edge_to_pcurve(*e, use, be->t[size_t(g.to)])});

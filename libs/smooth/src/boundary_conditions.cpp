@@ -21,8 +21,8 @@ BoundaryConditions parse_boundary_conditions(const std::string& text) {
     const std::string side = item.substr(0, eq), kind = item.substr(eq + 1);
     if (side == "shared")
       throw_usage("--bc: '" + item +
-                  "': sides shared with another block are held (their nodes are the CAD edge's); "
-                  "moving them along the edge in one solve of every block on it is not available");
+                  "': sides shared with another block are held, or float along their CAD edge "
+                  "with shared=floating and --blocks MODEL.blocks.json and every block's grid");
     SideBoundary b;
     if (kind == "dirichlet") {
       b.condition = SideCondition::dirichlet;
@@ -69,6 +69,19 @@ std::vector<io::Side> hold_shared_sides(const io::Grid& grid, BoundaryConditions
       held.push_back(io::Side(s));
     }
   return held;
+}
+
+bool take_shared_floating(std::string& text) {
+  std::stringstream items(text);
+  std::string item, rest;
+  bool found = false;
+  while (std::getline(items, item, ','))
+    if (item == "shared=floating")
+      found = true;
+    else
+      rest += (rest.empty() ? "" : ",") + item;
+  text = rest;
+  return found;
 }
 
 void keep_shared_nodes(const io::Grid& input, io::Grid& output) {

@@ -13,6 +13,9 @@
 // hold_shared_sides: a side with nodes shared with another block (io::GridSide::shared, from
 // sg-tfi --blocks) must keep them, or the model opens: an orthogonal (sliding) condition there
 // becomes dirichlet (dirichlet_orthogonal already keeps its nodes); returns the sides changed.
+// take_shared_floating: removes every "shared=floating" item from a --bc text and says whether
+// there was one (sg-smooth --blocks, smooth/model_smooth.h); any other shared=KIND is refused by
+// parse_boundary_conditions.
 // keep_shared_nodes: copies the input's u, v, x, y, z of every shared node into the output, so
 // those nodes stay the CAD edge's points to the bit, whatever the solver evaluated there.
 #pragma once
@@ -38,6 +41,7 @@ using BoundaryConditions = std::array<SideBoundary, 4>; // indexed by io::Side
 BoundaryConditions parse_boundary_conditions(const std::string& text);
 
 std::vector<io::Side> hold_shared_sides(const io::Grid& grid, BoundaryConditions& conditions);
+bool take_shared_floating(std::string& text);
 void keep_shared_nodes(const io::Grid& input, io::Grid& output);
 
 } // namespace sg::smooth

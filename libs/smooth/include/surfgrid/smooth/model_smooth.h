@@ -1,0 +1,57 @@
+// smooth_model: every block of a model smoothed in one run, the nodes of a CAD edge shared by two
+// blocks of the run floating along the edge (sg-smooth --blocks ... --bc shared=floating;
+// docs/method.md "Floating shared edges").
+//
+// Each floating node is one unknown, its edge parameter t, fixed by one equation coupling both
+// blocks: the tangential component (along the edge's tangent C'(t)) of x_A1 + x_B1 - 2 C(t)
+// vanishes, x_A1, x_B1 its interior neighbours in the two blocks: the second difference of the
+// grid line crossing the edge, so that line is smooth there and meets a smooth junction at the
+// paper's right angle (Fig. 3). Outer iteration: (1) every block smoothed by elliptic_smooth with
+// its shared sides held; (2) every floating node moved by one Newton step of its equation, at
+// most 0.4 of the way to its edge neighbours (the node order on the edge is kept); repeated until
+// the largest move is below move_tolerance times the local edge spacing; the result is the last
+// (1). A moved node's x, y, z is C(t) (block::edge_node_point, the same bits in both grids) and
+// each grid's (u, v) its own edge use's pcurve there. Held: an edge's end vertices, nodes at a
+// block's corner, a periodic seam (a block with itself), collapsed sides, cuts of submapping
+// inside a face, and edges one of whose blocks is not in the run (`held` says which).
+// In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids.
+// Out: ModelSmoothResult (below). A block whose solve fails (not converged, folded) stops the
+//      run: `failed` is its index, `solves[failed]` says why. Errors: those of elliptic_smooth.
+#pragma once
+
+#include "surfgrid/io/blocks.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/smooth/elliptic_smooth.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sg::smooth {
+
+struct ModelSmoothOptions {
+  EllipticOptions elliptic;     // for every block; shared sides are held in each solve
+  bool floating = true;         // false: every shared node held (sg-smooth --blocks alone)
+  double move_tolerance = 1e-6; // largest move over the local edge spacing to stop at
+  int max_outer = 200;          // outer iterations at most
+  std::function<void(int outer, double max_move)> on_outer; // after each move (-v)
+};
+
+struct ModelSmoothResult {
+  std::vector<io::Grid> grids;        // in input order
+  std::vector<EllipticResult> solves; // the last solve of each block (empty grid: none needed)
+  int outer_iterations = 0;
+  double max_move = 0; // the last move / local spacing
+  bool moves_converged = false;
+  int floating_nodes = 0;
+  std::vector<std::string> held; // one sentence per shared edge held
+  int failed = -1;               // the block whose solve failed, -1: none
+  bool ok() const { return failed < 0 && moves_converged; }
+};
+
+ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFile& blocks,
+                               const std::vector<const io::Block*>& block_of_grid,
+                               std::vector<io::Grid> grids, const ModelSmoothOptions& options);
+
+} // namespace sg::smooth

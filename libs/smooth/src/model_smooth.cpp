@@ -1,0 +1,187 @@
+#include "surfgrid/smooth/model_smooth.h"
+
+#include "surfgrid/block/edge_node.h"
+#include "surfgrid/io/block_grids.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <utility>
+
+namespace sg::smooth {
+
+namespace {
+
+struct Holder {
+  int grid = 0;
+  int node = 0, inward = 0; // grid indices of the node and of its interior neighbour
+  const io::EdgeUse* use = nullptr;
+};
+
+struct FloatingNode {
+  const io::Edge* edge = nullptr;
+  std::vector<double>* t = nullptr; // the edge's current node parameters
+  int k = 0;                        // node index on the edge
+  Vec3 start;                       // the edge's start vertex (degenerate edges: never floating)
+  std::vector<Holder> holders;
+};
+
+using NodeKey = std::pair<int, int>; // edge id, node index on it
+
+// Where each edge node interior to a block side and to its CAD edge sits in the run's grids.
+void collect_holders(const io::PatchFile& patches, const io::BlocksFile& blocks,
+                     const std::vector<const io::Block*>& block_of_grid,
+                     const std::vector<io::Grid>& grids, std::map<NodeKey, FloatingNode>& nodes) {
+  for (size_t g = 0; g < grids.size(); ++g) {
+    const io::Block& b = *block_of_grid[g];
+    const io::Patch* patch = patches.find_patch(b.patch);
+    if (!patch) continue;
+    for (int s = 0; s < 4; ++s) {
+      const io::BlockSide& side = b.sides[size_t(s)];
+      if (side.kind != io::BlockSideKind::edges) continue;
+      const int count = io::side_nodes(grids[g], io::Side(s));
+      const std::array<int, 2> in = io::side_inward(io::Side(s));
+      int c = 0;
+      for (size_t q = 0; q < side.segments.size(); ++q) {
+        const io::BlockSegment& seg = side.segments[q];
+        const int step = seg.to > seg.from ? 1 : -1;
+        const io::BlockEdge* be = blocks.find_edge(seg.edge);
+        const io::Edge* e = patches.find_edge(seg.edge);
+        for (int k = seg.from + (q > 0 ? step : 0); k != seg.to + step; k += step, ++c) {
+          if (seg.loop < 0 || !be || !e || be->cut || e->degenerate || !e->curve) continue;
+          if (k <= 0 || k >= be->cells() || c <= 0 || c >= count - 1) continue;
+          const std::array<int, 2> ij = io::side_node(grids[g], io::Side(s), c);
+          FloatingNode& n = nodes[{seg.edge, k}];
+          n.edge = e, n.k = k, n.start = blocks.find_vertex(be->start_vertex)->point;
+          n.holders.push_back({int(g), grids[g].index(ij[0], ij[1]),
+                               grids[g].index(ij[0] + in[0], ij[1] + in[1]),
+                               &patch->loops[size_t(seg.loop)].edges[size_t(seg.use)]});
+        }
+      }
+    }
+  }
+}
+
+// The shared edges that stay held, one sentence each: a block outside the run, a cut.
+std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set<int>& in_run) {
+  std::vector<std::string> held;
+  for (const io::BlockInterface& f : blocks.interfaces) {
+    const bool a = in_run.count(f.block) > 0, b = in_run.count(f.donor) > 0;
+    const io::BlockEdge* be = blocks.find_edge(f.edge);
+    const std::string edge = "edge " + std::to_string(f.edge);
+    if (a != b)
+      held.push_back(edge + " is shared with block " + std::to_string(a ? f.donor : f.block) +
+                     ", which is not in the run: held");
+    else if (a && be && be->cut)
+      held.push_back(edge + " is a cut inside patch " + std::to_string(be->cut_patch) +
+                     " (not a CAD edge): held");
+  }
+  return held;
+}
+
+Vec3 point_of(const io::Grid& g, int n) {
+  return {g.x[size_t(n)], g.y[size_t(n)], g.z[size_t(n)]};
+}
+
+// One Newton step of every floating node (Jacobi: all from the same grids), then the nodes put
+// into both grids. Returns the largest move over the local edge spacing.
+double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io::Grid>& grids) {
+  std::vector<double> next(floating.size());
+  double largest = 0;
+  for (size_t f = 0; f < floating.size(); ++f) {
+    const FloatingNode& n = *floating[f];
+    const std::vector<double>& t = *n.t;
+    const double tk = t[size_t(n.k)], lo = t[size_t(n.k - 1)], hi = t[size_t(n.k + 1)];
+    const Vec3 c = block::edge_node_point(*n.edge, tk, n.start);
+    const Vec3 d = block::edge_node_tangent(*n.edge, tk);
+    Vec3 across = -2.0 * c;
+    for (const Holder& h : n.holders) across = across + point_of(grids[size_t(h.grid)], h.inward);
+    // F(t) = C'.(x_A1 + x_B1 - 2 C), dF/dt ~ -2 |C'|^2 (the neighbours held in the step).
+    double dt = dot(d, across) / (2.0 * dot(d, d));
+    dt = std::clamp(dt, -0.4 * (tk - lo), 0.4 * (hi - tk));
+    next[f] = tk + dt;
+    const double spacing = std::min(tk - lo, hi - tk);
+    largest = std::max(largest, std::abs(dt) / spacing);
+  }
+  for (size_t f = 0; f < floating.size(); ++f) {
+    FloatingNode& n = *floating[f];
+    (*n.t)[size_t(n.k)] = next[f];
+    const Vec3 p = block::edge_node_point(*n.edge, next[f], n.start);
+    for (const Holder& h : n.holders) {
+      io::Grid& g = grids[size_t(h.grid)];
+      const Vec3 uv = block::edge_node_uv(*n.edge, *h.use, next[f]);
+      g.u[size_t(h.node)] = uv.x, g.v[size_t(h.node)] = uv.y;
+      g.x[size_t(h.node)] = p.x, g.y[size_t(h.node)] = p.y, g.z[size_t(h.node)] = p.z;
+    }
+  }
+  return largest;
+}
+
+// (1) of the outer iteration: every block by itself, its shared sides held. False on a failure.
+bool smooth_blocks(const io::PatchFile& patches, const std::vector<const io::Block*>& block_of_grid,
+                   const EllipticOptions& elliptic, ModelSmoothResult& out) {
+  for (size_t g = 0; g < out.grids.size(); ++g) {
+    io::Grid& grid = out.grids[g];
+    if (grid.ni < 3 || grid.nj < 3) continue; // no interior node
+    EllipticOptions opt = elliptic;
+    hold_shared_sides(grid, opt.boundary);
+    EllipticResult r = elliptic_smooth(*patches.find_patch(block_of_grid[g]->patch), grid, opt);
+    keep_shared_nodes(grid, r.grid);
+    const bool ok = r.ok();
+    grid = r.grid;
+    out.solves[g] = std::move(r);
+    if (!ok) {
+      out.failed = int(g);
+      return false;
+    }
+  }
+  return true;
+}
+
+} // namespace
+
+ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFile& blocks,
+                               const std::vector<const io::Block*>& block_of_grid,
+                               std::vector<io::Grid> grids, const ModelSmoothOptions& options) {
+  ModelSmoothResult out;
+  std::set<int> in_run;
+  for (const io::Block* b : block_of_grid) in_run.insert(b->id);
+  out.held = held_edges(blocks, in_run);
+
+  std::map<NodeKey, FloatingNode> nodes;
+  collect_holders(patches, blocks, block_of_grid, grids, nodes);
+  std::map<int, std::vector<double>> edge_t; // the floating edges' current node parameters
+  std::vector<FloatingNode*> floating;
+  for (auto& [key, n] : nodes) {
+    // One node of two different blocks: a seam (one block twice) or a T (three) stays held.
+    if (!options.floating || n.holders.size() != 2 || n.holders[0].grid == n.holders[1].grid)
+      continue;
+    if (!edge_t.count(key.first)) edge_t[key.first] = blocks.find_edge(key.first)->t;
+    n.t = &edge_t[key.first];
+    floating.push_back(&n);
+  }
+  out.floating_nodes = int(floating.size());
+  out.grids = std::move(grids);
+  out.solves.resize(out.grids.size());
+
+  double last_move = 0;
+  for (int outer = 1; outer <= options.max_outer; ++outer) {
+    out.outer_iterations = outer;
+    if (!smooth_blocks(patches, block_of_grid, options.elliptic, out)) return out;
+    if (outer > 1 && last_move < options.move_tolerance) {
+      out.moves_converged = true;
+      break;
+    }
+    if (floating.empty()) {
+      out.moves_converged = true;
+      break;
+    }
+    last_move = move_floating_nodes(floating, out.grids);
+    out.max_move = last_move;
+    if (options.on_outer) options.on_outer(outer, last_move);
+  }
+  return out;
+}
+
+} // namespace sg::smooth
