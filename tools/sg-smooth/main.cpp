@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
             "blocks", sg::po::value<std::string>(),
             "the model's blocks file: smooth all the grids given, blocks of it, in one run "
             "(--bc shared=floating: shared CAD edges' nodes move along the edge)")(
-            "move-tolerance", sg::po::value<double>()->default_value(1e-6),
+            "move-tolerance", sg::po::value<double>()->default_value(1e-5),
             "--bc shared=floating: stop when the edge nodes move less than this times the "
             "local edge spacing")(
             "max-outer", sg::po::value<int>()->default_value(200),

@@ -38,12 +38,13 @@ void print_model_summary(const ModelRun& run, const sg::smooth::ModelSmoothResul
   }
   std::fprintf(stderr,
                "sg-smooth: %zu blocks, %d floating edge nodes: %s after %d outer iterations, "
-               "largest last move %.3e of the local spacing, %.3f s\n",
+               "largest last move %.3e of the local spacing, %.3f s; junction angles off 90 "
+               "deg by at most %.3f (input) -> %.3f\n",
                r.grids.size(), r.floating_nodes,
                r.ok()          ? "converged"
                : r.failed >= 0 ? "a block failed"
                                : "not converged",
-               r.outer_iterations, r.max_move, seconds);
+               r.outer_iterations, r.max_move, seconds, r.junction_before, r.junction_after);
 }
 
 } // namespace

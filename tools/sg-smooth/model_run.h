@@ -13,7 +13,7 @@ struct ModelRun {
   std::vector<std::string> grid_paths;
   sg::smooth::EllipticOptions options;
   bool floating = false, verbose = false, keep_failed = false;
-  double move_tolerance = 1e-6;
+  double move_tolerance = 1e-5;
   int max_outer = 200;
 };
 

@@ -253,7 +253,9 @@ void Solver::setup() {
       cond[s] = opt_.boundary[s].condition;
   }
   const bool averaged = opt_.average_beltramians;
-  const ControlFunctions cf = control_functions(patch_, grid_, opt_.control, opt_.control_weight,
+  const ControlFunctions cf =
+      !opt_.given_p.empty() ? ControlFunctions{opt_.given_p, opt_.given_q}
+                            : control_functions(patch_, grid_, opt_.control, opt_.control_weight,
                                                 opt_.control_smoothing_passes, averaged);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;

@@ -13,9 +13,15 @@ namespace sg::smooth {
 
 namespace {
 
+// The Newton step times this: the interior neighbours follow a moved node by about half its move
+// in the next solves (measured on the rocket with a tanh circle: 1 needs ~220 outer iterations,
+// 1.5 ~130, 2 ~115, 2.5 and 3 diverge).
+constexpr double over_relaxation = 1.5;
+
 struct Holder {
   int grid = 0;
-  int node = 0, inward = 0; // grid indices of the node and of its interior neighbour
+  int node = 0, inward = 0;  // grid indices of the node and of its interior neighbour
+  int before = 0, after = 0; // grid indices of its neighbours along the side
   const io::EdgeUse* use = nullptr;
 };
 
@@ -52,10 +58,13 @@ void collect_holders(const io::PatchFile& patches, const io::BlocksFile& blocks,
           if (seg.loop < 0 || !be || !e || be->cut || e->degenerate || !e->curve) continue;
           if (k <= 0 || k >= be->cells() || c <= 0 || c >= count - 1) continue;
           const std::array<int, 2> ij = io::side_node(grids[g], io::Side(s), c);
+          const std::array<int, 2> p = io::side_node(grids[g], io::Side(s), c - 1);
+          const std::array<int, 2> q = io::side_node(grids[g], io::Side(s), c + 1);
           FloatingNode& n = nodes[{seg.edge, k}];
           n.edge = e, n.k = k, n.start = blocks.find_vertex(be->start_vertex)->point;
           n.holders.push_back({int(g), grids[g].index(ij[0], ij[1]),
                                grids[g].index(ij[0] + in[0], ij[1] + in[1]),
+                               grids[g].index(p[0], p[1]), grids[g].index(q[0], q[1]),
                                &patch->loops[size_t(seg.loop)].edges[size_t(seg.use)]});
         }
       }
@@ -84,6 +93,22 @@ Vec3 point_of(const io::Grid& g, int n) {
   return {g.x[size_t(n)], g.y[size_t(n)], g.z[size_t(n)]};
 }
 
+// The largest |90 degrees - angle| between a floating node's edge (the chord of its neighbours)
+// and the grid line from it into either block.
+double junction_deviation(const std::vector<FloatingNode*>& floating,
+                          const std::vector<io::Grid>& grids) {
+  double largest = 0;
+  for (const FloatingNode* n : floating)
+    for (const Holder& h : n->holders) {
+      const io::Grid& g = grids[size_t(h.grid)];
+      const Vec3 along = point_of(g, h.after) - point_of(g, h.before);
+      const Vec3 across = point_of(g, h.inward) - point_of(g, h.node);
+      const double c = dot(along, across) / (norm(along) * norm(across));
+      largest = std::max(largest, std::abs(std::asin(std::clamp(c, -1.0, 1.0))) * 180 / M_PI);
+    }
+  return largest;
+}
+
 // One Newton step of every floating node (Jacobi: all from the same grids), then the nodes put
 // into both grids. Returns the largest move over the local edge spacing.
 double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io::Grid>& grids) {
@@ -97,8 +122,9 @@ double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io:
     const Vec3 d = block::edge_node_tangent(*n.edge, tk);
     Vec3 across = -2.0 * c;
     for (const Holder& h : n.holders) across = across + point_of(grids[size_t(h.grid)], h.inward);
-    // F(t) = C'.(x_A1 + x_B1 - 2 C), dF/dt ~ -2 |C'|^2 (the neighbours held in the step).
-    double dt = dot(d, across) / (2.0 * dot(d, d));
+    // F(t) = C'.(x_A1 + x_B1 - 2 C), dF/dt ~ -2 |C'|^2 with the neighbours held; they follow the
+    // node in the next solves, so the step is over-relaxed.
+    double dt = over_relaxation * dot(d, across) / (2.0 * dot(d, d));
     dt = std::clamp(dt, -0.4 * (tk - lo), 0.4 * (hi - tk));
     next[f] = tk + dt;
     const double spacing = std::min(tk - lo, hi - tk);
@@ -118,15 +144,31 @@ double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io:
   return largest;
 }
 
+// The moves shrink by a rate r per outer iteration: what is still to come is about
+// move r / (1 - r); both it and the move must be below the tolerance.
+bool settled(double previous_move, double move, const ModelSmoothOptions& options) {
+  const double rate = previous_move > 0 ? move / previous_move : 0;
+  return move < options.move_tolerance && rate < 1 &&
+         move * rate / (1 - rate) < options.move_tolerance;
+}
+
 // (1) of the outer iteration: every block by itself, its shared sides held. False on a failure.
+// The control functions are the input grids' (`controls`), the same in every outer iteration:
+// computed again from each result they would drift.
 bool smooth_blocks(const io::PatchFile& patches, const std::vector<const io::Block*>& block_of_grid,
-                   const EllipticOptions& elliptic, ModelSmoothResult& out) {
+                   const EllipticOptions& elliptic, std::vector<ControlFunctions>& controls,
+                   ModelSmoothResult& out) {
   for (size_t g = 0; g < out.grids.size(); ++g) {
     io::Grid& grid = out.grids[g];
     if (grid.ni < 3 || grid.nj < 3) continue; // no interior node
+    const io::Patch& patch = *patches.find_patch(block_of_grid[g]->patch);
     EllipticOptions opt = elliptic;
     hold_shared_sides(grid, opt.boundary);
-    EllipticResult r = elliptic_smooth(*patches.find_patch(block_of_grid[g]->patch), grid, opt);
+    if (controls[g].control_p.empty())
+      controls[g] = control_functions(patch, grid, opt.control, opt.control_weight,
+                                      opt.control_smoothing_passes, opt.average_beltramians);
+    opt.given_p = controls[g].control_p, opt.given_q = controls[g].control_q;
+    EllipticResult r = elliptic_smooth(patch, grid, opt);
     keep_shared_nodes(grid, r.grid);
     const bool ok = r.ok();
     grid = r.grid;
@@ -155,32 +197,33 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
   std::vector<FloatingNode*> floating;
   for (auto& [key, n] : nodes) {
     // One node of two different blocks: a seam (one block twice) or a T (three) stays held.
-    if (!options.floating || n.holders.size() != 2 || n.holders[0].grid == n.holders[1].grid)
-      continue;
+    if (n.holders.size() != 2 || n.holders[0].grid == n.holders[1].grid) continue;
     if (!edge_t.count(key.first)) edge_t[key.first] = blocks.find_edge(key.first)->t;
     n.t = &edge_t[key.first];
     floating.push_back(&n);
   }
+  const std::vector<FloatingNode*> shared = floating;
+  out.junction_before = junction_deviation(shared, grids);
+  if (!options.floating) floating.clear();
   out.floating_nodes = int(floating.size());
   out.grids = std::move(grids);
   out.solves.resize(out.grids.size());
 
-  double last_move = 0;
+  std::vector<ControlFunctions> controls(out.grids.size());
+  double last_move = 0, previous_move = 0;
   for (int outer = 1; outer <= options.max_outer; ++outer) {
     out.outer_iterations = outer;
-    if (!smooth_blocks(patches, block_of_grid, options.elliptic, out)) return out;
-    if (outer > 1 && last_move < options.move_tolerance) {
+    if (!smooth_blocks(patches, block_of_grid, options.elliptic, controls, out)) return out;
+    if (floating.empty() || (outer > 2 && settled(previous_move, last_move, options))) {
       out.moves_converged = true;
       break;
     }
-    if (floating.empty()) {
-      out.moves_converged = true;
-      break;
-    }
+    previous_move = last_move;
     last_move = move_floating_nodes(floating, out.grids);
     out.max_move = last_move;
     if (options.on_outer) options.on_outer(outer, last_move);
   }
+  out.junction_after = junction_deviation(shared, out.grids);
   return out;
 }
 

@@ -93,6 +93,9 @@ struct EllipticOptions {
   bool average_beltramians = false;
   double boundary_decay = 0.5;      // dirichlet-orthogonal: control decays as exp(-decay * index)
   double boundary_relaxation = 0.3; // dirichlet-orthogonal: relaxation of the boundary controls
+  // Control functions to use as they are (ni*nj each) instead of computing them by `control`
+  // from the initial grid: smooth_model keeps the input grid's through its outer iterations.
+  std::vector<double> given_p, given_q;
   std::function<void(const IterationRecord&)> on_iteration; // progress, --history
   void validate() const;                                    // throws sg::Error(Usage)
 };

@@ -7,14 +7,15 @@
 // vanishes, x_A1, x_B1 its interior neighbours in the two blocks: the second difference of the
 // grid line crossing the edge, so that line is smooth there and meets a smooth junction at the
 // paper's right angle (Fig. 3). Outer iteration: (1) every block smoothed by elliptic_smooth with
-// its shared sides held; (2) every floating node moved by one Newton step of its equation, at
-// most 0.4 of the way to its edge neighbours (the node order on the edge is kept); repeated until
-// the largest move is below move_tolerance times the local edge spacing; the result is the last
-// (1). A moved node's x, y, z is C(t) (block::edge_node_point, the same bits in both grids) and
-// each grid's (u, v) its own edge use's pcurve there. Held: an edge's end vertices, nodes at a
-// block's corner, a periodic seam (a block with itself), collapsed sides, cuts of submapping
-// inside a face, and edges one of whose blocks is not in the run (`held` says which).
-// In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids.
+// its shared sides held, with the control functions of the input grids; (2) every floating node
+// moved by one over-relaxed Newton step of its equation, at most 0.4 of the way to its edge
+// neighbours (the node order on the edge is kept); repeated until the largest move, and the
+// moves still to come at the rate they shrink, are below move_tolerance times the local edge
+// spacing; the result is the last (1). A moved node's x, y, z is C(t) (block::edge_node_point, the
+// same bits in both grids) and each grid's (u, v) its own edge use's pcurve there. Held: an edge's
+// end vertices, nodes at a block's corner, a periodic seam (a block with itself), collapsed sides,
+// cuts of submapping inside a face, and edges one of whose blocks is not in the run (`held` says
+// which). In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids.
 // Out: ModelSmoothResult (below). A block whose solve fails (not converged, folded) stops the
 //      run: `failed` is its index, `solves[failed]` says why. Errors: those of elliptic_smooth.
 #pragma once
@@ -33,7 +34,7 @@ namespace sg::smooth {
 struct ModelSmoothOptions {
   EllipticOptions elliptic;     // for every block; shared sides are held in each solve
   bool floating = true;         // false: every shared node held (sg-smooth --blocks alone)
-  double move_tolerance = 1e-6; // largest move over the local edge spacing to stop at
+  double move_tolerance = 1e-5; // largest move over the local edge spacing to stop at
   int max_outer = 200;          // outer iterations at most
   std::function<void(int outer, double max_move)> on_outer; // after each move (-v)
 };
@@ -45,6 +46,10 @@ struct ModelSmoothResult {
   double max_move = 0; // the last move / local spacing
   bool moves_converged = false;
   int floating_nodes = 0;
+  // The largest |90 deg - angle| between a shared edge (the chord of a node's neighbours on it)
+  // and the grid line leaving it into either block, over the nodes interior to an edge shared by
+  // two blocks of the run, in the input grids and in the result (degrees).
+  double junction_before = 0, junction_after = 0;
   std::vector<std::string> held; // one sentence per shared edge held
   int failed = -1;               // the block whose solve failed, -1: none
   bool ok() const { return failed < 0 && moves_converged; }

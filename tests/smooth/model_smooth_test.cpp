@@ -1,0 +1,195 @@
+// sg-smooth --blocks ... --bc shared=floating (smooth/model_smooth.h) on the sample rocket, sewn
+// (nose, body and skirt share their circles) and run through sg-import, sg-block, sg-tfi --blocks:
+// the circles' nodes float, the model stays watertight to the bit, the grid lines crossing the
+// circles are nearer right angles than with the circles held, no fold; an edge whose other block
+// is not in the run stays held and says so; refusals. Skipped (77) without the tools.
+#include "surfgrid/block/edge_node.h"
+#include "surfgrid/io/block_grids.h"
+#include "surfgrid/io/blocks.h"
+#include "surfgrid/io/grid.h"
+#include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/evaluate.h"
+#include "test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+using namespace sg;
+
+namespace {
+
+struct Rocket {
+  test::TempDir dir;
+  std::string patches, blocks;
+  std::vector<std::string> tfi; // block-1..3
+  bool ok = false;
+  explicit Rocket(const std::string& block_options) {
+    if (!test::have_tools({"sg-sample", "sg-import", "sg-block", "sg-tfi", "sg-smooth"})) return;
+    patches = dir.file("rocket.nurbs.json"), blocks = dir.file("rocket.blocks.json");
+    const std::string step = dir.file("rocket.step");
+    REQUIRE(test::run_command(test::tool_path("sg-sample") + " rocket -o " + step).exit_code == 0);
+    REQUIRE(
+        test::run_command(test::tool_path("sg-import") + " " + step + " -o " + patches).exit_code ==
+        0);
+    const auto b = test::run_command(test::tool_path("sg-block") + " " + patches +
+                                     " --spacing 4 -o " + blocks + " " + block_options);
+    INFO(b.err);
+    REQUIRE(b.exit_code == 0);
+    REQUIRE(test::run_command(test::tool_path("sg-tfi") + " " + patches + " --blocks " + blocks +
+                              " --all -o " + dir.file("tfi"))
+                .exit_code == 0);
+    for (int k = 1; k <= 3; ++k)
+      tfi.push_back(dir.file("tfi/block-" + std::to_string(k) + ".tfi.sgrid"));
+    ok = true;
+  }
+  test::ToolRun smooth(const std::vector<int>& which, const std::string& out,
+                       const std::string& options) const {
+    std::string grids;
+    for (int k : which) grids += " " + tfi[size_t(k - 1)];
+    return test::run_command(test::tool_path("sg-smooth") + " " + patches + " --blocks " + blocks +
+                             grids + " -o " + dir.file(out) + " " + options);
+  }
+  std::vector<io::Grid> read(const std::string& out) const {
+    std::vector<io::Grid> g;
+    for (int k = 1; k <= 3; ++k)
+      g.push_back(io::read_grid(dir.file(out + "/block-" + std::to_string(k) + ".tfi.sgrid")));
+    return g;
+  }
+};
+
+Vec3 at(const io::Grid& g, std::array<int, 2> ij) {
+  return g.point(ij[0], ij[1]);
+}
+
+// Every interface node pair of the blocks file at the same x, y, z to the bit.
+int unmatched(const io::BlocksFile& bf, const std::vector<io::Grid>& g) {
+  int bad = 0;
+  for (const io::BlockInterface& f : bf.interfaces)
+    for (int k = f.begin; k <= f.end; ++k) {
+      const int d = f.donor_begin + (f.reversed ? -(k - f.begin) : k - f.begin);
+      const Vec3 p =
+          at(g[size_t(f.block - 1)], io::side_node(g[size_t(f.block - 1)], io::Side(f.side), k));
+      const Vec3 q = at(g[size_t(f.donor - 1)],
+                        io::side_node(g[size_t(f.donor - 1)], io::Side(f.donor_side), d));
+      bad += !(p.x == q.x && p.y == q.y && p.z == q.z);
+    }
+  return bad;
+}
+
+// The largest |90 - angle| (degrees) between an interface (its nodes' chord) and the grid line
+// leaving it into either block, over the nodes inside the interface.
+double junction_deviation(const io::BlocksFile& bf, const std::vector<io::Grid>& g) {
+  double worst = 0;
+  for (const io::BlockInterface& f : bf.interfaces)
+    for (auto [b, s, lo, hi] : {std::array<int, 4>{f.block, f.side, f.begin, f.end},
+                                {f.donor, f.donor_side, std::min(f.donor_begin, f.donor_end),
+                                 std::max(f.donor_begin, f.donor_end)}}) {
+      const io::Grid& grid = g[size_t(b - 1)];
+      const auto in = io::side_inward(io::Side(s));
+      for (int k = lo + 1; k < hi; ++k) {
+        const auto ij = io::side_node(grid, io::Side(s), k);
+        const Vec3 along = at(grid, io::side_node(grid, io::Side(s), k + 1)) -
+                           at(grid, io::side_node(grid, io::Side(s), k - 1));
+        const Vec3 across = at(grid, {ij[0] + in[0], ij[1] + in[1]}) - at(grid, ij);
+        const double c = dot(along, across) / (norm(along) * norm(across));
+        worst = std::max(worst, std::abs(std::asin(c)) * 180 / M_PI);
+      }
+    }
+  return worst;
+}
+
+} // namespace
+
+TEST_CASE("sg-smooth --bc shared=floating: the rocket's circles float, watertight, more "
+          "orthogonal",
+          "[smooth][cli][model]") {
+  const Rocket r("");
+  if (!r.ok) return;
+  const io::BlocksFile bf = io::read_blocks_file(r.blocks);
+  const io::PatchFile pf = io::read_patch_file(r.patches);
+  const auto held = r.smooth({1, 2, 3}, "held", "-v");
+  INFO(held.err);
+  REQUIRE(held.exit_code == 0);
+  const auto floating = r.smooth({1, 2, 3}, "floating", "--bc shared=floating -v");
+  INFO(floating.err);
+  REQUIRE(floating.exit_code == 0);
+  CHECK_THAT(floating.err, Catch::Contains("62 floating edge nodes: converged"));
+
+  const std::vector<io::Grid> h = r.read("held"), f = r.read("floating");
+  CHECK(unmatched(bf, h) == 0);
+  CHECK(unmatched(bf, f) == 0);
+  // The circles' nodes moved (else floating did nothing), along their edge: still on both faces.
+  double moved = 0, off_surface = 0;
+  for (const io::BlockInterface& i : bf.interfaces)
+    for (int k = i.begin + 1; k < i.end; ++k)
+      for (const io::Grid* g : {&h[size_t(i.block - 1)], &f[size_t(i.block - 1)]}) {
+        const auto ij = io::side_node(*g, io::Side(i.side), k);
+        moved = std::max(moved,
+                         distance(at(f[size_t(i.block - 1)], ij), at(h[size_t(i.block - 1)], ij)));
+        const int n = g->index(ij[0], ij[1]);
+        const Vec3 s = nurbs::surface_point(pf.find_patch(g->patch_id)->surface, g->u[size_t(n)],
+                                            g->v[size_t(n)]);
+        off_surface = std::max(off_surface, distance(s, at(*g, ij)));
+      }
+  CHECK(moved > 1e-6);
+  CHECK(off_surface < 1e-9);
+  const double before = junction_deviation(bf, h), after = junction_deviation(bf, f);
+  WARN(test::formatted("rocket junction angles off 90 deg: held %.3f, floating %.3f", before,
+                       after));
+  CHECK(after < 0.75 * before);
+
+  if (test::have_tools({"sg-quality"})) {
+    const auto q = test::run_command(
+        test::tool_path("sg-quality") + " --blocks " + r.blocks + " " + r.dir.file("floating") +
+        "/*.sgrid --require 'model.unmatched==0' --require 'count_folded==0' --summary");
+    INFO(q.out + q.err);
+    CHECK(q.exit_code == 0);
+  }
+}
+
+TEST_CASE("sg-smooth --bc shared=floating: an edge whose other block is not in the run is held",
+          "[smooth][cli][model]") {
+  const Rocket r("");
+  if (!r.ok) return;
+  const auto run = r.smooth({1, 2}, "two", "--bc shared=floating -v");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.err, Catch::Contains("edge 5 is shared with block 3, which is not in the run: "
+                                      "held"));
+  CHECK_THAT(run.err, Catch::Contains("31 floating edge nodes"));
+  // Block 2's jmax (edge 5, shared with the skirt) keeps the input's nodes to the bit.
+  const io::Grid in = io::read_grid(r.tfi[1]);
+  const io::Grid out = io::read_grid(r.dir.file("two/block-2.tfi.sgrid"));
+  CHECK_FALSE(std::filesystem::exists(r.dir.file("two/block-3.tfi.sgrid")));
+  int changed = 0;
+  for (int i = 0; i < in.ni; ++i) {
+    const int n = in.index(i, in.nj - 1);
+    changed += in.x[size_t(n)] != out.x[size_t(n)] || in.u[size_t(n)] != out.u[size_t(n)];
+  }
+  CHECK(changed == 0);
+}
+
+TEST_CASE("sg-smooth --bc shared=floating: refusals, and no grid written on a failure",
+          "[smooth][cli][model]") {
+  // A clustered circle (tanh at the seam) takes ~150 outer iterations: 2 are not enough.
+  const Rocket r("--dist 3=tanh:first=1");
+  if (!r.ok) return;
+  const auto capped =
+      r.smooth({1, 2, 3}, "capped", "--bc shared=floating --control none --max-outer 2");
+  CHECK(capped.exit_code == 4);
+  CHECK_THAT(capped.err, Catch::Contains("did not settle in 2 outer iterations"));
+  CHECK_FALSE(std::filesystem::exists(r.dir.file("capped")));
+
+  const std::string tool = test::tool_path("sg-smooth");
+  const auto alone = test::run_command(tool + " " + r.patches + " " + r.tfi[0] + " -o " +
+                                       r.dir.file("a.sgrid") + " --bc shared=floating");
+  CHECK(alone.exit_code == 1);
+  CHECK_THAT(alone.err, Catch::Contains("needs --blocks"));
+  const auto twice = r.smooth({1, 1}, "twice", "--bc shared=floating");
+  CHECK(twice.exit_code == 1);
+  const auto several =
+      test::run_command(tool + " " + r.patches + " " + r.tfi[0] + " " + r.tfi[1] + " -o x");
+  CHECK(several.exit_code == 1);
+}
