@@ -81,8 +81,9 @@ ModelRun model_run_of(const sg::po::variables_map& vm, const sg::smooth::Ellipti
   run.keep_failed = vm.count("keep-failed") > 0;
   run.move_tolerance = vm["move-tolerance"].as<double>();
   run.max_outer = vm["max-outer"].as<int>();
-  if (!(run.move_tolerance > 0) || run.max_outer < 1)
-    sg::throw_usage("--move-tolerance must be > 0 and --max-outer >= 1");
+  run.max_turn = vm["max-turn"].as<double>();
+  if (!(run.move_tolerance > 0) || run.max_outer < 1 || !(run.max_turn >= 0))
+    sg::throw_usage("--move-tolerance must be > 0, --max-outer >= 1, --max-turn >= 0");
   return run;
 }
 
@@ -135,6 +136,9 @@ int main(int argc, char** argv) {
             "move-tolerance", sg::po::value<double>()->default_value(1e-5),
             "--bc shared=floating: stop when the edge nodes move less than this times the "
             "local edge spacing")(
+            "max-turn", sg::po::value<double>()->default_value(30),
+            "--bc shared=floating: hold an edge where the grid lines crossing it turn by more "
+            "than this (degrees; a crease, not a smooth junction)")(
             "max-outer", sg::po::value<int>()->default_value(200),
             "--bc shared=floating: at most this many outer iterations (exit 4 beyond)")(
             "control", sg::po::value<std::string>()->default_value("blend"),

@@ -101,6 +101,7 @@ void run_model(const ModelRun& run) {
   opt.floating = run.floating;
   opt.move_tolerance = run.move_tolerance;
   opt.max_outer = run.max_outer;
+  opt.max_turn = run.max_turn;
   if (run.verbose)
     opt.on_outer = [](int outer, double move) {
       std::fprintf(stderr, "sg-smooth: outer iteration %d: largest move %.3e of the spacing\n",

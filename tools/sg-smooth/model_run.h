@@ -15,6 +15,7 @@ struct ModelRun {
   bool floating = false, verbose = false, keep_failed = false;
   double move_tolerance = 1e-5;
   int max_outer = 200;
+  double max_turn = 30;
 };
 
 void run_model(const ModelRun& run);

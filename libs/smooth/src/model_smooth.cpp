@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <utility>
@@ -13,10 +14,16 @@ namespace sg::smooth {
 
 namespace {
 
-// The Newton step times this: the interior neighbours follow a moved node by about half its move
-// in the next solves (measured on the rocket with a tanh circle: 1 needs ~220 outer iterations,
-// 1.5 ~130, 2 ~115, 2.5 and 3 diverge).
-constexpr double over_relaxation = 1.5;
+// Each node's Newton step is relaxed by its own factor: the interior neighbours follow a moved
+// node in the next solves, so a full step is too short where they do (on the rocket with a tanh
+// circle a fixed 1 needs ~220 outer iterations, 1.5 ~130, 2 ~115, 2.5 diverges), and too long
+// where the node's neighbours along the edge pull the other way (exhaust.stp diverged at a fixed
+// 1.5): the factor grows while the residual keeps its sign and is halved when it flips.
+constexpr double relaxation_start = 1.0, relaxation_max = 1.8, relaxation_growth = 1.2;
+// No edge cell gets shorter than this share of its input length (in t): where the condition
+// has no root along the edge (the rows beside it spread wider than the edge on both sides, as on
+// exhaust.stp's edge 2) the nodes stop there instead of piling up at the edge's ends.
+constexpr double min_cell = 0.5;
 
 struct Holder {
   int grid = 0;
@@ -30,6 +37,8 @@ struct FloatingNode {
   std::vector<double>* t = nullptr; // the edge's current node parameters
   int k = 0;                        // node index on the edge
   Vec3 start;                       // the edge's start vertex (degenerate edges: never floating)
+  double relaxation = relaxation_start, last_residual = 0;
+  double min_before = 0, min_after = 0; // the shortest its edge cells may get, in t
   std::vector<Holder> holders;
 };
 
@@ -109,13 +118,50 @@ double junction_deviation(const std::vector<FloatingNode*>& floating,
   return largest;
 }
 
+// How far the grid line crossing a floating node turns there, in the plane normal to the edge
+// (degrees): ~0 at a smooth junction, 180 minus the faces' dihedral angle at a crease.
+double crossing_turn(const FloatingNode& n, const std::vector<io::Grid>& grids) {
+  const Vec3 d = block::edge_node_tangent(*n.edge, (*n.t)[size_t(n.k)]);
+  const Vec3 e = d / norm(d);
+  const io::Grid &a = grids[size_t(n.holders[0].grid)], &b = grids[size_t(n.holders[1].grid)];
+  Vec3 in = point_of(a, n.holders[0].node) - point_of(a, n.holders[0].inward);
+  Vec3 out = point_of(b, n.holders[1].inward) - point_of(b, n.holders[1].node);
+  in = in - dot(in, e) * e, out = out - dot(out, e) * e;
+  const double c = dot(in, out) / (norm(in) * norm(out));
+  return std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI;
+}
+
+// A junction that is not smooth (a crease: the crossing lines turn by more than max_turn at a
+// node of the edge) has no smooth crossing line to aim at: the whole edge is held.
+void hold_creases(std::vector<FloatingNode*>& floating, const std::vector<io::Grid>& grids,
+                  double max_turn, std::vector<std::string>& held) {
+  std::map<int, double> turn; // edge id -> largest turn
+  for (const FloatingNode* n : floating) {
+    double& t = turn[n->edge->id];
+    t = std::max(t, crossing_turn(*n, grids));
+  }
+  for (const auto& [edge, t] : turn)
+    if (t > max_turn) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "edge %d: the grid lines crossing it turn by up to %.1f deg there (a crease, "
+                    "more than %.0f): held",
+                    edge, t, max_turn);
+      held.push_back(text);
+    }
+  floating.erase(
+      std::remove_if(floating.begin(), floating.end(),
+                     [&](const FloatingNode* n) { return turn[n->edge->id] > max_turn; }),
+      floating.end());
+}
+
 // One Newton step of every floating node (Jacobi: all from the same grids), then the nodes put
 // into both grids. Returns the largest move over the local edge spacing.
 double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io::Grid>& grids) {
   std::vector<double> next(floating.size());
   double largest = 0;
   for (size_t f = 0; f < floating.size(); ++f) {
-    const FloatingNode& n = *floating[f];
+    FloatingNode& n = *floating[f];
     const std::vector<double>& t = *n.t;
     const double tk = t[size_t(n.k)], lo = t[size_t(n.k - 1)], hi = t[size_t(n.k + 1)];
     const Vec3 c = block::edge_node_point(*n.edge, tk, n.start);
@@ -123,9 +169,16 @@ double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io:
     Vec3 across = -2.0 * c;
     for (const Holder& h : n.holders) across = across + point_of(grids[size_t(h.grid)], h.inward);
     // F(t) = C'.(x_A1 + x_B1 - 2 C), dF/dt ~ -2 |C'|^2 with the neighbours held; they follow the
-    // node in the next solves, so the step is over-relaxed.
-    double dt = over_relaxation * dot(d, across) / (2.0 * dot(d, d));
+    // node in the next solves: the step is relaxed (relaxation_start above).
+    const double residual = dot(d, across);
+    n.relaxation = residual * n.last_residual < 0
+                       ? 0.5 * n.relaxation
+                       : std::min(relaxation_max, relaxation_growth * n.relaxation);
+    n.last_residual = residual;
+    double dt = n.relaxation * residual / (2.0 * dot(d, d));
     dt = std::clamp(dt, -0.4 * (tk - lo), 0.4 * (hi - tk));
+    dt =
+        std::clamp(dt, std::min(0.0, lo + n.min_before - tk), std::max(0.0, hi - n.min_after - tk));
     next[f] = tk + dt;
     const double spacing = std::min(tk - lo, hi - tk);
     largest = std::max(largest, std::abs(dt) / spacing);
@@ -200,8 +253,12 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
     if (n.holders.size() != 2 || n.holders[0].grid == n.holders[1].grid) continue;
     if (!edge_t.count(key.first)) edge_t[key.first] = blocks.find_edge(key.first)->t;
     n.t = &edge_t[key.first];
+    const std::vector<double>& t0 = *n.t;
+    n.min_before = min_cell * (t0[size_t(n.k)] - t0[size_t(n.k - 1)]);
+    n.min_after = min_cell * (t0[size_t(n.k + 1)] - t0[size_t(n.k)]);
     floating.push_back(&n);
   }
+  hold_creases(floating, grids, options.max_turn, out.held);
   const std::vector<FloatingNode*> shared = floating;
   out.junction_before = junction_deviation(shared, grids);
   if (!options.floating) floating.clear();

@@ -12,10 +12,12 @@
 // neighbours (the node order on the edge is kept); repeated until the largest move, and the
 // moves still to come at the rate they shrink, are below move_tolerance times the local edge
 // spacing; the result is the last (1). A moved node's x, y, z is C(t) (block::edge_node_point, the
-// same bits in both grids) and each grid's (u, v) its own edge use's pcurve there. Held: an edge's
-// end vertices, nodes at a block's corner, a periodic seam (a block with itself), collapsed sides,
-// cuts of submapping inside a face, and edges one of whose blocks is not in the run (`held` says
-// which). In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids.
+// same bits in both grids) and each grid's (u, v) its own edge use's pcurve there. No edge cell
+// gets shorter than half its input length. Held: an edge's end vertices, nodes at a block's
+// corner, a periodic seam (a block with itself), collapsed sides, cuts of submapping inside a
+// face, edges one of whose blocks is not in the run, and creases: edges where the grid lines
+// crossing them turn by more than max_turn (not a smooth junction); `held` says which.
+// In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids.
 // Out: ModelSmoothResult (below). A block whose solve fails (not converged, folded) stops the
 //      run: `failed` is its index, `solves[failed]` says why. Errors: those of elliptic_smooth.
 #pragma once
@@ -36,6 +38,7 @@ struct ModelSmoothOptions {
   bool floating = true;         // false: every shared node held (sg-smooth --blocks alone)
   double move_tolerance = 1e-5; // largest move over the local edge spacing to stop at
   int max_outer = 200;          // outer iterations at most
+  double max_turn = 30; // degrees: an edge whose crossing grid lines turn more (a crease) is held
   std::function<void(int outer, double max_move)> on_outer; // after each move (-v)
 };
 
