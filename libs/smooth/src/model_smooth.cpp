@@ -1,6 +1,7 @@
 #include "surfgrid/smooth/model_smooth.h"
 
 #include "surfgrid/block/edge_node.h"
+#include "surfgrid/core/error.h"
 #include "surfgrid/io/block_grids.h"
 
 #include <algorithm>
@@ -214,7 +215,11 @@ bool smooth_blocks(const io::PatchFile& patches, const std::vector<const io::Blo
   for (size_t g = 0; g < out.grids.size(); ++g) {
     io::Grid& grid = out.grids[g];
     if (grid.ni < 3 || grid.nj < 3) continue; // no interior node
-    const io::Patch& patch = *patches.find_patch(block_of_grid[g]->patch);
+    const io::Patch* found = patches.find_patch(block_of_grid[g]->patch);
+    if (!found)
+      throw_bad_input("", "block " + std::to_string(block_of_grid[g]->id),
+                      "its patch is not in the patch file");
+    const io::Patch& patch = *found;
     EllipticOptions opt = elliptic;
     hold_shared_sides(grid, opt.boundary);
     if (controls[g].control_p.empty())

@@ -8,18 +8,20 @@
 // grid line crossing the edge, so that line is smooth there and meets a smooth junction at the
 // paper's right angle (Fig. 3). Outer iteration: (1) every block smoothed by elliptic_smooth with
 // its shared sides held, with the control functions of the input grids; (2) every floating node
-// moved by one over-relaxed Newton step of its equation, at most 0.4 of the way to its edge
-// neighbours (the node order on the edge is kept); repeated until the largest move, and the
-// moves still to come at the rate they shrink, are below move_tolerance times the local edge
+// moved by one relaxed Newton step of its equation (a factor per node), at most 0.4 of the way to
+// its edge neighbours (the node order on the edge is kept); repeated until the largest move, and
+// the moves still to come at the rate they shrink, are below move_tolerance times the local edge
 // spacing; the result is the last (1). A moved node's x, y, z is C(t) (block::edge_node_point, the
 // same bits in both grids) and each grid's (u, v) its own edge use's pcurve there. No edge cell
 // gets shorter than half its input length. Held: an edge's end vertices, nodes at a block's
 // corner, a periodic seam (a block with itself), collapsed sides, cuts of submapping inside a
 // face, edges one of whose blocks is not in the run, and creases: edges where the grid lines
 // crossing them turn by more than max_turn (not a smooth junction); `held` says which.
-// In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids.
+// In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids as
+//      sg-tfi --blocks made them (a floating node starts from the blocks file's t).
 // Out: ModelSmoothResult (below). A block whose solve fails (not converged, folded) stops the
-//      run: `failed` is its index, `solves[failed]` says why. Errors: those of elliptic_smooth.
+//      run: `failed` is its index, `solves[failed]` says why. Errors: those of elliptic_smooth,
+//      sg::Error(BadInput) for a block whose patch is not in the patch file.
 #pragma once
 
 #include "surfgrid/io/blocks.h"
