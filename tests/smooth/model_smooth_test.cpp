@@ -2,8 +2,8 @@
 // (nose, body and skirt share their circles) and run through sg-import, sg-block, sg-tfi --blocks:
 // the circles' nodes float, the model stays watertight to the bit, the grid lines crossing the
 // circles are nearer right angles than with the circles held, no fold; an edge whose other block
-// is not in the run stays held and says so; refusals. Skipped (77) without the tools.
-#include "surfgrid/block/edge_node.h"
+// is not in the run stays held and says so; refusals; five blocks of exhaust.stp (../shared).
+// Skipped (77) without the tools or the data.
 #include "surfgrid/io/block_grids.h"
 #include "surfgrid/io/blocks.h"
 #include "surfgrid/io/grid.h"
@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 using namespace sg;
 
@@ -76,6 +77,22 @@ int unmatched(const io::BlocksFile& bf, const std::vector<io::Grid>& g) {
       bad += !(p.x == q.x && p.y == q.y && p.z == q.z);
     }
   return bad;
+}
+
+// The same over the interfaces between the blocks given (block id -> grid).
+int unmatched_among(const io::BlocksFile& bf, const std::map<int, io::Grid>& g) {
+  int bad = 0, seen = 0;
+  for (const io::BlockInterface& f : bf.interfaces) {
+    if (!g.count(f.block) || !g.count(f.donor)) continue;
+    const io::Grid &a = g.at(f.block), &b = g.at(f.donor);
+    for (int k = f.begin; k <= f.end; ++k, ++seen) {
+      const int d = f.donor_begin + (f.reversed ? -(k - f.begin) : k - f.begin);
+      const Vec3 p = at(a, io::side_node(a, io::Side(f.side), k));
+      const Vec3 q = at(b, io::side_node(b, io::Side(f.donor_side), d));
+      bad += !(p.x == q.x && p.y == q.y && p.z == q.z);
+    }
+  }
+  return seen > 0 ? bad : -1;
 }
 
 // The largest |90 - angle| (degrees) between an interface (its nodes' chord) and the grid line
@@ -192,4 +209,63 @@ TEST_CASE("sg-smooth --bc shared=floating: refusals, and no grid written on a fa
   const auto several =
       test::run_command(tool + " " + r.patches + " " + r.tfi[0] + " " + r.tfi[1] + " -o x");
   CHECK(several.exit_code == 1);
+}
+
+TEST_CASE("sg-smooth --bc shared=floating: five blocks of exhaust.stp",
+          "[smooth][cli][model][data]") {
+  // Blocks 47-51 (spacing 8): a chain of faces sharing edges 66, 67, 69, 71 (20 cells each); their
+  // other edges lead to blocks outside the run and stay held. docs/method.md has the figures.
+  if (!test::have_shared({"cad/exhaust.stp"}) ||
+      !test::have_tools({"sg-import", "sg-block", "sg-tfi", "sg-smooth"}))
+    return;
+  test::TempDir dir;
+  const std::string patches = dir.file("ex.nurbs.json"), blocks = dir.file("ex.blocks.json");
+  REQUIRE(test::run_command(test::tool_path("sg-import") + " " +
+                            test::shared_path("cad/exhaust.stp") + " -o " + patches)
+              .exit_code == 0);
+  REQUIRE(test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 8 -o " +
+                            blocks + " --skip-unsupported")
+              .exit_code == 0);
+  REQUIRE(test::run_command(test::tool_path("sg-tfi") + " " + patches + " --blocks " + blocks +
+                            " --all -o " + dir.file("tfi"))
+              .exit_code == 0);
+  std::string grids;
+  for (int k = 47; k <= 51; ++k)
+    grids += " " + dir.file("tfi/block-" + std::to_string(k) + ".tfi.sgrid");
+  const auto run = test::run_command(test::tool_path("sg-smooth") + " " + patches + " --blocks " +
+                                     blocks + grids + " -o " + dir.file("out") +
+                                     " --bc shared=floating --move-tolerance 1e-4 -v");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.err, Catch::Contains("which is not in the run: held"));
+  CHECK_THAT(run.err, Catch::Contains("floating edge nodes: converged"));
+  CHECK_THAT(run.err, !Catch::Contains(" 0 floating edge nodes"));
+  const io::BlocksFile bf = io::read_blocks_file(blocks);
+  std::map<int, io::Grid> in, out;
+  for (int k = 47; k <= 51; ++k) {
+    const std::string name = "/block-" + std::to_string(k) + ".tfi.sgrid";
+    in[k] = io::read_grid(dir.file("tfi") + name);
+    out[k] = io::read_grid(dir.file("out") + name);
+  }
+  CHECK(unmatched_among(bf, in) == 0);
+  CHECK(unmatched_among(bf, out) == 0);
+  // Shared nodes moved (the floating edges) and stayed put (the edges to blocks not in the run).
+  int moved = 0;
+  for (const io::BlockInterface& f : bf.interfaces) {
+    if (!in.count(f.block)) continue;
+    const io::Grid &a = in.at(f.block), &b = out.at(f.block);
+    for (int k = f.begin + 1; k < f.end; ++k) {
+      const auto ij = io::side_node(a, io::Side(f.side), k);
+      const bool differs = distance(at(a, ij), at(b, ij)) > 0;
+      if (!in.count(f.donor)) CHECK_FALSE(differs);
+      moved += differs;
+    }
+  }
+  CHECK(moved > 0);
+  if (test::have_tools({"sg-quality"})) {
+    const auto q = test::run_command(test::tool_path("sg-quality") + " --blocks " + blocks + " " +
+                                     dir.file("out") + "/*.sgrid --require 'count_folded==0'");
+    INFO(q.out + q.err);
+    CHECK(q.exit_code == 0);
+  }
 }
