@@ -118,12 +118,11 @@ Json grid_info(const std::string& path, const std::string& bytes) {
     range[name] = {*lo, *hi};
   }
   j["range"] = std::move(range);
-  const char* side_names[4] = {"imin", "imax", "jmin", "jmax"};
   const char* kind_names[5] = {"polyline", "line", "curves", "degenerate", "periodic"};
   Json sides;
   for (int s = 0; s < 4; ++s)
-    sides[side_names[s]] = {{"kind", kind_names[int(g.sides[s].kind)]},
-                            {"segment_count", g.sides[s].segments.size()}};
+    sides[sg::io::side_name(sg::io::Side(s))] = {{"kind", kind_names[int(g.sides[s].kind)]},
+                                                 {"segment_count", g.sides[s].segments.size()}};
   j["sides"] = std::move(sides);
   return j;
 }

@@ -6,6 +6,7 @@
 
 #include "find_by_id.h"
 #include "surfgrid/io/file_kind.h"
+#include "surfgrid/io/grid.h"
 
 #include "surfgrid/core/atomic_file.h"
 #include "surfgrid/core/error.h"
@@ -24,11 +25,10 @@ using json_support::Json;
 
 constexpr const char* kFormatName = "surfgrid-blocks";
 constexpr int kVersion = 1;
-constexpr const char* kSideNames[4] = {"imin", "imax", "jmin", "jmax"};
 
 int side_index(const std::string& name) {
   for (int k = 0; k < 4; ++k)
-    if (name == kSideNames[k]) return k;
+    if (name == side_name(Side(k))) return k;
   return -1;
 }
 
@@ -303,7 +303,7 @@ Json file_json(const BlocksFile& f) {
     for (int k = 0; k < 4; ++k) {
       const BlockSide& s = b.sides[k];
       Json sj;
-      sj["side"] = kSideNames[k];
+      sj["side"] = side_name(Side(k));
       if (s.kind == BlockSideKind::point) {
         sj["kind"] = "point";
         sj["vertex"] = s.vertex;
@@ -324,11 +324,11 @@ Json file_json(const BlocksFile& f) {
   Json interfaces = Json::array();
   for (const BlockInterface& i : f.interfaces)
     interfaces.push_back({{"block", i.block},
-                          {"side", kSideNames[i.side]},
+                          {"side", side_name(Side(i.side))},
                           {"begin", i.begin},
                           {"end", i.end},
                           {"donor", i.donor},
-                          {"donor_side", kSideNames[i.donor_side]},
+                          {"donor_side", side_name(Side(i.donor_side))},
                           {"donor_begin", i.donor_begin},
                           {"donor_end", i.donor_end},
                           {"orientation", i.reversed ? "reversed" : "same"},
@@ -337,7 +337,7 @@ Json file_json(const BlocksFile& f) {
   Json free_sides = Json::array();
   for (const BlockFreeSide& s : f.free_sides)
     free_sides.push_back({{"block", s.block},
-                          {"side", kSideNames[s.side]},
+                          {"side", side_name(Side(s.side))},
                           {"begin", s.begin},
                           {"end", s.end},
                           {"edge", s.edge}});

@@ -26,11 +26,6 @@ std::string block_place(size_t b, const ExportBlock& block) {
          (block.name.empty() ? std::string() : " (" + block.name + ")");
 }
 
-const char* side_name(Side side) {
-  static const char* names[] = {"imin", "imax", "jmin", "jmax"};
-  return names[int(side)];
-}
-
 // A range that is not on its side, or is empty, is refused naming the block and what it is.
 void check_range(const Grid& g, const SideRange& r, bool may_run_backwards,
                  const std::string& output, const std::string& place, const std::string& what) {

@@ -36,7 +36,6 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kFormatName = "surfgrid-grid";
 constexpr int kVersion = 1;
 constexpr const char* kFieldNames[5] = {"u", "v", "x", "y", "z"};
-constexpr const char* kSideNames[4] = {"imin", "imax", "jmin", "jmax"};
 
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
 constexpr bool kHostIsLittleEndian = false;
@@ -308,7 +307,8 @@ void check_writable(const Grid& g, const std::string& path) {
   for (int s = 0; s < 4; ++s)
     for (const SideSegment& seg : g.sides[s].segments)
       if (!std::isfinite(seg.t_from) || !std::isfinite(seg.t_to) || seg.loop < 0 || seg.use < 0)
-        fail(std::string("side ") + kSideNames[s], "segment with a negative index or non-finite t");
+        fail(std::string("side ") + side_name(Side(s)),
+             "segment with a negative index or non-finite t");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -45,17 +45,12 @@ BoundaryConditions parse_boundary_conditions(const std::string& text) {
     }
     if (side == "all") {
       bc.fill(b);
-    } else if (side == "imin") {
-      bc[0] = b;
-    } else if (side == "imax") {
-      bc[1] = b;
-    } else if (side == "jmin") {
-      bc[2] = b;
-    } else if (side == "jmax") {
-      bc[3] = b;
-    } else {
-      throw_usage("--bc: '" + item + "': unknown side (imin, imax, jmin, jmax, all)");
+      continue;
     }
+    int k = 0;
+    while (k < 4 && side != io::side_name(io::Side(k))) ++k;
+    if (k == 4) throw_usage("--bc: '" + item + "': unknown side (imin, imax, jmin, jmax, all)");
+    bc[k] = b;
   }
   return bc;
 }

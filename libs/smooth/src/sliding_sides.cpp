@@ -17,11 +17,6 @@ double orthogonality(const SlidingSide& side, const SideWalk& walk, const Level&
   return side_orthogonality(side.curve, sampler, s_k, double(level.u[ki]), double(level.v[ki])).r;
 }
 
-const char* side_name(io::Side side) {
-  static const char* names[] = {"imin", "imax", "jmin", "jmax"};
-  return names[int(side)];
-}
-
 } // namespace
 
 SlidingSide make_sliding_side(const SideWalk& walk, grid::SideCurve curve, const io::Grid& grid,
@@ -98,7 +93,7 @@ std::string unreachable(const SlidingSide& side, const Level& fine, const Surfac
                 "interior fall beyond the side's ends at %d of its %d inner nodes (at s = "
                 "%.2f..%.2f of [0,1]: the grid lines lean by more than the side is long); the "
                 "side is held fixed (dirichlet)",
-                side_name(side.walk.side), beyond, n - 2, first, last);
+                io::side_name(side.walk.side), beyond, n - 2, first, last);
   return text;
 }
 

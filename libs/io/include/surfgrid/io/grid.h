@@ -16,6 +16,12 @@ namespace sg::io {
 
 enum class Side { imin = 0, imax = 1, jmin = 2, jmax = 3 };
 
+/// "imin", "imax", "jmin" or "jmax": how files, messages and options name a side.
+inline const char* side_name(Side side) noexcept {
+  constexpr const char* names[4] = {"imin", "imax", "jmin", "jmax"};
+  return names[int(side)];
+}
+
 /// How a side of the grid lies on the patch, so that the smoother can slide nodes along it.
 enum class SideKind {
   polyline,   // unknown: only the side's own nodes describe it
