@@ -98,6 +98,109 @@ std::string one_grid(const sg::po::variables_map& vm, bool floating) {
   return grids[0];
 }
 
+void declare_options(sg::ToolOptions& t) {
+  t.options.add_options()("patches", sg::po::value<std::string>()->required(),
+                          "patch file (.nurbs.json)")(
+      "grid", sg::po::value<std::vector<std::string>>()->required()->multitoken(),
+      "initial grid (.sgrid); with --blocks: every grid of the run")(
+      "output,o", sg::po::value<std::string>()->required(),
+      "output grid (.sgrid); with --blocks: the directory of the outputs")(
+      "blocks", sg::po::value<std::string>(),
+      "the model's blocks file: smooth all the grids given, blocks of it, in one run "
+      "(--bc shared=floating: shared CAD edges' nodes move along the edge)")(
+      "move-tolerance", sg::po::value<double>()->default_value(1e-5),
+      "--bc shared=floating: stop when the edge nodes move less than this times the "
+      "local edge spacing")(
+      "max-turn", sg::po::value<double>()->default_value(30),
+      "--bc shared=floating: hold an edge where the grid lines crossing it turn by more "
+      "than this (degrees; a crease, not a smooth junction)")(
+      "max-outer", sg::po::value<int>()->default_value(200),
+      "--bc shared=floating: at most this many outer iterations (exit 4 beyond)")(
+      "control", sg::po::value<std::string>()->default_value("blend"),
+      "control functions: blend | none | initial | boundary")(
+      "control-weight", sg::po::value<double>()->default_value(1.0),
+      "multiply the control functions by this weight in [0,1]")(
+      "bc", sg::po::value<std::string>()->default_value(""),
+      "boundary conditions, e.g. all=orthogonal or imin=dirichlet,jmax=dirichlet-"
+      "orthogonal:0.01 (kinds: dirichlet, orthogonal, dirichlet-orthogonal:SPACING; "
+      "default dirichlet; periodic and degenerate sides are automatic)")(
+      "tolerance", sg::po::value<double>()->default_value(1e-8), "stop at this relative residual")(
+      "max-iterations", sg::po::value<int>()->default_value(0),
+      "at most this many iterations in all, multigrid cycles and any fallback sweeps "
+      "together (0: 200, 1000 with sliding sides / 100000 SOR sweeps); reaching it "
+      "unconverged is exit 4")("solver", sg::po::value<std::string>()->default_value("multigrid"),
+                               "multigrid (FAS) | sor")(
+      "sor-omega", sg::po::value<double>(), "SOR relaxation factor (default 2/(1+sin(pi/(n-1))))")(
+      "threads", sg::po::value<int>()->default_value(0),
+      "threads (0: all cores); the result does not depend on it")(
+      "history", sg::po::value<std::string>(),
+      "write the residual history as CSV "
+      "(iteration,relative_residual,rounding_floor,seconds)")(
+      "keep-failed", "write the output even if the grid folded or the solver diverged")(
+      "verbose,v", "print a summary on stderr");
+  t.positional.add("patches", 1).add("grid", -1);
+}
+
+// One grid on its patch: the elliptic solve, the shared sides kept, the result written or
+// refused.
+int smooth_one_grid(const sg::po::variables_map& vm, sg::smooth::EllipticOptions opt,
+                    bool floating) {
+  const std::string patch_path = vm["patches"].as<std::string>();
+  const std::string out_path = vm["output"].as<std::string>();
+  const bool verbose = vm.count("verbose") > 0;
+  const std::string grid_path = one_grid(vm, floating);
+  const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
+  const sg::io::Grid grid = sg::io::read_grid(grid_path);
+  const sg::io::Patch* patch = &sg::io::patch_of_grid(patches, grid, grid_path, patch_path);
+
+  // A block one cell across (a narrow face of a model) has no interior node: no unknown,
+  // so the solution is the grid itself. Written as it is, so a model's make goes on.
+  if (grid.ni < 3 || grid.nj < 3) {
+    if (verbose)
+      std::fprintf(stderr, "sg-smooth: %dx%d nodes: no interior node, nothing to solve\n", grid.ni,
+                   grid.nj);
+    sg::io::write_grid(grid, out_path);
+    return 0;
+  }
+
+  // A side shared with another block keeps its nodes, or the model would open there.
+  for (sg::io::Side side : sg::smooth::hold_shared_sides(grid, opt.boundary))
+    if (verbose)
+      std::fprintf(stderr, "sg-smooth: side %s is shared with another block: held\n",
+                   sg::io::side_name(side));
+
+  sg::Progress progress("sg-smooth");
+  opt.on_iteration = [&](const sg::smooth::IterationRecord& r) {
+    char line[128];
+    std::snprintf(line, sizeof line, "iteration %d, relative residual %.3e, %.1f s", r.iteration,
+                  r.relative_residual, r.seconds);
+    progress.update(line);
+  };
+  sg::smooth::EllipticResult result;
+  try {
+    result = sg::smooth::elliptic_smooth(*patch, grid, opt);
+  } catch (sg::Error& e) {
+    throw sg::Error(e.kind(), e.file().empty() ? grid_path : e.file(), e.place(), e.reason());
+  }
+  progress.done();
+  sg::smooth::keep_shared_nodes(grid, result.grid);
+
+  if (vm.count("history")) write_history(vm["history"].as<std::string>(), result);
+  if (verbose) print_summary(grid, *patch, opt, result);
+  for (const std::string& w : result.warnings)
+    std::fprintf(stderr, "sg-smooth: warning: %s: %s\n", grid_path.c_str(), w.c_str());
+  const bool failed = !result.ok();
+  if (!failed || vm.count("keep-failed")) {
+    result.grid.patch_id = patch->id;
+    result.grid.patch_hash = sg::io::patch_hash(*patch);
+    sg::io::write_grid(result.grid, out_path);
+  }
+  refuse_failed(result, grid_path, opt.tolerance,
+                vm.count("keep-failed") ? "; written anyway (--keep-failed)"
+                                        : "; no output written");
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -121,116 +224,14 @@ int main(int argc, char** argv) {
       "Exit code 4 (and no output unless --keep-failed) if the solver diverges, does not\n"
       "converge (a stall within 10x of the tolerance or at the rounding floor counts as\n"
       "converged) or the grid folds.";
-  return sg::run_tool(
-      info, argc, argv,
-      [](sg::ToolOptions& t) {
-        t.options.add_options()("patches", sg::po::value<std::string>()->required(),
-                                "patch file (.nurbs.json)")(
-            "grid", sg::po::value<std::vector<std::string>>()->required()->multitoken(),
-            "initial grid (.sgrid); with --blocks: every grid of the run")(
-            "output,o", sg::po::value<std::string>()->required(),
-            "output grid (.sgrid); with --blocks: the directory of the outputs")(
-            "blocks", sg::po::value<std::string>(),
-            "the model's blocks file: smooth all the grids given, blocks of it, in one run "
-            "(--bc shared=floating: shared CAD edges' nodes move along the edge)")(
-            "move-tolerance", sg::po::value<double>()->default_value(1e-5),
-            "--bc shared=floating: stop when the edge nodes move less than this times the "
-            "local edge spacing")(
-            "max-turn", sg::po::value<double>()->default_value(30),
-            "--bc shared=floating: hold an edge where the grid lines crossing it turn by more "
-            "than this (degrees; a crease, not a smooth junction)")(
-            "max-outer", sg::po::value<int>()->default_value(200),
-            "--bc shared=floating: at most this many outer iterations (exit 4 beyond)")(
-            "control", sg::po::value<std::string>()->default_value("blend"),
-            "control functions: blend | none | initial | boundary")(
-            "control-weight", sg::po::value<double>()->default_value(1.0),
-            "multiply the control functions by this weight in [0,1]")(
-            "bc", sg::po::value<std::string>()->default_value(""),
-            "boundary conditions, e.g. all=orthogonal or imin=dirichlet,jmax=dirichlet-"
-            "orthogonal:0.01 (kinds: dirichlet, orthogonal, dirichlet-orthogonal:SPACING; "
-            "default dirichlet; periodic and degenerate sides are automatic)")(
-            "tolerance", sg::po::value<double>()->default_value(1e-8),
-            "stop at this relative residual")(
-            "max-iterations", sg::po::value<int>()->default_value(0),
-            "at most this many iterations in all, multigrid cycles and any fallback sweeps "
-            "together (0: 200, 1000 with sliding sides / 100000 SOR sweeps); reaching it "
-            "unconverged is exit 4")(
-            "solver", sg::po::value<std::string>()->default_value("multigrid"),
-            "multigrid (FAS) | sor")("sor-omega", sg::po::value<double>(),
-                                     "SOR relaxation factor (default 2/(1+sin(pi/(n-1))))")(
-            "threads", sg::po::value<int>()->default_value(0),
-            "threads (0: all cores); the result does not depend on it")(
-            "history", sg::po::value<std::string>(),
-            "write the residual history as CSV "
-            "(iteration,relative_residual,rounding_floor,seconds)")(
-            "keep-failed", "write the output even if the grid folded or the solver diverged")(
-            "verbose,v", "print a summary on stderr");
-        t.positional.add("patches", 1).add("grid", -1);
-      },
-      [](const sg::po::variables_map& vm) {
-        const std::string patch_path = vm["patches"].as<std::string>();
-        const std::string out_path = vm["output"].as<std::string>();
-        const bool verbose = vm.count("verbose") > 0;
-        std::string bc = vm["bc"].as<std::string>();
-        const bool floating = sg::smooth::take_shared_floating(bc);
-        sg::smooth::EllipticOptions opt = options_from(vm, bc);
-        if (vm.count("blocks")) {
-          run_model(model_run_of(vm, opt, floating));
-          return 0;
-        }
-        const std::string grid_path = one_grid(vm, floating);
-        const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
-        const sg::io::Grid grid = sg::io::read_grid(grid_path);
-        const sg::io::Patch* patch = &sg::io::patch_of_grid(patches, grid, grid_path, patch_path);
-
-        // A block one cell across (a narrow face of a model) has no interior node: no unknown,
-        // so the solution is the grid itself. Written as it is, so a model's make goes on.
-        if (grid.ni < 3 || grid.nj < 3) {
-          if (verbose)
-            std::fprintf(stderr, "sg-smooth: %dx%d nodes: no interior node, nothing to solve\n",
-                         grid.ni, grid.nj);
-          sg::io::write_grid(grid, out_path);
-          return 0;
-        }
-
-        // A side shared with another block keeps its nodes, or the model would open there.
-        for (sg::io::Side side : sg::smooth::hold_shared_sides(grid, opt.boundary))
-          if (verbose)
-            std::fprintf(stderr, "sg-smooth: side %s is shared with another block: held\n",
-                         side == sg::io::Side::imin   ? "imin"
-                         : side == sg::io::Side::imax ? "imax"
-                         : side == sg::io::Side::jmin ? "jmin"
-                                                      : "jmax");
-
-        sg::Progress progress("sg-smooth");
-        opt.on_iteration = [&](const sg::smooth::IterationRecord& r) {
-          char line[128];
-          std::snprintf(line, sizeof line, "iteration %d, relative residual %.3e, %.1f s",
-                        r.iteration, r.relative_residual, r.seconds);
-          progress.update(line);
-        };
-        sg::smooth::EllipticResult result;
-        try {
-          result = sg::smooth::elliptic_smooth(*patch, grid, opt);
-        } catch (sg::Error& e) {
-          throw sg::Error(e.kind(), e.file().empty() ? grid_path : e.file(), e.place(), e.reason());
-        }
-        progress.done();
-        sg::smooth::keep_shared_nodes(grid, result.grid);
-
-        if (vm.count("history")) write_history(vm["history"].as<std::string>(), result);
-        if (verbose) print_summary(grid, *patch, opt, result);
-        for (const std::string& w : result.warnings)
-          std::fprintf(stderr, "sg-smooth: warning: %s: %s\n", grid_path.c_str(), w.c_str());
-        const bool failed = !result.ok();
-        if (!failed || vm.count("keep-failed")) {
-          result.grid.patch_id = patch->id;
-          result.grid.patch_hash = sg::io::patch_hash(*patch);
-          sg::io::write_grid(result.grid, out_path);
-        }
-        refuse_failed(result, grid_path, opt.tolerance,
-                      vm.count("keep-failed") ? "; written anyway (--keep-failed)"
-                                              : "; no output written");
-        return 0;
-      });
+  return sg::run_tool(info, argc, argv, declare_options, [](const sg::po::variables_map& vm) {
+    std::string bc = vm["bc"].as<std::string>();
+    const bool floating = sg::smooth::take_shared_floating(bc);
+    sg::smooth::EllipticOptions opt = options_from(vm, bc);
+    if (vm.count("blocks")) {
+      run_model(model_run_of(vm, opt, floating));
+      return 0;
+    }
+    return smooth_one_grid(vm, opt, floating);
+  });
 }
