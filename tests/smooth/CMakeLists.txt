@@ -20,6 +20,7 @@ sg_test(smooth_accuracy_test
 # The solver: rounding floor, line relaxation beside a pole, sliding sides by multigrid, threads.
 sg_test(smooth_solver_test
   SOURCES smooth_test_support.cpp multigrid_convergence_test.cpp sliding_sides_test.cpp
+          cut_strips_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::nurbs sg::io
   LABELS smooth TIMEOUT 120)
 # sliding_sides_test.cpp runs sg-import and sg-tfi for its real face.
@@ -46,7 +47,7 @@ endforeach()
 # sg-quality; skipped (77) without those tools or the data.
 sg_test(model_smooth_test
   SOURCES model_smooth_test.cpp
-  DEPS sg::block sg::io sg::nurbs
+  DEPS sg::block sg::io sg::nurbs nlohmann_json::nlohmann_json
   LABELS smooth cli model data TIMEOUT 120)
 set_tests_properties(model_smooth_test PROPERTIES SKIP_RETURN_CODE 77)
 foreach(tool sg-sample sg-import sg-block sg-tfi sg-smooth sg-quality)

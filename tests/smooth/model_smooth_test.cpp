@@ -12,6 +12,7 @@
 #include "test_support.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -132,7 +133,7 @@ TEST_CASE("sg-smooth --bc shared=floating: the rocket's circles float, watertigh
   const auto floating = r.smooth({1, 2, 3}, "floating", "--bc shared=floating -v");
   INFO(floating.err);
   REQUIRE(floating.exit_code == 0);
-  CHECK_THAT(floating.err, Catch::Contains("62 floating edge nodes: converged"));
+  CHECK_THAT(floating.err, Catch::Contains("62 floating edge nodes, 0 cuts moving: converged"));
 
   const std::vector<io::Grid> h = r.read("held"), f = r.read("floating");
   CHECK(unmatched(bf, h) == 0);
@@ -211,42 +212,74 @@ TEST_CASE("sg-smooth --bc shared=floating: refusals, and no grid written on a fa
   CHECK(several.exit_code == 1);
 }
 
+// exhaust.stp (../shared) through sg-import, sg-block --spacing 8 and sg-tfi --blocks.
+struct Exhaust {
+  test::TempDir dir;
+  std::string patches, blocks;
+  bool ok = false;
+  Exhaust() {
+    if (!test::have_shared({"cad/exhaust.stp"}) ||
+        !test::have_tools({"sg-import", "sg-block", "sg-tfi", "sg-smooth", "sg-quality"}))
+      return;
+    patches = dir.file("ex.nurbs.json"), blocks = dir.file("ex.blocks.json");
+    REQUIRE(test::run_command(test::tool_path("sg-import") + " " +
+                              test::shared_path("cad/exhaust.stp") + " -o " + patches)
+                .exit_code == 0);
+    REQUIRE(test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 8 -o " +
+                              blocks + " --skip-unsupported")
+                .exit_code == 0);
+    REQUIRE(test::run_command(test::tool_path("sg-tfi") + " " + patches + " --blocks " + blocks +
+                              " --all -o " + dir.file("tfi"))
+                .exit_code == 0);
+    ok = true;
+  }
+  std::string grid(const std::string& where, int block) const {
+    return dir.file(where + "/block-" + std::to_string(block) + ".tfi.sgrid");
+  }
+  test::ToolRun smooth(int first, int last, const std::string& out,
+                       const std::string& options) const {
+    std::string grids;
+    for (int k = first; k <= last; ++k) grids += " " + grid("tfi", k);
+    return test::run_command(test::tool_path("sg-smooth") + " " + patches + " --blocks " + blocks +
+                             grids + " -o " + dir.file(out) + " " + options);
+  }
+  std::map<int, io::Grid> read(int first, int last, const std::string& where) const {
+    std::map<int, io::Grid> g;
+    for (int k = first; k <= last; ++k) g[k] = io::read_grid(grid(where, k));
+    return g;
+  }
+  // The smallest scaled Jacobian and the largest equiangle skew over blocks first..last.
+  std::array<double, 2> quality(int first, int last, const std::string& where) const {
+    std::string grids;
+    for (int k = first; k <= last; ++k) grids += " " + grid(where, k);
+    const auto q = test::run_command(test::tool_path("sg-quality") + grids +
+                                     " --json - --require 'count_folded==0'");
+    INFO(q.err);
+    REQUIRE(q.exit_code == 0);
+    std::array<double, 2> worst{1, 0};
+    const nlohmann::json report = nlohmann::json::parse(q.out);
+    for (const nlohmann::json& g : report["grids"]) {
+      worst[0] = std::min(worst[0], g["metrics"]["scaled_jacobian"]["min"].get<double>());
+      worst[1] = std::max(worst[1], g["metrics"]["skew"]["max"].get<double>());
+    }
+    return worst;
+  }
+};
+
 TEST_CASE("sg-smooth --bc shared=floating: five blocks of exhaust.stp",
           "[smooth][cli][model][data]") {
   // Blocks 47-51 (spacing 8): a chain of faces sharing edges 66, 67, 69, 71 (20 cells each); their
   // other edges lead to blocks outside the run and stay held. docs/method.md has the figures.
-  if (!test::have_shared({"cad/exhaust.stp"}) ||
-      !test::have_tools({"sg-import", "sg-block", "sg-tfi", "sg-smooth"}))
-    return;
-  test::TempDir dir;
-  const std::string patches = dir.file("ex.nurbs.json"), blocks = dir.file("ex.blocks.json");
-  REQUIRE(test::run_command(test::tool_path("sg-import") + " " +
-                            test::shared_path("cad/exhaust.stp") + " -o " + patches)
-              .exit_code == 0);
-  REQUIRE(test::run_command(test::tool_path("sg-block") + " " + patches + " --spacing 8 -o " +
-                            blocks + " --skip-unsupported")
-              .exit_code == 0);
-  REQUIRE(test::run_command(test::tool_path("sg-tfi") + " " + patches + " --blocks " + blocks +
-                            " --all -o " + dir.file("tfi"))
-              .exit_code == 0);
-  std::string grids;
-  for (int k = 47; k <= 51; ++k)
-    grids += " " + dir.file("tfi/block-" + std::to_string(k) + ".tfi.sgrid");
-  const auto run = test::run_command(test::tool_path("sg-smooth") + " " + patches + " --blocks " +
-                                     blocks + grids + " -o " + dir.file("out") +
-                                     " --bc shared=floating --move-tolerance 1e-4 -v");
+  const Exhaust ex;
+  if (!ex.ok) return;
+  const auto run = ex.smooth(47, 51, "out", "--bc shared=floating --move-tolerance 1e-4 -v");
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.err, Catch::Contains("which is not in the run: held"));
-  CHECK_THAT(run.err, Catch::Contains("floating edge nodes: converged"));
+  CHECK_THAT(run.err, Catch::Contains("cuts moving: converged"));
   CHECK_THAT(run.err, !Catch::Contains(" 0 floating edge nodes"));
-  const io::BlocksFile bf = io::read_blocks_file(blocks);
-  std::map<int, io::Grid> in, out;
-  for (int k = 47; k <= 51; ++k) {
-    const std::string name = "/block-" + std::to_string(k) + ".tfi.sgrid";
-    in[k] = io::read_grid(dir.file("tfi") + name);
-    out[k] = io::read_grid(dir.file("out") + name);
-  }
+  const io::BlocksFile bf = io::read_blocks_file(ex.blocks);
+  const std::map<int, io::Grid> in = ex.read(47, 51, "tfi"), out = ex.read(47, 51, "out");
   CHECK(unmatched_among(bf, in) == 0);
   CHECK(unmatched_among(bf, out) == 0);
   // Shared nodes moved (the floating edges) and stayed put (the edges to blocks not in the run).
@@ -262,10 +295,46 @@ TEST_CASE("sg-smooth --bc shared=floating: five blocks of exhaust.stp",
     }
   }
   CHECK(moved > 0);
-  if (test::have_tools({"sg-quality"})) {
-    const auto q = test::run_command(test::tool_path("sg-quality") + " --blocks " + blocks + " " +
-                                     dir.file("out") + "/*.sgrid --require 'count_folded==0'");
-    INFO(q.out + q.err);
-    CHECK(q.exit_code == 0);
+  ex.quality(47, 51, "out"); // no fold
+}
+
+TEST_CASE("sg-smooth --bc shared=floating: the cuts inside exhaust.stp face 24 move",
+          "[smooth][cli][model][data]") {
+  // Face 24 (spacing 8) is a butterfly: blocks 32-36, a middle block and four around it, joined by
+  // eight cuts of submapping; its CAD edges lead to blocks outside the run and stay held. Held,
+  // the cuts keep the 45 degree corners of the algebraic grid where they meet the face's edges.
+  const Exhaust ex;
+  if (!ex.ok) return;
+  const auto held = ex.smooth(32, 36, "held", "-v");
+  INFO(held.err);
+  REQUIRE(held.exit_code == 0);
+  CHECK_THAT(held.err, Catch::Contains("(not a CAD edge): held"));
+  const auto run = ex.smooth(32, 36, "out", "--bc shared=floating -v");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.err, !Catch::Contains("(not a CAD edge): held"));
+  CHECK_THAT(run.err, Catch::Contains("8 cuts moving"));
+  const io::BlocksFile bf = io::read_blocks_file(ex.blocks);
+  const std::map<int, io::Grid> in = ex.read(32, 36, "tfi"), out = ex.read(32, 36, "out");
+  CHECK(unmatched_among(bf, out) == 0);
+  int cut_nodes = 0, moved = 0;
+  for (const io::BlockInterface& f : bf.interfaces) {
+    if (!in.count(f.block) || !in.count(f.donor)) continue;
+    const io::BlockEdge* e = bf.find_edge(f.edge);
+    REQUIRE(e);
+    const io::Grid &a = in.at(f.block), &b = out.at(f.block);
+    for (int k = f.begin + 1; k < f.end; ++k, ++cut_nodes) {
+      const auto ij = io::side_node(a, io::Side(f.side), k);
+      CHECK(e->cut);
+      moved += distance(at(a, ij), at(b, ij)) > 1e-3 * bf.spacing;
+    }
   }
+  CHECK(cut_nodes > 0);
+  CHECK(moved == cut_nodes);
+  const std::array<double, 2> before = ex.quality(32, 36, "held"),
+                              after = ex.quality(32, 36, "out");
+  INFO("min scaled Jacobian " << before[0] << " -> " << after[0] << ", max skew " << before[1]
+                              << " -> " << after[1]);
+  CHECK(after[0] > before[0] + 0.05);
+  CHECK(after[1] < before[1] - 0.05);
 }

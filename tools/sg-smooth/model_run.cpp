@@ -37,10 +37,11 @@ void print_model_summary(const ModelRun& run, const sg::smooth::ModelSmoothResul
                  sg::smooth::stop_reason_name(s.stop), s.iterations, s.fold.describe().c_str());
   }
   std::fprintf(stderr,
-               "sg-smooth: %zu blocks, %d floating edge nodes: %s after %d outer iterations, "
+               "sg-smooth: %zu blocks, %d floating edge nodes, %d cuts moving: %s after %d outer "
+               "iterations, "
                "largest last move %.3e of the local spacing, %.3f s; junction angles off 90 "
                "deg by at most %.3f (input) -> %.3f\n",
-               r.grids.size(), r.floating_nodes,
+               r.grids.size(), r.floating_nodes, r.moving_cuts,
                r.ok()          ? "converged"
                : r.failed >= 0 ? "a block failed"
                                : "not converged",

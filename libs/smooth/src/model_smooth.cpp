@@ -1,5 +1,7 @@
 #include "surfgrid/smooth/model_smooth.h"
 
+#include "cut_strips.h"
+
 #include "surfgrid/block/edge_node.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/io/block_grids.h"
@@ -82,8 +84,10 @@ void collect_holders(const io::PatchFile& patches, const io::BlocksFile& blocks,
   }
 }
 
-// The shared edges that stay held, one sentence each: a block outside the run, a cut.
-std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set<int>& in_run) {
+// The shared edges that stay held, one sentence each: a block outside the run, a cut (when cuts
+// are not moved).
+std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set<int>& in_run,
+                                    bool move_cuts) {
   std::vector<std::string> held;
   for (const io::BlockInterface& f : blocks.interfaces) {
     const bool a = in_run.count(f.block) > 0, b = in_run.count(f.donor) > 0;
@@ -92,7 +96,7 @@ std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set
     if (a != b)
       held.push_back(edge + " is shared with block " + std::to_string(a ? f.donor : f.block) +
                      ", which is not in the run: held");
-    else if (a && be && be->cut)
+    else if (a && be && be->cut && !move_cuts)
       held.push_back(edge + " is a cut inside patch " + std::to_string(be->cut_patch) +
                      " (not a CAD edge): held");
   }
@@ -157,8 +161,9 @@ void hold_creases(std::vector<FloatingNode*>& floating, const std::vector<io::Gr
 }
 
 // One Newton step of every floating node (Jacobi: all from the same grids), then the nodes put
-// into both grids. Returns the largest move over the local edge spacing.
-double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io::Grid>& grids) {
+// into both grids (marking them `changed`). Returns the largest move over the local edge spacing.
+double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io::Grid>& grids,
+                           std::vector<char>& changed) {
   std::vector<double> next(floating.size());
   double largest = 0;
   for (size_t f = 0; f < floating.size(); ++f) {
@@ -190,6 +195,7 @@ double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io:
     const Vec3 p = block::edge_node_point(*n.edge, next[f], n.start);
     for (const Holder& h : n.holders) {
       io::Grid& g = grids[size_t(h.grid)];
+      changed[size_t(h.grid)] = 1;
       const Vec3 uv = block::edge_node_uv(*n.edge, *h.use, next[f]);
       g.u[size_t(h.node)] = uv.x, g.v[size_t(h.node)] = uv.y;
       g.x[size_t(h.node)] = p.x, g.y[size_t(h.node)] = p.y, g.z[size_t(h.node)] = p.z;
@@ -206,20 +212,30 @@ bool settled(double previous_move, double move, const ModelSmoothOptions& option
          move * rate / (1 - rate) < options.move_tolerance;
 }
 
-// (1) of the outer iteration: every block by itself, its shared sides held. False on a failure.
-// The control functions are the input grids' (`controls`), the same in every outer iteration:
-// computed again from each result they would drift.
-bool smooth_blocks(const io::PatchFile& patches, const std::vector<const io::Block*>& block_of_grid,
+// Each grid's patch; sg::Error(BadInput) for a block whose patch is not in the patch file.
+std::vector<const io::Patch*> patches_of(const io::PatchFile& patches,
+                                         const std::vector<const io::Block*>& block_of_grid) {
+  std::vector<const io::Patch*> of;
+  for (const io::Block* b : block_of_grid) {
+    of.push_back(patches.find_patch(b->patch));
+    if (!of.back())
+      throw_bad_input("", "block " + std::to_string(b->id), "its patch is not in the patch file");
+  }
+  return of;
+}
+
+// (1) of the outer iteration: every block whose nodes moved since its last solve (`changed`;
+// then `solved`), by itself, its shared sides held. False on a failure. The control functions
+// are the input grids' (`controls`), the same in every outer iteration: computed again from each
+// result they would drift.
+bool smooth_blocks(const std::vector<const io::Patch*>& patch_of_grid,
                    const EllipticOptions& elliptic, std::vector<ControlFunctions>& controls,
-                   ModelSmoothResult& out) {
+                   std::vector<char>& changed, std::vector<char>& solved, ModelSmoothResult& out) {
   for (size_t g = 0; g < out.grids.size(); ++g) {
     io::Grid& grid = out.grids[g];
-    if (grid.ni < 3 || grid.nj < 3) continue; // no interior node
-    const io::Patch* found = patches.find_patch(block_of_grid[g]->patch);
-    if (!found)
-      throw_bad_input("", "block " + std::to_string(block_of_grid[g]->id),
-                      "its patch is not in the patch file");
-    const io::Patch& patch = *found;
+    solved[g] = changed[g], changed[g] = 0;
+    if (!solved[g] || grid.ni < 3 || grid.nj < 3) continue; // no interior node
+    const io::Patch& patch = *patch_of_grid[g];
     EllipticOptions opt = elliptic;
     hold_shared_sides(grid, opt.boundary);
     if (controls[g].control_p.empty())
@@ -247,7 +263,8 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
   ModelSmoothResult out;
   std::set<int> in_run;
   for (const io::Block* b : block_of_grid) in_run.insert(b->id);
-  out.held = held_edges(blocks, in_run);
+  out.held = held_edges(blocks, in_run, options.floating);
+  const std::vector<const io::Patch*> patch_of_grid = patches_of(patches, block_of_grid);
 
   std::map<NodeKey, FloatingNode> nodes;
   collect_holders(patches, blocks, block_of_grid, grids, nodes);
@@ -268,20 +285,27 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
   out.junction_before = junction_deviation(shared, grids);
   if (!options.floating) floating.clear();
   out.floating_nodes = int(floating.size());
+  std::vector<detail::CutStrip> strips;
+  if (options.floating) strips = detail::cut_strips(blocks, block_of_grid, grids, out.held);
+  out.moving_cuts = int(strips.size());
   out.grids = std::move(grids);
   out.solves.resize(out.grids.size());
 
   std::vector<ControlFunctions> controls(out.grids.size());
+  std::vector<char> changed(out.grids.size(), 1), solved(out.grids.size(), 0);
   double last_move = 0, previous_move = 0;
   for (int outer = 1; outer <= options.max_outer; ++outer) {
     out.outer_iterations = outer;
-    if (!smooth_blocks(patches, block_of_grid, options.elliptic, controls, out)) return out;
-    if (floating.empty() || (outer > 2 && settled(previous_move, last_move, options))) {
+    if (!smooth_blocks(patch_of_grid, options.elliptic, controls, changed, solved, out)) return out;
+    if ((floating.empty() && strips.empty()) ||
+        (outer > 2 && settled(previous_move, last_move, options))) {
       out.moves_converged = true;
       break;
     }
     previous_move = last_move;
-    last_move = move_floating_nodes(floating, out.grids);
+    last_move = detail::move_cuts(patch_of_grid, strips, options.elliptic, controls, solved,
+                                  out.grids, changed, out.held);
+    last_move = std::max(last_move, move_floating_nodes(floating, out.grids, changed));
     out.max_move = last_move;
     if (options.on_outer) options.on_outer(outer, last_move);
   }

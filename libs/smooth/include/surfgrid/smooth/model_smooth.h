@@ -13,10 +13,13 @@
 // the moves still to come at the rate they shrink, are below move_tolerance times the local edge
 // spacing; the result is the last (1). A moved node's x, y, z is C(t) (block::edge_node_point, the
 // same bits in both grids) and each grid's (u, v) its own edge use's pcurve there. No edge cell
-// gets shorter than half its input length. Held: an edge's end vertices, nodes at a block's
-// corner, a periodic seam (a block with itself), collapsed sides, cuts of submapping inside a
-// face, edges one of whose blocks is not in the run, and creases: edges where the grid lines
-// crossing them turn by more than max_turn (not a smooth junction); `held` says which.
+// gets shorter than half its input length. The cuts of submapping inside a face move as interior
+// lines (floating only): after (1) each cut's strip of both blocks is solved with its border held
+// and its middle row put into both (alternating Schwarz, smooth/src/cut_strips.h). Held: an
+// edge's end vertices, nodes at a block's corner, a periodic seam (a block with itself), collapsed
+// sides, edges one of whose blocks is not in the run, a cut whose strip fails, and creases: edges
+// where the grid lines crossing them turn by more than max_turn (not a smooth junction); `held`
+// says which. Blocks whose nodes did not move since their last solve are not solved again.
 // In:  the patch file, the blocks file, each grid's Block (io::blocks_of_grids), the grids as
 //      sg-tfi --blocks made them (a floating node starts from the blocks file's t).
 // Out: ModelSmoothResult (below). A block whose solve fails (not converged, folded) stops the
@@ -36,8 +39,8 @@
 namespace sg::smooth {
 
 struct ModelSmoothOptions {
-  EllipticOptions elliptic;     // for every block; shared sides are held in each solve
-  bool floating = true;         // false: every shared node held (sg-smooth --blocks alone)
+  EllipticOptions elliptic; // for every block; shared sides are held in each solve
+  bool floating = true;     // false: every shared node held, cuts too (sg-smooth --blocks alone)
   double move_tolerance = 1e-5; // largest move over the local edge spacing to stop at
   int max_outer = 200;          // outer iterations at most
   double max_turn = 30; // degrees: an edge whose crossing grid lines turn more (a crease) is held
@@ -51,6 +54,7 @@ struct ModelSmoothResult {
   double max_move = 0; // the last move / local spacing
   bool moves_converged = false;
   int floating_nodes = 0;
+  int moving_cuts = 0; // interfaces on cuts inside a face that move as interior lines
   // The largest |90 deg - angle| between a shared edge (the chord of a node's neighbours on it)
   // and the grid line leaving it into either block, over the nodes interior to an edge shared by
   // two blocks of the run, in the input grids and in the result (degrees).
