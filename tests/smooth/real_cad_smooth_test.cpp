@@ -7,6 +7,7 @@
 #include "smooth_test_support.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid.h"
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/patch.h"
 #include "surfgrid/quality/cell_metrics.h"
 #include "surfgrid/sample/sample_geometry.h"
@@ -316,5 +317,22 @@ TEST_CASE("issue 16: a stall just above the tolerance is convergence (Autzen gro
     const size_t at = r.err.find(": converged after ");
     REQUIRE(at != std::string::npos);
     CHECK(std::atoi(r.err.c_str() + at + 18) <= 30);
+  }
+}
+
+TEST_CASE("issue 16: sg-smooth writes no grid that sg-quality calls folded (k1_alias face 2)",
+          "[smooth][data]") {
+  // With --control initial its result was "not folded" by the solver's Jacobians against the
+  // surface normal at each cell's centre and had 4 folded cells by io::grid_folds (min scaled
+  // Jacobian -0.51 beside the sides): now one definition decides.
+  const Model m("k1_alias_nurbs.stp");
+  const std::string tfi = m.tfi(2, "41x31"), out = m.dir.file("o.sgrid");
+  const auto r = m.smooth(tfi, out, "--control initial");
+  INFO(r.err);
+  if (r.exit_code == 0) {
+    CHECK(io::grid_folds(io::read_grid(out)).folded.empty());
+  } else {
+    CHECK(r.exit_code == 4);
+    CHECK_FALSE(sg::test::file_exists(out));
   }
 }

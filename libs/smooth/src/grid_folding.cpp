@@ -2,6 +2,7 @@
 
 #include "elliptic_level.h"
 
+#include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/evaluate.h"
 
 #include <algorithm>
@@ -16,6 +17,12 @@ std::string FoldReport::describe() const {
   if (jacobian == "not_finite") {
     o << "cell (" << i << "," << j << "): a coordinate is not finite (NaN or inf) at node ("
       << corner_i << "," << corner_j << ") (a numerical failure, not a fold)";
+    return o.str();
+  }
+  if (jacobian == "grid_folds") {
+    o << "cell (" << i << "," << j
+      << "): folded (a corner of negative area, or its normal against its neighbours': "
+         "sg-quality's test)";
     return o.str();
   }
   if (jacobian == "edge_length") {
@@ -133,6 +140,18 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
         }
       }
     }
+  // And what sg-quality, sg-tfi and the blocking call folded (one definition): a cell whose
+  // corner areas are negative or whose normal opposes its neighbours', which the Jacobians
+  // against the surface's normal at the cell's centre above can miss on strongly curved cells.
+  const io::GridFolds folds = io::grid_folds(g);
+  if (!folds.folded.empty())
+    report = {true,
+              folds.folded[0].i,
+              folds.folded[0].j,
+              folds.folded[0].i,
+              folds.folded[0].j,
+              "grid_folds",
+              0};
   return report;
 }
 

@@ -11,6 +11,9 @@
 //      jacobian "edge_length" (nodes merged: a degenerate cell). At the grid's four corners a
 //      Jacobian within 1e-3 of its edges' product of zero (the boundary running straight on through
 //      the corner) is the face's geometry and not reported.
+//      Then io::grid_folds (the one definition sg-quality counts by): a cell it calls folded is
+//      reported as jacobian "grid_folds" (value 0), so sg-smooth never writes a grid that
+//      sg-quality would count folded cells in.
 // Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
 //      units^2 or model units^2).
 // noexcept apart from allocation. Cost: one surface evaluation per cell.
@@ -28,7 +31,7 @@ struct FoldReport {
   int i = -1, j = -1;               // the cell
   int corner_i = -1, corner_j = -1; // the corner node where the Jacobian is <= 0
   std::string jacobian;             // "param_jacobian", "surface_jacobian", "edge_length"
-                                    // (from the corner node) or "not_finite"
+                                    // (from the corner node), "grid_folds" or "not_finite"
   double value = 0;                 // that Jacobian or length
   std::string describe() const;     // "cell (i,j): param_jacobian = -1e-3 <= 0 at node (i,j)"
 };
