@@ -207,9 +207,10 @@ inline bool c0_unfolding(const nurbs::SurfaceDerivatives& near_d,
 /// differences from index 4 are used). `eval(u, v)` returns the surface derivatives at any
 /// parameter (wrapping seams as the caller's sampler does). c0: C0 lines (with the stencil
 /// already unfolded across them): the far side's Beltramians are converted to the node's side's
-/// parameters, and the rate at which the share grows as the node moves towards the line goes to
-/// beltrami_stiffness (the lagged Beltramians leave it out of the Newton step: fuselage_bare face
-/// 5 with t200 tanh sides diverged under SOR's omega 1.85 without it, converged with omega 1.5).
+/// parameters. On C1 and C0 lines alike, the rate at which the share grows as the node moves
+/// towards the line goes to beltrami_stiffness (the lagged Beltramians leave it out of the Newton
+/// step: fuselage_bare face 5 with t200 tanh sides diverged under SOR's omega 1.85 without it
+/// across its C0 line; faces 1-2, C1 line u = 1 between nose and cylinder, grew 1.5x per cycle).
 template <class Eval>
 SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double u, double v,
                                      const double* u9, const double* v9, const KnotLines& knots,
@@ -303,7 +304,7 @@ SurfaceMetric surface_metric_in_cell(const nurbs::SurfaceDerivatives& d, double 
                            2 * g12 * x_xi * x_eta * 0.5 * (r_xi + r_eta)) /
                           full;
       const double stiff = rate * (dir == 0 ? jump_u : jump_v);
-      if (is_c0 && std::isfinite(stiff)) m.beltrami_stiffness += std::fabs(stiff);
+      if (std::isfinite(stiff)) m.beltrami_stiffness += std::fabs(stiff);
     }
   }
   return m;
