@@ -4,8 +4,11 @@ sg-smooth, sg-quality --blocks and sg-export --blocks, timed stage by stage, wit
 figures of sg-quality's JSON before and after smoothing and what cgnscheck says of the CGNS.
 
   bench/model/model_figures.py [--bin build/bin] [--shared ../shared] [--jobs 2] [--causes]
+                               [--floating]
 
-Prints one table row per model. With --causes, then where each model's spacing jumps come from
+Prints one table row per model. With --floating the smoothing step is one
+`sg-smooth --blocks ... --bc shared=floating` run per model (its CAD edges float, its cuts move)
+instead of one sg-smooth per block. With --causes, then where each model's spacing jumps come from
 (jump_causes.py on its TFI grids). Run by hand (not a test): it grids whole real models.
 """
 import argparse, csv, io, json, os, subprocess, sys, tempfile, time
@@ -18,6 +21,7 @@ MODELS = [  # name, STEP source (None: the sample), spacing H (mm)
     ("rocket", None, 4.0),
     ("exhaust", "cad/exhaust.stp", 8.0),
     ("k1_alias_nurbs", "cad/k1_alias_nurbs.stp", 10.0),
+    ("cone_sphere_catia", "cad/cone_sphere_catia.stp", 10.0),
 ]
 
 
@@ -83,8 +87,20 @@ def model_row(args, name, source, spacing, work):
         r = run([f"{b}/sg-smooth", patches, g, "-o", out], check=False)
         return out if r.returncode == 0 else None
 
-    with ThreadPoolExecutor(args.jobs) as pool:
-        smoothed, t_smooth = timed(lambda: list(pool.map(smooth, tfi)))
+    def smooth_floating():
+        out = os.path.join(d, "floating")
+        r = run([f"{b}/sg-smooth", patches, "--blocks", blocks, *tfi, "-o", out,
+                 "--bc", "shared=floating"], check=False)
+        if r.returncode != 0:
+            print(f"{name}: {r.stderr.strip()}", file=sys.stderr)
+            return [None] * len(tfi)
+        return [os.path.join(out, os.path.basename(g)) for g in tfi]
+
+    if args.floating:
+        smoothed, t_smooth = timed(smooth_floating)
+    else:
+        with ThreadPoolExecutor(args.jobs) as pool:
+            smoothed, t_smooth = timed(lambda: list(pool.map(smooth, tfi)))
     failed = sum(1 for s in smoothed if s is None)
     ell = [s if s else g for s, g in zip(smoothed, tfi)]  # a refused block keeps its TFI grid
     after, t_quality = timed(lambda: quality(b, blocks, ell))
@@ -117,6 +133,8 @@ def main():
     ap.add_argument("--shared", default="../shared")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--causes", action="store_true", help="where the spacing jumps come from")
+    ap.add_argument("--floating", action="store_true",
+                    help="smooth each model in one run with --bc shared=floating")
     args = ap.parse_args()
     args.cause_text = []
     args.bin = os.path.abspath(args.bin)

@@ -287,7 +287,6 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
   out.floating_nodes = int(floating.size());
   std::vector<detail::CutStrip> strips;
   if (options.floating) strips = detail::cut_strips(blocks, block_of_grid, grids, out.held);
-  out.moving_cuts = int(strips.size());
   out.grids = std::move(grids);
   out.solves.resize(out.grids.size());
 
@@ -309,6 +308,7 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
     out.max_move = last_move;
     if (options.on_outer) options.on_outer(outer, last_move);
   }
+  out.moving_cuts = int(strips.size());
   out.junction_after = junction_deviation(shared, out.grids);
   return out;
 }

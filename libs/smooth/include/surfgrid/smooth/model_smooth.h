@@ -54,7 +54,7 @@ struct ModelSmoothResult {
   double max_move = 0; // the last move / local spacing
   bool moves_converged = false;
   int floating_nodes = 0;
-  int moving_cuts = 0; // interfaces on cuts inside a face that move as interior lines
+  int moving_cuts = 0; // interfaces on cuts inside a face that moved as interior lines to the end
   // The largest |90 deg - angle| between a shared edge (the chord of a node's neighbours on it)
   // and the grid line leaving it into either block, over the nodes interior to an edge shared by
   // two blocks of the run, in the input grids and in the result (degrees).
