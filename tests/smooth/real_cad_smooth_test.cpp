@@ -136,42 +136,35 @@ TEST_CASE("issue 16: turbine face 14 converges and is not worse than its TFI", "
   check_not_worse(m, 14, "41x31");
 }
 
-TEST_CASE("issue 16: poles of real CAD smooth with the defaults", "[smooth][data]") {
+TEST_CASE("issue 16: poles of real CAD smooth with the defaults and all=orthogonal",
+          "[smooth][data]") {
   // fuselage_bare faces 1-4 (the paper's rocket case on real CAD, a nose pole on jmax): before,
-  // "param_jacobian <= 0 at cell (0,0)" with every option, from the C0 knot at u = 2. (With
-  // all=orthogonal: the next test case.)
+  // "param_jacobian <= 0 at cell (0,0)" with every option, from the C0 knot at u = 2. With
+  // all=orthogonal faces 1-2 stagnated at 3.8e-3 after ~4900 iterations (exit 4): the C1 knot
+  // line u = 1 (nose to cylinder, S_uu jumps) between rows 23 and 24, without the knot
+  // correction's growth in the Newton diagonal, grew the residual 1.5x per cycle from cycle 4.
   const Model m("fuselage_bare.stp");
   for (int face : {1, 2, 3, 4}) {
     const std::string tfi = m.tfi(face, "41x31");
-    for (const std::string options : {""}) {
+    for (const std::string options : {"", "--bc all=orthogonal"}) {
       const std::string out = m.dir.file("o.sgrid");
       const auto r = m.smooth(tfi, out, options);
       INFO("face " << face << " " << options << ": " << r.err);
       CHECK(r.exit_code == 0);
       CHECK(r.err.find(": converged after") != std::string::npos);
-      if (r.exit_code == 0)
-        CHECK(smooth::find_folded_cell(io::read_patch_file(m.patches).find_patch(face)->surface,
-                                       io::read_grid(out))
-                  .folded == false);
+      if (r.exit_code != 0) continue;
+      const io::Grid g = io::read_grid(out);
+      CHECK_FALSE(
+          smooth::find_folded_cell(io::read_patch_file(m.patches).find_patch(face)->surface, g)
+              .folded);
+      const Figures a = figures(io::read_grid(tfi)), b = figures(g);
+      WARN(sg::test::formatted("face %d %s: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> "
+                               "%.3f",
+                               face, options.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian,
+                               b.min_scaled_jacobian));
+      CHECK_FALSE(worse(a, b));
     }
   }
-}
-
-TEST_CASE("issue 16: a pole face of real CAD smooths with all=orthogonal (fuselage_bare face 1)",
-          "[smooth][data]") {
-  // The C1 knot line u = 1 (nose to cylinder, S_uu jumps) between rows 23 and 24: without the
-  // knot correction's growth in the Newton diagonal the cycles grew the residual 1.5x per cycle
-  // from cycle 4, and with sliding sides stagnated at 3.8e-3 after ~4900 iterations (exit 4).
-  const Model m("fuselage_bare.stp");
-  const std::string tfi = m.tfi(1, "41x31"), out = m.dir.file("o.sgrid");
-  const auto r = m.smooth(tfi, out, "--bc all=orthogonal");
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
-  CHECK(r.err.find(": converged after") != std::string::npos);
-  const io::Grid g = io::read_grid(out);
-  CHECK(smooth::find_folded_cell(io::read_patch_file(m.patches).find_patch(1)->surface, g).folded ==
-        false);
-  CHECK_FALSE(worse(figures(io::read_grid(tfi)), figures(g)));
 }
 
 TEST_CASE("issue 16: a C0 knot line beside clustered cells (fuselage_bare face 5, tanh sides)",
