@@ -114,7 +114,7 @@ void declare_options(sg::ToolOptions& t) {
       "max-turn", sg::po::value<double>()->default_value(30),
       "--bc shared=floating: hold an edge where the grid lines crossing it turn by more "
       "than this (degrees; a crease, not a smooth junction)")(
-      "max-outer", sg::po::value<int>()->default_value(200),
+      "max-outer", sg::po::value<int>()->default_value(500),
       "--bc shared=floating: at most this many outer iterations (exit 4 beyond)")(
       "control", sg::po::value<std::string>()->default_value("blend"),
       "control functions: blend | none | initial | boundary")(

@@ -14,7 +14,7 @@ struct ModelRun {
   sg::smooth::EllipticOptions options;
   bool floating = false, verbose = false, keep_failed = false;
   double move_tolerance = 1e-5;
-  int max_outer = 200;
+  int max_outer = 500;
   double max_turn = 30;
 };
 

@@ -27,6 +27,11 @@ constexpr double relaxation_start = 1.0, relaxation_max = 1.8, relaxation_growth
 // has no root along the edge (the rows beside it spread wider than the edge on both sides, as on
 // exhaust.stp's edge 2) the nodes stop there instead of piling up at the edge's ends.
 constexpr double min_cell = 0.5;
+// Nor does a node make its two edge cells differ by more than the larger of this and their
+// ratio in the input: sg-block grades edges towards short ones, and a straight crossing line is
+// not worth a spacing jump along the edge (exhaust.stp: max growth ratio 12.4 in the TFI, 35.5
+// floating without it).
+constexpr double max_growth = 1.3;
 
 struct Holder {
   int grid = 0;
@@ -42,6 +47,7 @@ struct FloatingNode {
   Vec3 start;                       // the edge's start vertex (degenerate edges: never floating)
   double relaxation = relaxation_start, last_residual = 0;
   double min_before = 0, min_after = 0; // the shortest its edge cells may get, in t
+  double growth = 1;                    // the largest ratio of its two edge cells allowed
   std::vector<Holder> holders;
 };
 
@@ -185,6 +191,10 @@ double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io:
     dt = std::clamp(dt, -0.4 * (tk - lo), 0.4 * (hi - tk));
     dt =
         std::clamp(dt, std::min(0.0, lo + n.min_before - tk), std::max(0.0, hi - n.min_after - tk));
+    // (hi - t) / (t - lo) within [1 / growth, growth]; a node outside (its neighbours moved)
+    // stays or moves back.
+    const double g = n.growth, lowest = (hi + g * lo) / (1 + g), highest = (g * hi + lo) / (1 + g);
+    dt = std::clamp(dt, std::min(0.0, lowest - tk), std::max(0.0, highest - tk));
     next[f] = tk + dt;
     const double spacing = std::min(tk - lo, hi - tk);
     largest = std::max(largest, std::abs(dt) / spacing);
@@ -278,6 +288,7 @@ ModelSmoothResult smooth_model(const io::PatchFile& patches, const io::BlocksFil
     const std::vector<double>& t0 = *n.t;
     n.min_before = min_cell * (t0[size_t(n.k)] - t0[size_t(n.k - 1)]);
     n.min_after = min_cell * (t0[size_t(n.k + 1)] - t0[size_t(n.k)]);
+    n.growth = std::max({max_growth, n.min_after / n.min_before, n.min_before / n.min_after});
     floating.push_back(&n);
   }
   hold_creases(floating, grids, options.max_turn, out.held);

@@ -13,7 +13,8 @@
 // the moves still to come at the rate they shrink, are below move_tolerance times the local edge
 // spacing; the result is the last (1). A moved node's x, y, z is C(t) (block::edge_node_point, the
 // same bits in both grids) and each grid's (u, v) its own edge use's pcurve there. No edge cell
-// gets shorter than half its input length. The cuts of submapping inside a face move as interior
+// gets shorter than half its input length, and no node's two edge cells get a ratio beyond the
+// larger of 1.3 and their input ratio. The cuts of submapping inside a face move as interior
 // lines (floating only): after (1) each cut's strip of both blocks is solved with its border held
 // and its middle row put into both (alternating Schwarz, smooth/src/cut_strips.h). Held: an
 // edge's end vertices, nodes at a block's corner, a periodic seam (a block with itself), collapsed
@@ -42,7 +43,7 @@ struct ModelSmoothOptions {
   EllipticOptions elliptic; // for every block; shared sides are held in each solve
   bool floating = true;     // false: every shared node held, cuts too (sg-smooth --blocks alone)
   double move_tolerance = 1e-5; // largest move over the local edge spacing to stop at
-  int max_outer = 200;          // outer iterations at most
+  int max_outer = 500;          // outer iterations at most
   double max_turn = 30; // degrees: an edge whose crossing grid lines turn more (a crease) is held
   std::function<void(int outer, double max_move)> on_outer; // after each move (-v)
 };
