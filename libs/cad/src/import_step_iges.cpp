@@ -325,41 +325,36 @@ void warn_open_loops(const io::PatchFile& file, bool healed, std::vector<std::st
   }
 }
 
-} // namespace
-
-ImportResult import_step_iges(const std::string& path, const ImportOptions& options) {
-  const double scale = 1.0 / millimetres_per_unit(options.unit);
-  CadModel model = read_cad_model(path, options.heal, options.sew);
-  ImportResult result;
-  result.warnings = model.warnings;
-  result.model_face_count = model.faces.Extent();
-  io::PatchFile& out = result.patches;
-  out.units = options.unit;
-  out.source_file = base_name(path);
-  out.source_sha256 = model.sha256;
-  out.generator = std::string("sg-import ") + version_string();
-
-  std::vector<int> ids = options.faces;
+// The faces to convert: `requested` (1-based model face indices), or every face when empty.
+// Throws sg::Error (bad input) naming the first index the model does not have.
+std::vector<int> checked_face_ids(const std::string& path, const std::vector<int>& requested,
+                                  int face_count) {
+  std::vector<int> ids = requested;
   if (ids.empty())
-    for (int i = 1; i <= model.faces.Extent(); ++i) ids.push_back(i);
+    for (int i = 1; i <= face_count; ++i) ids.push_back(i);
   for (int id : ids)
-    if (id < 1 || id > model.faces.Extent())
+    if (id < 1 || id > face_count)
       throw_bad_input(path, "",
                       "face " + std::to_string(id) + " does not exist (the model has " +
-                          std::to_string(model.faces.Extent()) + " faces)");
+                          std::to_string(face_count) + " faces)");
+  return ids;
+}
 
-  // Edge ids: indices into the model's edge map. IGES trimming curves given only in (u,v) get
-  // a 3D curve built from the pcurve, to the edge's tolerance (BuildCurve3d raises the
-  // tolerance to what it reached); that writes to the shape, so it is done here, serially.
-  TopTools_IndexedMapOfShape edges;
-  TopExp::MapShapes(model.shape, TopAbs_EDGE, edges);
-  std::vector<char> used(size_t(edges.Extent()) + 1, 0);
-  for (int id : ids)
-    for (TopExp_Explorer e(model.faces(id), TopAbs_EDGE); e.More(); e.Next())
-      used[size_t(edges.FindIndex(e.Current()))] = 1;
-  for (int i = 1; i <= edges.Extent(); ++i) {
-    const TopoDS_Edge edge = TopoDS::Edge(edges(i));
-    if (!used[size_t(i)] || BRep_Tool::Degenerated(edge)) continue;
+// The model's edges (ids: indices into `map`) and, per id, whether a face being converted uses
+// it and its 3D curve as NurbsConvert converts it (curves[0] and used[0] unused).
+struct ModelEdges {
+  TopTools_IndexedMapOfShape map;
+  std::vector<char> used;
+  std::vector<EdgeCurve> curves;
+};
+
+// IGES trimming curves given only in (u,v) get a 3D curve built from the pcurve, to the edge's
+// tolerance (BuildCurve3d raises the tolerance to what it reached); that writes to the shape,
+// so it is done serially, before the parallel conversions read it.
+void build_missing_3d_curves(const ModelEdges& edges) {
+  for (int i = 1; i <= edges.map.Extent(); ++i) {
+    const TopoDS_Edge edge = TopoDS::Edge(edges.map(i));
+    if (!edges.used[size_t(i)] || BRep_Tool::Degenerated(edge)) continue;
     double f, l;
     if (BRep_Tool::Curve(edge, f, l).IsNull()) {
       try {
@@ -368,22 +363,41 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
       }
     }
   }
+}
+
+// The edges of the faces `ids`, with their 3D curves converted (on kImportThreads threads; an
+// edge OpenCASCADE cannot convert keeps an empty curve, reported when the edges are written).
+ModelEdges model_edges(const TopoDS_Shape& shape, const TopTools_IndexedMapOfShape& faces,
+                       const std::vector<int>& ids) {
+  ModelEdges edges;
+  TopExp::MapShapes(shape, TopAbs_EDGE, edges.map);
+  edges.used.assign(size_t(edges.map.Extent()) + 1, 0);
+  for (int id : ids)
+    for (TopExp_Explorer e(faces(id), TopAbs_EDGE); e.More(); e.Next())
+      edges.used[size_t(edges.map.FindIndex(e.Current()))] = 1;
+  build_missing_3d_curves(edges);
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
-  TopExp::MapShapesAndAncestors(model.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
-  std::vector<EdgeCurve> curves(used.size());
-  parallel_for(used.size() - 1, kImportThreads, [&](size_t k) {
-    if (used[k + 1]) {
-      const TopoDS_Edge edge = TopoDS::Edge(edges(int(k) + 1));
+  TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  edges.curves.resize(edges.used.size());
+  parallel_for(edges.used.size() - 1, kImportThreads, [&](size_t k) {
+    if (edges.used[k + 1]) {
+      const TopoDS_Edge edge = TopoDS::Edge(edges.map(int(k) + 1));
       try {
-        curves[k + 1] = convert_edge_curve(edge);
-        curves[k + 1].untouched = edge_untouched(edge, edge_faces.FindFromKey(edge));
+        edges.curves[k + 1] = convert_edge_curve(edge);
+        edges.curves[k + 1].untouched = edge_untouched(edge, edge_faces.FindFromKey(edge));
       } catch (const Standard_Failure&) {
-        curves[k + 1] = EdgeCurve{}; // reported below as an edge without a 3D curve
+        edges.curves[k + 1] = EdgeCurve{}; // reported as an edge without a 3D curve
       }
     }
   });
+  return edges;
+}
 
-  // Faces: the direct conversion on two threads, NurbsConvert for the rest, one at a time.
+// Faces `ids` of the model converted, one FaceResult per id in order: the direct conversion on
+// two threads, NurbsConvert for the rest, one at a time. A face OpenCASCADE cannot convert gets
+// a warning; an sg::Error is kept in its result for the caller to rethrow in face order.
+std::vector<FaceResult> convert_faces(const std::string& path, double scale, const CadModel& model,
+                                      const std::vector<int>& ids, const ModelEdges& edges) {
   const bool check_validity = model.entities_failed > 0;
   std::vector<FaceResult> faces(ids.size());
   auto guarded = [&](size_t k, const std::function<void()>& fn) {
@@ -400,7 +414,9 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
   };
   parallel_for(ids.size(), kImportThreads, [&](size_t k) {
     const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
-    guarded(k, [&] { convert_direct(path, scale, original, ids[k], edges, curves, faces[k]); });
+    guarded(k, [&] {
+      convert_direct(path, scale, original, ids[k], edges.map, edges.curves, faces[k]);
+    });
   });
   if (check_validity) // BRepCheck may mark the shapes it checked: one face at a time
     for (size_t k = 0; k < ids.size(); ++k)
@@ -408,60 +424,103 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
   for (size_t k = 0; k < ids.size(); ++k) {
     if (!faces[k].needs_nurbs_convert) continue;
     const TopoDS_Face original = TopoDS::Face(model.faces(ids[k]));
-    guarded(k, [&] { convert_with_nurbs_convert(path, scale, original, ids[k], edges, faces[k]); });
+    guarded(
+        k, [&] { convert_with_nurbs_convert(path, scale, original, ids[k], edges.map, faces[k]); });
   }
+  return faces;
+}
 
-  std::vector<double> tolerance(used.size(), 0.0);
-  for (size_t i = 1; i < used.size(); ++i)
-    if (used[i]) tolerance[i] = BRep_Tool::Tolerance(TopoDS::Edge(edges(int(i))));
-  std::vector<char> referenced(used.size(), 0);
-  for (size_t k = 0; k < ids.size(); ++k) {
-    FaceResult& r = faces[k];
-    if (r.error) std::rethrow_exception(r.error);
+// Per edge id, the edge's tolerance raised to what the conversions of `faces` reached.
+std::vector<double> edge_tolerances(const std::vector<FaceResult>& faces, const ModelEdges& edges) {
+  std::vector<double> tolerance(edges.used.size(), 0.0);
+  for (size_t i = 1; i < edges.used.size(); ++i)
+    if (edges.used[i]) tolerance[i] = BRep_Tool::Tolerance(TopoDS::Edge(edges.map(int(i))));
+  for (const FaceResult& r : faces)
     for (const auto& [id, tol] : r.raised)
       tolerance[size_t(id)] = std::max(tolerance[size_t(id)], tol);
-    result.warnings.insert(result.warnings.end(), r.warnings.begin(), r.warnings.end());
+  return tolerance;
+}
+
+// Moves the converted patches into `out` and their warnings into `warnings`, in face order
+// (rethrowing a face's sg::Error there). Returns, per edge id, whether a written patch uses it.
+std::vector<char> collect_patches(std::vector<FaceResult>& faces, size_t edge_slots,
+                                  io::PatchFile& out, std::vector<std::string>& warnings) {
+  std::vector<char> referenced(edge_slots, 0);
+  for (FaceResult& r : faces) {
+    if (r.error) std::rethrow_exception(r.error);
+    warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
     if (!r.patch) continue;
     for (const io::Loop& loop : r.patch->loops)
       for (const io::EdgeUse& use : loop.edges) referenced[size_t(use.edge_id)] = 1;
     out.patches.push_back(std::move(*r.patch));
   }
-  for (size_t id = 1; id < used.size(); ++id) {
+  return referenced;
+}
+
+// The edges the patches use, in id order, in the file's units.
+void write_edges(const ModelEdges& edges, const std::vector<char>& referenced,
+                 const std::vector<double>& tolerance, double scale, io::PatchFile& out,
+                 std::vector<std::string>& warnings) {
+  for (size_t id = 1; id < referenced.size(); ++id) {
     if (!referenced[id]) continue;
-    const TopoDS_Edge edge = TopoDS::Edge(edges(int(id)));
+    const TopoDS_Edge edge = TopoDS::Edge(edges.map(int(id)));
     io::Edge e;
     e.id = int(id);
     e.degenerate = BRep_Tool::Degenerated(edge);
     e.tolerance = tolerance[id] * scale;
     if (!e.degenerate) {
-      if (curves[id].curve.IsNull()) {
-        result.warnings.push_back("edge " + std::to_string(id) +
-                                  " has no 3D curve; written without one");
+      const EdgeCurve& c = edges.curves[id];
+      if (c.curve.IsNull()) {
+        warnings.push_back("edge " + std::to_string(id) + " has no 3D curve; written without one");
       } else {
-        e.curve.emplace(to_nurbs(*curves[id].curve, scale));
-        e.t_first = curves[id].first;
-        e.t_last = curves[id].last;
+        e.curve.emplace(to_nurbs(*c.curve, scale));
+        e.t_first = c.first;
+        e.t_last = c.last;
       }
     }
     out.edges.push_back(e);
   }
+}
 
-  warn_open_loops(out, options.heal, result.warnings);
-
-  if (check_validity) {
-    // Damaged records: say which of the faces that were read are not valid shapes.
-    std::string invalid;
-    int count = 0;
-    for (size_t k = 0; k < ids.size(); ++k) {
-      if (faces[k].invalid) {
-        if (count < 20) invalid += (invalid.empty() ? "" : ", ") + std::to_string(ids[k]);
-        ++count;
-      }
+// Damaged records: one line saying which of the faces that were read are not valid shapes.
+void warn_invalid_faces(const std::vector<int>& ids, const std::vector<FaceResult>& faces,
+                        std::vector<std::string>& warnings) {
+  std::string invalid;
+  int count = 0;
+  for (size_t k = 0; k < ids.size(); ++k) {
+    if (faces[k].invalid) {
+      if (count < 20) invalid += (invalid.empty() ? "" : ", ") + std::to_string(ids[k]);
+      ++count;
     }
-    if (count > 0)
-      result.warnings.push_back(std::to_string(count) + " faces are invalid (BRepCheck): " +
-                                invalid + (count > 20 ? ", ..." : ""));
   }
+  if (count > 0)
+    warnings.push_back(std::to_string(count) + " faces are invalid (BRepCheck): " + invalid +
+                       (count > 20 ? ", ..." : ""));
+}
+
+} // namespace
+
+ImportResult import_step_iges(const std::string& path, const ImportOptions& options) {
+  const double scale = 1.0 / millimetres_per_unit(options.unit);
+  CadModel model = read_cad_model(path, options.heal, options.sew);
+  ImportResult result;
+  result.warnings = model.warnings;
+  result.model_face_count = model.faces.Extent();
+  io::PatchFile& out = result.patches;
+  out.units = options.unit;
+  out.source_file = base_name(path);
+  out.source_sha256 = model.sha256;
+  out.generator = std::string("sg-import ") + version_string();
+
+  const std::vector<int> ids = checked_face_ids(path, options.faces, model.faces.Extent());
+  const ModelEdges edges = model_edges(model.shape, model.faces, ids);
+  std::vector<FaceResult> faces = convert_faces(path, scale, model, ids, edges);
+  const std::vector<double> tolerance = edge_tolerances(faces, edges);
+  const std::vector<char> referenced =
+      collect_patches(faces, edges.used.size(), out, result.warnings);
+  write_edges(edges, referenced, tolerance, scale, out, result.warnings);
+  warn_open_loops(out, options.heal, result.warnings);
+  if (model.entities_failed > 0) warn_invalid_faces(ids, faces, result.warnings);
   if (out.patches.empty())
     throw_bad_input(path, "", "no face could be converted to a B-spline patch");
   return result;
