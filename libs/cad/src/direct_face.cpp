@@ -501,6 +501,103 @@ std::optional<DirectPcurve> DirectFace::pcurve(const TopoDS_Edge& edge, const Ed
   return settle(out, tol, [&] { return composed(edge, c3d, p, f2, l2, true); });
 }
 
+namespace {
+
+// The point of the surface nearest `target`, by Gauss-Newton from `w`, damped so that it stands
+// still along a collapsed direction at a pole; at most 8 steps.
+gp_Pnt2d foot_point(const GeomAdaptor_Surface& surface, gp_Pnt2d w, const gp_Pnt& target) {
+  for (int it = 0; it < 8; ++it) {
+    gp_Pnt q;
+    gp_Vec su, sv;
+    surface.D1(w.X(), w.Y(), q, su, sv);
+    const gp_Vec r(q, target);
+    const double a = su.Dot(su), b = su.Dot(sv), c = sv.Dot(sv);
+    const double lambda = 1e-14 * (a + c);
+    const double det = (a + lambda) * (c + lambda) - b * b;
+    if (!(det > 0)) break;
+    const double ru = su.Dot(r), rv = sv.Dot(r);
+    const double du = ((c + lambda) * ru - b * rv) / det;
+    const double dv = ((a + lambda) * rv - b * ru) / det;
+    w.SetCoord(w.X() + du, w.Y() + dv);
+    if (std::abs(du) + std::abs(dv) <= 1e-14 * (1 + std::abs(w.X()) + std::abs(w.Y()))) break;
+  }
+  return w;
+}
+
+// Appends to `breaks` the parameters where the sampled composition (ws at ts, n >= 2) crosses
+// one of `knots` in u (along_u) or v, interpolated linearly within its sample interval; a
+// periodic direction crosses every period's copy of a knot.
+void add_knot_crossings(const std::vector<double>& ts, const std::vector<gp_Pnt2d>& ws,
+                        const TColStd_Array1OfReal& knots, bool periodic, double period,
+                        bool along_u, std::vector<double>& breaks) {
+  for (size_t k = 0; k + 1 < ts.size(); ++k) {
+    const double a = along_u ? ws[k].X() : ws[k].Y();
+    const double b = along_u ? ws[k + 1].X() : ws[k + 1].Y();
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    if (!(hi > lo)) continue;
+    for (int i = knots.Lower(); i <= knots.Upper(); ++i) {
+      double kv = knots(i);
+      if (periodic) kv += period * std::ceil((lo - kv) / period);
+      for (; kv < hi; kv += periodic ? period : 2 * (hi - lo) + 1) {
+        if (kv > lo) breaks.push_back(ts[k] + (ts[k + 1] - ts[k]) * (kv - a) / (b - a));
+        if (!periodic) break;
+      }
+    }
+  }
+}
+
+// Preferred cuts of the composition F on [f, l]: the 3D curve's knots (unless the parameter is
+// kept), the file pcurve's knots and, when `crossed` is not null (analytic faces: psi^-1 is only
+// C1 at the B-spline's knots), where F crosses that surface's knots. Sorted, ascending by more
+// than 1e-9 of the range, from f to l.
+std::vector<double> composition_cuts(const EdgeCurve& c3d, bool parameter_kept,
+                                     const Handle(Geom2d_Curve) & p, double f, double l,
+                                     const Handle(Geom_BSplineSurface) & crossed,
+                                     const std::function<gp_Pnt2d(double)>& F) {
+  std::vector<double> breaks = {f, l};
+  auto add_knots = [&](const TColStd_Array1OfReal& knots) {
+    for (int i = knots.Lower(); i <= knots.Upper(); ++i)
+      if (knots(i) > f && knots(i) < l) breaks.push_back(knots(i));
+  };
+  if (!parameter_kept) add_knots(c3d.curve->Knots());
+  if (auto b = Handle(Geom2d_BSplineCurve)::DownCast(strip(p))) add_knots(b->Knots());
+  if (!crossed.IsNull()) {
+    const int n = 33;
+    std::vector<double> ts(n);
+    std::vector<gp_Pnt2d> ws(n);
+    for (int k = 0; k < n; ++k) {
+      ts[size_t(k)] = f + (l - f) * k / (n - 1);
+      ws[size_t(k)] = F(ts[size_t(k)]);
+    }
+    add_knot_crossings(ts, ws, crossed->UKnots(), crossed->IsUPeriodic(),
+                       crossed->IsUPeriodic() ? crossed->UPeriod() : 0.0, true, breaks);
+    add_knot_crossings(ts, ws, crossed->VKnots(), crossed->IsVPeriodic(),
+                       crossed->IsVPeriodic() ? crossed->VPeriod() : 0.0, false, breaks);
+  }
+  std::sort(breaks.begin(), breaks.end());
+  std::vector<double> cuts;
+  for (double t : breaks)
+    if (cuts.empty() || t - cuts.back() > 1e-9 * (l - f)) cuts.push_back(t);
+  if (cuts.back() < l) cuts.back() = l;
+  return cuts;
+}
+
+// The (u,v) tolerance AdvApprox works to for an edge of 3D tolerance `tol`: 1/20 of it through
+// the surface's resolution, but not below what doubles resolve in the composition (secant solves
+// to ~1e-14; a tighter request only multiplies AdvApprox's segments). A projection only has to
+// stay within the tolerance of the 3D curve: 1/5 of it (3D curves off their surface make the
+// projected points noisy at that level).
+double composition_tolerance_2d(const Handle(Geom_BSplineSurface) & surface,
+                                const GeomAdaptor_Surface& adaptor, double tol, bool project) {
+  double u1, u2, v1, v2;
+  surface->Bounds(u1, u2, v1, v2);
+  const double floor2d = 1e-11 * (1 + std::max(std::abs(u2 - u1), std::abs(v2 - v1)));
+  const double share = project ? 0.2 : 0.05;
+  return std::max(floor2d, share * std::min(adaptor.UResolution(tol), adaptor.VResolution(tol)));
+}
+
+} // namespace
+
 // p_new(t) = psi^-1(p_file(sigma(t))), approximated by AdvApprox to 1/20 of the edge tolerance
 // in (u,v) (through the surface's resolution), cut preferably where the composition is only
 // C1 or C0, then checked in 3D like the direct pcurves.
@@ -540,87 +637,16 @@ std::optional<DirectPcurve> DirectFace::composed(const TopoDS_Edge& edge, const 
     auto F = [&](double t) {
       gp_Pnt2d w = file_pcurve.Value(sigma(t));
       if (!analytic_.IsNull()) w = gp_Pnt2d(new_u(w.X()), new_v(w.Y()));
-      if (project && !degenerate) {
-        // The 3D curve's point projected onto the B-spline (Gauss-Newton from the file's
-        // pcurve, damped so that it stands still along a collapsed direction at a pole).
-        const gp_Pnt target = curve3d.Value(t);
-        for (int it = 0; it < 8; ++it) {
-          gp_Pnt q;
-          gp_Vec su, sv;
-          adaptor.D1(w.X(), w.Y(), q, su, sv);
-          const gp_Vec r(q, target);
-          const double a = su.Dot(su), b = su.Dot(sv), c = sv.Dot(sv);
-          const double lambda = 1e-14 * (a + c);
-          const double det = (a + lambda) * (c + lambda) - b * b;
-          if (!(det > 0)) break;
-          const double ru = su.Dot(r), rv = sv.Dot(r);
-          const double du = ((c + lambda) * ru - b * rv) / det;
-          const double dv = ((a + lambda) * rv - b * ru) / det;
-          w.SetCoord(w.X() + du, w.Y() + dv);
-          if (std::abs(du) + std::abs(dv) <= 1e-14 * (1 + std::abs(w.X()) + std::abs(w.Y()))) break;
-        }
-      }
+      // The 3D curve's point projected onto the B-spline, from the file's pcurve.
+      if (project && !degenerate) w = foot_point(adaptor, w, curve3d.Value(t));
       return w;
     };
-
-    // Preferred cuts: the 3D curve's knots (sigma), the file pcurve's knots, and where the
-    // composition crosses the B-spline surface's knots (psi^-1 is only C1 there).
-    std::vector<double> breaks = {f, l};
-    auto add_knots = [&](const TColStd_Array1OfReal& knots) {
-      for (int i = knots.Lower(); i <= knots.Upper(); ++i)
-        if (knots(i) > f && knots(i) < l) breaks.push_back(knots(i));
-    };
-    if (kind != EdgeCurveKind::parameter_kept) add_knots(c3d.curve->Knots());
-    if (auto b = Handle(Geom2d_BSplineCurve)::DownCast(strip(p))) add_knots(b->Knots());
-    if (!analytic_.IsNull()) {
-      const int n = 33;
-      std::vector<double> ts(n);
-      std::vector<gp_Pnt2d> ws(n);
-      for (int k = 0; k < n; ++k) {
-        ts[size_t(k)] = f + (l - f) * k / (n - 1);
-        ws[size_t(k)] = F(ts[size_t(k)]);
-      }
-      auto crossings = [&](const TColStd_Array1OfReal& knots, bool periodic, double period,
-                           bool along_u) {
-        for (int k = 0; k + 1 < n; ++k) {
-          const double a = along_u ? ws[size_t(k)].X() : ws[size_t(k)].Y();
-          const double b = along_u ? ws[size_t(k + 1)].X() : ws[size_t(k + 1)].Y();
-          const double lo = std::min(a, b), hi = std::max(a, b);
-          if (!(hi > lo)) continue;
-          for (int i = knots.Lower(); i <= knots.Upper(); ++i) {
-            double kv = knots(i);
-            if (periodic) kv += period * std::ceil((lo - kv) / period);
-            for (; kv < hi; kv += periodic ? period : 2 * (hi - lo) + 1) {
-              if (kv > lo)
-                breaks.push_back(ts[size_t(k)] +
-                                 (ts[size_t(k + 1)] - ts[size_t(k)]) * (kv - a) / (b - a));
-              if (!periodic) break;
-            }
-          }
-        }
-      };
-      crossings(surface_->UKnots(), surface_->IsUPeriodic(),
-                surface_->IsUPeriodic() ? surface_->UPeriod() : 0.0, true);
-      crossings(surface_->VKnots(), surface_->IsVPeriodic(),
-                surface_->IsVPeriodic() ? surface_->VPeriod() : 0.0, false);
-    }
-    std::sort(breaks.begin(), breaks.end());
-    std::vector<double> cuts;
-    for (double t : breaks)
-      if (cuts.empty() || t - cuts.back() > 1e-9 * (l - f)) cuts.push_back(t);
-    if (cuts.back() < l) cuts.back() = l;
+    const std::vector<double> cuts =
+        composition_cuts(c3d, kind == EdgeCurveKind::parameter_kept, p, f, l,
+                         analytic_.IsNull() ? Handle(Geom_BSplineSurface)() : surface_, F);
 
     const double tol = BRep_Tool::Tolerance(edge);
-    // 1/20 of the tolerance in (u,v), but not below what doubles resolve in the composition
-    // (secant solves to ~1e-14; a tighter request only multiplies AdvApprox's segments).
-    double u1, u2, v1, v2;
-    surface_->Bounds(u1, u2, v1, v2);
-    const double floor2d = 1e-11 * (1 + std::max(std::abs(u2 - u1), std::abs(v2 - v1)));
-    // A projection only has to stay within the tolerance of the 3D curve: 1/5 of it, and a bounded
-    // effort (3D curves off their surface make the projected points noisy at that level).
-    const double share = project ? 0.2 : 0.05;
-    const double tol2d =
-        std::max(floor2d, share * std::min(adaptor.UResolution(tol), adaptor.VResolution(tol)));
+    const double tol2d = composition_tolerance_2d(surface_, adaptor, tol, project);
     Handle(FunctionCurve) fc = new FunctionCurve(F, cuts);
     Geom2dConvert_ApproxCurve approx(fc, tol2d, GeomAbs_C0, project ? 64 : 1000, 14);
     if (!approx.HasResult() || !(approx.MaxError() <= tol2d)) return std::nullopt;
