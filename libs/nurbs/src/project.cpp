@@ -149,6 +149,81 @@ SurfaceDerivatives evaluate_in(const BSplineSurface& s, const Box& bu, const Box
   return evaluate_surface(s, bu.eval(u), bv.eval(v));
 }
 
+// The step of one Newton iteration for f/2 = |S - p|^2 / 2 from (u, v) in the boxes bu x bv, with
+// the gradient (gu, gv) = r.(S_u, S_v); a held direction (hold_u, hold_v, not both) stays put.
+// Gauss-Newton where the Hessian is not positive definite, steepest descent at a pole; no step
+// (0, 0) when there is none.
+void newton_step(const SurfaceDerivatives& d, Vec3 r, const Box& bu, const Box& bv, double u,
+                 double v, double gu, double gv, bool hold_u, bool hold_v, double& step_u,
+                 double& step_v) noexcept {
+  const double guu = dot(d.s_u, d.s_u), guv = dot(d.s_u, d.s_v), gvv = dot(d.s_v, d.s_v);
+  // Hessian of f/2 (P&T Eq. (6.7) with the r.S'' terms).
+  const double a = guu + dot(r, d.s_uu), b = guv + dot(r, d.s_uv), c = gvv + dot(r, d.s_vv);
+  step_u = 0, step_v = 0;
+  if (hold_u) {
+    const double cc = c > 0 ? c : gvv;
+    if (cc > 0) step_v = -gv / cc;
+  } else if (hold_v) {
+    const double aa = a > 0 ? a : guu;
+    if (aa > 0) step_u = -gu / aa;
+  } else {
+    double det = a * c - b * b;
+    double ha = a, hb = b, hc = c;
+    if (!(a > 0 && det > 1e-12 * a * c)) { // not positive definite: Gauss-Newton
+      ha = guu, hb = guv, hc = gvv;
+      det = ha * hc - hb * hb;
+    }
+    if (det > 0) {
+      step_u = -(hc * gu - hb * gv) / det;
+      step_v = -(ha * gv - hb * gu) / det;
+      // The model's minimum lies beyond one side of the box (typically a crease the foot
+      // point sits on): take that side, and the model's minimum along it for the other
+      // parameter, instead of a scaled-down step (which converges only linearly there).
+      const bool out_u = !bu.periodic && (u + step_u > bu.hi || u + step_u < bu.lo);
+      const bool out_v = !bv.periodic && (v + step_v > bv.hi || v + step_v < bv.lo);
+      if (out_u && !out_v) {
+        step_u = std::clamp(u + step_u, bu.lo, bu.hi) - u;
+        step_v = -(gv + hb * step_u) / hc;
+      } else if (out_v && !out_u) {
+        step_v = std::clamp(v + step_v, bv.lo, bv.hi) - v;
+        step_u = -(gu + hb * step_v) / ha;
+      }
+    } else if (guu + gvv > 0) { // degenerate (a pole of the surface): steepest descent
+      step_u = -gu / (guu + gvv);
+      step_v = -gv / (guu + gvv);
+    }
+  }
+}
+
+// Where the parametrisation degenerates at a side of the box (S_u -> 0 at a crease of a rational
+// patch: f ~ (hi - u)^4), Newton approaches that side only linearly. When the step heads for a
+// side and covers at least a third of the way, the side itself is tried first: true, with u, v,
+// d, r, f moved there and the step taken in taken_u, taken_v, when it lowers f.
+bool step_to_side(const BSplineSurface& s, Vec3 p, const Box& bu, const Box& bv, bool hold_u,
+                  bool hold_v, double step_u, double step_v, double& u, double& v,
+                  SurfaceDerivatives& d, Vec3& r, double& f, double& taken_u,
+                  double& taken_v) noexcept {
+  double un = u + step_u, vn = v + step_v;
+  bool snapped = false;
+  const auto snap = [&](const Box& b, double t, double step, double& tn) {
+    if (b.periodic || step == 0) return;
+    const double side = step > 0 ? b.hi : b.lo;
+    const double gap = std::abs(side - t);
+    if (gap > std::abs(step) && gap <= 3 * std::abs(step)) tn = side, snapped = true;
+  };
+  if (!hold_u) snap(bu, u, step_u, un);
+  if (!hold_v) snap(bv, v, step_v, vn);
+  if (!snapped) return false;
+  un = bu.put_inside(un), vn = bv.put_inside(vn);
+  const SurfaceDerivatives dn = evaluate_in(s, bu, bv, un, vn);
+  const Vec3 rn = dn.s - p;
+  const double fn = dot(rn, rn);
+  if (!(fn < f)) return false;
+  taken_u = un - u, taken_v = vn - v;
+  u = un, v = vn, d = dn, r = rn, f = fn;
+  return true;
+}
+
 // Newton inside the boxes bu x bv from (u, v) (inside them). Returns with u, v, d, r, f updated;
 // `iterations` counts. Ends when the step met the tolerance, or no step lowers f, or at a corner
 // held by both directions, or after max_iterations.
@@ -159,46 +234,10 @@ void newton_in_box(const BSplineSurface& s, Vec3 p, const Box& bu, const Box& bv
   for (int it = 0; it < o.max_iterations; ++it) {
     ++iterations;
     const double gu = dot(r, d.s_u), gv = dot(r, d.s_v);
-    const double guu = dot(d.s_u, d.s_u), guv = dot(d.s_u, d.s_v), gvv = dot(d.s_v, d.s_v);
-    // Hessian of f/2 (P&T Eq. (6.7) with the r.S'' terms).
-    const double a = guu + dot(r, d.s_uu), b = guv + dot(r, d.s_uv), c = gvv + dot(r, d.s_vv);
     const bool hold_u = bu.held(u, gu), hold_v = bv.held(v, gv);
-    double step_u = 0, step_v = 0;
-    if (hold_u && hold_v) {
-      break; // a corner with the gradient pointing out of the box
-    } else if (hold_u) {
-      const double cc = c > 0 ? c : gvv;
-      if (cc > 0) step_v = -gv / cc;
-    } else if (hold_v) {
-      const double aa = a > 0 ? a : guu;
-      if (aa > 0) step_u = -gu / aa;
-    } else {
-      double det = a * c - b * b;
-      double ha = a, hb = b, hc = c;
-      if (!(a > 0 && det > 1e-12 * a * c)) { // not positive definite: Gauss-Newton
-        ha = guu, hb = guv, hc = gvv;
-        det = ha * hc - hb * hb;
-      }
-      if (det > 0) {
-        step_u = -(hc * gu - hb * gv) / det;
-        step_v = -(ha * gv - hb * gu) / det;
-        // The model's minimum lies beyond one side of the box (typically a crease the foot
-        // point sits on): take that side, and the model's minimum along it for the other
-        // parameter, instead of a scaled-down step (which converges only linearly there).
-        const bool out_u = !bu.periodic && (u + step_u > bu.hi || u + step_u < bu.lo);
-        const bool out_v = !bv.periodic && (v + step_v > bv.hi || v + step_v < bv.lo);
-        if (out_u && !out_v) {
-          step_u = std::clamp(u + step_u, bu.lo, bu.hi) - u;
-          step_v = -(gv + hb * step_u) / hc;
-        } else if (out_v && !out_u) {
-          step_v = std::clamp(v + step_v, bv.lo, bv.hi) - v;
-          step_u = -(gu + hb * step_v) / ha;
-        }
-      } else if (guu + gvv > 0) { // degenerate (a pole of the surface): steepest descent
-        step_u = -gu / (guu + gvv);
-        step_v = -gv / (guu + gvv);
-      }
-    }
+    if (hold_u && hold_v) break; // a corner with the gradient pointing out of the box
+    double step_u, step_v;
+    newton_step(d, r, bu, bv, u, v, gu, gv, hold_u, hold_v, step_u, step_v);
     // Never jump further than half the domain in one step: far steps only come from a
     // badly conditioned matrix, and the line search would waste evaluations on them.
     const double scale = std::max(std::abs(step_u) / (0.5 * du_dir.width()),
@@ -206,34 +245,9 @@ void newton_in_box(const BSplineSurface& s, Vec3 p, const Box& bu, const Box& bv
     if (scale > 1) step_u /= scale, step_v /= scale;
 
     // Backtracking line search on f (keeps the iteration monotone, so it cannot cycle).
-    bool accepted = false;
     double taken_u = 0, taken_v = 0;
-    // Where the parametrisation degenerates at a side of the box (S_u -> 0 at a crease of a
-    // rational patch: f ~ (hi - u)^4), Newton approaches that side only linearly. When the step
-    // heads for a side and covers at least a third of the way, the side itself is tried first.
-    {
-      double un = u + step_u, vn = v + step_v;
-      bool snapped = false;
-      const auto snap = [&](const Box& b, double t, double step, double& tn) {
-        if (b.periodic || step == 0) return;
-        const double side = step > 0 ? b.hi : b.lo;
-        const double gap = std::abs(side - t);
-        if (gap > std::abs(step) && gap <= 3 * std::abs(step)) tn = side, snapped = true;
-      };
-      if (!hold_u) snap(bu, u, step_u, un);
-      if (!hold_v) snap(bv, v, step_v, vn);
-      if (snapped) {
-        un = bu.put_inside(un), vn = bv.put_inside(vn);
-        const SurfaceDerivatives dn = evaluate_in(s, bu, bv, un, vn);
-        const Vec3 rn = dn.s - p;
-        const double fn = dot(rn, rn);
-        if (fn < f) {
-          taken_u = un - u, taken_v = vn - v;
-          u = un, v = vn, d = dn, r = rn, f = fn;
-          accepted = true;
-        }
-      }
-    }
+    bool accepted =
+        step_to_side(s, p, bu, bv, hold_u, hold_v, step_u, step_v, u, v, d, r, f, taken_u, taken_v);
     for (int ls = 0; !accepted && ls < 40 && (step_u != 0 || step_v != 0); ++ls) {
       double un = u + step_u, vn = v + step_v;
       if (!bu.periodic) un = std::clamp(un, bu.lo, bu.hi);
@@ -371,42 +385,31 @@ SurfaceProjection newton_surface(const BSplineSurface& s, Vec3 p, double u, doub
   return out;
 }
 
-SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
-                                 const ProjectOptions& o) noexcept {
-  // Allocation only here (never on the hinted path): surfaces with many knot spans get more
-  // samples than the option's cap, since every span is sampled.
-  std::vector<double> us, vs;
-  try {
-    us.reserve(64), vs.reserve(64);
-    sample_parameters(s.degree_u, s.knots_u, s.poles_u, o.max_samples, us);
-    sample_parameters(s.degree_v, s.knots_v, s.poles_v, o.max_samples, vs);
-  } catch (...) {
-    return newton_surface(s, p, 0.5 * (s.u_first() + s.u_last()), 0.5 * (s.v_first() + s.v_last()),
-                          o);
-  }
+// Points qs and squared distances fs to p at the samples (us[i], vs[j]), index j * nu + i, with
+// the basis computed once per sample column and row (the sampling dominated the robust start's
+// cost when it called evaluate_surface per sample: ~4x slower). False when the buffers cannot be
+// allocated.
+bool sample_distances(const BSplineSurface& s, Vec3 p, const std::vector<double>& us,
+                      const std::vector<double>& vs, std::vector<double>& fs,
+                      std::vector<Vec3>& qs) noexcept {
   const int nu = static_cast<int>(us.size()), nv = static_cast<int>(vs.size());
-  BestStarts best(o.starts);
-  // Points only, with the basis computed once per sample column and row (the sampling dominated
-  // the robust start's cost when it called evaluate_surface per sample: ~4x slower).
   const int p_u = s.degree_u, p_v = s.degree_v;
   std::vector<int> span_u;
   std::vector<double> basis_u;
   try {
     span_u.resize(nu), basis_u.resize(static_cast<size_t>(nu) * (kMaxDegree + 1));
   } catch (...) {
-    return newton_surface(s, p, us[0], vs[0], o);
+    return false;
   }
   for (int i = 0; i < nu; ++i) {
     span_u[i] = find_span(p_u, s.knots_u, s.poles_u, us[i]);
     basis_derivatives(p_u, s.knots_u, span_u[i], us[i], 0, &basis_u[i * (kMaxDegree + 1)]);
   }
   const bool rational = s.rational();
-  std::vector<double> fs;
-  std::vector<Vec3> qs;
   try {
     fs.resize(static_cast<size_t>(nu) * nv), qs.resize(fs.size());
   } catch (...) {
-    return newton_surface(s, p, us[0], vs[0], o);
+    return false;
   }
   for (int j = 0; j < nv; ++j) {
     const int span_v = find_span(p_v, s.knots_v, s.poles_v, vs[j]);
@@ -430,17 +433,32 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
       fs[j * nu + i] = dot(r, r), qs[j * nu + i] = q;
     }
   }
-  // A sample on a collapsed edge (its point equals a neighbour's along a sample row or column)
-  // is no start: its parameter along the edge is arbitrary, and Newton from it runs down the
-  // wrong direction. Neither does it count as a neighbour in the local-minimum test.
+  return true;
+}
+
+// Squared distance within which two sample points are the same point: (1e-12 of the diagonal of
+// the points' bounding box)^2.
+double same_point_distance2(const std::vector<Vec3>& qs) noexcept {
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (const Vec3& q : qs) {
     lo[0] = std::min(lo[0], q.x), lo[1] = std::min(lo[1], q.y), lo[2] = std::min(lo[2], q.z);
     hi[0] = std::max(hi[0], q.x), hi[1] = std::max(hi[1], q.y), hi[2] = std::max(hi[2], q.z);
   }
-  const double size2 =
-      1e-24 * ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-               (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  return 1e-24 * ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+// Newton starts from the samples (fs, qs at (us[i], vs[j]), index j * nu + i): the local minima
+// of the sampled distance (each basin of f once, so a crowd of samples near one far local
+// minimum cannot hide the basin of the nearest point), best first; then, if there are fewer than
+// `starts` of them, the best other samples. Never empty.
+BestStarts sample_starts(const std::vector<double>& us, const std::vector<double>& vs,
+                         const std::vector<double>& fs, const std::vector<Vec3>& qs, double size2,
+                         int starts) noexcept {
+  const int nu = static_cast<int>(us.size()), nv = static_cast<int>(vs.size());
+  // A sample on a collapsed edge (its point equals a neighbour's along a sample row or column)
+  // is no start: its parameter along the edge is arbitrary, and Newton from it runs down the
+  // wrong direction. Neither does it count as a neighbour in the local-minimum test.
   const auto same = [&](int k, int l) {
     const Vec3 e = qs[k] - qs[l];
     return dot(e, e) <= size2;
@@ -450,10 +468,7 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
     return (i > 0 && same(k, k - 1)) || (i + 1 < nu && same(k, k + 1)) ||
            (j > 0 && same(k, k - nu)) || (j + 1 < nv && same(k, k + nu));
   };
-  // Starts: the local minima of the sampled distance (each basin of f once, so a crowd of
-  // samples near one far local minimum cannot hide the basin of the nearest point), best first;
-  // then, if there are fewer than `starts` of them, the best other samples.
-  BestStarts rest(o.starts);
+  BestStarts best(starts), rest(starts);
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const int k = j * nu + i;
@@ -476,7 +491,13 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
     int k = static_cast<int>(std::min_element(fs.begin(), fs.end()) - fs.begin());
     best.offer(fs[k], us[k % nu], vs[k / nu], qs[k]);
   }
-  // The answer is never farther than the best sample.
+  return best;
+}
+
+// Newton from each start, the nearest result; never farther than the best start (a sample).
+// `size2`: same_point_distance2 of the samples. `iterations` sums all the runs.
+SurfaceProjection nearest_from_starts(const BSplineSurface& s, Vec3 p, const ProjectOptions& o,
+                                      const BestStarts& best, double size2) noexcept {
   SurfaceProjection winner;
   if (best.count > 0) {
     winner.u = best.a[0], winner.v = best.b[0], winner.point = best.q[0];
@@ -513,6 +534,26 @@ SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
   }
   winner.iterations = iterations;
   return winner;
+}
+
+SurfaceProjection robust_surface(const BSplineSurface& s, Vec3 p,
+                                 const ProjectOptions& o) noexcept {
+  // Allocation only here (never on the hinted path): surfaces with many knot spans get more
+  // samples than the option's cap, since every span is sampled.
+  std::vector<double> us, vs;
+  try {
+    us.reserve(64), vs.reserve(64);
+    sample_parameters(s.degree_u, s.knots_u, s.poles_u, o.max_samples, us);
+    sample_parameters(s.degree_v, s.knots_v, s.poles_v, o.max_samples, vs);
+  } catch (...) {
+    return newton_surface(s, p, 0.5 * (s.u_first() + s.u_last()), 0.5 * (s.v_first() + s.v_last()),
+                          o);
+  }
+  std::vector<double> fs;
+  std::vector<Vec3> qs;
+  if (!sample_distances(s, p, us, vs, fs, qs)) return newton_surface(s, p, us[0], vs[0], o);
+  const double size2 = same_point_distance2(qs);
+  return nearest_from_starts(s, p, o, sample_starts(us, vs, fs, qs, size2, o.starts), size2);
 }
 
 // ---- curve ---------------------------------------------------------------------------------
