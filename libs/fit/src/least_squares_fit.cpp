@@ -50,6 +50,106 @@ inline void point_basis(const nurbs::BSplineSurface& s, double u, double v, Poin
     for (int r = 0; r <= p; ++r) b.value[r + (p + 1) * c] = nu[r] * nv[c];
 }
 
+// The m points grouped by knot-span cell (a stable counting sort): the points of cell
+// c = su + spans_u * sv are order[start[c]] .. order[start[c + 1] - 1], in input order.
+struct CellOrder {
+  std::vector<std::uint32_t> start, order;
+};
+
+CellOrder points_by_cell(const nurbs::BSplineSurface& shape, const PointParameters& parameters,
+                         size_t m, int threads) {
+  const int p = shape.degree_u, q = shape.degree_v, nu = shape.poles_u, nv = shape.poles_v;
+  const int spans_u = nu - p, spans_v = nv - q;
+  CellOrder cells;
+  std::vector<std::uint32_t> cell_of(m);
+  cells.start.assign(size_t(spans_u) * spans_v + 1, 0);
+  cells.order.resize(m);
+  const SpanFinder span_u(p, shape.knots_u, nu), span_v(q, shape.knots_v, nv);
+  parallel_blocks(m, 65536, threads, [&](size_t, size_t first, size_t last) {
+    for (size_t k = first; k < last; ++k) {
+      const int su = span_u(parameters.u[k]) - p;
+      const int sv = span_v(parameters.v[k]) - q;
+      cell_of[k] = std::uint32_t(su + spans_u * sv);
+    }
+  });
+  std::vector<std::uint32_t>& start = cells.start;
+  for (size_t k = 0; k < m; ++k) ++start[cell_of[k] + 1];
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t k = 0; k < m; ++k) cells.order[fill[cell_of[k]]++] = std::uint32_t(k);
+  return cells;
+}
+
+// The normal equations' band and right-hand side (points relative to `centroid`), as the
+// LeastSquaresFit constructor lays them out.
+struct NormalBand {
+  std::vector<double> total;    // pole a's row: (2q+1)(2p+1) entries, (dj + q)(2p+1) + (di + p)
+  std::vector<double> rhs_band; // pole a's right-hand side at 3a .. 3a + 2
+};
+
+// Adds the cells of knot-span row sv to `band`: each cell's (p+1)(q+1) x (p+1)(q+1) Gram block
+// and right-hand side are summed in a small dense buffer (cache-resident, vectorizable) and
+// scattered into the band once per cell. Touches pole rows sv .. sv + q only.
+void add_cell_row(const nurbs::BSplineSurface& shape, const SpanBasis& basis_u,
+                  const SpanBasis& basis_v, const CellOrder& cells, const std::vector<Vec3>& points,
+                  Vec3 centroid, const PointParameters& parameters,
+                  const std::vector<double>& weights, int sv, NormalBand& band) {
+  const int p = shape.degree_u, q = shape.degree_v, nu = shape.poles_u;
+  const int bw_u = 2 * p + 1, width = (2 * p + 1) * (2 * q + 1);
+  const int spans_u = nu - p, lu = p + 1, lv = q + 1, local = lu * lv;
+  // The Gram block is a sum of Kronecker products: G[(r,c),(r2,c2)] = sum w U[r,r2] V[c,c2]
+  // with U = bu bu^T, V = bv bv^T symmetric, so (p+1)(p+2)/2 x (q+1)(q+2)/2 sums (100 for a
+  // bicubic) hold it all, not (p+1)^2 (q+1)^2 (256).
+  const int pu = lu * (lu + 1) / 2, pv = lv * (lv + 1) / 2;
+  std::vector<double> acc(size_t(pu) * pv), rl(size_t(local) * 3);
+  int pair_u[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
+  int pair_v[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
+  for (int r = 0, e = 0; r < lu; ++r)
+    for (int r2 = r; r2 < lu; ++r2, ++e) pair_u[r][r2] = pair_u[r2][r] = e;
+  for (int c = 0, e = 0; c < lv; ++c)
+    for (int c2 = c; c2 < lv; ++c2, ++e) pair_v[c][c2] = pair_v[c2][c] = e;
+  double bu[nurbs::kMaxDegree + 1], bv[nurbs::kMaxDegree + 1];
+  std::vector<double> uu(static_cast<size_t>(pu)), vv(static_cast<size_t>(pv));
+  for (int su = 0; su < spans_u; ++su) {
+    const size_t cell = size_t(su) + size_t(spans_u) * sv;
+    if (cells.start[cell] == cells.start[cell + 1]) continue;
+    std::fill(acc.begin(), acc.end(), 0.0);
+    std::fill(rl.begin(), rl.end(), 0.0);
+    for (std::uint32_t o = cells.start[cell]; o < cells.start[cell + 1]; ++o) {
+      const size_t k = cells.order[o];
+      const double w = weights.empty() ? 1.0 : weights[k];
+      if (w == 0) continue;
+      basis_u.values(su, parameters.u[k], bu);
+      basis_v.values(sv, parameters.v[k], bv);
+      for (int r = 0, e = 0; r < lu; ++r)
+        for (int r2 = r; r2 < lu; ++r2, ++e) uu[size_t(e)] = w * bu[r] * bu[r2];
+      for (int c = 0, e = 0; c < lv; ++c)
+        for (int c2 = c; c2 < lv; ++c2, ++e) vv[size_t(e)] = bv[c] * bv[c2];
+      for (int e = 0; e < pu; ++e) {
+        double* row = acc.data() + size_t(e) * pv;
+        for (int f = 0; f < pv; ++f) row[f] += uu[size_t(e)] * vv[size_t(f)];
+      }
+      const Vec3 d = points[k] - centroid;
+      for (int c = 0; c < lv; ++c)
+        for (int r = 0; r < lu; ++r) {
+          const double wb = w * bu[r] * bv[c];
+          double* rr = rl.data() + 3 * size_t(r + lu * c);
+          rr[0] += wb * d.x, rr[1] += wb * d.y, rr[2] += wb * d.z;
+        }
+    }
+    for (int c = 0; c < lv; ++c)
+      for (int r = 0; r < lu; ++r) {
+        const int i = r + lu * c, a = (su + r) + nu * (sv + c);
+        double* band_row = band.total.data() + size_t(a) * width;
+        for (int c2 = 0; c2 < lv; ++c2)
+          for (int r2 = 0; r2 < lu; ++r2)
+            band_row[(c2 - c + q) * bw_u + (r2 - r + p)] +=
+                acc[size_t(pair_u[r][r2]) * pv + size_t(pair_v[c][c2])];
+        for (int x = 0; x < 3; ++x) band.rhs_band[3 * size_t(a) + x] += rl[3 * size_t(i) + x];
+      }
+  }
+}
+
 } // namespace
 
 LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
@@ -70,95 +170,29 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
   weight_sum_ = ws;
   centroid_ = ws > 0 ? Vec3{cx / ws, cy / ws, cz / ws} : Vec3{};
 
-  // ---- band assembly per knot-span cell. The points are grouped by cell (a stable counting
-  // sort); each cell's (p+1)(q+1) x (p+1)(q+1) Gram block and right-hand side are summed in a
-  // small dense buffer (cache-resident, vectorizable) and scattered into the band once per cell.
-  // Cell rows j = c mod (q+1) touch disjoint pole rows, so they run in parallel, colour by
-  // colour: every band entry receives its contributions in the same order for any thread count.
-  const int spans_u = nu - p, spans_v = nv - q, lu = p + 1, lv = q + 1, local = lu * lv;
-  std::vector<std::uint32_t> cell_of(m), start(size_t(spans_u) * spans_v + 1, 0), order(m);
-  const SpanFinder span_u(p, shape.knots_u, nu), span_v(q, shape.knots_v, nv);
+  // ---- band assembly per knot-span cell (add_cell_row). Cell rows j = c mod (q+1) touch
+  // disjoint pole rows, so they run in parallel, colour by colour: every band entry receives its
+  // contributions in the same order for any thread count.
+  const int spans_v = nv - q, lv = q + 1;
+  const CellOrder cells = points_by_cell(shape, parameters, m, threads);
   const SpanBasis basis_u(p, shape.knots_u, nu), basis_v(q, shape.knots_v, nv);
-  parallel_blocks(m, 65536, threads, [&](size_t, size_t first, size_t last) {
-    for (size_t k = first; k < last; ++k) {
-      const int su = span_u(parameters.u[k]) - p;
-      const int sv = span_v(parameters.v[k]) - q;
-      cell_of[k] = std::uint32_t(su + spans_u * sv);
-    }
-  });
-  for (size_t k = 0; k < m; ++k) ++start[cell_of[k] + 1];
-  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t k = 0; k < m; ++k) order[fill[cell_of[k]]++] = std::uint32_t(k);
-  }
-  std::vector<double> total(size_t(n_) * width, 0.0);
-  std::vector<double> rhs_band(size_t(n_) * 3, 0.0);
+  NormalBand band{std::vector<double>(size_t(n_) * width, 0.0),
+                  std::vector<double>(size_t(n_) * 3, 0.0)};
   for (int colour = 0; colour < lv; ++colour) {
     const size_t rows = size_t((spans_v - colour + lv - 1) / lv);
     parallel_blocks(rows, 1, threads, [&](size_t row, size_t, size_t) {
-      const int sv = colour + int(row) * lv;
-      // The Gram block is a sum of Kronecker products: G[(r,c),(r2,c2)] = sum w U[r,r2] V[c,c2]
-      // with U = bu bu^T, V = bv bv^T symmetric, so (p+1)(p+2)/2 x (q+1)(q+2)/2 sums (100 for a
-      // bicubic) hold it all, not (p+1)^2 (q+1)^2 (256).
-      const int pu = lu * (lu + 1) / 2, pv = lv * (lv + 1) / 2;
-      std::vector<double> acc(size_t(pu) * pv), rl(size_t(local) * 3);
-      int pair_u[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
-      int pair_v[nurbs::kMaxDegree + 1][nurbs::kMaxDegree + 1];
-      for (int r = 0, e = 0; r < lu; ++r)
-        for (int r2 = r; r2 < lu; ++r2, ++e) pair_u[r][r2] = pair_u[r2][r] = e;
-      for (int c = 0, e = 0; c < lv; ++c)
-        for (int c2 = c; c2 < lv; ++c2, ++e) pair_v[c][c2] = pair_v[c2][c] = e;
-      double bu[nurbs::kMaxDegree + 1], bv[nurbs::kMaxDegree + 1];
-      std::vector<double> uu(static_cast<size_t>(pu)), vv(static_cast<size_t>(pv));
-      for (int su = 0; su < spans_u; ++su) {
-        const size_t cell = size_t(su) + size_t(spans_u) * sv;
-        if (start[cell] == start[cell + 1]) continue;
-        std::fill(acc.begin(), acc.end(), 0.0);
-        std::fill(rl.begin(), rl.end(), 0.0);
-        for (std::uint32_t o = start[cell]; o < start[cell + 1]; ++o) {
-          const size_t k = order[o];
-          const double w = weights.empty() ? 1.0 : weights[k];
-          if (w == 0) continue;
-          basis_u.values(su, parameters.u[k], bu);
-          basis_v.values(sv, parameters.v[k], bv);
-          for (int r = 0, e = 0; r < lu; ++r)
-            for (int r2 = r; r2 < lu; ++r2, ++e) uu[size_t(e)] = w * bu[r] * bu[r2];
-          for (int c = 0, e = 0; c < lv; ++c)
-            for (int c2 = c; c2 < lv; ++c2, ++e) vv[size_t(e)] = bv[c] * bv[c2];
-          for (int e = 0; e < pu; ++e) {
-            double* row = acc.data() + size_t(e) * pv;
-            for (int f = 0; f < pv; ++f) row[f] += uu[size_t(e)] * vv[size_t(f)];
-          }
-          const Vec3 d = points[k] - centroid_;
-          for (int c = 0; c < lv; ++c)
-            for (int r = 0; r < lu; ++r) {
-              const double wb = w * bu[r] * bv[c];
-              double* rr = rl.data() + 3 * size_t(r + lu * c);
-              rr[0] += wb * d.x, rr[1] += wb * d.y, rr[2] += wb * d.z;
-            }
-        }
-        for (int c = 0; c < lv; ++c)
-          for (int r = 0; r < lu; ++r) {
-            const int i = r + lu * c, a = (su + r) + nu * (sv + c);
-            double* band_row = total.data() + size_t(a) * width;
-            for (int c2 = 0; c2 < lv; ++c2)
-              for (int r2 = 0; r2 < lu; ++r2)
-                band_row[(c2 - c + q) * bw_u + (r2 - r + p)] +=
-                    acc[size_t(pair_u[r][r2]) * pv + size_t(pair_v[c][c2])];
-            for (int x = 0; x < 3; ++x) rhs_band[3 * size_t(a) + x] += rl[3 * size_t(i) + x];
-          }
-      }
+      add_cell_row(shape, basis_u, basis_v, cells, points, centroid_, parameters, weights,
+                   colour + int(row) * lv, band);
     });
   }
   rhs_.setZero(n_, 3);
   for (int a = 0; a < n_; ++a)
-    for (int c = 0; c < 3; ++c) rhs_(a, c) = rhs_band[3 * size_t(a) + c];
+    for (int c = 0; c < 3; ++c) rhs_(a, c) = band.rhs_band[3 * size_t(a) + c];
   // Column a of N (compressed, rows ascending) from band row a: N is exactly symmetric (the
   // cell sums above are shared by (a, a2) and (a2, a)), and the band offsets in (dj, di) order
   // give increasing rows a2 = a + di + nu dj, |di| <= p < nu.
   normal_.resize(n_, n_);
-  normal_.reserve(Eigen::Index(total.size()));
+  normal_.reserve(Eigen::Index(band.total.size()));
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const int a = i + nu * j;
@@ -168,7 +202,7 @@ LeastSquaresFit::LeastSquaresFit(const nurbs::BSplineSurface& shape,
           const int i2 = i + di, j2 = j + dj;
           if (i2 < 0 || i2 >= nu || j2 < 0 || j2 >= nv) continue;
           normal_.insertBack(i2 + nu * j2, a) =
-              total[size_t(a) * width + (dj + q) * bw_u + (di + p)];
+              band.total[size_t(a) * width + (dj + q) * bw_u + (di + p)];
         }
     }
   normal_.finalize();
