@@ -118,6 +118,52 @@ int grid_blocks(const std::string& input, const std::string& blocks_path, bool a
   return 0;
 }
 
+// sg-tfi --patch N: grid one patch; a folded grid is written with a warning.
+int grid_patch(const sg::io::PatchFile& file, const std::string& input, int patch_id,
+               const sg::grid::TfiOptions& options, const std::string& output,
+               sg::io::GridEncoding encoding) {
+  const sg::io::Patch* patch = file.find_patch(patch_id);
+  if (!patch)
+    sg::throw_bad_input(input, "--patch " + std::to_string(patch_id),
+                        "no such patch (the file has " + std::to_string(file.patches.size()) +
+                            " patches)");
+  const sg::io::Grid grid = sg::grid::tfi_grid(file, *patch, options, input);
+  sg::io::write_grid(grid, output, encoding);
+  const std::string folds = sg::io::describe_folds(sg::io::grid_folds(grid), grid);
+  if (!folds.empty())
+    std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": warning: " << folds
+              << "; smooth or choose other corners\n";
+  return 0;
+}
+
+// sg-tfi --all: grid every patch that can be gridded into DIR/patch-N.sgrid, one line per patch;
+// bad input when none can.
+int grid_all_patches(const sg::io::PatchFile& file, const std::string& input,
+                     const sg::grid::TfiOptions& options, const std::string& output,
+                     sg::io::GridEncoding encoding, int threads) {
+  make_directory(output);
+  const auto results = sg::grid::tfi_grid_all(file, options, threads, input);
+  int gridded = 0;
+  for (const auto& r : results) {
+    if (r.gridded) {
+      const std::string path = output + "/patch-" + std::to_string(r.patch_id) + ".sgrid";
+      sg::io::write_grid(r.grid, path, encoding);
+      ++gridded;
+      std::cout << "patch " << r.patch_id << ": gridded " << r.grid.ni << "x" << r.grid.nj << " ("
+                << r.region << ")";
+      if (!r.folds.empty()) std::cout << ", " << r.folds;
+      std::cout << " -> " << path << "\n";
+    } else {
+      std::cout << "patch " << r.patch_id << ": skipped: " << r.reason << "\n";
+    }
+  }
+  std::cout << "gridded " << gridded << " of " << results.size() << " patches, skipped "
+            << results.size() - gridded << "\n";
+  if (gridded == 0)
+    sg::throw_bad_input(input, "--all", "no patch could be gridded (see the list above)");
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -194,40 +240,7 @@ int main(int argc, char** argv) {
         options.region.corner_angle = corner_angle;
         const sg::io::PatchFile file = sg::io::read_patch_file(input);
 
-        if (!all) {
-          const sg::io::Patch* patch = file.find_patch(patch_id);
-          if (!patch)
-            sg::throw_bad_input(input, "--patch " + std::to_string(patch_id),
-                                "no such patch (the file has " +
-                                    std::to_string(file.patches.size()) + " patches)");
-          const sg::io::Grid grid = sg::grid::tfi_grid(file, *patch, options, input);
-          sg::io::write_grid(grid, output, encoding);
-          const std::string folds = sg::io::describe_folds(sg::io::grid_folds(grid), grid);
-          if (!folds.empty())
-            std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": warning: " << folds
-                      << "; smooth or choose other corners\n";
-          return 0;
-        }
-        make_directory(output);
-        const auto results = sg::grid::tfi_grid_all(file, options, threads, input);
-        int gridded = 0;
-        for (const auto& r : results) {
-          if (r.gridded) {
-            const std::string path = output + "/patch-" + std::to_string(r.patch_id) + ".sgrid";
-            sg::io::write_grid(r.grid, path, encoding);
-            ++gridded;
-            std::cout << "patch " << r.patch_id << ": gridded " << r.grid.ni << "x" << r.grid.nj
-                      << " (" << r.region << ")";
-            if (!r.folds.empty()) std::cout << ", " << r.folds;
-            std::cout << " -> " << path << "\n";
-          } else {
-            std::cout << "patch " << r.patch_id << ": skipped: " << r.reason << "\n";
-          }
-        }
-        std::cout << "gridded " << gridded << " of " << results.size() << " patches, skipped "
-                  << results.size() - gridded << "\n";
-        if (gridded == 0)
-          sg::throw_bad_input(input, "--all", "no patch could be gridded (see the list above)");
-        return 0;
+        if (!all) return grid_patch(file, input, patch_id, options, output, encoding);
+        return grid_all_patches(file, input, options, output, encoding, threads);
       });
 }
