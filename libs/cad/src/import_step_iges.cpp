@@ -482,7 +482,8 @@ void write_edges(const ModelEdges& edges, const std::vector<char>& referenced,
   }
 }
 
-// Damaged records: one line saying which of the faces that were read are not valid shapes.
+// Damaged records: one line saying which of the faces that were read are not valid shapes
+// (FaceResult::invalid, set only when the reader reported failed entities).
 void warn_invalid_faces(const std::vector<int>& ids, const std::vector<FaceResult>& faces,
                         std::vector<std::string>& warnings) {
   std::string invalid;
@@ -520,7 +521,7 @@ ImportResult import_step_iges(const std::string& path, const ImportOptions& opti
       collect_patches(faces, edges.used.size(), out, result.warnings);
   write_edges(edges, referenced, tolerance, scale, out, result.warnings);
   warn_open_loops(out, options.heal, result.warnings);
-  if (model.entities_failed > 0) warn_invalid_faces(ids, faces, result.warnings);
+  warn_invalid_faces(ids, faces, result.warnings);
   if (out.patches.empty())
     throw_bad_input(path, "", "no face could be converted to a B-spline patch");
   return result;
