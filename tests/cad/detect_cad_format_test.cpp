@@ -91,3 +91,18 @@ TEST_CASE("parse_face_selection reads ids and ranges", "[cad]") {
     CHECK_THROWS_AS(cad::parse_face_selection(bad), Error);
   }
 }
+
+TEST_CASE("checked_face_ids defaults to every face and names the first missing one", "[cad]") {
+  CHECK(cad::checked_face_ids("m.stp", {}, 3) == std::vector<int>{1, 2, 3});
+  CHECK(cad::checked_face_ids("m.stp", {3, 1}, 3) == std::vector<int>{3, 1});
+  CHECK(cad::checked_face_ids("m.stp", {}, 0).empty());
+  try {
+    cad::checked_face_ids("m.stp", {2, 5, 0}, 4);
+    FAIL("face 5 of 4 accepted");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::BadInput);
+    CHECK(e.file() == "m.stp");
+    CHECK(e.reason() == "face 5 does not exist (the model has 4 faces)");
+  }
+  CHECK_THROWS_AS(cad::checked_face_ids("m.stp", {0}, 4), Error);
+}

@@ -57,4 +57,17 @@ std::vector<int> parse_face_selection(const std::string& text) {
   return ids;
 }
 
+std::vector<int> checked_face_ids(const std::string& path, const std::vector<int>& requested,
+                                  int face_count) {
+  std::vector<int> ids = requested;
+  if (ids.empty())
+    for (int i = 1; i <= face_count; ++i) ids.push_back(i);
+  for (int id : ids)
+    if (id < 1 || id > face_count)
+      throw_bad_input(path, "",
+                      "face " + std::to_string(id) + " does not exist (the model has " +
+                          std::to_string(face_count) + " faces)");
+  return ids;
+}
+
 } // namespace sg::cad

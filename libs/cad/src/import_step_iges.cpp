@@ -5,6 +5,7 @@
 #include "face_topology.h"
 #include "occt_nurbs.h"
 #include "read_cad_model.h"
+#include "surfgrid/cad/face_selection.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/core/parallel.h"
 #include "surfgrid/core/tool_main.h"
@@ -323,21 +324,6 @@ void warn_open_loops(const io::PatchFile& file, bool healed, std::vector<std::st
          << "; sg-tfi and sg-block will refuse the face";
     warnings.push_back(line.str());
   }
-}
-
-// The faces to convert: `requested` (1-based model face indices), or every face when empty.
-// Throws sg::Error (bad input) naming the first index the model does not have.
-std::vector<int> checked_face_ids(const std::string& path, const std::vector<int>& requested,
-                                  int face_count) {
-  std::vector<int> ids = requested;
-  if (ids.empty())
-    for (int i = 1; i <= face_count; ++i) ids.push_back(i);
-  for (int id : ids)
-    if (id < 1 || id > face_count)
-      throw_bad_input(path, "",
-                      "face " + std::to_string(id) + " does not exist (the model has " +
-                          std::to_string(face_count) + " faces)");
-  return ids;
 }
 
 // The model's edges (ids: indices into `map`) and, per id, whether a face being converted uses

@@ -2,7 +2,7 @@
 
 #include "face_topology.h"
 #include "read_cad_model.h"
-#include "surfgrid/core/error.h"
+#include "surfgrid/cad/face_selection.h"
 
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
@@ -21,14 +21,7 @@ FaceList list_faces(const std::string& path, const ImportOptions& options) {
   FaceList list;
   list.warnings = model.warnings;
   list.model_face_count = model.faces.Extent();
-  std::vector<int> ids = options.faces;
-  if (ids.empty())
-    for (int i = 1; i <= model.faces.Extent(); ++i) ids.push_back(i);
-  for (int id : ids) {
-    if (id < 1 || id > model.faces.Extent())
-      throw_bad_input(path, "",
-                      "face " + std::to_string(id) + " does not exist (the model has " +
-                          std::to_string(model.faces.Extent()) + " faces)");
+  for (int id : checked_face_ids(path, options.faces, model.faces.Extent())) {
     const TopoDS_Face face = TopoDS::Face(model.faces(id));
     FaceSummary s;
     s.id = id;
