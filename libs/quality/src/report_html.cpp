@@ -132,6 +132,66 @@ std::pair<double, double> colour_range(const QualityReport& report, const Metric
   return {percentile_of_sorted(bad, 1), percentile_of_sorted(bad, 99)};
 }
 
+// Circles on the folded cells (up to 200, labelled with their grid's name when there are
+// several grids) and, in a single grid's view, on the worst cells of `metric`.
+void mark_cells(const std::vector<const GridQuality*>& grids, const MetricInfo& metric,
+                const Projection& pr, std::ostream& out) {
+  size_t shown = 0;
+  for (const GridQuality* q : grids) {
+    const auto& g = q->grid;
+    auto mark = [&](int i, int j, const char* stroke, const std::string& label) {
+      const Vec3 centre =
+          0.25 * (g.point(i, j) + g.point(i + 1, j) + g.point(i + 1, j + 1) + g.point(i, j + 1));
+      double sx, sy, d;
+      pr.screen(centre, sx, sy, d);
+      out << "<circle cx=\"" << fixed(sx) << "\" cy=\"" << fixed(sy)
+          << "\" r=\"7\" fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"2\"><title>"
+          << xml_escaped(label) << "</title></circle>\n";
+    };
+    const std::string where = grids.size() > 1 ? q->name + " " : std::string();
+    for (const auto& c : q->cells.folded_cells)
+      if (shown++ < 200)
+        mark(c.i, c.j, "#e0129a",
+             where + "folded cell (" + std::to_string(c.i) + "," + std::to_string(c.j) + ")");
+    if (grids.size() == 1)
+      if (const auto* s = q->find(metric.name))
+        for (const auto& w : s->worst)
+          mark(w.i, w.j, "#000",
+               "worst " + metric.name + " (" + std::to_string(w.i) + "," + std::to_string(w.j) +
+                   ") = " + num(w.value));
+  }
+}
+
+// The colour bar with the metric values at its ends (good on the left), the metric's name (and
+// the line stride when not every grid line is drawn) and the view direction.
+void legend(const MetricInfo& metric, std::pair<double, double> range, int stride,
+            const Projection& pr, double width, double height, std::ostream& out) {
+  const double b_lo = range.first, b_hi = range.second;
+  const double lx = 14, ly = height - 22, lw = 160;
+  out << "<g font-size=\"10\">";
+  for (int k = 0; k < 16; ++k)
+    out << "<rect x=\"" << fixed(lx + k * lw / 16) << "\" y=\"" << ly << "\" width=\""
+        << fixed(lw / 16 + 0.5) << "\" height=\"8\" fill=\"" << colour(k / 15.0) << "\"/>";
+  auto value_at = [&](double b) {
+    switch (metric.worse) {
+    case Worse::low:
+      return -b;
+    case Worse::far_from_one:
+      return std::exp(b); // the larger of the two values with that |log|
+    default:
+      return b;
+    }
+  };
+  out << "<text x=\"" << lx << "\" y=\"" << ly - 3 << "\">" << num(value_at(b_lo)) << "</text>";
+  out << "<text x=\"" << lx + lw << "\" y=\"" << ly - 3 << "\" text-anchor=\"end\">"
+      << num(value_at(b_hi)) << "</text>";
+  out << "<text x=\"" << lx + lw + 8 << "\" y=\"" << ly + 8 << "\">" << metric.name
+      << (metric.worse == Worse::far_from_zero ? " (|value|)" : "")
+      << (stride > 1 ? ", every " + std::to_string(stride) + "th line drawn" : "") << "</text>";
+  out << "<text x=\"" << width - 8 << "\" y=\"14\" text-anchor=\"end\">view " << num(pr.azimuth)
+      << "/" << num(pr.elevation) << " deg</text></g>\n";
+}
+
 // The cells of one grid, or of every grid of a model in one view (`grids` > 1: one projection,
 // one colour scale, folded cells marked; worst cells are marked only in a single grid's view).
 void grid_view(const std::vector<const GridQuality*>& grids, const std::string& title,
@@ -192,54 +252,8 @@ void grid_view(const std::vector<const GridQuality*>& grids, const std::string& 
     out << "\" fill=\"" << shade(p.value) << "\"/>\n";
   }
   out << "</g>\n";
-  size_t shown = 0;
-  for (const GridQuality* q : grids) {
-    const auto& g = q->grid;
-    auto mark = [&](int i, int j, const char* stroke, const std::string& label) {
-      const Vec3 centre =
-          0.25 * (g.point(i, j) + g.point(i + 1, j) + g.point(i + 1, j + 1) + g.point(i, j + 1));
-      double sx, sy, d;
-      pr.screen(centre, sx, sy, d);
-      out << "<circle cx=\"" << fixed(sx) << "\" cy=\"" << fixed(sy)
-          << "\" r=\"7\" fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"2\"><title>"
-          << xml_escaped(label) << "</title></circle>\n";
-    };
-    const std::string where = grids.size() > 1 ? q->name + " " : std::string();
-    for (const auto& c : q->cells.folded_cells)
-      if (shown++ < 200)
-        mark(c.i, c.j, "#e0129a",
-             where + "folded cell (" + std::to_string(c.i) + "," + std::to_string(c.j) + ")");
-    if (grids.size() == 1)
-      if (const auto* s = q->find(metric.name))
-        for (const auto& w : s->worst)
-          mark(w.i, w.j, "#000",
-               "worst " + metric.name + " (" + std::to_string(w.i) + "," + std::to_string(w.j) +
-                   ") = " + num(w.value));
-  }
-  // Legend: the colour bar with the metric values at its ends (good on the left).
-  const double lx = 14, ly = height - 22, lw = 160;
-  out << "<g font-size=\"10\">";
-  for (int k = 0; k < 16; ++k)
-    out << "<rect x=\"" << fixed(lx + k * lw / 16) << "\" y=\"" << ly << "\" width=\""
-        << fixed(lw / 16 + 0.5) << "\" height=\"8\" fill=\"" << colour(k / 15.0) << "\"/>";
-  auto value_at = [&](double b) {
-    switch (metric.worse) {
-    case Worse::low:
-      return -b;
-    case Worse::far_from_one:
-      return std::exp(b); // the larger of the two values with that |log|
-    default:
-      return b;
-    }
-  };
-  out << "<text x=\"" << lx << "\" y=\"" << ly - 3 << "\">" << num(value_at(b_lo)) << "</text>";
-  out << "<text x=\"" << lx + lw << "\" y=\"" << ly - 3 << "\" text-anchor=\"end\">"
-      << num(value_at(b_hi)) << "</text>";
-  out << "<text x=\"" << lx + lw + 8 << "\" y=\"" << ly + 8 << "\">" << metric.name
-      << (metric.worse == Worse::far_from_zero ? " (|value|)" : "")
-      << (stride > 1 ? ", every " + std::to_string(stride) + "th line drawn" : "") << "</text>";
-  out << "<text x=\"" << width - 8 << "\" y=\"14\" text-anchor=\"end\">view " << num(pr.azimuth)
-      << "/" << num(pr.elevation) << " deg</text></g>\n";
+  mark_cells(grids, metric, pr, out);
+  legend(metric, range, stride, pr, width, height, out);
   out << "</svg>\n";
 }
 
