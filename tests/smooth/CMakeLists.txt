@@ -43,12 +43,12 @@ foreach(tool sg-import sg-tfi sg-smooth sg-sample sg-fit)
   endif()
 endforeach()
 # sg-smooth --blocks --bc shared=floating on the sewn sample rocket and on five blocks of
-# exhaust.stp (../shared/cad; ~7 s): sg-sample, sg-import, sg-block, sg-tfi --blocks, sg-smooth,
+# exhaust.stp (../shared/cad; ~12 s, ~150 s under ASan): sg-sample, sg-import, sg-block, sg-tfi --blocks, sg-smooth,
 # sg-quality; skipped (77) without those tools or the data.
 sg_test(model_smooth_test
   SOURCES model_smooth_test.cpp
   DEPS sg::block sg::io sg::nurbs nlohmann_json::nlohmann_json
-  LABELS smooth cli model data TIMEOUT 120)
+  LABELS smooth cli model data TIMEOUT 600)
 set_tests_properties(model_smooth_test PROPERTIES SKIP_RETURN_CODE 77)
 foreach(tool sg-sample sg-import sg-block sg-tfi sg-smooth sg-quality)
   if(TARGET ${tool})

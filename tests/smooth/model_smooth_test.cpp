@@ -212,7 +212,8 @@ TEST_CASE("sg-smooth --bc shared=floating: refusals, and no grid written on a fa
   CHECK(several.exit_code == 1);
 }
 
-// exhaust.stp (../shared) through sg-import, sg-block --spacing 8 and sg-tfi --blocks.
+// exhaust.stp (../shared) through sg-import, sg-block --spacing 8 and sg-tfi --blocks, once for
+// the test cases that use it (exhaust()).
 struct Exhaust {
   test::TempDir dir;
   std::string patches, blocks;
@@ -233,6 +234,7 @@ struct Exhaust {
                 .exit_code == 0);
     ok = true;
   }
+  Exhaust(const Exhaust&) = delete;
   std::string grid(const std::string& where, int block) const {
     return dir.file(where + "/block-" + std::to_string(block) + ".tfi.sgrid");
   }
@@ -266,11 +268,16 @@ struct Exhaust {
   }
 };
 
+const Exhaust& exhaust() {
+  static const Exhaust model;
+  return model;
+}
+
 TEST_CASE("sg-smooth --bc shared=floating: five blocks of exhaust.stp",
           "[smooth][cli][model][data]") {
   // Blocks 47-51 (spacing 8): a chain of faces sharing edges 66, 67, 69, 71 (20 cells each); their
   // other edges lead to blocks outside the run and stay held. docs/method.md has the figures.
-  const Exhaust ex;
+  const Exhaust& ex = exhaust();
   if (!ex.ok) return;
   const auto run = ex.smooth(47, 51, "out", "--bc shared=floating --move-tolerance 1e-4 -v");
   INFO(run.err);
@@ -303,7 +310,7 @@ TEST_CASE("sg-smooth --bc shared=floating: the cuts inside exhaust.stp face 24 m
   // Face 24 (spacing 8) is a butterfly: blocks 32-36, a middle block and four around it, joined by
   // eight cuts of submapping; its CAD edges lead to blocks outside the run and stay held. Held,
   // the cuts keep the 45 degree corners of the algebraic grid where they meet the face's edges.
-  const Exhaust ex;
+  const Exhaust& ex = exhaust();
   if (!ex.ok) return;
   const auto held = ex.smooth(32, 36, "held", "-v");
   INFO(held.err);
