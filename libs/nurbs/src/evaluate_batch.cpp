@@ -150,6 +150,56 @@ SurfaceGridEvaluator::SurfaceGridEvaluator(const BSplineSurface& s)
     pw_[4 * k] = w * s.poles[k].x, pw_[4 * k + 1] = w * s.poles[k].y;
     pw_[4 * k + 2] = w * s.poles[k].z, pw_[4 * k + 3] = w;
   }
+  tabulate_span_polynomials();
+}
+
+// The Taylor coefficients N^(k)(centre) / k! of each basis function of each span (P&T A2.3 up to
+// order = degree), contracted with the homogeneous poles of the span.
+void SurfaceGridEvaluator::tabulate_span_polynomials() {
+  const int p = p_, q = q_, su_count = nu_ - p, sv_count = nv_ - q;
+  const std::size_t per_span = std::size_t(4) * (p + 1) * (q + 1);
+  if (su_count <= 0 || sv_count <= 0 ||
+      std::size_t(su_count) * std::size_t(sv_count) * per_span > kMaxSpanTable)
+    return;
+  auto taylor = [](int degree, const std::vector<double>& knots, int span, double centre) {
+    std::vector<double> c(std::size_t(degree + 1) * (degree + 1)); // c[a * (degree+1) + k]
+    basis_derivatives(degree, knots, span, centre, degree, c.data());
+    std::vector<double> out(c.size());
+    double factorial = 1;
+    for (int k = 0; k <= degree; ++k) {
+      if (k > 0) factorial *= k;
+      for (int a = 0; a <= degree; ++a)
+        out[a * (degree + 1) + k] = c[k * (degree + 1) + a] / factorial;
+    }
+    return out;
+  };
+  centre_u_.assign(su_count, 0.0), centre_v_.assign(sv_count, 0.0);
+  span_poly_.assign(std::size_t(su_count) * sv_count * per_span, 0.0);
+  std::vector<std::vector<double>> cu(su_count);
+  for (int su = p; su < nu_; ++su)
+    if (knots_u_[su] < knots_u_[su + 1]) {
+      centre_u_[su - p] = 0.5 * (knots_u_[su] + knots_u_[su + 1]);
+      cu[su - p] = taylor(p, knots_u_, su, centre_u_[su - p]);
+    }
+  for (int sv = q; sv < nv_; ++sv) {
+    if (!(knots_v_[sv] < knots_v_[sv + 1])) continue;
+    centre_v_[sv - q] = 0.5 * (knots_v_[sv] + knots_v_[sv + 1]);
+    const std::vector<double> cv = taylor(q, knots_v_, sv, centre_v_[sv - q]);
+    for (int su = p; su < nu_; ++su) {
+      if (cu[su - p].empty()) continue;
+      double* C = &span_poly_[(std::size_t(su - p) + std::size_t(su_count) * (sv - q)) * per_span];
+      for (int b = 0; b <= q; ++b)
+        for (int a = 0; a <= p; ++a) {
+          const double* pw = &pw_[4 * (std::size_t(su - p + a) + std::size_t(nu_) * (sv - q + b))];
+          for (int l = 0; l <= q; ++l)
+            for (int k = 0; k <= p; ++k) {
+              const double f = cu[su - p][a * (p + 1) + k] * cv[b * (q + 1) + l];
+              double* c = C + 4 * (std::size_t(l) * (p + 1) + k);
+              for (int x = 0; x < 4; ++x) c[x] += f * pw[x];
+            }
+        }
+    }
+  }
 }
 
 void SurfaceGridEvaluator::evaluate_grid(const double* u, int m, const double* v, int n,
@@ -214,7 +264,48 @@ void SurfaceGridEvaluator::evaluate_grid(const double* u, int m, const double* v
   }
 }
 
-namespace {} // namespace
+namespace {
+
+// S and its derivatives up to order 2 from a span's polynomial C[l][k][c] (see span_poly_) at
+// du = u - uc, dv = v - vc: Horner in du for each power of dv (value, first and second
+// derivative), then Horner in dv over those.
+template <bool Rational, int P_, int Q_>
+SurfaceDerivatives span_polynomial_point(const double* C, int runtime_p, int runtime_q, double du,
+                                         double dv) noexcept {
+  constexpr int NC = Rational ? 4 : 3;
+  const int p = P_ > 0 ? P_ : runtime_p, q = Q_ > 0 ? Q_ : runtime_q;
+  double A[kCombos][4] = {};
+  for (int l = q; l >= 0; --l) {
+    const double* c = C + 4 * std::size_t(l) * (p + 1);
+    double r0[4], r1[4] = {}, r2[4] = {};
+    for (int x = 0; x < NC; ++x) r0[x] = c[4 * p + x];
+    for (int k = p - 1; k >= 0; --k)
+      for (int x = 0; x < NC; ++x) {
+        r2[x] = r2[x] * du + 2.0 * r1[x];
+        r1[x] = r1[x] * du + r0[x];
+        r0[x] = r0[x] * du + c[4 * k + x];
+      }
+    for (int x = 0; x < NC; ++x) {
+      A[D02][x] = A[D02][x] * dv + 2.0 * A[D01][x];
+      A[D01][x] = A[D01][x] * dv + A[D00][x];
+      A[D00][x] = A[D00][x] * dv + r0[x];
+      A[D11][x] = A[D11][x] * dv + A[D10][x];
+      A[D10][x] = A[D10][x] * dv + r1[x];
+      A[D20][x] = A[D20][x] * dv + r2[x];
+    }
+  }
+  return finish<Rational>(A, 2);
+}
+
+template <bool Rational>
+SurfaceDerivatives span_polynomial_any_degree(const double* C, int p, int q, double du,
+                                              double dv) noexcept {
+  if (p == 3 && q == 3) return span_polynomial_point<Rational, 3, 3>(C, p, q, du, dv);
+  if (p == 2 && q == 2) return span_polynomial_point<Rational, 2, 2>(C, p, q, du, dv);
+  return span_polynomial_point<Rational, 0, 0>(C, p, q, du, dv);
+}
+
+} // namespace
 
 SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
                                                   SpanHint& hint) const noexcept {
@@ -223,6 +314,14 @@ SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
   v = domain_parameter(v, knots_v_[q], knots_v_[nv_], periodic_v_);
   hint.u = find_span_hinted(p, knots_u_, nu_, u, hint.u);
   hint.v = find_span_hinted(q, knots_v_, nv_, v, hint.v);
+  if (!span_poly_.empty()) {
+    const int iu = hint.u - p, iv = hint.v - q;
+    const double* C =
+        &span_poly_[(std::size_t(iu) + std::size_t(nu_ - p) * iv) * 4 * (p + 1) * (q + 1)];
+    const double du = u - centre_u_[iu], dv = v - centre_v_[iv];
+    return rational_ ? span_polynomial_any_degree<true>(C, p, q, du, dv)
+                     : span_polynomial_any_degree<false>(C, p, q, du, dv);
+  }
   double Nu[3 * (kMaxDegree + 1)], Nv[3 * (kMaxDegree + 1)];
   basis_derivatives(p, knots_u_, hint.u, u, 2, Nu);
   basis_derivatives(q, knots_v_, hint.v, v, 2, Nv);

@@ -19,6 +19,10 @@
 // is tried first and the basis is reused when a parameter repeats the previous one, so sorted
 // parameters (e.g. grid lines) are cheapest. No allocation. noexcept. ~87 ns per point (bicubic).
 // evaluate(u, v, hint): one point with a caller-held span hint (tracking loops, smoothing sweeps).
+// On a surface of at most kMaxSpanTable doubles of span polynomials (every CAD face; not a fitted
+// surface of 10^5 spans) it sums the span's polynomial in powers of (u - centre), (v - centre)
+// (Horner, no basis functions: 3.5x fewer flops for a bicubic), tabulated by the constructor;
+// same results to rounding.
 // evaluate_curve_batch: the curve counterpart of evaluate_points.
 //
 // Parameters outside the domain are clamped (open directions) or wrapped (periodic), exactly as in
@@ -88,13 +92,22 @@ public:
 
   bool rational() const { return rational_; }
 
+  /// The largest table of span polynomials the constructor builds (doubles: 8 MB).
+  static constexpr std::size_t kMaxSpanTable = std::size_t(1) << 20;
+
 private:
+  void tabulate_span_polynomials();
+
   int p_, q_, nu_, nv_;
   bool periodic_u_, periodic_v_, rational_;
   std::vector<double> knots_u_, knots_v_;
   // Homogeneous poles, u fastest: (x w, y w, z w, w) per pole, 4 doubles each (w = 1 when
   // non-rational, and the 4th component is then not read).
   std::vector<double> pw_;
+  // Per non-empty span (su, sv), at (su - p) + (nu - p) (sv - q): the homogeneous surface as
+  // C[l][k][c] (4 doubles, (p+1)(q+1) of them) with S = sum C (u - uc)^k (v - vc)^l (Taylor
+  // coefficients at the span's centre uc, vc). Empty: evaluate() uses the basis functions.
+  std::vector<double> span_poly_, centre_u_, centre_v_;
 };
 
 /// Curves: C, C', C'' at t[0..count) into out[0..count) (out must hold count entries), with the
