@@ -314,7 +314,9 @@ namespace {
 inline void relax_node(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, int i,
                        int j, nurbs::SpanHint& hint, NodeResidual* seen = nullptr) {
   const int k = level.index(i, j);
-  const NodeResidual r = node_residual(level, sampler, st.beltrami_scale, i, j, true, hint);
+  const NodeResidual r =
+      seen ? node_residual<true>(level, sampler, st.beltrami_scale, i, j, true, hint)
+           : node_residual<false>(level, sampler, st.beltrami_scale, i, j, true, hint);
   const double res_u = r.operator_u - level.f_u[k], res_v = r.operator_v - level.f_v[k];
   if (seen) {
     *seen = r;
@@ -371,7 +373,8 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
     b.moves[t] = 0;
     if (level.role[k] != active) continue;
-    const NodeResidual r = node_residual(level, sampler, st.beltrami_scale, i, j, true, hint);
+    const NodeResidual r =
+        node_residual<false>(level, sampler, st.beltrami_scale, i, j, true, hint);
     if (!(r.diagonal > 0)) continue;
     const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
     const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
@@ -472,7 +475,7 @@ std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
 ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool fresh,
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
-                             std::vector<double>* n_u, std::vector<double>* n_v) {
+                             std::vector<double>* n_u, std::vector<double>* n_v, bool with_norms) {
   const int nodes = level.ni * level.nj;
   if (r_u) r_u->assign(nodes, 0.0), r_v->assign(nodes, 0.0);
   if (n_u) n_u->assign(nodes, 0.0), n_v->assign(nodes, 0.0);
@@ -485,10 +488,13 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
       for (int i = 0; i <= level.last_column(); ++i) {
         const int k = level.index(i, j);
         if (level.role[k] != active) continue;
-        const NodeResidual r = node_residual(level, sampler, beltrami_scale, i, j, fresh, hint);
+        const NodeResidual r =
+            with_norms ? node_residual<true>(level, sampler, beltrami_scale, i, j, fresh, hint)
+                       : node_residual<false>(level, sampler, beltrami_scale, i, j, fresh, hint);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
         if (r_u) (*r_u)[k] = ru, (*r_v)[k] = rv;
         if (n_u) (*n_u)[k] = r.operator_u, (*n_v)[k] = r.operator_v;
+        if (!with_norms) continue;
         sr += (ru * weight_u) * (ru * weight_u) + (rv * weight_v) * (rv * weight_v);
         ss += (r.scale_u * weight_u) * (r.scale_u * weight_u) +
               (r.scale_v * weight_v) * (r.scale_v * weight_v);

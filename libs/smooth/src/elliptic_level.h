@@ -146,12 +146,13 @@ struct ResidualNorms {
 
 /// r = f - N(x) at active nodes (0 elsewhere; mirrors hold their owner's value), if r_u/r_v are
 /// non-null; N(x) itself into n_u/n_v if those are non-null. Norms in a fixed order. `fresh`:
-/// evaluate the surface (and refresh level.metric), else use level.metric.
+/// evaluate the surface (and refresh level.metric), else use level.metric. `with_norms` false: only
+/// r and N (the returned norms are 0; the multigrid's transfers need no more).
 ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool fresh,
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
-                             std::vector<double>* n_u = nullptr,
-                             std::vector<double>* n_v = nullptr);
+                             std::vector<double>* n_u = nullptr, std::vector<double>* n_v = nullptr,
+                             bool norms = true);
 
 /// Whether a side of the grid is collapsed to one point (pole, apex): declared degenerate, or its
 /// nodes within 1e-10 of the grid's extent of each other.

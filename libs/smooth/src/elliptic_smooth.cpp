@@ -331,7 +331,7 @@ void Solver::v_cycle(int l) {
   for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
-                         &r_v);
+                         &r_v, nullptr, nullptr, false);
   Level& coarse = levels_[l + 1];
   detail::inject(level, coarse);
   const std::vector<detail::DoubleDouble> u0 = coarse.u, v0 = coarse.v;
@@ -339,7 +339,7 @@ void Solver::v_cycle(int l) {
   // (surface_metric.h), not the coarse one's: evaluate afresh so that N_c(I u) is consistent.
   const bool knotted = !samplers_[l + 1].knots.empty();
   detail::level_residual(coarse, samplers_[l + 1], knotted, opt_.beltrami_scale, sweep_.threads,
-                         1.0, 1.0, nullptr, nullptr, &n_u, &n_v);
+                         1.0, 1.0, nullptr, nullptr, &n_u, &n_v, false);
   detail::restrict_full_weighting(level, r_u, coarse, rc_u);
   detail::restrict_full_weighting(level, r_v, coarse, rc_v);
   // Sliding sides: the FAS of the orthogonality condition.

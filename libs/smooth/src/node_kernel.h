@@ -10,7 +10,8 @@ namespace sg::smooth::detail {
 /// The terms of (3.20)-(3.21) at node (i,j) of a level (elliptic_residual.h): its 3x3 stencil
 /// gathered as differences from the centre, the surface metric evaluated afresh (and cached in
 /// level.metric) when `fresh`, else the cached one. SOR, the line relaxation and the residual
-/// passes all take their equation from here.
+/// passes all take their equation from here. Norms: elliptic_residual's scale and rounding.
+template <bool Norms = true>
 inline NodeResidual node_residual(Level& level, const SurfaceSampler& sampler,
                                   double beltrami_scale, int i, int j, bool fresh,
                                   nurbs::SpanHint& hint) noexcept {
@@ -19,7 +20,7 @@ inline NodeResidual node_residual(Level& level, const SurfaceSampler& sampler,
   level.gather(i, j, s);
   sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
   if (fresh) level.metric[k] = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-  return elliptic_residual(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
+  return elliptic_residual<Norms>(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);
 }
 
 /// new_x, unless it is beyond the domain bound [lo, hi]: then half the way from old_x to the

@@ -36,6 +36,9 @@ struct NodeResidual {
   GridMetric metric;                     // g_ij and J at the node
 };
 
+/// Norms = false: operator, diagonal and metric only (scale and rounding left 0), for the sweeps
+/// that only take a step (~25% fewer flops; the same bits in what is computed).
+template <bool Norms = true>
 inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric& m,
                                       double control_p, double control_q,
                                       double beltrami_scale = 1.0) noexcept {
@@ -62,6 +65,7 @@ inline NodeResidual elliptic_residual(const NodeStencil& s, const SurfaceMetric&
   r.operator_v = a_v - b_v + c_v - d_v; // (3.21)
   // Beside a C0 knot line the node's Beltramians move with it (SurfaceMetric::beltrami_stiffness).
   r.diagonal = 2.0 * (g11 + g22) + jj * m.beltrami_stiffness;
+  if (!Norms) return r;
   r.scale_u = std::fabs(a_u) + std::fabs(b_u) + std::fabs(c_u) + std::fabs(d_u);
   r.scale_v = std::fabs(a_v) + std::fabs(b_v) + std::fabs(c_v) + std::fabs(d_v);
   // The rounding level: the kernel's own (eps x the terms, eps x the coefficients times the
