@@ -126,7 +126,7 @@ bool make_strip(const io::BlockInterface& f, int ga, int gb, const std::vector<i
   s.a = {ga, scaled(side_step(sa), flip), -in_a};
   s.b = {gb, scaled(side_step(sb), flip * donor_step), in_b};
   if (cross(s.b.along, s.b.across) <= 0) {
-    why = "the blocks beside it run oppositely in (u,v)";
+    why = "the two blocks' indices turn opposite ways across it (one grid is mirrored)";
     return false;
   }
   const int ma = std::max(1, depth(a, sa) / 2), mb = std::max(1, depth(b, sb) / 2);

@@ -37,8 +37,8 @@ struct CutStrip {
 };
 
 /// The strips of the interfaces on cuts whose two blocks are both in the run (one block twice,
-/// a seam: none). A cut the strip cannot carry (blocks oriented oppositely in (u,v), fewer than 3
-/// nodes along) is left held with one sentence in `held`.
+/// a seam: none). A cut the strip cannot carry (one block's indices mirrored against the other's)
+/// is left held with one sentence in `held`.
 std::vector<CutStrip> cut_strips(const io::BlocksFile& blocks,
                                  const std::vector<const io::Block*>& block_of_grid,
                                  const std::vector<io::Grid>& grids,
