@@ -27,49 +27,67 @@ io::Grid columns(const io::Grid& g, int first, int last) {
   return c;
 }
 
+// How block 2's indices sit against the whole grid's.
+enum class Turn { none, half, quarter };
+
 struct SplitFace {
   io::PatchFile patches;
   io::BlocksFile blocks;
   io::Grid whole;
   std::vector<io::Grid> grids;
-  // The cut at column `at`: block 1 is columns [0, at], block 2 [at, ni - 1]; `flip` turns
-  // block 2 by 180 degrees in its indices, so the interface pairs imax with imax, reversed.
-  SplitFace(int ni, int nj, int at, bool flip) {
+  Turn turn;
+  int nj;
+  // The cut at column `at`: block 1 is columns [0, at], block 2 [at, ni - 1], its indices as the
+  // whole's (the interface pairs imax with imin), turned by 180 degrees (imax with imax,
+  // reversed) or by 90 degrees (imax with jmin, reversed: i and j swap roles).
+  SplitFace(int ni, int nj_, int at, Turn turn_) : turn(turn_), nj(nj_) {
     io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
     patch.id = 1;
     patches.patches.push_back(patch);
     whole = smooth::test::grid_from_uv(patch, ni, nj, [&](int i, int j) {
       return smooth::test::UV{double(i) / (ni - 1), double(j) / (nj - 1)};
     });
-    io::Grid a = columns(whole, 0, at), b = columns(whole, at, ni - 1);
-    if (flip) {
-      const io::Grid c = b;
-      for (int j = 0; j < b.nj; ++j)
-        for (int i = 0; i < b.ni; ++i) {
-          const size_t to = size_t(b.index(i, j)),
-                       from = size_t(c.index(c.ni - 1 - i, c.nj - 1 - j));
-          b.u[to] = c.u[from], b.v[to] = c.v[from];
-          b.x[to] = c.x[from], b.y[to] = c.y[from], b.z[to] = c.z[from];
-        }
-    }
+    const io::Grid a = columns(whole, 0, at), c = columns(whole, at, ni - 1);
+    io::Grid b = c;
+    if (turn == Turn::quarter) b.resize(nj, c.ni);
+    for (int j = 0; j < b.nj; ++j)
+      for (int i = 0; i < b.ni; ++i) {
+        const std::array<int, 2> w = turn == Turn::none ? std::array<int, 2>{i, j}
+                                     : turn == Turn::half
+                                         ? std::array<int, 2>{c.ni - 1 - i, nj - 1 - j}
+                                         : std::array<int, 2>{j, nj - 1 - i};
+        const size_t to = size_t(b.index(i, j)), from = size_t(c.index(w[0], w[1]));
+        b.u[to] = c.u[from], b.v[to] = c.v[from];
+        b.x[to] = c.x[from], b.y[to] = c.y[from], b.z[to] = c.z[from];
+      }
     io::BlockEdge cut;
     cut.id = 100, cut.cut = true, cut.cut_patch = 1;
     for (int k = 0; k < nj; ++k) cut.t.push_back(double(k) / (nj - 1));
     blocks.edges.push_back(cut);
-    for (int id : {1, 2}) {
+    for (const io::Grid* g : {&a, static_cast<const io::Grid*>(&b)}) {
       io::Block blk;
-      blk.id = id, blk.patch = 1, blk.ni = id == 1 ? a.ni : b.ni, blk.nj = nj;
+      blk.id = int(blocks.blocks.size()) + 1, blk.patch = 1, blk.ni = g->ni, blk.nj = g->nj;
       blocks.blocks.push_back(blk);
     }
+    const io::Side b_side = turn == Turn::none   ? io::Side::imin
+                            : turn == Turn::half ? io::Side::imax
+                                                 : io::Side::jmin;
+    const bool reversed = turn != Turn::none;
     io::BlockInterface f;
     f.block = 1, f.side = int(io::Side::imax), f.begin = 0, f.end = nj - 1, f.donor = 2;
-    f.donor_side = int(flip ? io::Side::imax : io::Side::imin);
-    f.donor_begin = flip ? nj - 1 : 0, f.donor_end = flip ? 0 : nj - 1, f.reversed = flip;
-    f.edge = 100;
+    f.donor_side = int(b_side);
+    f.donor_begin = reversed ? nj - 1 : 0, f.donor_end = reversed ? 0 : nj - 1;
+    f.reversed = reversed, f.edge = 100;
     blocks.interfaces.push_back(f);
-    a.sides[size_t(io::Side::imax)].shared = {{0, nj - 1}};
-    b.sides[size_t(flip ? io::Side::imax : io::Side::imin)].shared = {{0, nj - 1}};
     grids = {a, b};
+    grids[0].sides[size_t(io::Side::imax)].shared = {{0, nj - 1}};
+    grids[1].sides[size_t(b_side)].shared = {{0, nj - 1}};
+  }
+  // Block 2's node on the cut at the whole grid's row j.
+  Vec3 b_cut_node(const io::Grid& b, int j) const {
+    return turn == Turn::none   ? b.point(0, j)
+           : turn == Turn::half ? b.point(b.ni - 1, nj - 1 - j)
+                                : b.point(nj - 1 - j, 0);
   }
   // The largest distance between a node of the result's block 1 and of the whole grid.
   double largest_gap(const std::vector<io::Grid>& result, const io::Grid& reference) const {
@@ -95,8 +113,8 @@ smooth::ModelSmoothOptions options(bool floating) {
 } // namespace
 
 TEST_CASE("smooth_model: a face split by a cut smooths as one grid", "[smooth][cuts]") {
-  for (bool flip : {false, true}) {
-    SplitFace face(25, 15, 10, flip);
+  for (Turn turn : {Turn::none, Turn::half, Turn::quarter}) {
+    SplitFace face(25, 15, 10, turn);
     smooth::EllipticOptions whole_opt = options(true).elliptic;
     const smooth::EllipticResult whole =
         smooth::elliptic_smooth(face.patches.patches[0], face.whole, whole_opt);
@@ -105,7 +123,7 @@ TEST_CASE("smooth_model: a face split by a cut smooths as one grid", "[smooth][c
     std::vector<const io::Block*> of = {&face.blocks.blocks[0], &face.blocks.blocks[1]};
     const smooth::ModelSmoothResult moved =
         smooth::smooth_model(face.patches, face.blocks, of, face.grids, options(true));
-    INFO("flip " << flip << ": outer iterations " << moved.outer_iterations);
+    INFO("turn " << int(turn) << ": outer iterations " << moved.outer_iterations);
     REQUIRE(moved.ok());
     CHECK(moved.moving_cuts == 1);
     const smooth::ModelSmoothResult held =
@@ -119,8 +137,7 @@ TEST_CASE("smooth_model: a face split by a cut smooths as one grid", "[smooth][c
     // The cut's nodes are the same in both blocks, to the bit.
     const io::Grid &a = moved.grids[0], &b = moved.grids[1];
     for (int j = 0; j < a.nj; ++j) {
-      const Vec3 p = a.point(a.ni - 1, j),
-                 q = flip ? b.point(b.ni - 1, b.nj - 1 - j) : b.point(0, j);
+      const Vec3 p = a.point(a.ni - 1, j), q = face.b_cut_node(b, j);
       CHECK((p.x == q.x && p.y == q.y && p.z == q.z));
     }
   }
