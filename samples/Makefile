@@ -109,7 +109,8 @@ $(OUT)/real/%.done: $(OUT)/real/%.nurbs.json $(BIN)/sg-tfi $(BIN)/sg-smooth $(BI
 # Whole models as one watertight multi-block grid each (model.mk): the sample rocket (its nose,
 # body and skirt sewn into one model), exhaust.stp and cone_sphere_catia.stp from ../../shared/cad.
 model: $(OUT)/rocket.step
-	$(MAKE) -f model.mk MODEL=rocket STEP=$(OUT)/rocket.step SPACING=4 BIN=$(BIN) OUT=$(OUT)
+	$(MAKE) -f model.mk MODEL=rocket STEP=$(OUT)/rocket.step SPACING=4 FLOATING=1 BIN=$(BIN) \
+	  OUT=$(OUT)
 	$(MAKE) -f model.mk MODEL=exhaust STEP=$(SHARED)/cad/exhaust.stp SPACING=8 BIN=$(BIN) \
 	  OUT=$(OUT)
 	$(MAKE) -f model.mk MODEL=cone_sphere_catia STEP=$(SHARED)/cad/cone_sphere_catia.stp \

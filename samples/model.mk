@@ -4,7 +4,10 @@
 #        -> sg-export --blocks (CGNS with 1-to-1 connectivity and BCs; Plot3D oriented)
 #
 # Run by `make model` in this folder (the Makefile beside this file), once per model:
-#   make -f model.mk MODEL=NAME STEP=FILE.step SPACING=H [SMOOTH='...'] [OUT=out] [BIN=...]
+#   make -f model.mk MODEL=NAME STEP=FILE.step SPACING=H [SMOOTH='...'] [FLOATING=1] [OUT=out]
+#        [BIN=...]
+# FLOATING=1 smooths all blocks in one run with their shared edges floating (the rocket's circles
+# get their right angles back, paper Fig. 3); otherwise every block by itself, shared sides held.
 # The per-block rules come from sg-block's --make-rules fragment, which make includes (and
 # remakes first), so `make -j` grids and smooths the blocks in parallel. The quality step gates
 # the model: every interface node matched to the bit (model.unmatched==0), no hole the blocking
@@ -42,8 +45,19 @@ $(BLOCKS) $(RULES) &: $(PATCHES) $(BIN)/sg-block
 ELL := $(SG_BLOCK_GRIDS:.tfi.sgrid=.ell.sgrid)
 
 $(SG_BLOCK_DIR)/%.tfi.sgrid: $(SG_TFI)
+ifeq ($(FLOATING),1)
+# One run over every block: the shared CAD edges' nodes slide along them, the cuts inside a face
+# move as interior lines (sg-smooth --bc shared=floating); its outputs keep the inputs' names.
+$(ELL) &: $(SG_BLOCK_GRIDS) $(BIN)/sg-smooth
+	rm -rf $(D)/floating
+	$(BIN)/sg-smooth $(PATCHES) --blocks $(BLOCKS) $(SG_BLOCK_GRIDS) $(SMOOTH) \
+	  --bc shared=floating -o $(D)/floating
+	for b in $(SG_BLOCKS); do mv $(D)/floating/$$b.tfi.sgrid $(SG_BLOCK_DIR)/$$b.ell.sgrid; done
+	rmdir $(D)/floating
+else
 $(SG_BLOCK_DIR)/%.ell.sgrid: $(SG_BLOCK_DIR)/%.tfi.sgrid $(BIN)/sg-smooth
 	$(BIN)/sg-smooth $(PATCHES) $< $(SMOOTH) -o $@
+endif
 
 $(D)/quality.txt: $(ELL) $(BIN)/sg-quality
 	$(BIN)/sg-quality --blocks $(BLOCKS) $(ELL) --summary --html $(D)/quality.html \

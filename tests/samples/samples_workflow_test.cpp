@@ -81,6 +81,9 @@ TEST_CASE("make model: the sewn rocket and two real models as watertight multi-b
   const auto run = run_command(make);
   INFO(run.out << run.err);
   REQUIRE(run.exit_code == 0);
+  // The rocket's blocks in one run, their shared circles floating (FLOATING=1).
+  CHECK(run.out.find("--bc shared=floating -o " + dir.file("model/rocket/floating")) !=
+        std::string::npos);
   for (const std::string model : {"rocket", "exhaust", "cone_sphere_catia"}) {
     INFO(model);
     const std::string d = dir.file("model/" + model + "/");
