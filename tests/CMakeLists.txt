@@ -6,8 +6,10 @@ target_compile_definitions(sg_catch_main PRIVATE SG_SHARED_DIR="${SG_SHARED_DIR}
 
 # sg_test(NAME SOURCES... DEPS ... [LABELS ...]): a Catch2 test executable registered with ctest.
 # Tests find ../shared through SG_SHARED_DIR and the built tools through SG_TOOL_DIR.
+# NEEDS_SHARED: some of its cases read ../shared without test::have_shared(); without the shared
+# directory the whole binary is skipped (catch_main.cpp), not failed.
 function(sg_test name)
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "NEEDS_SHARED" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_compile_options(${name} PRIVATE ${SG_WARNINGS})
   target_link_libraries(${name} PRIVATE sg_catch_main ${A_DEPS})
@@ -21,6 +23,9 @@ function(sg_test name)
   # 77: test::skip() was called (data or a tool missing) and nothing failed (catch_main.cpp).
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}"
                                           SKIP_RETURN_CODE 77)
+  if(A_NEEDS_SHARED)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "SG_TEST_NEEDS_SHARED=1")
+  endif()
 endfunction()
 
 foreach(dir core nurbs io sample cad grid block fit smooth quality export cli samples)

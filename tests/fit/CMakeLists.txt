@@ -4,7 +4,7 @@ sg_test(fit_test
           fit_surface_test.cpp structured_fit_test.cpp mesh_parameters_test.cpp
           autzen_fit_test.cpp
   DEPS sg::fit sg::io
-  LABELS fit TIMEOUT 300)
+  LABELS fit TIMEOUT 300 NEEDS_SHARED)
 sg_test(fit_cli_test
   SOURCES sg_fit_cli_test.cpp
   DEPS sg::fit sg::io nlohmann_json::nlohmann_json

@@ -8,7 +8,7 @@ sg_test(smooth_test
 sg_test(sg_smooth_cli_test
   SOURCES smooth_test_support.cpp sg_smooth_cli_test.cpp
   DEPS sg::smooth sg::sample sg::nurbs sg::io
-  LABELS smooth cli TIMEOUT 300)
+  LABELS smooth cli TIMEOUT 300 NEEDS_SHARED)
 if(TARGET sg-smooth)
   add_dependencies(sg_smooth_cli_test sg-smooth)
 endif()
