@@ -124,6 +124,7 @@ TEST_CASE("verdict_quad agrees with vtkMeshQuality on a real smoothed CAD grid (
                  " not built: the pipeline cross-check is skipped (build all tools)");
       return;
     }
+  if (!test::have_shared({"cad/wing_c172_pygeo_fixed.igs"})) return;
   test::TempDir dir;
   const std::string patches = dir.file("wing.nurbs.json"), tfi = dir.file("w1.tfi.sgrid"),
                     ell = dir.file("w1.ell.sgrid"), vts = dir.file("w1.ell.vts");

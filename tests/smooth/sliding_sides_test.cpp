@@ -56,6 +56,7 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
     sg::test::skip("sg-import or sg-tfi not built");
     return;
   }
+  if (!sg::test::have_shared({"cad/exhaust.stp"})) return;
   sg::test::TempDir dir;
   const std::string patches = dir.file("exhaust.nurbs.json"), grid = dir.file("t.sgrid");
   REQUIRE(sg::test::run_command(import + " " + sg::test::shared_path("cad/exhaust.stp") + " -o " +
