@@ -4,32 +4,22 @@ the block's side against node donor_begin +/- k of the donor's side, bit for bit
 Usage: interfaces.py MODEL.blocks.json GRID_DIR   prints: interface_nodes matched fraction
 """
 import json
-import struct
+import os
 import sys
 
-
-def load(path):
-    with open(path, "rb") as f:
-        h = json.loads(f.readline())
-        data = f.read()
-    n = h["ni"] * h["nj"]
-    return h, struct.unpack("<%dd" % (5 * n), data)
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import sgrid  # noqa: E402 (bench/sgrid.py)
 
 
 def node(grid, side, k):
-    h, v = grid
-    ni, nj = h["ni"], h["nj"]
-    n = ni * nj
-    i, j = {"imin": (0, k), "imax": (ni - 1, k), "jmin": (k, 0), "jmax": (k, nj - 1)}[side]
-    q = i + ni * j
-    return v[2 * n + q], v[3 * n + q], v[4 * n + q]
+    return grid.point(*grid.side_node(side, k))
 
 
 def main():
     blocks = json.load(open(sys.argv[1]))
     names = {b["id"]: b["name"] for b in blocks["blocks"]}
     grids = {}
-    get = lambda b: grids.setdefault(b, load("%s/%s.tfi.sgrid" % (sys.argv[2], names[b])))
+    get = lambda b: grids.setdefault(b, sgrid.read_grid("%s/%s.tfi.sgrid" % (sys.argv[2], names[b])))
     total = matched = 0
     for f in blocks["interfaces"]:
         step = -1 if f["orientation"] == "reversed" else 1

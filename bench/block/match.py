@@ -11,28 +11,25 @@ for per-face grids, which are never bit-identical).
 Usage: match.py [--patches FILE] [--within EPS] TOL GRID...   prints: interface_nodes matched fraction
 """
 import json
-import struct
+import os
 import sys
 from collections import defaultdict
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import sgrid  # noqa: E402 (bench/sgrid.py)
+
 
 def edge_ids(path, patches):
-    with open(path, "rb") as f:
-        h = json.loads(f.readline())
+    h = sgrid.read_header(path)
     p = patches[h["patch"]["id"]]
     return {p["loops"][s["loop"]]["edges"][s["use"]]["edge"] for side in h["sides"]
             for s in side["segments"]}
 
 
 def boundary(path):
-    with open(path, "rb") as f:
-        h = json.loads(f.readline())
-        data = f.read()
-    ni, nj = h["ni"], h["nj"]
-    n = ni * nj
-    vals = struct.unpack("<%dd" % (5 * n), data) if h["encoding"] == "binary-le" else \
-        [float(x) for x in data.split()]
-    x, y, z = vals[2 * n:3 * n], vals[3 * n:4 * n], vals[4 * n:5 * n]
+    g = sgrid.read_grid(path)
+    ni, nj = g.ni, g.nj
+    x, y, z = g.field("x"), g.field("y"), g.field("z")
     idx = set()
     for i in range(ni):
         idx.add(i)

@@ -10,50 +10,28 @@ at a block corner. Vertices: the ratio of the largest to the smallest end spacin
 end piece) for a graded distribution to help or has 1-2 cells (only more cells would). Then the
 worst vertices and the worst interface pairs. Run by hand (bench/model/README.md).
 """
-import argparse, collections, json, math, os, struct, sys
+import argparse, collections, json, math, os, sys
 
-SIDES = {"imin": 0, "imax": 1, "jmin": 2, "jmax": 3}
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import sgrid  # noqa: E402 (bench/sgrid.py)
+
 INWARD = [(1, 0), (-1, 0), (0, 1), (0, -1)]
 
 
-def load(path):
-    with open(path, "rb") as f:
-        h = json.loads(f.readline())
-        data = f.read()
-    ni, nj = h["ni"], h["nj"]
-    n = ni * nj
-    if h["encoding"] == "binary-le":
-        v = struct.unpack("<%dd" % (5 * n), data)
-    else:
-        v = [float(s) for s in data.split()]
-    return ni, nj, v
-
-
-def point(g, i, j):
-    ni, nj, v = g
-    n, q = ni * nj, i + ni * j
-    return v[2 * n + q], v[3 * n + q], v[4 * n + q]
-
-
-def side_node(g, side, k):
-    ni, nj, _ = g
-    return [(0, k), (ni - 1, k), (k, 0), (k, nj - 1)][side]
-
-
 def first_spacing(g, side, k):
-    i, j = side_node(g, side, k)
+    i, j = g.side_node(side, k)
     di, dj = INWARD[side]
-    return math.dist(point(g, i, j), point(g, i + di, j + dj))
+    return math.dist(g.point(i, j), g.point(i + di, j + dj))
 
 
 def interface_pairs(blocks, grids):
     rows = []
     for f in blocks["interfaces"]:
         a, d = grids[f["block"]], grids[f["donor"]]
-        sa, sd = SIDES[f["side"]], SIDES[f["donor_side"]]
+        sa, sd = sgrid.SIDES.index(f["side"]), sgrid.SIDES.index(f["donor_side"])
         step = 1 if f["donor_end"] >= f["donor_begin"] else -1
-        na = a[1] if sa < 2 else a[0]
-        nd = d[1] if sd < 2 else d[0]
+        na = a.nj if sa < 2 else a.ni
+        nd = d.nj if sd < 2 else d.ni
         for k in range(f["end"] - f["begin"] + 1):
             ka, kd = f["begin"] + k, f["donor_begin"] + step * k
             h, hd = first_spacing(a, sa, ka), first_spacing(d, sd, kd)
@@ -77,8 +55,8 @@ def edge_points(blocks, grids):
                 step = 1 if seg["to"] >= seg["from"] else -1
                 count = abs(seg["to"] - seg["from"])
                 for m in range(count + 1):
-                    pts[(seg["edge"], seg["from"] + step * m)] = point(
-                        g, *side_node(g, SIDES[s["side"]], k + m))
+                    pts[(seg["edge"], seg["from"] + step * m)] = g.point(
+                        *g.side_node(s["side"], k + m))
                 k += count
     return pts
 
@@ -105,7 +83,8 @@ def vertex_ratios(blocks, grids):
 
 def causes(blocks_path, grid_dir, suffix=".tfi.sgrid", top=5, out=sys.stdout):
     blocks = json.load(open(blocks_path))
-    grids = {b["id"]: load(os.path.join(grid_dir, b["name"] + suffix)) for b in blocks["blocks"]}
+    grids = {b["id"]: sgrid.read_grid(os.path.join(grid_dir, b["name"] + suffix))
+             for b in blocks["blocks"]}
     pairs = interface_pairs(blocks, grids)
     above = {t: [r for r in pairs if r[0] > t] for t in (1.3, 2, 10)}
     print(f"interface pairs {len(pairs)}: jump > 1.3 {len(above[1.3])}, > 2 {len(above[2])} "

@@ -5,24 +5,21 @@ largest parameter change |(u,v)_a - (u,v)_b|. For checking a change that is mean
 nodes by rounding only (docs/method.md: the default tolerance keeps them within 1e-6 cells of the
 converged grid).
 
-Usage: bench/smooth/grid_diff.py A.sgrid B.sgrid   (binary-le grids, docs/formats.md)
+Usage: bench/smooth/grid_diff.py A.sgrid B.sgrid   (docs/formats.md)
 """
-import json
+import os
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import sgrid  # noqa: E402 (bench/sgrid.py)
+
 
 def read(path):
-    with open(path, "rb") as f:
-        header = json.loads(f.readline())
-        if header.get("encoding") != "binary-le":
-            raise SystemExit("%s: only binary-le grids" % path)
-        ni, nj = header["ni"], header["nj"]
-        data = np.fromfile(f, dtype="<f8")
-    if data.size != 5 * ni * nj:
-        raise SystemExit("%s: %d values, expected %d" % (path, data.size, 5 * ni * nj))
-    return data.reshape(5, nj, ni)
+    """u, v, x, y, z as an array (5, nj, ni)."""
+    g = sgrid.read_grid(path)
+    return np.array([g.field(f) for f in ("u", "v", "x", "y", "z")]).reshape(5, g.nj, g.ni)
 
 
 def main():
