@@ -46,10 +46,6 @@ std::array<double, 2> strip_controls(const StripPart& part, const ControlFunctio
   return {along(part.along), along(part.across)};
 }
 
-Vec3 point_of(const io::Grid& g, int n) {
-  return {g.x[size_t(n)], g.y[size_t(n)], g.z[size_t(n)]};
-}
-
 // The strip's grid, from the blocks' current nodes.
 io::Grid strip_grid(const CutStrip& s, const std::vector<io::Grid>& grids) {
   const io::Grid& a = grids[size_t(s.a.grid)];
@@ -93,11 +89,11 @@ double put_middle_row(const CutStrip& s, const io::Grid& solved, std::vector<io:
   double largest = 0;
   bool moved = false;
   std::vector<Vec3> old(size_t(s.ni));
-  for (int c = 0; c < s.ni; ++c) old[size_t(c)] = point_of(a, cut_node(c));
+  for (int c = 0; c < s.ni; ++c) old[size_t(c)] = a.point_at(cut_node(c));
   for (int c = 1; c + 1 < s.ni; ++c) {
     const size_t k = size_t(solved.index(c, s.middle));
     const size_t na = size_t(cut_node(c)), nb = size_t(s.node_b[size_t(c)]);
-    const Vec3 now{solved.x[k], solved.y[k], solved.z[k]};
+    const Vec3 now = solved.point_at(int(k));
     const double spacing = std::min(norm(old[size_t(c)] - old[size_t(c - 1)]),
                                     norm(old[size_t(c + 1)] - old[size_t(c)]));
     largest = std::max(largest, norm(now - old[size_t(c)]) / spacing);

@@ -109,10 +109,6 @@ std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set
   return held;
 }
 
-Vec3 point_of(const io::Grid& g, int n) {
-  return {g.x[size_t(n)], g.y[size_t(n)], g.z[size_t(n)]};
-}
-
 // The largest |90 degrees - angle| between a floating node's edge (the chord of its neighbours)
 // and the grid line from it into either block.
 double junction_deviation(const std::vector<FloatingNode*>& floating,
@@ -121,8 +117,8 @@ double junction_deviation(const std::vector<FloatingNode*>& floating,
   for (const FloatingNode* n : floating)
     for (const Holder& h : n->holders) {
       const io::Grid& g = grids[size_t(h.grid)];
-      const Vec3 along = point_of(g, h.after) - point_of(g, h.before);
-      const Vec3 across = point_of(g, h.inward) - point_of(g, h.node);
+      const Vec3 along = g.point_at(h.after) - g.point_at(h.before);
+      const Vec3 across = g.point_at(h.inward) - g.point_at(h.node);
       const double c = dot(along, across) / (norm(along) * norm(across));
       largest = std::max(largest, std::abs(std::asin(std::clamp(c, -1.0, 1.0))) * 180 / M_PI);
     }
@@ -135,8 +131,8 @@ double crossing_turn(const FloatingNode& n, const std::vector<io::Grid>& grids) 
   const Vec3 d = block::edge_node_tangent(*n.edge, (*n.t)[size_t(n.k)]);
   const Vec3 e = d / norm(d);
   const io::Grid &a = grids[size_t(n.holders[0].grid)], &b = grids[size_t(n.holders[1].grid)];
-  Vec3 in = point_of(a, n.holders[0].node) - point_of(a, n.holders[0].inward);
-  Vec3 out = point_of(b, n.holders[1].inward) - point_of(b, n.holders[1].node);
+  Vec3 in = a.point_at(n.holders[0].node) - a.point_at(n.holders[0].inward);
+  Vec3 out = b.point_at(n.holders[1].inward) - b.point_at(n.holders[1].node);
   in = in - dot(in, e) * e, out = out - dot(out, e) * e;
   const double c = dot(in, out) / (norm(in) * norm(out));
   return std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI;
@@ -179,7 +175,7 @@ double move_floating_nodes(std::vector<FloatingNode*>& floating, std::vector<io:
     const Vec3 c = block::edge_node_point(*n.edge, tk, n.start);
     const Vec3 d = block::edge_node_tangent(*n.edge, tk);
     Vec3 across = -2.0 * c;
-    for (const Holder& h : n.holders) across = across + point_of(grids[size_t(h.grid)], h.inward);
+    for (const Holder& h : n.holders) across = across + grids[size_t(h.grid)].point_at(h.inward);
     // F(t) = C'.(x_A1 + x_B1 - 2 C), dF/dt ~ -2 |C'|^2 with the neighbours held; they follow the
     // node in the next solves: the step is relaxed (relaxation_start above).
     const double residual = dot(d, across);

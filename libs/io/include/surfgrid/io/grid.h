@@ -60,10 +60,8 @@ struct Grid {
 
   int index(int i, int j) const { return i + ni * j; }
   size_t node_count() const { return size_t(ni) * size_t(nj); }
-  Vec3 point(int i, int j) const {
-    const int k = index(i, j);
-    return {x[k], y[k], z[k]};
-  }
+  Vec3 point(int i, int j) const { return point_at(index(i, j)); }
+  Vec3 point_at(int k) const { return {x[size_t(k)], y[size_t(k)], z[size_t(k)]}; } // by index
   /// Set the size and make every field ni * nj NaN ("not computed": write_grid refuses a NaN
   /// node, naming it). Keeps the patch, periodicity, units and sides.
   void resize(int ni_, int nj_);
