@@ -152,7 +152,7 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
                              std::vector<double>* n_u = nullptr, std::vector<double>* n_v = nullptr,
-                             bool norms = true);
+                             bool with_norms = true);
 
 /// Whether a side of the grid is collapsed to one point (pole, apex): declared degenerate, or its
 /// nodes within 1e-10 of the grid's extent of each other.

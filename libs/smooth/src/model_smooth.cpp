@@ -90,10 +90,10 @@ void collect_holders(const io::PatchFile& patches, const io::BlocksFile& blocks,
   }
 }
 
-// The shared edges that stay held, one sentence each: a block outside the run, a cut (when cuts
-// are not moved).
+// The shared edges that stay held, one sentence each: a block outside the run, a cut (unless
+// `floating`: then cuts move, cut_strips.h).
 std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set<int>& in_run,
-                                    bool move_cuts) {
+                                    bool floating) {
   std::vector<std::string> held;
   for (const io::BlockInterface& f : blocks.interfaces) {
     const bool a = in_run.count(f.block) > 0, b = in_run.count(f.donor) > 0;
@@ -102,7 +102,7 @@ std::vector<std::string> held_edges(const io::BlocksFile& blocks, const std::set
     if (a != b)
       held.push_back(edge + " is shared with block " + std::to_string(a ? f.donor : f.block) +
                      ", which is not in the run: held");
-    else if (a && be && be->cut && !move_cuts)
+    else if (a && be && be->cut && !floating)
       held.push_back(edge + " is a cut inside patch " + std::to_string(be->cut_patch) +
                      " (not a CAD edge): held");
   }
