@@ -55,9 +55,10 @@ std::vector<double> line_control(const std::vector<Vec3>& pts, bool closed) {
 // their controls hold what the pointwise Beltramians miss there (the line's delta functions),
 // a spike that must stay where it is (spread to the neighbouring columns by a 1-2-1 pass, it
 // skews the smoothed grid: docs/method.md "Control functions").
-std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch, const detail::Level& l) {
+std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch,
+                                          const detail::SurfaceSampler& sampler,
+                                          const detail::Level& l) {
   std::vector<std::uint8_t> mask(size_t(l.ni) * l.nj, 0);
-  const detail::SurfaceSampler sampler = detail::make_sampler(patch, l, false);
   const KnotLines c0 = knot_lines_of_continuity(patch.surface, sampler.u_min, sampler.u_max,
                                                 sampler.v_min, sampler.v_max, true);
   if (c0.empty()) return mask;
@@ -136,11 +137,10 @@ double corner_cos(const io::Grid& g, int i, int j) {
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate).
-void initial_controls(const io::Patch& patch, const io::Grid& grid, const detail::Level& level,
-                      bool average_beltramians, ControlFunctions& cf,
-                      std::vector<double>* angle_error) {
+void initial_controls(const io::Grid& grid, const detail::Level& level,
+                      detail::SurfaceSampler sampler, bool average_beltramians,
+                      ControlFunctions& cf, std::vector<double>* angle_error) {
   const int ni = grid.ni, nj = grid.nj;
-  detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
   sampler.average_beltramians = average_beltramians;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
   for (int j = 0; j < nj; ++j)
@@ -234,16 +234,18 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
   if (mode == ControlMode::boundary) {
     boundary_controls(grid, level, cf);
   } else {
+    // One sampler (and so one evaluator: its constructor tabulates the surface) for all below.
+    const detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
     std::vector<double> angle_error;
-    initial_controls(patch, grid, level, average_beltramians, cf,
+    initial_controls(grid, level, sampler, average_beltramians, cf,
                      mode == ControlMode::blend ? &angle_error : nullptr);
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the
     // controls there are the spacing like anywhere else; where it does not (a face with a pole),
     // the controls beside the lines hold them and are not smoothed.
-    const bool unfolded = !detail::make_sampler(patch, level).c0_lines.empty();
+    const bool unfolded = !sampler.c0_lines.empty();
     const std::vector<std::uint8_t> held =
-        unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, level);
+        unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, sampler, level);
     for (int pass = 0; pass < smoothing_passes; ++pass) {
       smooth_pass(level, cf.control_p, false, held);
       smooth_pass(level, cf.control_q, true, held);

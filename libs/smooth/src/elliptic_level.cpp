@@ -199,9 +199,11 @@ bool level_has_pole(const SurfaceSampler& s, const Level& l) {
 }
 } // namespace
 
-SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells) {
+SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells,
+                            std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator) {
   SurfaceSampler s;
-  s.evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
+  s.evaluator = evaluator ? std::move(evaluator)
+                          : std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
   const bool has_domain = patch.u_max > patch.u_min && patch.v_max > patch.v_min;
   s.u_min = has_domain ? patch.u_min : patch.surface.u_first();
   s.u_max = has_domain ? patch.u_max : patch.surface.u_last();

@@ -88,8 +88,11 @@ struct Level {
 /// non-periodic sides fixed, the last column (row) of a periodic grid a mirror; P = Q = f = 0.
 Level fine_level(const io::Grid& grid);
 /// The sampler of a patch's surface for a level (the patch domain, or the surface's if empty).
-/// knot_cells: fill SurfaceSampler::knots (EllipticOptions::knot_cells).
-SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells = true);
+/// knot_cells: fill SurfaceSampler::knots (EllipticOptions::knot_cells). evaluator: one already
+/// made for patch.surface, shared (the levels of one solve); null: a new one (its constructor
+/// tabulates the span polynomials).
+SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells = true,
+                            std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr);
 
 /// Runs f(row_begin, row_end) over [0, count) split into contiguous chunks on `threads` threads
 /// (std::thread; the caller's thread takes the first chunk).

@@ -270,8 +270,10 @@ void Solver::setup() {
   // The coarse levels hold their ring beside a degenerate side too (their correction there is
   // 0): the fine ring held is not on them, and their own would drift into the pole.
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
+  // One evaluator for every level: it is the same surface, and its constructor tabulates it.
+  const auto evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch_.surface);
   for (const Level& l : levels_)
-    samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells));
+    samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
   // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
