@@ -662,6 +662,9 @@ Phase Solver::next_phase(Phase finished, PhaseEnd end, EllipticResult& result) {
 // record()'s verdict. (Boundary nodes that slid changed their neighbours' stencils only through
 // (u,v) differences, so the cached metric stays valid for them.)
 bool Solver::cycle(int iteration, EllipticResult& result, double& rel) {
+  // Lines between two sliding sides translated first, so that the line sweeps follow them.
+  if (cycles_slide())
+    detail::translate_lines(sliding_, levels_[0], samplers_[0], sweep_, weight_u_, weight_v_);
   v_cycle(0);
   boundary_update(iteration);
   const detail::ResidualNorms norms = checked_residual(r0_);

@@ -248,4 +248,197 @@ void slide_line_ends(Level& level, const SurfaceSampler& sampler, const SlidingE
   }
 }
 
+namespace {
+
+// The lines between two opposite sliding sides a (at each line's first node) and b (at its
+// last), lines 1..lines-2 of m nodes, and the mode: the (u,v) step of each node per unit model
+// distance of translation, and the ds of the two ends.
+struct LinePair {
+  SlidingSide* a = nullptr;
+  SlidingSide* b = nullptr;
+  bool along_i = true;
+  int lines = 0, m = 0;
+  std::vector<double> du, dv;       // per node of the level (0: does not move)
+  std::vector<double> per_a, per_b; // ds of the ends per unit translation, per line
+  int node(const Level& l, int line, int t) const {
+    return along_i ? l.index(t, line) : l.index(line, t);
+  }
+};
+
+// The mode of the lines between a and b on the fine level: the ends slide by t / |x_s| and the
+// nodes between them by the (u,v) steps of the ends interpolated along the line.
+bool make_pair(LinePair& pair, const Level& fine, const SurfaceSampler& sampler) {
+  pair.lines = pair.along_i ? fine.nj : fine.ni;
+  pair.m = pair.along_i ? fine.ni : fine.nj;
+  if (pair.lines < 3 || pair.m < 3 || fine.periodic_i || fine.periodic_j) return false;
+  pair.du.assign(fine.u.size(), 0.0), pair.dv.assign(fine.u.size(), 0.0);
+  pair.per_a.assign(pair.lines, 0.0), pair.per_b.assign(pair.lines, 0.0);
+  auto speed = [&](const SlidingSide& side, int line, grid::SideCurve::Point& p) {
+    p = side.curve.at(side.level_s[0][line]);
+    const nurbs::SurfaceDerivatives d = sampler.derivatives(p.u, p.v);
+    const Vec3 x_s = p.u_s * d.s_u + p.v_s * d.s_v;
+    return std::sqrt(dot(x_s, x_s));
+  };
+  for (int line = 1; line + 1 < pair.lines; ++line) {
+    grid::SideCurve::Point pa, pb;
+    const double la = speed(*pair.a, line, pa), lb = speed(*pair.b, line, pb);
+    if (!(la > 0 && lb > 0 && std::isfinite(la) && std::isfinite(lb))) return false;
+    pair.per_a[line] = 1.0 / la, pair.per_b[line] = 1.0 / lb;
+    for (int t = 0; t < pair.m; ++t) {
+      const int k = pair.node(fine, line, t);
+      if (t > 0 && t + 1 < pair.m && fine.role[k] != active) continue;
+      const double w = double(t) / (pair.m - 1);
+      pair.du[k] = (1 - w) * pa.u_s / la + w * pb.u_s / lb;
+      pair.dv[k] = (1 - w) * pa.v_s / la + w * pb.v_s / lb;
+    }
+  }
+  return true;
+}
+
+// The lines of one colour (line % 3; -1: all) moved by t[line] along the mode, in (u,v) only.
+void shift(const LinePair& pair, Level& fine, const std::vector<double>& t, int colour) {
+  for (int line = 1; line + 1 < pair.lines; ++line) {
+    if (colour >= 0 && line % 3 != colour) continue;
+    for (int q = 0; q < pair.m; ++q) {
+      const int k = pair.node(fine, line, q);
+      if (pair.du[k] == 0.0 && pair.dv[k] == 0.0) continue;
+      fine.u[k] = fine.u[k] + t[line] * pair.du[k];
+      fine.v[k] = fine.v[k] + t[line] * pair.dv[k];
+    }
+  }
+}
+
+// The residual of each line along the mode, sum of du r_u wu^2 + dv r_v wv^2 over its nodes
+// (the weights of the residual norm: u and v in units of their ranges), with the cached metric.
+std::vector<double> mode_residuals(const LinePair& pair, Level& fine, const SurfaceSampler& sampler,
+                                   const SweepSettings& st, double wu, double wv) {
+  std::vector<double> r_u, r_v;
+  level_residual(fine, sampler, false, st.beltrami_scale, st.threads, 1.0, 1.0, &r_u, &r_v, nullptr,
+                 nullptr, false);
+  std::vector<double> g(pair.lines, 0.0);
+  for (int line = 1; line + 1 < pair.lines; ++line)
+    for (int q = 1; q + 1 < pair.m; ++q) {
+      const int k = pair.node(fine, line, q);
+      if (fine.role[k] == active)
+        g[line] += pair.du[k] * r_u[k] * wu * wu + pair.dv[k] * r_v[k] * wv * wv;
+    }
+  return g;
+}
+
+// The largest |t| of the lines over kTranslateStep x the (u,v) distance of a node of the line to
+// the same node of the next line or the one before.
+double trust_ratio(const LinePair& pair, const Level& fine, const std::vector<double>& t) {
+  double worst = 0;
+  const int across = pair.along_i ? fine.ni : 1; // index step from one line to the next
+  for (int line = 1; line + 1 < pair.lines; ++line)
+    for (int q = 0; q < pair.m; ++q) {
+      const int k = pair.node(fine, line, q);
+      const double step = std::fabs(t[line]) * std::hypot(pair.du[k], pair.dv[k]);
+      if (step == 0.0) continue;
+      for (const int kk : {k - across, k + across}) {
+        const double d = std::hypot(double(fine.u[kk] - fine.u[k]), double(fine.v[kk] - fine.v[k]));
+        worst = std::max(worst, step / (kTranslateStep * d));
+      }
+    }
+  return worst;
+}
+
+// The lines moved by t, the ends line after line within bounded_slide() (the line taking the
+// smaller of its two ends' steps) and put on their curves.
+void translate(LinePair& pair, Level& fine, std::vector<double>& t) {
+  std::vector<double>& sa = pair.a->level_s[0];
+  std::vector<double>& sb = pair.b->level_s[0];
+  for (int line = 1; line + 1 < pair.lines; ++line) {
+    if (t[line] == 0.0) continue;
+    const double wa = t[line] * pair.per_a[line], wb = t[line] * pair.per_b[line];
+    const double fa =
+        (bounded_slide(sa, pair.a->level_gap[0], line, sa[line] + wa) - sa[line]) / wa;
+    const double fb =
+        (bounded_slide(sb, pair.b->level_gap[0], line, sb[line] + wb) - sb[line]) / wb;
+    t[line] *= std::max(0.0, std::min(fa, fb));
+    sa[line] += t[line] * pair.per_a[line], sb[line] += t[line] * pair.per_b[line];
+  }
+  shift(pair, fine, t, -1);
+  for (int line = 1; line + 1 < pair.lines; ++line) {
+    const grid::SideCurve::Point pa = pair.a->curve.at(sa[line]);
+    const grid::SideCurve::Point pb = pair.b->curve.at(sb[line]);
+    const int ka = pair.node(fine, line, 0), kb = pair.node(fine, line, pair.m - 1);
+    fine.set(ka % fine.ni, ka / fine.ni, pa.u, pa.v);
+    fine.set(kb % fine.ni, kb / fine.ni, pb.u, pb.v);
+  }
+}
+
+// The mean over the lines' inner nodes of (distance to the next line) / (spacing along the
+// line), in model units (the cached surface metric): how much stiffer a line is along than across.
+double line_aspect(const LinePair& pair, const Level& fine) {
+  const int along = pair.along_i ? 1 : fine.ni, across = pair.along_i ? fine.ni : 1;
+  double sum = 0;
+  int count = 0;
+  for (int line = 1; line + 1 < pair.lines; ++line)
+    for (int q = 1; q + 1 < pair.m; ++q) {
+      const int k = pair.node(fine, line, q);
+      if (fine.role[k] != active) continue;
+      const SurfaceMetric& g = fine.metric[k];
+      auto length2 = [&](int step) {
+        const double du = 0.5 * double(fine.u[k + step] - fine.u[k - step]);
+        const double dv = 0.5 * double(fine.v[k + step] - fine.v[k - step]);
+        return g.surface_g11 * du * du + 2 * g.surface_g12 * du * dv + g.surface_g22 * dv * dv;
+      };
+      const double a = std::sqrt(length2(across) / length2(along));
+      if (std::isfinite(a)) sum += a, ++count;
+    }
+  return count > 0 ? sum / count : 0.0;
+}
+
+} // namespace
+
+void translate_lines(std::vector<SlidingSide>& sides, Level& fine, const SurfaceSampler& sampler,
+                     const SweepSettings& st, double weight_u, double weight_v) {
+  SlidingSide* by_side[4] = {nullptr, nullptr, nullptr, nullptr};
+  for (SlidingSide& side : sides) by_side[int(side.walk.side)] = &side;
+  for (const bool along_i : {true, false}) {
+    LinePair pair;
+    pair.along_i = along_i;
+    pair.a = by_side[int(along_i ? io::Side::imin : io::Side::jmin)];
+    pair.b = by_side[int(along_i ? io::Side::imax : io::Side::jmax)];
+    if (!pair.a || !pair.b || !make_pair(pair, fine, sampler)) continue;
+    const int n = pair.lines;
+    if (line_aspect(pair, fine) < kStiffLines) continue;
+    const std::vector<double> g0 = mode_residuals(pair, fine, sampler, st, weight_u, weight_v);
+    // The Jacobian of g by differences, one colour of lines (line % 3) at a time: the 9-point
+    // stencil couples a line to its two neighbours only, which have the other two colours. The
+    // difference step is 1e-4 of the line's (u,v) step limit.
+    const std::vector<DoubleDouble> u0 = fine.u, v0 = fine.v;
+    std::vector<double> unit(n, 1.0);
+    const double eps = 1e-4 / std::max(trust_ratio(pair, fine, unit), 1e-300);
+    std::vector<double> lower(n - 2, 0.0), diag(n - 2, 1.0), upper(n - 2, 0.0);
+    for (int colour = 0; colour < 3; ++colour) {
+      shift(pair, fine, std::vector<double>(n, eps), colour);
+      const std::vector<double> g = mode_residuals(pair, fine, sampler, st, weight_u, weight_v);
+      fine.u = u0, fine.v = v0;
+      for (int line = 1; line + 1 < n; ++line) {
+        const double dg = (g[line] - g0[line]) / eps;
+        std::vector<double>& row = line % 3 == colour         ? diag
+                                   : (line - 1) % 3 == colour ? lower
+                                                              : upper;
+        row[line - 1] = dg;
+      }
+    }
+    // G t = -g (tridiagonal across the lines; the sides across them are held), then the trust
+    // region: the largest step kTranslateStep of the distance to the next line.
+    std::vector<double> x(n - 2), unused(n - 2, 0.0), w(n - 2, 0.0);
+    for (int line = 1; line + 1 < n; ++line) x[line - 1] = -g0[line];
+    thomas(n - 2, lower, diag, upper, x, unused, w);
+    std::vector<double> t(n, 0.0);
+    bool finite_steps = true;
+    for (int line = 1; line + 1 < n; ++line)
+      t[line] = x[line - 1], finite_steps = finite_steps && std::isfinite(t[line]);
+    if (!finite_steps) continue;
+    const double ratio = trust_ratio(pair, fine, t);
+    if (ratio > 1.0)
+      for (double& x_line : t) x_line /= ratio;
+    translate(pair, fine, t);
+  }
+}
+
 } // namespace sg::smooth::detail
