@@ -73,7 +73,7 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
   o.control = ControlMode::none;
   o.threads = 2;
   o.boundary = parse_boundary_conditions("all=orthogonal");
-  o.max_iterations = 60; // converged in 25 cycles; no SOR fallback
+  o.max_iterations = 60; // converged in 15 cycles (19 before translate_lines); no SOR fallback
   const EllipticResult r = elliptic_smooth(*patch, g, o);
   for (const std::string& w : r.warnings)
     WARN(sg::test::formatted("exhaust face 4: warning: %s", w.c_str()));
@@ -81,7 +81,8 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
       "exhaust face 4, 61x41, all=orthogonal: %s after %d cycles, residual %.2e",
       stop_reason_name(r.stop), r.iterations, r.relative_residual));
   // Before issue 17 this ran the 60 cycles unconverged (20000 iterations: stagnated at 3.8e-3):
-  // the long sides' nodes are now unknowns of the lines across the strip (25 cycles).
+  // the long sides' nodes are now unknowns of the lines across the strip, and the lines
+  // translate along them as a whole (translate_lines).
   CHECK(r.ok());
   REQUIRE(r.warnings.size() == 2);
   CHECK(r.warnings[0].find("side jmin") != std::string::npos);
@@ -105,6 +106,51 @@ TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a
       before, after, gaps));
   CHECK(after < 0.5 * before);
   CHECK(gaps >= 0.25 * (1 - 1e-6));
+}
+
+TEST_CASE("sliding: the lines across a long strip between two sliding sides converge", "[smooth]") {
+  // turbine.stp face 30 at 41x31: a strip ~40 long and 1-4 wide, cells ~50x longer along the
+  // sliding long sides (imin, imax) than across them, the TFI's lines at up to 79 deg off a right
+  // angle at imax; side jmin is held as unreachable (the documented rule, with its warning). The
+  // lines across the strip translate along the long sides restrained only by the weak coupling
+  // between them: before translate_lines the cycles fell at ~0.98 and the run stagnated at
+  // 3.0e-2 after 1085 iterations (exit 4); now ~190 cycles.
+  const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
+  if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
+    sg::test::skip("sg-import or sg-tfi not built");
+    return;
+  }
+  if (!sg::test::have_shared({"cad/turbine.stp"})) return;
+  sg::test::TempDir dir;
+  const std::string patches = dir.file("turbine.nurbs.json"), grid = dir.file("t.sgrid");
+  REQUIRE(sg::test::run_command(import + " " + sg::test::shared_path("cad/turbine.stp") + " -o " +
+                                patches)
+              .exit_code == 0);
+  REQUIRE(sg::test::run_command(tfi + " " + patches + " --patch 30 --size 41x31 -o " + grid)
+              .exit_code == 0);
+  const io::PatchFile file = io::read_patch_file(patches);
+  const io::Patch* patch = file.find_patch(30);
+  REQUIRE(patch != nullptr);
+  const io::Grid g = io::read_grid(grid);
+  EllipticOptions o; // sg-smooth's defaults
+  o.threads = 2;
+  o.boundary = parse_boundary_conditions("all=orthogonal");
+  o.max_iterations = 600;
+  const EllipticResult r = elliptic_smooth(*patch, g, o);
+  const double before = mean_deviation_i(g, 0, 1) + mean_deviation_i(g, g.ni - 1, -1);
+  const double after = mean_deviation_i(r.grid, 0, 1) + mean_deviation_i(r.grid, g.ni - 1, -1);
+  WARN(sg::test::formatted("turbine face 30, 41x31, all=orthogonal: %s after %d cycles, residual "
+                           "%.2e, %zu warnings; long sides' mean angle deviation %.2f -> %.2f deg",
+                           stop_reason_name(r.stop), r.iterations, r.relative_residual,
+                           r.warnings.size(), before, after));
+  CHECK(r.stop == StopReason::converged);
+  CHECK(r.ok());
+  CHECK_FALSE(r.sor_fallback);
+  CHECK(r.iterations <= 400);
+  CHECK_FALSE(r.fold.folded);
+  REQUIRE(r.warnings.size() == 1);
+  CHECK(r.warnings[0].find("side jmin") != std::string::npos);
+  CHECK(after < 0.1 * before);
 }
 
 TEST_CASE("sliding: on a 45 deg parallelogram the sides slide and no gap collapses", "[smooth]") {
@@ -174,7 +220,8 @@ TEST_CASE("sliding: a 1:60 strip with sliding long sides converges to its exact 
   // exact grid is the uniform one (harmonic, and its lines along i meet the long sides at right
   // angles). Sliding the side nodes apart from their lines, each cycle moved the ends by O(h/L)
   // of what they had to go (exhaust.stp face 4: 20000 iterations, stagnated at 3.8e-3); with the
-  // end nodes unknowns of the line solve, tens of cycles.
+  // end nodes unknowns of the line solve, 206 cycles; with the lines translated as a whole
+  // (translate_lines), 45.
   nurbs::BSplineSurface s;
   s.degree_u = s.degree_v = 1;
   s.poles_u = s.poles_v = 2;
@@ -207,6 +254,6 @@ TEST_CASE("sliding: a 1:60 strip with sliding long sides converges to its exact 
   CHECK(r.ok());
   CHECK(r.warnings.empty());
   CHECK_FALSE(r.sor_fallback);
-  CHECK(r.iterations <= 400);
+  CHECK(r.iterations <= 100);
   CHECK(worst < 1e-6 / (n - 1));
 }

@@ -214,7 +214,8 @@ private:
   std::vector<SlidingSide> sliding_;
   std::vector<OrthogonalControlSide> controlled_;
   std::vector<std::string> warnings_;
-  bool sliding_checked_ = false; // hold_unreachable_sides() has run
+  bool sliding_checked_ = false;      // hold_unreachable_sides() has run
+  std::array<bool, 2> stiff_lines_{}; // lines across a long strip (detail::stiff_lines)
   int pre_sweeps_ = 2, post_sweeps_ = 1;
 
   // The state of the run: its phase and the solver that phase runs (after the run: the last).
@@ -662,9 +663,11 @@ Phase Solver::next_phase(Phase finished, PhaseEnd end, EllipticResult& result) {
 // record()'s verdict. (Boundary nodes that slid changed their neighbours' stencils only through
 // (u,v) differences, so the cached metric stays valid for them.)
 bool Solver::cycle(int iteration, EllipticResult& result, double& rel) {
-  // Lines between two sliding sides translated first, so that the line sweeps follow them.
-  if (cycles_slide())
-    detail::translate_lines(sliding_, levels_[0], samplers_[0], sweep_, weight_u_, weight_v_);
+  // The fallbacks of the sliding cycles translate the lines across a long strip first, so that
+  // the line sweeps follow them (docs/method.md "Solvers").
+  if (cycles_slide() && phase_ != Phase::sliding)
+    detail::translate_lines(sliding_, levels_[0], samplers_[0], sweep_, weight_u_, weight_v_,
+                            stiff_lines_);
   v_cycle(0);
   boundary_update(iteration);
   const detail::ResidualNorms norms = checked_residual(r0_);
@@ -709,6 +712,7 @@ PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
 // then follow an interior that is right, not a TFI one.
 void Solver::release_sides(int iteration) {
   hold_unreachable_sides();
+  stiff_lines_ = detail::stiff_lines(sliding_, levels_[0]);
   best_ = HUGE_VAL, best_iteration_ = iteration; // the residual jumps when the sides move
   slide_start_.iteration = iteration;
   slide_start_.u = levels_[0].u, slide_start_.v = levels_[0].v;

@@ -392,18 +392,42 @@ double line_aspect(const LinePair& pair, const Level& fine) {
 
 } // namespace
 
-void translate_lines(std::vector<SlidingSide>& sides, Level& fine, const SurfaceSampler& sampler,
-                     const SweepSettings& st, double weight_u, double weight_v) {
-  SlidingSide* by_side[4] = {nullptr, nullptr, nullptr, nullptr};
-  for (SlidingSide& side : sides) by_side[int(side.walk.side)] = &side;
+namespace {
+
+// The pair of sliding sides at the ends of the lines along i (imin, imax) or along j (jmin,
+// jmax); pair.a or pair.b null if one of them does not slide.
+LinePair line_pair(std::vector<SlidingSide>& sides, const Level& fine, bool along_i) {
+  LinePair pair;
+  pair.along_i = along_i;
+  pair.lines = along_i ? fine.nj : fine.ni;
+  pair.m = along_i ? fine.ni : fine.nj;
+  for (SlidingSide& side : sides) {
+    if (side.walk.side == (along_i ? io::Side::imin : io::Side::jmin)) pair.a = &side;
+    if (side.walk.side == (along_i ? io::Side::imax : io::Side::jmax)) pair.b = &side;
+  }
+  return pair;
+}
+
+} // namespace
+
+std::array<bool, 2> stiff_lines(std::vector<SlidingSide>& sides, const Level& fine) {
+  std::array<bool, 2> stiff{false, false};
   for (const bool along_i : {true, false}) {
-    LinePair pair;
-    pair.along_i = along_i;
-    pair.a = by_side[int(along_i ? io::Side::imin : io::Side::jmin)];
-    pair.b = by_side[int(along_i ? io::Side::imax : io::Side::jmax)];
-    if (!pair.a || !pair.b || !make_pair(pair, fine, sampler)) continue;
+    const LinePair pair = line_pair(sides, fine, along_i);
+    stiff[along_i ? 0 : 1] = pair.a && pair.b && pair.lines >= 3 && pair.m >= 3 &&
+                             !fine.periodic_i && !fine.periodic_j &&
+                             line_aspect(pair, fine) >= kStiffLines;
+  }
+  return stiff;
+}
+
+void translate_lines(std::vector<SlidingSide>& sides, Level& fine, const SurfaceSampler& sampler,
+                     const SweepSettings& st, double weight_u, double weight_v,
+                     const std::array<bool, 2>& which) {
+  for (const bool along_i : {true, false}) {
+    LinePair pair = line_pair(sides, fine, along_i);
+    if (!which[along_i ? 0 : 1] || !pair.a || !pair.b || !make_pair(pair, fine, sampler)) continue;
     const int n = pair.lines;
-    if (line_aspect(pair, fine) < kStiffLines) continue;
     const std::vector<double> g0 = mode_residuals(pair, fine, sampler, st, weight_u, weight_v);
     // The Jacobian of g by differences, one colour of lines (line % 3) at a time: the 9-point
     // stencil couples a line to its two neighbours only, which have the other two colours. The

@@ -11,6 +11,7 @@
 
 #include "surfgrid/grid/side_curve.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -91,27 +92,31 @@ void slide_line_ends(Level& level, const SurfaceSampler& sampler, const SlidingE
                      bool along_i, int line, int m, double a0, double a1, LineSystem& b);
 
 /// No line moves by more than this fraction of the (u,v) distance to its neighbour lines in one
-/// translate_lines() step (the mode is linearized; the lines then travel a few per cent of a gap
-/// per cycle without it, on turbine.stp face 30 a whole gap at once with it unbounded).
+/// translate_lines() step: the step is linearized, and far from the solution it asks for several
+/// gaps at once.
 constexpr double kTranslateStep = 0.25;
 
 /// Lines are translated only where the distance between them is at least this many times their
-/// node spacing (line_aspect in sliding_sides.cpp): below it the cycles reduce the mode themselves
-/// and the linearized translation only disturbs them (a 45 deg parallelogram, aspect 1.5: 43
-/// cycles without it, not converged in 400 with it).
+/// node spacing (mean over the inner nodes, model units): a long thin strip whose lines cross it.
 constexpr double kStiffLines = 4.0;
 
-/// The translation of whole grid lines along a pair of opposite sliding sides (imin and imax:
-/// the lines along i; jmin and jmax: the lines along j), one unknown per line: the two end nodes
-/// slide the same model distance t along their sides and the line's nodes follow, interpolated
-/// between the ends' (u,v) directions. On a long thin strip that mode is restrained only by the
-/// weak coupling across the lines (lines at least kStiffLines apart, in units of their node
-/// spacing), which no line sweep nor the cycle's coarse levels reduce; its
-/// Galerkin equations (the line's residual along the mode, the Jacobian by differences, the
-/// metric cached) are tridiagonal across the lines and solved exactly. The end steps are bounded
-/// (bounded_slide()) and no line moves more than kTranslateStep of the distance to its neighbour
-/// lines. docs/method.md "Solvers".
+/// Which lines lie across a long thin strip between two sliding sides: [0] the lines along i
+/// (imin and imax slide), [1] those along j (jmin and jmax), at least kStiffLines apart in units
+/// of their node spacing on `fine` (its cached metric). Decided once, when the sides start
+/// sliding: on a grid far from its solution the ratio says little.
+std::array<bool, 2> stiff_lines(std::vector<SlidingSide>& sides, const Level& fine);
+
+/// The translation of whole grid lines along a pair of opposite sliding sides (`which`, as
+/// stiff_lines()), one unknown per line: the two end nodes slide the same model distance t along
+/// their sides and the line's nodes follow, interpolated between the ends' (u,v) directions. On
+/// a long thin strip that mode is restrained only by the weak coupling across the lines, which
+/// the line sweeps reduce at ~1 - O(1/n^2) per cycle; its Galerkin equations (the lines'
+/// residuals along the mode, the Jacobian by differences with the metric cached) are tridiagonal
+/// across the lines and solved exactly. The end steps are bounded (bounded_slide()) and no line
+/// moves more than kTranslateStep of the distance to its neighbour lines. docs/method.md
+/// "Solvers".
 void translate_lines(std::vector<SlidingSide>& sides, Level& fine, const SurfaceSampler& sampler,
-                     const SweepSettings& settings, double weight_u, double weight_v);
+                     const SweepSettings& settings, double weight_u, double weight_v,
+                     const std::array<bool, 2>& which);
 
 } // namespace sg::smooth::detail
