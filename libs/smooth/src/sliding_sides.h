@@ -2,7 +2,9 @@
 // curve until the grid line from the interior meets the side at a right angle (the discrete
 // s_xi . s_eta = 0). The curve parameter s of each side node is an unknown of every multigrid
 // level: relaxed after each sweep (relax_sliding), in the line solves (slide_line_ends), with a
-// FAS coarse problem of its own (restrict_sliding, prolong_sliding); docs/method.md "Solvers".
+// FAS coarse problem of its own (restrict_sliding, prolong_sliding); across a long strip the
+// lines between two sliding sides also translate as a whole (translate_lines); docs/method.md
+// "Solvers".
 #pragma once
 
 #include "elliptic_level.h"
