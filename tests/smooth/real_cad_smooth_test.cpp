@@ -9,6 +9,7 @@
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/quality/cell_metrics.h"
 #include "surfgrid/sample/sample_geometry.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
@@ -345,4 +346,46 @@ TEST_CASE("issue 16: sg-smooth writes no grid that sg-quality calls folded (k1_a
     CHECK(r.exit_code == 4);
     CHECK_FALSE(sg::test::file_exists(out));
   }
+}
+
+TEST_CASE("issue 16: a singular point of the surface inside a cell is no fold (turbine face 38)",
+          "[smooth][data]") {
+  // turbine.stp face 38 has a pleat at its side imin: at u < 0.02, v = 13.301..13.308, S_u and S_v
+  // are parallel to within 1 degree and S_u x S_v turns over within 0.006 in v, a sixth of a
+  // cell. A grid whose cell (0,25) holds it (the converged harmonic grid of --solver sor
+  // --sor-omega 0.5 --control none had its nodes (1,25), (1,26) there) is a valid quad, which
+  // sg-quality counts unfolded, but the surface Jacobian against the normal at the cell's centre
+  // called it folded (-9.4e-4 at node (0,25)): the corners' mean normal decides there.
+  const Model m("turbine.stp");
+  io::Grid g = io::read_grid(m.tfi(38, "41x31"));
+  const io::Patch& patch = *io::read_patch_file(m.patches).find_patch(38);
+  auto place = [&](int i, int j, double u, double v) {
+    const int k = g.index(i, j);
+    g.u[k] = u, g.v[k] = v;
+    const Vec3 p = nurbs::surface_point(patch.surface, u, v);
+    g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
+  };
+  place(1, 25, 0.0100, 13.2774);
+  place(1, 26, 0.0121, 13.3375);
+  auto unit_normal = [&](double u, double v) {
+    const nurbs::SurfaceDerivatives d = nurbs::evaluate_surface(patch.surface, u, v);
+    const Vec3 n = cross(d.s_u, d.s_v);
+    return n / norm(n);
+  };
+  // The precondition: the centre's normal is turned away from the corners'.
+  double uc = 0, vc = 0;
+  Vec3 corners{0, 0, 0};
+  for (const auto [i, j] : {std::pair{0, 25}, {1, 25}, {1, 26}, {0, 26}}) {
+    const int k = g.index(i, j);
+    uc += 0.25 * g.u[k], vc += 0.25 * g.v[k];
+    corners = corners + unit_normal(g.u[k], g.v[k]);
+  }
+  REQUIRE(dot(unit_normal(uc, vc), corners / norm(corners)) < 0.5);
+  CHECK(io::grid_folds(g).folded.empty());
+  const FoldReport report = find_folded_cell(patch.surface, g);
+  INFO(report.describe());
+  CHECK_FALSE(report.folded);
+  // A true fold there is still one: node (1,26) below row 25.
+  place(1, 26, 0.0121, 13.2600);
+  CHECK(find_folded_cell(patch.surface, g).folded);
 }

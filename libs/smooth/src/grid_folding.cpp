@@ -65,6 +65,14 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
     return (collapsed[0] && i == 0) || (collapsed[1] && i == g.ni - 1) ||
            (collapsed[2] && j == 0) || (collapsed[3] && j == g.nj - 1);
   };
+  // The surface's unit normal at every node (zero where it is not defined: a pole).
+  std::vector<Vec3> node_normal(g.node_count(), Vec3{0, 0, 0});
+  for (size_t k = 0; k < g.node_count(); ++k) {
+    const nurbs::SurfaceDerivatives d = nurbs::evaluate_surface(surface, g.u[k], g.v[k]);
+    const Vec3 n = cross(d.s_u, d.s_v);
+    const double nn = norm(n);
+    if (nn > 0 && std::isfinite(nn)) node_normal[k] = n / nn;
+  }
   // Corners in order (0,0), (1,0), (1,1), (0,1); at each, the edge along +xi and along +eta.
   static const int ci[4] = {0, 1, 1, 0}, cj[4] = {0, 0, 1, 1};
   for (int j = 0; j + 1 < g.nj; ++j)
@@ -79,8 +87,15 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
       for (int c = 0; c < 4; ++c) uc += 0.25 * g.u[k[c]], vc += 0.25 * g.v[k[c]];
       const nurbs::SurfaceDerivatives d = nurbs::evaluate_surface(surface, uc, vc);
       Vec3 normal = cross(d.s_u, d.s_v);
-      const double nn = norm(normal);
+      double nn = norm(normal);
       if (nn > 0) normal = normal / nn;
+      // A singular point of the parametrization inside the cell (S_u and S_v parallel: turbine.stp
+      // face 38, a pleat 0.006 wide in v at its side imin) turns the centre's normal over while
+      // the cell's corners agree with one another: then the corners' mean normal is the cell's.
+      Vec3 corners{0, 0, 0};
+      for (int c = 0; c < 4; ++c) corners = corners + node_normal[size_t(k[c])];
+      const double nc = norm(corners);
+      if (nc > 0 && !(nn > 0 && dot(normal, corners) > 0.5 * nc)) normal = corners / nc, nn = 1.0;
       // Edge e runs from corner e to corner e+1: edge 0 is the xi edge at corners 0,1, edge 2 at
       // corners 2,3; edge 3 the eta edge at corners 0,3, edge 1 at corners 1,2.
       static const int xi_edge[4] = {0, 0, 2, 2}, eta_edge[4] = {3, 1, 1, 3};
