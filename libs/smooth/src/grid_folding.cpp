@@ -71,7 +71,8 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
     const nurbs::SurfaceDerivatives d = nurbs::evaluate_surface(surface, g.u[k], g.v[k]);
     const Vec3 n = cross(d.s_u, d.s_v);
     const double nn = norm(n);
-    if (nn > 0 && std::isfinite(nn)) node_normal[k] = n / nn;
+    // Not where S_u x S_v is rounding (a pole's nodes): its direction means nothing there.
+    if (nn > 1e-8 * norm(d.s_u) * norm(d.s_v) && std::isfinite(nn)) node_normal[k] = n / nn;
   }
   // Corners in order (0,0), (1,0), (1,1), (0,1); at each, the edge along +xi and along +eta.
   static const int ci[4] = {0, 1, 1, 0}, cj[4] = {0, 0, 1, 1};
@@ -93,7 +94,8 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
       // face 38, a pleat 0.006 wide in v at its side imin) turns the centre's normal over while
       // the cell's corners agree with one another: then the corners' mean normal is the cell's.
       Vec3 corners{0, 0, 0};
-      for (int c = 0; c < 4; ++c) corners = corners + node_normal[size_t(k[c])];
+      for (int c = 0; c < 4; ++c)
+        if (!on_pole(i + ci[c], j + cj[c])) corners = corners + node_normal[size_t(k[c])];
       const double nc = norm(corners);
       if (nc > 0 && !(nn > 0 && dot(normal, corners) > 0.5 * nc)) normal = corners / nc, nn = 1.0;
       // Edge e runs from corner e to corner e+1: edge 0 is the xi edge at corners 0,1, edge 2 at

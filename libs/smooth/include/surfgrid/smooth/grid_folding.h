@@ -4,7 +4,9 @@
 //      (0 <= i < ni-1, 0 <= j < nj-1), j outer, i inner, at each of its 4 corners: the
 //      parametric Jacobian (2D cross product of the cell's two edges at the corner, oriented
 //      +xi, +eta) and the surface Jacobian (3D cross product of the same edges, dotted with the
-//      unit normal S_u x S_v / |S_u x S_v| at the cell's centre). An edge of zero length (below
+//      unit normal S_u x S_v / |S_u x S_v| at the cell's centre, or the mean of the corners' unit
+//      normals where the centre's is more than 60 degrees from it: a singular point of the
+//      parametrization inside the cell turns the centre's over). An edge of zero length (below
 //      1e-8 of the cell's longest, in (u,v) or on the surface) is the geometry of a collapsed side
 //      (pole, apex: declared degenerate, or all its nodes at one point) and skipped there;
 //      anywhere else, if it is below 1e-12 of the cell (merged to rounding), it is reported as
@@ -16,7 +18,7 @@
 //      sg-quality would count folded cells in.
 // Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
 //      units^2 or model units^2).
-// noexcept apart from allocation. Cost: one surface evaluation per cell.
+// noexcept apart from allocation. Cost: one surface evaluation per cell and one per node.
 #pragma once
 
 #include "surfgrid/io/grid.h"
