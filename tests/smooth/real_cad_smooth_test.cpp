@@ -389,3 +389,31 @@ TEST_CASE("issue 16: a singular point of the surface inside a cell is no fold (t
   place(1, 26, 0.0121, 13.2600);
   CHECK(find_folded_cell(patch.surface, g).folded);
 }
+
+TEST_CASE("issue 16: a wavy side keeps its TFI (turbine face 10) and a folded start is unfolded "
+          "(turbine face 6, tanh sides)",
+          "[smooth][data]") {
+  // Face 10: its side jmin turns by 9-46 degrees at every node; the blend's weight goes 1 -> 0 ->
+  // 1 within three cells, and with two 1-2-1 passes of it the mixed controls gave max skew 0.722
+  // -> 0.751, min scaled Jacobian 0.422 -> 0.382 (worse); with one pass 0.740, 0.397.
+  const Model m("turbine.stp");
+  check_not_worse(m, 10, "41x31");
+  // Face 6 with tanh sides (first = last = 1/50 of the mean edge of its arc-length TFI): the TFI
+  // has folded cells (min scaled Jacobian -0.29); with two passes the result kept one and was
+  // refused, with one it is written unfolded.
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(6, "41x31"))) / 50;
+  const std::string tfi =
+      m.tfi(6, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
+  REQUIRE_FALSE(io::grid_folds(io::read_grid(tfi)).folded.empty());
+  const std::string out = m.dir.file("o6.sgrid");
+  const auto r = m.smooth(tfi, out);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const io::Grid g = io::read_grid(out);
+  CHECK(io::grid_folds(g).folded.empty());
+  const Figures a = figures(io::read_grid(tfi)), b = figures(g);
+  WARN(sg::test::formatted("face 6 t50: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f",
+                           a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian));
+  CHECK(b.min_scaled_jacobian > 0);
+  CHECK_FALSE(worse(a, b));
+}

@@ -265,9 +265,10 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
         if (std::isfinite(angle_error[k]))
           w[k] =
               std::min(1.0, std::max(0.0, (kBlendBad - angle_error[k]) / (kBlendBad - kBlendGood)));
+      // One 1-2-1 pass each way: a weight that turns over within a few cells (a wavy side) must
+      // not be spread further (docs/method.md "Control functions: the default", turbine face 10).
       const std::vector<std::uint8_t> none(w.size(), 0);
-      for (int pass = 0; pass < 2; ++pass)
-        smooth_pass(level, w, true, none), smooth_pass(level, w, false, none);
+      smooth_pass(level, w, true, none), smooth_pass(level, w, false, none);
       for (int k = 0; k < n; ++k) {
         cf.control_p[k] = w[k] * cf.control_p[k] + (1.0 - w[k]) * from_sides.control_p[k];
         cf.control_q[k] = w[k] * cf.control_q[k] + (1.0 - w[k]) * from_sides.control_q[k];

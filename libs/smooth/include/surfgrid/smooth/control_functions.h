@@ -10,7 +10,7 @@
 //   angles, those of `boundary` where they do not, blended node by node: weight w of `initial`
 //   1 where |cos| of the grid-line angle (g12 / sqrt(g11 g22), less the angle the face's corners
 //   impose within 16 index steps of them) is <= 0.1 (~6 deg off a right angle), 0 where it is >=
-//   0.3 (~17 deg), linear in between, then two 1-2-1 passes of w in
+//   0.3 (~17 deg), linear in between, then one 1-2-1 pass of w in
 //   each direction. Keeps the spacing (clustering) and orthogonality of a good algebraic grid,
 //   and replaces what a poor parametrization put into a skewed one by the sides' distributions.
 //   Why, with the measurements: docs/method.md "Control functions: the default".
