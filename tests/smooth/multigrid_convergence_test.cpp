@@ -36,9 +36,10 @@ TEST_CASE("solver: the residual falls to its true floor, and a stop there is rep
   const io::Patch patch = smooth::test::zone_patch();
   // Exact start, 65^2: the residual starts at the truncation level. With (u,v) in double it
   // stagnated at 1.3e-8 of ||R_0|| (quantization of the unknowns) and the rounding estimate
-  // stopped it at 1.5e-8; now the floor is ~3e-10.
-  const EllipticResult r =
-      elliptic_smooth(patch, smooth::test::zone_start(patch, 65, true), options());
+  // stopped it at 1.5e-8; now the floor is ~3e-10 (a tolerance of 1e-9 is reached).
+  EllipticOptions below = options();
+  below.tolerance = 1e-9;
+  const EllipticResult r = elliptic_smooth(patch, smooth::test::zone_start(patch, 65, true), below);
   WARN(sg::test::formatted(
       "exact start 65^2: %s after %d cycles, residual %.2e, floor estimate %.2e%s",
       stop_reason_name(r.stop), r.iterations, r.relative_residual, r.rounding_floor,

@@ -173,6 +173,7 @@ private:
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
   bool drop_coarsest_level();
+  bool coarsest_level_overshoots();
   bool controls_settled() const {
     for (const OrthogonalControlSide& side : controlled_)
       if (detail::control_relaxation(side, opt_) >= kControlSettled) return false;
@@ -214,8 +215,9 @@ private:
   std::vector<SlidingSide> sliding_;
   std::vector<OrthogonalControlSide> controlled_;
   std::vector<std::string> warnings_;
-  bool sliding_checked_ = false; // hold_unreachable_sides() has run
-  int pre_sweeps_ = 2, post_sweeps_ = 1;
+  bool sliding_checked_ = false;                       // hold_unreachable_sides() has run
+  int pre_sweeps_ = 2, post_sweeps_ = 1;               // the fine level
+  int coarse_pre_sweeps_ = 2, coarse_post_sweeps_ = 1; // the coarse levels but the coarsest
 
   // The state of the run: its phase and the solver that phase runs (after the run: the last).
   Phase phase_ = Phase::multigrid;
@@ -276,9 +278,11 @@ void Solver::setup() {
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
-  // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
-  // with point sweeps: the cheapest to a given residual (docs/method.md "Solvers").
-  if (opt_.line_relaxation) pre_sweeps_ = 1, post_sweeps_ = 1;
+  // Line sweeps: V(1,1) (along i before the coarse correction, along j after it), V(2,2) on the
+  // coarse levels without sliding sides (below); point sweeps: V(2,1). The cheapest to a given
+  // residual (docs/method.md "Solvers").
+  if (opt_.line_relaxation)
+    pre_sweeps_ = post_sweeps_ = coarse_pre_sweeps_ = coarse_post_sweeps_ = 1;
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
   sweep_.threads =
@@ -308,6 +312,9 @@ void Solver::setup() {
       controlled_.push_back(detail::make_control_side(walk, opt_.boundary[s].spacing));
     }
   }
+  // With sliding sides V(2,2) on the coarse levels stagnates (the 1:60 strip of
+  // sliding_sides_test at 2.8e-2).
+  if (opt_.line_relaxation && sliding_.empty()) coarse_pre_sweeps_ = coarse_post_sweeps_ = 2;
 }
 
 detail::ResidualNorms Solver::fine_residual(bool fresh) {
@@ -330,7 +337,9 @@ void Solver::v_cycle(int l) {
     for (int s = 0; s < (opt_.line_relaxation ? sweeps / 2 : sweeps); ++s) smooth(l, s);
     return;
   }
-  for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
+  const int pre = l == 0 ? pre_sweeps_ : coarse_pre_sweeps_;
+  const int post = l == 0 ? post_sweeps_ : coarse_post_sweeps_;
+  for (int s = 0; s < pre; ++s) smooth(l, s);
   std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
                          &r_v, nullptr, nullptr, false);
@@ -360,7 +369,7 @@ void Solver::v_cycle(int l) {
     e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
   detail::prolong_add(coarse, e_u, e_v, level, sweep_);
   if (cycles_slide()) detail::prolong_sliding(sliding_, s0, level, l);
-  for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
+  for (int s = 0; s < post; ++s) smooth(l, pre + s);
 }
 
 // A cycle that more than doubles the lowest residual so far, before any side slides or any
@@ -378,6 +387,32 @@ bool Solver::drop_coarsest_level() {
   for (SlidingSide& side : sliding_)
     side.level_s.pop_back(), side.level_f.pop_back(), side.level_gap.pop_back();
   return true;
+}
+
+// Whether the coarsest level's correction overshoots (coarse_correction_overshot()), decided
+// before the cycles instead of by a lost cycle: up to kProbeCycles two-grid cycles of the two
+// coarsest levels on the next-to-coarsest one's own problem (the start injected, f = 0), by the
+// cycles' own rule. Microseconds: those levels have 9x9 nodes or so.
+bool Solver::coarsest_level_overshoots() {
+  constexpr int kProbeCycles = 3;
+  const int l = int(levels_.size()) - 2;
+  for (int k = 1; k <= l; ++k) detail::inject(levels_[k - 1], levels_[k]);
+  Level& level = levels_[l];
+  std::fill(level.f_u.begin(), level.f_u.end(), 0.0);
+  std::fill(level.f_v.begin(), level.f_v.end(), 0.0);
+  auto residual = [&] {
+    return detail::level_residual(level, samplers_[l], true, opt_.beltrami_scale, 1, weight_u_,
+                                  weight_v_, nullptr, nullptr)
+        .residual;
+  };
+  double lowest = residual();
+  for (int c = 0; c < kProbeCycles; ++c) {
+    v_cycle(l);
+    const double r = residual();
+    if (r > kOvershootGrowth * lowest) return true;
+    lowest = std::min(lowest, r);
+  }
+  return false;
 }
 
 // Sliding sides whose orthogonality cannot be reached (unreachable()) are held where they are.
@@ -540,6 +575,13 @@ EllipticResult Solver::run() {
   result.levels = int(levels_.size());
   start_ = std::chrono::steady_clock::now();
   const bool solved = start(result);
+  // Without sliding sides or boundary controls the coarsest level is decided before the cycles
+  // (the rule in the cycles stays, for what the probe does not see).
+  if (!solved && opt_.solver == SolverKind::multigrid && sliding_.empty() && controlled_.empty() &&
+      levels_.size() > 2 && coarsest_level_overshoots()) {
+    drop_coarsest_level();
+    result.levels = int(levels_.size());
+  }
   Phase phase = Phase::done;
   if (!solved)
     phase = opt_.solver == SolverKind::sor ? Phase::sor
