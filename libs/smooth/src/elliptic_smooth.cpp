@@ -208,6 +208,13 @@ private:
   const io::Grid& grid_;
   const EllipticOptions opt_;
   std::vector<Level> levels_;
+  // v_cycle's fields of each level but the coarsest, kept between cycles (no allocation, no page
+  // faults per cycle).
+  struct CycleWork {
+    std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v, e_u, e_v;
+    std::vector<detail::DoubleDouble> u0, v0;
+  };
+  std::vector<CycleWork> work_;
   std::vector<SurfaceSampler> samplers_;
   detail::SweepSettings sweep_;
   double weight_u_ = 1, weight_v_ = 1;
@@ -340,34 +347,41 @@ void Solver::v_cycle(int l) {
   const int pre = l == 0 ? pre_sweeps_ : coarse_pre_sweeps_;
   const int post = l == 0 ? post_sweeps_ : coarse_post_sweeps_;
   for (int s = 0; s < pre; ++s) smooth(l, s);
-  std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
-  detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
-                         &r_v, nullptr, nullptr, false);
+  if (work_.size() < levels_.size()) work_.resize(levels_.size());
+  CycleWork& w = work_[l];
+  detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0,
+                         &w.r_u, &w.r_v, nullptr, nullptr, false);
   Level& coarse = levels_[l + 1];
-  detail::inject(level, coarse);
-  const std::vector<detail::DoubleDouble> u0 = coarse.u, v0 = coarse.v;
+  const int threads = sweep_.threads;
+  detail::inject(level, coarse, threads);
+  w.u0 = coarse.u, w.v0 = coarse.v;
   // With knot lines the injected metric holds the fine stencil's knot correction
   // (surface_metric.h), not the coarse one's: evaluate afresh so that N_c(I u) is consistent.
   const bool knotted = !samplers_[l + 1].knots.empty();
   detail::level_residual(coarse, samplers_[l + 1], knotted, opt_.beltrami_scale, sweep_.threads,
-                         1.0, 1.0, nullptr, nullptr, &n_u, &n_v, false);
-  detail::restrict_full_weighting(level, r_u, coarse, rc_u);
-  detail::restrict_full_weighting(level, r_v, coarse, rc_v);
+                         1.0, 1.0, nullptr, nullptr, &w.n_u, &w.n_v, false);
+  detail::restrict_full_weighting(level, w.r_u, coarse, w.rc_u, threads);
+  detail::restrict_full_weighting(level, w.r_v, coarse, w.rc_v, threads);
   // Sliding sides: the FAS of the orthogonality condition.
   std::vector<std::vector<double>> s0;
   if (cycles_slide())
     s0 = detail::restrict_sliding(sliding_, level, sampler, coarse, samplers_[l + 1], l);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
   // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
-  for (size_t k = 0; k < coarse.u.size(); ++k) {
-    coarse.f_u[k] = n_u[k] + 16.0 * rc_u[k];
-    coarse.f_v[k] = n_v[k] + 16.0 * rc_v[k];
-  }
+  const int nodes = int(coarse.u.size());
+  detail::for_chunks(nodes, threads, [&](int b, int e) {
+    for (int k = b; k < e; ++k) {
+      coarse.f_u[k] = w.n_u[k] + 16.0 * w.rc_u[k];
+      coarse.f_v[k] = w.n_v[k] + 16.0 * w.rc_v[k];
+    }
+  });
   v_cycle(l + 1);
-  std::vector<double> e_u(coarse.u.size()), e_v(coarse.u.size());
-  for (size_t k = 0; k < coarse.u.size(); ++k)
-    e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
-  detail::prolong_add(coarse, e_u, e_v, level, sweep_);
+  w.e_u.resize(nodes), w.e_v.resize(nodes);
+  detail::for_chunks(nodes, threads, [&](int b, int e) {
+    for (int k = b; k < e; ++k)
+      w.e_u[k] = double(coarse.u[k] - w.u0[k]), w.e_v[k] = double(coarse.v[k] - w.v0[k]);
+  });
+  detail::prolong_add(coarse, w.e_u, w.e_v, level, sweep_);
   if (cycles_slide()) detail::prolong_sliding(sliding_, s0, level, l);
   for (int s = 0; s < post; ++s) smooth(l, pre + s);
 }
@@ -396,7 +410,7 @@ bool Solver::drop_coarsest_level() {
 bool Solver::coarsest_level_overshoots() {
   constexpr int kProbeCycles = 3;
   const int l = int(levels_.size()) - 2;
-  for (int k = 1; k <= l; ++k) detail::inject(levels_[k - 1], levels_[k]);
+  for (int k = 1; k <= l; ++k) detail::inject(levels_[k - 1], levels_[k], 1);
   Level& level = levels_[l];
   std::fill(level.f_u.begin(), level.f_u.end(), 0.0);
   std::fill(level.f_v.begin(), level.f_v.end(), 0.0);

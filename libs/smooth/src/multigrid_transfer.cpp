@@ -30,23 +30,25 @@ Level coarsen_structure(const Level& fine) {
       c.p[k] = 2.0 * fine.p[kf];
       c.q[k] = 2.0 * fine.q[kf];
     }
-  inject(fine, c);
+  inject(fine, c, 1);
   return c;
 }
 
-void inject(const Level& fine, Level& coarse) {
-  for (int j = 0; j < coarse.nj; ++j)
-    for (int i = 0; i < coarse.ni; ++i) {
-      const int k = coarse.index(i, j), kf = fine.index(2 * i, 2 * j);
-      coarse.u[k] = fine.u[kf];
-      coarse.v[k] = fine.v[kf];
-      coarse.metric[k] = fine.metric[kf];
-    }
+void inject(const Level& fine, Level& coarse, int threads) {
+  for_chunks(coarse.nj, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < coarse.ni; ++i) {
+        const int k = coarse.index(i, j), kf = fine.index(2 * i, 2 * j);
+        coarse.u[k] = fine.u[kf];
+        coarse.v[k] = fine.v[kf];
+        coarse.metric[k] = fine.metric[kf];
+      }
+  });
 }
 
 void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
-                             std::vector<double>& out) {
-  out.assign(coarse.ni * coarse.nj, 0.0);
+                             std::vector<double>& out, int threads) {
+  out.resize(coarse.ni * coarse.nj);
   auto at = [&](int i, int j) {
     if (fine.periodic_i) i = (i + fine.ni - 1) % (fine.ni - 1);
     if (fine.periodic_j) j = (j + fine.nj - 1) % (fine.nj - 1);
@@ -54,15 +56,21 @@ void restrict_full_weighting(const Level& fine, const std::vector<double>& r, co
     j = std::min(std::max(j, 0), fine.nj - 1);
     return r[fine.index(i, j)];
   };
-  for (int J = 0; J < coarse.nj; ++J)
-    for (int I = 0; I < coarse.ni; ++I) {
-      const int k = coarse.index(I, J);
-      if (coarse.role[k] != active) continue;
-      const int i = 2 * I, j = 2 * J;
-      out[k] = (4.0 * at(i, j) + 2.0 * (at(i - 1, j) + at(i + 1, j) + at(i, j - 1) + at(i, j + 1)) +
-                at(i - 1, j - 1) + at(i + 1, j - 1) + at(i - 1, j + 1) + at(i + 1, j + 1)) /
-               16.0;
-    }
+  for_chunks(coarse.nj, threads, [&](int Jb, int Je) {
+    for (int J = Jb; J < Je; ++J)
+      for (int I = 0; I < coarse.ni; ++I) {
+        const int k = coarse.index(I, J);
+        if (coarse.role[k] != active) {
+          out[k] = 0.0;
+          continue;
+        }
+        const int i = 2 * I, j = 2 * J;
+        out[k] =
+            (4.0 * at(i, j) + 2.0 * (at(i - 1, j) + at(i + 1, j) + at(i, j - 1) + at(i, j + 1)) +
+             at(i - 1, j - 1) + at(i + 1, j - 1) + at(i - 1, j + 1) + at(i + 1, j + 1)) /
+            16.0;
+      }
+  });
   if (coarse.periodic_i)
     for (int J = 0; J < coarse.nj; ++J)
       out[coarse.index(coarse.ni - 1, J)] = out[coarse.index(0, J)];
@@ -73,24 +81,27 @@ void restrict_full_weighting(const Level& fine, const std::vector<double>& r, co
 
 void prolong_add(const Level& coarse, const std::vector<double>& e_u,
                  const std::vector<double>& e_v, Level& fine, const SweepSettings& st) {
-  for (int j = 0; j <= fine.last_row(); ++j)
-    for (int i = 0; i <= fine.last_column(); ++i) {
-      const int k = fine.index(i, j);
-      if (fine.role[k] != active) continue;
-      const int I = i / 2, J = j / 2, di = i % 2, dj = j % 2;
-      auto e = [&](const std::vector<double>& a) {
-        const double c00 = a[coarse.index(I, J)];
-        const double c10 = di ? a[coarse.index(I + 1, J)] : c00;
-        const double c01 = dj ? a[coarse.index(I, J + 1)] : c00;
-        const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
-        return 0.25 * (c00 + c10 + c01 + c11);
-      };
-      DoubleDouble u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
-      if (!finite(u_new) || !finite(v_new)) continue;
-      u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
-      v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);
-      fine.set(i, j, u_new, v_new);
-    }
+  // By rows: a row writes its own nodes and their mirrors only (row 0 the mirror row's).
+  for_chunks(fine.last_row() + 1, st.threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i <= fine.last_column(); ++i) {
+        const int k = fine.index(i, j);
+        if (fine.role[k] != active) continue;
+        const int I = i / 2, J = j / 2, di = i % 2, dj = j % 2;
+        auto e = [&](const std::vector<double>& a) {
+          const double c00 = a[coarse.index(I, J)];
+          const double c10 = di ? a[coarse.index(I + 1, J)] : c00;
+          const double c01 = dj ? a[coarse.index(I, J + 1)] : c00;
+          const double c11 = di && dj ? a[coarse.index(I + 1, J + 1)] : (di ? c10 : c01);
+          return 0.25 * (c00 + c10 + c01 + c11);
+        };
+        DoubleDouble u_new = fine.u[k] + e(e_u), v_new = fine.v[k] + e(e_v);
+        if (!finite(u_new) || !finite(v_new)) continue;
+        u_new = step_within(fine.u[k], u_new, st.u_min, st.u_max);
+        v_new = step_within(fine.v[k], v_new, st.v_min, st.v_max);
+        fine.set(i, j, u_new, v_new);
+      }
+  });
 }
 
 } // namespace sg::smooth::detail

@@ -15,11 +15,12 @@ bool can_coarsen(const Level& fine);
 /// (u,v) and the cached metric injected, f = 0.
 Level coarsen_structure(const Level& fine);
 /// (u,v) and the cached metric of the fine nodes at even indices onto the coarse level.
-void inject(const Level& fine, Level& coarse);
+/// The transfers run by rows on `threads` threads (for_chunks), the same bits for any count.
+void inject(const Level& fine, Level& coarse, int threads);
 /// Full weighting of a fine field onto the coarse level's active nodes (0 elsewhere; mirrors hold
 /// their owner's value).
 void restrict_full_weighting(const Level& fine, const std::vector<double>& r, const Level& coarse,
-                             std::vector<double>& out);
+                             std::vector<double>& out, int threads);
 /// fine += bilinear interpolation of the coarse correction, at active fine nodes (steps bounded
 /// to the domain as a relaxation's are).
 void prolong_add(const Level& coarse, const std::vector<double>& e_u,
