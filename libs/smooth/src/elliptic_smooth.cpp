@@ -191,6 +191,7 @@ private:
   bool ends_in_lines() const { return phase_ == Phase::sliding || phase_ == Phase::coarsest_held; }
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
+  detail::ResidualNorms fresh_residual();
   detail::ResidualNorms checked_residual(double r0);
   bool record(int iteration, double rel, double floor, EllipticResult& result);
   bool out_of_reach(int iteration, double rel, EllipticResult& result) const;
@@ -215,6 +216,12 @@ private:
     std::vector<detail::DoubleDouble> u0, v0;
   };
   std::vector<CycleWork> work_;
+  // The last fresh fine residual and the (u,v) it was taken at: the stopping test's is the
+  // final one too when nothing moved since (one pass with surface evaluations fewer).
+  struct FreshResidual {
+    std::vector<detail::DoubleDouble> u, v;
+    detail::ResidualNorms norms;
+  } fresh_;
   std::vector<SurfaceSampler> samplers_;
   detail::SweepSettings sweep_;
   double weight_u_ = 1, weight_v_ = 1;
@@ -329,11 +336,20 @@ detail::ResidualNorms Solver::fine_residual(bool fresh) {
                                 sweep_.threads, weight_u_, weight_v_, nullptr, nullptr);
 }
 
+detail::ResidualNorms Solver::fresh_residual() {
+  const Level& fine = levels_[0];
+  if (fresh_.u.empty() || !(fresh_.u == fine.u && fresh_.v == fine.v)) {
+    fresh_.norms = fine_residual(true);
+    fresh_.u = fine.u, fresh_.v = fine.v;
+  }
+  return fresh_.norms;
+}
+
 // The residual after a cycle with the cached metric (elliptic_level.h); once that reaches the
 // tolerance, the fresh one decides (the cache lags one update behind).
 detail::ResidualNorms Solver::checked_residual(double r0) {
   const detail::ResidualNorms lagged = fine_residual(false);
-  return lagged.residual <= opt_.tolerance * r0 ? fine_residual(true) : lagged;
+  return lagged.residual <= opt_.tolerance * r0 ? fresh_residual() : lagged;
 }
 
 void Solver::v_cycle(int l) {
@@ -841,7 +857,7 @@ PhaseEnd Solver::frozen_sides_cycles(EllipticResult& result) {
 void Solver::finish(EllipticResult& result, bool solved) {
   // The reported residual is the true one (fresh surface evaluations).
   if (!solved && result.stop != StopReason::diverged) {
-    const detail::ResidualNorms last = fine_residual(true);
+    const detail::ResidualNorms last = fresh_residual();
     result.relative_residual = last.residual / r0_;
     result.rounding_floor = last.rounding / r0_;
   }
@@ -859,17 +875,19 @@ void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
   result.grid = grid_;
   io::Grid& g = result.grid;
-  for (int j = 0; j < g.nj; ++j)
-    for (int i = 0; i < g.ni; ++i) {
-      const int k = g.index(i, j);
-      if (fine.role[k] == detail::mirror) continue;
-      if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
-      g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
-      double u = g.u[k], v = g.v[k];
-      samplers_[0].to_domain(u, v);
-      const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
-      g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
-    }
+  detail::for_chunks(g.nj, sweep_.threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const int k = g.index(i, j);
+        if (fine.role[k] == detail::mirror) continue;
+        if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
+        g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
+        double u = g.u[k], v = g.v[k];
+        samplers_[0].to_domain(u, v);
+        const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
+        g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
+      }
+  });
   for (int j = 0; j < g.nj; ++j)
     for (int i = 0; i < g.ni; ++i) {
       const int k = g.index(i, j);
