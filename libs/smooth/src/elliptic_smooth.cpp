@@ -209,8 +209,8 @@ private:
   const io::Grid& grid_;
   const EllipticOptions opt_;
   std::vector<Level> levels_;
-  // v_cycle's fields of each level but the coarsest, kept between cycles (no allocation, no page
-  // faults per cycle).
+  // v_cycle's fields of each level but the coarsest, kept between cycles (no allocation per
+  // cycle).
   struct CycleWork {
     std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v, e_u, e_v;
     std::vector<detail::DoubleDouble> u0, v0;
