@@ -327,8 +327,10 @@ void Solver::setup() {
     }
   }
   // With sliding sides V(2,2) on the coarse levels stagnates (the 1:60 strip of
-  // sliding_sides_test at 2.8e-2).
-  if (opt_.line_relaxation && sliding_.empty()) coarse_pre_sweeps_ = coarse_post_sweeps_ = 2;
+  // sliding_sides_test at 2.8e-2), and so does the retry with averaged Beltramians on some faces
+  // (fuselage_bare.stp faces 6 and 7 at 65x49, which V(1,1) solves in ~250 cycles).
+  if (opt_.line_relaxation && sliding_.empty() && !opt_.average_beltramians)
+    coarse_pre_sweeps_ = coarse_post_sweeps_ = 2;
 }
 
 detail::ResidualNorms Solver::fine_residual(bool fresh) {
