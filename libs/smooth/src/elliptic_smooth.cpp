@@ -149,9 +149,13 @@ enum class PhaseEnd {
 
 class Solver {
 public:
-  Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt)
-      : patch_(patch), grid_(grid), opt_(opt), kind_(opt.solver) {}
+  // `plain`: the plain cycle (V(1,1) on every level, no probe of the coarsest level; see
+  // fast_cycle_). `used`: iterations an earlier run of the same solve took from the cap.
+  Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt,
+         bool plain = false, int used = 0)
+      : patch_(patch), grid_(grid), opt_(opt), plain_(plain), used_(used), kind_(opt.solver) {}
   EllipticResult run();
+  bool fast_cycle() const { return fast_cycle_; }
 
 private:
   void setup();
@@ -208,6 +212,11 @@ private:
   const io::Patch& patch_;
   const io::Grid& grid_;
   const EllipticOptions opt_;
+  const bool plain_;
+  const int used_;
+  // The fast cycle: V(2,2) on the coarse levels and the coarsest level probed before the cycles
+  // (with line sweeps, no sliding side, pointwise Beltramians and 3 levels or more).
+  bool fast_cycle_ = false;
   std::vector<Level> levels_;
   // v_cycle's fields of each level but the coarsest, kept between cycles (no allocation per
   // cycle).
@@ -329,8 +338,9 @@ void Solver::setup() {
   // With sliding sides V(2,2) on the coarse levels stagnates (the 1:60 strip of
   // sliding_sides_test at 2.8e-2), and so does the retry with averaged Beltramians on some faces
   // (fuselage_bare.stp faces 6 and 7 at 65x49, which V(1,1) solves in ~250 cycles).
-  if (opt_.line_relaxation && sliding_.empty() && !opt_.average_beltramians)
-    coarse_pre_sweeps_ = coarse_post_sweeps_ = 2;
+  fast_cycle_ = !plain_ && opt_.solver == SolverKind::multigrid && opt_.line_relaxation &&
+                sliding_.empty() && !opt_.average_beltramians && levels_.size() > 2;
+  if (fast_cycle_) coarse_pre_sweeps_ = coarse_post_sweeps_ = 2;
 }
 
 detail::ResidualNorms Solver::fine_residual(bool fresh) {
@@ -609,8 +619,7 @@ EllipticResult Solver::run() {
   const bool solved = start(result);
   // Without sliding sides or boundary controls the coarsest level is decided before the cycles
   // (the rule in the cycles stays, for what the probe does not see).
-  if (!solved && opt_.solver == SolverKind::multigrid && sliding_.empty() && controlled_.empty() &&
-      levels_.size() > 2 && coarsest_level_overshoots()) {
+  if (!solved && fast_cycle_ && controlled_.empty() && coarsest_level_overshoots()) {
     drop_coarsest_level();
     result.levels = int(levels_.size());
   }
@@ -668,7 +677,7 @@ void Solver::set_caps() {
   const int mg_cycles = sliding_.empty() ? 200 : 1000;
   // The cap counts every iteration, cycles and fallback sweeps alike (--max-iterations, or
   // kDefaultCap); the multigrid cycles among them are at most mg_cycles by default.
-  max_it_ = iteration_cap(opt_);
+  max_it_ = iteration_cap(opt_) - used_;
   mg_max_ =
       opt_.max_iterations > 0 ? max_it_ : std::min(max_it_, std::max(mg_cycles, settle + 100));
 }
@@ -925,10 +934,20 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                       "u or v is not finite");
   Solver solver(patch, initial, options);
   EllipticResult result = solver.run();
+  const int cap = iteration_cap(options);
+  // The fast cycle fails on some faces that the plain one solves (turbine.stp face 14 at 65x49:
+  // stagnated at 0.46 after 14 cycles; plain: 56): a run of it that is not a result (unconverged
+  // or folded) is done again with the plain cycle, within what is left of the cap, and what
+  // follows is what followed the plain run before the fast cycle.
+  if (!result.ok() && solver.fast_cycle() && result.iterations < cap) {
+    Solver plain(patch, initial, options, true, result.iterations);
+    EllipticResult again = plain.run();
+    again.iterations += result.iterations;
+    result = std::move(again);
+  }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
   // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
   // with them averaged over the cells. The retry counts against the cap.
-  const int cap = iteration_cap(options);
   if (result.stop != StopReason::converged && !options.average_beltramians &&
       result.iterations < cap) {
     EllipticOptions retry = options;
