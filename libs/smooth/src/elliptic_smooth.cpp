@@ -725,7 +725,8 @@ Phase Solver::next_phase(Phase finished, PhaseEnd end, EllipticResult& result) {
   // beside a pole). Not after cycles that never got the residual below a tenth of its start with
   // pointwise Beltramians and no sliding side: no smoother fixes those, elliptic_smooth's second
   // run with averaged Beltramians does.
-  if (finished != Phase::sor && finished != Phase::frozen_sides &&
+  // Not after the fast cycle: the plain run takes over from the start then (elliptic_smooth).
+  if (finished != Phase::sor && finished != Phase::frozen_sides && !fast_cycle_ &&
       result.stop == StopReason::stagnated &&
       !(opt_.average_beltramians == false && sliding_.empty() && best_ >= 0.1)) {
     result.sor_fallback = true;
