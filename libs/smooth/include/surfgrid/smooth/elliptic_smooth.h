@@ -17,11 +17,13 @@
 // Gauss-Seidel (lines along i, then along j; tridiagonal, cyclic on closed lines), full
 // weighting, bilinear correction, coarse operators rediscretized at each level's own index
 // spacing; sliding (orthogonal) sides are unknowns of every level; when it stagnates, SOR
-// continues from its state (sor_fallback); `sor`: lexicographic point SOR (the baseline,
-// single-threaded). The unknowns are held in extended precision (docs/method.md "Solvers").
-// Stops when the relative residual ||R|| / ||R_0|| <= tolerance, or when it stagnates within 3x
-// of its rounding level estimate (elliptic_residual.h): converged with at_rounding_floor, or
-// within 10x of the tolerance against the larger of ||R_0|| and its terms' size: converged with
+// continues from its state (sor_fallback). Without sliding sides, with 3 levels or more, first
+// the fast cycle (V(2,2) on the coarse levels, the coarsest level probed before the cycles); a
+// run of it that is no result is done again with the plain cycle; `sor`: lexicographic point SOR
+// (the baseline, single-threaded). The unknowns are held in extended precision (docs/method.md
+// "Solvers"). Stops when the relative residual ||R|| / ||R_0|| <= tolerance, or when it stagnates
+// within 3x of its rounding level estimate (elliptic_residual.h): converged with at_rounding_floor,
+// or within 10x of the tolerance against the larger of ||R_0|| and its terms' size: converged with
 // near_tolerance; on other stagnation, divergence (also: a residual that ends above ||R_0||) or
 // the cap (max_iterations; every iteration counts, fallbacks included). A run that does not
 // converge is done once more with the Beltramians averaged over the cells (average_beltramians;
