@@ -375,7 +375,7 @@ TEST_CASE("issue 16: a singular point of the surface inside a cell is no fold (t
   // The precondition: the centre's normal is turned away from the corners'.
   double uc = 0, vc = 0;
   Vec3 corners{0, 0, 0};
-  for (const auto [i, j] : {std::pair{0, 25}, {1, 25}, {1, 26}, {0, 26}}) {
+  for (const auto& [i, j] : {std::pair{0, 25}, {1, 25}, {1, 26}, {0, 26}}) {
     const int k = g.index(i, j);
     uc += 0.25 * g.u[k], vc += 0.25 * g.v[k];
     corners = corners + unit_normal(g.u[k], g.v[k]);

@@ -149,9 +149,13 @@ enum class PhaseEnd {
 
 class Solver {
 public:
-  Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt)
-      : patch_(patch), grid_(grid), opt_(opt), kind_(opt.solver) {}
+  // `plain`: the plain cycle (V(1,1) on every level, no probe of the coarsest level; see
+  // fast_cycle_). `used`: iterations an earlier run of the same solve took from the cap.
+  Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt,
+         bool plain = false, int used = 0)
+      : patch_(patch), grid_(grid), opt_(opt), plain_(plain), used_(used), kind_(opt.solver) {}
   EllipticResult run();
+  bool fast_cycle() const { return fast_cycle_; }
 
 private:
   void setup();
@@ -173,6 +177,7 @@ private:
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
   bool drop_coarsest_level();
+  bool coarsest_level_overshoots();
   bool controls_settled() const {
     for (const OrthogonalControlSide& side : controlled_)
       if (detail::control_relaxation(side, opt_) >= kControlSettled) return false;
@@ -190,6 +195,7 @@ private:
   bool ends_in_lines() const { return phase_ == Phase::sliding || phase_ == Phase::coarsest_held; }
   void boundary_update(int iteration);
   detail::ResidualNorms fine_residual(bool fresh);
+  detail::ResidualNorms fresh_residual();
   detail::ResidualNorms checked_residual(double r0);
   bool record(int iteration, double rel, double floor, EllipticResult& result);
   bool out_of_reach(int iteration, double rel, EllipticResult& result) const;
@@ -206,7 +212,25 @@ private:
   const io::Patch& patch_;
   const io::Grid& grid_;
   const EllipticOptions opt_;
+  const bool plain_;
+  const int used_;
+  // The fast cycle: V(2,2) on the coarse levels and the coarsest level probed before the cycles
+  // (with line sweeps, no sliding side, pointwise Beltramians and 3 levels or more).
+  bool fast_cycle_ = false;
   std::vector<Level> levels_;
+  // v_cycle's fields of each level but the coarsest, kept between cycles (no allocation per
+  // cycle).
+  struct CycleWork {
+    std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v, e_u, e_v;
+    std::vector<detail::DoubleDouble> u0, v0;
+  };
+  std::vector<CycleWork> work_;
+  // The last fresh fine residual and the (u,v) it was taken at: the stopping test's is the
+  // final one too when nothing moved since (one pass with surface evaluations fewer).
+  struct FreshResidual {
+    std::vector<detail::DoubleDouble> u, v;
+    detail::ResidualNorms norms;
+  } fresh_;
   std::vector<SurfaceSampler> samplers_;
   detail::SweepSettings sweep_;
   double weight_u_ = 1, weight_v_ = 1;
@@ -214,9 +238,10 @@ private:
   std::vector<SlidingSide> sliding_;
   std::vector<OrthogonalControlSide> controlled_;
   std::vector<std::string> warnings_;
-  bool sliding_checked_ = false;      // hold_unreachable_sides() has run
-  std::array<bool, 2> stiff_lines_{}; // lines across a long strip (detail::stiff_lines)
-  int pre_sweeps_ = 2, post_sweeps_ = 1;
+  bool sliding_checked_ = false;         // hold_unreachable_sides() has run
+  std::array<bool, 2> stiff_lines_{};    // lines across a long strip (detail::stiff_lines)
+  int pre_sweeps_ = 2, post_sweeps_ = 1; // the fine level
+  int coarse_pre_sweeps_ = 2, coarse_post_sweeps_ = 1; // the coarse levels but the coarsest
 
   // The state of the run: its phase and the solver that phase runs (after the run: the last).
   Phase phase_ = Phase::multigrid;
@@ -277,9 +302,11 @@ void Solver::setup() {
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
-  // V(1,1) with line sweeps (along i before the coarse correction, along j after it), V(2,1)
-  // with point sweeps: the cheapest to a given residual (docs/method.md "Solvers").
-  if (opt_.line_relaxation) pre_sweeps_ = 1, post_sweeps_ = 1;
+  // Line sweeps: V(1,1) (along i before the coarse correction, along j after it), V(2,2) on the
+  // coarse levels without sliding sides (below); point sweeps: V(2,1). The cheapest to a given
+  // residual (docs/method.md "Solvers").
+  if (opt_.line_relaxation)
+    pre_sweeps_ = post_sweeps_ = coarse_pre_sweeps_ = coarse_post_sweeps_ = 1;
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
   sweep_.threads =
@@ -309,6 +336,12 @@ void Solver::setup() {
       controlled_.push_back(detail::make_control_side(walk, opt_.boundary[s].spacing));
     }
   }
+  // With sliding sides V(2,2) on the coarse levels stagnates (the 1:60 strip of
+  // sliding_sides_test at 2.8e-2), and so does the retry with averaged Beltramians on some faces
+  // (fuselage_bare.stp faces 6 and 7 at 65x49, which V(1,1) solves in ~250 cycles).
+  fast_cycle_ = !plain_ && opt_.solver == SolverKind::multigrid && opt_.line_relaxation &&
+                sliding_.empty() && !opt_.average_beltramians && levels_.size() > 2;
+  if (fast_cycle_) coarse_pre_sweeps_ = coarse_post_sweeps_ = 2;
 }
 
 detail::ResidualNorms Solver::fine_residual(bool fresh) {
@@ -316,11 +349,20 @@ detail::ResidualNorms Solver::fine_residual(bool fresh) {
                                 sweep_.threads, weight_u_, weight_v_, nullptr, nullptr);
 }
 
+detail::ResidualNorms Solver::fresh_residual() {
+  const Level& fine = levels_[0];
+  if (fresh_.u.empty() || !(fresh_.u == fine.u && fresh_.v == fine.v)) {
+    fresh_.norms = fine_residual(true);
+    fresh_.u = fine.u, fresh_.v = fine.v;
+  }
+  return fresh_.norms;
+}
+
 // The residual after a cycle with the cached metric (elliptic_level.h); once that reaches the
 // tolerance, the fresh one decides (the cache lags one update behind).
 detail::ResidualNorms Solver::checked_residual(double r0) {
   const detail::ResidualNorms lagged = fine_residual(false);
-  return lagged.residual <= opt_.tolerance * r0 ? fine_residual(true) : lagged;
+  return lagged.residual <= opt_.tolerance * r0 ? fresh_residual() : lagged;
 }
 
 void Solver::v_cycle(int l) {
@@ -331,37 +373,46 @@ void Solver::v_cycle(int l) {
     for (int s = 0; s < (opt_.line_relaxation ? sweeps / 2 : sweeps); ++s) smooth(l, s);
     return;
   }
-  for (int s = 0; s < pre_sweeps_; ++s) smooth(l, s);
-  std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v;
-  detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0, &r_u,
-                         &r_v, nullptr, nullptr, false);
+  const int pre = l == 0 ? pre_sweeps_ : coarse_pre_sweeps_;
+  const int post = l == 0 ? post_sweeps_ : coarse_post_sweeps_;
+  for (int s = 0; s < pre; ++s) smooth(l, s);
+  if (work_.size() < levels_.size()) work_.resize(levels_.size());
+  CycleWork& w = work_[l];
+  detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0,
+                         &w.r_u, &w.r_v, nullptr, nullptr, false);
   Level& coarse = levels_[l + 1];
-  detail::inject(level, coarse);
-  const std::vector<detail::DoubleDouble> u0 = coarse.u, v0 = coarse.v;
+  const int threads = sweep_.threads;
+  detail::inject(level, coarse, threads);
+  w.u0 = coarse.u, w.v0 = coarse.v;
   // With knot lines the injected metric holds the fine stencil's knot correction
   // (surface_metric.h), not the coarse one's: evaluate afresh so that N_c(I u) is consistent.
   const bool knotted = !samplers_[l + 1].knots.empty();
   detail::level_residual(coarse, samplers_[l + 1], knotted, opt_.beltrami_scale, sweep_.threads,
-                         1.0, 1.0, nullptr, nullptr, &n_u, &n_v, false);
-  detail::restrict_full_weighting(level, r_u, coarse, rc_u);
-  detail::restrict_full_weighting(level, r_v, coarse, rc_v);
+                         1.0, 1.0, nullptr, nullptr, &w.n_u, &w.n_v, false);
+  detail::restrict_full_weighting(level, w.r_u, coarse, w.rc_u, threads);
+  detail::restrict_full_weighting(level, w.r_v, coarse, w.rc_v, threads);
   // Sliding sides: the FAS of the orthogonality condition.
   std::vector<std::vector<double>> s0;
   if (cycles_slide())
     s0 = detail::restrict_sliding(sliding_, level, sampler, coarse, samplers_[l + 1], l);
   // FAS right-hand side. Every term of the operator scales as (index step)^-4, and derivatives
   // per coarse step are twice those per fine step: in coarse units the residual is 16x larger.
-  for (size_t k = 0; k < coarse.u.size(); ++k) {
-    coarse.f_u[k] = n_u[k] + 16.0 * rc_u[k];
-    coarse.f_v[k] = n_v[k] + 16.0 * rc_v[k];
-  }
+  const int nodes = int(coarse.u.size());
+  detail::for_chunks(nodes, threads, [&](int b, int e) {
+    for (int k = b; k < e; ++k) {
+      coarse.f_u[k] = w.n_u[k] + 16.0 * w.rc_u[k];
+      coarse.f_v[k] = w.n_v[k] + 16.0 * w.rc_v[k];
+    }
+  });
   v_cycle(l + 1);
-  std::vector<double> e_u(coarse.u.size()), e_v(coarse.u.size());
-  for (size_t k = 0; k < coarse.u.size(); ++k)
-    e_u[k] = double(coarse.u[k] - u0[k]), e_v[k] = double(coarse.v[k] - v0[k]);
-  detail::prolong_add(coarse, e_u, e_v, level, sweep_);
+  w.e_u.resize(nodes), w.e_v.resize(nodes);
+  detail::for_chunks(nodes, threads, [&](int b, int e) {
+    for (int k = b; k < e; ++k)
+      w.e_u[k] = double(coarse.u[k] - w.u0[k]), w.e_v[k] = double(coarse.v[k] - w.v0[k]);
+  });
+  detail::prolong_add(coarse, w.e_u, w.e_v, level, sweep_);
   if (cycles_slide()) detail::prolong_sliding(sliding_, s0, level, l);
-  for (int s = 0; s < post_sweeps_; ++s) smooth(l, pre_sweeps_ + s);
+  for (int s = 0; s < post; ++s) smooth(l, pre + s);
 }
 
 // A cycle that more than doubles the lowest residual so far, before any side slides or any
@@ -379,6 +430,32 @@ bool Solver::drop_coarsest_level() {
   for (SlidingSide& side : sliding_)
     side.level_s.pop_back(), side.level_f.pop_back(), side.level_gap.pop_back();
   return true;
+}
+
+// Whether the coarsest level's correction overshoots (coarse_correction_overshot()), decided
+// before the cycles instead of by a lost cycle: up to kProbeCycles two-grid cycles of the two
+// coarsest levels on the next-to-coarsest one's own problem (the start injected, f = 0), by the
+// cycles' own rule. Microseconds: those levels have 9x9 nodes or so.
+bool Solver::coarsest_level_overshoots() {
+  constexpr int kProbeCycles = 3;
+  const int l = int(levels_.size()) - 2;
+  for (int k = 1; k <= l; ++k) detail::inject(levels_[k - 1], levels_[k], 1);
+  Level& level = levels_[l];
+  std::fill(level.f_u.begin(), level.f_u.end(), 0.0);
+  std::fill(level.f_v.begin(), level.f_v.end(), 0.0);
+  auto residual = [&] {
+    return detail::level_residual(level, samplers_[l], true, opt_.beltrami_scale, 1, weight_u_,
+                                  weight_v_, nullptr, nullptr)
+        .residual;
+  };
+  double lowest = residual();
+  for (int c = 0; c < kProbeCycles; ++c) {
+    v_cycle(l);
+    const double r = residual();
+    if (r > kOvershootGrowth * lowest) return true;
+    lowest = std::min(lowest, r);
+  }
+  return false;
 }
 
 // Sliding sides whose orthogonality cannot be reached (unreachable()) are held where they are.
@@ -541,6 +618,12 @@ EllipticResult Solver::run() {
   result.levels = int(levels_.size());
   start_ = std::chrono::steady_clock::now();
   const bool solved = start(result);
+  // Without sliding sides or boundary controls the coarsest level is decided before the cycles
+  // (the rule in the cycles stays, for what the probe does not see).
+  if (!solved && fast_cycle_ && controlled_.empty() && coarsest_level_overshoots()) {
+    drop_coarsest_level();
+    result.levels = int(levels_.size());
+  }
   Phase phase = Phase::done;
   if (!solved)
     phase = opt_.solver == SolverKind::sor ? Phase::sor
@@ -595,7 +678,7 @@ void Solver::set_caps() {
   const int mg_cycles = sliding_.empty() ? 200 : 1000;
   // The cap counts every iteration, cycles and fallback sweeps alike (--max-iterations, or
   // kDefaultCap); the multigrid cycles among them are at most mg_cycles by default.
-  max_it_ = iteration_cap(opt_);
+  max_it_ = iteration_cap(opt_) - used_;
   mg_max_ =
       opt_.max_iterations > 0 ? max_it_ : std::min(max_it_, std::max(mg_cycles, settle + 100));
 }
@@ -643,7 +726,8 @@ Phase Solver::next_phase(Phase finished, PhaseEnd end, EllipticResult& result) {
   // beside a pole). Not after cycles that never got the residual below a tenth of its start with
   // pointwise Beltramians and no sliding side: no smoother fixes those, elliptic_smooth's second
   // run with averaged Beltramians does.
-  if (finished != Phase::sor && finished != Phase::frozen_sides &&
+  // Not after the fast cycle: the plain run takes over from the start then (elliptic_smooth).
+  if (finished != Phase::sor && finished != Phase::frozen_sides && !fast_cycle_ &&
       result.stop == StopReason::stagnated &&
       !(opt_.average_beltramians == false && sliding_.empty() && best_ >= 0.1)) {
     result.sor_fallback = true;
@@ -792,7 +876,7 @@ PhaseEnd Solver::frozen_sides_cycles(EllipticResult& result) {
 void Solver::finish(EllipticResult& result, bool solved) {
   // The reported residual is the true one (fresh surface evaluations).
   if (!solved && result.stop != StopReason::diverged) {
-    const detail::ResidualNorms last = fine_residual(true);
+    const detail::ResidualNorms last = fresh_residual();
     result.relative_residual = last.residual / r0_;
     result.rounding_floor = last.rounding / r0_;
   }
@@ -810,17 +894,19 @@ void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
   result.grid = grid_;
   io::Grid& g = result.grid;
-  for (int j = 0; j < g.nj; ++j)
-    for (int i = 0; i < g.ni; ++i) {
-      const int k = g.index(i, j);
-      if (fine.role[k] == detail::mirror) continue;
-      if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
-      g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
-      double u = g.u[k], v = g.v[k];
-      samplers_[0].to_domain(u, v);
-      const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
-      g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
-    }
+  detail::for_chunks(g.nj, sweep_.threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const int k = g.index(i, j);
+        if (fine.role[k] == detail::mirror) continue;
+        if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
+        g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
+        double u = g.u[k], v = g.v[k];
+        samplers_[0].to_domain(u, v);
+        const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
+        g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
+      }
+  });
   for (int j = 0; j < g.nj; ++j)
     for (int i = 0; i < g.ni; ++i) {
       const int k = g.index(i, j);
@@ -856,10 +942,20 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                       "u or v is not finite");
   Solver solver(patch, initial, options);
   EllipticResult result = solver.run();
+  const int cap = iteration_cap(options);
+  // The fast cycle fails on some faces that the plain one solves (turbine.stp face 14 at 65x49:
+  // stagnated at 0.46 after 14 cycles; plain: 56): a run of it that is not a result (unconverged
+  // or folded) is done again with the plain cycle, within what is left of the cap, and what
+  // follows is what followed the plain run before the fast cycle.
+  if (!result.ok() && solver.fast_cycle() && result.iterations < cap) {
+    Solver plain(patch, initial, options, true, result.iterations);
+    EllipticResult again = plain.run();
+    again.iterations += result.iterations;
+    result = std::move(again);
+  }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
   // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
   // with them averaged over the cells. The retry counts against the cap.
-  const int cap = iteration_cap(options);
   if (result.stop != StopReason::converged && !options.average_beltramians &&
       result.iterations < cap) {
     EllipticOptions retry = options;
