@@ -358,7 +358,8 @@ TEST_CASE("issue 16: a singular point of the surface inside a cell is no fold (t
   // called it folded (-9.4e-4 at node (0,25)): the corners' mean normal decides there.
   const Model m("turbine.stp");
   io::Grid g = io::read_grid(m.tfi(38, "41x31"));
-  const io::Patch& patch = *io::read_patch_file(m.patches).find_patch(38);
+  const io::PatchFile patches = io::read_patch_file(m.patches);
+  const io::Patch& patch = *patches.find_patch(38);
   auto place = [&](int i, int j, double u, double v) {
     const int k = g.index(i, j);
     g.u[k] = u, g.v[k] = v;
