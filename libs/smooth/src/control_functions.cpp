@@ -137,34 +137,39 @@ double corner_cos(const io::Grid& g, int i, int j) {
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate).
+// By rows on `threads` threads (each node writes only its own entries: the same bits).
 void initial_controls(const io::Grid& grid, const detail::Level& level,
-                      detail::SurfaceSampler sampler, bool average_beltramians,
+                      detail::SurfaceSampler sampler, bool average_beltramians, int threads,
                       ControlFunctions& cf, std::vector<double>* angle_error) {
   const int ni = grid.ni, nj = grid.nj;
   sampler.average_beltramians = average_beltramians;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
-  for (int j = 0; j < nj; ++j)
-    for (int i = 0; i < ni; ++i) {
-      const int k = grid.index(i, j);
-      if (level.role[k] == detail::fixed) continue;
-      NodeStencil s;
-      level.gather(i, j, s);
-      nurbs::SpanHint hint;
-      sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
-      const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-      if (!(m.surface_jacobian > 0)) continue;
-      // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
-      // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
-      const NodeResidual r = elliptic_residual(s, m, 0.0, 0.0);
-      const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
-      const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
-      const double jac = r.metric.param_jacobian;
-      const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
-      cf.control_p[k] = clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
-      cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
-      if (angle_error && g11 * g22 > 0)
-        (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
-    }
+  detail::for_chunks(nj, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const int k = grid.index(i, j);
+        if (level.role[k] == detail::fixed) continue;
+        NodeStencil s;
+        level.gather(i, j, s);
+        nurbs::SpanHint hint;
+        sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
+        const SurfaceMetric m =
+            sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
+        if (!(m.surface_jacobian > 0)) continue;
+        // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
+        // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
+        const NodeResidual r = elliptic_residual(s, m, 0.0, 0.0);
+        const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
+        const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
+        const double jac = r.metric.param_jacobian;
+        const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
+        cf.control_p[k] =
+            clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
+        cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
+        if (angle_error && g11 * g22 > 0)
+          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
+      }
+  });
 }
 
 // --control boundary (Thomas & Middlecoff): from the sides' arc-length distributions, linear in
@@ -224,7 +229,9 @@ constexpr double kBlendGood = 0.1, kBlendBad = 0.3; // |cos|: ~6 and ~17 deg off
 } // namespace
 
 ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
-                                   double weight, int smoothing_passes, bool average_beltramians) {
+                                   double weight, int smoothing_passes, bool average_beltramians,
+                                   std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
+                                   int threads) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
@@ -234,10 +241,12 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
   if (mode == ControlMode::boundary) {
     boundary_controls(grid, level, cf);
   } else {
-    // One sampler (and so one evaluator: its constructor tabulates the surface) for all below.
-    const detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
+    // One sampler for all below, on the caller's evaluator if given (its constructor tabulates
+    // the surface).
+    const detail::SurfaceSampler sampler =
+        detail::make_sampler(patch, level, true, std::move(evaluator));
     std::vector<double> angle_error;
-    initial_controls(grid, level, sampler, average_beltramians, cf,
+    initial_controls(grid, level, sampler, average_beltramians, threads, cf,
                      mode == ControlMode::blend ? &angle_error : nullptr);
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the

@@ -279,10 +279,16 @@ void Solver::setup() {
       cond[s] = opt_.boundary[s].condition;
   }
   const bool averaged = opt_.average_beltramians;
+  sweep_.threads =
+      opt_.threads > 0 ? opt_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  // One evaluator for the controls and every level: it is the same surface, and its constructor
+  // tabulates it.
+  const auto evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch_.surface);
   const ControlFunctions cf =
-      !opt_.given_p.empty() ? ControlFunctions{opt_.given_p, opt_.given_q}
-                            : control_functions(patch_, grid_, opt_.control, opt_.control_weight,
-                                                opt_.control_smoothing_passes, averaged);
+      !opt_.given_p.empty()
+          ? ControlFunctions{opt_.given_p, opt_.given_q}
+          : control_functions(patch_, grid_, opt_.control, opt_.control_weight,
+                              opt_.control_smoothing_passes, averaged, evaluator, sweep_.threads);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
   // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place: a
@@ -296,8 +302,6 @@ void Solver::setup() {
   // The coarse levels hold their ring beside a degenerate side too (their correction there is
   // 0): the fine ring held is not on them, and their own would drift into the pole.
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
-  // One evaluator for every level: it is the same surface, and its constructor tabulates it.
-  const auto evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch_.surface);
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
@@ -309,8 +313,6 @@ void Solver::setup() {
     pre_sweeps_ = post_sweeps_ = coarse_pre_sweeps_ = coarse_post_sweeps_ = 1;
   const SurfaceSampler& s0 = samplers_[0];
   sweep_.beltrami_scale = opt_.beltrami_scale;
-  sweep_.threads =
-      opt_.threads > 0 ? opt_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   sweep_.u_min = s0.u_min, sweep_.u_max = s0.u_max, sweep_.v_min = s0.v_min,
   sweep_.v_max = s0.v_max;
   const Level& l0 = levels_[0];
@@ -919,7 +921,7 @@ void Solver::write_grid(EllipticResult& result) const {
     }
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
-  result.fold = find_folded_cell(patch_.surface, g);
+  result.fold = find_folded_cell(patch_.surface, g, samplers_[0].evaluator.get(), sweep_.threads);
 }
 
 } // namespace

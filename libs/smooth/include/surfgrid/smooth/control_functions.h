@@ -34,7 +34,9 @@
 
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/patch.h"
+#include "surfgrid/nurbs/evaluate_batch.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,9 +52,13 @@ struct ControlFunctions {
 };
 
 /// average_beltramians: the Beltramians averaged over the cells, as the solver does on a
-/// parametrization that varies at the grid's scale (elliptic_smooth.h).
-ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
-                                   double weight = 1.0, int smoothing_passes = 2,
-                                   bool average_beltramians = false);
+/// parametrization that varies at the grid's scale (elliptic_smooth.h). evaluator: one already
+/// made for patch.surface (the solver's), null: a new one. threads: the initial grid's nodes by
+/// rows on that many threads (the same bits for any count).
+ControlFunctions
+control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
+                  double weight = 1.0, int smoothing_passes = 2, bool average_beltramians = false,
+                  std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr,
+                  int threads = 1);
 
 } // namespace sg::smooth

@@ -18,11 +18,13 @@
 //      sg-quality would count folded cells in.
 // Out: FoldReport: folded, the cell (i,j), the corner, which Jacobian and its value (parameter
 //      units^2 or model units^2).
-// noexcept apart from allocation. Cost: one surface evaluation per cell and one per node.
+// noexcept apart from allocation. Cost: one surface evaluation per cell and one per node (the
+// span-cached evaluator, evaluate_batch.h: agrees with evaluate_surface to rounding).
 #pragma once
 
 #include "surfgrid/io/grid.h"
 #include "surfgrid/nurbs/bspline.h"
+#include "surfgrid/nurbs/evaluate_batch.h"
 
 #include <string>
 
@@ -38,6 +40,10 @@ struct FoldReport {
   std::string describe() const;     // "cell (i,j): param_jacobian = -1e-3 <= 0 at node (i,j)"
 };
 
-FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& grid);
+/// evaluator: one already made for `surface` (the solver's), null: a new one. threads: the nodes
+/// and cells by rows on that many threads (the same verdict for any count).
+FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& grid,
+                            const nurbs::SurfaceGridEvaluator* evaluator = nullptr,
+                            int threads = 1);
 
 } // namespace sg::smooth
