@@ -83,24 +83,27 @@ std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch,
 
 // One 1-2-1 pass along i (along_i) or j over the active nodes; a neighbour that is not active
 // (a side) or is held (`held`, beside a C0 line) counts as the node itself, a seam wraps; held
-// nodes keep their value.
+// nodes keep their value. By rows on `threads` threads (each node reads a, writes b: the same
+// bits).
 void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
-                 const std::vector<std::uint8_t>& held) {
+                 const std::vector<std::uint8_t>& held, int threads) {
   std::vector<double> b = a;
-  for (int j = 0; j < l.nj; ++j)
-    for (int i = 0; i < l.ni; ++i) {
-      const int k = l.index(i, j);
-      if (l.role[k] != detail::active || held[k]) continue;
-      auto value = [&](int ii, int jj) {
-        if (l.periodic_i) ii = (ii + l.ni - 1) % (l.ni - 1);
-        if (l.periodic_j) jj = (jj + l.nj - 1) % (l.nj - 1);
-        if (ii < 0 || jj < 0 || ii >= l.ni || jj >= l.nj) return a[k];
-        const int kk = l.index(ii, jj);
-        return l.role[kk] == detail::fixed || held[kk] ? a[k] : a[kk];
-      };
-      b[k] = along_i ? 0.25 * (value(i - 1, j) + 2.0 * a[k] + value(i + 1, j))
-                     : 0.25 * (value(i, j - 1) + 2.0 * a[k] + value(i, j + 1));
-    }
+  detail::for_chunks(l.nj, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < l.ni; ++i) {
+        const int k = l.index(i, j);
+        if (l.role[k] != detail::active || held[k]) continue;
+        auto value = [&](int ii, int jj) {
+          if (l.periodic_i) ii = (ii + l.ni - 1) % (l.ni - 1);
+          if (l.periodic_j) jj = (jj + l.nj - 1) % (l.nj - 1);
+          if (ii < 0 || jj < 0 || ii >= l.ni || jj >= l.nj) return a[k];
+          const int kk = l.index(ii, jj);
+          return l.role[kk] == detail::fixed || held[kk] ? a[k] : a[kk];
+        };
+        b[k] = along_i ? 0.25 * (value(i - 1, j) + 2.0 * a[k] + value(i + 1, j))
+                       : 0.25 * (value(i, j - 1) + 2.0 * a[k] + value(i, j + 1));
+      }
+  });
   a.swap(b);
   // Mirrors follow their owners.
   for (int j = 0; j < l.nj; ++j)
@@ -237,7 +240,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
   cf.control_p.assign(n, 0.0);
   cf.control_q.assign(n, 0.0);
   if (mode == ControlMode::none || weight == 0.0) return cf;
-  const detail::Level level = detail::fine_level(grid);
+  const detail::Level level = detail::fine_level(grid, false);
   if (mode == ControlMode::boundary) {
     boundary_controls(grid, level, cf);
   } else {
@@ -256,8 +259,8 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     const std::vector<std::uint8_t> held =
         unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, sampler, level);
     for (int pass = 0; pass < smoothing_passes; ++pass) {
-      smooth_pass(level, cf.control_p, false, held);
-      smooth_pass(level, cf.control_q, true, held);
+      smooth_pass(level, cf.control_p, false, held, threads);
+      smooth_pass(level, cf.control_q, true, held, threads);
     }
     // Beside a pole the sides' distributions say nothing about the rings' spacing (the harmonic
     // index there goes as log r, Thomas-Middlecoff interpolates between a side and a point): on a
@@ -277,7 +280,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
       // One 1-2-1 pass each way: a weight that turns over within a few cells (a wavy side) must
       // not be spread further (docs/method.md "Control functions: the default", turbine face 10).
       const std::vector<std::uint8_t> none(w.size(), 0);
-      smooth_pass(level, w, true, none), smooth_pass(level, w, false, none);
+      smooth_pass(level, w, true, none, threads), smooth_pass(level, w, false, none, threads);
       for (int k = 0; k < n; ++k) {
         cf.control_p[k] = w[k] * cf.control_p[k] + (1.0 - w[k]) * from_sides.control_p[k];
         cf.control_q[k] = w[k] * cf.control_q[k] + (1.0 - w[k]) * from_sides.control_q[k];

@@ -148,7 +148,7 @@ void Level::set(int i, int j, DoubleDouble u_new, DoubleDouble v_new) noexcept {
   }
 }
 
-Level fine_level(const io::Grid& g) {
+Level fine_level(const io::Grid& g, bool with_metric) {
   Level l;
   l.ni = g.ni, l.nj = g.nj;
   l.periodic_i = g.periodic_i, l.periodic_j = g.periodic_j;
@@ -156,7 +156,7 @@ Level fine_level(const io::Grid& g) {
   const int n = g.ni * g.nj;
   l.f_u.assign(n, 0.0), l.f_v.assign(n, 0.0), l.p.assign(n, 0.0), l.q.assign(n, 0.0);
   l.role.assign(n, active);
-  l.metric.assign(n, SurfaceMetric{});
+  if (with_metric) l.metric.assign(n, SurfaceMetric{});
   if (l.periodic_i) {
     l.off_i_u = g.u[g.index(g.ni - 1, 0)] - g.u[0];
     l.off_i_v = g.v[g.index(g.ni - 1, 0)] - g.v[0];

@@ -86,7 +86,8 @@ struct Level {
 
 /// The finest level of a grid: (u,v) copied, seam offsets from the first row/column, nodes on
 /// non-periodic sides fixed, the last column (row) of a periodic grid a mirror; P = Q = f = 0.
-Level fine_level(const io::Grid& grid);
+/// with_metric false: Level::metric left empty (a level that is only gathered from).
+Level fine_level(const io::Grid& grid, bool with_metric = true);
 /// The sampler of a patch's surface for a level (the patch domain, or the surface's if empty).
 /// knot_cells: fill SurfaceSampler::knots (EllipticOptions::knot_cells). evaluator: one already
 /// made for patch.surface, shared (the levels of one solve); null: a new one (its constructor
