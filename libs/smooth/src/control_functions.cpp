@@ -83,24 +83,27 @@ std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch,
 
 // One 1-2-1 pass along i (along_i) or j over the active nodes; a neighbour that is not active
 // (a side) or is held (`held`, beside a C0 line) counts as the node itself, a seam wraps; held
-// nodes keep their value.
+// nodes keep their value. By rows on `threads` threads (each node reads a, writes b: the same
+// bits).
 void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
-                 const std::vector<std::uint8_t>& held) {
+                 const std::vector<std::uint8_t>& held, int threads) {
   std::vector<double> b = a;
-  for (int j = 0; j < l.nj; ++j)
-    for (int i = 0; i < l.ni; ++i) {
-      const int k = l.index(i, j);
-      if (l.role[k] != detail::active || held[k]) continue;
-      auto value = [&](int ii, int jj) {
-        if (l.periodic_i) ii = (ii + l.ni - 1) % (l.ni - 1);
-        if (l.periodic_j) jj = (jj + l.nj - 1) % (l.nj - 1);
-        if (ii < 0 || jj < 0 || ii >= l.ni || jj >= l.nj) return a[k];
-        const int kk = l.index(ii, jj);
-        return l.role[kk] == detail::fixed || held[kk] ? a[k] : a[kk];
-      };
-      b[k] = along_i ? 0.25 * (value(i - 1, j) + 2.0 * a[k] + value(i + 1, j))
-                     : 0.25 * (value(i, j - 1) + 2.0 * a[k] + value(i, j + 1));
-    }
+  detail::for_chunks(l.nj, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < l.ni; ++i) {
+        const int k = l.index(i, j);
+        if (l.role[k] != detail::active || held[k]) continue;
+        auto value = [&](int ii, int jj) {
+          if (l.periodic_i) ii = (ii + l.ni - 1) % (l.ni - 1);
+          if (l.periodic_j) jj = (jj + l.nj - 1) % (l.nj - 1);
+          if (ii < 0 || jj < 0 || ii >= l.ni || jj >= l.nj) return a[k];
+          const int kk = l.index(ii, jj);
+          return l.role[kk] == detail::fixed || held[kk] ? a[k] : a[kk];
+        };
+        b[k] = along_i ? 0.25 * (value(i - 1, j) + 2.0 * a[k] + value(i + 1, j))
+                       : 0.25 * (value(i, j - 1) + 2.0 * a[k] + value(i, j + 1));
+      }
+  });
   a.swap(b);
   // Mirrors follow their owners.
   for (int j = 0; j < l.nj; ++j)
@@ -137,34 +140,39 @@ double corner_cos(const io::Grid& g, int i, int j) {
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate).
+// By rows on `threads` threads (each node writes only its own entries: the same bits).
 void initial_controls(const io::Grid& grid, const detail::Level& level,
-                      detail::SurfaceSampler sampler, bool average_beltramians,
+                      detail::SurfaceSampler sampler, bool average_beltramians, int threads,
                       ControlFunctions& cf, std::vector<double>* angle_error) {
   const int ni = grid.ni, nj = grid.nj;
   sampler.average_beltramians = average_beltramians;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
-  for (int j = 0; j < nj; ++j)
-    for (int i = 0; i < ni; ++i) {
-      const int k = grid.index(i, j);
-      if (level.role[k] == detail::fixed) continue;
-      NodeStencil s;
-      level.gather(i, j, s);
-      nurbs::SpanHint hint;
-      sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
-      const SurfaceMetric m = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
-      if (!(m.surface_jacobian > 0)) continue;
-      // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
-      // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
-      const NodeResidual r = elliptic_residual(s, m, 0.0, 0.0);
-      const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
-      const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
-      const double jac = r.metric.param_jacobian;
-      const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
-      cf.control_p[k] = clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
-      cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
-      if (angle_error && g11 * g22 > 0)
-        (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
-    }
+  detail::for_chunks(nj, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const int k = grid.index(i, j);
+        if (level.role[k] == detail::fixed) continue;
+        NodeStencil s;
+        level.gather(i, j, s);
+        nurbs::SpanHint hint;
+        sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
+        const SurfaceMetric m =
+            sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
+        if (!(m.surface_jacobian > 0)) continue;
+        // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
+        // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
+        const NodeResidual r = elliptic_residual(s, m, 0.0, 0.0);
+        const double u_xi = 0.5 * (s.u[5] - s.u[3]), u_eta = 0.5 * (s.u[7] - s.u[1]);
+        const double v_xi = 0.5 * (s.v[5] - s.v[3]), v_eta = 0.5 * (s.v[7] - s.v[1]);
+        const double jac = r.metric.param_jacobian;
+        const double g11 = r.metric.grid_g11, g12 = r.metric.grid_g12, g22 = r.metric.grid_g22;
+        cf.control_p[k] =
+            clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
+        cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
+        if (angle_error && g11 * g22 > 0)
+          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
+      }
+  });
 }
 
 // --control boundary (Thomas & Middlecoff): from the sides' arc-length distributions, linear in
@@ -224,20 +232,24 @@ constexpr double kBlendGood = 0.1, kBlendBad = 0.3; // |cos|: ~6 and ~17 deg off
 } // namespace
 
 ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
-                                   double weight, int smoothing_passes, bool average_beltramians) {
+                                   double weight, int smoothing_passes, bool average_beltramians,
+                                   std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
+                                   int threads) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
   cf.control_q.assign(n, 0.0);
   if (mode == ControlMode::none || weight == 0.0) return cf;
-  const detail::Level level = detail::fine_level(grid);
+  const detail::Level level = detail::fine_level(grid, false);
   if (mode == ControlMode::boundary) {
     boundary_controls(grid, level, cf);
   } else {
-    // One sampler (and so one evaluator: its constructor tabulates the surface) for all below.
-    const detail::SurfaceSampler sampler = detail::make_sampler(patch, level);
+    // One sampler for all below, on the caller's evaluator if given (its constructor tabulates
+    // the surface).
+    const detail::SurfaceSampler sampler =
+        detail::make_sampler(patch, level, true, std::move(evaluator));
     std::vector<double> angle_error;
-    initial_controls(grid, level, sampler, average_beltramians, cf,
+    initial_controls(grid, level, sampler, average_beltramians, threads, cf,
                      mode == ControlMode::blend ? &angle_error : nullptr);
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the
@@ -247,8 +259,8 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     const std::vector<std::uint8_t> held =
         unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, sampler, level);
     for (int pass = 0; pass < smoothing_passes; ++pass) {
-      smooth_pass(level, cf.control_p, false, held);
-      smooth_pass(level, cf.control_q, true, held);
+      smooth_pass(level, cf.control_p, false, held, threads);
+      smooth_pass(level, cf.control_q, true, held, threads);
     }
     // Beside a pole the sides' distributions say nothing about the rings' spacing (the harmonic
     // index there goes as log r, Thomas-Middlecoff interpolates between a side and a point): on a
@@ -268,7 +280,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
       // One 1-2-1 pass each way: a weight that turns over within a few cells (a wavy side) must
       // not be spread further (docs/method.md "Control functions: the default", turbine face 10).
       const std::vector<std::uint8_t> none(w.size(), 0);
-      smooth_pass(level, w, true, none), smooth_pass(level, w, false, none);
+      smooth_pass(level, w, true, none, threads), smooth_pass(level, w, false, none, threads);
       for (int k = 0; k < n; ++k) {
         cf.control_p[k] = w[k] * cf.control_p[k] + (1.0 - w[k]) * from_sides.control_p[k];
         cf.control_q[k] = w[k] * cf.control_q[k] + (1.0 - w[k]) * from_sides.control_q[k];
