@@ -265,12 +265,29 @@ struct LinePair {
   }
 };
 
+// The pair of sliding sides at the ends of the lines along i (imin, imax) or along j (jmin,
+// jmax); pair.a or pair.b null if one of them does not slide.
+LinePair line_pair(std::vector<SlidingSide>& sides, const Level& fine, bool along_i) {
+  LinePair pair;
+  pair.along_i = along_i;
+  pair.lines = along_i ? fine.nj : fine.ni;
+  pair.m = along_i ? fine.ni : fine.nj;
+  for (SlidingSide& side : sides) {
+    if (side.walk.side == (along_i ? io::Side::imin : io::Side::jmin)) pair.a = &side;
+    if (side.walk.side == (along_i ? io::Side::imax : io::Side::jmax)) pair.b = &side;
+  }
+  return pair;
+}
+
+// Whether the lines between the pair's sides span a strip translate_lines() can move: both
+// sides slide, at least one inner line of at least one inner node, not periodic.
+bool spans_strip(const LinePair& pair, const Level& fine) {
+  return pair.a && pair.b && pair.lines >= 3 && pair.m >= 3 && !fine.periodic_i && !fine.periodic_j;
+}
+
 // The mode of the lines between a and b on the fine level: the ends slide by t / |x_s| and the
 // nodes between them by the (u,v) steps of the ends interpolated along the line.
 bool make_pair(LinePair& pair, const Level& fine, const SurfaceSampler& sampler) {
-  pair.lines = pair.along_i ? fine.nj : fine.ni;
-  pair.m = pair.along_i ? fine.ni : fine.nj;
-  if (pair.lines < 3 || pair.m < 3 || fine.periodic_i || fine.periodic_j) return false;
   pair.du.assign(fine.u.size(), 0.0), pair.dv.assign(fine.u.size(), 0.0);
   pair.per_a.assign(pair.lines, 0.0), pair.per_b.assign(pair.lines, 0.0);
   auto speed = [&](const SlidingSide& side, int line, grid::SideCurve::Point& p) {
@@ -392,31 +409,11 @@ double line_aspect(const LinePair& pair, const Level& fine) {
 
 } // namespace
 
-namespace {
-
-// The pair of sliding sides at the ends of the lines along i (imin, imax) or along j (jmin,
-// jmax); pair.a or pair.b null if one of them does not slide.
-LinePair line_pair(std::vector<SlidingSide>& sides, const Level& fine, bool along_i) {
-  LinePair pair;
-  pair.along_i = along_i;
-  pair.lines = along_i ? fine.nj : fine.ni;
-  pair.m = along_i ? fine.ni : fine.nj;
-  for (SlidingSide& side : sides) {
-    if (side.walk.side == (along_i ? io::Side::imin : io::Side::jmin)) pair.a = &side;
-    if (side.walk.side == (along_i ? io::Side::imax : io::Side::jmax)) pair.b = &side;
-  }
-  return pair;
-}
-
-} // namespace
-
 std::array<bool, 2> stiff_lines(std::vector<SlidingSide>& sides, const Level& fine) {
   std::array<bool, 2> stiff{false, false};
   for (const bool along_i : {true, false}) {
     const LinePair pair = line_pair(sides, fine, along_i);
-    stiff[along_i ? 0 : 1] = pair.a && pair.b && pair.lines >= 3 && pair.m >= 3 &&
-                             !fine.periodic_i && !fine.periodic_j &&
-                             line_aspect(pair, fine) >= kStiffLines;
+    stiff[along_i ? 0 : 1] = spans_strip(pair, fine) && line_aspect(pair, fine) >= kStiffLines;
   }
   return stiff;
 }
@@ -426,7 +423,8 @@ void translate_lines(std::vector<SlidingSide>& sides, Level& fine, const Surface
                      const std::array<bool, 2>& which) {
   for (const bool along_i : {true, false}) {
     LinePair pair = line_pair(sides, fine, along_i);
-    if (!which[along_i ? 0 : 1] || !pair.a || !pair.b || !make_pair(pair, fine, sampler)) continue;
+    if (!which[along_i ? 0 : 1] || !spans_strip(pair, fine) || !make_pair(pair, fine, sampler))
+      continue;
     const int n = pair.lines;
     const std::vector<double> g0 = mode_residuals(pair, fine, sampler, st, weight_u, weight_v);
     // The Jacobian of g by differences, one colour of lines (line % 3) at a time: the 9-point
