@@ -78,7 +78,6 @@ void node_normals(FoldContext& fc, int threads) {
 // The verdict on cell (i,j) (folded false: none of the tests below fails).
 FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint) {
   const io::Grid& g = fc.g;
-  auto on_pole = [&](int ii, int jj) { return fc.on_pole(ii, jj); };
   // Corners in order (0,0), (1,0), (1,1), (0,1); at each, the edge along +xi and along +eta.
   static const int ci[4] = {0, 1, 1, 0}, cj[4] = {0, 0, 1, 1};
   int k[4];
@@ -98,7 +97,7 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
   // the cell's corners agree with one another: then the corners' mean normal is the cell's.
   Vec3 corners{0, 0, 0};
   for (int c = 0; c < 4; ++c)
-    if (!on_pole(i + ci[c], j + cj[c])) corners = corners + fc.node_normal[size_t(k[c])];
+    if (!fc.on_pole(i + ci[c], j + cj[c])) corners = corners + fc.node_normal[size_t(k[c])];
   const double nc = norm(corners);
   if (nc > 0 && !(nn > 0 && dot(normal, corners) > 0.5 * nc)) normal = corners / nc, nn = 1.0;
   // Edge e runs from corner e to corner e+1: edge 0 is the xi edge at corners 0,1, edge 2 at
@@ -124,7 +123,7 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
   const double merged_p = 1e-12 * longest_p, merged_s = 1e-12 * longest_s;
   for (int e = 0; e < 4; ++e) {
     const int ai = i + ci[e], aj = j + cj[e];
-    if (on_pole(ai, aj) && on_pole(i + ci[(e + 1) % 4], j + cj[(e + 1) % 4])) continue;
+    if (fc.on_pole(ai, aj) && fc.on_pole(i + ci[(e + 1) % 4], j + cj[(e + 1) % 4])) continue;
     if (length_p[e] <= merged_p || length_s[e] <= merged_s)
       return {true, i, j, ai, aj, "edge_length", std::min(length_p[e], length_s[e])};
   }
@@ -150,7 +149,7 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
     if (!param_degenerate && !(pj > 0)) {
       return {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};
     }
-    if (!surface_degenerate && nn > 0 && !on_pole(i + ci[c], j + cj[c])) {
+    if (!surface_degenerate && nn > 0 && !fc.on_pole(i + ci[c], j + cj[c])) {
       const double sj = dot(cross(ea, eb), normal);
       if (!(sj > 0)) {
         return {true, i, j, i + ci[c], j + cj[c], "surface_jacobian", sj};
@@ -163,7 +162,6 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
 
 FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& g,
                             const nurbs::SurfaceGridEvaluator* evaluator, int threads) {
-  FoldReport report;
   // A NaN is a numerical failure, never a fold: it is reported as such.
   for (int j = 0; j < g.nj; ++j)
     for (int i = 0; i < g.ni; ++i) {
@@ -201,15 +199,9 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
   // corner areas are negative or whose normal opposes its neighbours', which the Jacobians
   // against the surface's normal at the cell's centre above can miss on strongly curved cells.
   const io::GridFolds folds = io::grid_folds(g);
-  if (!folds.folded.empty())
-    report = {true,
-              folds.folded[0].i,
-              folds.folded[0].j,
-              folds.folded[0].i,
-              folds.folded[0].j,
-              "grid_folds",
-              0};
-  return report;
+  if (folds.folded.empty()) return {};
+  const int fi = folds.folded[0].i, fj = folds.folded[0].j;
+  return {true, fi, fj, fi, fj, "grid_folds", 0};
 }
 
 } // namespace sg::smooth
