@@ -302,6 +302,7 @@ void Solver::setup() {
   // The coarse levels hold their ring beside a degenerate side too (their correction there is
   // 0): the fine ring held is not on them, and their own would drift into the pole.
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
+  work_.resize(levels_.size());
   for (const Level& l : levels_)
     samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
@@ -378,7 +379,6 @@ void Solver::v_cycle(int l) {
   const int pre = l == 0 ? pre_sweeps_ : coarse_pre_sweeps_;
   const int post = l == 0 ? post_sweeps_ : coarse_post_sweeps_;
   for (int s = 0; s < pre; ++s) smooth(l, s);
-  if (work_.size() < levels_.size()) work_.resize(levels_.size());
   CycleWork& w = work_[l];
   detail::level_residual(level, sampler, false, opt_.beltrami_scale, sweep_.threads, 1.0, 1.0,
                          &w.r_u, &w.r_v, nullptr, nullptr, false);
