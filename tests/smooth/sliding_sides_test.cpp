@@ -47,28 +47,39 @@ double smallest_gap_ratio_i(const io::Grid& q, const io::Grid& g, int i0) {
   return worst;
 }
 
+// Face `face` of ../shared/cad/`cad` as sg-import and sg-tfi (`size`) make it, in `dir`; false
+// (reported skipped) when the tools or the file are missing.
+bool real_face(const sg::test::TempDir& dir, const std::string& cad, int face,
+               const std::string& size, io::PatchFile& patches, io::Grid& grid) {
+  const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
+  if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
+    sg::test::skip("sg-import or sg-tfi not built");
+    return false;
+  }
+  const std::string cad_path = "cad/" + cad;
+  if (!sg::test::have_shared({cad_path.c_str()})) return false;
+  const std::string patch_file = dir.file("model.nurbs.json"), grid_file = dir.file("t.sgrid");
+  REQUIRE(
+      sg::test::run_command(import + " " + sg::test::shared_path(cad_path) + " -o " + patch_file)
+          .exit_code == 0);
+  REQUIRE(sg::test::run_command(tfi + " " + patch_file + " --patch " + std::to_string(face) +
+                                " --size " + size + " -o " + grid_file)
+              .exit_code == 0);
+  patches = io::read_patch_file(patch_file);
+  grid = io::read_grid(grid_file);
+  return true;
+}
+
 } // namespace
 
 TEST_CASE("sliding: a side whose orthogonality cannot be reached is held, with a warning",
           "[smooth]") {
-  const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
-  if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
-    sg::test::skip("sg-import or sg-tfi not built");
-    return;
-  }
-  if (!sg::test::have_shared({"cad/exhaust.stp"})) return;
   sg::test::TempDir dir;
-  const std::string patches = dir.file("exhaust.nurbs.json"), grid = dir.file("t.sgrid");
-  REQUIRE(sg::test::run_command(import + " " + sg::test::shared_path("cad/exhaust.stp") + " -o " +
-                                patches)
-              .exit_code == 0);
-  REQUIRE(
-      sg::test::run_command(tfi + " " + patches + " --patch 4 --size 61x41 -o " + grid).exit_code ==
-      0);
-  const io::PatchFile file = io::read_patch_file(patches);
+  io::PatchFile file;
+  io::Grid g;
+  if (!real_face(dir, "exhaust.stp", 4, "61x41", file, g)) return;
   const io::Patch* patch = file.find_patch(4);
   REQUIRE(patch != nullptr);
-  const io::Grid g = io::read_grid(grid);
   EllipticOptions o;
   o.control = ControlMode::none;
   o.threads = 2;
@@ -115,23 +126,12 @@ TEST_CASE("sliding: the lines across a long strip between two sliding sides conv
   // lines across the strip translate along the long sides restrained only by the weak coupling
   // between them: before translate_lines the cycles fell at ~0.98 and the run stagnated at
   // 3.0e-2 after 1085 iterations (exit 4); now ~190 cycles.
-  const std::string import = sg::test::tool_path("sg-import"), tfi = sg::test::tool_path("sg-tfi");
-  if (!sg::test::file_exists(import) || !sg::test::file_exists(tfi)) {
-    sg::test::skip("sg-import or sg-tfi not built");
-    return;
-  }
-  if (!sg::test::have_shared({"cad/turbine.stp"})) return;
   sg::test::TempDir dir;
-  const std::string patches = dir.file("turbine.nurbs.json"), grid = dir.file("t.sgrid");
-  REQUIRE(sg::test::run_command(import + " " + sg::test::shared_path("cad/turbine.stp") + " -o " +
-                                patches)
-              .exit_code == 0);
-  REQUIRE(sg::test::run_command(tfi + " " + patches + " --patch 30 --size 41x31 -o " + grid)
-              .exit_code == 0);
-  const io::PatchFile file = io::read_patch_file(patches);
+  io::PatchFile file;
+  io::Grid g;
+  if (!real_face(dir, "turbine.stp", 30, "41x31", file, g)) return;
   const io::Patch* patch = file.find_patch(30);
   REQUIRE(patch != nullptr);
-  const io::Grid g = io::read_grid(grid);
   EllipticOptions o; // sg-smooth's defaults
   o.threads = 2;
   o.boundary = parse_boundary_conditions("all=orthogonal");
