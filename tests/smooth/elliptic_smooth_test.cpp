@@ -133,6 +133,32 @@ TEST_CASE("elliptic_smooth: distorted plane -> uniform Cartesian grid at second 
   }
 }
 
+TEST_CASE("elliptic_smooth: in parameters of uniform mean speed the arc-length grid of the "
+          "distorted cylinder is the discrete solution",
+          "[smooth]") {
+  // The cylinder (cos θ(u), sin θ(u), H v) with θ'' != 0: in the coordinates of
+  // EllipticOptions::uniform_speed its parametrization is by arc length, the Beltramians vanish
+  // and the uniform grid solves the discrete equations exactly (errors at the solver's
+  // tolerance), where in (u,v) it has their O(h^2) truncation error.
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_cylinder(kHeight, 3.0));
+  for (int n : {9, 17, 33}) {
+    EllipticOptions o = options();
+    const Run plain = cylinder_run(n, o);
+    o.uniform_speed = true;
+    const Run mapped = cylinder_run(n, o);
+    INFO(n << ": error " << plain.error << " in (u,v), " << mapped.error << " in (s,t)");
+    CHECK(mapped.result.ok());
+    CHECK(mapped.error < 1e-7);
+    CHECK(plain.error > 100 * mapped.error);
+    // The output is in the surface's parameters: its points are the surface's at its (u,v).
+    const io::Grid& g = mapped.result.grid;
+    for (size_t k = 0; k < g.node_count(); k += 7) {
+      const Vec3 p = nurbs::surface_point(patch.surface, g.u[k], g.v[k]);
+      CHECK(norm(p - Vec3{g.x[k], g.y[k], g.z[k]}) < 1e-12);
+    }
+  }
+}
+
 TEST_CASE("elliptic_smooth: distorted cylinder -> uniform arc-length grid", "[smooth]") {
   const std::vector<int> sizes = {9, 17, 33, 65};
   std::vector<double> errors;

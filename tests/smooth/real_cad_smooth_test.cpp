@@ -177,6 +177,27 @@ TEST_CASE("issue 16: a C0 knot line beside clustered cells (fuselage_bare face 5
   check_not_worse(m, 5, "41x31", "--dist tanh:first=5.28388,last=5.28388");
 }
 
+TEST_CASE("issue 16: a failed run is solved in parameters of uniform mean speed (fuselage_bare "
+          "face 3, t200 tanh sides)",
+          "[smooth][data]") {
+  // The nose cap's C0 line u = 2 beside the clustered rows: the pointwise Beltramians act as a
+  // control of up to 6.9 per index step at the TFI (row 17), 1.8 in parameters of uniform mean
+  // speed. Before: diverged after 6 iterations, the averaged retry then gave max skew 0.071 ->
+  // 0.524, min scaled Jacobian 0.994 -> 0.680 (docs/method.md "Parameters of uniform mean
+  // speed").
+  const Model m("fuselage_bare.stp");
+  const std::string tfi = m.tfi(3, "41x31", "--dist tanh:first=4.18876,last=4.18876");
+  const std::string out = m.dir.file("o.sgrid");
+  const auto r = m.smooth(tfi, out);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("uniform mean speed") != std::string::npos);
+  const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
+  WARN(sg::test::formatted("face 3 t200: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f",
+                           a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian));
+  CHECK_FALSE(worse(a, b));
+}
+
 TEST_CASE("issue 16: the sample rocket's nose smooths with the defaults and all=orthogonal",
           "[smooth][data]") {
   sg::test::TempDir dir;

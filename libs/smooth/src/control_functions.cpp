@@ -59,8 +59,9 @@ std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch,
                                           const detail::SurfaceSampler& sampler,
                                           const detail::Level& l) {
   std::vector<std::uint8_t> mask(size_t(l.ni) * l.nj, 0);
-  const KnotLines c0 = knot_lines_of_continuity(patch.surface, sampler.u_min, sampler.u_max,
-                                                sampler.v_min, sampler.v_max, true);
+  KnotLines c0 = knot_lines_of_continuity(patch.surface, sampler.u_min, sampler.u_max,
+                                          sampler.v_min, sampler.v_max, true);
+  if (sampler.reparam) c0.u = sampler.reparam->to_s(c0.u), c0.v = sampler.reparam->to_t(c0.v);
   if (c0.empty()) return mask;
   for (int j = 0; j < l.nj; ++j)
     for (int i = 0; i < l.ni; ++i) {
@@ -234,7 +235,8 @@ constexpr double kBlendGood = 0.1, kBlendBad = 0.3; // |cos|: ~6 and ~17 deg off
 ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
                                    double weight, int smoothing_passes, bool average_beltramians,
                                    std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
-                                   int threads) {
+                                   int threads,
+                                   std::shared_ptr<const detail::Reparametrization> reparam) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
@@ -247,7 +249,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
     // One sampler for all below, on the caller's evaluator if given (its constructor tabulates
     // the surface).
     const detail::SurfaceSampler sampler =
-        detail::make_sampler(patch, level, true, std::move(evaluator));
+        detail::make_sampler(patch, level, true, std::move(evaluator), reparam);
     std::vector<double> angle_error;
     initial_controls(grid, level, sampler, average_beltramians, threads, cf,
                      mode == ControlMode::blend ? &angle_error : nullptr);

@@ -50,7 +50,9 @@ void SurfaceSampler::to_domain(double& u, double& v) const noexcept {
 nurbs::SurfaceDerivatives SurfaceSampler::derivatives(double u, double v,
                                                       nurbs::SpanHint& hint) const noexcept {
   to_domain(u, v);
-  return evaluator->evaluate(u, v, hint);
+  if (!reparam) return evaluator->evaluate(u, v, hint);
+  return reparam->derivatives(u, v,
+                              [&](double a, double b) { return evaluator->evaluate(a, b, hint); });
 }
 
 SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil& s,
@@ -200,8 +202,10 @@ bool level_has_pole(const SurfaceSampler& s, const Level& l) {
 } // namespace
 
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells,
-                            std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator) {
+                            std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
+                            std::shared_ptr<const Reparametrization> reparam) {
   SurfaceSampler s;
+  s.reparam = reparam;
   s.evaluator = evaluator ? std::move(evaluator)
                           : std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
   const bool has_domain = patch.u_max > patch.u_min && patch.v_max > patch.v_min;
@@ -232,6 +236,12 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
     };
     s.c0_lines.ends_u = ends(patch.surface.knots_u, s.u_min, s.u_max);
     s.c0_lines.ends_v = ends(patch.surface.knots_v, s.v_min, s.v_max);
+    if (reparam) {
+      for (KnotLines* k : {&s.knots, &s.c0_lines}) {
+        k->u = reparam->to_s(k->u), k->v = reparam->to_t(k->v);
+        k->ends_u = reparam->to_s(k->ends_u), k->ends_v = reparam->to_t(k->ends_v);
+      }
+    }
   }
   return s;
 }

@@ -11,6 +11,7 @@
 #include "surfgrid/smooth/elliptic_residual.h"
 
 #include "double_double.h"
+#include "reparametrization.h"
 
 #include <array>
 #include <cmath>
@@ -25,6 +26,9 @@ namespace sg::smooth::detail {
 /// grid back into the domain by the seam offset, and clamping the rest to the domain.
 struct SurfaceSampler {
   std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator; // span-cached, shared by threads
+  // Non-null: the solver's (u,v) are the coordinates (s,t) of reparametrization.h, derivatives()
+  // is of S(a(s), b(t)) and the knot lines below are mapped to (s,t).
+  std::shared_ptr<const Reparametrization> reparam;
   double u_min = 0, u_max = 1, v_min = 0, v_max = 1;
   bool wrap_i = false, wrap_j = false;
   double off_i_u = 0, off_i_v = 0, off_j_u = 0, off_j_v = 0;
@@ -92,8 +96,10 @@ Level fine_level(const io::Grid& grid, bool with_metric = true);
 /// knot_cells: fill SurfaceSampler::knots (EllipticOptions::knot_cells). evaluator: one already
 /// made for patch.surface, shared (the levels of one solve); null: a new one (its constructor
 /// tabulates the span polynomials).
+/// reparam: the solver's coordinates (SurfaceSampler::reparam), null: the surface's.
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells = true,
-                            std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr);
+                            std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr,
+                            std::shared_ptr<const Reparametrization> reparam = nullptr);
 
 /// Runs f(row_begin, row_end) over [0, count) split into contiguous chunks on `threads` threads
 /// (std::thread; the caller's thread takes the first chunk).

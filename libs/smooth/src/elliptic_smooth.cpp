@@ -151,9 +151,14 @@ class Solver {
 public:
   // `plain`: the plain cycle (V(1,1) on every level, no probe of the coarsest level; see
   // fast_cycle_). `used`: iterations an earlier run of the same solve took from the cap.
+  // `reparam`: solve in the coordinates (s,t) of reparametrization.h; `grid` is then the
+  // initial grid mapped to them and `original` the initial grid itself.
   Solver(const io::Patch& patch, const io::Grid& grid, const EllipticOptions& opt,
-         bool plain = false, int used = 0)
-      : patch_(patch), grid_(grid), opt_(opt), plain_(plain), used_(used), kind_(opt.solver) {}
+         bool plain = false, int used = 0,
+         std::shared_ptr<const detail::Reparametrization> reparam = nullptr,
+         const io::Grid* original = nullptr)
+      : patch_(patch), grid_(grid), opt_(opt), plain_(plain), used_(used), kind_(opt.solver),
+        reparam_(std::move(reparam)), original_(original ? original : &grid) {}
   EllipticResult run();
   bool fast_cycle() const { return fast_cycle_; }
 
@@ -246,6 +251,8 @@ private:
   // The state of the run: its phase and the solver that phase runs (after the run: the last).
   Phase phase_ = Phase::multigrid;
   SolverKind kind_;
+  std::shared_ptr<const detail::Reparametrization> reparam_;
+  const io::Grid* original_;
   double r0_ = 1;            // ||R_0||
   double scale_over_r0_ = 1; // the size of the initial residual's terms / ||R_0||
   int max_it_ = 0;           // the cap on all iterations
@@ -285,10 +292,10 @@ void Solver::setup() {
   // tabulates it.
   const auto evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch_.surface);
   const ControlFunctions cf =
-      !opt_.given_p.empty()
-          ? ControlFunctions{opt_.given_p, opt_.given_q}
-          : control_functions(patch_, grid_, opt_.control, opt_.control_weight,
-                              opt_.control_smoothing_passes, averaged, evaluator, sweep_.threads);
+      !opt_.given_p.empty() ? ControlFunctions{opt_.given_p, opt_.given_q}
+                            : control_functions(patch_, grid_, opt_.control, opt_.control_weight,
+                                                opt_.control_smoothing_passes, averaged, evaluator,
+                                                sweep_.threads, reparam_);
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
   // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place: a
@@ -304,7 +311,7 @@ void Solver::setup() {
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
   work_.resize(levels_.size());
   for (const Level& l : levels_)
-    samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator));
+    samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator, reparam_));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
   // Line sweeps: V(1,1) (along i before the coarse correction, along j after it), V(2,2) on the
@@ -894,17 +901,25 @@ void Solver::finish(EllipticResult& result, bool solved) {
 // The grid: (u,v) of the fine level, points re-evaluated where a node moved.
 void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
-  result.grid = grid_;
+  result.grid = *original_;
   io::Grid& g = result.grid;
+  // The solver's (s,t) to the surface's (u,v) (the identity without a reparametrization).
+  auto to_surface = [&](double& u, double& v) {
+    if (reparam_) u = reparam_->u.to_x(u), v = reparam_->v.to_x(v);
+  };
   detail::for_chunks(g.nj, sweep_.threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < g.ni; ++i) {
         const int k = g.index(i, j);
         if (fine.role[k] == detail::mirror) continue;
         if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
-        g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
-        double u = g.u[k], v = g.v[k];
+        double u = double(fine.u[k]), v = double(fine.v[k]);
         samplers_[0].to_domain(u, v);
+        to_surface(u, v);
+        if (!reparam_)
+          g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
+        else
+          g.u[k] = u, g.v[k] = v;
         const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
         g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
       }
@@ -916,12 +931,32 @@ void Solver::write_grid(EllipticResult& result) const {
       const int ii = g.periodic_i && i == g.ni - 1 ? 0 : i;
       const int jj = g.periodic_j && j == g.nj - 1 ? 0 : j;
       const int ko = g.index(ii, jj);
-      g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
+      double u = double(fine.u[k]), v = double(fine.v[k]);
+      to_surface(u, v);
+      g.u[k] = u, g.v[k] = v;
       g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
     }
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
   result.fold = find_folded_cell(patch_.surface, g, samplers_[0].evaluator.get(), sweep_.threads);
+}
+
+// One solve: the fast cycle, and the plain one when the fast one is no result (turbine.stp face
+// 14 at 65x49: stagnated at 0.46 after 14 cycles; plain: 56), within what is left of the cap.
+EllipticResult solve_once(const io::Patch& patch, const io::Grid& initial,
+                          const EllipticOptions& options, detail::UniformSpeedStart& reparam,
+                          bool uniform_speed) {
+  const io::Grid& start = reparam.start(uniform_speed);
+  const auto map = reparam.map(uniform_speed);
+  Solver solver(patch, start, options, false, 0, map, &initial);
+  EllipticResult result = solver.run();
+  if (!result.ok() && solver.fast_cycle() && result.iterations < iteration_cap(options)) {
+    Solver plain(patch, start, options, true, result.iterations, map, &initial);
+    EllipticResult again = plain.run();
+    again.iterations += result.iterations;
+    result = std::move(again);
+  }
+  return result;
 }
 
 } // namespace
@@ -942,28 +977,41 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                       "node (" + std::to_string(k % initial.ni) + "," +
                           std::to_string(k / initial.ni) + ")",
                       "u or v is not finite");
-  Solver solver(patch, initial, options);
-  EllipticResult result = solver.run();
   const int cap = iteration_cap(options);
-  // The fast cycle fails on some faces that the plain one solves (turbine.stp face 14 at 65x49:
-  // stagnated at 0.46 after 14 cycles; plain: 56): a run of it that is not a result (unconverged
-  // or folded) is done again with the plain cycle, within what is left of the cap, and what
-  // follows is what followed the plain run before the fast cycle.
-  if (!result.ok() && solver.fast_cycle() && result.iterations < cap) {
-    Solver plain(patch, initial, options, true, result.iterations);
-    EllipticResult again = plain.run();
-    again.iterations += result.iterations;
-    result = std::move(again);
+  const auto reparam = std::make_unique<detail::UniformSpeedStart>(patch, initial, options);
+  EllipticResult result = solve_once(patch, initial, options, *reparam, options.uniform_speed);
+  // A parametrization that varies at the scale of the cells gives the discrete equations an O(1)
+  // truncation error there (the Beltramians act as controls beyond |P| <= 2 per index step): a
+  // run that is not a result is done again in parameters of uniform mean speed, where that term
+  // is small (fuselage_bare.stp faces 3-4 with t200 tanh sides: diverged, then exact, 0.524 ->
+  // 0.071 max skew; docs/method.md "Parameters of uniform mean speed"). Counts against the cap.
+  int used = result.iterations;
+  if (!result.ok() && !options.uniform_speed && reparam->applies() && used < cap) {
+    EllipticOptions retry = options;
+    retry.uniform_speed = true;
+    retry.max_iterations = cap - used;
+    EllipticResult again = solve_once(patch, initial, retry, *reparam, true);
+    used += again.iterations;
+    if (again.ok()) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "%s after %d iterations in the surface's parameters; solved in parameters of "
+                    "uniform mean speed (the parametrization varies at the scale of the cells)",
+                    stop_reason_name(result.stop), result.iterations);
+      again.warnings.insert(again.warnings.begin(), text);
+      again.iterations += result.iterations;
+      return again;
+    }
   }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
   // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
-  // with them averaged over the cells. The retry counts against the cap.
-  if (result.stop != StopReason::converged && !options.average_beltramians &&
-      result.iterations < cap) {
+  // with them averaged over the cells. The retries count against the cap.
+  if (result.stop != StopReason::converged && !options.average_beltramians && used < cap) {
     EllipticOptions retry = options;
     retry.average_beltramians = true;
-    retry.max_iterations = cap - result.iterations;
-    Solver second(patch, initial, retry);
+    retry.max_iterations = cap - used;
+    Solver second(patch, reparam->start(options.uniform_speed), retry, false, 0,
+                  reparam->map(options.uniform_speed), &initial);
     EllipticResult averaged = second.run();
     if (averaged.ok()) {
       char text[200];
@@ -973,7 +1021,7 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                     "cells; a finer grid resolves it)",
                     stop_reason_name(result.stop), result.iterations);
       averaged.warnings.insert(averaged.warnings.begin(), text);
-      averaged.iterations += result.iterations;
+      averaged.iterations += used;
       return averaged;
     }
   }

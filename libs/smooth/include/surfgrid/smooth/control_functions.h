@@ -41,6 +41,9 @@
 #include <vector>
 
 namespace sg::smooth {
+namespace detail {
+struct Reparametrization;
+}
 
 enum class ControlMode { blend, none, initial, boundary };
 
@@ -54,11 +57,13 @@ struct ControlFunctions {
 /// average_beltramians: the Beltramians averaged over the cells, as the solver does on a
 /// parametrization that varies at the grid's scale (elliptic_smooth.h). evaluator: one already
 /// made for patch.surface (the solver's), null: a new one. threads: the initial grid's nodes by
-/// rows on that many threads (the same bits for any count).
+/// rows on that many threads (the same bits for any count). reparam: the grid's (u,v) are the
+/// solver's coordinates of smooth/src/reparametrization.h (null: the surface's own).
 ControlFunctions
 control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
                   double weight = 1.0, int smoothing_passes = 2, bool average_beltramians = false,
                   std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr,
-                  int threads = 1);
+                  int threads = 1,
+                  std::shared_ptr<const detail::Reparametrization> reparam = nullptr);
 
 } // namespace sg::smooth

@@ -26,8 +26,9 @@
 // or within 10x of the tolerance against the larger of ||R_0|| and its terms' size: converged with
 // near_tolerance; on other stagnation, divergence (also: a residual that ends above ||R_0||) or
 // the cap (max_iterations; every iteration counts, fallbacks included). A run that does not
-// converge is done once more with the Beltramians averaged over the cells (average_beltramians;
-// its first warning says so), within what is left of the cap.
+// converge is done again, within what is left of the cap: first in parameters of uniform mean
+// speed (uniform_speed; on grids without sliding sides or seams), then with the Beltramians
+// averaged over the cells (average_beltramians); the first warning of a retry's result says so.
 // Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
 // sets, sums are taken in a fixed order).
 // Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),
@@ -93,6 +94,12 @@ struct EllipticOptions {
   // sampled at it. elliptic_smooth sets it by itself for a second run when the first did not
   // converge (a parametrization that varies at the scale of the cells).
   bool average_beltramians = false;
+  // Solve in coordinates (s,t) with u = a(s), v = b(t) in which the surface's speed averaged
+  // across the face is uniform (smooth/src/reparametrization.h; the same continuous system, a
+  // different discretization of it). Only on grids without sliding or controlled sides and not
+  // periodic (elsewhere ignored). elliptic_smooth sets it by itself for a retry when the first
+  // run did not converge or folded (docs/method.md "Parameters of uniform mean speed").
+  bool uniform_speed = false;
   double boundary_decay = 0.5;      // dirichlet-orthogonal: control decays as exp(-decay * index)
   double boundary_relaxation = 0.3; // dirichlet-orthogonal: relaxation of the boundary controls
   // Control functions to use as they are (ni*nj each) instead of computing them by `control`
