@@ -201,6 +201,13 @@ bool level_has_pole(const SurfaceSampler& s, const Level& l) {
 }
 } // namespace
 
+ParameterDomain patch_domain(const io::Patch& patch) {
+  if (patch.u_max > patch.u_min && patch.v_max > patch.v_min)
+    return {patch.u_min, patch.u_max, patch.v_min, patch.v_max};
+  const nurbs::BSplineSurface& s = patch.surface;
+  return {s.u_first(), s.u_last(), s.v_first(), s.v_last()};
+}
+
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells,
                             std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
                             std::shared_ptr<const Reparametrization> reparam) {
@@ -208,11 +215,8 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
   s.reparam = reparam;
   s.evaluator = evaluator ? std::move(evaluator)
                           : std::make_shared<const nurbs::SurfaceGridEvaluator>(patch.surface);
-  const bool has_domain = patch.u_max > patch.u_min && patch.v_max > patch.v_min;
-  s.u_min = has_domain ? patch.u_min : patch.surface.u_first();
-  s.u_max = has_domain ? patch.u_max : patch.surface.u_last();
-  s.v_min = has_domain ? patch.v_min : patch.surface.v_first();
-  s.v_max = has_domain ? patch.v_max : patch.surface.v_last();
+  const ParameterDomain d = patch_domain(patch);
+  s.u_min = d.u_min, s.u_max = d.u_max, s.v_min = d.v_min, s.v_max = d.v_max;
   s.wrap_i = level.periodic_i, s.wrap_j = level.periodic_j;
   s.off_i_u = level.off_i_u, s.off_i_v = level.off_i_v;
   s.off_j_u = level.off_j_u, s.off_j_v = level.off_j_v;

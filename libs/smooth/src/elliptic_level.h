@@ -96,6 +96,11 @@ Level fine_level(const io::Grid& grid, bool with_metric = true);
 /// knot_cells: fill SurfaceSampler::knots (EllipticOptions::knot_cells). evaluator: one already
 /// made for patch.surface, shared (the levels of one solve); null: a new one (its constructor
 /// tabulates the span polynomials).
+/// The parameter domain a patch is gridded on: its own, or the surface's if it has none.
+struct ParameterDomain {
+  double u_min, u_max, v_min, v_max;
+};
+ParameterDomain patch_domain(const io::Patch& patch);
 /// reparam: the solver's coordinates (SurfaceSampler::reparam), null: the surface's.
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells = true,
                             std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr,

@@ -1,5 +1,7 @@
 #include "reparametrization.h"
 
+#include "elliptic_level.h"
+
 #include "surfgrid/nurbs/evaluate_batch.h"
 
 #include <algorithm>
@@ -20,7 +22,6 @@ SpeedMap::SpeedMap(std::vector<double> x, std::vector<double> w0, std::vector<do
   // A Hermite piece whose slopes would take it near zero inside is made linear (w stays > 0).
   for (int k = 0; k < n; ++k) {
     const double h = x_[k + 1] - x_[k];
-    c_ = 1;
     double wx;
     const double low = 0.25 * std::min(w0_[k], w1_[k]);
     for (double t : {0.25, 0.5, 0.75})
@@ -184,12 +185,9 @@ UniformSpeedStart::UniformSpeedStart(const io::Patch& patch, const io::Grid& ini
 std::shared_ptr<const Reparametrization> UniformSpeedStart::map(bool uniform_speed) {
   if (!uniform_speed || !applies_) return nullptr;
   if (!map_) {
-    const io::Patch& p = patch_;
-    const bool has_domain = p.u_max > p.u_min && p.v_max > p.v_min;
-    map_ = std::make_shared<const Reparametrization>(uniform_speed_reparametrization(
-        p.surface, has_domain ? p.u_min : p.surface.u_first(),
-        has_domain ? p.u_max : p.surface.u_last(), has_domain ? p.v_min : p.surface.v_first(),
-        has_domain ? p.v_max : p.surface.v_last()));
+    const ParameterDomain d = patch_domain(patch_);
+    map_ = std::make_shared<const Reparametrization>(
+        uniform_speed_reparametrization(patch_.surface, d.u_min, d.u_max, d.v_min, d.v_max));
     mapped_ = initial_;
     for (size_t k = 0; k < mapped_.u.size(); ++k)
       mapped_.u[k] = map_->u.to_s(initial_.u[k]), mapped_.v[k] = map_->v.to_s(initial_.v[k]);

@@ -2,9 +2,12 @@
 //
 // The continuous system (3.20)-(3.21) with its Beltramians (3.14)-(3.15) is invariant under a
 // reparametrization of the surface; its discretization is not: where |S_u| or |S_v| varies at the
-// scale of the cells (turbine.stp faces 38/40: |S_v| falls 7x over three cells), the grid's
-// parameter differences and the Beltramians vary at that scale too and the central differences'
-// truncation error is O(1). The solver can instead work in coordinates (s,t) with u = a(s),
+// scale of the cells, the grid's parameter differences and the Beltramians vary at that scale too
+// and the central differences' truncation error is O(1) (fuselage_bare.stp face 3 with t200 tanh
+// sides: the Beltramians act as a control of 6.9 per index step, 1.8 in the coordinates below).
+// elliptic_smooth uses them for a retry of a run that is no result (EllipticOptions::
+// uniform_speed; docs/method.md "Parameters of uniform mean speed" has the figures, and the faces
+// where it does not help). The solver then works in coordinates (s,t) with u = a(s),
 // v = b(t), monotone maps of each parameter domain onto itself chosen so that the surface's speed
 // averaged across the face is uniform: a^{-1}(u) = u_min + (u_max - u_min) F(u) / F(u_max) with
 // F(u) = integral of w(u) du, w(u) = mean over v of |S_u(u,v)| (likewise b from |S_v|). The
