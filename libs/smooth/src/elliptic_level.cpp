@@ -9,6 +9,8 @@
 #include "surfgrid/nurbs/evaluate.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -239,18 +241,23 @@ SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool kno
 namespace {
 // Worker threads kept between calls (starting threads per chunk was 10-20% of a small solve). One
 // pool per calling thread (thread_local), so that solvers on different threads never share one;
-// joined when that thread ends.
+// joined when that thread ends. The items are claimed in shrinking chunks (guided) by whoever is
+// running, the caller included: a worker that wakes late (~100-200 us on this shared machine, a
+// sweep is 1-2 ms) or is preempted leaves its share to the others instead of holding them at the
+// end. A worker spins briefly for the next call before it sleeps: the calls of a cycle follow
+// one another within microseconds, and a futex wake-up is slower than that.
 class ChunkPool {
 public:
   ~ChunkPool() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
+      ++generation_;
     }
     work_.notify_all();
     for (std::thread& t : workers_) t.join();
   }
-  // f(b, e) on chunk t of `threads` (t = 1.. on the workers, chunk 0 on the caller), then wait.
+  // f(b, e) over [0, count) in chunks, on up to `threads` threads (the caller one of them).
   void run(int count, int threads, const std::function<void(int, int)>& f) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -258,40 +265,81 @@ public:
         const int id = int(workers_.size()) + 1;
         workers_.emplace_back([this, id] { work(id); });
       }
-      f_ = &f, count_ = count, threads_ = threads, pending_ = threads - 1, ++generation_;
+      f_ = &f, count_ = count, threads_ = threads, open_ = true;
+      next_.store(0, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
     }
-    work_.notify_all();
-    f(0, int(int64_t(count) / threads));
+    if (sleeping_.load() > 0) work_.notify_all();
+    drain(f, count, threads);
+    // Close the call: no worker joins it any more; wait for those inside their last chunk.
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return pending_ == 0; });
+    open_ = false;
+    if (active_ > 0) {
+      lock.unlock();
+      spin_until([this] { return active_.load(std::memory_order_acquire) == 0; });
+      lock.lock();
+      done_.wait(lock, [this] { return active_.load() == 0; });
+    }
     f_ = nullptr;
   }
 
 private:
+  // Spins up to kSpin for ready() (the pause instruction keeps a spinning core polite to its
+  // sibling); false if it is not.
+  static constexpr auto kSpin = std::chrono::microseconds(100);
+  template <class Ready> static bool spin_until(const Ready& ready) {
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    for (int k = 0;; ++k) {
+      if (ready()) return true;
+      if (k % 64 == 63 && std::chrono::steady_clock::now() > until) return false;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+  }
+  // Claims chunks of the current call until none is left: a share of what remains, so that the
+  // last chunks are small and the threads finish together.
+  void drain(const std::function<void(int, int)>& f, int count, int threads) {
+    int b = next_.load(std::memory_order_relaxed);
+    while (b < count) {
+      const int size = std::max(1, (count - b) / (2 * threads));
+      if (next_.compare_exchange_weak(b, b + size, std::memory_order_relaxed)) {
+        f(b, std::min(count, b + size));
+        b = next_.load(std::memory_order_relaxed);
+      }
+    }
+  }
   void work(int id) {
     unsigned long seen = 0;
-    std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      work_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; });
+      std::unique_lock<std::mutex> lock(mutex_);
+      ++sleeping_;
+      work_.wait(lock, [&] { return generation_.load() != seen; });
+      --sleeping_;
       if (stop_) return;
-      seen = generation_;
-      if (id >= threads_) continue;
+      seen = generation_.load();
+      if (!open_ || id >= threads_) continue;
       const std::function<void(int, int)>* f = f_;
-      const int b = int(int64_t(count_) * id / threads_);
-      const int e = int(int64_t(count_) * (id + 1) / threads_);
+      const int count = count_, threads = threads_;
+      ++active_;
       lock.unlock();
-      (*f)(b, e);
+      drain(*f, count, threads);
       lock.lock();
-      if (--pending_ == 0) done_.notify_one();
+      if (--active_ == 0) done_.notify_one();
     }
   }
   std::mutex mutex_;
   std::condition_variable work_, done_;
   std::vector<std::thread> workers_;
+  // The current call (written under mutex_): open_ while workers may still join it.
   const std::function<void(int, int)>* f_ = nullptr;
-  int count_ = 0, threads_ = 0, pending_ = 0;
-  unsigned long generation_ = 0;
-  bool stop_ = false;
+  int count_ = 0, threads_ = 0;
+  bool open_ = false, stop_ = false;
+  std::atomic<unsigned long> generation_{0}; // one more per call
+  std::atomic<int> next_{0};                 // the first item not yet claimed
+  std::atomic<int> active_{0};               // workers inside the current call
+  std::atomic<int> sleeping_{0};             // workers waiting on work_
 };
 } // namespace
 

@@ -95,8 +95,9 @@ Level fine_level(const io::Grid& grid, bool with_metric = true);
 SurfaceSampler make_sampler(const io::Patch& patch, const Level& level, bool knot_cells = true,
                             std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr);
 
-/// Runs f(row_begin, row_end) over [0, count) split into contiguous chunks on `threads` threads
-/// (std::thread; the caller's thread takes the first chunk).
+/// Runs f(row_begin, row_end) over [0, count) in contiguous chunks on up to `threads` threads
+/// (the caller's and kept workers; the chunks are claimed as the threads come, so f must not
+/// depend on where a chunk begins or ends).
 void for_chunks(int count, int threads, const std::function<void(int, int)>& f);
 
 struct SweepSettings {
