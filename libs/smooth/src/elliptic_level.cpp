@@ -527,11 +527,20 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
                              std::vector<double>* r_u, std::vector<double>* r_v,
                              std::vector<double>* n_u, std::vector<double>* n_v, bool with_norms) {
   const int nodes = level.ni * level.nj;
-  if (r_u) r_u->assign(nodes, 0.0), r_v->assign(nodes, 0.0);
-  if (n_u) n_u->assign(nodes, 0.0), n_v->assign(nodes, 0.0);
+  // The outputs are 0 where no residual is taken, zeroed by the rows' threads (on the caller's
+  // thread, 4 arrays of the fine level were ~1% of a run).
+  std::vector<double>* outputs[] = {r_u, r_v, n_u, n_v};
+  auto zero_rows = [&](int jb, int je) {
+    for (std::vector<double>* a : outputs)
+      if (a) std::fill(a->begin() + level.index(0, jb), a->begin() + level.index(0, je), 0.0);
+  };
+  for (std::vector<double>* a : outputs)
+    if (a) a->resize(nodes);
   std::vector<double> row_res(level.nj, 0.0), row_scale(level.nj, 0.0), row_round(level.nj, 0.0);
   const int rows = level.last_row() + 1;
+  zero_rows(rows, level.nj); // a periodic grid's mirror row
   for_chunks(rows, threads, [&](int jb, int je) {
+    zero_rows(jb, je);
     for (int j = jb; j < je; ++j) {
       double sr = 0, ss = 0, so = 0;
       nurbs::SpanHint hint;
