@@ -247,3 +247,24 @@ TEST_CASE("grid_folds finds cells turned over in (u,v) against the rest", "[grid
   for (double& u : m.u) u = 1.0 - u;
   CHECK(io::grid_folds(m).folded.empty());
 }
+
+TEST_CASE("grid_folds gives the same lists for any thread count", "[grid]") {
+  // 60x50 nodes: several blocks of rows, folds and a degenerate cell in different blocks.
+  io::Grid g = grid_on(test::cubic_plane(), 60, 50);
+  for (int j : {3, 20, 37, 47}) std::swap(g.u[g.index(10 + j / 2, j)], g.u[g.index(11 + j / 2, j)]);
+  const int a = g.index(30, 25), b = g.index(31, 25);
+  g.x[b] = g.x[a], g.y[b] = g.y[a], g.z[b] = g.z[a]; // merged nodes: degenerate cells
+  const io::GridFolds one = io::grid_folds(g, io::kDegenerateTolerance, 1);
+  REQUIRE(one.folded.size() >= 4); // at least one cell per swap
+  REQUIRE(!one.degenerate.empty());
+  for (int threads : {2, 3, 5}) {
+    const io::GridFolds many = io::grid_folds(g, io::kDegenerateTolerance, threads);
+    REQUIRE(many.folded.size() == one.folded.size());
+    REQUIRE(many.degenerate.size() == one.degenerate.size());
+    for (size_t k = 0; k < one.folded.size(); ++k) {
+      CHECK(many.folded[k].i == one.folded[k].i);
+      CHECK(many.folded[k].j == one.folded[k].j);
+    }
+    CHECK(many.is_degenerate == one.is_degenerate);
+  }
+}

@@ -1,5 +1,7 @@
 #include "surfgrid/io/grid_folds.h"
 
+#include "surfgrid/core/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -47,11 +49,61 @@ double mean_edge_length(const Grid& g) {
   return count ? sum / double(count) : 0.0;
 }
 
-GridFolds grid_folds(const Grid& g, double degenerate_tolerance) {
+namespace {
+
+// Cell (i,j)'s corner areas, degeneracy, normal and parametric Jacobian into `out`.
+void measure_cell(const Grid& g, int i, int j, double tiny_length, bool has_parameters,
+                  GridFolds& out, std::vector<char>& folded, std::vector<Vec3>& normal,
+                  std::vector<double>& jacobian) {
+  const size_t c = size_t(i) + size_t(g.ni - 1) * size_t(j);
+  const double tiny_area = tiny_length * tiny_length;
+  const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                                 g.point(i, j + 1)};
+  const auto a = quad_corner_areas(p);
+  bool degenerate = false;
+  for (int k = 0; k < 4; ++k) {
+    const double along = norm(p[size_t((k + 1) % 4)] - p[size_t(k)]);
+    const double back = norm(p[size_t((k + 3) % 4)] - p[size_t(k)]);
+    degenerate = degenerate || along <= tiny_length || std::fabs(a[size_t(k)]) <= tiny_area ||
+                 std::fabs(a[size_t(k)]) <= kFlatCorner * along * back;
+  }
+  out.is_degenerate[c] = degenerate;
+  if (!degenerate && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
+  normal[c] = cross(p[2] - p[0], p[3] - p[1]);
+  if (has_parameters) jacobian[c] = param_jacobian(g, i, j);
+}
+
+// Cell (i,j) against its neighbours: its normal opposing theirs, its Jacobian of the minority
+// sign.
+void compare_cell(const Grid& g, int i, int j, double majority, bool has_parameters,
+                  const GridFolds& out, std::vector<char>& folded, const std::vector<Vec3>& normal,
+                  const std::vector<double>& jacobian) {
+  const int ci = g.ni - 1, cj = g.nj - 1;
+  const size_t c = size_t(i) + size_t(ci) * size_t(j);
+  if (out.is_degenerate[c]) return;
+  Vec3 around;
+  for (int step : {-1, 1}) {
+    const int a = neighbour_cell(i, step, ci, g.periodic_i);
+    if (a >= 0) {
+      const Vec3 m = normal[size_t(a) + size_t(ci) * size_t(j)];
+      if (norm(m) > 0) around += m / norm(m);
+    }
+    const int b = neighbour_cell(j, step, cj, g.periodic_j);
+    if (b >= 0) {
+      const Vec3 m = normal[size_t(i) + size_t(ci) * size_t(b)];
+      if (norm(m) > 0) around += m / norm(m);
+    }
+  }
+  if (dot(normal[c], around) < 0) folded[c] = 1;
+  if (has_parameters && !(jacobian[c] * majority > 0)) folded[c] = 1;
+}
+
+} // namespace
+
+GridFolds grid_folds(const Grid& g, double degenerate_tolerance, int threads) {
   const int ci = g.ni - 1, cj = g.nj - 1;
   const size_t n = size_t(ci) * size_t(cj);
-  const double tiny_length = degenerate_tolerance * mean_edge_length(g),
-               tiny_area = tiny_length * tiny_length;
+  const double tiny_length = degenerate_tolerance * mean_edge_length(g);
   const auto [u_lo, u_hi] = std::minmax_element(g.u.begin(), g.u.end());
   const auto [v_lo, v_hi] = std::minmax_element(g.v.begin(), g.v.end());
   const bool has_parameters = *u_lo != *u_hi || *v_lo != *v_hi;
@@ -61,49 +113,29 @@ GridFolds grid_folds(const Grid& g, double degenerate_tolerance) {
   std::vector<char> folded(n, 0);
   std::vector<Vec3> normal(n);
   std::vector<double> jacobian(n, 0.0);
-  int positive = 0, negative = 0;
-  for (int j = 0; j < cj; ++j)
-    for (int i = 0; i < ci; ++i) {
-      const size_t c = size_t(i) + size_t(ci) * size_t(j);
-      const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
-                                     g.point(i, j + 1)};
-      const auto a = quad_corner_areas(p);
-      bool degenerate = false;
-      for (int k = 0; k < 4; ++k) {
-        const double along = norm(p[size_t((k + 1) % 4)] - p[size_t(k)]);
-        const double back = norm(p[size_t((k + 3) % 4)] - p[size_t(k)]);
-        degenerate = degenerate || along <= tiny_length || std::fabs(a[size_t(k)]) <= tiny_area ||
-                     std::fabs(a[size_t(k)]) <= kFlatCorner * along * back;
+  // By blocks of rows (each cell writes its own entries; the counts are integers: the same
+  // verdicts for any thread count).
+  constexpr size_t kRows = 16;
+  const size_t blocks = (size_t(cj) + kRows - 1) / kRows;
+  std::vector<int> positive(blocks, 0), negative(blocks, 0);
+  parallel_blocks(size_t(cj), kRows, threads, [&](size_t b, size_t jb, size_t je) {
+    int plus = 0, minus = 0; // counted here: blocks' neighbouring counters share a cache line
+    for (int j = int(jb); j < int(je); ++j)
+      for (int i = 0; i < ci; ++i) {
+        measure_cell(g, i, j, tiny_length, has_parameters, out, folded, normal, jacobian);
+        const double jac = jacobian[size_t(i) + size_t(ci) * size_t(j)];
+        plus += jac > 0, minus += jac < 0;
       }
-      out.is_degenerate[c] = degenerate;
-      if (!degenerate && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
-      normal[c] = cross(p[2] - p[0], p[3] - p[1]);
-      if (has_parameters) {
-        jacobian[c] = param_jacobian(g, i, j);
-        positive += jacobian[c] > 0, negative += jacobian[c] < 0;
-      }
-    }
-  const double majority = positive >= negative ? 1.0 : -1.0;
-  for (int j = 0; j < cj; ++j)
-    for (int i = 0; i < ci; ++i) {
-      const size_t c = size_t(i) + size_t(ci) * size_t(j);
-      if (out.is_degenerate[c]) continue;
-      Vec3 around;
-      for (int step : {-1, 1}) {
-        const int a = neighbour_cell(i, step, ci, g.periodic_i);
-        if (a >= 0) {
-          const Vec3 m = normal[size_t(a) + size_t(ci) * size_t(j)];
-          if (norm(m) > 0) around += m / norm(m);
-        }
-        const int b = neighbour_cell(j, step, cj, g.periodic_j);
-        if (b >= 0) {
-          const Vec3 m = normal[size_t(i) + size_t(ci) * size_t(b)];
-          if (norm(m) > 0) around += m / norm(m);
-        }
-      }
-      if (dot(normal[c], around) < 0) folded[c] = 1;
-      if (has_parameters && !(jacobian[c] * majority > 0)) folded[c] = 1;
-    }
+    positive[b] = plus, negative[b] = minus;
+  });
+  int all_positive = 0, all_negative = 0;
+  for (size_t b = 0; b < blocks; ++b) all_positive += positive[b], all_negative += negative[b];
+  const double majority = all_positive >= all_negative ? 1.0 : -1.0;
+  parallel_blocks(size_t(cj), kRows, threads, [&](size_t, size_t jb, size_t je) {
+    for (int j = int(jb); j < int(je); ++j)
+      for (int i = 0; i < ci; ++i)
+        compare_cell(g, i, j, majority, has_parameters, out, folded, normal, jacobian);
+  });
   for (int j = 0; j < cj; ++j)
     for (int i = 0; i < ci; ++i) {
       const size_t c = size_t(i) + size_t(ci) * size_t(j);

@@ -15,7 +15,8 @@
 // its own corner areas do not see; periodic grids wrap). Grids whose u,v are all equal (no
 // parametrization) skip the (u,v) test.
 // Out: both lists in storage order (j outer, i inner). Preconditions: ni, nj >= 2 and fields of
-// ni*nj finite values (not checked here). Cost: ~100 flops per cell.
+// ni*nj finite values (not checked here). Cost: ~100 flops per cell, by blocks of rows on
+// `threads` threads (parallel.h; 0: all cores), the same lists for any count.
 #pragma once
 
 #include "surfgrid/core/vec3.h"
@@ -28,6 +29,7 @@
 namespace sg::io {
 
 constexpr double kFlatCorner = 1e-12;
+constexpr double kDegenerateTolerance = 1e-10; // grid_folds' default
 
 struct CellIndex {
   int i = 0, j = 0;
@@ -38,7 +40,8 @@ struct GridFolds {
   std::vector<char> is_degenerate; // (ni-1)*(nj-1), i fastest
 };
 
-GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = 1e-10);
+GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = kDegenerateTolerance,
+                     int threads = 1);
 
 /// The mean length of the grid's edges (both directions): the scale "degenerate" is relative to.
 double mean_edge_length(const Grid& grid);
