@@ -285,8 +285,9 @@ public:
 
 private:
   // Spins up to kSpin for ready() (the pause instruction keeps a spinning core polite to its
-  // sibling); false if it is not.
-  static constexpr auto kSpin = std::chrono::microseconds(100);
+  // sibling); false if it is not. 30 us: 85% of the gaps between the calls of a 257² run are
+  // shorter (80% under 10 us); 20 and 100 us measured alike, no spin 5-15% slower at 65²-257².
+  static constexpr auto kSpin = std::chrono::microseconds(30);
   template <class Ready> static bool spin_until(const Ready& ready) {
     const auto until = std::chrono::steady_clock::now() + kSpin;
     for (int k = 0;; ++k) {
