@@ -1,4 +1,5 @@
 #include "surfgrid/core/error.h"
+#include "surfgrid/core/parallel.h"
 #include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -248,17 +249,24 @@ TEST_CASE("grid_folds finds cells turned over in (u,v) against the rest", "[grid
   CHECK(io::grid_folds(m).folded.empty());
 }
 
-TEST_CASE("grid_folds gives the same lists for any thread count", "[grid]") {
-  // 60x50 nodes: several blocks of rows, folds and a degenerate cell in different blocks.
+TEST_CASE("grid_folds gives the same lists however its rows are run", "[grid]") {
+  // 60x50 nodes: folds and a degenerate cell in different rows.
   io::Grid g = grid_on(test::cubic_plane(), 60, 50);
   for (int j : {3, 20, 37, 47}) std::swap(g.u[g.index(10 + j / 2, j)], g.u[g.index(11 + j / 2, j)]);
   const int a = g.index(30, 25), b = g.index(31, 25);
   g.x[b] = g.x[a], g.y[b] = g.y[a], g.z[b] = g.z[a]; // merged nodes: degenerate cells
-  const io::GridFolds one = io::grid_folds(g, io::kDegenerateTolerance, 1);
+  const io::GridFolds one = io::grid_folds(g);
   REQUIRE(one.folded.size() >= 4); // at least one cell per swap
   REQUIRE(!one.degenerate.empty());
-  for (int threads : {2, 3, 5}) {
-    const io::GridFolds many = io::grid_folds(g, io::kDegenerateTolerance, threads);
+  // Chunks of 7 rows from the last one back, and chunks of 3 rows on 3 threads.
+  const io::RowRunner backwards = [](int rows, const std::function<void(int, int)>& f) {
+    for (int e = rows; e > 0; e -= 7) f(std::max(0, e - 7), e);
+  };
+  const io::RowRunner threads = [](int rows, const std::function<void(int, int)>& f) {
+    parallel_blocks(size_t(rows), 3, 3, [&](size_t, size_t jb, size_t je) { f(int(jb), int(je)); });
+  };
+  for (const io::RowRunner& run : {backwards, threads}) {
+    const io::GridFolds many = io::grid_folds(g, io::kDegenerateTolerance, run);
     REQUIRE(many.folded.size() == one.folded.size());
     REQUIRE(many.degenerate.size() == one.degenerate.size());
     for (size_t k = 0; k < one.folded.size(); ++k) {

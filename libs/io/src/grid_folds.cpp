@@ -1,7 +1,5 @@
 #include "surfgrid/io/grid_folds.h"
 
-#include "surfgrid/core/parallel.h"
-
 #include <algorithm>
 #include <cmath>
 
@@ -100,7 +98,7 @@ void compare_cell(const Grid& g, int i, int j, double majority, bool has_paramet
 
 } // namespace
 
-GridFolds grid_folds(const Grid& g, double degenerate_tolerance, int threads) {
+GridFolds grid_folds(const Grid& g, double degenerate_tolerance, const RowRunner& run_rows) {
   const int ci = g.ni - 1, cj = g.nj - 1;
   const size_t n = size_t(ci) * size_t(cj);
   const double tiny_length = degenerate_tolerance * mean_edge_length(g);
@@ -113,26 +111,28 @@ GridFolds grid_folds(const Grid& g, double degenerate_tolerance, int threads) {
   std::vector<char> folded(n, 0);
   std::vector<Vec3> normal(n);
   std::vector<double> jacobian(n, 0.0);
-  // By blocks of rows (each cell writes its own entries; the counts are integers: the same
-  // verdicts for any thread count).
-  constexpr size_t kRows = 16;
-  const size_t blocks = (size_t(cj) + kRows - 1) / kRows;
-  std::vector<int> positive(blocks, 0), negative(blocks, 0);
-  parallel_blocks(size_t(cj), kRows, threads, [&](size_t b, size_t jb, size_t je) {
-    int plus = 0, minus = 0; // counted here: blocks' neighbouring counters share a cache line
-    for (int j = int(jb); j < int(je); ++j)
+  // By rows, on the caller's runner if given (each cell writes its own entries, the counts are
+  // integers per row: the same verdicts however the rows are run).
+  const RowRunner serial = [](int rows, const std::function<void(int, int)>& f) { f(0, rows); };
+  const RowRunner& run = run_rows ? run_rows : serial;
+  std::vector<int> positive(size_t(cj), 0), negative(size_t(cj), 0);
+  run(cj, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j) {
+      int plus = 0, minus = 0;
       for (int i = 0; i < ci; ++i) {
         measure_cell(g, i, j, tiny_length, has_parameters, out, folded, normal, jacobian);
         const double jac = jacobian[size_t(i) + size_t(ci) * size_t(j)];
         plus += jac > 0, minus += jac < 0;
       }
-    positive[b] = plus, negative[b] = minus;
+      positive[size_t(j)] = plus, negative[size_t(j)] = minus;
+    }
   });
   int all_positive = 0, all_negative = 0;
-  for (size_t b = 0; b < blocks; ++b) all_positive += positive[b], all_negative += negative[b];
+  for (int j = 0; j < cj; ++j)
+    all_positive += positive[size_t(j)], all_negative += negative[size_t(j)];
   const double majority = all_positive >= all_negative ? 1.0 : -1.0;
-  parallel_blocks(size_t(cj), kRows, threads, [&](size_t, size_t jb, size_t je) {
-    for (int j = int(jb); j < int(je); ++j)
+  run(cj, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
       for (int i = 0; i < ci; ++i)
         compare_cell(g, i, j, majority, has_parameters, out, folded, normal, jacobian);
   });

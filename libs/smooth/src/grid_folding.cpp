@@ -198,7 +198,10 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
   // And what sg-quality, sg-tfi and the blocking call folded (one definition): a cell whose
   // corner areas are negative or whose normal opposes its neighbours', which the Jacobians
   // against the surface's normal at the cell's centre above can miss on strongly curved cells.
-  const io::GridFolds folds = io::grid_folds(g, io::kDegenerateTolerance, threads);
+  const io::GridFolds folds = io::grid_folds(g, io::kDegenerateTolerance,
+                                             [&](int rows, const std::function<void(int, int)>& f) {
+                                               detail::for_chunks(rows, threads, f);
+                                             });
   if (folds.folded.empty()) return {};
   const int fi = folds.folded[0].i, fj = folds.folded[0].j;
   return {true, fi, fj, fi, fj, "grid_folds", 0};

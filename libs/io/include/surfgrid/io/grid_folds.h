@@ -15,14 +15,15 @@
 // its own corner areas do not see; periodic grids wrap). Grids whose u,v are all equal (no
 // parametrization) skip the (u,v) test.
 // Out: both lists in storage order (j outer, i inner). Preconditions: ni, nj >= 2 and fields of
-// ni*nj finite values (not checked here). Cost: ~100 flops per cell, by blocks of rows on
-// `threads` threads (parallel.h; 0: all cores), the same lists for any count.
+// ni*nj finite values (not checked here). Cost: ~100 flops per cell, by rows on `run_rows` if
+// given (a caller's threads), serially if not; the same lists either way.
 #pragma once
 
 #include "surfgrid/core/vec3.h"
 #include "surfgrid/io/grid.h"
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,11 @@ struct GridFolds {
   std::vector<char> is_degenerate; // (ni-1)*(nj-1), i fastest
 };
 
+/// Runs f(first_row, end_row) over [0, rows) in chunks, on any threads and in any order.
+using RowRunner = std::function<void(int rows, const std::function<void(int, int)>& f)>;
+
 GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = kDegenerateTolerance,
-                     int threads = 1);
+                     const RowRunner& run_rows = nullptr);
 
 /// The mean length of the grid's edges (both directions): the scale "degenerate" is relative to.
 double mean_edge_length(const Grid& grid);
