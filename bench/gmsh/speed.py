@@ -7,7 +7,10 @@ Gmsh's: its in-process mesh.generate time (gmsh_transfinite.py, Mesh.Smoothing 1
 is run `--repeat` times and the fastest run of each is kept (the machine is shared).
 
 Usage: bench/gmsh/speed.py [--bin build/bin] [--sizes 65,129,257,513] [--repeat 3] [--work DIR]
-Prints a Markdown table with the ratio ours / Gmsh and our CPU time per node.
+                           [--threads N]
+Prints a Markdown table with the ratio ours / Gmsh and our CPU time per node, and the load
+average before and after (the machine is shared: say it with the figures). Under
+`chrt -f 1` both run at real-time priority, out of the other jobs' way.
 """
 import argparse
 import json
@@ -40,6 +43,7 @@ def main():
     ap.add_argument("--sizes", default="65,129,257,513")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--work", default=None)
+    ap.add_argument("--threads", type=int, default=0, help="sg-smooth --threads (0: its default)")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="sg-speed-")
     os.makedirs(work, exist_ok=True)
@@ -48,6 +52,7 @@ def main():
     patches = os.path.join(work, "bp.nurbs.json")
     timed([tool("sg-sample"), "badly-parametrized", "-o", step])
     timed([tool("sg-import"), step, "-o", patches])
+    print("load average %s" % " ".join(open("/proc/loadavg").read().split()[:3]))
     print("| nodes | sg-smooth wall (s) | sg-smooth CPU (s) | CPU per node (us) | cycles | "
           "Gmsh 100 sweeps (s) | ours / Gmsh |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
@@ -58,7 +63,8 @@ def main():
         cycles = "?"
         for _ in range(args.repeat):
             p, wall, cpu = timed([tool("sg-smooth"), patches, tfi, "-o",
-                                  os.path.join(work, "ell%d.sgrid" % n), "--verbose"])
+                                  os.path.join(work, "ell%d.sgrid" % n), "--verbose",
+                                  "--threads", str(args.threads)])
             ours.append((wall, cpu))
             for word in p.stderr.split("after ")[1:2]:
                 cycles = word.split()[0]
@@ -73,6 +79,7 @@ def main():
         theirs = min(gmsh)
         print("| %dx%d | %.3f | %.3f | %.2f | %s | %.3f | %.2f |" % (
             n, n, wall, cpu, 1e6 * cpu / (n * n), cycles, theirs, wall / theirs))
+    print("load average %s" % " ".join(open("/proc/loadavg").read().split()[:3]))
     return 0
 
 
