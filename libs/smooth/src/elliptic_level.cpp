@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -270,7 +271,14 @@ public:
       generation_.fetch_add(1, std::memory_order_release);
     }
     if (sleeping_.load() > 0) work_.notify_all();
-    drain(f, count, threads);
+    // An exception of f leaves the rest unclaimed, and is rethrown once the workers are out of f.
+    std::exception_ptr error;
+    try {
+      drain(f, count, threads);
+    } catch (...) {
+      error = std::current_exception();
+      next_.store(count);
+    }
     // Close the call: no worker joins it any more; wait for those inside their last chunk.
     std::unique_lock<std::mutex> lock(mutex_);
     open_ = false;
@@ -281,6 +289,7 @@ public:
       done_.wait(lock, [this] { return active_.load() == 0; });
     }
     f_ = nullptr;
+    if (error) std::rethrow_exception(error);
   }
 
 private:
