@@ -363,7 +363,7 @@ constexpr double kLineStep = 0.5;
 // on the line's own nodes) and the rest lagged as in relax_node; sliding end nodes are unknowns of
 // it too (slide_line_ends()).
 void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                int line, LineSystem& b, const SlidingEnds* ends) {
+                int line, LineSystem& b, const SlidingEnds* ends, bool fresh) {
   const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
   const bool closed = along_i ? level.periodic_i : level.periodic_j;
   b.resize(m);
@@ -376,7 +376,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.moves[t] = 0;
     if (level.role[k] != active) continue;
     const NodeResidual r =
-        node_residual<false>(level, sampler, st.beltrami_scale, i, j, true, hint);
+        node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint);
     if (!(r.diagonal > 0)) continue;
     const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
     const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
@@ -437,7 +437,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
 } // namespace
 
 void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                const SlidingEnds* ends) {
+                const SlidingEnds* ends, bool fresh) {
   // Zebra order: lines of one parity depend only on lines of the other (the 9-point stencil
   // reaches one line either side), so they are solved in parallel without changing a bit. A
   // closed direction across the lines with an odd count pairs the first and last line: one
@@ -452,7 +452,7 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
     for_chunks(count, threads, [&](int rb, int re) {
       LineSystem b;
       for (int r = rb; r < re; ++r)
-        relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends);
+        relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends, fresh);
     });
   }
 }

@@ -132,8 +132,10 @@ using SlidingEnds = std::array<SlidingEnd, 4>;
 /// `ends`: the sliding sides at the two ends of the lines (null: none); their nodes are
 /// unknowns of the line solve with their orthogonality condition (a strip whose lines cross it
 /// couples the end nodes strongly to the line: slid apart from it, they converge at 1 - O(h)).
+/// `fresh` false: the surface metric of each node is level.metric, where it was last evaluated
+/// (lagged by that node's last update), instead of a new evaluation.
 void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings,
-                bool along_i, const SlidingEnds* ends = nullptr);
+                bool along_i, const SlidingEnds* ends = nullptr, bool fresh = true);
 
 /// One lexicographic SOR sweep (j outer, i inner), single-threaded. Returns the weighted squared
 /// residual seen at the nodes before their update (the on-the-fly residual) and the weighted

@@ -173,6 +173,7 @@ private:
   bool cycle(int iteration, EllipticResult& result, double& rel);
   void v_cycle(int l);
   void smooth(int l, int step);
+  bool fresh_metric(int l, int step);
   void release_sides(int iteration);
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
@@ -242,6 +243,9 @@ private:
   std::array<bool, 2> stiff_lines_{};    // lines across a long strip (detail::stiff_lines)
   int pre_sweeps_ = 2, post_sweeps_ = 1; // the fine level
   int coarse_pre_sweeps_ = 2, coarse_post_sweeps_ = 1; // the coarse levels but the coarsest
+  // The fine level's metric cache is not where its nodes are (after a jump of the grid): the
+  // next pre-sweep evaluates afresh.
+  bool fine_metric_stale_ = false;
 
   // The state of the run: its phase and the solver that phase runs (after the run: the last).
   Phase phase_ = Phase::multigrid;
@@ -474,6 +478,18 @@ void Solver::hold_unreachable_sides() {
   sliding_ = std::move(kept);
 }
 
+// Whether smoothing step `step` of level l evaluates the surface afresh. The fast cycle's fine
+// pre-sweep and its coarse levels' first post-sweep take the metric where the node's previous
+// sweep evaluated it, one sweep behind: the lag vanishes at convergence, the cycles stay as many
+// and the run takes 12% fewer instructions (docs/method.md "Cost of a cycle").
+bool Solver::fresh_metric(int l, int step) {
+  const bool stale = l == 0 && fine_metric_stale_;
+  if (l == 0) fine_metric_stale_ = false;
+  if (!fast_cycle_ || stale) return true;
+  const bool coarsest = l + 1 == int(levels_.size());
+  return !(l == 0 ? step == 0 : !coarsest && step == coarse_pre_sweeps_);
+}
+
 // One smoothing step of the multigrid: a zebra line sweep, along i on even steps and along j on
 // odd ones (cells beside a pole are thin across the meridians, on a long face along it: one of
 // the two families is the strong one), or one four-colour point sweep.
@@ -488,7 +504,7 @@ void Solver::smooth(int l, int step) {
         ends[int(side.walk.side)] = {&side.curve, &side.level_s[l], &side.level_f[l],
                                      &side.level_gap[l]};
     detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0,
-                       slides && ends_in_lines() ? &ends : nullptr);
+                       slides && ends_in_lines() ? &ends : nullptr, fresh_metric(l, step));
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
@@ -772,6 +788,7 @@ PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
     const bool stop = cycle(it, result, rel);
     if (coarse_correction_overshot(rel, lowest) && drop_coarsest_level()) {
       levels_[0].u = best_u, levels_[0].v = best_v;
+      fine_metric_stale_ = true;
       best_ = HUGE_VAL, best_iteration_ = it;
       result.stop = StopReason::max_iterations;
       result.levels = int(levels_.size());
