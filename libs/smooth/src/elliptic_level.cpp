@@ -65,9 +65,8 @@ SurfaceMetric SurfaceSampler::node_metric(double u, double v, const NodeStencil&
   return m;
 }
 
-void SurfaceSampler::unfold(double u, double v, NodeStencil& s,
-                            nurbs::SpanHint& hint) const noexcept {
-  if (c0_lines.empty()) return;
+void SurfaceSampler::unfold_c0(double u, double v, NodeStencil& s,
+                               nurbs::SpanHint& hint) const noexcept {
   unfold_across_c0_lines(derivatives(u, v, hint), u, v, s.u, s.v, c0_lines,
                          [this](double a, double b) { return derivatives(a, b); });
 }
@@ -85,19 +84,9 @@ void SurfaceSampler::average_over_cell(SurfaceMetric& m, double u, double v,
 // ---------------------------------------------------------------------------------------------
 // Level
 
-void Level::gather(int i, int j, NodeStencil& s) const noexcept {
+void Level::gather_at_side(int i, int j, NodeStencil& s) const noexcept {
   const int c = index(i, j);
   const DoubleDouble uc = u[c], vc = v[c];
-  if (i > 0 && j > 0 && i < ni - 1 && j < nj - 1) {
-    for (int b = 0; b < 3; ++b) {
-      const int k = index(i - 1, j + b - 1);
-      for (int a = 0; a < 3; ++a) {
-        s.u[a + 3 * b] = difference(u[k + a], uc);
-        s.v[a + 3 * b] = difference(v[k + a], vc);
-      }
-    }
-    return;
-  }
   // A seam node: neighbours across the seam come from the other side, shifted by the offset.
   for (int b = 0; b < 3; ++b) {
     for (int a = 0; a < 3; ++a) {
@@ -127,25 +116,6 @@ void Level::gather_cross(int i, int j, double* du, double* dv) const noexcept {
   NodeStencil s;
   gather(i, j, s);
   for (int a = 0; a < 4; ++a) du[a] = s.u[2 * a + 1], dv[a] = s.v[2 * a + 1];
-}
-
-void Level::set(int i, int j, DoubleDouble u_new, DoubleDouble v_new) noexcept {
-  const int k = index(i, j);
-  u[k] = u_new;
-  v[k] = v_new;
-  const bool seam_i = periodic_i && i == 0, seam_j = periodic_j && j == 0;
-  if (seam_i) {
-    const int m = index(ni - 1, j);
-    u[m] = u_new + off_i_u, v[m] = v_new + off_i_v;
-  }
-  if (seam_j) {
-    const int m = index(i, nj - 1);
-    u[m] = u_new + off_j_u, v[m] = v_new + off_j_v;
-  }
-  if (seam_i && seam_j) {
-    const int m = index(ni - 1, nj - 1);
-    u[m] = u_new + off_i_u + off_j_u, v[m] = v_new + off_i_v + off_j_v;
-  }
 }
 
 Level fine_level(const io::Grid& g, bool with_metric) {
@@ -358,6 +328,36 @@ namespace {
 
 constexpr double kLineStep = 0.5;
 
+// The squared (u,v) distance from node (i,j) to its nearest edge neighbour when the line
+// relaxation updates it: the assembly's `assembled` for the three neighbours that have not moved
+// since (the lines either side are of the other parity, the next node on the line comes later)
+// and the previous node on the line anew; `reuse` false (at a side, beside a seam, where a
+// neighbour wraps or is a mirror the line's first node moved, or with sliding ends, which move the
+// line's ends): all four anew. The same bits as gathering all four anew (gather_cross was 5% of a
+// run's instructions).
+inline double nearest_neighbour2(const Level& level, bool along_i, int i, int j, double assembled,
+                                 bool reuse) noexcept {
+  double nu[4], nv[4];
+  if (!reuse) {
+    level.gather_cross(i, j, nu, nv);
+    double nearest2 = HUGE_VAL;
+    for (int a = 0; a < 4; ++a) nearest2 = std::min(nearest2, nu[a] * nu[a] + nv[a] * nv[a]);
+    return nearest2;
+  }
+  const int c = level.index(i, j), before = along_i ? c - 1 : c - level.ni;
+  const double du = difference(level.u[before], level.u[c]);
+  const double dv = difference(level.v[before], level.v[c]);
+  return std::min(assembled, du * du + dv * dv);
+}
+
+// Whether the line relaxation may take a node's nearest-neighbour distance from its assembly
+// (nearest_neighbour2).
+inline bool interior_off_seams(const Level& level, int i, int j) noexcept {
+  const bool seam =
+      (level.periodic_i && i == level.ni - 2) || (level.periodic_j && j == level.nj - 2);
+  return !seam && i > 0 && j > 0 && i < level.ni - 1 && j < level.nj - 1;
+}
+
 // One line of a line sweep: the Newton step of the nodes of the line together, with the
 // coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
 // on the line's own nodes) and the rest lagged as in relax_node; sliding end nodes are unknowns of
@@ -375,9 +375,15 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
     b.moves[t] = 0;
     if (level.role[k] != active) continue;
+    double cross[8];
     const NodeResidual r =
-        node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint);
+        node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint, cross);
     if (!(r.diagonal > 0)) continue;
+    // The edge neighbours but the previous one on the line (Level::gather_cross order).
+    b.nearest2[t] = HUGE_VAL;
+    for (int a = 0; a < 4; ++a)
+      if (a != (along_i ? 1 : 0))
+        b.nearest2[t] = std::min(b.nearest2[t], cross[a] * cross[a] + cross[4 + a] * cross[4 + a]);
     const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
     const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
     b.diag[t] = r.diagonal;
@@ -403,6 +409,8 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
   else
     thomas(m, b.lower, b.diag, b.upper, b.rhs_u, b.rhs_v, b.w);
   if (ends && !closed) slide_line_ends(level, sampler, *ends, along_i, line, m, a0, a1, b);
+  // Sliding ends moved the line's end nodes since the assembly (nearest_neighbour2).
+  const bool reuse = !ends;
   for (int t = 0; t < m; ++t) {
     const int i = along_i ? t : line, j = along_i ? line : t;
     const int k = level.index(i, j);
@@ -411,15 +419,15 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     // that hardly couples to its neighbours (a ring beside an apex) can take a step many times
     // its spacing. The limit almost never acts; a test on squares with a 0.81 margin decides that
     // without hypot, and only a step near it (or a non-finite or tiny one) takes the exact test.
-    double nu[4], nv[4];
-    level.gather_cross(i, j, nu, nv);
     const double du = b.rhs_u[t] * st.omega, dv = b.rhs_v[t] * st.omega;
     double scale = 1.0;
-    double nearest2 = HUGE_VAL;
-    for (int a = 0; a < 4; ++a) nearest2 = std::min(nearest2, nu[a] * nu[a] + nv[a] * nv[a]);
+    const double nearest2 = nearest_neighbour2(level, along_i, i, j, b.nearest2[t],
+                                               reuse && interior_off_seams(level, i, j));
     const double step2 = du * du + dv * dv;
     const double limit2 = kLineStep * kLineStep * nearest2;
     if (!(nearest2 > 1e-280 && step2 < 0.81 * limit2)) {
+      double nu[4], nv[4];
+      level.gather_cross(i, j, nu, nv);
       double nearest = HUGE_VAL;
       for (int a = 0; a < 4; ++a) nearest = std::min(nearest, std::hypot(nu[a], nv[a]));
       const double step = std::hypot(b.rhs_u[t], b.rhs_v[t]) * st.omega;

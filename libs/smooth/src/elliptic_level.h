@@ -41,8 +41,12 @@ struct SurfaceSampler {
   // C0 knot lines (surface_metric.h unfold_across_c0_lines): the neighbours of a node beyond one
   // are re-expressed in the parametrization of the node's side (empty: none).
   KnotLines c0_lines;
-  /// unfold_across_c0_lines on the stencil s of the node (u,v); a no-op without C0 lines.
-  void unfold(double u, double v, NodeStencil& s, nurbs::SpanHint& hint) const noexcept;
+  /// unfold_across_c0_lines on the stencil s of the node (u,v); a no-op without C0 lines (inline:
+  /// every node of every sweep asks).
+  void unfold(double u, double v, NodeStencil& s, nurbs::SpanHint& hint) const noexcept {
+    if (!c0_lines.empty()) unfold_c0(u, v, s, hint);
+  }
+  void unfold_c0(double u, double v, NodeStencil& s, nurbs::SpanHint& hint) const noexcept;
   /// The metric at the node (u,v) whose 3x3 stencil is s (only differences from s.u[4], s.v[4]
   /// are used, so absolute and centre-relative stencils both work).
   SurfaceMetric node_metric(double u, double v, const NodeStencil& s,
@@ -76,13 +80,47 @@ struct Level {
   int last_column() const { return periodic_i ? ni - 2 : ni - 1; }
   /// The 3x3 stencil around (i,j) as differences from the centre (s.u[4] = s.v[4] = 0), taken in
   /// extended precision; neighbours across a seam shifted by the seam offset.
-  void gather(int i, int j, NodeStencil& s) const noexcept;
+  /// Inline for an interior node (every node of every sweep and residual pass asks).
+  void gather(int i, int j, NodeStencil& s) const noexcept {
+    if (!(i > 0 && j > 0 && i < ni - 1 && j < nj - 1)) return gather_at_side(i, j, s);
+    const int c = index(i, j);
+    const DoubleDouble uc = u[c], vc = v[c];
+    for (int b = 0; b < 3; ++b) {
+      const int k = index(i - 1, j + b - 1);
+      for (int a = 0; a < 3; ++a) {
+        s.u[a + 3 * b] = difference(u[k + a], uc);
+        s.v[a + 3 * b] = difference(v[k + a], vc);
+      }
+    }
+  }
+  /// gather() at a node on a side or seam of the level (neighbours wrapped or clamped).
+  void gather_at_side(int i, int j, NodeStencil& s) const noexcept;
   /// The four edge neighbours of gather()'s stencil only (indices 1, 3, 5, 7 in that order),
   /// bit-identical to it.
   void gather_cross(int i, int j, double* du, double* dv) const noexcept;
   /// Set (u,v) of an owner node and copy it (with the seam offsets) to its mirrors.
   void set(int i, int j, DoubleDouble u_new, DoubleDouble v_new) noexcept;
 };
+
+// Inline: every node update of every sweep and prolongation calls it.
+inline void Level::set(int i, int j, DoubleDouble u_new, DoubleDouble v_new) noexcept {
+  const int k = index(i, j);
+  u[k] = u_new;
+  v[k] = v_new;
+  const bool seam_i = periodic_i && i == 0, seam_j = periodic_j && j == 0;
+  if (seam_i) {
+    const int m = index(ni - 1, j);
+    u[m] = u_new + off_i_u, v[m] = v_new + off_i_v;
+  }
+  if (seam_j) {
+    const int m = index(i, nj - 1);
+    u[m] = u_new + off_j_u, v[m] = v_new + off_j_v;
+  }
+  if (seam_i && seam_j) {
+    const int m = index(ni - 1, nj - 1);
+    u[m] = u_new + off_i_u + off_j_u, v[m] = v_new + off_i_v + off_j_v;
+  }
+}
 
 /// The finest level of a grid: (u,v) copied, seam offsets from the first row/column, nodes on
 /// non-periodic sides fixed, the last column (row) of a periodic grid a mirror; P = Q = f = 0.

@@ -11,13 +11,16 @@ namespace sg::smooth::detail {
 /// gathered as differences from the centre, the surface metric evaluated afresh (and cached in
 /// level.metric) when `fresh`, else the cached one. SOR, the line relaxation and the residual
 /// passes all take their equation from here. Norms: elliptic_residual's scale and rounding.
+/// `cross` (8 doubles, or null): gather_cross's values, from the same gather.
 template <bool Norms = true>
 inline NodeResidual node_residual(Level& level, const SurfaceSampler& sampler,
                                   double beltrami_scale, int i, int j, bool fresh,
-                                  nurbs::SpanHint& hint) noexcept {
+                                  nurbs::SpanHint& hint, double* cross = nullptr) noexcept {
   const int k = level.index(i, j);
   NodeStencil s;
   level.gather(i, j, s);
+  if (cross)
+    for (int a = 0; a < 4; ++a) cross[a] = s.u[2 * a + 1], cross[4 + a] = s.v[2 * a + 1];
   sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
   if (fresh) level.metric[k] = sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
   return elliptic_residual<Norms>(s, level.metric[k], level.p[k], level.q[k], beltrami_scale);

@@ -11,11 +11,15 @@ namespace sg::smooth::detail {
 struct LineSystem {
   std::vector<double> lower, diag, upper, rhs_u, rhs_v, w, z_u, z_v;
   std::vector<char> moves; // the node is active and regular: it takes part in the solve
+  // Per row the squared (u,v) distance to the nearest of its edge neighbours off the line and
+  // ahead of it on the line, as the assembly gathered them (the step bound, elliptic_level.cpp).
+  std::vector<double> nearest2;
   // Sizes only: the line relaxation sets every entry it reads (thomas writes w before reading it,
   // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
   void resize(int m) {
     if (int(diag.size()) == m) return;
-    for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v}) a->assign(m, 0.0);
+    for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v, &nearest2})
+      a->assign(m, 0.0);
     moves.assign(m, 0);
   }
 };
