@@ -480,14 +480,17 @@ void Solver::hold_unreachable_sides() {
 
 // Whether smoothing step `step` of level l evaluates the surface afresh. The fast cycle's fine
 // pre-sweep and its coarse levels' first post-sweep take the metric where the node's previous
-// sweep evaluated it, one sweep behind: the lag vanishes at convergence, the cycles stay as many
-// and the run takes 12% fewer instructions (docs/method.md "Cost of a cycle").
+// sweep evaluated it, one sweep behind; the coarse levels' first pre-sweep takes the one their
+// FAS right-hand side N_c(I u) was computed with (injected, or fresh with knot lines). The lag
+// vanishes at convergence, the cycles stay as many and the run takes 16% fewer instructions
+// (docs/method.md "Cost of a cycle").
 bool Solver::fresh_metric(int l, int step) {
   const bool stale = l == 0 && fine_metric_stale_;
   if (l == 0) fine_metric_stale_ = false;
   if (!fast_cycle_ || stale) return true;
+  if (l == 0) return step != 0;
   const bool coarsest = l + 1 == int(levels_.size());
-  return !(l == 0 ? step == 0 : !coarsest && step == coarse_pre_sweeps_);
+  return coarsest || !(step == 0 || step == coarse_pre_sweeps_);
 }
 
 // One smoothing step of the multigrid: a zebra line sweep, along i on even steps and along j on
