@@ -1,7 +1,7 @@
 // Control functions P, Q of Eq. (3.22) (see control_functions.h).
 #include "surfgrid/smooth/control_functions.h"
 
-#include "elliptic_level.h"
+#include "level_controls.h"
 #include "surfgrid/core/error.h"
 
 #include <algorithm>
@@ -140,13 +140,13 @@ double corner_cos(const io::Grid& g, int i, int j) {
 
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
-// (NaN where the metric is degenerate).
+// (NaN where the metric is degenerate); metric non-null: the surface metric of each active node
+// into it (the solver's first residual reads it: the same gather, unfold and node_metric).
 // By rows on `threads` threads (each node writes only its own entries: the same bits).
 void initial_controls(const io::Grid& grid, const detail::Level& level,
-                      detail::SurfaceSampler sampler, bool average_beltramians, int threads,
-                      ControlFunctions& cf, std::vector<double>* angle_error) {
+                      const detail::SurfaceSampler& sampler, int threads, ControlFunctions& cf,
+                      std::vector<double>* angle_error, std::vector<SurfaceMetric>* metric) {
   const int ni = grid.ni, nj = grid.nj;
-  sampler.average_beltramians = average_beltramians;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
   detail::for_chunks(nj, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j)
@@ -159,6 +159,7 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
         sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
         const SurfaceMetric m =
             sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
+        if (metric && level.role[k] == detail::active) (*metric)[k] = m;
         if (!(m.surface_jacobian > 0)) continue;
         // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
         // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
@@ -237,22 +238,39 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
                                    std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
                                    int threads,
                                    std::shared_ptr<const detail::Reparametrization> reparam) {
+  const detail::Level level = detail::fine_level(grid, false);
+  // The sampler on the caller's evaluator if given (its constructor tabulates the surface); the
+  // boundary controls do not read it.
+  detail::SurfaceSampler sampler;
+  if (mode != ControlMode::boundary && mode != ControlMode::none) {
+    sampler = detail::make_sampler(patch, level, true, std::move(evaluator), reparam);
+    sampler.average_beltramians = average_beltramians;
+  }
+  bool metric_written = false;
+  return detail::level_control_functions(patch, grid, mode, weight, smoothing_passes, level,
+                                         sampler, threads, nullptr, metric_written);
+}
+
+namespace detail {
+
+ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid& grid,
+                                         ControlMode mode, double weight, int smoothing_passes,
+                                         const Level& level, const SurfaceSampler& sampler,
+                                         int threads, std::vector<SurfaceMetric>* metric,
+                                         bool& metric_written) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
   cf.control_q.assign(n, 0.0);
+  metric_written = false;
   if (mode == ControlMode::none || weight == 0.0) return cf;
-  const detail::Level level = detail::fine_level(grid, false);
   if (mode == ControlMode::boundary) {
     boundary_controls(grid, level, cf);
   } else {
-    // One sampler for all below, on the caller's evaluator if given (its constructor tabulates
-    // the surface).
-    const detail::SurfaceSampler sampler =
-        detail::make_sampler(patch, level, true, std::move(evaluator), reparam);
     std::vector<double> angle_error;
-    initial_controls(grid, level, sampler, average_beltramians, threads, cf,
-                     mode == ControlMode::blend ? &angle_error : nullptr);
+    initial_controls(grid, level, sampler, threads, cf,
+                     mode == ControlMode::blend ? &angle_error : nullptr, metric);
+    metric_written = metric != nullptr;
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the
     // controls there are the spacing like anywhere else; where it does not (a face with a pole),
@@ -292,5 +310,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
   for (int k = 0; k < n; ++k) cf.control_p[k] *= weight, cf.control_q[k] *= weight;
   return cf;
 }
+
+} // namespace detail
 
 } // namespace sg::smooth

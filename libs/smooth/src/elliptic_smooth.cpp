@@ -6,6 +6,7 @@
 #include "surfgrid/core/numbers.h"
 
 #include "elliptic_level.h"
+#include "level_controls.h"
 #include "multigrid_transfer.h"
 #include "orthogonal_controls.h"
 #include "side_walk.h"
@@ -110,10 +111,13 @@ void hold_rings_beside_poles(Level& level, const std::array<SideCondition, 4>& c
     if (cond[s] != SideCondition::degenerate) continue;
     const SideWalk walk{io::Side(s), level.ni, level.nj};
     if ((walk.along_i() ? level.nj : level.ni) < 4) continue;
-    for (int k = 0; k < walk.count(); ++k) {
-      const auto [i, j] = walk.node(k, 1);
-      if (level.role[level.index(i, j)] == detail::active)
-        level.role[level.index(i, j)] = detail::fixed;
+    for (int n = 0; n < walk.count(); ++n) {
+      const auto [i, j] = walk.node(n, 1);
+      const int k = level.index(i, j);
+      if (level.role[k] != detail::active) continue;
+      level.role[k] = detail::fixed;
+      // No metric where no residual is taken (the controls' is left at the held nodes).
+      if (!level.metric.empty()) level.metric[k] = SurfaceMetric{};
     }
   }
 }
@@ -251,6 +255,9 @@ private:
   // The fine level's metric cache is not where its nodes are (after a jump of the grid): the
   // next pre-sweep evaluates afresh.
   bool fine_metric_stale_ = false;
+  // The fine level's metric at the initial grid's nodes is there already (the initial controls
+  // evaluated it): the first residual need not evaluate the surface.
+  bool initial_metric_ = false;
 
   // The state of the run: its phase and the solver that phase runs (after the run: the last).
   Phase phase_ = Phase::multigrid;
@@ -293,13 +300,23 @@ void Solver::setup() {
   sweep_.threads =
       opt_.threads > 0 ? opt_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   // One evaluator for the controls and every level: it is the same surface, and its constructor
-  // tabulates it.
+  // tabulates it. The fine level's sampler is the controls' too when it has the knot lines (they
+  // always do): then the metric they evaluate at the initial nodes is the first residual's.
   const auto evaluator = std::make_shared<const nurbs::SurfaceGridEvaluator>(patch_.surface);
-  const ControlFunctions cf =
-      !opt_.given_p.empty() ? ControlFunctions{opt_.given_p, opt_.given_q}
-                            : control_functions(patch_, grid_, opt_.control, opt_.control_weight,
-                                                opt_.control_smoothing_passes, averaged, evaluator,
-                                                sweep_.threads, reparam_);
+  samplers_.push_back(detail::make_sampler(patch_, fine, opt_.knot_cells, evaluator, reparam_));
+  samplers_[0].average_beltramians = averaged;
+  ControlFunctions cf{opt_.given_p, opt_.given_q};
+  if (opt_.given_p.empty()) {
+    SurfaceSampler own;
+    if (!opt_.knot_cells) {
+      own = detail::make_sampler(patch_, fine, true, evaluator, reparam_);
+      own.average_beltramians = averaged;
+    }
+    cf = detail::level_control_functions(patch_, grid_, opt_.control, opt_.control_weight,
+                                         opt_.control_smoothing_passes, fine,
+                                         opt_.knot_cells ? samplers_[0] : own, sweep_.threads,
+                                         opt_.knot_cells ? &fine.metric : nullptr, initial_metric_);
+  }
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;
   // Beside a degenerate side (pole, apex) the ring of nodes next to it keeps its initial place: a
@@ -314,8 +331,9 @@ void Solver::setup() {
   // 0): the fine ring held is not on them, and their own would drift into the pole.
   for (size_t l = 1; l < levels_.size(); ++l) hold_rings_beside_poles(levels_[l], cond);
   work_.resize(levels_.size());
-  for (const Level& l : levels_)
-    samplers_.push_back(detail::make_sampler(patch_, l, opt_.knot_cells, evaluator, reparam_));
+  for (size_t l = 1; l < levels_.size(); ++l)
+    samplers_.push_back(
+        detail::make_sampler(patch_, levels_[l], opt_.knot_cells, evaluator, reparam_));
   for (SurfaceSampler& s : samplers_) s.average_beltramians = averaged;
 
   // Line sweeps: V(1,1) (along i before the coarse correction, along j after it), V(2,2) on the
@@ -665,7 +683,7 @@ EllipticResult Solver::run() {
 
 // ||R_0|| and the caps; returns whether the start is solved already (result set).
 bool Solver::start(EllipticResult& result) {
-  detail::ResidualNorms initial = fine_residual(true);
+  detail::ResidualNorms initial = fine_residual(!initial_metric_);
   // A start that is harmonic already (residual at rounding) would be "solved" before any side
   // slid: sliding sides first slide once to the feet of the perpendiculars from the interior,
   // and the residual is taken afresh.

@@ -1,0 +1,25 @@
+// Private to libs/smooth: control_functions() on the solver's own fine level and sampler, so that
+// a solve builds them once, and the surface metric the initial controls evaluate at every node
+// is handed to the solver's first residual instead of being evaluated again.
+#pragma once
+
+#include "surfgrid/smooth/control_functions.h"
+
+#include "elliptic_level.h"
+
+#include <vector>
+
+namespace sg::smooth::detail {
+
+/// control_functions() of `grid` on `level` (fine_level(grid): its roles, no ring held beside a
+/// pole yet) and `sampler` (make_sampler(patch, level) with knot_cells, average_beltramians as
+/// wanted). metric non-null: the surface metric of every active node of `level`, as
+/// SurfaceSampler::node_metric gives it on the stencil node_residual() takes, written there;
+/// metric_written: whether it was (only ControlMode initial and blend evaluate it).
+ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid& grid,
+                                         ControlMode mode, double weight, int smoothing_passes,
+                                         const Level& level, const SurfaceSampler& sampler,
+                                         int threads, std::vector<SurfaceMetric>* metric,
+                                         bool& metric_written);
+
+} // namespace sg::smooth::detail
