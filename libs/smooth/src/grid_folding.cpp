@@ -144,8 +144,9 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
     // (0.06 deg): k1_alias_nurbs.stp face 22 with tanh sides, sin = 3.9e-6.
     const int ni_c = i + ci[c], nj_c = j + cj[c];
     const bool grid_corner = (ni_c == 0 || ni_c == g.ni - 1) && (nj_c == 0 || nj_c == g.nj - 1);
-    const double straight = 1e-3 * std::hypot(au, av) * std::hypot(bu, bv);
-    if (grid_corner && std::fabs(pj) <= straight) continue;
+    // (The bound only at a grid corner: two hypot calls at every corner of every cell were 15%
+    // of the fold check's instructions.)
+    if (grid_corner && std::fabs(pj) <= 1e-3 * std::hypot(au, av) * std::hypot(bu, bv)) continue;
     if (!param_degenerate && !(pj > 0)) {
       return {true, i, j, i + ci[c], j + cj[c], "param_jacobian", pj};
     }
