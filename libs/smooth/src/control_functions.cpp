@@ -122,7 +122,16 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
 // whose angle is not defined): a Dirichlet corner keeps its angle whatever the controls, and a
 // TFI carries it inwards (fuselage_bare.stp face 5: 75 degrees at (40,30)).
 constexpr int kCornerReach = 16; // index steps
-double corner_cos(const io::Grid& g, int i, int j) {
+struct CornerCosines {
+  explicit CornerCosines(const io::Grid& g);
+  double at(int i, int j) const; // the interpolated cosine at node (i,j)
+  int ie, je;
+  bool periodic;
+  double c00 = 0, c10 = 0, c01 = 0, c11 = 0; // at corners (0,0), (ie,0), (0,je), (ie,je)
+};
+// The corners' angles once per grid (per node they were ~1/3 of the initial controls' own work).
+CornerCosines::CornerCosines(const io::Grid& g)
+    : ie(g.ni - 1), je(g.nj - 1), periodic(g.periodic_i || g.periodic_j) {
   auto at = [&](int ci, int cj) {
     const int di = ci == 0 ? 1 : -1, dj = cj == 0 ? 1 : -1;
     const Vec3 c = g.point(ci, cj), a = g.point(ci + di, cj) - c, b = g.point(ci, cj + dj) - c;
@@ -131,11 +140,14 @@ double corner_cos(const io::Grid& g, int i, int j) {
     const double cosine = la > 0 && lb > 0 ? di * dj * dot(a, b) / (la * lb) : 0.0;
     return std::isfinite(cosine) ? cosine : 0.0;
   };
-  if (g.periodic_i || g.periodic_j) return 0.0;
-  const int ie = g.ni - 1, je = g.nj - 1;
+  if (periodic) return;
+  c00 = at(0, 0), c10 = at(ie, 0), c01 = at(0, je), c11 = at(ie, je);
+}
+double CornerCosines::at(int i, int j) const {
+  if (periodic) return 0.0;
   auto reach = [](int d) { return std::max(0.0, 1.0 - d / double(kCornerReach)); };
-  return reach(i) * reach(j) * at(0, 0) + reach(ie - i) * reach(j) * at(ie, 0) +
-         reach(i) * reach(je - j) * at(0, je) + reach(ie - i) * reach(je - j) * at(ie, je);
+  return reach(i) * reach(j) * c00 + reach(ie - i) * reach(j) * c10 +
+         reach(i) * reach(je - j) * c01 + reach(ie - i) * reach(je - j) * c11;
 }
 
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
@@ -148,6 +160,7 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
                       std::vector<double>* angle_error, std::vector<SurfaceMetric>* metric) {
   const int ni = grid.ni, nj = grid.nj;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
+  const CornerCosines corners(grid);
   detail::for_chunks(nj, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < ni; ++i) {
@@ -172,7 +185,7 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
             clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
         cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
         if (angle_error && g11 * g22 > 0)
-          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
+          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corners.at(i, j));
       }
   });
 }
