@@ -1,7 +1,7 @@
 // Control functions P, Q of Eq. (3.22) (see control_functions.h).
 #include "surfgrid/smooth/control_functions.h"
 
-#include "elliptic_level.h"
+#include "level_controls.h"
 #include "surfgrid/core/error.h"
 
 #include <algorithm>
@@ -122,7 +122,16 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
 // whose angle is not defined): a Dirichlet corner keeps its angle whatever the controls, and a
 // TFI carries it inwards (fuselage_bare.stp face 5: 75 degrees at (40,30)).
 constexpr int kCornerReach = 16; // index steps
-double corner_cos(const io::Grid& g, int i, int j) {
+struct CornerCosines {
+  explicit CornerCosines(const io::Grid& g);
+  double at(int i, int j) const; // the interpolated cosine at node (i,j)
+  int ie, je;
+  bool periodic;
+  double c00 = 0, c10 = 0, c01 = 0, c11 = 0; // at corners (0,0), (ie,0), (0,je), (ie,je)
+};
+// The corners' angles once per grid (per node they were ~1/3 of the initial controls' own work).
+CornerCosines::CornerCosines(const io::Grid& g)
+    : ie(g.ni - 1), je(g.nj - 1), periodic(g.periodic_i || g.periodic_j) {
   auto at = [&](int ci, int cj) {
     const int di = ci == 0 ? 1 : -1, dj = cj == 0 ? 1 : -1;
     const Vec3 c = g.point(ci, cj), a = g.point(ci + di, cj) - c, b = g.point(ci, cj + dj) - c;
@@ -131,23 +140,27 @@ double corner_cos(const io::Grid& g, int i, int j) {
     const double cosine = la > 0 && lb > 0 ? di * dj * dot(a, b) / (la * lb) : 0.0;
     return std::isfinite(cosine) ? cosine : 0.0;
   };
-  if (g.periodic_i || g.periodic_j) return 0.0;
-  const int ie = g.ni - 1, je = g.nj - 1;
+  if (periodic) return;
+  c00 = at(0, 0), c10 = at(ie, 0), c01 = at(0, je), c11 = at(ie, je);
+}
+double CornerCosines::at(int i, int j) const {
+  if (periodic) return 0.0;
   auto reach = [](int d) { return std::max(0.0, 1.0 - d / double(kCornerReach)); };
-  return reach(i) * reach(j) * at(0, 0) + reach(ie - i) * reach(j) * at(ie, 0) +
-         reach(i) * reach(je - j) * at(0, je) + reach(ie - i) * reach(je - j) * at(ie, je);
+  return reach(i) * reach(j) * c00 + reach(ie - i) * reach(j) * c10 +
+         reach(i) * reach(je - j) * c01 + reach(ie - i) * reach(je - j) * c11;
 }
 
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
-// (NaN where the metric is degenerate).
+// (NaN where the metric is degenerate); metric non-null: the surface metric of each active node
+// into it (the solver's first residual reads it: the same gather, unfold and node_metric).
 // By rows on `threads` threads (each node writes only its own entries: the same bits).
 void initial_controls(const io::Grid& grid, const detail::Level& level,
-                      detail::SurfaceSampler sampler, bool average_beltramians, int threads,
-                      ControlFunctions& cf, std::vector<double>* angle_error) {
+                      const detail::SurfaceSampler& sampler, int threads, ControlFunctions& cf,
+                      std::vector<double>* angle_error, std::vector<SurfaceMetric>* metric) {
   const int ni = grid.ni, nj = grid.nj;
-  sampler.average_beltramians = average_beltramians;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
+  const CornerCosines corners(grid);
   detail::for_chunks(nj, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < ni; ++i) {
@@ -159,6 +172,7 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
         sampler.unfold(double(level.u[k]), double(level.v[k]), s, hint);
         const SurfaceMetric m =
             sampler.node_metric(double(level.u[k]), double(level.v[k]), s, hint);
+        if (metric && level.role[k] == detail::active) (*metric)[k] = m;
         if (!(m.surface_jacobian > 0)) continue;
         // With P = Q = 0 the operator leaves N0; (3.20)-(3.21) with P, Q then read
         // [g22 u_xi, g11 u_eta; g22 v_xi, g11 v_eta] [P; Q] = -N0.
@@ -171,7 +185,7 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
             clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
         cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
         if (angle_error && g11 * g22 > 0)
-          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corner_cos(grid, i, j));
+          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corners.at(i, j));
       }
   });
 }
@@ -237,22 +251,39 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
                                    std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
                                    int threads,
                                    std::shared_ptr<const detail::Reparametrization> reparam) {
+  const detail::Level level = detail::fine_level(grid, false);
+  // The sampler on the caller's evaluator if given (its constructor tabulates the surface); the
+  // boundary controls do not read it.
+  detail::SurfaceSampler sampler;
+  if (mode != ControlMode::boundary && mode != ControlMode::none) {
+    sampler = detail::make_sampler(patch, level, true, std::move(evaluator), reparam);
+    sampler.average_beltramians = average_beltramians;
+  }
+  bool metric_written = false;
+  return detail::level_control_functions(patch, grid, mode, weight, smoothing_passes, level,
+                                         sampler, threads, nullptr, metric_written);
+}
+
+namespace detail {
+
+ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid& grid,
+                                         ControlMode mode, double weight, int smoothing_passes,
+                                         const Level& level, const SurfaceSampler& sampler,
+                                         int threads, std::vector<SurfaceMetric>* metric,
+                                         bool& metric_written) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
   cf.control_q.assign(n, 0.0);
+  metric_written = false;
   if (mode == ControlMode::none || weight == 0.0) return cf;
-  const detail::Level level = detail::fine_level(grid, false);
   if (mode == ControlMode::boundary) {
     boundary_controls(grid, level, cf);
   } else {
-    // One sampler for all below, on the caller's evaluator if given (its constructor tabulates
-    // the surface).
-    const detail::SurfaceSampler sampler =
-        detail::make_sampler(patch, level, true, std::move(evaluator), reparam);
     std::vector<double> angle_error;
-    initial_controls(grid, level, sampler, average_beltramians, threads, cf,
-                     mode == ControlMode::blend ? &angle_error : nullptr);
+    initial_controls(grid, level, sampler, threads, cf,
+                     mode == ControlMode::blend ? &angle_error : nullptr, metric);
+    metric_written = metric != nullptr;
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the
     // controls there are the spacing like anywhere else; where it does not (a face with a pole),
@@ -292,5 +323,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
   for (int k = 0; k < n; ++k) cf.control_p[k] *= weight, cf.control_q[k] *= weight;
   return cf;
 }
+
+} // namespace detail
 
 } // namespace sg::smooth
