@@ -18,8 +18,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
+#include <optional>
 #include <thread>
 
 namespace sg::smooth {
@@ -981,11 +981,11 @@ void Solver::write_grid(EllipticResult& result) const {
 
 // One solve: the fast cycle, and the plain one when the fast one is no result (turbine.stp face
 // 14 at 65x49: stagnated at 0.46 after 14 cycles; plain: 56), within what is left of the cap.
+// In parameters of uniform mean speed when options.uniform_speed (and the map applies).
 EllipticResult solve_once(const io::Patch& patch, const io::Grid& initial,
-                          const EllipticOptions& options, detail::UniformSpeedStart& reparam,
-                          bool uniform_speed) {
-  const io::Grid& start = reparam.start(uniform_speed);
-  const auto map = reparam.map(uniform_speed);
+                          const EllipticOptions& options, detail::UniformSpeedStart& reparam) {
+  const io::Grid& start = reparam.start(options.uniform_speed);
+  const auto map = reparam.map(options.uniform_speed);
   Solver solver(patch, start, options, false, 0, map, &initial);
   EllipticResult result = solver.run();
   if (!result.ok() && solver.fast_cycle() && result.iterations < iteration_cap(options)) {
@@ -995,6 +995,25 @@ EllipticResult solve_once(const io::Patch& patch, const io::Grid& initial,
     result = std::move(again);
   }
   return result;
+}
+
+// A retry of `first`, which was no result: one solve with `retry` within what is left of the cap
+// after `used` iterations. Its result if it is one (the first warning says what failed and `how`
+// it was solved; every iteration counted), else nothing; `used` grows by what it took either way.
+std::optional<EllipticResult> retried(const io::Patch& patch, const io::Grid& initial,
+                                      EllipticOptions retry, int cap, int& used,
+                                      detail::UniformSpeedStart& reparam,
+                                      const EllipticResult& first, const char* how) {
+  retry.max_iterations = cap - used;
+  EllipticResult again = solve_once(patch, initial, retry, reparam);
+  const int before = used;
+  used += again.iterations;
+  if (!again.ok()) return std::nullopt;
+  again.warnings.insert(again.warnings.begin(), std::string(stop_reason_name(first.stop)) +
+                                                    " after " + std::to_string(first.iterations) +
+                                                    " iterations " + how);
+  again.iterations += before;
+  return again;
 }
 
 } // namespace
@@ -1016,30 +1035,21 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                           std::to_string(k / initial.ni) + ")",
                       "u or v is not finite");
   const int cap = iteration_cap(options);
-  const auto reparam = std::make_unique<detail::UniformSpeedStart>(patch, initial, options);
-  EllipticResult result = solve_once(patch, initial, options, *reparam, options.uniform_speed);
+  detail::UniformSpeedStart reparam(patch, initial, options);
+  EllipticResult result = solve_once(patch, initial, options, reparam);
+  int used = result.iterations;
   // A parametrization that varies at the scale of the cells gives the discrete equations an O(1)
   // truncation error there (the Beltramians act as controls beyond |P| <= 2 per index step): a
   // run that is not a result is done again in parameters of uniform mean speed, where that term
   // is small (fuselage_bare.stp faces 3-4 with t200 tanh sides: diverged, then exact, 0.524 ->
   // 0.071 max skew; docs/method.md "Parameters of uniform mean speed"). Counts against the cap.
-  int used = result.iterations;
-  if (!result.ok() && !options.uniform_speed && reparam->applies() && used < cap) {
+  if (!result.ok() && !options.uniform_speed && reparam.applies() && used < cap) {
     EllipticOptions retry = options;
     retry.uniform_speed = true;
-    retry.max_iterations = cap - used;
-    EllipticResult again = solve_once(patch, initial, retry, *reparam, true);
-    used += again.iterations;
-    if (again.ok()) {
-      char text[200];
-      std::snprintf(text, sizeof text,
-                    "%s after %d iterations in the surface's parameters; solved in parameters of "
-                    "uniform mean speed (the parametrization varies at the scale of the cells)",
-                    stop_reason_name(result.stop), result.iterations);
-      again.warnings.insert(again.warnings.begin(), text);
-      again.iterations += result.iterations;
-      return again;
-    }
+    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result,
+                              "in the surface's parameters; solved in parameters of uniform mean "
+                              "speed (the parametrization varies at the scale of the cells)"))
+      return std::move(*solved);
   }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
   // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
@@ -1047,21 +1057,11 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
   if (result.stop != StopReason::converged && !options.average_beltramians && used < cap) {
     EllipticOptions retry = options;
     retry.average_beltramians = true;
-    retry.max_iterations = cap - used;
-    Solver second(patch, reparam->start(options.uniform_speed), retry, false, 0,
-                  reparam->map(options.uniform_speed), &initial);
-    EllipticResult averaged = second.run();
-    if (averaged.ok()) {
-      char text[200];
-      std::snprintf(text, sizeof text,
-                    "%s after %d iterations with the Beltramians at the nodes; solved with them "
-                    "averaged over the cells (the parametrization varies at the scale of the "
-                    "cells; a finer grid resolves it)",
-                    stop_reason_name(result.stop), result.iterations);
-      averaged.warnings.insert(averaged.warnings.begin(), text);
-      averaged.iterations += used;
-      return averaged;
-    }
+    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result,
+                              "with the Beltramians at the nodes; solved with them averaged over "
+                              "the cells (the parametrization varies at the scale of the cells; a "
+                              "finer grid resolves it)"))
+      return std::move(*solved);
   }
   return result;
 }
