@@ -182,7 +182,7 @@ private:
   bool cycle(int iteration, EllipticResult& result, double& rel);
   void v_cycle(int l);
   void smooth(int l, int step);
-  bool fresh_metric(int l, int step);
+  bool fresh_metric(int l, int step) const;
   void release_sides(int iteration);
   void hold_unreachable_sides();
   bool coarse_correction_overshot(double rel, double lowest) const;
@@ -509,10 +509,8 @@ void Solver::hold_unreachable_sides() {
 // FAS right-hand side N_c(I u) was computed with (injected, or fresh with knot lines). The lag
 // vanishes at convergence, the cycles stay as many and the run takes 16% fewer instructions
 // (docs/method.md "Cost of a cycle").
-bool Solver::fresh_metric(int l, int step) {
-  const bool stale = l == 0 && fine_metric_stale_;
-  if (l == 0) fine_metric_stale_ = false;
-  if (!fast_cycle_ || stale) return true;
+bool Solver::fresh_metric(int l, int step) const {
+  if (!fast_cycle_ || (l == 0 && fine_metric_stale_)) return true;
   if (l == 0) return step != 0;
   const bool coarsest = l + 1 == int(levels_.size());
   return coarsest || !(step == 0 || step == coarse_pre_sweeps_);
@@ -531,8 +529,10 @@ void Solver::smooth(int l, int step) {
       for (SlidingSide& side : sliding_)
         ends[int(side.walk.side)] = {&side.curve, &side.level_s[l], &side.level_f[l],
                                      &side.level_gap[l]};
+    const bool fresh = fresh_metric(l, step);
+    if (l == 0) fine_metric_stale_ = false; // a stale cache is renewed by this sweep (fresh)
     detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0,
-                       slides && ends_in_lines() ? &ends : nullptr, fresh_metric(l, step));
+                       slides && ends_in_lines() ? &ends : nullptr, fresh);
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
