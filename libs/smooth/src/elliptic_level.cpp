@@ -430,12 +430,27 @@ inline bool interior_off_seams(const Level& level, int i, int j) noexcept {
   return !seam && i > 0 && j > 0 && i < level.ni - 1 && j < level.nj - 1;
 }
 
+// What a line's assembly takes from a node's kernel: the coupling along the line (g22 for a line
+// along i, g11 along j) and the squared distance to the nearest edge neighbour but the previous one
+// on the line (gather_cross's order: j-1, i-1, i+1, j+1), from the kernel's gather.
+inline KeptAssembly::Node line_row(const NodeResidual& r, const double* cross,
+                                   bool along_i) noexcept {
+  double nearest2 = HUGE_VAL;
+  for (int a = 0; a < 4; ++a)
+    if (a != (along_i ? 1 : 0))
+      nearest2 = std::min(nearest2, cross[a] * cross[a] + cross[4 + a] * cross[4 + a]);
+  return {r.operator_u, r.operator_v, r.diagonal, along_i ? r.metric.grid_g22 : r.metric.grid_g11,
+          nearest2};
+}
+
 // One line of a line sweep: the Newton step of the nodes of the line together, with the
 // coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
 // on the line's own nodes) and the rest lagged as in relax_node; sliding end nodes are unknowns of
-// it too (slide_line_ends()).
+// it too (slide_line_ends()). `kept`: the line's assembly from the residual pass before
+// (KeptAssembly), instead of the kernel.
 void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                int line, LineSystem& b, const SlidingEnds* ends, bool fresh) {
+                int line, LineSystem& b, const SlidingEnds* ends, bool fresh,
+                const KeptAssembly* kept) {
   const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
   const bool closed = along_i ? level.periodic_i : level.periodic_j;
   b.resize(m);
@@ -447,22 +462,23 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
     b.moves[t] = 0;
     if (level.role[k] != active) continue;
-    double cross[8];
-    const NodeResidual r =
-        node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint, cross);
-    if (!(r.diagonal > 0)) continue;
-    // The edge neighbours but the previous one on the line (Level::gather_cross order).
-    b.nearest2[t] = HUGE_VAL;
-    for (int a = 0; a < 4; ++a)
-      if (a != (along_i ? 1 : 0))
-        b.nearest2[t] = std::min(b.nearest2[t], cross[a] * cross[a] + cross[4 + a] * cross[4 + a]);
-    const double g = along_i ? r.metric.grid_g22 : r.metric.grid_g11;
+    KeptAssembly::Node n;
+    if (kept) {
+      n = kept->at(level, i, j);
+    } else {
+      double cross[8];
+      n = line_row(
+          node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint, cross), cross,
+          along_i);
+    }
+    if (!(n.diagonal > 0)) continue;
+    b.nearest2[t] = n.nearest2;
     const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
-    b.diag[t] = r.diagonal;
-    b.lower[t] = -g * (1.0 - c);
-    b.upper[t] = -g * (1.0 + c);
-    b.rhs_u[t] = r.operator_u - level.f_u[k];
-    b.rhs_v[t] = r.operator_v - level.f_v[k];
+    b.diag[t] = n.diagonal;
+    b.lower[t] = -n.g22 * (1.0 - c);
+    b.upper[t] = -n.g22 * (1.0 + c);
+    b.rhs_u[t] = n.operator_u - level.f_u[k];
+    b.rhs_v[t] = n.operator_v - level.f_v[k];
     b.moves[t] = 1;
     any = true;
   }
@@ -517,7 +533,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
 } // namespace
 
 void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                const SlidingEnds* ends, bool fresh) {
+                const SlidingEnds* ends, bool fresh, const KeptAssembly* kept) {
   // Zebra order: lines of one parity depend only on lines of the other (the 9-point stencil
   // reaches one line either side), so they are solved in parallel without changing a bit. A
   // closed direction across the lines with an odd count pairs the first and last line: one
@@ -526,13 +542,17 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
   const bool closed_across = along_i ? level.periodic_j : level.periodic_i;
   const bool odd = closed_across && lines % 2 == 1;
   const int threads = odd ? 1 : st.threads;
+  // The even rows' assembly kept by the residual pass before (with an odd closed count the last
+  // even row sees the first one moved: not then).
+  if (!(kept && kept->valid && along_i && !fresh && !ends && !odd)) kept = nullptr;
   for (int parity = 0; parity < 2; ++parity) {
     if (lines <= parity) break;
     const int count = (lines - 1 - parity) / 2 + 1;
+    const KeptAssembly* assembled = parity == 0 ? kept : nullptr;
     for_chunks(count, threads, [&](int rb, int re) {
       LineSystem b;
       for (int r = rb; r < re; ++r)
-        relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends, fresh);
+        relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends, fresh, assembled);
     });
   }
 }
@@ -557,8 +577,10 @@ std::pair<double, double> sor_sweep(Level& level, const SurfaceSampler& sampler,
 ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool fresh,
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
-                             std::vector<double>* n_u, std::vector<double>* n_v, bool with_norms) {
+                             std::vector<double>* n_u, std::vector<double>* n_v, bool with_norms,
+                             KeptAssembly* keep) {
   const int nodes = level.ni * level.nj;
+  if (keep) keep->nodes.resize(((level.nj + 1) / 2) * level.ni);
   // The outputs are 0 where no residual is taken, zeroed by the rows' threads (on the caller's
   // thread, 4 arrays of the fine level were ~1% of a run).
   std::vector<double>* outputs[] = {r_u, r_v, n_u, n_v};
@@ -576,12 +598,17 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
     for (int j = jb; j < je; ++j) {
       double sr = 0, ss = 0, so = 0;
       nurbs::SpanHint hint;
+      const bool kept_row = keep && j % 2 == 0;
+      double cross[8];
+      double* want_cross = kept_row ? cross : nullptr;
       for (int i = 0; i <= level.last_column(); ++i) {
         const int k = level.index(i, j);
         if (level.role[k] != active) continue;
-        const NodeResidual r =
-            with_norms ? node_residual<true>(level, sampler, beltrami_scale, i, j, fresh, hint)
-                       : node_residual<false>(level, sampler, beltrami_scale, i, j, fresh, hint);
+        const NodeResidual r = with_norms ? node_residual<true>(level, sampler, beltrami_scale, i,
+                                                                j, fresh, hint, want_cross)
+                                          : node_residual<false>(level, sampler, beltrami_scale, i,
+                                                                 j, fresh, hint, want_cross);
+        if (kept_row) keep->at(level, i, j) = line_row(r, cross, true);
         const double ru = level.f_u[k] - r.operator_u, rv = level.f_v[k] - r.operator_v;
         if (r_u) (*r_u)[k] = ru, (*r_v)[k] = rv;
         if (n_u) (*n_u)[k] = r.operator_u, (*n_v)[k] = r.operator_v;
@@ -612,6 +639,7 @@ ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool f
         (*a)[level.index(i, level.nj - 1)] = (*a)[level.index(i, 0)];
   };
   copy_mirrors(r_u), copy_mirrors(r_v), copy_mirrors(n_u), copy_mirrors(n_v);
+  if (keep) keep->valid = true;
   return norms;
 }
 

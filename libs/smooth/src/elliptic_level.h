@@ -174,6 +174,23 @@ struct SlidingEnd {
 /// The sliding sides of a level by io::Side (curve null: not sliding there).
 using SlidingEnds = std::array<SlidingEnd, 4>;
 
+/// What a line sweep along i assembles at the nodes of its first lines (the even rows), kept by a
+/// residual pass (level_residual) for the sweep that follows it: those lines see the stencils and
+/// the cached metric the pass saw when no node, metric or control moved in between, so the sweep
+/// takes these instead of a second gather and node kernel (the same bits). Per node of an even
+/// row: the operator, the Newton diagonal, g22 (the coupling along the line) and the squared
+/// distance to the nearest edge neighbour off the line or ahead of it (relax_line's step bound).
+struct KeptAssembly {
+  struct Node {
+    double operator_u, operator_v, diagonal, g22, nearest2;
+  };
+  std::vector<Node> nodes; // at (j / 2) * ni + i for even j
+  // Set by the residual pass that filled it; whoever moves the level or consumes it clears it.
+  bool valid = false;
+  Node& at(const Level& l, int i, int j) { return nodes[(j / 2) * l.ni + i]; }
+  const Node& at(const Level& l, int i, int j) const { return nodes[(j / 2) * l.ni + i]; }
+};
+
 /// One zebra line Gauss-Seidel sweep: every line along i (along_i) or along j solved as a whole
 /// (tridiagonal in the index along the line, cyclic on a closed line; Newton for the coupling
 /// along the line, the rest lagged), even lines then odd lines. Robust where cells are strongly
@@ -184,8 +201,11 @@ using SlidingEnds = std::array<SlidingEnd, 4>;
 /// couples the end nodes strongly to the line: slid apart from it, they converge at 1 - O(h)).
 /// `fresh` false: the surface metric of each node is level.metric, where it was last evaluated
 /// (lagged by that node's last update), instead of a new evaluation.
+/// `kept` (valid, along i, `fresh` false, no sliding ends): the even rows' assembly, as the
+/// residual pass just before left it (KeptAssembly); ignored otherwise.
 void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& settings,
-                bool along_i, const SlidingEnds* ends = nullptr, bool fresh = true);
+                bool along_i, const SlidingEnds* ends = nullptr, bool fresh = true,
+                const KeptAssembly* kept = nullptr);
 
 /// One lexicographic SOR sweep (j outer, i inner), single-threaded. Returns the weighted squared
 /// residual seen at the nodes before their update (the on-the-fly residual) and the weighted
@@ -203,12 +223,13 @@ struct ResidualNorms {
 /// r = f - N(x) at active nodes (0 elsewhere; mirrors hold their owner's value), if r_u/r_v are
 /// non-null; N(x) itself into n_u/n_v if those are non-null. Norms in a fixed order. `fresh`:
 /// evaluate the surface (and refresh level.metric), else use level.metric. `with_norms` false: only
-/// r and N (the returned norms are 0; the multigrid's transfers need no more).
+/// r and N (the returned norms are 0; the multigrid's transfers need no more). `keep` non-null:
+/// the even rows' assembly for a line sweep along i that follows (KeptAssembly; made valid).
 ResidualNorms level_residual(Level& level, const SurfaceSampler& sampler, bool fresh,
                              double beltrami_scale, int threads, double weight_u, double weight_v,
                              std::vector<double>* r_u, std::vector<double>* r_v,
                              std::vector<double>* n_u = nullptr, std::vector<double>* n_v = nullptr,
-                             bool with_norms = true);
+                             bool with_norms = true, KeptAssembly* keep = nullptr);
 
 /// Whether a side of the grid is collapsed to one point (pole, apex): declared degenerate, or its
 /// nodes within 1e-10 of the grid's extent of each other.

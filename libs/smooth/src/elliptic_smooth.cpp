@@ -233,6 +233,10 @@ private:
   struct CycleWork {
     std::vector<double> r_u, r_v, n_u, n_v, rc_u, rc_v, e_u, e_v;
     std::vector<detail::DoubleDouble> u0, v0;
+    // The residual pass just before the level's first pre-sweep of the fast cycle (the fine
+    // level's stopping test, a coarse level's N_c(I u)) sees that sweep's first lines as it will:
+    // the sweep takes their assembly from the pass (KeptAssembly).
+    detail::KeptAssembly kept;
   };
   std::vector<CycleWork> work_;
   // The last fresh fine residual and the (u,v) it was taken at: the stopping test's is the
@@ -378,7 +382,8 @@ void Solver::setup() {
 
 detail::ResidualNorms Solver::fine_residual(bool fresh) {
   return detail::level_residual(levels_[0], samplers_[0], fresh, opt_.beltrami_scale,
-                                sweep_.threads, weight_u_, weight_v_, nullptr, nullptr);
+                                sweep_.threads, weight_u_, weight_v_, nullptr, nullptr, nullptr,
+                                nullptr, true, fast_cycle_ ? &work_[0].kept : nullptr);
 }
 
 detail::ResidualNorms Solver::fresh_residual() {
@@ -414,12 +419,14 @@ void Solver::v_cycle(int l) {
   Level& coarse = levels_[l + 1];
   const int threads = sweep_.threads;
   detail::inject(level, coarse, threads);
+  work_[l + 1].kept.valid = false;
   w.u0 = coarse.u, w.v0 = coarse.v;
   // With knot lines the injected metric holds the fine stencil's knot correction
   // (surface_metric.h), not the coarse one's: evaluate afresh so that N_c(I u) is consistent.
   const bool knotted = !samplers_[l + 1].knots.empty();
   detail::level_residual(coarse, samplers_[l + 1], knotted, opt_.beltrami_scale, sweep_.threads,
-                         1.0, 1.0, nullptr, nullptr, &w.n_u, &w.n_v, false);
+                         1.0, 1.0, nullptr, nullptr, &w.n_u, &w.n_v, false,
+                         fresh_metric(l + 1, 0) ? nullptr : &work_[l + 1].kept);
   detail::restrict_full_weighting(level, w.r_u, coarse, w.rc_u, threads);
   detail::restrict_full_weighting(level, w.r_v, coarse, w.rc_v, threads);
   // Sliding sides: the FAS of the orthogonality condition.
@@ -442,6 +449,7 @@ void Solver::v_cycle(int l) {
       w.e_u[k] = double(coarse.u[k] - w.u0[k]), w.e_v[k] = double(coarse.v[k] - w.v0[k]);
   });
   detail::prolong_add(coarse, w.e_u, w.e_v, level, sweep_);
+  w.kept.valid = false;
   if (cycles_slide()) detail::prolong_sliding(sliding_, s0, level, l);
   for (int s = 0; s < post; ++s) smooth(l, pre + s);
 }
@@ -532,10 +540,12 @@ void Solver::smooth(int l, int step) {
     const bool fresh = fresh_metric(l, step);
     if (l == 0) fine_metric_stale_ = false; // a stale cache is renewed by this sweep (fresh)
     detail::line_sweep(levels_[l], samplers_[l], sweep_, step % 2 == 0,
-                       slides && ends_in_lines() ? &ends : nullptr, fresh);
+                       slides && ends_in_lines() ? &ends : nullptr, fresh,
+                       step == 0 ? &work_[l].kept : nullptr);
   } else {
     detail::colour_sweep(levels_[l], samplers_[l], sweep_);
   }
+  work_[l].kept.valid = false; // the level moved
   if (slides) detail::relax_sliding(sliding_, levels_[l], samplers_[l], l);
 }
 
@@ -553,6 +563,7 @@ void Solver::boundary_update(int iteration) {
     for (OrthogonalControlSide& side : controlled_)
       detail::update_orthogonal_control(side, fine, samplers_[0], opt_);
     detail::apply_controls(levels_, base_p_, base_q_, controlled_, opt_.boundary_decay);
+    for (CycleWork& w : work_) w.kept.valid = false; // P and Q moved
   }
 }
 
@@ -817,6 +828,7 @@ PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
     if (coarse_correction_overshot(rel, lowest) && drop_coarsest_level()) {
       levels_[0].u = best_u, levels_[0].v = best_v;
       fine_metric_stale_ = true;
+      work_[0].kept.valid = false;
       best_ = HUGE_VAL, best_iteration_ = it;
       result.stop = StopReason::max_iterations;
       result.levels = int(levels_.size());

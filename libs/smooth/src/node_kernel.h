@@ -12,10 +12,11 @@ namespace sg::smooth::detail {
 /// level.metric) when `fresh`, else the cached one. SOR, the line relaxation and the residual
 /// passes all take their equation from here. Norms: elliptic_residual's scale and rounding.
 /// `cross` (8 doubles, or null): gather_cross's values, from the same gather.
+/// Always inlined: GCC put it out of line once it had four callers, a call per node of every pass.
 template <bool Norms = true>
-inline NodeResidual node_residual(Level& level, const SurfaceSampler& sampler,
-                                  double beltrami_scale, int i, int j, bool fresh,
-                                  nurbs::SpanHint& hint, double* cross = nullptr) noexcept {
+[[gnu::always_inline]] inline NodeResidual
+node_residual(Level& level, const SurfaceSampler& sampler, double beltrami_scale, int i, int j,
+              bool fresh, nurbs::SpanHint& hint, double* cross = nullptr) noexcept {
   const int k = level.index(i, j);
   NodeStencil s;
   level.gather(i, j, s);
