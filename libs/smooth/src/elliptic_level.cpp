@@ -422,14 +422,6 @@ inline double nearest_neighbour2(const Level& level, bool along_i, int i, int j,
   return std::min(assembled, du * du + dv * dv);
 }
 
-// Whether the line relaxation may take a node's nearest-neighbour distance from its assembly
-// (nearest_neighbour2).
-inline bool interior_off_seams(const Level& level, int i, int j) noexcept {
-  const bool seam =
-      (level.periodic_i && i == level.ni - 2) || (level.periodic_j && j == level.nj - 2);
-  return !seam && i > 0 && j > 0 && i < level.ni - 1 && j < level.nj - 1;
-}
-
 // What a line's assembly takes from a node's kernel: the coupling along the line (g22 for a line
 // along i, g11 along j) and the squared distance to the nearest edge neighbour but the previous one
 // on the line (gather_cross's order: j-1, i-1, i+1, j+1), from the kernel's gather.
@@ -456,24 +448,30 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
   b.resize(m);
   nurbs::SpanHint hint;
   bool any = false;
-  for (int t = 0; t < m; ++t) {
+  // Row t of the line is node k0 + t * stride; a row that does not move solves to 0.
+  const int k0 = along_i ? level.index(0, line) : level.index(line, 0);
+  const int stride = along_i ? 1 : level.ni;
+  const double* control = along_i ? level.p.data() : level.q.data();
+  for (int t = 0, k = k0; t < m; ++t, k += stride) {
     const int i = along_i ? t : line, j = along_i ? line : t;
-    const int k = level.index(i, j);
-    b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
-    b.moves[t] = 0;
-    if (level.role[k] != active) continue;
-    KeptAssembly::Node n;
-    if (kept) {
-      n = kept->at(level, i, j);
-    } else {
-      double cross[8];
-      n = line_row(
-          node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint, cross), cross,
-          along_i);
+    KeptAssembly::Node n{};
+    if (level.role[k] == active) {
+      if (kept) {
+        n = kept->at(level, i, j);
+      } else {
+        double cross[8];
+        n = line_row(
+            node_residual<false>(level, sampler, st.beltrami_scale, i, j, fresh, hint, cross),
+            cross, along_i);
+      }
     }
-    if (!(n.diagonal > 0)) continue;
+    if (!(n.diagonal > 0)) {
+      b.lower[t] = b.upper[t] = 0.0, b.diag[t] = 1.0, b.rhs_u[t] = b.rhs_v[t] = 0.0;
+      b.moves[t] = 0;
+      continue;
+    }
     b.nearest2[t] = n.nearest2;
-    const double c = 0.5 * (along_i ? level.p[k] : level.q[k]);
+    const double c = 0.5 * control[k];
     b.diag[t] = n.diagonal;
     b.lower[t] = -n.g22 * (1.0 - c);
     b.upper[t] = -n.g22 * (1.0 + c);
@@ -497,12 +495,16 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
   else
     thomas(m, b.lower, b.diag, b.upper, b.rhs_u, b.rhs_v, b.w);
   if (ends && !closed) slide_line_ends(level, sampler, *ends, along_i, line, m, a0, a1, b);
-  // Sliding ends moved the line's end nodes since the assembly (nearest_neighbour2).
-  const bool reuse = !ends;
-  for (int t = 0; t < m; ++t) {
-    const int i = along_i ? t : line, j = along_i ? line : t;
-    const int k = level.index(i, j);
+  // Sliding ends moved the line's end nodes since the assembly (nearest_neighbour2); a node on a
+  // side or beside a seam, in the line's index or across it, gathers all four anew.
+  auto inner = [](int x, int n, bool seam) { return x > 0 && x < n - 1 && !(seam && x == n - 2); };
+  const int n_along = along_i ? level.ni : level.nj;
+  const bool seam_along = along_i ? level.periodic_i : level.periodic_j;
+  const bool reuse = !ends && (along_i ? inner(line, level.nj, level.periodic_j)
+                                       : inner(line, level.ni, level.periodic_i));
+  for (int t = 0, k = k0; t < m; ++t, k += stride) {
     if (!b.moves[t]) continue;
+    const int i = along_i ? t : line, j = along_i ? line : t;
     // A node moves at most kLineStep of the distance to its nearest neighbour in (u,v): a line
     // that hardly couples to its neighbours (a ring beside an apex) can take a step many times
     // its spacing. The limit almost never acts; a test on squares with a 0.81 margin decides that
@@ -510,7 +512,7 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     const double du = b.rhs_u[t] * st.omega, dv = b.rhs_v[t] * st.omega;
     double scale = 1.0;
     const double nearest2 = nearest_neighbour2(level, along_i, i, j, b.nearest2[t],
-                                               reuse && interior_off_seams(level, i, j));
+                                               reuse && inner(t, n_along, seam_along));
     const double step2 = du * du + dv * dv;
     const double limit2 = kLineStep * kLineStep * nearest2;
     if (!(nearest2 > 1e-280 && step2 < 0.81 * limit2)) {
