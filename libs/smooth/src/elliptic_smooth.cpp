@@ -204,6 +204,9 @@ private:
   }
   bool ends_in_lines() const { return phase_ == Phase::sliding || phase_ == Phase::coarsest_held; }
   void boundary_update(int iteration);
+  // The fine level's (u,v) replaced or swept outside smooth(): what a residual pass kept for its
+  // next sweep (CycleWork::kept) no longer holds.
+  void fine_moved() { work_[0].kept.valid = false; }
   detail::ResidualNorms fine_residual(bool fresh);
   detail::ResidualNorms fresh_residual();
   detail::ResidualNorms checked_residual(double r0);
@@ -662,6 +665,7 @@ Solver::Kept Solver::keep(double r0) {
 void Solver::restore_if_worse(const Kept& kept, EllipticResult& result, double r0) {
   if (fine_residual(true).residual / r0 <= kept.relative_residual) return;
   levels_[0].u = kept.u, levels_[0].v = kept.v;
+  fine_moved();
   for (size_t q = 0; q < sliding_.size() && q < kept.s.size(); ++q)
     sliding_[q].s = sliding_[q].level_s[0] = kept.s[q];
   result.relative_residual = kept.relative_residual;
@@ -828,7 +832,7 @@ PhaseEnd Solver::cycles_before_sliding(EllipticResult& result) {
     if (coarse_correction_overshot(rel, lowest) && drop_coarsest_level()) {
       levels_[0].u = best_u, levels_[0].v = best_v;
       fine_metric_stale_ = true;
-      work_[0].kept.valid = false;
+      fine_moved();
       best_ = HUGE_VAL, best_iteration_ = it;
       result.stop = StopReason::max_iterations;
       result.levels = int(levels_.size());
@@ -880,6 +884,7 @@ PhaseEnd Solver::sliding_cycles(EllipticResult& result) {
     if (stop && (result.stop == StopReason::stagnated || result.stop == StopReason::diverged)) {
       if (slide_start_.oscillated || result.stop == StopReason::diverged) {
         levels_[0].u = slide_start_.u, levels_[0].v = slide_start_.v;
+        fine_moved();
         for (size_t q = 0; q < sliding_.size(); ++q)
           sliding_[q].s = sliding_[q].level_s[0] = slide_start_.s[q];
       }
@@ -902,6 +907,7 @@ PhaseEnd Solver::sor_sweeps(EllipticResult& result) {
   const int first = result.iterations + 1;
   sor_first_ = first;
   const Kept kept = keep(r0_);
+  fine_moved();
   for (int it = first; it <= max_it_; ++it) {
     const auto seen = detail::sor_sweep(levels_[0], samplers_[0], sor, weight_u_, weight_v_);
     boundary_update(it);
@@ -927,6 +933,7 @@ PhaseEnd Solver::frozen_sides_cycles(EllipticResult& result) {
     result.stop = StopReason::stagnated;
   if (result.stop != StopReason::converged && !(fine_residual(true).residual / r0_ <= rel_kept)) {
     levels_[0].u = u_kept, levels_[0].v = v_kept;
+    fine_moved();
     result.stop = StopReason::stagnated;
   }
   return PhaseEnd::stopped;
