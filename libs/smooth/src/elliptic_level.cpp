@@ -473,8 +473,8 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.nearest2[t] = n.nearest2;
     const double c = 0.5 * control[k];
     b.diag[t] = n.diagonal;
-    b.lower[t] = -n.g22 * (1.0 - c);
-    b.upper[t] = -n.g22 * (1.0 + c);
+    b.lower[t] = -n.coupling * (1.0 - c);
+    b.upper[t] = -n.coupling * (1.0 + c);
     b.rhs_u[t] = n.operator_u - level.f_u[k];
     b.rhs_v[t] = n.operator_v - level.f_v[k];
     b.moves[t] = 1;

@@ -178,11 +178,11 @@ using SlidingEnds = std::array<SlidingEnd, 4>;
 /// residual pass (level_residual) for the sweep that follows it: those lines see the stencils and
 /// the cached metric the pass saw when no node, metric or control moved in between, so the sweep
 /// takes these instead of a second gather and node kernel (the same bits). Per node of an even
-/// row: the operator, the Newton diagonal, g22 (the coupling along the line) and the squared
+/// row: the operator, the Newton diagonal, the coupling along the line (g22) and the squared
 /// distance to the nearest edge neighbour off the line or ahead of it (relax_line's step bound).
 struct KeptAssembly {
   struct Node {
-    double operator_u, operator_v, diagonal, g22, nearest2;
+    double operator_u, operator_v, diagonal, coupling, nearest2;
   };
   std::vector<Node> nodes; // at (j / 2) * ni + i for even j
   // Set by the residual pass that filled it; whoever moves the level or consumes it clears it.
