@@ -44,3 +44,26 @@ TEST_CASE("find_folded_cell: a side declared degenerate may have zero-length edg
   INFO(f.describe());
   CHECK_FALSE(f.folded);
 }
+
+TEST_CASE("find_folded_cell: the node normals a caller gives are the ones it judges by",
+          "[smooth]") {
+  const io::Patch patch = test::make_patch(test::distorted_plane());
+  const io::Grid g = test::grid_from_uv(patch, 9, 7, [](int i, int j) {
+    return test::UV{i / 8.0, j / 6.0};
+  });
+  const nurbs::SurfaceGridEvaluator surface(patch.surface);
+  std::vector<Vec3> normal(g.node_count());
+  nurbs::SpanHint hint;
+  for (size_t k = 0; k < normal.size(); ++k)
+    normal[k] = fold_node_normal(surface.evaluate(g.u[k], g.v[k], hint));
+  CHECK_FALSE(find_folded_cell(patch.surface, g, &surface, 2, &normal).folded);
+  // Normals against the surface's: the corners' mean overrules the centre's, and every cell's
+  // surface Jacobian is negative against it.
+  for (Vec3& n : normal) n = -n;
+  const FoldReport f = find_folded_cell(patch.surface, g, &surface, 2, &normal);
+  INFO(f.describe());
+  CHECK(f.folded);
+  CHECK(f.jacobian == "surface_jacobian");
+  CHECK(f.i == 0);
+  CHECK(f.j == 0);
+}

@@ -936,32 +936,39 @@ void Solver::finish(EllipticResult& result, bool solved) {
     result.stop = StopReason::diverged;
 }
 
-// The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+// The grid: (u,v) of the fine level, points re-evaluated where a node moved. One evaluation a
+// node gives its point and the fold check's normal there (the solver's tabulated surface).
 void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
+  const nurbs::SurfaceGridEvaluator& surface = *samplers_[0].evaluator;
   result.grid = *original_;
   io::Grid& g = result.grid;
+  std::vector<Vec3> normal(g.node_count());
   // The solver's (s,t) to the surface's (u,v) (the identity without a reparametrization).
   auto to_surface = [&](double& u, double& v) {
     if (reparam_) u = reparam_->u.to_x(u), v = reparam_->v.to_x(v);
   };
   detail::for_chunks(g.nj, sweep_.threads, [&](int jb, int je) {
+    nurbs::SpanHint hint;
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < g.ni; ++i) {
         const int k = g.index(i, j);
         if (fine.role[k] == detail::mirror) continue;
-        if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
-        double u = double(fine.u[k]), v = double(fine.v[k]);
-        samplers_[0].to_domain(u, v);
-        to_surface(u, v);
-        if (!reparam_)
+        const bool moved = !(fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]);
+        if (moved && !reparam_) {
           g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
-        else
+        } else if (moved) {
+          double u = double(fine.u[k]), v = double(fine.v[k]);
+          samplers_[0].to_domain(u, v);
+          to_surface(u, v);
           g.u[k] = u, g.v[k] = v;
-        const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
-        g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
+        }
+        const nurbs::SurfaceDerivatives d = surface.evaluate(g.u[k], g.v[k], hint);
+        if (moved) g.x[k] = d.s.x, g.y[k] = d.s.y, g.z[k] = d.s.z;
+        normal[size_t(k)] = fold_node_normal(d);
       }
   });
+  nurbs::SpanHint hint;
   for (int j = 0; j < g.nj; ++j)
     for (int i = 0; i < g.ni; ++i) {
       const int k = g.index(i, j);
@@ -973,10 +980,11 @@ void Solver::write_grid(EllipticResult& result) const {
       to_surface(u, v);
       g.u[k] = u, g.v[k] = v;
       g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
+      normal[size_t(k)] = fold_node_normal(surface.evaluate(u, v, hint));
     }
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
-  result.fold = find_folded_cell(patch_.surface, g, samplers_[0].evaluator.get(), sweep_.threads);
+  result.fold = find_folded_cell(patch_.surface, g, &surface, sweep_.threads, &normal);
 }
 
 // One solve: the fast cycle, and the plain one when the fast one is no result (turbine.stp face

@@ -38,6 +38,14 @@ std::string FoldReport::describe() const {
   return o.str();
 }
 
+Vec3 fold_node_normal(const nurbs::SurfaceDerivatives& d) {
+  const Vec3 n = cross(d.s_u, d.s_v);
+  const double nn = norm(n);
+  // Not where S_u x S_v is rounding (a pole's nodes): its direction means nothing there.
+  if (nn > 1e-8 * norm(d.s_u) * norm(d.s_v) && std::isfinite(nn)) return n / nn;
+  return Vec3{0, 0, 0};
+}
+
 namespace {
 // A side of the grid collapsed to one point on the surface (pole, apex): declared so, or its
 // nodes within 1e-10 of the grid's extent of each other.
@@ -52,7 +60,8 @@ struct FoldContext {
   const io::Grid& g;
   const nurbs::SurfaceGridEvaluator& surface;
   bool collapsed[4];
-  std::vector<Vec3> node_normal;
+  std::vector<Vec3> own_normal; // node_normal when the caller gave none
+  const Vec3* node_normal = nullptr;
   bool on_pole(int i, int j) const {
     return (collapsed[0] && i == 0) || (collapsed[1] && i == g.ni - 1) ||
            (collapsed[2] && j == 0) || (collapsed[3] && j == g.nj - 1);
@@ -62,16 +71,12 @@ struct FoldContext {
 // The unit normal at every node (zero where it is not defined: a pole), by rows on `threads`.
 void node_normals(FoldContext& fc, int threads) {
   const io::Grid& g = fc.g;
-  fc.node_normal.assign(g.node_count(), Vec3{0, 0, 0});
+  fc.own_normal.assign(g.node_count(), Vec3{0, 0, 0});
+  fc.node_normal = fc.own_normal.data();
   detail::for_chunks(g.nj, threads, [&](int jb, int je) {
     nurbs::SpanHint hint;
-    for (size_t k = size_t(jb) * g.ni; k < size_t(je) * g.ni; ++k) {
-      const nurbs::SurfaceDerivatives d = fc.surface.evaluate(g.u[k], g.v[k], hint);
-      const Vec3 n = cross(d.s_u, d.s_v);
-      const double nn = norm(n);
-      // Not where S_u x S_v is rounding (a pole's nodes): its direction means nothing there.
-      if (nn > 1e-8 * norm(d.s_u) * norm(d.s_v) && std::isfinite(nn)) fc.node_normal[k] = n / nn;
-    }
+    for (size_t k = size_t(jb) * g.ni; k < size_t(je) * g.ni; ++k)
+      fc.own_normal[k] = fold_node_normal(fc.surface.evaluate(g.u[k], g.v[k], hint));
   });
 }
 
@@ -162,7 +167,8 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
 } // namespace
 
 FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& g,
-                            const nurbs::SurfaceGridEvaluator* evaluator, int threads) {
+                            const nurbs::SurfaceGridEvaluator* evaluator, int threads,
+                            const std::vector<Vec3>* node_normals_given) {
   // A NaN is a numerical failure, never a fold: it is reported as such.
   for (int j = 0; j < g.nj; ++j)
     for (int i = 0; i < g.ni; ++i) {
@@ -177,9 +183,12 @@ FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid
     own = std::make_unique<nurbs::SurfaceGridEvaluator>(surface), evaluator = own.get();
   // On a collapsed side every cell touching it has a zero surface Jacobian at its pole corners
   // by geometry: those corners are judged by the parametric Jacobian and the other corners only.
-  FoldContext fc{g, *evaluator, {}, {}};
+  FoldContext fc{g, *evaluator, {}, {}, nullptr};
   for (int s = 0; s < 4; ++s) fc.collapsed[s] = collapsed_side(g, s);
-  node_normals(fc, threads);
+  if (node_normals_given && node_normals_given->size() == g.node_count())
+    fc.node_normal = node_normals_given->data();
+  else
+    node_normals(fc, threads);
   // The first folded cell, j outer, i inner: each chunk of rows stops at its first, the earliest
   // row's is the one reported (the same verdict for any thread count).
   std::vector<FoldReport> row_fold(size_t(std::max(0, g.nj - 1)));

@@ -27,6 +27,7 @@
 #include "surfgrid/nurbs/evaluate_batch.h"
 
 #include <string>
+#include <vector>
 
 namespace sg::smooth {
 
@@ -40,10 +41,16 @@ struct FoldReport {
   std::string describe() const;     // "cell (i,j): param_jacobian = -1e-3 <= 0 at node (i,j)"
 };
 
+/// The unit normal S_u x S_v / |S_u x S_v| that the tests above take at a node, from the
+/// surface's derivatives there; zero where it is not defined (a pole: |S_u x S_v| rounding).
+Vec3 fold_node_normal(const nurbs::SurfaceDerivatives& d);
+
 /// evaluator: one already made for `surface` (the solver's), null: a new one. threads: the nodes
-/// and cells by rows on that many threads (the same verdict for any count).
+/// and cells by rows on that many threads (the same verdict for any count). node_normals: the
+/// grid's fold_node_normal at every node (ni*nj, at its u,v with `evaluator`) where the caller
+/// evaluated the surface there already; null: evaluated here.
 FoldReport find_folded_cell(const nurbs::BSplineSurface& surface, const io::Grid& grid,
-                            const nurbs::SurfaceGridEvaluator* evaluator = nullptr,
-                            int threads = 1);
+                            const nurbs::SurfaceGridEvaluator* evaluator = nullptr, int threads = 1,
+                            const std::vector<Vec3>* node_normals = nullptr);
 
 } // namespace sg::smooth
