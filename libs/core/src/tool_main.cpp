@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <iostream>
 #include <regex>
+#ifdef __GLIBC__
+#include <malloc.h> // mallopt
+#endif
 
 #ifndef SG_VERSION
 #define SG_VERSION "0.0.0"
@@ -16,9 +19,24 @@ const char* version_string() {
   return SG_VERSION;
 }
 
+namespace {
+// A tool's run is short and allocates the same large arrays again and again (levels, grids,
+// buffers): what it frees stays in its heap for the next allocation, where glibc would give
+// blocks above its mmap threshold back to the system at once and the top of the heap above
+// 128 KiB, each page then faulted in afresh (2-5 us a page on this VM; docs/method.md "Cost of a
+// cycle").
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest; bigger blocks are still mapped
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+} // namespace
+
 int run_tool(const ToolInfo& info, int argc, char** argv,
              const std::function<void(ToolOptions&)>& declare,
              const std::function<int(const po::variables_map&)>& body) {
+  keep_freed_memory();
   try {
     ToolOptions tool;
     tool.options.add_options()("help,h", "print this help and exit")("version",
