@@ -177,6 +177,7 @@ private:
   PhaseEnd sor_sweeps(EllipticResult& result);
   PhaseEnd frozen_sides_cycles(EllipticResult& result);
   void finish(EllipticResult& result, bool solved);
+  void release_cycle_memory();
   void write_grid(EllipticResult& result) const;
 
   bool cycle(int iteration, EllipticResult& result, double& rel);
@@ -677,6 +678,7 @@ EllipticResult Solver::run() {
                                            : Phase::interior_first;
   while (phase != Phase::done) phase = run_phase(phase, result);
   finish(result, solved);
+  release_cycle_memory();
   write_grid(result);
   return result;
 }
@@ -934,6 +936,16 @@ void Solver::finish(EllipticResult& result, bool solved) {
   // A run that ends with the residual above where it started has diverged, whatever stopped it.
   if (result.stop != StopReason::converged && !(result.relative_residual < 1.0))
     result.stop = StopReason::diverged;
+}
+
+// The cycles are over: their fields, the coarse levels and the fine level's metric cache go back
+// to the heap, where the output grid and the fold check find them (a fresh page costs a fault).
+void Solver::release_cycle_memory() {
+  std::vector<CycleWork>().swap(work_);
+  levels_.resize(1);
+  samplers_.resize(1);
+  std::vector<SurfaceMetric>().swap(levels_[0].metric);
+  fresh_ = FreshResidual{};
 }
 
 // The grid: (u,v) of the fine level, points re-evaluated where a node moved. One evaluation a
