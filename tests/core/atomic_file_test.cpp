@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -27,6 +28,41 @@ TEST_CASE("AtomicFile leaves no partial file when not committed", "[core]") {
   CHECK(content == "old");
   CHECK(std::distance(std::filesystem::directory_iterator(dir.path()),
                       std::filesystem::directory_iterator()) == 1);
+}
+
+TEST_CASE("AtomicFile prepared on another thread: on disk under no name until committed",
+          "[core]") {
+  for (const auto naming : {sg::AtomicFile::Naming::anonymous, sg::AtomicFile::Naming::named}) {
+    sg::test::TempDir dir;
+    const std::string target = dir.file("out.dat");
+    { std::ofstream(target) << "old"; }
+    auto read = [&] {
+      std::ifstream in(target);
+      std::string content;
+      std::getline(in, content);
+      return content;
+    };
+    {
+      sg::AtomicFile file(target, true, naming);
+      std::thread([&] {
+        file.stream() << "prepared, abandoned";
+        file.prepare();
+      }).join();
+      CHECK(read() == "old");
+    }
+    CHECK(read() == "old");
+    CHECK(std::distance(std::filesystem::directory_iterator(dir.path()),
+                        std::filesystem::directory_iterator()) == 1);
+    sg::AtomicFile file(target, true, naming);
+    std::thread([&] {
+      file.stream() << "prepared, committed";
+      file.prepare();
+    }).join();
+    file.commit();
+    CHECK(read() == "prepared, committed");
+    CHECK(std::distance(std::filesystem::directory_iterator(dir.path()),
+                        std::filesystem::directory_iterator()) == 1);
+  }
 }
 
 TEST_CASE("AtomicFile commit replaces the target", "[core]") {

@@ -176,6 +176,16 @@ int smooth_one_grid(const sg::po::variables_map& vm, sg::smooth::EllipticOptions
                   r.relative_residual, r.seconds);
     progress.update(line);
   };
+  // The output is written beside the fold check when nothing is left to change in it here (no
+  // shared side to restore, the patch's id and hash already the grid's); committed below if the
+  // result is written at all.
+  bool shared = false;
+  for (const sg::io::GridSide& side : grid.sides) shared = shared || !side.shared.empty();
+  const std::string hash = sg::io::patch_hash(*patch);
+  if (!shared && grid.patch_id == patch->id && grid.patch_hash == hash)
+    opt.stage_output = [&](const sg::io::Grid& g) -> std::shared_ptr<sg::AtomicFile> {
+      return sg::io::stage_grid(g, out_path);
+    };
   sg::smooth::EllipticResult result;
   try {
     result = sg::smooth::elliptic_smooth(*patch, grid, opt);
@@ -192,8 +202,11 @@ int smooth_one_grid(const sg::po::variables_map& vm, sg::smooth::EllipticOptions
   const bool failed = !result.ok();
   if (!failed || vm.count("keep-failed")) {
     result.grid.patch_id = patch->id;
-    result.grid.patch_hash = sg::io::patch_hash(*patch);
-    sg::io::write_grid(result.grid, out_path);
+    result.grid.patch_hash = hash;
+    if (result.staged_output)
+      result.staged_output->commit();
+    else
+      sg::io::write_grid(result.grid, out_path);
   }
   refuse_failed(result, grid_path, opt.tolerance,
                 vm.count("keep-failed") ? "; written anyway (--keep-failed)"

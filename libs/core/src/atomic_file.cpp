@@ -169,11 +169,8 @@ AtomicFile::~AtomicFile() {
   if (!temp_.empty()) std::remove(temp_.c_str());
 }
 
-// fsync, then a name for the two system calls that put the file in place.
-void AtomicFile::commit_anonymous() {
-  if (buffer_->pubsync() != 0 || ::fsync(fd_) != 0)
-    throw Error(ErrorKind::Output, target_, "",
-                std::string("write failed: ") + std::strerror(errno));
+// A name for the two system calls that put the file in place.
+void AtomicFile::name_anonymous() {
   temp_ = temporary_name(target_);
   removed_on_signal_ = std::make_unique<RemovedOnSignal>(temp_);
   const std::string self = "/proc/self/fd/" + std::to_string(fd_);
@@ -186,21 +183,30 @@ void AtomicFile::commit_anonymous() {
   fd_ = -1;
 }
 
-void AtomicFile::commit() {
+void AtomicFile::prepare() {
+  if (prepared_) return;
   out_.flush();
   if (!out_) throw Error(ErrorKind::Output, target_, "", "write failed");
+  // fsync so that a crash after rename cannot leave an empty file under the final name.
   if (fd_ >= 0) {
-    commit_anonymous();
+    if (buffer_->pubsync() != 0 || ::fsync(fd_) != 0)
+      throw Error(ErrorKind::Output, target_, "",
+                  std::string("write failed: ") + std::strerror(errno));
   } else {
     named_.close();
     if (!named_) throw Error(ErrorKind::Output, target_, "", "write failed");
-    // fsync so that a crash after rename cannot leave an empty file under the final name.
     int fd = ::open(temp_.c_str(), O_RDONLY);
     if (fd >= 0) {
       ::fsync(fd);
       ::close(fd);
     }
   }
+  prepared_ = true;
+}
+
+void AtomicFile::commit() {
+  prepare();
+  if (fd_ >= 0) name_anonymous();
   if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
     std::string why = std::strerror(errno);
     std::remove(temp_.c_str());

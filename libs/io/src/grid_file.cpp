@@ -514,6 +514,11 @@ Grid read_grid(const std::string& path) {
 }
 
 void write_grid(const Grid& grid, const std::string& path, GridEncoding encoding) {
+  stage_grid(grid, path, encoding)->commit();
+}
+
+std::unique_ptr<AtomicFile> stage_grid(const Grid& grid, const std::string& path,
+                                       GridEncoding encoding) {
   check_writable(grid, path);
   const std::string header = format_header(grid, encoding);
   // Never write a header our reader would refuse (a "curves" side without segments, a malformed
@@ -523,21 +528,22 @@ void write_grid(const Grid& grid, const std::string& path, GridEncoding encoding
   } catch (const Error& e) {
     throw Error(ErrorKind::Output, path, e.place(), "refusing to write: " + e.reason());
   }
-  write_file_atomically(path, [&](std::ostream& os) {
-    os.write(header.data(), std::streamsize(header.size()));
-    for (const std::vector<double>* f : fields_of(grid)) {
-      if (encoding == GridEncoding::text) {
-        write_text_values(os, *f);
-      } else if (kHostIsLittleEndian) {
-        os.write(reinterpret_cast<const char*>(f->data()), std::streamsize(f->size() * 8));
-      } else {
-        std::vector<double> swapped = *f;
-        byte_swap_doubles(swapped.data(), swapped.size());
-        os.write(reinterpret_cast<const char*>(swapped.data()),
-                 std::streamsize(swapped.size() * 8));
-      }
+  auto file = std::make_unique<AtomicFile>(path);
+  std::ostream& os = file->stream();
+  os.write(header.data(), std::streamsize(header.size()));
+  for (const std::vector<double>* f : fields_of(grid)) {
+    if (encoding == GridEncoding::text) {
+      write_text_values(os, *f);
+    } else if (kHostIsLittleEndian) {
+      os.write(reinterpret_cast<const char*>(f->data()), std::streamsize(f->size() * 8));
+    } else {
+      std::vector<double> swapped = *f;
+      byte_swap_doubles(swapped.data(), swapped.size());
+      os.write(reinterpret_cast<const char*>(swapped.data()), std::streamsize(swapped.size() * 8));
     }
-  });
+  }
+  file->prepare();
+  return file;
 }
 
 } // namespace sg::io

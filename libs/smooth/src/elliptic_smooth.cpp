@@ -996,6 +996,21 @@ void Solver::write_grid(EllipticResult& result) const {
     }
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
+  // The caller's staging of the output (its file written) beside the fold check of the grid.
+  struct Joined {
+    std::thread thread;
+    ~Joined() {
+      if (thread.joinable()) thread.join();
+    }
+  } stage;
+  if (opt_.stage_output)
+    stage.thread = std::thread([&] {
+      try {
+        result.staged_output = opt_.stage_output(g);
+      } catch (...) {
+        result.staged_output.reset();
+      }
+    });
   result.fold = find_folded_cell(patch_.surface, g, &surface, sweep_.threads, &normal);
 }
 

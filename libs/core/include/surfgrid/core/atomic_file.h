@@ -50,7 +50,11 @@ public:
   const std::string& target_path() const { return target_; }
   /// The named temporary (Naming::named, or the fallback); empty while anonymous.
   const std::string& temporary_path() const { return temp_; }
-  /// Flush, fsync and rename over the target. Throws sg::Error(Output) on failure.
+  /// Flush and fsync what was written (the file still has no name, or its temporary one): the
+  /// slow part of commit(), which may run on another thread first (nothing may be written after
+  /// it). Throws sg::Error(Output) on failure.
+  void prepare();
+  /// prepare() if not done, then rename over the target. Throws sg::Error(Output) on failure.
   void commit();
 
 private:
@@ -60,9 +64,9 @@ private:
   std::ofstream named_;
   std::ostream out_{nullptr};
   int fd_ = -1; // the anonymous file
-  bool committed_ = false;
+  bool prepared_ = false, committed_ = false;
   void open_named(bool binary);
-  void commit_anonymous();
+  void name_anonymous();
 };
 
 /// One-shot: write(stream) into an AtomicFile for path, then commit.

@@ -9,8 +9,13 @@
 #include "surfgrid/core/vec3.h"
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace sg {
+class AtomicFile;
+}
 
 namespace sg::io {
 
@@ -84,5 +89,10 @@ Grid parse_grid(const std::string& bytes, const std::string& path_for_messages);
 /// vectors had cost 0.5 s); text write ~1.3 s, read ~1.6 s.
 void write_grid(const Grid& grid, const std::string& path,
                 GridEncoding encoding = GridEncoding::binary);
+/// write_grid in two steps: the file written and on disk under no name (AtomicFile::prepare),
+/// then put in place by the caller's commit(); destroyed uncommitted, it leaves nothing. The
+/// same checks and errors as write_grid.
+std::unique_ptr<AtomicFile> stage_grid(const Grid& grid, const std::string& path,
+                                       GridEncoding encoding = GridEncoding::binary);
 
 } // namespace sg::io

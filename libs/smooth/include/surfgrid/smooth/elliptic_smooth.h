@@ -45,6 +45,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,11 @@ struct EllipticOptions {
   // from the initial grid: smooth_model keeps the input grid's through its outer iterations.
   std::vector<double> given_p, given_q;
   std::function<void(const IterationRecord&)> on_iteration; // progress, --history
-  void validate() const;                                    // throws sg::Error(Usage)
+  // Called with each solve's output grid on a thread of its own while the fold check of that grid
+  // runs (sg-smooth writes the file meanwhile: io::stage_grid); what it returns goes into
+  // EllipticResult::staged_output. It must not throw: an exception there stages nothing.
+  std::function<std::shared_ptr<AtomicFile>(const io::Grid&)> stage_output;
+  void validate() const; // throws sg::Error(Usage)
 };
 
 struct EllipticResult {
@@ -131,6 +136,8 @@ struct EllipticResult {
   // What the solver could not do as asked, one sentence each (e.g. a sliding side held fixed
   // because its orthogonality cannot be reached); sg-smooth prints them as warnings.
   std::vector<std::string> warnings;
+  // What EllipticOptions::stage_output returned for this grid (null: nothing staged).
+  std::shared_ptr<AtomicFile> staged_output;
   // Converged (to the tolerance, within 10x of it, or at the rounding floor) and not folded:
   // anything else is a numerical failure (sg-smooth exits 4).
   bool ok() const { return !fold.folded && stop == StopReason::converged; }
