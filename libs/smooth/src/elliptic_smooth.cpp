@@ -177,6 +177,7 @@ private:
   PhaseEnd sor_sweeps(EllipticResult& result);
   PhaseEnd frozen_sides_cycles(EllipticResult& result);
   void finish(EllipticResult& result, bool solved);
+  void release_cycle_memory();
   void write_grid(EllipticResult& result) const;
 
   bool cycle(int iteration, EllipticResult& result, double& rel);
@@ -692,6 +693,7 @@ EllipticResult Solver::run() {
                                            : Phase::interior_first;
   while (phase != Phase::done) phase = run_phase(phase, result);
   finish(result, solved);
+  release_cycle_memory();
   write_grid(result);
   return result;
 }
@@ -955,32 +957,49 @@ void Solver::finish(EllipticResult& result, bool solved) {
     result.stop = StopReason::diverged;
 }
 
-// The grid: (u,v) of the fine level, points re-evaluated where a node moved.
+// The cycles are over: their fields, the coarse levels and the fine level's metric cache go back
+// to the heap, where the output grid and the fold check find them (a fresh page costs a fault).
+void Solver::release_cycle_memory() {
+  std::vector<CycleWork>().swap(work_);
+  levels_.resize(1);
+  samplers_.resize(1);
+  std::vector<SurfaceMetric>().swap(levels_[0].metric);
+  fresh_ = FreshResidual{};
+}
+
+// The grid: (u,v) of the fine level, points re-evaluated where a node moved. One evaluation a
+// node gives its point and the fold check's normal there (the solver's tabulated surface).
 void Solver::write_grid(EllipticResult& result) const {
   const Level& fine = levels_[0];
+  const nurbs::SurfaceGridEvaluator& surface = *samplers_[0].evaluator;
   result.grid = *original_;
   io::Grid& g = result.grid;
+  std::vector<Vec3> normal(g.node_count());
   // The solver's (s,t) to the surface's (u,v) (the identity without a reparametrization).
   auto to_surface = [&](double& u, double& v) {
     if (reparam_) u = reparam_->u.to_x(u), v = reparam_->v.to_x(v);
   };
   detail::for_chunks(g.nj, sweep_.threads, [&](int jb, int je) {
+    nurbs::SpanHint hint;
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < g.ni; ++i) {
         const int k = g.index(i, j);
         if (fine.role[k] == detail::mirror) continue;
-        if (fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]) continue;
-        double u = double(fine.u[k]), v = double(fine.v[k]);
-        samplers_[0].to_domain(u, v);
-        to_surface(u, v);
-        if (!reparam_)
+        const bool moved = !(fine.u[k] == grid_.u[k] && fine.v[k] == grid_.v[k]);
+        if (moved && !reparam_) {
           g.u[k] = double(fine.u[k]), g.v[k] = double(fine.v[k]);
-        else
+        } else if (moved) {
+          double u = double(fine.u[k]), v = double(fine.v[k]);
+          samplers_[0].to_domain(u, v);
+          to_surface(u, v);
           g.u[k] = u, g.v[k] = v;
-        const Vec3 p = nurbs::surface_point(patch_.surface, u, v);
-        g.x[k] = p.x, g.y[k] = p.y, g.z[k] = p.z;
+        }
+        const nurbs::SurfaceDerivatives d = surface.evaluate(g.u[k], g.v[k], hint);
+        if (moved) g.x[k] = d.s.x, g.y[k] = d.s.y, g.z[k] = d.s.z;
+        normal[size_t(k)] = fold_node_normal(d);
       }
   });
+  nurbs::SpanHint hint;
   for (int j = 0; j < g.nj; ++j)
     for (int i = 0; i < g.ni; ++i) {
       const int k = g.index(i, j);
@@ -992,10 +1011,26 @@ void Solver::write_grid(EllipticResult& result) const {
       to_surface(u, v);
       g.u[k] = u, g.v[k] = v;
       g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
+      normal[size_t(k)] = fold_node_normal(surface.evaluate(u, v, hint));
     }
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;
-  result.fold = find_folded_cell(patch_.surface, g, samplers_[0].evaluator.get(), sweep_.threads);
+  // The caller's staging of the output (its file written) beside the fold check of the grid.
+  struct Joined {
+    std::thread thread;
+    ~Joined() {
+      if (thread.joinable()) thread.join();
+    }
+  } stage;
+  if (opt_.stage_output)
+    stage.thread = std::thread([&] {
+      try {
+        result.staged_output = opt_.stage_output(g);
+      } catch (...) {
+        result.staged_output.reset();
+      }
+    });
+  result.fold = find_folded_cell(patch_.surface, g, &surface, sweep_.threads, &normal);
 }
 
 // One solve: the fast cycle, and the plain one when the fast one is no result (turbine.stp face
