@@ -215,14 +215,25 @@ TEST_CASE("solver: SOR sweeps too slow for the cap stop early and say how many m
   o.solver = SolverKind::sor;
   o.sor_omega = 1.0; // Gauss-Seidel: ~1e4 sweeps at 65^2
   o.max_iterations = 3000;
+  // Every sweep of every attempt (the first run and the retries elliptic_smooth makes after it,
+  // numbered from 1 each).
+  int sweeps = 0, attempts = 0;
+  o.on_iteration = [&](const IterationRecord& rec) { ++sweeps, attempts += rec.iteration == 1; };
   const EllipticResult r = elliptic_smooth(patch, start, o);
-  WARN(sg::test::formatted("Gauss-Seidel 65^2, cap 3000: %s after %d sweeps at %.2e, needed %.3g",
-                           stop_reason_name(r.stop), r.iterations, r.relative_residual,
-                           r.iterations_needed));
+  const int first = r.history.back().iteration; // the first run's, whose failure is reported
+  WARN(sg::test::formatted("Gauss-Seidel 65^2, cap 3000: %s after %d sweeps at %.2e, needed %.3g; "
+                           "%d attempts, %d sweeps in all",
+                           stop_reason_name(r.stop), first, r.relative_residual,
+                           r.iterations_needed, attempts, r.iterations));
   CHECK(r.stop == StopReason::stagnated);
-  CHECK(r.iterations < 1100); // decided after the first 1000 sweeps, not at the cap
-  CHECK(r.iterations_needed > 2.0 * (o.max_iterations - r.iterations));
+  CHECK(first < 1100); // decided after the first 1000 sweeps, not at the cap
+  CHECK(r.iterations_needed > 2.0 * (o.max_iterations - first));
   CHECK_FALSE(r.ok());
+  // The retries failed too: the reported count is every attempt's, as the cap counted them.
+  CHECK(attempts >= 2);
+  CHECK(r.iterations == sweeps);
+  CHECK(r.iterations <= o.max_iterations);
+  o.on_iteration = nullptr;
   // Sweeps that reach the tolerance within the cap are not stopped.
   o.sor_omega = std::numeric_limits<double>::quiet_NaN();
   o.max_iterations = 0;

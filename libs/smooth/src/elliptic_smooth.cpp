@@ -1063,6 +1063,14 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                               "finer grid resolves it)"))
       return std::move(*solved);
   }
+  // Every attempt failed: the first run's failure is the one reported, with every iteration the
+  // cap counted (the retries' too).
+  if (used > result.iterations) {
+    result.warnings.push_back("the retries failed too; " + std::to_string(used) +
+                              " iterations in all, " + std::to_string(result.iterations) +
+                              " in the first run, whose result is reported");
+    result.iterations = used;
+  }
   return result;
 }
 

@@ -112,6 +112,8 @@ struct EllipticOptions {
 struct EllipticResult {
   io::Grid grid;
   StopReason stop = StopReason::max_iterations;
+  // Iterations in all, as counted against the cap: a result that is no result after its retries
+  // counts theirs too (the first run's failure is the one described; `history` is its own).
   int iterations = 0;
   double relative_residual = std::numeric_limits<double>::quiet_NaN();
   double initial_residual = std::numeric_limits<double>::quiet_NaN(); // ||R_0||, weighted L2
