@@ -135,6 +135,27 @@ TEST_CASE("issue 16: turbine face 14 converges and is not worse than its TFI", "
   // averaged over the cells converge (second run, warned).
   const Model m("turbine.stp");
   check_not_worse(m, 14, "41x31");
+  // With tanh sides (first = last = 1/50 and 1/200 of the mean edge of the arc-length TFI) every
+  // multigrid solve fails: the cycles diverge around the clustered grid (its C1 knot rows 10-11
+  // and 19-20), in (u,v) and in parameters of uniform mean speed, averaged or not. Gauss-Seidel
+  // sweeps in those parameters with the initial grid's controls converge (the last retry; before:
+  // exit 4 both; docs/method.md "The last retry: Gauss-Seidel").
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(14, "41x31")));
+  for (const double ratio : {50.0, 200.0}) {
+    const std::string tfi = m.tfi(
+        14, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h / ratio, h / ratio));
+    const std::string out = m.dir.file("o14.sgrid");
+    const auto r = m.smooth(tfi, out);
+    INFO("t" << ratio << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.find("Gauss-Seidel") != std::string::npos);
+    const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
+    WARN(sg::test::formatted("face 14 t%.0f: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> "
+                             "%.3f",
+                             ratio, a.max_skew, b.max_skew, a.min_scaled_jacobian,
+                             b.min_scaled_jacobian));
+    CHECK_FALSE(worse(a, b));
+  }
 }
 
 TEST_CASE("issue 16: poles of real CAD smooth with the defaults and all=orthogonal",

@@ -1063,6 +1063,26 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                               "finer grid resolves it)"))
       return std::move(*solved);
   }
+  // The last retry: where every multigrid solve diverges or stalls, Gauss-Seidel sweeps (SOR with
+  // omega 1) in parameters of uniform mean speed; the default blend gives way to the initial
+  // grid's controls, the target that keeps the start (turbine.stp face 14 with tanh sides;
+  // docs/method.md "The last retry: Gauss-Seidel").
+  if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
+      reparam.applies() && used < cap) {
+    EllipticOptions retry = options;
+    retry.solver = SolverKind::sor;
+    retry.sor_omega = 1.0;
+    retry.uniform_speed = true;
+    const bool blend = options.control == ControlMode::blend && options.given_p.empty();
+    if (blend) retry.control = ControlMode::initial;
+    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result,
+                              blend ? "with multigrid cycles; solved by Gauss-Seidel sweeps in "
+                                      "parameters of uniform mean speed with the initial grid's "
+                                      "controls"
+                                    : "with multigrid cycles; solved by Gauss-Seidel sweeps in "
+                                      "parameters of uniform mean speed"))
+      return std::move(*solved);
+  }
   // Every attempt failed: the first run's failure is the one reported, with every iteration the
   // cap counted (the retries' too).
   if (used > result.iterations) {
