@@ -131,8 +131,9 @@ TEST_CASE("issue 16: the worst faces of the harmonic default come out at least a
 
 TEST_CASE("issue 16: turbine face 14 converges and is not worse than its TFI", "[smooth][data]") {
   // Before: "stagnated after 3415 iterations, relative residual 9.1e-01" written with exit 0,
-  // max skew 0.35 -> 0.65. Its parametrization varies at the scale of the cells; the Beltramians
-  // averaged over the cells converge (second run, warned).
+  // max skew 0.35 -> 0.65. Its parametrization varies at the scale of the cells; the retry in
+  // parameters of uniform mean speed with the initial grid's controls converges (warned; until
+  // 2026-12-18 the Beltramians averaged over the cells, max skew 0.348 -> 0.354, now 0.344).
   const Model m("turbine.stp");
   check_not_worse(m, 14, "41x31");
   // With tanh sides (first = last = 1/50 and 1/200 of the mean edge of the arc-length TFI) every

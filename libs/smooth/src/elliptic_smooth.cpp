@@ -1016,6 +1016,20 @@ std::optional<EllipticResult> retried(const io::Patch& patch, const io::Grid& in
   return again;
 }
 
+// A retry in parameters of uniform mean speed. It runs where the default failed, and must still
+// give a converged grid not worse than the start: the default blend gives way to the initial
+// grid's controls, whose solution is the start up to their smoothing (docs/method.md "The last
+// retry: Gauss-Seidel"). `how` is said in the warning.
+EllipticOptions in_uniform_speed(const EllipticOptions& options, std::string& how) {
+  EllipticOptions retry = options;
+  retry.uniform_speed = true;
+  if (options.control == ControlMode::blend && options.given_p.empty()) {
+    retry.control = ControlMode::initial;
+    how += " with the initial grid's controls";
+  }
+  return retry;
+}
+
 } // namespace
 
 EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
@@ -1044,11 +1058,10 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
   // is small (fuselage_bare.stp faces 3-4 with t200 tanh sides: diverged, then exact, 0.524 ->
   // 0.071 max skew; docs/method.md "Parameters of uniform mean speed"). Counts against the cap.
   if (!result.ok() && !options.uniform_speed && reparam.applies() && used < cap) {
-    EllipticOptions retry = options;
-    retry.uniform_speed = true;
-    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result,
-                              "in the surface's parameters; solved in parameters of uniform mean "
-                              "speed (the parametrization varies at the scale of the cells)"))
+    std::string how = "in the surface's parameters; solved in parameters of uniform mean speed";
+    const EllipticOptions retry = in_uniform_speed(options, how);
+    how += " (the parametrization varies at the scale of the cells)";
+    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result, how.c_str()))
       return std::move(*solved);
   }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
@@ -1064,23 +1077,16 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
       return std::move(*solved);
   }
   // The last retry: where every multigrid solve diverges or stalls, Gauss-Seidel sweeps (SOR with
-  // omega 1) in parameters of uniform mean speed; the default blend gives way to the initial
-  // grid's controls, the target that keeps the start (turbine.stp face 14 with tanh sides;
-  // docs/method.md "The last retry: Gauss-Seidel").
+  // omega 1) in parameters of uniform mean speed (turbine.stp face 14 with tanh sides: the cycles
+  // overshoot there; docs/method.md "The last retry: Gauss-Seidel").
   if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
       reparam.applies() && used < cap) {
-    EllipticOptions retry = options;
+    std::string how = "with multigrid cycles; solved by Gauss-Seidel sweeps in parameters of "
+                      "uniform mean speed";
+    EllipticOptions retry = in_uniform_speed(options, how);
     retry.solver = SolverKind::sor;
     retry.sor_omega = 1.0;
-    retry.uniform_speed = true;
-    const bool blend = options.control == ControlMode::blend && options.given_p.empty();
-    if (blend) retry.control = ControlMode::initial;
-    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result,
-                              blend ? "with multigrid cycles; solved by Gauss-Seidel sweeps in "
-                                      "parameters of uniform mean speed with the initial grid's "
-                                      "controls"
-                                    : "with multigrid cycles; solved by Gauss-Seidel sweeps in "
-                                      "parameters of uniform mean speed"))
+    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result, how.c_str()))
       return std::move(*solved);
   }
   // Every attempt failed: the first run's failure is the one reported, with every iteration the

@@ -28,7 +28,10 @@
 // the cap (max_iterations; every iteration counts, fallbacks included). A run that does not
 // converge is done again, within what is left of the cap: first in parameters of uniform mean
 // speed (uniform_speed; on grids without sliding sides or seams), then with the Beltramians
-// averaged over the cells (average_beltramians); the first warning of a retry's result says so.
+// averaged over the cells (average_beltramians), last by Gauss-Seidel sweeps (SOR, omega 1) in
+// parameters of uniform mean speed (multigrid runs without sliding sides or seams); the retries
+// in parameters of uniform mean speed take the initial grid's controls in place of the default
+// blend; the first warning of a retry's result says so.
 // Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
 // sets, sums are taken in a fixed order).
 // Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),
