@@ -8,7 +8,8 @@ target_include_directories(grid_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(TARGET sg-tfi)
   # OpenCASCADE only for the independent closest-point check (occt_distance.cpp).
-  sg_test(sg_tfi_test SOURCES sg_tfi_test.cpp occt_distance.cpp DEPS sg::io sg::nurbs ${SG_OCCT_LIBS}
+  sg_test(sg_tfi_test SOURCES sg_tfi_test.cpp occt_distance.cpp DEPS sg::grid sg::io sg::nurbs
+          ${SG_OCCT_LIBS}
           LABELS grid cli TIMEOUT 180)
   target_include_directories(sg_tfi_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(sg_tfi_test SYSTEM PRIVATE ${SG_OCCT_INCLUDE_DIR})

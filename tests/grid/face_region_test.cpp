@@ -1,10 +1,12 @@
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/face_region.h"
 #include "surfgrid/grid/tfi_grid.h"
+#include "surfgrid/io/grid_folds.h"
 
 #include "grid_checks.h"
 #include "grid_test_shapes.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -70,6 +72,55 @@ TEST_CASE("face_region: a three-sided face collapses its sharpest corner", "[gri
   CHECK(test::min_cell_orientation(g) > 0);
   // Every node inside the triangle.
   for (int k = 0; k < int(g.node_count()); ++k) CHECK(g.x[k] / 2 + g.y[k] <= 1 + 1e-12);
+}
+
+TEST_CASE("tfi_grid: a reflex corner of a four-edge loop gives way to a three-sided grid",
+          "[grid]") {
+  // The dart (0,0), (2,0), (0.8,0.4), (0,1): four edges, so by default four corners, one of them
+  // the reflex (0.8,0.4) (interior angle 198 degrees), whose corner cell folds. The other choices
+  // are the convex three, each collapsed in turn; the search takes an unfolded one.
+  const io::PatchFile f = test::face_file(
+      flat(), {{{1, 0, 0, 2, 0}, {2, 2, 0, 0.8, 0.4}, {3, 0.8, 0.4, 0, 1}, {4, 0, 1, 0, 0}}});
+  TfiOptions o;
+  o.ni = 17, o.nj = 13;
+  o.corner_search = false;
+  const io::Grid folded = tfi_grid(f, f.patches[0], o);
+  CHECK_FALSE(io::grid_folds(folded).folded.empty());
+  const std::vector<std::vector<int>> choices = corner_alternatives(f.patches[0], {}, &f);
+  REQUIRE(choices.size() == 3);
+  for (std::vector<int> c : choices) {
+    CHECK(c.size() == 3);
+    std::sort(c.begin(), c.end());
+    CHECK(c == std::vector<int>{0, 1, 3});
+  }
+  o.corner_search = true;
+  std::string region;
+  const io::Grid g = tfi_grid(f, f.patches[0], o, "", &region);
+  INFO(region);
+  CHECK(io::grid_folds(g).folded.empty());
+  CHECK(g.sides[int(io::Side::jmax)].kind == io::SideKind::degenerate);
+  CHECK(region.find("the default corners fold") != std::string::npos);
+  CHECK(region.find("took --corners") != std::string::npos);
+  // The reflex vertex lies inside a side now, not at a grid corner.
+  for (const auto& [i, j] : {std::pair{0, 0}, {16, 0}, {16, 12}, {0, 12}})
+    CHECK(distance(g.point(i, j), {0.8, 0.4, 0}) > 0.1);
+}
+
+TEST_CASE("tfi_grid: a face whose default corners do not fold keeps them", "[grid]") {
+  // The five-edge rectangle: other corner choices exist (its three-corner subsets), but the
+  // default grid is not folded, so the search leaves it alone, bit for bit.
+  const io::PatchFile f = test::face_file(
+      flat(),
+      {{{1, 0, 0, 1, 0}, {2, 1, 0, 2, 0}, {3, 2, 0, 2, 1}, {4, 2, 1, 0, 1}, {5, 0, 1, 0, 0}}});
+  CHECK_FALSE(corner_alternatives(f.patches[0], {}, &f).empty());
+  TfiOptions o;
+  o.ni = 9, o.nj = 5;
+  const io::Grid searched = tfi_grid(f, f.patches[0], o);
+  o.corner_search = false;
+  const io::Grid plain = tfi_grid(f, f.patches[0], o);
+  CHECK(searched.u == plain.u);
+  CHECK(searched.v == plain.v);
+  CHECK(searched.x == plain.x);
 }
 
 TEST_CASE("face_region refuses a face with a hole", "[grid]") {

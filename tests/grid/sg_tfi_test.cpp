@@ -2,6 +2,8 @@
 // them, and the grids are checked against the patch file independently (closest-point projection
 // onto the surface by OpenCASCADE, onto the edges' 3D curves by libs/nurbs). Skipped with a WARN if
 // sg-import is not built.
+#include "surfgrid/grid/face_region.h"
+#include "surfgrid/grid/tfi_grid.h"
 #include "surfgrid/io/grid.h"
 #include "surfgrid/io/grid_folds.h"
 #include "surfgrid/io/patch.h"
@@ -281,4 +283,72 @@ TEST_CASE("sg-tfi judges folds as sg-quality does: in space and in (u,v)", "[gri
   CHECK(run.err.find(std::to_string(folds.folded.size()) + " of 2400 cells folded") !=
         std::string::npos);
   CHECK(run.err.find("the first at cell") != std::string::npos);
+}
+
+TEST_CASE("sg-tfi takes other corners where the default ones fold (s1_revolutions)",
+          "[grid][cli]") {
+  // Face 113: four edges, so by default its four junctions are the corners; one turns by -90
+  // degrees (a reflex corner, interior angle 270), and the corner cell there folds (7 cells, scaled
+  // Jacobian -1 at cell (0,0)). The convex three, collapsed at the one between edges 1 and 2, give
+  // an unfolded grid. Face 130 (12 edges): the four junctions that turn most by |turn| include two
+  // reflex ones (-90, -90): 108 folded cells, and with tanh sides of 1/200 of the mean edge 494;
+  // the four convex corners of its U shape do not fold.
+  const std::string s1 = imported("s1_revolutions.stp");
+  if (s1.empty()) return;
+  test::TempDir out;
+  auto grid_with = [&](int patch, const std::string& args) {
+    const test::ToolRun run =
+        test::run_command(tfi_command(s1, "--patch " + std::to_string(patch) + " --size 41x31 " +
+                                              args + " -v -o " + out.file("g.sgrid")));
+    INFO(run.err);
+    REQUIRE(run.exit_code == 0);
+    return std::pair{io::read_grid(out.file("g.sgrid")), run.err};
+  };
+  const auto [old113, old113_err] = grid_with(113, "--corners 0,1,2,3");
+  CHECK(io::grid_folds(old113).folded.size() == 7);
+  const auto [g113, g113_err] = grid_with(113, "");
+  CHECK(io::grid_folds(g113).folded.empty());
+  CHECK(g113_err.find("the default corners fold 7 of 1200 cells: took --corners") !=
+        std::string::npos);
+  CHECK(g113_err.find("warning") == std::string::npos);
+  int degenerate = 0;
+  for (const io::GridSide& s : g113.sides) degenerate += s.kind == io::SideKind::degenerate;
+  CHECK(degenerate == 1);
+
+  // t200 as bench/smooth/real_cad_sweep makes it: first = last = 1/200 of the mean cell edge of
+  // the face's arc-length grid, all four sides.
+  const double h = io::mean_edge_length(grid_with(130, "").first) / 200;
+  const std::string t200 = test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h);
+  CHECK(io::grid_folds(grid_with(130, t200 + " --corners 11,0,1,2").first).folded.size() > 100);
+  const auto [g130, g130_err] = grid_with(130, t200);
+  CHECK(io::grid_folds(g130).folded.empty());
+  CHECK(g130_err.find("took --corners 2,3,10,11") != std::string::npos);
+}
+
+TEST_CASE("sg-tfi keeps the default corners where they do not fold", "[grid][cli]") {
+  // Faces with other corner choices whose default grid is not folded: the search must not touch
+  // them, bit for bit against the library's grid without it.
+  const std::string k1 = imported("k1_alias_nurbs.stp"), s1 = imported("s1_revolutions.stp");
+  if (k1.empty() || s1.empty()) return;
+  test::TempDir out;
+  for (const auto& [patches, id] : {std::pair{k1, 11}, {k1, 2}, {s1, 131}}) {
+    const io::PatchFile f = io::read_patch_file(patches);
+    const io::Patch* p = f.find_patch(id);
+    REQUIRE(p);
+    INFO(patches << " patch " << id);
+    REQUIRE_FALSE(grid::corner_alternatives(*p, {}, &f).empty());
+    const test::ToolRun run = test::run_command(tfi_command(
+        patches, "--patch " + std::to_string(id) + " --size 41x31 -v -o " + out.file("g.sgrid")));
+    INFO(run.err);
+    REQUIRE(run.exit_code == 0);
+    CHECK(run.err.find("default corners fold") == std::string::npos);
+    grid::TfiOptions o;
+    o.ni = 41, o.nj = 31;
+    o.corner_search = false;
+    const io::Grid plain = grid::tfi_grid(f, *p, o);
+    const io::Grid g = io::read_grid(out.file("g.sgrid"));
+    CHECK(g.u == plain.u);
+    CHECK(g.v == plain.v);
+    CHECK(g.x == plain.x);
+  }
 }

@@ -422,10 +422,12 @@ TEST_CASE("issue 16: a wavy side keeps its TFI (turbine face 10) and a folded st
   check_not_worse(m, 10, "41x31");
   // Face 6 with tanh sides (first = last = 1/50 of the mean edge of its arc-length TFI): the TFI
   // has folded cells (min scaled Jacobian -0.29); with two passes the result kept one and was
-  // refused, with one it is written unfolded.
-  const double h = io::mean_edge_length(io::read_grid(m.tfi(6, "41x31"))) / 50;
+  // refused, with one it is written unfolded. (Its corners named: sg-tfi's own default takes
+  // others that do not fold, docs/tools/sg-tfi.md "Regions".)
+  const std::string corners = "--corners 6,8,1,2";
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(6, "41x31", corners))) / 50;
   const std::string tfi =
-      m.tfi(6, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
+      m.tfi(6, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g ", h, h) + corners);
   REQUIRE_FALSE(io::grid_folds(io::read_grid(tfi)).folded.empty());
   const std::string out = m.dir.file("o6.sgrid");
   const auto r = m.smooth(tfi, out);

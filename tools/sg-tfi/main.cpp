@@ -121,14 +121,18 @@ int grid_blocks(const std::string& input, const std::string& blocks_path, bool a
 // sg-tfi --patch N: grid one patch; a folded grid is written with a warning.
 int grid_patch(const sg::io::PatchFile& file, const std::string& input, int patch_id,
                const sg::grid::TfiOptions& options, const std::string& output,
-               sg::io::GridEncoding encoding) {
+               sg::io::GridEncoding encoding, bool verbose) {
   const sg::io::Patch* patch = file.find_patch(patch_id);
   if (!patch)
     sg::throw_bad_input(input, "--patch " + std::to_string(patch_id),
                         "no such patch (the file has " + std::to_string(file.patches.size()) +
                             " patches)");
-  const sg::io::Grid grid = sg::grid::tfi_grid(file, *patch, options, input);
+  std::string region;
+  const sg::io::Grid grid = sg::grid::tfi_grid(file, *patch, options, input, &region);
   sg::io::write_grid(grid, output, encoding);
+  if (verbose)
+    std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": gridded " << grid.ni << "x"
+              << grid.nj << " (" << region << ") -> " << output << "\n";
   const std::string folds = sg::io::describe_folds(sg::io::grid_folds(grid), grid);
   if (!folds.empty())
     std::cerr << "sg-tfi: " << input << ": patch " << patch_id << ": warning: " << folds
@@ -211,7 +215,8 @@ int main(int argc, char** argv) {
             "a loop junction turning by more than this (degrees) is a corner")(
             "threads", sg::po::value(&threads)->default_value(0),
             "--all: threads to use (0: all cores); results do not depend on it")(
-            "text", "write the grid as text instead of binary doubles");
+            "text", "write the grid as text instead of binary doubles")(
+            "verbose,v", "--patch: print the region (its corners) on stderr");
         t.positional.add("input", 1);
       },
       [&](const sg::po::variables_map& vm) {
@@ -240,7 +245,9 @@ int main(int argc, char** argv) {
         options.region.corner_angle = corner_angle;
         const sg::io::PatchFile file = sg::io::read_patch_file(input);
 
-        if (!all) return grid_patch(file, input, patch_id, options, output, encoding);
+        if (!all)
+          return grid_patch(file, input, patch_id, options, output, encoding,
+                            vm.count("verbose") > 0);
         return grid_all_patches(file, input, options, output, encoding, threads);
       });
 }

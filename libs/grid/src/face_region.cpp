@@ -247,6 +247,8 @@ constexpr int kAreaSamplesPerUse = 16;
 // With more than four junctions beyond --corner-angle, the four sharpest are the corners when
 // they turn this many degrees more than the fifth.
 constexpr double kClearlySharpestGap = 15.0;
+// corner_alternatives: at most this many convex junctions (those that turn most) are combined.
+constexpr int kMaxSearchCorners = 8;
 // Ties in "runs most nearly along +u" go to the earlier side.
 constexpr double kTieBreak = 1e-9;
 
@@ -441,6 +443,23 @@ std::vector<double> junction_turns(const CcwLoop& L) {
   return turn;
 }
 
+// The turns signed: positive turning left about S_u x S_v (convex, interior angle 180 - turn),
+// negative turning right (reflex, 180 + |turn|).
+std::vector<double> signed_turns(const io::Patch& patch, const CcwLoop& L,
+                                 const std::vector<double>& turn) {
+  const int m = L.size();
+  std::vector<double> out(m);
+  for (int p = 0; p < m; ++p) {
+    const DirectedUse& d = L.D[p];
+    const DirectedUse& in = L.D[(p + m - 1) % m];
+    const nurbs::SurfaceDerivatives s =
+        nurbs::evaluate_surface(patch.surface, d.start.u, d.start.v);
+    const double side = dot(cross(in.tangent_end, d.tangent_start), cross(s.s_u, s.s_v));
+    out[p] = side < 0 ? -turn[p] : turn[p];
+  }
+  return out;
+}
+
 struct Corners {
   std::vector<int> at;  // positions in D, ascending
   int collapse_at = -1; // a corner that becomes a collapsed side (three-sided face)
@@ -606,7 +625,90 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
   return region;
 }
 
+// The corner sets tried after the default: subsets of the convex junctions turning by more than
+// corner_angle (the kMaxSearchCorners that turn most), of four, then of three with each of them
+// collapsed; within a size, by the sum of their turns, most first.
+struct CornerSet {
+  std::vector<int> at; // positions in D, ascending
+  int collapse_at = -1;
+  double turn_sum = 0;
+};
+
+std::vector<CornerSet> candidate_sets(const std::vector<double>& signed_turn, double corner_angle,
+                                      const Corners& default_corners) {
+  std::vector<int> convex;
+  for (int p = 0; p < int(signed_turn.size()); ++p)
+    if (signed_turn[p] > corner_angle) convex.push_back(p);
+  std::stable_sort(convex.begin(), convex.end(),
+                   [&](int a, int b) { return signed_turn[a] > signed_turn[b]; });
+  if (convex.size() > size_t(kMaxSearchCorners)) convex.resize(kMaxSearchCorners);
+  std::sort(convex.begin(), convex.end());
+  const int n = int(convex.size());
+  std::vector<CornerSet> sets;
+  for (int size = 4; size >= 3; --size) {
+    std::vector<CornerSet> of_size;
+    for (int mask = 0; mask < (1 << n); ++mask) {
+      int bits = 0;
+      for (int k = 0; k < n; ++k) bits += (mask >> k) & 1;
+      if (bits != size) continue;
+      CornerSet c;
+      for (int k = 0; k < n; ++k)
+        if (mask & (1 << k)) c.at.push_back(convex[k]), c.turn_sum += signed_turn[convex[k]];
+      if (size == 4) {
+        of_size.push_back(c);
+        continue;
+      }
+      for (int collapse : c.at) {
+        CornerSet t = c;
+        t.collapse_at = collapse;
+        of_size.push_back(t);
+      }
+    }
+    std::stable_sort(of_size.begin(), of_size.end(), [](const CornerSet& a, const CornerSet& b) {
+      return a.turn_sum > b.turn_sum + kTieBreak;
+    });
+    for (const CornerSet& c : of_size)
+      if (c.at != default_corners.at || c.collapse_at != default_corners.collapse_at)
+        sets.push_back(c);
+  }
+  return sets;
+}
+
 } // namespace
+
+std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
+                                                  const FaceRegionOptions& options,
+                                                  const io::PatchFile* file) {
+  if (patch.loops.empty() || !options.corners.empty()) return {};
+  const int outer = outer_loop_of(patch);
+  const io::Loop& loop = patch.loops[outer];
+  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
+  check_closed(patch, loop, uses, file);
+  const CcwLoop L = counter_clockwise(loop, uses);
+  for (const DirectedUse& d : L.D)
+    if (d.seam || d.degenerate) return {}; // periodic faces and poles keep their construction
+  const std::vector<double> turn = junction_turns(L);
+  const Corners default_corners = find_corners(patch, L, turn, options);
+  if (default_corners.smooth) return {};
+  std::vector<std::vector<int>> named;
+  for (const CornerSet& set :
+       candidate_sets(signed_turns(patch, L, turn), options.corner_angle, default_corners)) {
+    Corners c;
+    c.at = set.at;
+    c.collapse_at = set.collapse_at;
+    std::vector<int> side_start;
+    const std::vector<Chain> sides = sides_between(patch, outer, L, c, side_start);
+    const std::array<Chain, 4> S = {sides[0], sides[1], sides[2], sides[3]};
+    const int r = jmin_side(patch, S, side_start, -1);
+    // --corners order: the corners of nodes (0,0), (ni-1,0), (ni-1,nj-1)[, (0,nj-1)], the
+    // third of three the collapsed one (at jmax); vertex positions back to file-order indices.
+    std::vector<int> corners;
+    for (int k = 0; k < int(set.at.size()); ++k)
+      corners.push_back(L.position_of_vertex(side_start[(r + k) % 4]));
+    named.push_back(corners);
+  }
+  return named;
+}
 
 OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file) {
   return loop_counter_clockwise(patch, outer_loop_of(patch), file);
@@ -623,17 +725,9 @@ OuterLoop loop_counter_clockwise(const io::Patch& patch, int loop_index,
   const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
   check_closed(patch, loop, uses, file);
   const CcwLoop L = counter_clockwise(loop, uses);
-  const std::vector<double> turn = junction_turns(L);
-  const int m = L.size();
-  for (int p = 0; p < m; ++p) {
-    const DirectedUse& d = L.D[p];
+  for (const DirectedUse& d : L.D)
     out.uses.push_back({d.use, d.t_from, d.t_to, d.degenerate, d.seam});
-    const DirectedUse& in = L.D[(p + m - 1) % m];
-    const nurbs::SurfaceDerivatives s =
-        nurbs::evaluate_surface(patch.surface, d.start.u, d.start.v);
-    const double side = dot(cross(in.tangent_end, d.tangent_start), cross(s.s_u, s.s_v));
-    out.turn.push_back(side < 0 ? -turn[p] : turn[p]);
-  }
+  out.turn = signed_turns(patch, L, junction_turns(L));
   return out;
 }
 

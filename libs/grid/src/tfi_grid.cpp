@@ -98,10 +98,74 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   return grid;
 }
 
+// The smallest scaled Jacobian (Verdict's: corner area over the product of its edges) of the
+// cells that are not degenerate.
+double min_scaled_jacobian(const io::Grid& g, const io::GridFolds& folds) {
+  double least = 1;
+  for (int j = 0; j + 1 < g.nj; ++j)
+    for (int i = 0; i + 1 < g.ni; ++i) {
+      if (folds.is_degenerate[size_t(i + (g.ni - 1) * j)]) continue;
+      const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                                     g.point(i, j + 1)};
+      const std::array<double, 4> a = io::quad_corner_areas(p);
+      for (int k = 0; k < 4; ++k) {
+        const double lengths = norm(p[size_t(k)] - p[size_t((k + 3) % 4)]) *
+                               norm(p[size_t((k + 1) % 4)] - p[size_t(k)]);
+        if (lengths > 0) least = std::min(least, a[size_t(k)] / lengths);
+      }
+    }
+  return least;
+}
+
+std::string corner_list(const std::vector<int>& corners) {
+  std::string text;
+  for (int c : corners) text += (text.empty() ? "" : ",") + std::to_string(c);
+  return text;
+}
+
+// The default region, or, when its grid folds, the unfolded grid of another corner choice
+// (face_region.h corner_alternatives): of four corners if one unfolds, else of three; among
+// those the largest min scaled Jacobian, the first in the list on a tie. Named corners are kept.
+io::Grid build_searching(const io::PatchFile& file, const io::Patch& patch,
+                         const TfiOptions& options, std::string* description) {
+  io::Grid grid = build(file, patch, options, description);
+  if (!options.region.corners.empty() || !options.corner_search) return grid;
+  const io::GridFolds folds = io::grid_folds(grid);
+  if (folds.folded.empty()) return grid;
+  const std::vector<std::vector<int>> choices = corner_alternatives(patch, options.region, &file);
+  if (choices.empty()) return grid;
+  std::vector<int> best;
+  double best_quality = -1;
+  for (const std::vector<int>& corners : choices) {
+    if (!best.empty() && corners.size() < best.size()) break; // four corners unfolded: done
+    TfiOptions o = options;
+    o.region.corners = corners;
+    io::Grid g;
+    try {
+      g = build(file, patch, o, nullptr);
+    } catch (const Error&) { // a choice face_region refuses is not admissible
+      continue;
+    }
+    const io::GridFolds f = io::grid_folds(g);
+    if (!f.folded.empty()) continue;
+    const double quality = min_scaled_jacobian(g, f);
+    if (best.empty() || quality > best_quality) best = corners, best_quality = quality, grid = g;
+  }
+  if (description) {
+    *description += "; the default corners fold " + std::to_string(folds.folded.size()) + " of " +
+                    std::to_string((grid.ni - 1) * (grid.nj - 1)) + " cells";
+    *description += best.empty()
+                        ? ", and so does every other choice"
+                        : ": took --corners " + corner_list(best) +
+                              (best.size() == 3 ? " (three-sided, collapsed at the third)" : "");
+  }
+  return grid;
+}
+
 io::Grid build_named(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
                      const std::string& path_for_messages, std::string* description) {
   try {
-    return build(file, patch, options, description);
+    return build_searching(file, patch, options, description);
   } catch (const Error& e) {
     if (!e.file().empty() || path_for_messages.empty()) throw;
     throw Error(e.kind(), path_for_messages, e.place(), e.reason());
@@ -111,8 +175,8 @@ io::Grid build_named(const io::PatchFile& file, const io::Patch& patch, const Tf
 } // namespace
 
 io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
-                  const std::string& path_for_messages) {
-  return build_named(file, patch, options, path_for_messages, nullptr);
+                  const std::string& path_for_messages, std::string* region) {
+  return build_named(file, patch, options, path_for_messages, region);
 }
 
 std::vector<TfiBatchResult> tfi_grid_all(const io::PatchFile& file, const TfiOptions& options,

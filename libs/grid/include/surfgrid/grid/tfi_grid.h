@@ -39,11 +39,16 @@ struct TfiOptions {
   int ni = 0, nj = 0;                 // nodes along i and j (--size NIxNJ)
   std::array<Distribution, 4> dist{}; // per side, indexed by io::Side (--dist)
   FaceRegionOptions region;           // --corners, --corner-angle
+  // When the default corners give a folded grid, take the best unfolded grid of the other corner
+  // choices (face_region.h corner_alternatives); never with named corners.
+  bool corner_search = true;
 };
 
-/// `path_for_messages`: the patch file's name, put into errors that name no file.
+/// `path_for_messages`: the patch file's name, put into errors that name no file. `region`, if
+/// given, gets the region's description (FaceRegion::description, and the corners the search
+/// took, see TfiOptions::corner_search).
 io::Grid tfi_grid(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
-                  const std::string& path_for_messages = "");
+                  const std::string& path_for_messages = "", std::string* region = nullptr);
 
 /// One patch of a batch run (--all): its grid, or why it was skipped.
 struct TfiBatchResult {
