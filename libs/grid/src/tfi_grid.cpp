@@ -36,8 +36,29 @@ std::vector<UV> nodes_at(const SidePath& path, const std::vector<double>& s) {
   return uv;
 }
 
+// A cell of negative parametric Jacobian (io::grid_folds' central differences): the grid folds in
+// (u,v) (the loop is counter-clockwise, so an unfolded grid has none).
+bool folds_in_uv(const ParamGrid& g) {
+  auto at = [&](const std::vector<double>& f, int i, int j) { return f[size_t(i + g.ni * j)]; };
+  for (int j = 0; j + 1 < g.nj; ++j)
+    for (int i = 0; i + 1 < g.ni; ++i) {
+      const double u_xi =
+          (at(g.u, i + 1, j) - at(g.u, i, j)) + (at(g.u, i + 1, j + 1) - at(g.u, i, j + 1));
+      const double v_xi =
+          (at(g.v, i + 1, j) - at(g.v, i, j)) + (at(g.v, i + 1, j + 1) - at(g.v, i, j + 1));
+      const double u_eta =
+          (at(g.u, i, j + 1) - at(g.u, i, j)) + (at(g.u, i + 1, j + 1) - at(g.u, i + 1, j));
+      const double v_eta =
+          (at(g.v, i, j + 1) - at(g.v, i, j)) + (at(g.v, i + 1, j + 1) - at(g.v, i + 1, j));
+      if (u_xi * v_eta - u_eta * v_xi < 0) return true;
+    }
+  return false;
+}
+
+// `uv_folded`, if given: a grid that folds in (u,v) is not evaluated on the surface (the corner
+// search's cheap rejection); *uv_folded tells, and the grid returned is empty.
 io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
-               std::string* description) {
+               std::string* description, bool* uv_folded = nullptr) {
   if (options.ni < 2 || options.nj < 2)
     throw_usage("--size: each count must be at least 2 (got " + std::to_string(options.ni) + "x" +
                 std::to_string(options.nj) + ")");
@@ -73,6 +94,7 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
       distribution_grid(fractions(io::Side::jmin, s_jmin), fractions(io::Side::jmax, s_jmax),
                         fractions(io::Side::imin, t_imin), fractions(io::Side::imax, t_imax));
   const ParamGrid uv = tfi(bottom, top, left, right, st);
+  if (uv_folded && (*uv_folded = folds_in_uv(uv))) return {};
 
   io::Grid grid;
   grid.resize(ni, nj);
@@ -141,11 +163,13 @@ io::Grid build_searching(const io::PatchFile& file, const io::Patch& patch,
     TfiOptions o = options;
     o.region.corners = corners;
     io::Grid g;
+    bool uv_folded = false;
     try {
-      g = build(file, patch, o, nullptr);
+      g = build(file, patch, o, nullptr, &uv_folded);
     } catch (const Error&) { // a choice face_region refuses is not admissible
       continue;
     }
+    if (uv_folded) continue;
     const io::GridFolds f = io::grid_folds(g);
     if (!f.folded.empty()) continue;
     const double quality = min_scaled_jacobian(g, f);
