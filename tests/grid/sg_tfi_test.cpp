@@ -322,7 +322,16 @@ TEST_CASE("sg-tfi takes other corners where the default ones fold (s1_revolution
   CHECK(io::grid_folds(grid_with(130, t200 + " --corners 11,0,1,2").first).folded.size() > 100);
   const auto [g130, g130_err] = grid_with(130, t200);
   CHECK(io::grid_folds(g130).folded.empty());
-  CHECK(g130_err.find("took --corners 2,3,10,11") != std::string::npos);
+  // The four convex corners, in the orientation whose grid is the better.
+  const std::smatch taken = [&] {
+    std::smatch m;
+    std::regex_search(g130_err, m, std::regex(R"(took --corners (\d+),(\d+),(\d+),(\d+))"));
+    return m;
+  }();
+  REQUIRE(taken.size() == 5);
+  std::set<int> corners;
+  for (int k = 1; k <= 4; ++k) corners.insert(std::stoi(taken[k]));
+  CHECK(corners == std::set<int>{2, 3, 10, 11});
 }
 
 TEST_CASE("sg-tfi keeps the default corners where they do not fold", "[grid][cli]") {
@@ -351,4 +360,21 @@ TEST_CASE("sg-tfi keeps the default corners where they do not fold", "[grid][cli
     CHECK(g.v == plain.v);
     CHECK(g.x == plain.x);
   }
+}
+
+TEST_CASE("sg-tfi takes kinks for corners where a smooth loop's split folds (cornetta face 3)",
+          "[grid][cli]") {
+  // Two junctions turn by 180 degrees, two by 17.6 (below --corner-angle 30): a smooth loop, cut
+  // at arc-length midpoints, whose TFI folds 135 of its 200 cells at 21x11. The four kinks as
+  // corners (those above half of --corner-angle) do not fold.
+  const std::string cornetta = imported("cornetta.stp");
+  if (cornetta.empty()) return;
+  test::TempDir out;
+  const test::ToolRun run = test::run_command(
+      tfi_command(cornetta, "--patch 3 --size 21x11 -v -o " + out.file("g.sgrid")));
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(run.err.find("split at arc-length midpoints; the default corners fold 135 of 200 cells: "
+                     "took --corners") != std::string::npos);
+  CHECK(io::grid_folds(io::read_grid(out.file("g.sgrid"))).folded.empty());
 }

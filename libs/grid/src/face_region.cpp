@@ -249,6 +249,9 @@ constexpr int kAreaSamplesPerUse = 16;
 constexpr double kClearlySharpestGap = 15.0;
 // corner_alternatives: at most this many convex junctions (those that turn most) are combined.
 constexpr int kMaxSearchCorners = 8;
+// corner_alternatives on a smooth loop (fewer than 3 corners by corner_angle): its convex
+// junctions turning by more than this fraction of corner_angle are the candidates.
+constexpr double kSmoothLoopCornerFraction = 0.5;
 // Ties in "runs most nearly along +u" go to the earlier side.
 constexpr double kTieBreak = 1e-9;
 
@@ -689,10 +692,12 @@ std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
     if (d.seam || d.degenerate) return {}; // periodic faces and poles keep their construction
   const std::vector<double> turn = junction_turns(L);
   const Corners default_corners = find_corners(patch, L, turn, options);
-  if (default_corners.smooth) return {};
+  // A smooth loop (cut at arc-length points) may still have kinks short of corner_angle.
+  const double least_turn =
+      options.corner_angle * (default_corners.smooth ? kSmoothLoopCornerFraction : 1.0);
   std::vector<std::vector<int>> named;
   for (const CornerSet& set :
-       candidate_sets(signed_turns(patch, L, turn), options.corner_angle, default_corners)) {
+       candidate_sets(signed_turns(patch, L, turn), least_turn, default_corners)) {
     Corners c;
     c.at = set.at;
     c.collapse_at = set.collapse_at;
@@ -702,10 +707,14 @@ std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
     const int r = jmin_side(patch, S, side_start, -1);
     // --corners order: the corners of nodes (0,0), (ni-1,0), (ni-1,nj-1)[, (0,nj-1)], the
     // third of three the collapsed one (at jmax); vertex positions back to file-order indices.
-    std::vector<int> corners;
-    for (int k = 0; k < int(set.at.size()); ++k)
-      corners.push_back(L.position_of_vertex(side_start[(r + k) % 4]));
-    named.push_back(corners);
+    // Four corners in both orientations (i along one pair of sides or the other: ni and nj
+    // differ), the default rule's first.
+    for (int turn_by = 0; turn_by < (set.at.size() == 4 ? 2 : 1); ++turn_by) {
+      std::vector<int> corners;
+      for (int k = 0; k < int(set.at.size()); ++k)
+        corners.push_back(L.position_of_vertex(side_start[(r + turn_by + k) % 4]));
+      named.push_back(corners);
+    }
   }
   return named;
 }

@@ -67,12 +67,13 @@ FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options 
 /// The other admissible corner choices of a CAD face (tfi_grid tries them when the default grid
 /// folds), each as a `corners` list (--corners order: the corners of nodes (0,0), (ni-1,0),
 /// (ni-1,nj-1)[, (0,nj-1)], outer-loop use indices in file order), oriented by the default rule
-/// (a collapsed side at jmax, else jmin most nearly along +u): the sets of four, then of three
-/// with each corner collapsed in turn, of the convex junctions turning by more than
-/// `corner_angle` (the 8 that turn most), by the sum of their turns within a size, the default's
-/// own set left out. Empty for a parametric rectangle, a periodic face, a face with a degenerate
-/// edge, a smooth loop (fewer than 3 corners), and when `corners` are named. Errors as
-/// face_region (a face face_region refuses).
+/// (a collapsed side at jmax, else jmin most nearly along +u; sets of four also turned by one
+/// side, i along the other pair): the sets of four, then of three with each corner collapsed in
+/// turn, of the convex junctions turning by more than `corner_angle` (half of it on a smooth
+/// loop, which has fewer than 3 corners by it; the 8 that turn most), by the sum of their turns
+/// within a size, the default's own set left out. Empty for a parametric rectangle, a periodic
+/// face, a face with a degenerate edge, and when `corners` are named. Errors as face_region (a
+/// face face_region refuses).
 std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
                                                   const FaceRegionOptions& options = {},
                                                   const io::PatchFile* file = nullptr);
