@@ -441,3 +441,15 @@ TEST_CASE("issue 16: a wavy side keeps its TFI (turbine face 10) and a folded st
   CHECK(b.min_scaled_jacobian > 0);
   CHECK_FALSE(worse(a, b));
 }
+
+TEST_CASE("issue 16: a side bent at a junction inside it keeps its TFI (s1_revolutions face 130)",
+          "[smooth][data]") {
+  // sg-tfi grids face 130 (a U around a slot) with the U's four convex corners, so side imin
+  // bends by 83 degrees at the slot's two junctions. The blend's corner rule did not explain the
+  // start's skew beside them and took the boundary controls: min scaled Jacobian 0.511 -> 0.277
+  // (arc), 0.582 -> 0.526 (t200); the boundary's own interpolation explains it.
+  const Model m("s1_revolutions.stp");
+  check_not_worse(m, 130, "41x31");
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(130, "41x31"))) / 200;
+  check_not_worse(m, 130, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
+}

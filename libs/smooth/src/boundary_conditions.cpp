@@ -91,4 +91,12 @@ void keep_shared_nodes(const io::Grid& input, io::Grid& output) {
       }
 }
 
+bool all_sides_held(const BoundaryConditions& conditions) {
+  for (const SideBoundary& side : conditions)
+    if (side.condition == SideCondition::orthogonal ||
+        side.condition == SideCondition::dirichlet_orthogonal)
+      return false;
+  return true;
+}
+
 } // namespace sg::smooth

@@ -150,6 +150,95 @@ double CornerCosines::at(int i, int j) const {
          reach(i) * reach(je - j) * c01 + reach(ie - i) * reach(je - j) * c11;
 }
 
+// Beside a side that bends sharply at one of its nodes (a junction inside a side: sg-tfi's grid
+// around a slot, s1_revolutions.stp faces 130 and 151), the cosine of the angle between the grid
+// lines that the boundary alone imposes: that of the transfinite interpolation of the boundary
+// nodes in space (linear blending in the index fractions). Where the start's lines cross at that
+// angle the skew is geometry, as beside a corner. NaN elsewhere, on closed grids, with sides that
+// slide or are pulled orthogonal (their angles are not held) and on a start folded in (u,v).
+class BoundaryCosines {
+public:
+  BoundaryCosines(const io::Grid& g, bool sides_held);
+  double at(int i, int j) const { return cosine_[size_t(j) * ni_ + i]; }
+
+private:
+  int ni_;
+  std::vector<double> cosine_;
+};
+// The nodes within kCornerReach index steps (each way) of a side node where the side's edges
+// turn by more than 30 degrees.
+std::vector<std::uint8_t> near_side_kinks(const io::Grid& g) {
+  const int ni = g.ni, nj = g.nj, ie = ni - 1, je = nj - 1;
+  std::vector<std::uint8_t> near(size_t(ni) * nj, 0);
+  auto turns = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 d0 = b - a, d1 = c - b;
+    const double l0 = norm(d0), l1 = norm(d1);
+    return l0 > 0 && l1 > 0 && dot(d0, d1) < std::cos(M_PI / 6) * l0 * l1;
+  };
+  auto mark = [&](int ki, int kj) {
+    for (int j = std::max(0, kj - kCornerReach); j <= std::min(je, kj + kCornerReach); ++j)
+      for (int i = std::max(0, ki - kCornerReach); i <= std::min(ie, ki + kCornerReach); ++i)
+        near[size_t(j) * ni + i] = 1;
+  };
+  for (int j : {0, je})
+    for (int i = 1; i < ie; ++i)
+      if (turns(g.point(i - 1, j), g.point(i, j), g.point(i + 1, j))) mark(i, j);
+  for (int i : {0, ie})
+    for (int j = 1; j < je; ++j)
+      if (turns(g.point(i, j - 1), g.point(i, j), g.point(i, j + 1))) mark(i, j);
+  return near;
+}
+// Whether the start's cells turn both ways in (u,v) somewhere (a corner cross product of each
+// sign): a folded start's angles are no geometry to keep.
+bool folded_in_parameters(const io::Grid& g) {
+  bool positive = false, negative = false;
+  for (int j = 0; j + 1 < g.nj; ++j)
+    for (int i = 0; i + 1 < g.ni; ++i) {
+      const int k[4] = {g.index(i, j), g.index(i + 1, j), g.index(i + 1, j + 1), g.index(i, j + 1)};
+      for (int c = 0; c < 4; ++c) {
+        const int a = k[c], b = k[(c + 1) % 4], d = k[(c + 3) % 4];
+        const double cross =
+            (g.u[b] - g.u[a]) * (g.v[d] - g.v[a]) - (g.v[b] - g.v[a]) * (g.u[d] - g.u[a]);
+        positive = positive || cross > 0, negative = negative || cross < 0;
+      }
+    }
+  return positive && negative;
+}
+BoundaryCosines::BoundaryCosines(const io::Grid& g, bool sides_held)
+    : ni_(g.ni), cosine_(size_t(g.ni) * g.nj, std::nan("")) {
+  const int ni = g.ni, nj = g.nj, ie = ni - 1, je = nj - 1;
+  if (!sides_held || g.periodic_i || g.periodic_j || ie < 1 || je < 1) return;
+  const std::vector<std::uint8_t> near = near_side_kinks(g);
+  if (std::find(near.begin(), near.end(), 1) == near.end() || folded_in_parameters(g)) return;
+  std::vector<Vec3> x(size_t(ni) * nj);
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const double s = double(i) / ie, t = double(j) / je;
+      x[size_t(j) * ni + i] = (1 - s) * g.point(0, j) + s * g.point(ie, j) +
+                              (1 - t) * g.point(i, 0) + t * g.point(i, je) -
+                              ((1 - s) * (1 - t) * g.point(0, 0) + s * (1 - t) * g.point(ie, 0) +
+                               (1 - s) * t * g.point(0, je) + s * t * g.point(ie, je));
+    }
+  // Centred differences inside, one-sided at a side.
+  auto lo = [](int k) { return std::max(0, k - 1); };
+  auto hi = [](int k, int n) { return std::min(n - 1, k + 1); };
+  std::vector<double> cosine(size_t(ni) * nj);
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      auto at = [&](int ii, int jj) { return x[size_t(jj) * ni + ii]; };
+      const Vec3 a = at(hi(i, ni), j) - at(lo(i), j), b = at(i, hi(j, nj)) - at(i, lo(j));
+      // An interpolation that turns against the start somewhere is no geometry to keep.
+      const Vec3 sa = g.point(hi(i, ni), j) - g.point(lo(i), j);
+      const Vec3 sb = g.point(i, hi(j, nj)) - g.point(i, lo(j));
+      if (dot(cross(a, b), cross(sa, sb)) < 0) return;
+      const double la = norm(a), lb = norm(b);
+      const double c = la > 0 && lb > 0 ? dot(a, b) / (la * lb) : 0.0;
+      cosine[size_t(j) * ni + i] = std::isfinite(c) ? c : 0.0;
+    }
+  for (size_t k = 0; k < near.size(); ++k)
+    if (near[k]) cosine_[k] = cosine[k];
+}
+
 // --control initial: (3.20)-(3.21) solved for P, Q at every interior node with the initial grid's
 // differences (unsmoothed), and the node's grid-line angle error |cos| = |g12| / sqrt(g11 g22)
 // (NaN where the metric is degenerate); metric non-null: the surface metric of each active node
@@ -157,10 +246,12 @@ double CornerCosines::at(int i, int j) const {
 // By rows on `threads` threads (each node writes only its own entries: the same bits).
 void initial_controls(const io::Grid& grid, const detail::Level& level,
                       const detail::SurfaceSampler& sampler, int threads, ControlFunctions& cf,
-                      std::vector<double>* angle_error, std::vector<SurfaceMetric>* metric) {
+                      std::vector<double>* angle_error, std::vector<SurfaceMetric>* metric,
+                      bool sides_held) {
   const int ni = grid.ni, nj = grid.nj;
   if (angle_error) angle_error->assign(size_t(ni) * nj, std::nan(""));
   const CornerCosines corners(grid);
+  const BoundaryCosines boundary(grid, sides_held);
   detail::for_chunks(nj, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < ni; ++i) {
@@ -184,8 +275,11 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
         cf.control_p[k] =
             clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
         cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
-        if (angle_error && g11 * g22 > 0)
-          (*angle_error)[k] = std::fabs(g12 / std::sqrt(g11 * g22) - corners.at(i, j));
+        if (angle_error && g11 * g22 > 0) {
+          const double cosine = g12 / std::sqrt(g11 * g22);
+          (*angle_error)[k] =
+              std::min(std::fabs(cosine - corners.at(i, j)), std::fabs(cosine - boundary.at(i, j)));
+        }
       }
   });
 }
@@ -250,7 +344,8 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
                                    double weight, int smoothing_passes, bool average_beltramians,
                                    std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator,
                                    int threads,
-                                   std::shared_ptr<const detail::Reparametrization> reparam) {
+                                   std::shared_ptr<const detail::Reparametrization> reparam,
+                                   bool sides_held) {
   const detail::Level level = detail::fine_level(grid, false);
   // The sampler on the caller's evaluator if given (its constructor tabulates the surface); the
   // boundary controls do not read it.
@@ -261,7 +356,7 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
   }
   bool metric_written = false;
   return detail::level_control_functions(patch, grid, mode, weight, smoothing_passes, level,
-                                         sampler, threads, nullptr, metric_written);
+                                         sampler, threads, nullptr, metric_written, sides_held);
 }
 
 namespace detail {
@@ -270,7 +365,7 @@ ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid&
                                          ControlMode mode, double weight, int smoothing_passes,
                                          const Level& level, const SurfaceSampler& sampler,
                                          int threads, std::vector<SurfaceMetric>* metric,
-                                         bool& metric_written) {
+                                         bool& metric_written, bool sides_held) {
   const int n = grid.ni * grid.nj;
   ControlFunctions cf;
   cf.control_p.assign(n, 0.0);
@@ -282,7 +377,7 @@ ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid&
   } else {
     std::vector<double> angle_error;
     initial_controls(grid, level, sampler, threads, cf,
-                     mode == ControlMode::blend ? &angle_error : nullptr, metric);
+                     mode == ControlMode::blend ? &angle_error : nullptr, metric, sides_held);
     metric_written = metric != nullptr;
     // P along eta lines, Q along xi lines: the spacing along each line family is kept.
     // Where the solver unfolds the C0 lines (surface_metric.h) its operator holds them, and the

@@ -312,10 +312,10 @@ void Solver::setup() {
       own = detail::make_sampler(patch_, fine, true, evaluator, reparam_);
       own.average_beltramians = averaged;
     }
-    cf = detail::level_control_functions(patch_, grid_, opt_.control, opt_.control_weight,
-                                         opt_.control_smoothing_passes, fine,
-                                         opt_.knot_cells ? samplers_[0] : own, sweep_.threads,
-                                         opt_.knot_cells ? &fine.metric : nullptr, initial_metric_);
+    cf = detail::level_control_functions(
+        patch_, grid_, opt_.control, opt_.control_weight, opt_.control_smoothing_passes, fine,
+        opt_.knot_cells ? samplers_[0] : own, sweep_.threads,
+        opt_.knot_cells ? &fine.metric : nullptr, initial_metric_, all_sides_held(opt_.boundary));
   }
   base_p_ = cf.control_p, base_q_ = cf.control_q;
   fine.p = base_p_, fine.q = base_q_;

@@ -15,11 +15,12 @@ namespace sg::smooth::detail {
 /// pole yet) and `sampler` (make_sampler(patch, level) with knot_cells, average_beltramians as
 /// wanted). metric non-null: the surface metric of every active node of `level`, as
 /// SurfaceSampler::node_metric gives it on the stencil node_residual() takes, written there;
-/// metric_written: whether it was (only ControlMode initial and blend evaluate it).
+/// metric_written: whether it was (only ControlMode initial and blend evaluate it). sides_held:
+/// as control_functions().
 ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid& grid,
                                          ControlMode mode, double weight, int smoothing_passes,
                                          const Level& level, const SurfaceSampler& sampler,
                                          int threads, std::vector<SurfaceMetric>* metric,
-                                         bool& metric_written);
+                                         bool& metric_written, bool sides_held);
 
 } // namespace sg::smooth::detail

@@ -246,7 +246,8 @@ bool smooth_blocks(const std::vector<const io::Patch*>& patch_of_grid,
     hold_shared_sides(grid, opt.boundary);
     if (controls[g].control_p.empty())
       controls[g] = control_functions(patch, grid, opt.control, opt.control_weight,
-                                      opt.control_smoothing_passes, opt.average_beltramians);
+                                      opt.control_smoothing_passes, opt.average_beltramians,
+                                      nullptr, 1, nullptr, all_sides_held(opt.boundary));
     opt.given_p = controls[g].control_p, opt.given_q = controls[g].control_q;
     EllipticResult r = elliptic_smooth(patch, grid, opt);
     keep_shared_nodes(grid, r.grid);

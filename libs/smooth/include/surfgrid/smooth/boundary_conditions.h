@@ -40,6 +40,10 @@ using BoundaryConditions = std::array<SideBoundary, 4>; // indexed by io::Side
 
 BoundaryConditions parse_boundary_conditions(const std::string& text);
 
+/// Every side dirichlet, periodic or degenerate: no side's nodes move and none is pulled towards
+/// right angles.
+bool all_sides_held(const BoundaryConditions& conditions);
+
 std::vector<io::Side> hold_shared_sides(const io::Grid& grid, BoundaryConditions& conditions);
 bool take_shared_floating(std::string& text);
 void keep_shared_nodes(const io::Grid& input, io::Grid& output);

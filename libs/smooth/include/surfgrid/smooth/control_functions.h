@@ -9,8 +9,10 @@
 // - blend (the default): those of `initial` where the initial grid's lines cross at nearly right
 //   angles, those of `boundary` where they do not, blended node by node: weight w of `initial`
 //   1 where |cos| of the grid-line angle (g12 / sqrt(g11 g22), less the angle the face's corners
-//   impose within 16 index steps of them) is <= 0.1 (~6 deg off a right angle), 0 where it is >=
-//   0.3 (~17 deg), linear in between, then one 1-2-1 pass of w in
+//   impose within 16 index steps of them; within 16 steps of a side node where the side bends by
+//   more than 30 deg, held sides and an unfolded start, the smaller of that and the deviation from
+//   the angle of the boundary's own transfinite interpolation in space) is <= 0.1 (~6 deg off a
+//   right angle), 0 where it is >= 0.3 (~17 deg), linear in between, then one 1-2-1 pass of w in
 //   each direction. Keeps the spacing (clustering) and orthogonality of a good algebraic grid,
 //   and replaces what a poor parametrization put into a skewed one by the sides' distributions.
 //   Why, with the measurements: docs/method.md "Control functions: the default".
@@ -58,12 +60,13 @@ struct ControlFunctions {
 /// parametrization that varies at the grid's scale (elliptic_smooth.h). evaluator: one already
 /// made for patch.surface (the solver's), null: a new one. threads: the initial grid's nodes by
 /// rows on that many threads (the same bits for any count). reparam: the grid's (u,v) are the
-/// solver's coordinates of smooth/src/reparametrization.h (null: the surface's own).
-ControlFunctions
-control_functions(const io::Patch& patch, const io::Grid& grid, ControlMode mode,
-                  double weight = 1.0, int smoothing_passes = 2, bool average_beltramians = false,
-                  std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr,
-                  int threads = 1,
-                  std::shared_ptr<const detail::Reparametrization> reparam = nullptr);
+/// solver's coordinates of smooth/src/reparametrization.h (null: the surface's own). sides_held:
+/// no side slides or is pulled orthogonal (all_sides_held()), so the start's angles that the
+/// boundary's own interpolation explains are geometry for the blend.
+ControlFunctions control_functions(
+    const io::Patch& patch, const io::Grid& grid, ControlMode mode, double weight = 1.0,
+    int smoothing_passes = 2, bool average_beltramians = false,
+    std::shared_ptr<const nurbs::SurfaceGridEvaluator> evaluator = nullptr, int threads = 1,
+    std::shared_ptr<const detail::Reparametrization> reparam = nullptr, bool sides_held = true);
 
 } // namespace sg::smooth
