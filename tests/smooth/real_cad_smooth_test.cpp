@@ -444,10 +444,12 @@ TEST_CASE("issue 16: a wavy side keeps its TFI (turbine face 10) and a folded st
   check_not_worse(m, 10, "41x31");
   // Face 6 with tanh sides (first = last = 1/50 of the mean edge of its arc-length TFI): the TFI
   // has folded cells (min scaled Jacobian -0.29); with two passes the result kept one and was
-  // refused, with one it is written unfolded.
-  const double h = io::mean_edge_length(io::read_grid(m.tfi(6, "41x31"))) / 50;
+  // refused, with one it is written unfolded. (Its corners named: sg-tfi's own default takes
+  // others that do not fold, docs/tools/sg-tfi.md "Regions".)
+  const std::string corners = "--corners 6,8,1,2";
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(6, "41x31", corners))) / 50;
   const std::string tfi =
-      m.tfi(6, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
+      m.tfi(6, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g ", h, h) + corners);
   REQUIRE_FALSE(io::grid_folds(io::read_grid(tfi)).folded.empty());
   const std::string out = m.dir.file("o6.sgrid");
   const auto r = m.smooth(tfi, out);
@@ -460,4 +462,16 @@ TEST_CASE("issue 16: a wavy side keeps its TFI (turbine face 10) and a folded st
                            a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian));
   CHECK(b.min_scaled_jacobian > 0);
   CHECK_FALSE(worse(a, b));
+}
+
+TEST_CASE("issue 16: a side bent at a junction inside it keeps its TFI (s1_revolutions face 130)",
+          "[smooth][data]") {
+  // sg-tfi grids face 130 (a U around a slot) with the U's four convex corners, so side imin
+  // bends by 83 degrees at the slot's two junctions. The blend's corner rule did not explain the
+  // start's skew beside them and took the boundary controls: min scaled Jacobian 0.511 -> 0.277
+  // (arc), 0.582 -> 0.526 (t200); the boundary's own interpolation explains it.
+  const Model m("s1_revolutions.stp");
+  check_not_worse(m, 130, "41x31");
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(130, "41x31"))) / 200;
+  check_not_worse(m, 130, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
 }
