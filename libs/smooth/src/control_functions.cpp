@@ -276,9 +276,11 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
             clamp_control((-r.operator_u * v_eta + u_eta * r.operator_v) / (g22 * jac));
         cf.control_q[k] = clamp_control((-u_xi * r.operator_v + v_xi * r.operator_u) / (g11 * jac));
         if (angle_error && g11 * g22 > 0) {
-          const double cosine = g12 / std::sqrt(g11 * g22);
-          (*angle_error)[k] =
-              std::min(std::fabs(cosine - corners.at(i, j)), std::fabs(cosine - boundary.at(i, j)));
+          const double cosine = g12 / std::sqrt(g11 * g22), imposed = boundary.at(i, j);
+          const double from_corners = std::fabs(cosine - corners.at(i, j));
+          (*angle_error)[k] = std::isfinite(imposed)
+                                  ? std::min(from_corners, std::fabs(cosine - imposed))
+                                  : from_corners;
         }
       }
   });
