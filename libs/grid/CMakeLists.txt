@@ -3,4 +3,4 @@
 file(GLOB SG_GRID_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 sg_library(grid
   SOURCES ${SG_GRID_SOURCES}
-  DEPS sg::io sg::nurbs sg::core)
+  DEPS sg::io sg::nurbs sg::quality sg::core)

@@ -7,6 +7,7 @@
 #include "surfgrid/io/grid_folds.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
+#include "surfgrid/quality/verdict_quad.h"
 
 #include <algorithm>
 #include <cmath>
@@ -120,22 +121,15 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   return grid;
 }
 
-// The smallest scaled Jacobian (Verdict's: corner area over the product of its edges) of the
-// cells that are not degenerate.
+// The smallest scaled Jacobian (sg-quality's, Verdict's) of the cells that are not degenerate.
 double min_scaled_jacobian(const io::Grid& g, const io::GridFolds& folds) {
   double least = 1;
   for (int j = 0; j + 1 < g.nj; ++j)
-    for (int i = 0; i + 1 < g.ni; ++i) {
-      if (folds.is_degenerate[size_t(i + (g.ni - 1) * j)]) continue;
-      const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
-                                     g.point(i, j + 1)};
-      const std::array<double, 4> a = io::quad_corner_areas(p);
-      for (int k = 0; k < 4; ++k) {
-        const double lengths = norm(p[size_t(k)] - p[size_t((k + 3) % 4)]) *
-                               norm(p[size_t((k + 1) % 4)] - p[size_t(k)]);
-        if (lengths > 0) least = std::min(least, a[size_t(k)] / lengths);
-      }
-    }
+    for (int i = 0; i + 1 < g.ni; ++i)
+      if (!folds.is_degenerate[size_t(i + (g.ni - 1) * j)])
+        least = std::min(least,
+                         quality::quad_scaled_jacobian({g.point(i, j), g.point(i + 1, j),
+                                                        g.point(i + 1, j + 1), g.point(i, j + 1)}));
   return least;
 }
 
