@@ -95,9 +95,10 @@ struct Model {
   }
 };
 
-// Smooths face `face` of `m` with the defaults and checks: exit 0 (converged), not worse.
-void check_not_worse(const Model& m, int face, const std::string& size,
-                     const std::string& dist = "") {
+// Smooths face `face` of `m` with the defaults and checks: exit 0 (converged), not worse. Returns
+// sg-smooth's stderr.
+std::string check_not_worse(const Model& m, int face, const std::string& size,
+                            const std::string& dist = "") {
   const std::string tfi = m.tfi(face, size, dist), out = m.dir.file("o.sgrid");
   const auto r = m.smooth(tfi, out);
   INFO("face " << face << " " << dist << ": " << r.err);
@@ -107,6 +108,7 @@ void check_not_worse(const Model& m, int face, const std::string& size,
                            face, dist.c_str(), a.max_skew, b.max_skew, a.min_scaled_jacobian,
                            b.min_scaled_jacobian));
   CHECK_FALSE(worse(a, b));
+  return r.err;
 }
 
 } // namespace
@@ -143,19 +145,11 @@ TEST_CASE("issue 16: turbine face 14 converges and is not worse than its TFI", "
   // exit 4 both; docs/method.md "The last retry: Gauss-Seidel").
   const double h = io::mean_edge_length(io::read_grid(m.tfi(14, "41x31")));
   for (const double ratio : {50.0, 200.0}) {
-    const std::string tfi = m.tfi(
-        14, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h / ratio, h / ratio));
-    const std::string out = m.dir.file("o14.sgrid");
-    const auto r = m.smooth(tfi, out);
-    INFO("t" << ratio << ": " << r.err);
-    REQUIRE(r.exit_code == 0);
-    CHECK(r.err.find("Gauss-Seidel") != std::string::npos);
-    const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
-    WARN(sg::test::formatted("face 14 t%.0f: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> "
-                             "%.3f",
-                             ratio, a.max_skew, b.max_skew, a.min_scaled_jacobian,
-                             b.min_scaled_jacobian));
-    CHECK_FALSE(worse(a, b));
+    const std::string err = check_not_worse(
+        m, 14, "41x31",
+        sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h / ratio, h / ratio));
+    INFO("t" << ratio << ": " << err);
+    CHECK(err.find("Gauss-Seidel") != std::string::npos);
   }
 }
 
@@ -208,16 +202,9 @@ TEST_CASE("issue 16: a failed run is solved in parameters of uniform mean speed 
   // 0.524, min scaled Jacobian 0.994 -> 0.680 (docs/method.md "Parameters of uniform mean
   // speed").
   const Model m("fuselage_bare.stp");
-  const std::string tfi = m.tfi(3, "41x31", "--dist tanh:first=4.18876,last=4.18876");
-  const std::string out = m.dir.file("o.sgrid");
-  const auto r = m.smooth(tfi, out);
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
-  CHECK(r.err.find("uniform mean speed") != std::string::npos);
-  const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
-  WARN(sg::test::formatted("face 3 t200: max skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f",
-                           a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian));
-  CHECK_FALSE(worse(a, b));
+  const std::string err = check_not_worse(m, 3, "41x31", "--dist tanh:first=4.18876,last=4.18876");
+  INFO(err);
+  CHECK(err.find("uniform mean speed") != std::string::npos);
 }
 
 TEST_CASE("issue 16: the sample rocket's nose smooths with the defaults and all=orthogonal",
