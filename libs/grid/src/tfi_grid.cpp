@@ -37,25 +37,6 @@ std::vector<UV> nodes_at(const SidePath& path, const std::vector<double>& s) {
   return uv;
 }
 
-// A cell of negative parametric Jacobian (io::grid_folds' central differences): the grid folds in
-// (u,v) (the loop is counter-clockwise, so an unfolded grid has none).
-bool folds_in_uv(const ParamGrid& g) {
-  auto at = [&](const std::vector<double>& f, int i, int j) { return f[size_t(i + g.ni * j)]; };
-  for (int j = 0; j + 1 < g.nj; ++j)
-    for (int i = 0; i + 1 < g.ni; ++i) {
-      const double u_xi =
-          (at(g.u, i + 1, j) - at(g.u, i, j)) + (at(g.u, i + 1, j + 1) - at(g.u, i, j + 1));
-      const double v_xi =
-          (at(g.v, i + 1, j) - at(g.v, i, j)) + (at(g.v, i + 1, j + 1) - at(g.v, i, j + 1));
-      const double u_eta =
-          (at(g.u, i, j + 1) - at(g.u, i, j)) + (at(g.u, i + 1, j + 1) - at(g.u, i + 1, j));
-      const double v_eta =
-          (at(g.v, i, j + 1) - at(g.v, i, j)) + (at(g.v, i + 1, j + 1) - at(g.v, i + 1, j));
-      if (u_xi * v_eta - u_eta * v_xi < 0) return true;
-    }
-  return false;
-}
-
 // `uv_folded`, if given: a grid that folds in (u,v) is not evaluated on the surface (the corner
 // search's cheap rejection); *uv_folded tells, and the grid returned is empty.
 io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
@@ -95,7 +76,7 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
       distribution_grid(fractions(io::Side::jmin, s_jmin), fractions(io::Side::jmax, s_jmax),
                         fractions(io::Side::imin, t_imin), fractions(io::Side::imax, t_imax));
   const ParamGrid uv = tfi(bottom, top, left, right, st);
-  if (uv_folded && (*uv_folded = folds_in_uv(uv))) return {};
+  if (uv_folded && (*uv_folded = io::folds_in_parameters(uv.ni, uv.nj, uv.u, uv.v))) return {};
 
   io::Grid grid;
   grid.resize(ni, nj);

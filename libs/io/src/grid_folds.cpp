@@ -23,18 +23,32 @@ int neighbour_cell(int k, int step, int cells, bool periodic) {
   return (m + cells) % cells;
 }
 
-double param_jacobian(const Grid& g, int i, int j) {
+// Cell (i,j)'s u_xi v_eta - u_eta v_xi by centre differences; the fields are ni wide, i fastest.
+double param_jacobian(int ni, const std::vector<double>& u, const std::vector<double>& v, int i,
+                      int j) {
   auto at = [&](const std::vector<double>& f, int di, int dj) {
-    return f[size_t(g.index(i + di, j + dj))];
+    return f[size_t(i + di) + size_t(ni) * size_t(j + dj)];
   };
-  const double u_xi = 0.5 * ((at(g.u, 1, 0) - at(g.u, 0, 0)) + (at(g.u, 1, 1) - at(g.u, 0, 1)));
-  const double v_xi = 0.5 * ((at(g.v, 1, 0) - at(g.v, 0, 0)) + (at(g.v, 1, 1) - at(g.v, 0, 1)));
-  const double u_eta = 0.5 * ((at(g.u, 0, 1) - at(g.u, 0, 0)) + (at(g.u, 1, 1) - at(g.u, 1, 0)));
-  const double v_eta = 0.5 * ((at(g.v, 0, 1) - at(g.v, 0, 0)) + (at(g.v, 1, 1) - at(g.v, 1, 0)));
+  const double u_xi = 0.5 * ((at(u, 1, 0) - at(u, 0, 0)) + (at(u, 1, 1) - at(u, 0, 1)));
+  const double v_xi = 0.5 * ((at(v, 1, 0) - at(v, 0, 0)) + (at(v, 1, 1) - at(v, 0, 1)));
+  const double u_eta = 0.5 * ((at(u, 0, 1) - at(u, 0, 0)) + (at(u, 1, 1) - at(u, 1, 0)));
+  const double v_eta = 0.5 * ((at(v, 0, 1) - at(v, 0, 0)) + (at(v, 1, 1) - at(v, 1, 0)));
   return u_xi * v_eta - u_eta * v_xi;
 }
 
 } // namespace
+
+bool folds_in_parameters(int ni, int nj, const std::vector<double>& u,
+                         const std::vector<double>& v) {
+  bool positive = false, negative = false;
+  for (int j = 0; j + 1 < nj; ++j)
+    for (int i = 0; i + 1 < ni; ++i) {
+      const double jacobian = param_jacobian(ni, u, v, i, j);
+      positive = positive || jacobian > 0, negative = negative || jacobian < 0;
+      if (positive && negative) return true;
+    }
+  return false;
+}
 
 double mean_edge_length(const Grid& g) {
   double sum = 0;
@@ -68,7 +82,7 @@ void measure_cell(const Grid& g, int i, int j, double tiny_length, bool has_para
   out.is_degenerate[c] = degenerate;
   if (!degenerate && std::min({a[0], a[1], a[2], a[3]}) < 0) folded[c] = 1;
   normal[c] = cross(p[2] - p[0], p[3] - p[1]);
-  if (has_parameters) jacobian[c] = param_jacobian(g, i, j);
+  if (has_parameters) jacobian[c] = param_jacobian(g.ni, g.u, g.v, i, j);
 }
 
 // Cell (i,j) against its neighbours: its normal opposing theirs, its Jacobian of the minority

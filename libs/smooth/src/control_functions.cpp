@@ -3,6 +3,7 @@
 
 #include "level_controls.h"
 #include "surfgrid/core/error.h"
+#include "surfgrid/io/grid_folds.h"
 
 #include <algorithm>
 #include <cmath>
@@ -188,28 +189,15 @@ std::vector<std::uint8_t> near_side_kinks(const io::Grid& g) {
       if (turns(g.point(i, j - 1), g.point(i, j), g.point(i, j + 1))) mark(i, j);
   return near;
 }
-// Whether the start's cells turn both ways in (u,v) somewhere (a corner cross product of each
-// sign): a folded start's angles are no geometry to keep.
-bool folded_in_parameters(const io::Grid& g) {
-  bool positive = false, negative = false;
-  for (int j = 0; j + 1 < g.nj; ++j)
-    for (int i = 0; i + 1 < g.ni; ++i) {
-      const int k[4] = {g.index(i, j), g.index(i + 1, j), g.index(i + 1, j + 1), g.index(i, j + 1)};
-      for (int c = 0; c < 4; ++c) {
-        const int a = k[c], b = k[(c + 1) % 4], d = k[(c + 3) % 4];
-        const double cross =
-            (g.u[b] - g.u[a]) * (g.v[d] - g.v[a]) - (g.v[b] - g.v[a]) * (g.u[d] - g.u[a]);
-        positive = positive || cross > 0, negative = negative || cross < 0;
-      }
-    }
-  return positive && negative;
-}
+
 BoundaryCosines::BoundaryCosines(const io::Grid& g, bool sides_held)
     : ni_(g.ni), cosine_(size_t(g.ni) * g.nj, std::nan("")) {
   const int ni = g.ni, nj = g.nj, ie = ni - 1, je = nj - 1;
   if (!sides_held || g.periodic_i || g.periodic_j || ie < 1 || je < 1) return;
   const std::vector<std::uint8_t> near = near_side_kinks(g);
-  if (std::find(near.begin(), near.end(), 1) == near.end() || folded_in_parameters(g)) return;
+  if (std::find(near.begin(), near.end(), 1) == near.end()) return;
+  // A start folded in (u,v) has angles that are no geometry to keep.
+  if (io::folds_in_parameters(g.ni, g.nj, g.u, g.v)) return;
   std::vector<Vec3> x(size_t(ni) * nj);
   for (int j = 0; j < nj; ++j)
     for (int i = 0; i < ni; ++i) {

@@ -47,6 +47,11 @@ using RowRunner = std::function<void(int rows, const std::function<void(int, int
 GridFolds grid_folds(const Grid& grid, double degenerate_tolerance = kDegenerateTolerance,
                      const RowRunner& run_rows = nullptr);
 
+/// Whether the cells' parametric Jacobians (grid_folds' centre differences of u, v over ni x nj
+/// nodes, i fastest) take both signs: the grid folds in (u,v), whichever way it is oriented.
+bool folds_in_parameters(int ni, int nj, const std::vector<double>& u,
+                         const std::vector<double>& v);
+
 /// The mean length of the grid's edges (both directions): the scale "degenerate" is relative to.
 double mean_edge_length(const Grid& grid);
 
