@@ -222,3 +222,113 @@ TEST_CASE("face_region: a full torus face with two seams", "[grid]") {
   CHECK(test::seam_gap_i(g) < 1e-12);
   CHECK(test::seam_gap_j(g) < 1e-12);
 }
+
+namespace {
+
+// A regular polygon of `n` straight edges, radius 1 about (1.5, 1.5) on the plane z = 0 with
+// (x,y) = (u,v) on [0,3]^2; vertex k at angle 2 pi k / n + `phase`; edge k from vertex k to k+1.
+io::PatchFile polygon_face(int n, double phase = 0) {
+  const double pi = std::acos(-1.0);
+  const nurbs::BSplineSurface s =
+      test::bilinear({0, 0, 0}, {3, 0, 0}, {0, 3, 0}, {3, 3, 0}, 0, 3, 0, 3);
+  auto vertex = [&](int k) {
+    const double a = 2 * pi * k / n + phase;
+    return std::pair{1.5 + std::cos(a), 1.5 + std::sin(a)};
+  };
+  std::vector<LoopEdge> edges;
+  for (int k = 0; k < n; ++k) {
+    const auto [ua, va] = vertex(k);
+    const auto [ub, vb] = vertex(k + 1);
+    edges.push_back({k + 1, ua, va, ub, vb});
+  }
+  return test::face_file(s, {edges});
+}
+
+} // namespace
+
+TEST_CASE("face_region: --split-at cuts a smooth loop where named", "[grid]") {
+  // A 24-gon turns by 15 degrees at every vertex (below --corner-angle 30): no corners, so the
+  // four sides start at the split points, here the midpoints of edges 0, 6, 12 and 18.
+  const int n = 24;
+  const io::PatchFile f = polygon_face(n);
+  const double pi = std::acos(-1.0);
+  std::vector<Vec3> midpoints;
+  for (int k : {0, 6, 12, 18}) {
+    const double a0 = 2 * pi * k / n, a1 = 2 * pi * (k + 1) / n;
+    midpoints.push_back(
+        {1.5 + 0.5 * (std::cos(a0) + std::cos(a1)), 1.5 + 0.5 * (std::sin(a0) + std::sin(a1)), 0});
+  }
+  TfiOptions o;
+  o.ni = 9, o.nj = 7;
+  o.region.split_at = {0.5 / n, 6.5 / n, 12.5 / n, 18.5 / n};
+  const io::Grid g = tfi_grid(f, f.patches[0], o);
+  for (const auto& [i, j] : {std::pair{0, 0}, {8, 0}, {8, 6}, {0, 6}}) {
+    double nearest = 1e300;
+    for (const Vec3& m : midpoints) nearest = std::min(nearest, distance(g.point(i, j), m));
+    CHECK(nearest < 1e-12);
+  }
+  // Every side holds 6 edges of the loop: its middle node is the midpoint of the third.
+  for (const auto& [i, j] : {std::pair{4, 0}, {8, 3}, {4, 6}, {0, 3}})
+    CHECK(distance(g.point(i, j), {1.5, 1.5, 0}) == Approx(std::cos(pi / n)).epsilon(1e-12));
+  CHECK(test::min_cell_orientation(g) > 0);
+
+  auto refused = [&](const std::vector<double>& at, const std::vector<int>& corners = {}) {
+    FaceRegionOptions r;
+    r.split_at = at;
+    r.corners = corners;
+    try {
+      face_region(f.patches[0], r, &f);
+    } catch (const Error& e) {
+      INFO(e.what());
+      return e.kind() == ErrorKind::Usage;
+    }
+    return false;
+  };
+  CHECK(refused({0.1, 0.3, 0.6}));            // a loop without corners takes four
+  CHECK(refused({0.1, 0.1, 0.5, 0.7}));       // two at one place
+  CHECK(refused({0.1, 0.3, 0.6, 1.2}));       // not a fraction of the loop
+  CHECK(refused({0.1, 0.3}, {0, 6, 12, 18})); // named corners: not a smooth loop
+  const io::PatchFile square = test::face_file(
+      flat(), {{{1, 0, 0, 2, 0}, {2, 2, 0, 2, 1}, {3, 2, 1, 0, 1}, {4, 0, 1, 0, 0}}});
+  FaceRegionOptions four_edges;
+  four_edges.split_at = {0.1, 0.3, 0.6, 0.9};
+  CHECK_THROWS_AS(face_region(square.patches[0], four_edges, &square), Error);
+}
+
+TEST_CASE("face_region: split_alternatives of a smooth loop", "[grid]") {
+  // No corners: four points a quarter of the loop apart, from vertex 0 and moved by 1/16 and 1/8
+  // of the loop (the moves of -1/16 and -1/8 give the same sets).
+  const io::PatchFile round = polygon_face(24);
+  const auto none = split_alternatives(round.patches[0], {}, &round);
+  REQUIRE(none.size() == 4);
+  CHECK(none[0] == std::vector<double>{0, 0.25, 0.5, 0.75});
+  CHECK(none[1] == std::vector<double>{0.0625, 0.3125, 0.5625, 0.8125});
+  CHECK(none[3] == std::vector<double>{0.125, 0.375, 0.625, 0.875});
+  // A half disc (a 16-gon's half and its diameter): two corners (turning by 101.25 degrees, the
+  // others by 22.5), 2 points shared 2+0, 1+1, 0+2.
+  const double pi = std::acos(-1.0);
+  const nurbs::BSplineSurface s =
+      test::bilinear({0, 0, 0}, {3, 0, 0}, {0, 3, 0}, {3, 3, 0}, 0, 3, 0, 3);
+  std::vector<LoopEdge> half = {{1, 0.5, 1.5, 2.5, 1.5}};
+  for (int k = 0; k < 8; ++k)
+    half.push_back({k + 2, 1.5 + std::cos(pi * k / 8), 1.5 + std::sin(pi * k / 8),
+                    1.5 + std::cos(pi * (k + 1) / 8), 1.5 + std::sin(pi * (k + 1) / 8)});
+  const io::PatchFile f = test::face_file(s, {half});
+  const auto two = split_alternatives(f.patches[0], {}, &f);
+  REQUIRE(two.size() == 15);
+  const double line = 2, arc = 16 * std::sin(pi / 16); // the loop: the line, then the arc
+  const double total = line + arc;
+  auto rounded = [](double x) { return std::round(x * 1e4) / 1e4; };
+  CHECK(two[0] == std::vector<double>{rounded(line / 3 / total), rounded(2 * line / 3 / total)});
+  CHECK(two[5] ==
+        std::vector<double>{rounded(line / 2 / total), rounded((line + arc / 2) / total)});
+  CHECK(two[10] == std::vector<double>{rounded((line + arc / 3) / total),
+                                       rounded((line + 2 * arc / 3) / total)});
+  // Not a smooth loop, or split points named: none.
+  const io::PatchFile square = test::face_file(
+      flat(), {{{1, 0, 0, 2, 0}, {2, 2, 0, 2, 1}, {3, 2, 1, 0, 1}, {4, 0, 1, 0, 0}}});
+  CHECK(split_alternatives(square.patches[0], {}, &square).empty());
+  FaceRegionOptions named;
+  named.split_at = none[1];
+  CHECK(split_alternatives(round.patches[0], named, &round).empty());
+}

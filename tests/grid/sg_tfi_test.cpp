@@ -9,6 +9,7 @@
 #include "surfgrid/io/patch.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/nurbs/project.h"
+#include "surfgrid/quality/verdict_quad.h"
 
 #include "grid_checks.h"
 #include "occt_distance.h"
@@ -20,6 +21,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 using namespace sg;
 
@@ -377,4 +379,61 @@ TEST_CASE("sg-tfi takes kinks for corners where a smooth loop's split folds (cor
   CHECK(run.err.find("split at arc-length midpoints; the default corners fold 135 of 200 cells: "
                      "took --corners") != std::string::npos);
   CHECK(io::grid_folds(io::read_grid(out.file("g.sgrid"))).folded.empty());
+}
+
+TEST_CASE("sg-tfi moves a smooth loop's split points where they fold (s1_revolutions 128, "
+          "k1_alias_nurbs 22)",
+          "[grid][cli]") {
+  // Loops with fewer than three corners are cut at arc-length midpoints. s1_revolutions 128, a
+  // half disc (a 72 line and two 55.5 quarter arcs): the second midpoint lies on the line, a
+  // corner of exactly 180 degrees whose corner cell folds by rounding once the sides are
+  // clustered (tanh, 1/200 of the mean edge, as bench/smooth/real_cad_sweep makes it). k1_alias
+  // 22, an oval of three edges: its midpoints fall on vertices where the CAD turns right by 0.04
+  // degrees, more than the curvature a 1/200 first cell sees. Other split points, on the arcs,
+  // give unfolded grids with convex corner cells; the arc-length grids keep the midpoints.
+  const std::string k1 = imported("k1_alias_nurbs.stp"), s1 = imported("s1_revolutions.stp");
+  if (k1.empty() || s1.empty()) return;
+  test::TempDir out;
+  for (const auto& [patches, id, expected] :
+       {std::tuple{s1, 128, "0.5954,0.7977"}, {k1, 22, "0.125,0.375,0.625,0.875"}}) {
+    const io::PatchFile f = io::read_patch_file(patches);
+    const io::Patch* p = f.find_patch(id);
+    REQUIRE(p);
+    INFO(patches << " patch " << id);
+    auto run_tfi = [&](const std::string& args) {
+      const test::ToolRun run = test::run_command(
+          tfi_command(patches, "--patch " + std::to_string(id) + " --size 41x31 " + args +
+                                   " -v -o " + out.file("g.sgrid")));
+      INFO(run.err);
+      REQUIRE(run.exit_code == 0);
+      return std::pair{io::read_grid(out.file("g.sgrid")), run.err};
+    };
+    const auto [arc, arc_err] = run_tfi("");
+    CHECK(arc_err.find("split at arc-length midpoints) ->") != std::string::npos);
+    const double h = io::mean_edge_length(arc) / 200;
+    const std::string t200 = test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h);
+    grid::TfiOptions o;
+    o.ni = 41, o.nj = 31;
+    for (auto& d : o.dist)
+      d = grid::parse_distribution(test::formatted("tanh:first=%.6g,last=%.6g", h, h));
+    o.corner_search = false;
+    CHECK(io::grid_folds(grid::tfi_grid(f, *p, o)).folded.size() == 1);
+    const auto [g, err] = run_tfi(t200);
+    CHECK(err.find(std::string("the default corners fold 1 of 1200 cells: took --split-at ") +
+                   expected) != std::string::npos);
+    CHECK(err.find("warning") == std::string::npos);
+    const io::GridFolds folds = io::grid_folds(g);
+    CHECK(folds.folded.empty());
+    CHECK(folds.degenerate.empty());
+    // The corners on the arcs turn left over the first cells: no corner cell is flat to
+    // rounding (its scaled Jacobian is h over the radius, 2e-4 and 8e-5 here).
+    for (const auto& [i, j] : {std::pair{0, 0}, {39, 0}, {39, 29}, {0, 29}})
+      CHECK(quality::quad_scaled_jacobian({g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                                           g.point(i, j + 1)}) > 1e-5);
+    // --split-at reproduces it.
+    const auto [named, named_err] = run_tfi(t200 + " --split-at " + expected);
+    CHECK(named.x == g.x);
+    CHECK(named.u == g.u);
+    CHECK(named_err.find("fold") == std::string::npos);
+  }
 }

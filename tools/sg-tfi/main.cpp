@@ -56,6 +56,27 @@ std::vector<int> parse_corners(const std::string& text) {
   return corners;
 }
 
+std::vector<double> parse_split_at(const std::string& text) {
+  std::vector<double> at;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      size_t used = 0;
+      const double f = std::stod(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      at.push_back(f);
+    } catch (const std::exception&) {
+      sg::throw_usage("--split-at '" + text +
+                      "': expected 1 to 4 fractions of the loop's length, e.g. 0.3125,0.5625");
+    }
+  }
+  if (at.empty() || at.size() > 4)
+    sg::throw_usage("--split-at '" + text +
+                    "': expected 1 to 4 fractions of the loop's length, e.g. 0.3125,0.5625");
+  return at;
+}
+
 void make_directory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -174,7 +195,8 @@ int main(int argc, char** argv) {
   sg::ToolInfo info;
   info.name = "sg-tfi";
   info.usage = "sg-tfi PATCHES.nurbs.json --patch N --size NIxNJ -o GRID.sgrid [--dist ...] "
-               "[--corners ...]\n       sg-tfi PATCHES.nurbs.json --all --size NIxNJ -o DIR\n"
+               "[--corners ...] [--split-at ...]\n       sg-tfi PATCHES.nurbs.json --all --size "
+               "NIxNJ -o DIR\n"
                "       sg-tfi PATCHES.nurbs.json --blocks B.blocks.json (--block K -o GRID.sgrid | "
                "--all -o DIR)";
   info.description =
@@ -191,7 +213,7 @@ int main(int argc, char** argv) {
                 "Later --dist options override earlier ones.\n"
                 "Example: sg-tfi wing.nurbs.json --patch 2 --size 121x41 --dist "
                 "j=tanh:first=0.01 -o w2.sgrid";
-  std::string input, output, size, corners, blocks;
+  std::string input, output, size, corners, split_at, blocks;
   std::vector<std::string> dists;
   int patch_id = 0, block_id = 0, threads = 0;
   double corner_angle = 30.0;
@@ -213,6 +235,9 @@ int main(int argc, char** argv) {
             "corners", sg::po::value(&corners),
             "CAD faces: outer-loop use indices of the corners of nodes (0,0), (ni-1,0), "
             "(ni-1,nj-1)[, (0,nj-1)], e.g. 0,2,3,5")(
+            "split-at", sg::po::value(&split_at),
+            "CAD faces with fewer than 3 corners: where to split the loop into four sides, as "
+            "fractions of its arc length counter-clockwise from corner 0, e.g. 0.3125,0.5625")(
             "corner-angle", sg::po::value(&corner_angle)->default_value(30.0),
             "a loop junction turning by more than this (degrees) is a corner")(
             "threads", sg::po::value(&threads)->default_value(0),
@@ -228,7 +253,7 @@ int main(int argc, char** argv) {
         if (vm.count("blocks")) {
           if (all == (vm.count("block") > 0))
             sg::throw_usage("--blocks: give exactly one of --block K and --all");
-          for (const char* o : {"patch", "size", "dist", "corners"})
+          for (const char* o : {"patch", "size", "dist", "corners", "split-at"})
             if (vm.count(o))
               sg::throw_usage(std::string("--") + o +
                               " does not apply with --blocks (the blocks file sets it)");
@@ -242,6 +267,10 @@ int main(int argc, char** argv) {
         std::tie(options.ni, options.nj) = sg::parse_size(size, "size", 2);
         apply_distributions(dists, options);
         if (vm.count("corners")) options.region.corners = parse_corners(corners);
+        if (vm.count("split-at")) {
+          if (all) sg::throw_usage("--split-at names one face's points: give it with --patch N");
+          options.region.split_at = parse_split_at(split_at);
+        }
         if (!(corner_angle > 0 && corner_angle < 180))
           sg::throw_usage("--corner-angle must be between 0 and 180 degrees");
         options.region.corner_angle = corner_angle;

@@ -254,6 +254,14 @@ constexpr int kMaxSearchCorners = 8;
 constexpr double kSmoothLoopCornerFraction = 0.5;
 // Ties in "runs most nearly along +u" go to the earlier side.
 constexpr double kTieBreak = 1e-9;
+// Named split points closer than this fraction of the loop (to each other or to a corner) are
+// refused: a side of no length.
+constexpr double kSplitPointGap = 1e-6;
+// split_alternatives: the split points at equal fractions of their side, then moved along it by
+// these fractions of the side; the loop fractions rounded to 1/kSplitDecimals (printable as
+// --split-at).
+constexpr double kSplitShifts[] = {0.0, 1.0 / 16, -1.0 / 16, 1.0 / 8, -1.0 / 8};
+constexpr double kSplitDecimals = 1e4;
 
 // The outer loop's index; the face must have no holes.
 int outer_loop_of(const io::Patch& patch) {
@@ -398,6 +406,8 @@ FaceRegion periodic_region(const io::Patch& patch, int outer, const CcwLoop& L,
   const int m = L.size();
   if (!options.corners.empty())
     throw_bad_input("", place, "--corners does not apply to a periodic face (its seam is the cut)");
+  if (!options.split_at.empty())
+    throw_usage("--split-at does not apply to a periodic face (" + place + ")");
   FaceRegion region;
   std::ostringstream description;
   if (seams.size() == 2) {
@@ -464,10 +474,11 @@ std::vector<double> signed_turns(const io::Patch& patch, const CcwLoop& L,
 }
 
 struct Corners {
-  std::vector<int> at;  // positions in D, ascending
-  int collapse_at = -1; // a corner that becomes a collapsed side (three-sided face)
-  bool smooth = false;  // fewer than 3 corners: sides split at arc-length midpoints
-  int origin = -1;      // the corner of node (0,0), when named
+  std::vector<int> at;          // positions in D, ascending
+  int collapse_at = -1;         // a corner that becomes a collapsed side (three-sided face)
+  bool smooth = false;          // fewer than 3 corners: sides split at arc-length midpoints
+  int origin = -1;              // the corner of node (0,0), when named
+  std::vector<double> split_at; // a smooth loop's named split points (FaceRegionOptions)
   std::string description;
 };
 
@@ -524,11 +535,19 @@ Corners find_corners(const io::Patch& patch, const CcwLoop& L, const std::vector
     c.at.assign(order.begin(), order.begin() + count);
     if (count < 3) {
       // A smooth loop (a disc, a rounded face): keep its corners and split the longest side at
-      // its 3D arc-length midpoint until there are four sides.
+      // its 3D arc-length midpoint until there are four sides, or split where named.
       c.smooth = true;
-      if (c.at.empty()) c.at = {0};
+      c.split_at = options.split_at;
+      if (!c.split_at.empty() && int(c.split_at.size()) != 4 - count)
+        throw_usage("--split-at: " + place + " has " + std::to_string(count) +
+                    (count == 1 ? " corner" : " corners") + ", so it takes " +
+                    std::to_string(4 - count) + " split points, got " +
+                    std::to_string(c.split_at.size()));
+      if (c.at.empty() && c.split_at.empty()) c.at = {0};
       description << count << (count == 1 ? " corner" : " corners") << " from " << m
-                  << (m == 1 ? " edge" : " edges") << ", split at arc-length midpoints";
+                  << (m == 1 ? " edge" : " edges")
+                  << (c.split_at.empty() ? ", split at arc-length midpoints"
+                                         : ", split at the named points");
     } else {
       description << count << " corners from " << m << " edges";
       if (count == 3) c.collapse_at = order[0]; // the sharpest corner collapses
@@ -539,11 +558,90 @@ Corners find_corners(const io::Patch& patch, const CcwLoop& L, const std::vector
   return c;
 }
 
+// A point of the loop: at 3D arc length s from vertex 0, on use D[p] at pcurve parameter t;
+// corner >= 0 for a corner (its position), -1 for a split point.
+struct LoopPoint {
+  double s = 0;
+  int p = 0;
+  double t = 0;
+  int corner = -1;
+};
+
+// The 3D arc length from vertex 0 to each vertex p of the loop, and the loop's length last.
+std::vector<double> loop_starts(const io::Patch& patch, int outer, const CcwLoop& L) {
+  std::vector<double> start(size_t(L.size()) + 1, 0.0);
+  for (int p = 0; p < L.size(); ++p) start[p + 1] = start[p] + use_length(patch, outer, L.D[p]);
+  return start;
+}
+
+// The part of D[p] from parameter a to b (both in its direction), if it has any.
+void append_part(const io::Patch& patch, int outer, const DirectedUse& d, double a, double b,
+                 Chain& chain) {
+  if (a == b) return;
+  chain.uses.push_back(directed_use(patch, outer, d.use, a, b, d.degenerate, d.seam));
+}
+
+// The chain from point a to point b, counter-clockwise.
+Chain chain_between(const io::Patch& patch, int outer, const CcwLoop& L, const LoopPoint& a,
+                    const LoopPoint& b) {
+  const int m = L.size();
+  Chain chain;
+  chain.point = pcurve_uv(patch.loops[outer].edges[L.D[a.p].use].pcurve, a.t);
+  if (a.p == b.p && b.s > a.s) {
+    append_part(patch, outer, L.D[a.p], a.t, b.t, chain);
+    return chain;
+  }
+  append_part(patch, outer, L.D[a.p], a.t, L.D[a.p].t_to, chain);
+  for (int p = (a.p + 1) % m; p != b.p; p = (p + 1) % m) chain.uses.push_back(L.D[p]);
+  append_part(patch, outer, L.D[b.p], L.D[b.p].t_from, b.t, chain);
+  return chain;
+}
+
+// A smooth loop cut at its corners and at the named split points (fractions of its 3D arc
+// length from vertex 0, Corners::split_at).
+std::vector<Chain> sides_split_at(const io::Patch& patch, int outer, const CcwLoop& L,
+                                  const Corners& c, std::vector<int>& side_start) {
+  const int m = L.size();
+  const std::vector<double> start = loop_starts(patch, outer, L);
+  const double total = start[m];
+  std::vector<LoopPoint> points;
+  for (int p : c.at) points.push_back({start[p], p, L.D[p].t_from, p});
+  for (double f : c.split_at) {
+    if (!(f >= 0 && f < 1))
+      throw_usage("--split-at: " + std::to_string(f) + " is not in [0,1) (a fraction of the loop)");
+    const double s = f * total;
+    int p = 0;
+    while (p + 1 < m && start[p + 1] <= s) ++p;
+    const DirectedUse& d = L.D[p];
+    const SidePath path = SidePath::curves(patch, {{outer, d.use, d.t_from, d.t_to}});
+    const double r = s > start[p] ? path.s_at_length(s - start[p]) : 0.0;
+    points.push_back({s, p, d.t_from + r * (d.t_to - d.t_from), -1});
+  }
+  std::sort(points.begin(), points.end(),
+            [](const LoopPoint& a, const LoopPoint& b) { return a.s < b.s; });
+  for (size_t k = 0; k < points.size(); ++k) {
+    const LoopPoint& a = points[k];
+    const LoopPoint& b = points[(k + 1) % points.size()];
+    const double gap = b.s - a.s + (k + 1 == points.size() ? total : 0.0);
+    if (gap <= kSplitPointGap * total)
+      throw_usage("--split-at: two of the corners and split points of " + place_of(patch) +
+                  " coincide");
+  }
+  std::vector<Chain> sides;
+  side_start.clear();
+  for (size_t k = 0; k < points.size(); ++k) {
+    sides.push_back(chain_between(patch, outer, L, points[k], points[(k + 1) % points.size()]));
+    side_start.push_back(points[k].corner);
+  }
+  return sides;
+}
+
 // The chains between consecutive corners (a point chain at a collapsed corner), split at 3D
 // arc-length midpoints while a smooth loop has fewer than four. side_start: each side's corner
 // (-1 for a split point).
 std::vector<Chain> sides_between(const io::Patch& patch, int outer, const CcwLoop& L,
                                  const Corners& c, std::vector<int>& side_start) {
+  if (c.smooth && !c.split_at.empty()) return sides_split_at(patch, outer, L, c, side_start);
   const int m = L.size(), nc = int(c.at.size());
   std::vector<Chain> sides;
   side_start.clear();
@@ -618,6 +716,9 @@ FaceRegion loop_region(const io::Patch& patch, const FaceRegionOptions& options,
   if (!seams.empty()) return periodic_region(patch, outer, L, seams, options);
 
   const Corners corners = find_corners(patch, L, junction_turns(L), options);
+  if (!options.split_at.empty() && !corners.smooth)
+    throw_usage("--split-at applies to a loop with fewer than 3 corners; " + place_of(patch) +
+                " is cut at its corners (" + corners.description + ")");
   std::vector<int> side_start;
   const std::vector<Chain> sides = sides_between(patch, outer, L, corners, side_start);
   const std::array<Chain, 4> S = {sides[0], sides[1], sides[2], sides[3]};
@@ -719,6 +820,54 @@ std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
   return named;
 }
 
+std::vector<std::vector<double>> split_alternatives(const io::Patch& patch,
+                                                    const FaceRegionOptions& options,
+                                                    const io::PatchFile* file) {
+  if (patch.loops.empty() || !options.corners.empty() || !options.split_at.empty()) return {};
+  const int outer = outer_loop_of(patch);
+  const io::Loop& loop = patch.loops[outer];
+  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
+  check_closed(patch, loop, uses, file);
+  const CcwLoop L = counter_clockwise(loop, uses);
+  for (const DirectedUse& d : L.D)
+    if (d.seam || d.degenerate) return {};
+  const std::vector<double> turn = junction_turns(L);
+  const Corners c = find_corners(patch, L, turn, options);
+  if (!c.smooth) return {};
+  const std::vector<double> start = loop_starts(patch, outer, L);
+  const double total = start.back();
+  // The sides between the corners (the loop's own, not vertex 0 when it has none): their starts
+  // and lengths along the loop.
+  std::vector<double> from, length;
+  for (int p : c.at)
+    if (turn[p] > options.corner_angle) from.push_back(start[p]);
+  const int k = int(from.size());
+  if (k == 0) from = {0.0};
+  for (size_t q = 0; q < from.size(); ++q)
+    length.push_back(q + 1 < from.size() ? from[q + 1] - from[q] : from[0] + total - from[q]);
+  // Every share of the 4 - k points among the sides (n[q] on side q).
+  std::vector<std::vector<int>> shares;
+  if (k <= 1)
+    shares = {{4 - k}};
+  else
+    for (int a = 4 - k; a >= 0; --a) shares.push_back({a, 4 - k - a});
+  std::vector<std::vector<double>> out;
+  for (const std::vector<int>& n : shares)
+    for (double shift : kSplitShifts) {
+      std::vector<double> at;
+      for (size_t q = 0; q < n.size(); ++q)
+        for (int r = (k == 0 ? 0 : 1); r <= (k == 0 ? 3 : n[q]); ++r) {
+          const double fraction = double(r) / (k == 0 ? 4 : n[q] + 1) + shift;
+          double f = (from[q] + fraction * length[q]) / total;
+          f = std::round((f - std::floor(f)) * kSplitDecimals) / kSplitDecimals;
+          at.push_back(f >= 1 ? 0.0 : f);
+        }
+      std::sort(at.begin(), at.end());
+      if (std::find(out.begin(), out.end(), at) == out.end()) out.push_back(at);
+    }
+  return out;
+}
+
 OuterLoop outer_loop(const io::Patch& patch, const io::PatchFile* file) {
   return loop_counter_clockwise(patch, outer_loop_of(patch), file);
 }
@@ -743,9 +892,10 @@ OuterLoop loop_counter_clockwise(const io::Patch& patch, int loop_index,
 FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options,
                        const io::PatchFile* file) {
   if (patch.loops.empty()) {
-    if (!options.corners.empty())
-      throw_usage("--corners applies to CAD faces with boundary loops; patch " +
-                  std::to_string(patch.id) + " is a parametric rectangle");
+    if (!options.corners.empty() || !options.split_at.empty())
+      throw_usage(std::string(options.corners.empty() ? "--split-at" : "--corners") +
+                  " applies to CAD faces with boundary loops; patch " + std::to_string(patch.id) +
+                  " is a parametric rectangle");
     return rectangle_region(patch);
   }
   return loop_region(patch, options, file);

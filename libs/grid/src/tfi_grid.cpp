@@ -11,10 +11,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 
 namespace sg::grid {
 
 namespace {
+
+// corner_cells_convex: a corner's scaled Jacobian below this many times the rounding of its
+// edge vectors (machine epsilon x coordinate size / edge length) is flat.
+constexpr double kRoundingMargin = 1e3;
 
 // Normalized 3D arc length of the nodes at path parameters `s` (4.4)-(4.5); the parameters
 // themselves on a side of no length.
@@ -121,61 +127,120 @@ io::Grid build(const io::PatchFile& file, const io::Patch& patch, const TfiOptio
   return grid;
 }
 
-// The smallest scaled Jacobian (sg-quality's, Verdict's) of the cells that are not degenerate.
-double min_scaled_jacobian(const io::Grid& g, const io::GridFolds& folds) {
+// The smallest scaled Jacobian (sg-quality's, Verdict's) of the cells that are not degenerate,
+// the four corner cells left out if `skip_corners`.
+double min_scaled_jacobian(const io::Grid& g, const io::GridFolds& folds,
+                           bool skip_corners = false) {
   double least = 1;
   for (int j = 0; j + 1 < g.nj; ++j)
-    for (int i = 0; i + 1 < g.ni; ++i)
+    for (int i = 0; i + 1 < g.ni; ++i) {
+      if (skip_corners && (i == 0 || i + 2 == g.ni) && (j == 0 || j + 2 == g.nj)) continue;
       if (!folds.is_degenerate[size_t(i + (g.ni - 1) * j)])
         least = std::min(least,
                          quality::quad_scaled_jacobian({g.point(i, j), g.point(i + 1, j),
                                                         g.point(i + 1, j + 1), g.point(i, j + 1)}));
+    }
   return least;
 }
 
-std::string corner_list(const std::vector<int>& corners) {
-  std::string text;
-  for (int c : corners) text += (text.empty() ? "" : ",") + std::to_string(c);
-  return text;
+// Whether the four corner cells are convex beyond rounding: a split point on a straight stretch
+// of the boundary makes a flat corner (180 degrees) whose sign is rounding, which the smoother
+// may then see folded.
+bool corner_cells_convex(const io::Grid& g) {
+  for (const auto& [i, j] : {std::pair{0, 0}, {g.ni - 2, 0}, {g.ni - 2, g.nj - 2}, {0, g.nj - 2}}) {
+    const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
+                                   g.point(i, j + 1)};
+    double size = 0, edge = 1e300;
+    for (int k = 0; k < 4; ++k)
+      size = std::max(size, norm(p[size_t(k)])),
+      edge = std::min(edge, distance(p[size_t(k)], p[size_t((k + 1) % 4)]));
+    const double rounding = kRoundingMargin * std::numeric_limits<double>::epsilon() * size / edge;
+    if (!(quality::quad_scaled_jacobian(p) > rounding)) return false;
+  }
+  return true;
 }
 
-// The default region, or, when its grid folds, the unfolded grid of another corner choice
-// (face_region.h corner_alternatives): of four corners if one unfolds, else of three; among
-// those the largest min scaled Jacobian, the first in the list on a tie. Named corners are kept.
-io::Grid build_searching(const io::PatchFile& file, const io::Patch& patch,
-                         const TfiOptions& options, std::string* description) {
-  io::Grid grid = build(file, patch, options, description);
-  if (!options.region.corners.empty() || !options.corner_search) return grid;
-  const io::GridFolds folds = io::grid_folds(grid);
-  if (folds.folded.empty()) return grid;
-  const std::vector<std::vector<int>> choices = corner_alternatives(patch, options.region, &file);
-  if (choices.empty()) return grid;
+template <class T> std::string joined(const std::vector<T>& values) {
+  std::ostringstream text;
+  for (size_t k = 0; k < values.size(); ++k) text << (k ? "," : "") << values[k];
+  return text.str();
+}
+
+// The grid of `o` if it is an unfolded choice (not folded in (u,v) nor in space, and not refused
+// by face_region), with its min scaled Jacobian.
+bool unfolded_choice(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& o,
+                     io::Grid& g, io::GridFolds& f) {
+  bool uv_folded = false;
+  try {
+    g = build(file, patch, o, nullptr, &uv_folded);
+  } catch (const Error&) { // a choice face_region refuses is not admissible
+    return false;
+  }
+  if (uv_folded) return false;
+  f = io::grid_folds(g);
+  return f.folded.empty();
+}
+
+// The corner choices (face_region.h corner_alternatives): of four corners if one unfolds, else of
+// three; among those the largest min scaled Jacobian, the first in the list on a tie. "" when
+// none unfolds, else what was taken (and `grid` is its grid).
+std::string best_corners(const io::PatchFile& file, const io::Patch& patch,
+                         const TfiOptions& options, io::Grid& grid) {
   std::vector<int> best;
   double best_quality = -1;
-  for (const std::vector<int>& corners : choices) {
+  for (const std::vector<int>& corners : corner_alternatives(patch, options.region, &file)) {
     if (!best.empty() && corners.size() < best.size()) break; // four corners unfolded: done
     TfiOptions o = options;
     o.region.corners = corners;
     io::Grid g;
-    bool uv_folded = false;
-    try {
-      g = build(file, patch, o, nullptr, &uv_folded);
-    } catch (const Error&) { // a choice face_region refuses is not admissible
-      continue;
-    }
-    if (uv_folded) continue;
-    const io::GridFolds f = io::grid_folds(g);
-    if (!f.folded.empty()) continue;
+    io::GridFolds f;
+    if (!unfolded_choice(file, patch, o, g, f)) continue;
     const double quality = min_scaled_jacobian(g, f);
     if (best.empty() || quality > best_quality) best = corners, best_quality = quality, grid = g;
   }
+  if (best.empty()) return "";
+  return "--corners " + joined(best) +
+         (best.size() == 3 ? " (three-sided, collapsed at the third)" : "");
+}
+
+// A smooth loop's other split points (face_region.h split_alternatives): the unfolded grids whose
+// corner cells are convex beyond rounding; among those the largest min scaled Jacobian of the
+// other cells (a corner cell at a split point is nearly flat by construction), the first on a
+// tie. "" when none, else what was taken (and `grid` is its grid).
+std::string best_split(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
+                       io::Grid& grid) {
+  std::vector<double> best;
+  double best_quality = -1;
+  for (const std::vector<double>& split : split_alternatives(patch, options.region, &file)) {
+    TfiOptions o = options;
+    o.region.split_at = split;
+    io::Grid g;
+    io::GridFolds f;
+    if (!unfolded_choice(file, patch, o, g, f) || !corner_cells_convex(g)) continue;
+    const double quality = min_scaled_jacobian(g, f, true);
+    if (best.empty() || quality > best_quality) best = split, best_quality = quality, grid = g;
+  }
+  return best.empty() ? "" : "--split-at " + joined(best);
+}
+
+// The default region, or, when its grid folds, the unfolded grid of another corner choice, else
+// (a smooth loop) of other split points. Named corners or split points are kept.
+io::Grid build_searching(const io::PatchFile& file, const io::Patch& patch,
+                         const TfiOptions& options, std::string* description) {
+  io::Grid grid = build(file, patch, options, description);
+  if (!options.region.corners.empty() || !options.region.split_at.empty() || !options.corner_search)
+    return grid;
+  const io::GridFolds folds = io::grid_folds(grid);
+  if (folds.folded.empty()) return grid;
+  if (corner_alternatives(patch, options.region, &file).empty() &&
+      split_alternatives(patch, options.region, &file).empty())
+    return grid;
+  std::string taken = best_corners(file, patch, options, grid);
+  if (taken.empty()) taken = best_split(file, patch, options, grid);
   if (description) {
     *description += "; the default corners fold " + std::to_string(folds.folded.size()) + " of " +
                     std::to_string((grid.ni - 1) * (grid.nj - 1)) + " cells";
-    *description += best.empty()
-                        ? ", and so does every other choice"
-                        : ": took --corners " + corner_list(best) +
-                              (best.size() == 3 ? " (three-sided, collapsed at the third)" : "");
+    *description += taken.empty() ? ", and so does every other choice" : ": took " + taken;
   }
   return grid;
 }

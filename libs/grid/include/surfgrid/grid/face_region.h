@@ -21,14 +21,17 @@
 //   otherwise jmin is the side that runs most nearly along +u; `corners` overrides: the vertices
 //   (loop-use indices: corner K = where outer-loop use K starts) of nodes (0,0), (ni-1,0),
 //   (ni-1,nj-1) and, if four are named, (0,nj-1); three name a three-sided face collapsed at the
-//   third.
+//   third. A loop with fewer than 3 corners is cut into four sides at 3D arc-length midpoints of
+//   its longest side, or at the named `split_at` points.
 // Orientation: the loop is taken counter-clockwise in (u,v) (reversed if its signed area is
 // negative), so the grid has param_jacobian > 0 when i runs along jmin and j along imin.
 // In:  the patch, options. Out: FaceRegion: per side (imin, imax, jmin, jmax, each running in
 //      increasing index) the io::GridSide to record and the SidePath to place nodes on.
 // Errors: sg::Error(BadInput) (exit 2) naming the patch: a face with holes (inner loops), a loop
 //      that is not closed in (u,v), fewer than 3 or more than 4 corners (with the count and the
-//      hint to name them with --corners), corner indices out of range or not in loop order.
+//      hint to name them with --corners), corner indices out of range or not in loop order;
+//      sg::Error(Usage) for `split_at` on a loop that is not smooth, of the wrong count, outside
+//      [0,1) or on a corner or another split point.
 // Cost: a few hundred surface evaluations per edge (arc-length tables).
 // See also: side_path.h, tfi_grid.h.
 #pragma once
@@ -46,6 +49,10 @@ namespace sg::grid {
 struct FaceRegionOptions {
   double corner_angle = 30.0; // degrees: a junction turning by more is a corner (--corner-angle)
   std::vector<int> corners;   // empty, or 3 or 4 outer-loop use indices (--corners)
+  // A smooth loop (fewer than 3 corners by corner_angle): its split points, as fractions in
+  // [0,1) of the outer loop's 3D arc length, counter-clockwise in (u,v) from where use 0 starts;
+  // 4 minus the corner count of them (--split-at). Empty: the default's arc-length midpoints.
+  std::vector<double> split_at;
 };
 
 struct RegionSide {
@@ -77,6 +84,17 @@ FaceRegion face_region(const io::Patch& patch, const FaceRegionOptions& options 
 std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
                                                   const FaceRegionOptions& options = {},
                                                   const io::PatchFile* file = nullptr);
+
+/// Other split points of a smooth loop (fewer than 3 corners by corner_angle, which the default
+/// cuts at arc-length midpoints), each as a `split_at` list (tfi_grid tries them when the default
+/// grid folds and no corner choice unfolds it): every way of sharing the 4 - k points among the
+/// loop's k sides between its corners (the whole loop when k = 0), at equal arc-length fractions
+/// of their side, then the same moved along their sides by 1/16 and 1/8 of the side both ways;
+/// fractions rounded to 4 decimals. Empty unless the default is such a loop, and with `corners`
+/// or `split_at` named.
+std::vector<std::vector<double>> split_alternatives(const io::Patch& patch,
+                                                    const FaceRegionOptions& options = {},
+                                                    const io::PatchFile* file = nullptr);
 
 /// The outer loop of a CAD face as face_region sees it, for submapping (libs/block): the uses
 /// counter-clockwise in (u,v), and at each vertex p (where uses[p] starts) the 3D turning angle
