@@ -296,16 +296,19 @@ TEST_CASE("face_region: --split-at cuts a smooth loop where named", "[grid]") {
 }
 
 TEST_CASE("face_region: split_alternatives of a smooth loop", "[grid]") {
-  // No corners: four points a quarter of the loop apart, from vertex 0 and moved by 1/16 and 1/8
-  // of the loop (the moves of -1/16 and -1/8 give the same sets).
+  // No corners: four points a quarter of the loop apart, from vertex 0 and moved by 1/128 ...
+  // 1/8 of the loop either way (the move of -1/8 gives the set of +1/8), fractions rounded to 4
+  // decimals.
   const io::PatchFile round = polygon_face(24);
   const auto none = split_alternatives(round.patches[0], {}, &round);
-  REQUIRE(none.size() == 4);
+  REQUIRE(none.size() == 10);
   CHECK(none[0] == std::vector<double>{0, 0.25, 0.5, 0.75});
-  CHECK(none[1] == std::vector<double>{0.0625, 0.3125, 0.5625, 0.8125});
-  CHECK(none[3] == std::vector<double>{0.125, 0.375, 0.625, 0.875});
+  CHECK(none[1] == std::vector<double>{0.0078, 0.2578, 0.5078, 0.7578});
+  CHECK(none[2] == std::vector<double>{0.2422, 0.4922, 0.7422, 0.9922});
+  CHECK(none[7] == std::vector<double>{0.0625, 0.3125, 0.5625, 0.8125});
+  CHECK(none[9] == std::vector<double>{0.125, 0.375, 0.625, 0.875});
   // A half disc (a 16-gon's half and its diameter): two corners (turning by 101.25 degrees, the
-  // others by 22.5), 2 points shared 2+0, 1+1, 0+2.
+  // others by 22.5), 2 points shared 2+0, 1+1, 0+2, each with 11 moves.
   const double pi = std::acos(-1.0);
   const nurbs::BSplineSurface s =
       test::bilinear({0, 0, 0}, {3, 0, 0}, {0, 3, 0}, {3, 3, 0}, 0, 3, 0, 3);
@@ -315,14 +318,14 @@ TEST_CASE("face_region: split_alternatives of a smooth loop", "[grid]") {
                     1.5 + std::cos(pi * (k + 1) / 8), 1.5 + std::sin(pi * (k + 1) / 8)});
   const io::PatchFile f = test::face_file(s, {half});
   const auto two = split_alternatives(f.patches[0], {}, &f);
-  REQUIRE(two.size() == 15);
+  REQUIRE(two.size() == 33);
   const double line = 2, arc = 16 * std::sin(pi / 16); // the loop: the line, then the arc
   const double total = line + arc;
   auto rounded = [](double x) { return std::round(x * 1e4) / 1e4; };
   CHECK(two[0] == std::vector<double>{rounded(line / 3 / total), rounded(2 * line / 3 / total)});
-  CHECK(two[5] ==
+  CHECK(two[11] ==
         std::vector<double>{rounded(line / 2 / total), rounded((line + arc / 2) / total)});
-  CHECK(two[10] == std::vector<double>{rounded((line + arc / 3) / total),
+  CHECK(two[22] == std::vector<double>{rounded((line + arc / 3) / total),
                                        rounded((line + 2 * arc / 3) / total)});
   // Not a smooth loop, or split points named: none.
   const io::PatchFile square = test::face_file(

@@ -395,7 +395,7 @@ TEST_CASE("sg-tfi moves a smooth loop's split points where they fold (s1_revolut
   if (k1.empty() || s1.empty()) return;
   test::TempDir out;
   for (const auto& [patches, id, expected] :
-       {std::tuple{s1, 128, "0.5954,0.7977"}, {k1, 22, "0.125,0.375,0.625,0.875"}}) {
+       {std::tuple{s1, 128, "0.5954,0.7977"}, {k1, 22, "0.0078,0.2578,0.5078,0.7578"}}) {
     const io::PatchFile f = io::read_patch_file(patches);
     const io::Patch* p = f.find_patch(id);
     REQUIRE(p);

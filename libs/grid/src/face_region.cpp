@@ -258,9 +258,11 @@ constexpr double kTieBreak = 1e-9;
 // refused: a side of no length.
 constexpr double kSplitPointGap = 1e-6;
 // split_alternatives: the split points at equal fractions of their side, then moved along it by
-// these fractions of the side; the loop fractions rounded to 1/kSplitDecimals (printable as
+// these fractions of the side (the least first: the default's shape kept where it can be); the loop
+// fractions rounded to 1/kSplitDecimals (printable as
 // --split-at).
-constexpr double kSplitShifts[] = {0.0, 1.0 / 16, -1.0 / 16, 1.0 / 8, -1.0 / 8};
+constexpr double kSplitShifts[] = {0.0,       1.0 / 128, -1.0 / 128, 1.0 / 64, -1.0 / 64, 1.0 / 32,
+                                   -1.0 / 32, 1.0 / 16,  -1.0 / 16,  1.0 / 8,  -1.0 / 8};
 constexpr double kSplitDecimals = 1e4;
 
 // The outer loop's index; the face must have no holes.

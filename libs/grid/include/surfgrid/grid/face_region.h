@@ -89,7 +89,8 @@ std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
 /// cuts at arc-length midpoints), each as a `split_at` list (tfi_grid tries them when the default
 /// grid folds and no corner choice unfolds it): every way of sharing the 4 - k points among the
 /// loop's k sides between its corners (the whole loop when k = 0), at equal arc-length fractions
-/// of their side, then the same moved along their sides by 1/16 and 1/8 of the side both ways;
+/// of their side, then the same moved along their sides by 1/128, 1/64, 1/32, 1/16 and 1/8 of
+/// the side both ways;
 /// fractions rounded to 4 decimals. Empty unless the default is such a loop, and with `corners`
 /// or `split_at` named.
 std::vector<std::vector<double>> split_alternatives(const io::Patch& patch,
