@@ -327,6 +327,25 @@ TEST_CASE("face_region: split_alternatives of a smooth loop", "[grid]") {
         std::vector<double>{rounded(line / 2 / total), rounded((line + arc / 2) / total)});
   CHECK(two[22] == std::vector<double>{rounded((line + arc / 3) / total),
                                        rounded((line + 2 * arc / 3) / total)});
+  // Cut there: the corners at the diameter's ends, the points a third and two thirds along the
+  // arc (on its edges 2 and 5, two thirds and a third along them; the fractions are rounded).
+  TfiOptions o;
+  o.ni = 9, o.nj = 7;
+  o.region.split_at = two[22];
+  const io::Grid g = tfi_grid(f, f.patches[0], o);
+  auto on_arc = [&](int edge, double r) {
+    const double a0 = pi * edge / 8, a1 = pi * (edge + 1) / 8;
+    return Vec3{1.5 + (1 - r) * std::cos(a0) + r * std::cos(a1),
+                1.5 + (1 - r) * std::sin(a0) + r * std::sin(a1), 0};
+  };
+  const std::vector<Vec3> expected = {
+      {0.5, 1.5, 0}, {2.5, 1.5, 0}, on_arc(2, 2.0 / 3), on_arc(5, 1.0 / 3)};
+  for (const auto& [i, j] : {std::pair{0, 0}, {8, 0}, {8, 6}, {0, 6}}) {
+    double nearest = 1e300;
+    for (const Vec3& e : expected) nearest = std::min(nearest, distance(g.point(i, j), e));
+    CHECK(nearest < 1e-3);
+  }
+  CHECK(io::grid_folds(g).folded.empty());
   // Not a smooth loop, or split points named: none.
   const io::PatchFile square = test::face_file(
       flat(), {{{1, 0, 0, 2, 0}, {2, 2, 0, 2, 1}, {3, 2, 1, 0, 1}, {4, 0, 1, 0, 0}}});

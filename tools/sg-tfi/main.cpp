@@ -205,8 +205,8 @@ int main(int argc, char** argv) {
       "surface evaluation (Khamayseh & Mastin 1996, section 4). i runs along the first side "
       "(u on a parametric rectangle); periodic faces are gridded all the way round, periodic in "
       "i. Faces with holes are refused (exit 2). Where the default corners of a CAD face give a "
-      "folded grid, the other admissible corner choices are tried and the best unfolded grid is "
-      "taken (-v names its corners).";
+      "folded grid, the other admissible corner choices (on a loop of fewer than 3 corners, other "
+      "split points) are tried and the best unfolded grid is taken (-v names them).";
   info.epilog = "--dist SPEC sets all sides; i=SPEC the two sides along i (jmin, jmax); j=SPEC "
                 "those along j;\nimin=, imax=, jmin=, jmax= one side. SPEC: arc (default), param, "
                 "tanh:first=F, tanh:last=L,\ntanh:first=F,last=L (spacings in model units). "

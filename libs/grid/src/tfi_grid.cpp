@@ -151,9 +151,10 @@ bool corner_cells_convex(const io::Grid& g) {
     const std::array<Vec3, 4> p = {g.point(i, j), g.point(i + 1, j), g.point(i + 1, j + 1),
                                    g.point(i, j + 1)};
     double size = 0, edge = 1e300;
-    for (int k = 0; k < 4; ++k)
-      size = std::max(size, norm(p[size_t(k)])),
-      edge = std::min(edge, distance(p[size_t(k)], p[size_t((k + 1) % 4)]));
+    for (size_t k = 0; k < 4; ++k) {
+      size = std::max(size, norm(p[k]));
+      edge = std::min(edge, distance(p[k], p[(k + 1) % 4]));
+    }
     const double rounding = kRoundingMargin * std::numeric_limits<double>::epsilon() * size / edge;
     if (!(quality::quad_scaled_jacobian(p) > rounding)) return false;
   }

@@ -40,7 +40,9 @@ struct TfiOptions {
   std::array<Distribution, 4> dist{}; // per side, indexed by io::Side (--dist)
   FaceRegionOptions region;           // --corners, --corner-angle
   // When the default corners give a folded grid, take the best unfolded grid of the other corner
-  // choices (face_region.h corner_alternatives); never with named corners.
+  // choices (face_region.h corner_alternatives), else, on a smooth loop, of other split points
+  // (split_alternatives, with corner cells convex beyond rounding); never with named corners or
+  // split points.
   bool corner_search = true;
 };
 
