@@ -462,3 +462,15 @@ TEST_CASE("issue 16: a side bent at a junction inside it keeps its TFI (s1_revol
   const double h = io::mean_edge_length(io::read_grid(m.tfi(130, "41x31"))) / 200;
   check_not_worse(m, 130, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
 }
+
+TEST_CASE("issue 16: a side bent into the face is smoothed, not refused (turbine face 6, arc)",
+          "[smooth][data]") {
+  // sg-tfi's corner search grids face 6 with side imin bent by 140 degrees into the face at node
+  // (0,23) (a wedge of 40 degrees); the TFI's lines beside it cross within 3-20 degrees of
+  // parallel (min scaled Jacobian 0.053), and so do the boundary interpolation's. Taken as an
+  // angle to keep, the blend kept the start's controls there and the grid folded at cell (0,23)
+  // with every retry (exit 4).
+  const Model m("turbine.stp");
+  const std::string err = check_not_worse(m, 6, "41x31");
+  CHECK(err.find("not folded") != std::string::npos);
+}

@@ -154,8 +154,9 @@ double CornerCosines::at(int i, int j) const {
 // around a slot, s1_revolutions.stp faces 130 and 151), the cosine of the angle between the grid
 // lines that the boundary alone imposes: that of the transfinite interpolation of the boundary
 // nodes in space (linear blending in the index fractions). Where the start's lines cross at that
-// angle the skew is geometry, as beside a corner. NaN elsewhere, on closed grids, with sides that
-// slide or are pulled orthogonal (their angles are not held) and on a start folded in (u,v).
+// angle the skew is geometry, as beside a corner. NaN elsewhere, where the interpolation's lines
+// cross within 30 degrees of parallel, on closed grids, with sides that slide or are pulled
+// orthogonal (their angles are not held) and on a start folded in (u,v).
 class BoundaryCosines {
 public:
   BoundaryCosines(const io::Grid& g, bool sides_held);
@@ -233,7 +234,11 @@ BoundaryCosines::BoundaryCosines(const io::Grid& g, bool sides_held)
       if (dot(cross(a, b), cross(sa, sb)) < 0) return;
       const double la = norm(a), lb = norm(b);
       const double c = la > 0 && lb > 0 ? dot(a, b) / (la * lb) : 0.0;
-      cosine[size_t(j) * ni + i] = std::isfinite(c) ? c : 0.0;
+      // Lines within 30 degrees of parallel are the interpolation squeezed into a wedge of the
+      // side, no angle that geometry imposes (turbine.stp face 6: 140 degrees at (0,23)).
+      cosine[size_t(j) * ni + i] = !std::isfinite(c)                   ? 0.0
+                                   : std::fabs(c) > std::cos(M_PI / 6) ? std::nan("")
+                                                                       : c;
     }
   for (size_t k = 0; k < near.size(); ++k)
     if (near[k]) cosine_[k] = cosine[k];
