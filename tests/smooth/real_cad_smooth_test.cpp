@@ -474,3 +474,14 @@ TEST_CASE("issue 16: a side bent into the face is smoothed, not refused (turbine
   const std::string err = check_not_worse(m, 6, "41x31");
   CHECK(err.find("not folded") != std::string::npos);
 }
+
+TEST_CASE("issue 16: multigrid that stalls is followed by SOR before the Beltramians are averaged "
+          "(fuselage_bare face 7, 65x49)",
+          "[smooth][data]") {
+  // The multigrid cycles stall after 16 iterations with the Beltramians at the nodes; averaged
+  // over the cells the equations changed and max skew went 0.167 -> 0.213 ("worse"); SOR sweeps
+  // with them at the nodes converge to 0.167.
+  const Model m("fuselage_bare.stp");
+  const std::string err = check_not_worse(m, 7, "65x49");
+  CHECK(err.find("solved by SOR sweeps") != std::string::npos);
+}

@@ -1118,6 +1118,17 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
     if (auto solved = retried(patch, initial, retry, cap, used, reparam, result, how.c_str()))
       return std::move(*solved);
   }
+  // Multigrid cycles that stall or diverge with pointwise Beltramians: SOR sweeps on the fine
+  // level with them, before the equations are changed (fuselage_bare.stp faces 5-8 at 65x49:
+  // averaged, max skew 0.167 -> 0.213; SOR 0.167; docs/method.md "SOR before averaging").
+  if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
+      !options.average_beltramians && used < cap) {
+    EllipticOptions retry = options;
+    retry.solver = SolverKind::sor;
+    if (auto solved = retried(patch, initial, retry, cap, used, reparam, result,
+                              "with multigrid cycles; solved by SOR sweeps"))
+      return std::move(*solved);
+  }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
   // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
   // with them averaged over the cells. The retries count against the cap.
