@@ -14,6 +14,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -149,6 +150,11 @@ int smooth_one_grid(const sg::po::variables_map& vm, sg::smooth::EllipticOptions
   const std::string out_path = vm["output"].as<std::string>();
   const bool verbose = vm.count("verbose") > 0;
   const std::string grid_path = one_grid(vm, floating);
+  // The run's heap, ~350 B a node at its peak (257²-513²), in huge pages before the grid is
+  // read: ~9x a binary grid file's 40 B a node (a text file's estimate is larger: address space).
+  std::error_code no_size;
+  const std::uintmax_t grid_bytes = std::filesystem::file_size(grid_path, no_size);
+  if (!no_size) sg::reserve_heap(10 * std::size_t(grid_bytes));
   const sg::io::PatchFile patches = sg::io::read_patch_file(patch_path);
   const sg::io::Grid grid = sg::io::read_grid(grid_path);
   const sg::io::Patch* patch = &sg::io::patch_of_grid(patches, grid, grid_path, patch_path);

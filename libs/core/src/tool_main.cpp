@@ -2,11 +2,18 @@
 
 #include "surfgrid/core/error.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <regex>
+#include <vector>
 #ifdef __GLIBC__
 #include <malloc.h> // mallopt
+#endif
+#ifdef __linux__
+#include <sys/mman.h> // madvise
 #endif
 
 #ifndef SG_VERSION
@@ -32,6 +39,38 @@ void keep_freed_memory() {
 #endif
 }
 } // namespace
+
+void reserve_heap(std::size_t bytes) {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  // Blocks below the mmap threshold come from the heap, one after another; freed (the last
+  // first, each into the top of the heap) they stay there (keep_freed_memory), advised.
+  constexpr std::size_t kBlock = 30 << 20, kLargest = std::size_t(768) << 20;
+  constexpr std::uintptr_t kHugePage = 2 << 20;
+  std::vector<char*> blocks;
+  for (std::size_t got = 0; got < std::min(bytes, kLargest); got += kBlock) {
+    char* p = static_cast<char*>(std::malloc(kBlock));
+    if (!p) break;
+    blocks.push_back(p);
+  }
+  auto advise = [&](const char* from, const char* to) {
+    const std::uintptr_t b = (std::uintptr_t(from) + kHugePage - 1) & ~(kHugePage - 1);
+    const std::uintptr_t e = std::uintptr_t(to) & ~(kHugePage - 1);
+    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+  };
+  // One range when the blocks follow one another (a few bytes of chunk header apart), else each.
+  bool contiguous = true;
+  for (size_t k = 1; k < blocks.size(); ++k)
+    contiguous = contiguous && blocks[k] > blocks[k - 1] &&
+                 std::size_t(blocks[k] - blocks[k - 1]) <= kBlock + 64;
+  if (contiguous && !blocks.empty())
+    advise(blocks.front(), blocks.back() + kBlock);
+  else
+    for (char* p : blocks) advise(p, p + kBlock);
+  for (auto p = blocks.rbegin(); p != blocks.rend(); ++p) std::free(*p);
+#else
+  (void)bytes;
+#endif
+}
 
 int run_tool(const ToolInfo& info, int argc, char** argv,
              const std::function<void(ToolOptions&)>& declare,

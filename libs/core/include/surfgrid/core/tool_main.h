@@ -10,6 +10,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <cstddef>
 #include <functional>
 #include <string>
 
@@ -35,6 +36,12 @@ const char* version_string();
 int run_tool(const ToolInfo& info, int argc, char** argv,
              const std::function<void(ToolOptions&)>& declare,
              const std::function<int(const po::variables_map&)>& body);
+
+/// Grows the heap by `bytes` (at most 768 MiB) before a run of known size takes it, advised for
+/// transparent huge pages where the system has them (madvise; a no-op elsewhere): a first touch
+/// is then one fault per 2 MiB instead of per 4 KiB page (2-5 us each on this VM). Untouched, the
+/// reserve is address space only; freed memory stays in the heap (run_tool's mallopt).
+void reserve_heap(std::size_t bytes);
 
 /// The most nodes (or poles) a size option may ask for: 10^8 nodes already take 4 GB as the five
 /// double fields of a grid file, so a larger request is a typo, refused before any allocation.
