@@ -435,14 +435,13 @@ inline KeptAssembly::Node line_row(const NodeResidual& r, const double* cross,
           nearest2};
 }
 
-// One line of a line sweep: the Newton step of the nodes of the line together, with the
-// coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22 does not depend
-// on the line's own nodes) and the rest lagged as in relax_node; sliding end nodes are unknowns of
-// it too (slide_line_ends()). `kept`: the line's assembly from the residual pass before
-// (KeptAssembly), instead of the kernel.
-void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
-                int line, LineSystem& b, const SlidingEnds* ends, bool fresh,
-                const KeptAssembly* kept) {
+// The system of one line of a line sweep (relax_lines): the Newton step of the nodes of the line
+// together, with the coupling along the line exact (g22 (u_xixi + P u_xi) for a line along i: g22
+// does not depend on the line's own nodes) and the rest lagged as in relax_node. `kept`: the
+// line's assembly from the residual pass before (KeptAssembly), instead of the kernel. False if
+// no node of the line moves.
+bool assemble_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st,
+                   bool along_i, int line, LineSystem& b, bool fresh, const KeptAssembly* kept) {
   const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
   const bool closed = along_i ? level.periodic_i : level.periodic_j;
   b.resize(m);
@@ -480,9 +479,9 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     b.moves[t] = 1;
     any = true;
   }
-  if (!any) return;
+  if (!any) return false;
   // The couplings of the second and last-but-one rows to the line's ends (for sliding ends).
-  const double a0 = m >= 3 ? -b.lower[1] : 0.0, a1 = m >= 3 ? -b.upper[m - 2] : 0.0;
+  b.end_lower = m >= 3 ? -b.lower[1] : 0.0, b.end_upper = m >= 3 ? -b.upper[m - 2] : 0.0;
   // Couplings to nodes that do not move are dropped (their correction is 0).
   for (int t = 0; t < m; ++t) {
     const int tm = t > 0 ? t - 1 : (closed ? m - 1 : -1);
@@ -490,11 +489,17 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
     if (tm < 0 || !b.moves[tm] || !b.moves[t]) b.lower[t] = 0.0;
     if (tp < 0 || !b.moves[tp] || !b.moves[t]) b.upper[t] = 0.0;
   }
-  if (closed && m >= 3)
-    cyclic_thomas(m, b);
-  else
-    thomas(m, b.lower, b.diag, b.upper, b.rhs_u, b.rhs_v, b.w);
-  if (ends && !closed) slide_line_ends(level, sampler, *ends, along_i, line, m, a0, a1, b);
+  return true;
+}
+
+// The solved line's step (b.rhs_u, b.rhs_v: the corrections), its sliding ends first
+// (slide_line_ends()).
+void step_line(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
+               int line, LineSystem& b, const SlidingEnds* ends) {
+  const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
+  const bool closed = along_i ? level.periodic_i : level.periodic_j;
+  if (ends && !closed)
+    slide_line_ends(level, sampler, *ends, along_i, line, m, b.end_lower, b.end_upper, b);
   // Sliding ends moved the line's end nodes since the assembly (nearest_neighbour2); a node on a
   // side or beside a seam, in the line's index or across it, gathers all four anew.
   auto inner = [](int x, int n, bool seam) { return x > 0 && x < n - 1 && !(seam && x == n - 2); };
@@ -502,6 +507,8 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
   const bool seam_along = along_i ? level.periodic_i : level.periodic_j;
   const bool reuse = !ends && (along_i ? inner(line, level.nj, level.periodic_j)
                                        : inner(line, level.ni, level.periodic_i));
+  const int k0 = along_i ? level.index(0, line) : level.index(line, 0);
+  const int stride = along_i ? 1 : level.ni;
   for (int t = 0, k = k0; t < m; ++t, k += stride) {
     if (!b.moves[t]) continue;
     const int i = along_i ? t : line, j = along_i ? line : t;
@@ -532,6 +539,32 @@ void relax_line(Level& level, const SurfaceSampler& sampler, const SweepSettings
   }
 }
 
+// Lines `line` and, if `second` >= 0, `second` (of the same parity: neither reaches the other)
+// relaxed; two open lines solve their systems in lockstep (thomas_pair: the recurrences are
+// latency-bound, two independent ones fill each other's gaps). The same bits as one by one.
+void relax_lines(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
+                 int line, int second, LineSystem (&b)[2], const SlidingEnds* ends, bool fresh,
+                 const KeptAssembly* kept) {
+  const int m = along_i ? level.last_column() + 1 : level.last_row() + 1;
+  const bool closed = along_i ? level.periodic_i : level.periodic_j;
+  const bool moves[2] = {assemble_line(level, sampler, st, along_i, line, b[0], fresh, kept),
+                         second >= 0 &&
+                             assemble_line(level, sampler, st, along_i, second, b[1], fresh, kept)};
+  if (moves[0] && moves[1] && !closed) {
+    thomas_pair(m, b[0], b[1]);
+  } else {
+    for (int n = 0; n < 2; ++n) {
+      if (!moves[n]) continue;
+      if (closed && m >= 3)
+        cyclic_thomas(m, b[n]);
+      else
+        thomas(m, b[n].lower, b[n].diag, b[n].upper, b[n].rhs_u, b[n].rhs_v, b[n].w);
+    }
+  }
+  if (moves[0]) step_line(level, sampler, st, along_i, line, b[0], ends);
+  if (moves[1]) step_line(level, sampler, st, along_i, second, b[1], ends);
+}
+
 } // namespace
 
 void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings& st, bool along_i,
@@ -552,9 +585,10 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
     const int count = (lines - 1 - parity) / 2 + 1;
     const KeptAssembly* assembled = parity == 0 ? kept : nullptr;
     for_chunks(count, threads, [&](int rb, int re) {
-      LineSystem b;
-      for (int r = rb; r < re; ++r)
-        relax_line(level, sampler, st, along_i, parity + 2 * r, b, ends, fresh, assembled);
+      LineSystem b[2];
+      for (int r = rb; r < re; r += 2)
+        relax_lines(level, sampler, st, along_i, parity + 2 * r,
+                    r + 1 < re ? parity + 2 * r + 2 : -1, b, ends, fresh, assembled);
     });
   }
 }

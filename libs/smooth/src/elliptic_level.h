@@ -179,7 +179,7 @@ using SlidingEnds = std::array<SlidingEnd, 4>;
 /// the cached metric the pass saw when no node, metric or control moved in between, so the sweep
 /// takes these instead of a second gather and node kernel (the same bits). Per node of an even
 /// row: the operator, the Newton diagonal, the coupling along the line (g22) and the squared
-/// distance to the nearest edge neighbour off the line or ahead of it (relax_line's step bound).
+/// distance to the nearest edge neighbour off the line or ahead of it (step_line's step bound).
 struct KeptAssembly {
   struct Node {
     double operator_u, operator_v, diagonal, coupling, nearest2;

@@ -22,6 +22,28 @@ void thomas(int m, const std::vector<double>& lower, const std::vector<double>& 
   }
 }
 
+void thomas_pair(int m, LineSystem& a, LineSystem& b) {
+  double beta_a = a.diag[0], beta_b = b.diag[0];
+  a.rhs_u[0] /= beta_a, a.rhs_v[0] /= beta_a;
+  b.rhs_u[0] /= beta_b, b.rhs_v[0] /= beta_b;
+  for (int t = 1; t < m; ++t) {
+    a.w[t] = a.upper[t - 1] / beta_a;
+    b.w[t] = b.upper[t - 1] / beta_b;
+    beta_a = a.diag[t] - a.lower[t] * a.w[t];
+    beta_b = b.diag[t] - b.lower[t] * b.w[t];
+    a.rhs_u[t] = (a.rhs_u[t] - a.lower[t] * a.rhs_u[t - 1]) / beta_a;
+    a.rhs_v[t] = (a.rhs_v[t] - a.lower[t] * a.rhs_v[t - 1]) / beta_a;
+    b.rhs_u[t] = (b.rhs_u[t] - b.lower[t] * b.rhs_u[t - 1]) / beta_b;
+    b.rhs_v[t] = (b.rhs_v[t] - b.lower[t] * b.rhs_v[t - 1]) / beta_b;
+  }
+  for (int t = m - 2; t >= 0; --t) {
+    a.rhs_u[t] -= a.w[t + 1] * a.rhs_u[t + 1];
+    a.rhs_v[t] -= a.w[t + 1] * a.rhs_v[t + 1];
+    b.rhs_u[t] -= b.w[t + 1] * b.rhs_u[t + 1];
+    b.rhs_v[t] -= b.w[t + 1] * b.rhs_v[t + 1];
+  }
+}
+
 void cyclic_thomas(int m, LineSystem& b) {
   const double alpha = b.lower[0], beta = b.upper[m - 1], gamma = -b.diag[0];
   std::vector<double>& d = b.diag;

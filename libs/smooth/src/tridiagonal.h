@@ -14,6 +14,9 @@ struct LineSystem {
   // Per row the squared (u,v) distance to the nearest of its edge neighbours off the line and
   // ahead of it on the line, as the assembly gathered them (the step bound, elliptic_level.cpp).
   std::vector<double> nearest2;
+  // The couplings of the second and the last-but-one row to the line's ends, before the solve
+  // drops those of rows that do not move (slide_line_ends reads them).
+  double end_lower = 0, end_upper = 0;
   // Sizes only: the line relaxation sets every entry it reads (thomas writes w before reading it,
   // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
   void resize(int m) {
@@ -29,6 +32,10 @@ struct LineSystem {
 void thomas(int m, const std::vector<double>& lower, const std::vector<double>& diag,
             const std::vector<double>& upper, std::vector<double>& x_u, std::vector<double>& x_v,
             std::vector<double>& w);
+
+/// thomas on two systems of m rows at once (a.rhs_u, a.rhs_v and b's solved in place; w scratch),
+/// their recurrences interleaved: the same bits as thomas on each.
+void thomas_pair(int m, LineSystem& a, LineSystem& b);
 
 /// The same for a closed line: lower[0] couples row 0 to x[m-1] and upper[m-1] row m-1 to x[0]
 /// (Sherman-Morrison, m >= 3). Solves for b.rhs_u, b.rhs_v in place; b.z_u, b.z_v, b.w scratch.
