@@ -149,6 +149,28 @@ TEST_CASE("SurfaceGridEvaluator::evaluate_points and evaluate(hint) match evalua
   }
 }
 
+TEST_CASE("SurfaceGridEvaluator::evaluate_first_order is evaluate's S, S_u, S_v to the bit",
+          "[nurbs]") {
+  std::mt19937 rng(41);
+  for (const test::ShapeSpec& spec : specs()) {
+    const BSplineSurface s = test::random_surface(rng, spec);
+    const SurfaceGridEvaluator eval(s);
+    const double du = s.u_last() - s.u_first(), dv = s.v_last() - s.v_first();
+    std::uniform_real_distribution<double> U(s.u_first() - 0.1 * du, s.u_last() + 0.1 * du);
+    std::uniform_real_distribution<double> V(s.v_first() - 0.1 * dv, s.v_last() + 0.1 * dv);
+    SpanHint full_hint, first_hint;
+    int differing = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const double u = U(rng), v = V(rng);
+      const SurfaceDerivatives a = eval.evaluate(u, v, full_hint);
+      const SurfaceDerivatives b = eval.evaluate_first_order(u, v, first_hint);
+      for (const auto& [x, y] : {std::pair{a.s, b.s}, {a.s_u, b.s_u}, {a.s_v, b.s_v}})
+        differing += !(x.x == y.x && x.y == y.y && x.z == y.z);
+    }
+    CHECK(differing == 0);
+  }
+}
+
 TEST_CASE("evaluate_curve_batch matches evaluate_curve", "[nurbs]") {
   std::mt19937 rng(39);
   for (auto kind : {KnotKind::Clamped, KnotKind::Unclamped, KnotKind::Periodic})

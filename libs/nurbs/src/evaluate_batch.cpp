@@ -266,10 +266,10 @@ void SurfaceGridEvaluator::evaluate_grid(const double* u, int m, const double* v
 
 namespace {
 
-// S and its derivatives up to order 2 from a span's polynomial C[l][k][c] (see span_poly_) at
-// du = u - uc, dv = v - vc: Horner in du for each power of dv (value, first and second
-// derivative), then Horner in dv over those.
-template <bool Rational, int P_, int Q_>
+// S and its derivatives up to order 2 (Order 1: S, S_u, S_v only, the same bits) from a span's
+// polynomial C[l][k][c] (see span_poly_) at du = u - uc, dv = v - vc: Horner in du for each power
+// of dv (value, first and second derivative), then Horner in dv over those.
+template <bool Rational, int Order, int P_, int Q_>
 SurfaceDerivatives span_polynomial_point(const double* C, int runtime_p, int runtime_q, double du,
                                          double dv) noexcept {
   constexpr int NC = Rational ? 4 : 3;
@@ -281,34 +281,35 @@ SurfaceDerivatives span_polynomial_point(const double* C, int runtime_p, int run
     for (int x = 0; x < NC; ++x) r0[x] = c[4 * p + x];
     for (int k = p - 1; k >= 0; --k)
       for (int x = 0; x < NC; ++x) {
-        r2[x] = r2[x] * du + 2.0 * r1[x];
+        if (Order >= 2) r2[x] = r2[x] * du + 2.0 * r1[x];
         r1[x] = r1[x] * du + r0[x];
         r0[x] = r0[x] * du + c[4 * k + x];
       }
     for (int x = 0; x < NC; ++x) {
-      A[D02][x] = A[D02][x] * dv + 2.0 * A[D01][x];
+      if (Order >= 2) A[D02][x] = A[D02][x] * dv + 2.0 * A[D01][x];
       A[D01][x] = A[D01][x] * dv + A[D00][x];
       A[D00][x] = A[D00][x] * dv + r0[x];
-      A[D11][x] = A[D11][x] * dv + A[D10][x];
+      if (Order >= 2) A[D11][x] = A[D11][x] * dv + A[D10][x];
       A[D10][x] = A[D10][x] * dv + r1[x];
-      A[D20][x] = A[D20][x] * dv + r2[x];
+      if (Order >= 2) A[D20][x] = A[D20][x] * dv + r2[x];
     }
   }
-  return finish<Rational>(A, 2);
+  return finish<Rational>(A, Order);
 }
 
-template <bool Rational>
+template <bool Rational, int Order>
 SurfaceDerivatives span_polynomial_any_degree(const double* C, int p, int q, double du,
                                               double dv) noexcept {
-  if (p == 3 && q == 3) return span_polynomial_point<Rational, 3, 3>(C, p, q, du, dv);
-  if (p == 2 && q == 2) return span_polynomial_point<Rational, 2, 2>(C, p, q, du, dv);
-  return span_polynomial_point<Rational, 0, 0>(C, p, q, du, dv);
+  if (p == 3 && q == 3) return span_polynomial_point<Rational, Order, 3, 3>(C, p, q, du, dv);
+  if (p == 2 && q == 2) return span_polynomial_point<Rational, Order, 2, 2>(C, p, q, du, dv);
+  return span_polynomial_point<Rational, Order, 0, 0>(C, p, q, du, dv);
 }
 
 } // namespace
 
-SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
-                                                  SpanHint& hint) const noexcept {
+template <int Order>
+SurfaceDerivatives SurfaceGridEvaluator::evaluate_order(double u, double v,
+                                                        SpanHint& hint) const noexcept {
   const int p = p_, q = q_;
   u = domain_parameter(u, knots_u_[p], knots_u_[nu_], periodic_u_);
   v = domain_parameter(v, knots_v_[q], knots_v_[nv_], periodic_v_);
@@ -319,14 +320,24 @@ SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
     const double* C =
         &span_poly_[(std::size_t(iu) + std::size_t(nu_ - p) * iv) * 4 * (p + 1) * (q + 1)];
     const double du = u - centre_u_[iu], dv = v - centre_v_[iv];
-    return rational_ ? span_polynomial_any_degree<true>(C, p, q, du, dv)
-                     : span_polynomial_any_degree<false>(C, p, q, du, dv);
+    return rational_ ? span_polynomial_any_degree<true, Order>(C, p, q, du, dv)
+                     : span_polynomial_any_degree<false, Order>(C, p, q, du, dv);
   }
   double Nu[3 * (kMaxDegree + 1)], Nv[3 * (kMaxDegree + 1)];
   basis_derivatives(p, knots_u_, hint.u, u, 2, Nu);
   basis_derivatives(q, knots_v_, hint.v, v, 2, Nv);
   return rational_ ? tensor_point<true>(pw_.data(), nu_, p, q, hint.u, hint.v, Nu, Nv)
                    : tensor_point<false>(pw_.data(), nu_, p, q, hint.u, hint.v, Nu, Nv);
+}
+
+SurfaceDerivatives SurfaceGridEvaluator::evaluate(double u, double v,
+                                                  SpanHint& hint) const noexcept {
+  return evaluate_order<2>(u, v, hint);
+}
+
+SurfaceDerivatives SurfaceGridEvaluator::evaluate_first_order(double u, double v,
+                                                              SpanHint& hint) const noexcept {
+  return evaluate_order<1>(u, v, hint);
 }
 
 void SurfaceGridEvaluator::evaluate_points(const double* u, const double* v, std::size_t count,

@@ -994,7 +994,7 @@ void Solver::write_grid(EllipticResult& result) const {
           to_surface(u, v);
           g.u[k] = u, g.v[k] = v;
         }
-        const nurbs::SurfaceDerivatives d = surface.evaluate(g.u[k], g.v[k], hint);
+        const nurbs::SurfaceDerivatives d = surface.evaluate_first_order(g.u[k], g.v[k], hint);
         if (moved) g.x[k] = d.s.x, g.y[k] = d.s.y, g.z[k] = d.s.z;
         normal[size_t(k)] = fold_node_normal(d);
       }
@@ -1011,7 +1011,7 @@ void Solver::write_grid(EllipticResult& result) const {
       to_surface(u, v);
       g.u[k] = u, g.v[k] = v;
       g.x[k] = g.x[ko], g.y[k] = g.y[ko], g.z[k] = g.z[ko];
-      normal[size_t(k)] = fold_node_normal(surface.evaluate(u, v, hint));
+      normal[size_t(k)] = fold_node_normal(surface.evaluate_first_order(u, v, hint));
     }
   result.control_p = fine.p, result.control_q = fine.q;
   result.warnings = warnings_;

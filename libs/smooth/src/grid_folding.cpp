@@ -76,7 +76,7 @@ void node_normals(FoldContext& fc, int threads) {
   detail::for_chunks(g.nj, threads, [&](int jb, int je) {
     nurbs::SpanHint hint;
     for (size_t k = size_t(jb) * g.ni; k < size_t(je) * g.ni; ++k)
-      fc.own_normal[k] = fold_node_normal(fc.surface.evaluate(g.u[k], g.v[k], hint));
+      fc.own_normal[k] = fold_node_normal(fc.surface.evaluate_first_order(g.u[k], g.v[k], hint));
   });
 }
 
@@ -93,7 +93,7 @@ FoldReport cell_fold(const FoldContext& fc, int i, int j, nurbs::SpanHint& hint)
   const int eta_from[4] = {k[0], k[1], k[1], k[0]}, eta_to[4] = {k[3], k[2], k[2], k[3]};
   double uc = 0, vc = 0;
   for (int c = 0; c < 4; ++c) uc += 0.25 * g.u[k[c]], vc += 0.25 * g.v[k[c]];
-  const nurbs::SurfaceDerivatives d = fc.surface.evaluate(uc, vc, hint);
+  const nurbs::SurfaceDerivatives d = fc.surface.evaluate_first_order(uc, vc, hint);
   Vec3 normal = cross(d.s_u, d.s_v);
   double nn = norm(normal);
   if (nn > 0) normal = normal / nn;

@@ -89,6 +89,9 @@ public:
 
   /// One point, trying the spans in `hint` first and updating it.
   SurfaceDerivatives evaluate(double u, double v, SpanHint& hint) const noexcept;
+  /// evaluate()'s S, S_u, S_v, the same bits, without the second derivatives where the span
+  /// polynomials are tabulated (they may then be left zero): ~40% fewer flops (normals, points).
+  SurfaceDerivatives evaluate_first_order(double u, double v, SpanHint& hint) const noexcept;
 
   bool rational() const { return rational_; }
 
@@ -97,6 +100,8 @@ public:
 
 private:
   void tabulate_span_polynomials();
+  template <int Order>
+  SurfaceDerivatives evaluate_order(double u, double v, SpanHint& hint) const noexcept;
 
   int p_, q_, nu_, nv_;
   bool periodic_u_, periodic_v_, rational_;
