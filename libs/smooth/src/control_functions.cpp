@@ -85,15 +85,18 @@ std::vector<std::uint8_t> beside_c0_lines(const io::Patch& patch,
 // One 1-2-1 pass along i (along_i) or j over the active nodes; a neighbour that is not active
 // (a side) or is held (`held`, beside a C0 line) counts as the node itself, a seam wraps; held
 // nodes keep their value. By rows on `threads` threads (each node reads a, writes b: the same
-// bits).
+// bits); `b` is scratch of a's size (it comes back holding a's old values).
 void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
-                 const std::vector<std::uint8_t>& held, int threads) {
-  std::vector<double> b = a;
+                 const std::vector<std::uint8_t>& held, int threads, std::vector<double>& b) {
+  b.resize(a.size());
   detail::for_chunks(l.nj, threads, [&](int jb, int je) {
     for (int j = jb; j < je; ++j)
       for (int i = 0; i < l.ni; ++i) {
         const int k = l.index(i, j);
-        if (l.role[k] != detail::active || held[k]) continue;
+        if (l.role[k] != detail::active || held[k]) {
+          b[k] = a[k];
+          continue;
+        }
         auto value = [&](int ii, int jj) {
           if (l.periodic_i) ii = (ii + l.ni - 1) % (l.ni - 1);
           if (l.periodic_j) jj = (jj + l.nj - 1) % (l.nj - 1);
@@ -106,15 +109,19 @@ void smooth_pass(const detail::Level& l, std::vector<double>& a, bool along_i,
       }
   });
   a.swap(b);
-  // Mirrors follow their owners.
-  for (int j = 0; j < l.nj; ++j)
-    for (int i = 0; i < l.ni; ++i) {
-      const int k = l.index(i, j);
-      if (l.role[k] != detail::mirror) continue;
-      const int ii = l.periodic_i && i == l.ni - 1 ? 0 : i;
-      const int jj = l.periodic_j && j == l.nj - 1 ? 0 : j;
-      a[k] = a[l.index(ii, jj)];
-    }
+  // Mirrors (fine_level: the last column of a grid periodic in i, the last row of one periodic in
+  // j) follow their owners.
+  auto follow = [&](int i, int j) {
+    const int k = l.index(i, j);
+    if (l.role[k] != detail::mirror) return;
+    const int ii = l.periodic_i && i == l.ni - 1 ? 0 : i;
+    const int jj = l.periodic_j && j == l.nj - 1 ? 0 : j;
+    a[k] = a[l.index(ii, jj)];
+  };
+  if (l.periodic_i)
+    for (int j = 0; j < l.nj; ++j) follow(l.ni - 1, j);
+  if (l.periodic_j)
+    for (int i = 0; i < l.ni; ++i) follow(i, l.nj - 1);
 }
 
 // The cosine of the angle between the grid lines that the face's corners impose, interpolated
@@ -288,7 +295,8 @@ void initial_controls(const io::Grid& grid, const detail::Level& level,
 
 // --control boundary (Thomas & Middlecoff): from the sides' arc-length distributions, linear in
 // between.
-void boundary_controls(const io::Grid& grid, const detail::Level& level, ControlFunctions& cf) {
+void boundary_controls(const io::Grid& grid, const detail::Level& level, ControlFunctions& cf,
+                       int threads) {
   const int ni = grid.ni, nj = grid.nj;
   auto row = [&](int j) {
     std::vector<Vec3> pts(ni);
@@ -325,15 +333,17 @@ void boundary_controls(const io::Grid& grid, const detail::Level& level, Control
   const double tinyc = 1e-12 * std::max(cb, ce);
   const std::vector<double> q_lo = column(cb > tinyc ? ib : ie),
                             q_hi = column(ce > tinyc ? ie : ib);
-  for (int j = 0; j < nj; ++j)
-    for (int i = 0; i < ni; ++i) {
-      const int k = grid.index(i, j);
-      if (level.role[k] == detail::fixed) continue;
-      const double t = nj > 1 ? double(j) / (nj - 1) : 0.0;
-      const double s = ni > 1 ? double(i) / (ni - 1) : 0.0;
-      cf.control_p[k] = (1.0 - t) * p_lo[i] + t * p_hi[i];
-      cf.control_q[k] = (1.0 - s) * q_lo[j] + s * q_hi[j];
-    }
+  detail::for_chunks(nj, threads, [&](int jb, int je) {
+    for (int j = jb; j < je; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const int k = grid.index(i, j);
+        if (level.role[k] == detail::fixed) continue;
+        const double t = nj > 1 ? double(j) / (nj - 1) : 0.0;
+        const double s = ni > 1 ? double(i) / (ni - 1) : 0.0;
+        cf.control_p[k] = (1.0 - t) * p_lo[i] + t * p_hi[i];
+        cf.control_q[k] = (1.0 - s) * q_lo[j] + s * q_hi[j];
+      }
+  });
 }
 
 // The blend's weight of the initial grid's controls at a node from its grid-line angle error
@@ -374,8 +384,14 @@ ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid&
   cf.control_q.assign(n, 0.0);
   metric_written = false;
   if (mode == ControlMode::none || weight == 0.0) return cf;
+  // f(k) at every node, by chunks on `threads` threads (each writes its own node: the same bits).
+  auto by_nodes = [&](const auto& f) {
+    detail::for_chunks(n, threads, [&](int b, int e) {
+      for (int k = b; k < e; ++k) f(k);
+    });
+  };
   if (mode == ControlMode::boundary) {
-    boundary_controls(grid, level, cf);
+    boundary_controls(grid, level, cf, threads);
   } else {
     std::vector<double> angle_error;
     initial_controls(grid, level, sampler, threads, cf,
@@ -388,9 +404,10 @@ ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid&
     const bool unfolded = !sampler.c0_lines.empty();
     const std::vector<std::uint8_t> held =
         unfolded ? std::vector<std::uint8_t>(n, 0) : beside_c0_lines(patch, sampler, level);
+    std::vector<double> scratch;
     for (int pass = 0; pass < smoothing_passes; ++pass) {
-      smooth_pass(level, cf.control_p, false, held, threads);
-      smooth_pass(level, cf.control_q, true, held, threads);
+      smooth_pass(level, cf.control_p, false, held, threads, scratch);
+      smooth_pass(level, cf.control_q, true, held, threads, scratch);
     }
     // Beside a pole the sides' distributions say nothing about the rings' spacing (the harmonic
     // index there goes as log r, Thomas-Middlecoff interpolates between a side and a point): on a
@@ -401,23 +418,25 @@ ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid&
       pole = pole || detail::side_is_degenerate(grid, io::Side(side));
     if (mode == ControlMode::blend && !pole) {
       ControlFunctions from_sides = cf;
-      boundary_controls(grid, level, from_sides);
+      boundary_controls(grid, level, from_sides, threads);
       std::vector<double> w(n, 1.0);
-      for (int k = 0; k < n; ++k)
+      by_nodes([&](int k) {
         if (std::isfinite(angle_error[k]))
           w[k] =
               std::min(1.0, std::max(0.0, (kBlendBad - angle_error[k]) / (kBlendBad - kBlendGood)));
+      });
       // One 1-2-1 pass each way: a weight that turns over within a few cells (a wavy side) must
       // not be spread further (docs/method.md "Control functions: the default", turbine face 10).
       const std::vector<std::uint8_t> none(w.size(), 0);
-      smooth_pass(level, w, true, none, threads), smooth_pass(level, w, false, none, threads);
-      for (int k = 0; k < n; ++k) {
+      smooth_pass(level, w, true, none, threads, scratch);
+      smooth_pass(level, w, false, none, threads, scratch);
+      by_nodes([&](int k) {
         cf.control_p[k] = w[k] * cf.control_p[k] + (1.0 - w[k]) * from_sides.control_p[k];
         cf.control_q[k] = w[k] * cf.control_q[k] + (1.0 - w[k]) * from_sides.control_q[k];
-      }
+      });
     }
   }
-  for (int k = 0; k < n; ++k) cf.control_p[k] *= weight, cf.control_q[k] *= weight;
+  if (weight != 1.0) by_nodes([&](int k) { cf.control_p[k] *= weight, cf.control_q[k] *= weight; });
   return cf;
 }
 
