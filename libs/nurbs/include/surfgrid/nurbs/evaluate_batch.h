@@ -22,7 +22,8 @@
 // On a surface of at most kMaxSpanTable doubles of span polynomials (every CAD face; not a fitted
 // surface of 10^5 spans) it sums the span's polynomial in powers of (u - centre), (v - centre)
 // (Horner, no basis functions: 3.5x fewer flops for a bicubic), tabulated by the constructor;
-// same results to rounding.
+// same results to rounding. evaluate_first_order: its S, S_u, S_v (the same bits) without the
+// second derivatives.
 // evaluate_curve_batch: the curve counterpart of evaluate_points.
 //
 // Parameters outside the domain are clamped (open directions) or wrapped (periodic), exactly as in
