@@ -585,7 +585,8 @@ void line_sweep(Level& level, const SurfaceSampler& sampler, const SweepSettings
     const int count = (lines - 1 - parity) / 2 + 1;
     const KeptAssembly* assembled = parity == 0 ? kept : nullptr;
     for_chunks(count, threads, [&](int rb, int re) {
-      LineSystem b[2];
+      // Per thread, not per chunk: ~4000 chunks a 257² run allocated and zeroed their own.
+      thread_local LineSystem b[2];
       for (int r = rb; r < re; r += 2)
         relax_lines(level, sampler, st, along_i, parity + 2 * r,
                     r + 1 < re ? parity + 2 * r + 2 : -1, b, ends, fresh, assembled);

@@ -17,10 +17,11 @@ struct LineSystem {
   // The couplings of the second and the last-but-one row to the line's ends, before the solve
   // drops those of rows that do not move (slide_line_ends reads them).
   double end_lower = 0, end_upper = 0;
-  // Sizes only: the line relaxation sets every entry it reads (thomas writes w before reading it,
-  // cyclic_thomas fills z), so a line of the same length as the last reuses the arrays as they are.
+  // Room for m rows, grown and never shrunk: the line relaxation sets every entry below m that it
+  // reads (thomas writes w before reading it, cyclic_thomas fills z), so the arrays of a longer
+  // line serve a shorter one as they are (line_sweep keeps one pair per thread for the run).
   void resize(int m) {
-    if (int(diag.size()) == m) return;
+    if (int(diag.size()) >= m) return;
     for (auto* a : {&lower, &diag, &upper, &rhs_u, &rhs_v, &w, &z_u, &z_v, &nearest2})
       a->assign(m, 0.0);
     moves.assign(m, 0);
