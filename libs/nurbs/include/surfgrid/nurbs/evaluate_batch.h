@@ -22,7 +22,8 @@
 // On a surface of at most kMaxSpanTable doubles of span polynomials (every CAD face; not a fitted
 // surface of 10^5 spans) it sums the span's polynomial in powers of (u - centre), (v - centre)
 // (Horner, no basis functions: 3.5x fewer flops for a bicubic), tabulated by the constructor;
-// same results to rounding.
+// same results to rounding. evaluate_first_order: its S, S_u, S_v (the same bits) without the
+// second derivatives.
 // evaluate_curve_batch: the curve counterpart of evaluate_points.
 //
 // Parameters outside the domain are clamped (open directions) or wrapped (periodic), exactly as in
@@ -89,6 +90,9 @@ public:
 
   /// One point, trying the spans in `hint` first and updating it.
   SurfaceDerivatives evaluate(double u, double v, SpanHint& hint) const noexcept;
+  /// evaluate()'s S, S_u, S_v, the same bits, without the second derivatives where the span
+  /// polynomials are tabulated (they may then be left zero): ~40% fewer flops (normals, points).
+  SurfaceDerivatives evaluate_first_order(double u, double v, SpanHint& hint) const noexcept;
 
   bool rational() const { return rational_; }
 
@@ -97,6 +101,8 @@ public:
 
 private:
   void tabulate_span_polynomials();
+  template <int Order>
+  SurfaceDerivatives evaluate_order(double u, double v, SpanHint& hint) const noexcept;
 
   int p_, q_, nu_, nv_;
   bool periodic_u_, periodic_v_, rational_;
