@@ -2,6 +2,7 @@
 // determinism. Each accuracy test also runs the system without the Beltramians (beltrami_scale 0,
 // Winslow in (u,v)) and with them mis-signed (-1), and requires those to miss the exact grid.
 #include "smooth_test_support.h"
+#include "surfgrid/core/error.h"
 #include "surfgrid/nurbs/evaluate.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
@@ -157,6 +158,70 @@ TEST_CASE("elliptic_smooth: in parameters of uniform mean speed the arc-length g
       CHECK(norm(p - Vec3{g.x[k], g.y[k], g.z[k]}) < 1e-12);
     }
   }
+}
+
+TEST_CASE("elliptic_smooth: the surface form does not see the parametrization", "[smooth]") {
+  // The surface form (EllipticOptions::surface_form) takes its differences of the nodes' points in
+  // space: the uniform arc-length grid of the distorted cylinder (cos θ(u), sin θ(u), H v) and the
+  // Cartesian grid of the distorted plane solve it exactly (their second differences are normal
+  // to the surface, or zero), where the parametric form has its O(h^2) truncation error from
+  // θ'' != 0. On the sphere zone (not developable) it converges at second order like the other.
+  // The starts: the interior moved off the exact grid by a smooth bump.
+  auto from_bump = [](const io::Patch& patch, int n, const std::function<Vec3(int, int)>& exact,
+                      const EllipticOptions& o) {
+    io::Grid g = initial_grid(patch, n, n, exact);
+    for (int j = 1; j < n - 1; ++j)
+      for (int i = 1; i < n - 1; ++i) {
+        const double s = double(i) / (n - 1), t = double(j) / (n - 1);
+        const double bump = std::sin(kPi * s) * std::sin(kPi * t);
+        g.u[g.index(i, j)] += 0.04 * (patch.u_max - patch.u_min) * bump;
+        g.v[g.index(i, j)] -= 0.03 * (patch.v_max - patch.v_min) * bump;
+      }
+    smooth::test::evaluate_points(patch, g);
+    return solve(patch, g, exact, o);
+  };
+  const io::Patch cylinder =
+      smooth::test::make_patch(smooth::test::distorted_cylinder(kHeight, 3.0));
+  const io::Patch plane = smooth::test::make_patch(smooth::test::distorted_plane());
+  for (int n : {9, 17, 33}) {
+    auto on_cylinder = [n](int i, int j) {
+      const double a = 0.5 * kPi * i / (n - 1);
+      return Vec3{std::cos(a), std::sin(a), kHeight * j / (n - 1)};
+    };
+    auto on_plane = [n](int i, int j) {
+      return Vec3{double(i) / (n - 1), double(j) / (n - 1), 0.0};
+    };
+    EllipticOptions o = options();
+    const Run plain = from_bump(cylinder, n, on_cylinder, o);
+    o.surface_form = true;
+    const Run space = from_bump(cylinder, n, on_cylinder, o);
+    INFO(n << ": error " << plain.error << " in (u,v), " << space.error << " in space, "
+           << space.result.iterations << " sweeps");
+    CHECK(space.result.ok());
+    CHECK(space.result.iterations > 0);
+    CHECK(space.error < 1e-6);
+    CHECK(plain.error > 100 * space.error);
+    const Run flat = from_bump(plane, n, on_plane, o);
+    CHECK(flat.result.ok());
+    CHECK(flat.error < 1e-6);
+  }
+  std::vector<double> errors;
+  const std::vector<int> sizes = {9, 17, 33};
+  for (int n : sizes) {
+    EllipticOptions o = options();
+    o.surface_form = true;
+    const Run r = sphere_run(n, n, o);
+    CHECK(r.result.ok());
+    errors.push_back(r.error);
+  }
+  check_order("sphere, surface form", sizes, errors);
+  // Where it does not apply it says so.
+  EllipticOptions o = options();
+  o.surface_form = true;
+  o.boundary = parse_boundary_conditions("all=dirichlet-orthogonal:0.01");
+  const io::Patch patch = smooth::test::make_patch(smooth::test::distorted_plane());
+  auto exact = [](int i, int j) { return Vec3{i / 8.0, j / 8.0, 0.0}; };
+  CHECK_THROWS_AS(elliptic_smooth(patch, initial_grid(patch, 9, 9, exact), o), sg::Error);
 }
 
 TEST_CASE("elliptic_smooth: distorted cylinder -> uniform arc-length grid", "[smooth]") {

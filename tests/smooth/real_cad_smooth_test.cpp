@@ -421,6 +421,39 @@ TEST_CASE("issue 16: a singular point of the surface inside a cell is no fold (t
   CHECK(find_folded_cell(patch.surface, g).folded);
 }
 
+TEST_CASE("issue 16: a singular point of the parametrization beside a side (turbine faces 38 "
+          "and 40) smooths with the defaults",
+          "[smooth][data]") {
+  // The NURBS of faces 38 and 40 (a fillet, degree 2 x 10) folds over a sliver at side imin (u <
+  // ~0.015, v = 13.3015..13.3075 on face 38: S_u x S_v turned over, S_u parallel to S_v at its
+  // edges) where the side's curve bends by ~50 degrees and back within 0.05 of its 1.76; |S_v|
+  // falls 7x there. The Beltramians act as a control of up to 5.4 per index step beside it and
+  // every solve in (u,v) or (s,t) diverged or folded (exit 4, all three starts). The surface form
+  // (differences in space, no Beltramian) converges with the initial grid's controls, the last
+  // retry (docs/method.md "The surface form").
+  const Model m("turbine.stp");
+  for (int face : {38, 40}) {
+    const std::string err = check_not_worse(m, face, "41x31");
+    INFO(err);
+    CHECK(err.find("surface form") != std::string::npos);
+  }
+  const double h = io::mean_edge_length(io::read_grid(m.tfi(38, "41x31"))) / 200;
+  check_not_worse(m, 38, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
+  // all=orthogonal, arc-length sides: the sides slide in the surface form too (before: diverged
+  // and folded, exit 4). Max skew 0.603 -> 0.549, mean cell orthogonality deviation 12.3 -> 2.9
+  // degrees. (With tanh sides it still fails: docs/method.md "Missing".)
+  const std::string tfi = m.tfi(38, "41x31"), out = m.dir.file("o38.sgrid");
+  const auto r = m.smooth(tfi, out, "--bc all=orthogonal");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("surface form") != std::string::npos);
+  const Figures a = figures(io::read_grid(tfi)), b = figures(io::read_grid(out));
+  WARN(sg::test::formatted("face 38 all=orthogonal: max skew %.3f -> %.3f, min scaled Jacobian "
+                           "%.3f -> %.3f",
+                           a.max_skew, b.max_skew, a.min_scaled_jacobian, b.min_scaled_jacobian));
+  CHECK_FALSE(worse(a, b));
+}
+
 TEST_CASE("issue 16: a wavy side keeps its TFI (turbine face 10) and a folded start is unfolded "
           "(turbine face 6, tanh sides)",
           "[smooth][data]") {

@@ -363,6 +363,16 @@ ControlFunctions control_functions(const io::Patch& patch, const io::Grid& grid,
 
 namespace detail {
 
+void clamp_and_smooth_initial_controls(const Level& level, ControlFunctions& cf, int passes) {
+  for (double& p : cf.control_p) p = clamp_control(p);
+  for (double& q : cf.control_q) q = clamp_control(q);
+  const std::vector<std::uint8_t> none(cf.control_p.size(), 0);
+  for (int pass = 0; pass < passes; ++pass) {
+    smooth_pass(level, cf.control_p, false, none, 1);
+    smooth_pass(level, cf.control_q, true, none, 1);
+  }
+}
+
 ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid& grid,
                                          ControlMode mode, double weight, int smoothing_passes,
                                          const Level& level, const SurfaceSampler& sampler,

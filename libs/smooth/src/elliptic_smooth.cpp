@@ -11,6 +11,7 @@
 #include "orthogonal_controls.h"
 #include "side_walk.h"
 #include "sliding_sides.h"
+#include "surface_form.h"
 #include "surfgrid/core/error.h"
 #include "surfgrid/grid/side_curve.h"
 #include "surfgrid/nurbs/evaluate.h"
@@ -1103,6 +1104,15 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                           std::to_string(k / initial.ni) + ")",
                       "u or v is not finite");
   const int cap = iteration_cap(options);
+  if (options.surface_form) {
+    if (!detail::surface_form_applies(initial, options))
+      throw_usage("surface_form: only on grids without a seam, a degenerate side or a sliding or "
+                  "controlled side, without given controls");
+    EllipticOptions o = options;
+    o.max_iterations = cap;
+    if (o.control == ControlMode::blend) o.control = ControlMode::initial;
+    return detail::surface_form_sweeps(patch, initial, o);
+  }
   detail::UniformSpeedStart reparam(patch, initial, options);
   EllipticResult result = solve_once(patch, initial, options, reparam);
   int used = result.iterations;
@@ -1142,6 +1152,32 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
     retry.sor_omega = 1.0;
     if (auto solved = retried(patch, initial, retry, cap, used, reparam, result, how.c_str()))
       return std::move(*solved);
+  }
+  // The very last: Gauss-Seidel sweeps on the surface form of the equations, whose differences are
+  // taken in space and whose operator does not see the parametrization (turbine.stp faces 38 and
+  // 40: a singular point of the NURBS, S_u parallel to S_v, inside a cell beside a side; docs/
+  // method.md "The surface form").
+  if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
+      detail::surface_form_applies(initial, options) && used < cap) {
+    EllipticOptions retry = options;
+    retry.surface_form = true;
+    retry.max_iterations = cap - used;
+    std::string how = "with every multigrid and Gauss-Seidel retry; solved by Gauss-Seidel sweeps "
+                      "on the surface form of the equations (differences in space)";
+    if (options.control == ControlMode::blend) {
+      retry.control = ControlMode::initial;
+      how += " with the initial grid's controls";
+    }
+    EllipticResult again = detail::surface_form_sweeps(patch, initial, retry);
+    const int before = used;
+    used += again.iterations;
+    if (again.ok()) {
+      again.warnings.insert(again.warnings.begin(),
+                            std::string(stop_reason_name(result.stop)) + " after " +
+                                std::to_string(result.iterations) + " iterations " + how);
+      again.iterations += before;
+      return again;
+    }
   }
   // Every attempt failed: the first run's failure is the one reported, with every iteration the
   // cap counted (the retries' too).

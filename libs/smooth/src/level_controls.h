@@ -23,4 +23,9 @@ ControlFunctions level_control_functions(const io::Patch& patch, const io::Grid&
                                          int threads, std::vector<SurfaceMetric>* metric,
                                          bool& metric_written, bool sides_held);
 
+/// The initial grid's controls as the other form of the system solved them at the nodes of
+/// `level` (surface_form.h): clamped to |P|, |Q| <= 2 and smoothed as level_control_functions()
+/// smooths them (P along eta lines, Q along xi lines, `passes` 1-2-1 passes), in place.
+void clamp_and_smooth_initial_controls(const Level& level, ControlFunctions& cf, int passes);
+
 } // namespace sg::smooth::detail

@@ -31,7 +31,8 @@
 // averaged over the cells (average_beltramians), last by Gauss-Seidel sweeps (SOR, omega 1) in
 // parameters of uniform mean speed (multigrid runs without sliding sides or seams); the retries
 // in parameters of uniform mean speed take the initial grid's controls in place of the default
-// blend; the first warning of a retry's result says so.
+// blend; the very last retry is Gauss-Seidel sweeps on the surface form (surface_form, with the
+// initial grid's controls in place of the blend); the first warning of a retry's result says so.
 // Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
 // sets, sums are taken in a fixed order).
 // Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),
@@ -104,6 +105,14 @@ struct EllipticOptions {
   // periodic (elsewhere ignored). elliptic_smooth sets it by itself for a retry when the first
   // run did not converge or folded (docs/method.md "Parameters of uniform mean speed").
   bool uniform_speed = false;
+  // Solve by Gauss-Seidel sweeps (omega 1, single-threaded) on the surface form of the system: the
+  // central differences of the nodes' points in space, the tangential part of the equation (the
+  // same continuous system, no Beltramian evaluated; docs/method.md "The surface form").
+  // elliptic_smooth sets it by itself for its last retry. Only on grids without a seam, a
+  // degenerate side or a controlled side, without given controls (else sg::Error Usage);
+  // orthogonal sides slide; `blend` is taken as `initial` there; `solver` and `sor_omega` are
+  // not used.
+  bool surface_form = false;
   double boundary_decay = 0.5;      // dirichlet-orthogonal: control decays as exp(-decay * index)
   double boundary_relaxation = 0.3; // dirichlet-orthogonal: relaxation of the boundary controls
   // Control functions to use as they are (ni*nj each) instead of computing them by `control`
