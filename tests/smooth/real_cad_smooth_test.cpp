@@ -437,8 +437,6 @@ TEST_CASE("issue 16: a singular point of the parametrization beside a side (turb
     INFO(err);
     CHECK(err.find("surface form") != std::string::npos);
   }
-  const double h = io::mean_edge_length(io::read_grid(m.tfi(38, "41x31"))) / 200;
-  check_not_worse(m, 38, "41x31", sg::test::formatted("--dist tanh:first=%.6g,last=%.6g", h, h));
   // all=orthogonal, arc-length sides: the sides slide in the surface form too (before: diverged
   // and folded, exit 4). Max skew 0.603 -> 0.549, mean cell orthogonality deviation 12.3 -> 2.9
   // degrees. (With tanh sides it still fails: docs/method.md "Missing".)

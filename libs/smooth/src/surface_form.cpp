@@ -6,7 +6,7 @@
 #include "side_walk.h"
 #include "sliding_sides.h"
 #include "surfgrid/grid/side_curve.h"
-#include "surfgrid/nurbs/evaluate.h"
+#include "surfgrid/nurbs/evaluate_batch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -26,17 +26,19 @@ constexpr double kReachMargin = 2.0;
 // relative residual the sides stay where they are and the sweeps finish the interior.
 constexpr double kFreezeSidesBelow = 1e-6;
 
-// The nodes of the grid in space with the surface's tangents there.
+// The nodes of the grid in space with the surface's tangents there (the span-cached evaluator,
+// evaluate_batch.h, a span hint per node).
 struct SurfaceNodes {
-  const nurbs::BSplineSurface& surface;
+  const nurbs::SurfaceGridEvaluator& surface;
   int ni, nj;
   std::vector<double> u, v;
   std::vector<Vec3> x, s_u, s_v;
+  std::vector<nurbs::SpanHint> hint;
 
   void evaluate(int k) {
-    const nurbs::SurfaceDerivatives d =
-        nurbs::evaluate_surface(surface, u[size_t(k)], v[size_t(k)]);
-    x[size_t(k)] = d.s, s_u[size_t(k)] = d.s_u, s_v[size_t(k)] = d.s_v;
+    const size_t m = size_t(k);
+    const nurbs::SurfaceDerivatives d = surface.evaluate(u[m], v[m], hint[m]);
+    x[m] = d.s, s_u[m] = d.s_u, s_v[m] = d.s_v;
   }
   Vec3 at(int i, int j) const { return x[size_t(i + ni * j)]; }
 };
@@ -207,9 +209,10 @@ bool surface_form_applies(const io::Grid& grid, const EllipticOptions& opt) {
 EllipticResult surface_form_sweeps(const io::Patch& patch, const io::Grid& initial,
                                    const EllipticOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  SurfaceNodes n{patch.surface, initial.ni, initial.nj, initial.u, initial.v, {}, {}, {}};
+  const nurbs::SurfaceGridEvaluator evaluator(patch.surface);
+  SurfaceNodes n{evaluator, initial.ni, initial.nj, initial.u, initial.v, {}, {}, {}, {}};
   const size_t count = initial.node_count();
-  n.x.resize(count), n.s_u.resize(count), n.s_v.resize(count);
+  n.x.resize(count), n.s_u.resize(count), n.s_v.resize(count), n.hint.resize(count);
   for (size_t k = 0; k < count; ++k) n.evaluate(int(k));
   const ControlFunctions cf = controls(patch, initial, n, opt);
   const ParameterDomain d = patch_domain(patch);
@@ -272,7 +275,7 @@ EllipticResult surface_form_sweeps(const io::Patch& patch, const io::Grid& initi
   result.grid.u = n.u, result.grid.v = n.v;
   for (size_t k = 0; k < count; ++k)
     result.grid.x[k] = n.x[k].x, result.grid.y[k] = n.x[k].y, result.grid.z[k] = n.x[k].z;
-  result.fold = find_folded_cell(patch.surface, result.grid);
+  result.fold = find_folded_cell(patch.surface, result.grid, &evaluator);
   result.control_p = cf.control_p, result.control_q = cf.control_q;
   result.levels = 1;
   return result;
