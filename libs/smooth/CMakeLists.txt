@@ -3,5 +3,5 @@
 file(GLOB SG_SMOOTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 sg_library(smooth
   SOURCES ${SG_SMOOTH_SOURCES}
-  DEPS sg::block sg::grid sg::io sg::nurbs sg::core
+  DEPS sg::block sg::grid sg::io sg::nurbs sg::quality sg::core
   PRIVATE_DEPS Threads::Threads)

@@ -1171,7 +1171,11 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
     EllipticResult again = detail::surface_form_sweeps(patch, initial, retry);
     const int before = used;
     used += again.iterations;
-    if (again.ok()) {
+    const std::string worse = again.ok() ? detail::worse_than_start(initial, again.grid) : "";
+    if (!worse.empty())
+      result.warnings.push_back("the surface form's grid was worse than the start (" + worse +
+                                "), not used");
+    if (again.ok() && worse.empty()) {
       again.warnings.insert(again.warnings.begin(),
                             std::string(stop_reason_name(result.stop)) + " after " +
                                 std::to_string(result.iterations) + " iterations " + how);

@@ -7,10 +7,12 @@
 #include "sliding_sides.h"
 #include "surfgrid/grid/side_curve.h"
 #include "surfgrid/nurbs/evaluate_batch.h"
+#include "surfgrid/quality/cell_metrics.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace sg::smooth::detail {
 
@@ -194,6 +196,20 @@ struct SlidingSides {
   }
 };
 
+// Max equiangle skew and min scaled Jacobian over the cells without a collapsed edge.
+std::pair<double, double> skew_and_jacobian(const io::Grid& g) {
+  const quality::CellMetrics m = quality::cell_metrics(g);
+  std::vector<char> collapsed(m.cell_count(), 0);
+  for (const quality::CellIndex& c : m.degenerate_cells) collapsed[m.cell_index(c.i, c.j)] = 1;
+  double skew = 0, jacobian = HUGE_VAL;
+  for (size_t c = 0; c < m.cell_count(); ++c) {
+    if (collapsed[c]) continue;
+    if (std::isfinite(m.equiangle_skew[c])) skew = std::max(skew, m.equiangle_skew[c]);
+    if (std::isfinite(m.scaled_jacobian[c])) jacobian = std::min(jacobian, m.scaled_jacobian[c]);
+  }
+  return {skew, jacobian};
+}
+
 } // namespace
 
 bool surface_form_applies(const io::Grid& grid, const EllipticOptions& opt) {
@@ -279,6 +295,17 @@ EllipticResult surface_form_sweeps(const io::Patch& patch, const io::Grid& initi
   result.control_p = cf.control_p, result.control_q = cf.control_q;
   result.levels = 1;
   return result;
+}
+
+std::string worse_than_start(const io::Grid& start, const io::Grid& grid) {
+  const auto [skew0, jacobian0] = skew_and_jacobian(start);
+  const auto [skew1, jacobian1] = skew_and_jacobian(grid);
+  if (!(skew1 > 1.05 * skew0 + 0.01) && !(jacobian1 < jacobian0 / 1.05 - 0.01)) return "";
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "max equiangle skew %.3f -> %.3f, min scaled Jacobian %.3f -> %.3f", skew0, skew1,
+                jacobian0, jacobian1);
+  return text;
 }
 
 } // namespace sg::smooth::detail

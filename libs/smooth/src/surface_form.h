@@ -23,6 +23,8 @@
 #include "surfgrid/io/patch.h"
 #include "surfgrid/smooth/elliptic_smooth.h"
 
+#include <string>
+
 namespace sg::smooth::detail {
 
 /// Whether surface_form_sweeps() can solve `grid` with `opt` (see above).
@@ -33,5 +35,12 @@ bool surface_form_applies(const io::Grid& grid, const EllipticOptions& opt);
 /// gain in 3000 sweeps). The result's grid has x, y, z evaluated and its fold report filled.
 EllipticResult surface_form_sweeps(const io::Patch& patch, const io::Grid& initial,
                                    const EllipticOptions& opt);
+
+/// Empty if `grid` is not worse than `start` by issue 16's measure (max equiangle skew above 1.05 x
+/// the start's + 0.01, or min scaled Jacobian below the start's / 1.05 - 0.01; cells with a
+/// collapsed edge left out, quality::cell_metrics), else what is worse, in a phrase. The last
+/// retry's result must pass it: a retry is there to deliver a converged grid not worse than its
+/// start, and one that is worse leaves the run refused.
+std::string worse_than_start(const io::Grid& start, const io::Grid& grid);
 
 } // namespace sg::smooth::detail
