@@ -32,7 +32,9 @@
 // parameters of uniform mean speed (multigrid runs without sliding sides or seams); the retries
 // in parameters of uniform mean speed take the initial grid's controls in place of the default
 // blend; the very last retry is Gauss-Seidel sweeps on the surface form (surface_form, with the
-// initial grid's controls in place of the blend); the first warning of a retry's result says so.
+// initial grid's controls in place of the blend), whose grid is used only if it is not worse than
+// the start (max equiangle skew, min scaled Jacobian); the first warning of a retry's result says
+// so.
 // Determinism: the multigrid result is bit-identical for any `threads` (colours are independent
 // sets, sums are taken in a fixed order).
 // Errors: sg::Error(BadInput) for a grid that does not fit the patch (sizes, NaN, ni or nj < 3),
