@@ -370,9 +370,10 @@ void clamp_and_smooth_initial_controls(const Level& level, ControlFunctions& cf,
   for (double& p : cf.control_p) p = clamp_control(p);
   for (double& q : cf.control_q) q = clamp_control(q);
   const std::vector<std::uint8_t> none(cf.control_p.size(), 0);
+  std::vector<double> scratch;
   for (int pass = 0; pass < passes; ++pass) {
-    smooth_pass(level, cf.control_p, false, none, 1);
-    smooth_pass(level, cf.control_q, true, none, 1);
+    smooth_pass(level, cf.control_p, false, none, 1, scratch);
+    smooth_pass(level, cf.control_q, true, none, 1, scratch);
   }
 }
 
