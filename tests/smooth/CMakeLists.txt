@@ -35,8 +35,13 @@ endforeach()
 sg_test(real_cad_smooth_test
   SOURCES smooth_test_support.cpp real_cad_smooth_test.cpp
   DEPS sg::smooth sg::grid sg::sample sg::quality sg::nurbs sg::io
-  LABELS smooth cli data TIMEOUT 300)
+  LABELS smooth cli data TIMEOUT 600 ARGS "~[surface_form]")
 set_tests_properties(real_cad_smooth_test PROPERTIES SKIP_RETURN_CODE 77)
+# The surface form's cases (turbine 38 and 40, ~200 s under the sanitizers, every retry before it
+# failing first) as a test of their own, so that ctest -j runs them beside the rest.
+add_test(NAME real_cad_smooth_surface_form_test COMMAND real_cad_smooth_test "[surface_form]")
+set_tests_properties(real_cad_smooth_surface_form_test PROPERTIES TIMEOUT 600
+                     LABELS "smooth;cli;data" SKIP_RETURN_CODE 77)
 foreach(tool sg-import sg-tfi sg-smooth sg-sample sg-fit)
   if(TARGET ${tool})
     add_dependencies(real_cad_smooth_test ${tool})

@@ -423,7 +423,7 @@ TEST_CASE("issue 16: a singular point of the surface inside a cell is no fold (t
 
 TEST_CASE("issue 16: a singular point of the parametrization beside a side (turbine faces 38 "
           "and 40) smooths with the defaults",
-          "[smooth][data]") {
+          "[smooth][data][surface_form]") {
   // The NURBS of faces 38 and 40 (a fillet, degree 2 x 10) folds over a sliver at side imin (u <
   // ~0.015, v = 13.3015..13.3075 on face 38: S_u x S_v turned over, S_u parallel to S_v at its
   // edges) where the side's curve bends by ~50 degrees and back within 0.05 of its 1.76; |S_v|
