@@ -1085,10 +1085,40 @@ EllipticOptions in_uniform_speed(const EllipticOptions& options, std::string& ho
   return retry;
 }
 
-} // namespace
+// The surface form's retry within what is left of the cap: its grid is taken only if it is not
+// worse than the start (issue 16's measure); a worse one is said in `first`'s warnings.
+std::optional<EllipticResult> surface_form_retry(const io::Patch& patch, const io::Grid& initial,
+                                                 const EllipticOptions& options, int cap, int& used,
+                                                 EllipticResult& first) {
+  EllipticOptions retry = options;
+  retry.surface_form = true;
+  retry.max_iterations = cap - used;
+  std::string how = "with every multigrid and Gauss-Seidel retry; solved by Gauss-Seidel sweeps "
+                    "on the surface form of the equations (differences in space)";
+  if (options.control == ControlMode::blend) {
+    retry.control = ControlMode::initial;
+    how += " with the initial grid's controls";
+  }
+  EllipticResult again = detail::surface_form_sweeps(patch, initial, retry);
+  const int before = used;
+  used += again.iterations;
+  const std::string worse = again.ok() ? detail::worse_than_start(initial, again.grid) : "";
+  if (!worse.empty())
+    first.warnings.push_back("the surface form's grid was worse than the start (" + worse +
+                             "), not used");
+  if (again.ok() && worse.empty()) {
+    again.warnings.insert(again.warnings.begin(), std::string(stop_reason_name(first.stop)) +
+                                                      " after " + std::to_string(first.iterations) +
+                                                      " iterations " + how);
+    again.iterations += before;
+    return again;
+  }
+  return std::nullopt;
+}
 
-EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
-                               const EllipticOptions& options) {
+// Throws bad input where the grid cannot be smoothed: fewer than 3x3 nodes, fields of other
+// sizes, a u or v that is not finite.
+void check_smoothable(const io::Grid& initial) {
   const size_t n = initial.node_count();
   if (initial.ni < 3 || initial.nj < 3)
     throw_bad_input("", "grid",
@@ -1103,6 +1133,13 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                       "node (" + std::to_string(k % initial.ni) + "," +
                           std::to_string(k / initial.ni) + ")",
                       "u or v is not finite");
+}
+
+} // namespace
+
+EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
+                               const EllipticOptions& options) {
+  check_smoothable(initial);
   const int cap = iteration_cap(options);
   if (options.surface_form) {
     if (!detail::surface_form_applies(initial, options))
@@ -1117,10 +1154,9 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
   EllipticResult result = solve_once(patch, initial, options, reparam);
   int used = result.iterations;
   // A parametrization that varies at the scale of the cells gives the discrete equations an O(1)
-  // truncation error there (the Beltramians act as controls beyond |P| <= 2 per index step): a
-  // run that is not a result is done again in parameters of uniform mean speed, where that term
-  // is small (fuselage_bare.stp faces 3-4 with t200 tanh sides: diverged, then exact, 0.524 ->
-  // 0.071 max skew; docs/method.md "Parameters of uniform mean speed"). Counts against the cap.
+  // truncation error there: a run that is not a result is done again in parameters of uniform
+  // mean speed, where that term is small (docs/method.md "Parameters of uniform mean speed").
+  // Every retry counts against the cap.
   if (!result.ok() && !options.uniform_speed && reparam.applies() && used < cap) {
     std::string how = "in the surface's parameters; solved in parameters of uniform mean speed";
     const EllipticOptions retry = in_uniform_speed(options, how);
@@ -1129,8 +1165,7 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
       return std::move(*solved);
   }
   // Multigrid cycles that stall or diverge with pointwise Beltramians: SOR sweeps on the fine
-  // level with them, before the equations are changed (fuselage_bare.stp faces 5-8 at 65x49:
-  // averaged, max skew 0.167 -> 0.213; SOR 0.167; docs/method.md "SOR before averaging").
+  // level with them, before the equations are changed (docs/method.md "SOR before averaging").
   if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
       !options.average_beltramians && used < cap) {
     EllipticOptions retry = options;
@@ -1141,7 +1176,7 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
   }
   // A parametrization that varies at the scale of the cells leaves the lagged iteration without
   // a stable fixed point with pointwise Beltramians: a run that did not converge is done again
-  // with them averaged over the cells. The retries count against the cap.
+  // with them averaged over the cells.
   if (result.stop != StopReason::converged && !options.average_beltramians && used < cap) {
     EllipticOptions retry = options;
     retry.average_beltramians = true;
@@ -1151,9 +1186,8 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
                               "finer grid resolves it)"))
       return std::move(*solved);
   }
-  // The last retry: where every multigrid solve diverges or stalls, Gauss-Seidel sweeps (SOR with
-  // omega 1) in parameters of uniform mean speed (turbine.stp face 14 with tanh sides: the cycles
-  // overshoot there; docs/method.md "The last retry: Gauss-Seidel").
+  // Where every multigrid solve diverges or stalls, Gauss-Seidel sweeps (SOR with omega 1) in
+  // parameters of uniform mean speed (docs/method.md "The last retry: Gauss-Seidel").
   if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
       reparam.applies() && used < cap) {
     std::string how = "with multigrid cycles; solved by Gauss-Seidel sweeps in parameters of "
@@ -1164,36 +1198,12 @@ EllipticResult elliptic_smooth(const io::Patch& patch, const io::Grid& initial,
     if (auto solved = retried(patch, initial, retry, cap, used, reparam, result, how.c_str()))
       return std::move(*solved);
   }
-  // The very last: Gauss-Seidel sweeps on the surface form of the equations, whose differences are
-  // taken in space and whose operator does not see the parametrization (turbine.stp faces 38 and
-  // 40: a singular point of the NURBS, S_u parallel to S_v, inside a cell beside a side; docs/
-  // method.md "The surface form").
+  // The very last: Gauss-Seidel sweeps on the surface form of the equations, whose differences
+  // are taken in space (docs/method.md "The surface form").
   if (result.stop != StopReason::converged && options.solver == SolverKind::multigrid &&
-      detail::surface_form_applies(initial, options) && used < cap) {
-    EllipticOptions retry = options;
-    retry.surface_form = true;
-    retry.max_iterations = cap - used;
-    std::string how = "with every multigrid and Gauss-Seidel retry; solved by Gauss-Seidel sweeps "
-                      "on the surface form of the equations (differences in space)";
-    if (options.control == ControlMode::blend) {
-      retry.control = ControlMode::initial;
-      how += " with the initial grid's controls";
-    }
-    EllipticResult again = detail::surface_form_sweeps(patch, initial, retry);
-    const int before = used;
-    used += again.iterations;
-    const std::string worse = again.ok() ? detail::worse_than_start(initial, again.grid) : "";
-    if (!worse.empty())
-      result.warnings.push_back("the surface form's grid was worse than the start (" + worse +
-                                "), not used");
-    if (again.ok() && worse.empty()) {
-      again.warnings.insert(again.warnings.begin(),
-                            std::string(stop_reason_name(result.stop)) + " after " +
-                                std::to_string(result.iterations) + " iterations " + how);
-      again.iterations += before;
-      return again;
-    }
-  }
+      detail::surface_form_applies(initial, options) && used < cap)
+    if (auto solved = surface_form_retry(patch, initial, options, cap, used, result))
+      return std::move(*solved);
   // Every attempt failed: the first run's failure is the one reported, with every iteration the
   // cap counted (the retries' too).
   if (used > result.iterations) {
