@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace sg::grid {
@@ -780,20 +781,37 @@ std::vector<CornerSet> candidate_sets(const std::vector<double>& signed_turn, do
   return sets;
 }
 
+// The outer loop counter-clockwise with its junctions' turns, for the corner and split-point
+// searches; none on periodic faces and poles, which keep their construction.
+struct SearchedLoop {
+  int outer = 0;
+  CcwLoop L;
+  std::vector<double> turn;
+};
+std::optional<SearchedLoop> searched_loop(const io::Patch& patch, const io::PatchFile* file) {
+  SearchedLoop out;
+  out.outer = outer_loop_of(patch);
+  const io::Loop& loop = patch.loops[out.outer];
+  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
+  check_closed(patch, loop, uses, file);
+  out.L = counter_clockwise(loop, uses);
+  for (const DirectedUse& d : out.L.D)
+    if (d.seam || d.degenerate) return std::nullopt;
+  out.turn = junction_turns(out.L);
+  return out;
+}
+
 } // namespace
 
 std::vector<std::vector<int>> corner_alternatives(const io::Patch& patch,
                                                   const FaceRegionOptions& options,
                                                   const io::PatchFile* file) {
   if (patch.loops.empty() || !options.corners.empty()) return {};
-  const int outer = outer_loop_of(patch);
-  const io::Loop& loop = patch.loops[outer];
-  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
-  check_closed(patch, loop, uses, file);
-  const CcwLoop L = counter_clockwise(loop, uses);
-  for (const DirectedUse& d : L.D)
-    if (d.seam || d.degenerate) return {}; // periodic faces and poles keep their construction
-  const std::vector<double> turn = junction_turns(L);
+  const std::optional<SearchedLoop> searched = searched_loop(patch, file);
+  if (!searched) return {};
+  const int outer = searched->outer;
+  const CcwLoop& L = searched->L;
+  const std::vector<double>& turn = searched->turn;
   const Corners default_corners = find_corners(patch, L, turn, options);
   // A smooth loop (cut at arc-length points) may still have kinks short of corner_angle.
   const double least_turn =
@@ -826,14 +844,11 @@ std::vector<std::vector<double>> split_alternatives(const io::Patch& patch,
                                                     const FaceRegionOptions& options,
                                                     const io::PatchFile* file) {
   if (patch.loops.empty() || !options.corners.empty() || !options.split_at.empty()) return {};
-  const int outer = outer_loop_of(patch);
-  const io::Loop& loop = patch.loops[outer];
-  const std::vector<DirectedUse> uses = directed_uses(patch, loop, file);
-  check_closed(patch, loop, uses, file);
-  const CcwLoop L = counter_clockwise(loop, uses);
-  for (const DirectedUse& d : L.D)
-    if (d.seam || d.degenerate) return {};
-  const std::vector<double> turn = junction_turns(L);
+  const std::optional<SearchedLoop> searched = searched_loop(patch, file);
+  if (!searched) return {};
+  const int outer = searched->outer;
+  const CcwLoop& L = searched->L;
+  const std::vector<double>& turn = searched->turn;
   const Corners c = find_corners(patch, L, turn, options);
   if (!c.smooth) return {};
   const std::vector<double> start = loop_starts(patch, outer, L);
