@@ -14,6 +14,7 @@
 #include <filesystem> // create_directories
 #include <iostream>
 #include <sstream>
+#include <type_traits>
 
 namespace {
 
@@ -37,44 +38,36 @@ void apply_distributions(const std::vector<std::string>& values, sg::grid::TfiOp
   }
 }
 
-std::vector<int> parse_corners(const std::string& text) {
-  std::vector<int> corners;
+// A comma-separated list of numbers with from..to entries; anything else is a usage error that
+// quotes `option`, the text and what was expected.
+template <class T>
+std::vector<T> parse_list(const std::string& option, const std::string& text, size_t from,
+                          size_t to, const std::string& expected) {
+  const std::string error = option + " '" + text + "': expected " + expected;
+  std::vector<T> values;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
     try {
       size_t used = 0;
-      const int c = std::stoi(item, &used);
+      const T value = std::is_integral_v<T> ? T(std::stoi(item, &used)) : T(std::stod(item, &used));
       if (used != item.size()) throw std::invalid_argument(item);
-      corners.push_back(c);
+      values.push_back(value);
     } catch (const std::exception&) {
-      sg::throw_usage("--corners '" + text + "': expected 3 or 4 edge-use indices, e.g. 0,2,3,5");
+      sg::throw_usage(error);
     }
   }
-  if (corners.size() != 3 && corners.size() != 4)
-    sg::throw_usage("--corners '" + text + "': expected 3 or 4 edge-use indices, e.g. 0,2,3,5");
-  return corners;
+  if (values.size() < from || values.size() > to) sg::throw_usage(error);
+  return values;
+}
+
+std::vector<int> parse_corners(const std::string& text) {
+  return parse_list<int>("--corners", text, 3, 4, "3 or 4 edge-use indices, e.g. 0,2,3,5");
 }
 
 std::vector<double> parse_split_at(const std::string& text) {
-  std::vector<double> at;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      size_t used = 0;
-      const double f = std::stod(item, &used);
-      if (used != item.size()) throw std::invalid_argument(item);
-      at.push_back(f);
-    } catch (const std::exception&) {
-      sg::throw_usage("--split-at '" + text +
-                      "': expected 1 to 4 fractions of the loop's length, e.g. 0.3125,0.5625");
-    }
-  }
-  if (at.empty() || at.size() > 4)
-    sg::throw_usage("--split-at '" + text +
-                    "': expected 1 to 4 fractions of the loop's length, e.g. 0.3125,0.5625");
-  return at;
+  return parse_list<double>("--split-at", text, 1, 4,
+                            "1 to 4 fractions of the loop's length, e.g. 0.3125,0.5625");
 }
 
 void make_directory(const std::string& dir) {
