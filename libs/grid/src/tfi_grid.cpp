@@ -167,10 +167,11 @@ bool unfolded_choice(const io::PatchFile& file, const io::Patch& patch, const Tf
 // three; among those the largest min scaled Jacobian, the first in the list on a tie. "" when
 // none unfolds, else what was taken (and `grid` is its grid).
 std::string best_corners(const io::PatchFile& file, const io::Patch& patch,
-                         const TfiOptions& options, io::Grid& grid) {
+                         const TfiOptions& options,
+                         const std::vector<std::vector<int>>& alternatives, io::Grid& grid) {
   std::vector<int> best;
   double best_quality = -1;
-  for (const std::vector<int>& corners : corner_alternatives(patch, options.region, &file)) {
+  for (const std::vector<int>& corners : alternatives) {
     if (!best.empty() && corners.size() < best.size()) break; // four corners unfolded: done
     TfiOptions o = options;
     o.region.corners = corners;
@@ -190,10 +191,10 @@ std::string best_corners(const io::PatchFile& file, const io::Patch& patch,
 // other cells (a corner cell at a split point is nearly flat by construction), the first on a
 // tie. "" when none, else what was taken (and `grid` is its grid).
 std::string best_split(const io::PatchFile& file, const io::Patch& patch, const TfiOptions& options,
-                       io::Grid& grid) {
+                       const std::vector<std::vector<double>>& alternatives, io::Grid& grid) {
   std::vector<double> best;
   double best_quality = -1;
-  for (const std::vector<double>& split : split_alternatives(patch, options.region, &file)) {
+  for (const std::vector<double>& split : alternatives) {
     TfiOptions o = options;
     o.region.split_at = split;
     io::Grid g;
@@ -214,11 +215,11 @@ io::Grid build_searching(const io::PatchFile& file, const io::Patch& patch,
     return grid;
   const io::GridFolds folds = io::grid_folds(grid);
   if (folds.folded.empty()) return grid;
-  if (corner_alternatives(patch, options.region, &file).empty() &&
-      split_alternatives(patch, options.region, &file).empty())
-    return grid;
-  std::string taken = best_corners(file, patch, options, grid);
-  if (taken.empty()) taken = best_split(file, patch, options, grid);
+  const std::vector<std::vector<int>> corners = corner_alternatives(patch, options.region, &file);
+  const std::vector<std::vector<double>> splits = split_alternatives(patch, options.region, &file);
+  if (corners.empty() && splits.empty()) return grid;
+  std::string taken = best_corners(file, patch, options, corners, grid);
+  if (taken.empty()) taken = best_split(file, patch, options, splits, grid);
   if (description) {
     *description += "; the default corners fold " + std::to_string(folds.folded.size()) + " of " +
                     std::to_string((grid.ni - 1) * (grid.nj - 1)) + " cells";
